@@ -1,0 +1,43 @@
+//! The command line: clap definitions and one function per subcommand.
+
+mod presets;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+
+use musclelab::Result;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "musclelab",
+    version,
+    about = "A muscle-driven arm that learns to reach (Izawa, Kondo & Ito 2003)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// The plant alone under a constant command, from rest at the reference
+    /// posture, no noise; CSV on stdout.
+    Simulate(simulate::SimulateArgs),
+    /// List the embedded presets, or print one as RON.
+    Presets(presets::PresetsArgs),
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Some(Command::Simulate(args)) => simulate::run(&args),
+        Some(Command::Presets(args)) => presets::run(&args),
+        None => {
+            use clap::CommandFactory;
+            Cli::command()
+                .print_help()
+                .map_err(|e| musclelab::Error::failure(e.to_string()))?;
+            Ok(())
+        }
+    }
+}

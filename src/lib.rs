@@ -1,0 +1,13 @@
+//! musclelab: a muscle-driven two-link arm that learns to reach, after
+//! Izawa, Kondo & Ito (2003), "Motor learning model using reinforcement
+//! learning with neural internal model".
+//!
+//! The library holds the model; the binary's commands are thin front ends.
+//! - [`sim`]: the plant (MODEL.md section 1).
+//! - [`preset`]: experiment files and their validation.
+
+pub mod error;
+pub mod preset;
+pub mod sim;
+
+pub use error::{Error, Result};

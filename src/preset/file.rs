@@ -1,0 +1,244 @@
+//! The preset file format (RON). Plain data with serde defaults; unknown
+//! fields are rejected. [`super::validate`] turns it into a [`super::Config`].
+
+use serde::{Deserialize, Serialize};
+
+/// The current preset format version.
+pub const PRESET_VERSION: u32 = 1;
+
+/// One experiment: the plant, the task, sensing, noise and reward.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PresetFile {
+    pub version: u32,
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Master seed; every random stream of a run derives from it.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    #[serde(default)]
+    pub arm: ArmFile,
+    #[serde(default)]
+    pub muscles: MusclesFile,
+    #[serde(default)]
+    pub task: TaskFile,
+    #[serde(default)]
+    pub sensing: SensingFile,
+    #[serde(default)]
+    pub motor_noise: MotorNoise,
+    #[serde(default)]
+    pub reward: RewardFile,
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+/// Mass properties of one link (paper Table I).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkFile {
+    /// kg
+    pub mass: f64,
+    /// m
+    pub length: f64,
+    /// m, from the proximal joint
+    pub centre_of_mass: f64,
+    /// kg m², about the centre of mass
+    pub inertia: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArmFile {
+    pub upper_arm: LinkFile,
+    pub forearm: LinkFile,
+}
+
+impl Default for ArmFile {
+    fn default() -> Self {
+        Self {
+            upper_arm: LinkFile {
+                mass: 1.59,
+                length: 0.35,
+                centre_of_mass: 0.18,
+                inertia: 1.63e-2,
+            },
+            forearm: LinkFile {
+                mass: 1.44,
+                length: 0.35,
+                centre_of_mass: 0.21,
+                inertia: 1.64e-2,
+            },
+        }
+    }
+}
+
+/// Muscle model of paper eq. 1-8.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MusclesFile {
+    /// `d1..d8`, m.
+    pub moment_arms: Vec<f64>,
+    /// `k0`, N/m.
+    pub stiffness_base: f64,
+    /// `k`, N/m.
+    pub stiffness_gain: f64,
+    /// `b0`, N s/m.
+    pub viscosity_base: f64,
+    /// `b`, N s/m.
+    pub viscosity_gain: f64,
+    /// `r`, m.
+    pub rest_length_gain: f64,
+    /// `θ_ref` `[θ1, θ2]`, rad; `None`: the posture with the hand at the start.
+    pub reference_posture: Option<Vec<f64>>,
+}
+
+impl Default for MusclesFile {
+    fn default() -> Self {
+        Self {
+            moment_arms: vec![0.040, 0.040, 0.025, 0.025, 0.035, 0.035, 0.035, 0.035],
+            stiffness_base: 2021.0,
+            stiffness_gain: 100.0,
+            viscosity_base: 200.0,
+            viscosity_gain: 100.0,
+            rest_length_gain: 0.2,
+            reference_posture: None,
+        }
+    }
+}
+
+/// The reaching task (MODEL.md 2.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TaskFile {
+    /// Hand start `[x, y]`, m.
+    pub start: Vec<f64>,
+    /// Goal centre `[x, y]`, m.
+    pub goal: Vec<f64>,
+    /// m
+    pub goal_radius: f64,
+    /// s; a multiple of `control_step`.
+    pub trial_duration: f64,
+    /// s; the command is held constant over one control step.
+    pub control_step: f64,
+    /// RK4 sub-steps per control step.
+    pub substeps: u32,
+    pub working_area: WorkingAreaFile,
+}
+
+impl Default for TaskFile {
+    fn default() -> Self {
+        Self {
+            start: vec![0.0, 0.30],
+            goal: vec![0.25, 0.30],
+            goal_radius: 0.02,
+            trial_duration: 1.5,
+            control_step: 0.01,
+            substeps: 2,
+            working_area: WorkingAreaFile::default(),
+        }
+    }
+}
+
+/// The working area `S`: the hand in a box and the elbow in a range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorkingAreaFile {
+    /// `[min, max]`, m.
+    pub x: Vec<f64>,
+    /// `[min, max]`, m.
+    pub y: Vec<f64>,
+    /// `[min, max]` of `θ2`, rad, open interval.
+    pub elbow: Vec<f64>,
+}
+
+impl Default for WorkingAreaFile {
+    fn default() -> Self {
+        Self {
+            x: vec![-0.20, 0.45],
+            y: vec![0.05, 0.60],
+            elbow: vec![0.05, 3.0],
+        }
+    }
+}
+
+/// What the learner observes (MODEL.md 2.2).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensingFile {
+    /// Sensory delay `Δ`, s; a multiple of the control step.
+    pub delay: f64,
+    pub estimator: Estimator,
+}
+
+impl Default for SensingFile {
+    fn default() -> Self {
+        Self {
+            delay: 0.0,
+            estimator: Estimator::None,
+        }
+    }
+}
+
+/// How the learner's state estimate `q̂_t` is formed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Estimator {
+    /// No delay: `q̂_t = q_t`.
+    None,
+    /// The delayed observation: `q̂_t = q_{t-Δ}` (paper Fig. 6).
+    Delayed,
+    /// The neural internal model's estimate (paper Fig. 7-11).
+    ForwardModel(ForwardModelVariant),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ForwardModelVariant {
+    /// The paper's: roll the model forward from the known initial state.
+    OpenLoop,
+    /// Smith predictor: restart each step from the newest observation.
+    Anchored,
+}
+
+/// Biological motor noise, unknown to the learner (MODEL.md 2.3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum MotorNoise {
+    #[default]
+    Off,
+    /// `sd = κ·u_i`.
+    SignalDependent(f64),
+    /// `sd = σ0`.
+    Constant(f64),
+}
+
+/// Reward of paper eq. 13-14.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RewardFile {
+    /// Criterion weight `c` of the modeling-error term over training.
+    pub criterion_weight: CriterionSchedule,
+    /// Length unit of `r_E`, m (0.01: `r_E` in cm²).
+    pub error_unit: f64,
+}
+
+impl Default for RewardFile {
+    fn default() -> Self {
+        Self {
+            criterion_weight: CriterionSchedule::default(),
+            error_unit: 0.01,
+        }
+    }
+}
+
+/// `c` is `initial` until trial `ramp_start`, then rises linearly to `final`
+/// over `ramp_trials` trials.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct CriterionSchedule {
+    pub initial: f64,
+    #[serde(rename = "final")]
+    pub final_: f64,
+    pub ramp_start: u64,
+    pub ramp_trials: u64,
+}

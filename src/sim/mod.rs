@@ -1,0 +1,10 @@
+//! The plant of MODEL.md section 1: a two-link arm driven by six muscles.
+//! Pure library code: no I/O, no randomness.
+
+mod arm;
+mod muscle;
+mod plant;
+
+pub use arm::{ArmParams, ArmState, LinkParams};
+pub use muscle::{joint_torque, Activation, MuscleJacobian, MuscleParams, Tension, MUSCLE_NAMES};
+pub use plant::Plant;
