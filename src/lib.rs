@@ -7,6 +7,8 @@
 //! - [`preset`]: experiment files and their validation.
 
 pub mod error;
+pub mod experiment;
+pub mod learn;
 pub mod preset;
 pub mod sim;
 

@@ -167,7 +167,7 @@ fn unknown_fields_and_wrong_types_are_rejected() {
     rejects(&base().replace("seed: 1,", "seed: 1, sede: 2,"), "sede");
     rejects(&base().replace("mass: 1.59", "mass: \"heavy\""), "");
     rejects(&base().replace("seed: 1,", "seed: -1,"), "");
-    rejects(&base().replace("substeps: 2,", "substeps: 2.5,"), "");
+    rejects(&base().replace("substeps: 4,", "substeps: 4.5,"), "");
     rejects(
         &base().replace("motor_noise: Off,", "motor_noise: Loud,"),
         "Loud",
@@ -219,7 +219,7 @@ fn out_of_range_numbers_are_rejected_with_the_field_named() {
         "`task.trial_duration` must be a multiple",
     );
     rejects(
-        &base().replace("substeps: 2,", "substeps: 0,"),
+        &base().replace("substeps: 4,", "substeps: 0,"),
         "`task.substeps`",
     );
     rejects(

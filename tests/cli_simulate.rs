@@ -88,7 +88,10 @@ fn output_round_trips_and_matches_a_fine_reference_integration() {
         }
         // The CSV holds the binary's state to the last bit.
         assert_eq!(&r[1..5], &ours.to_array()[..]);
-        assert!((r[1] - exact.angle[0]).abs() < 1e-5 && (r[2] - exact.angle[1]).abs() < 1e-5);
+        let err = (r[1] - exact.angle[0])
+            .abs()
+            .max((r[2] - exact.angle[1]).abs());
+        assert!(err < 1e-5, "row {k}: error {err:e} rad");
         slack |= r[7..].contains(&0.0);
     }
     assert!(slack, "this command should make a muscle go slack");

@@ -1,7 +1,10 @@
 //! The command line: clap definitions and one function per subcommand.
 
+mod bench;
+mod eval;
 mod presets;
 mod simulate;
+mod train;
 
 use clap::{Parser, Subcommand};
 
@@ -25,6 +28,12 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// List the embedded presets, or print one as RON.
     Presets(presets::PresetsArgs),
+    /// Headless training; progress bar on stderr, summary on stdout.
+    Train(train::TrainArgs),
+    /// Greedy trials of a checkpoint (no exploration, no learning).
+    Eval(eval::EvalArgs),
+    /// Full-training throughput on one thread; last line `steps_per_sec=N`.
+    Bench(bench::BenchArgs),
 }
 
 /// Runs the parsed command line.
@@ -32,6 +41,9 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Some(Command::Simulate(args)) => simulate::run(&args),
         Some(Command::Presets(args)) => presets::run(&args),
+        Some(Command::Train(args)) => train::run(&args),
+        Some(Command::Eval(args)) => eval::run(&args),
+        Some(Command::Bench(args)) => bench::run(&args),
         None => {
             use clap::CommandFactory;
             Cli::command()

@@ -29,6 +29,15 @@ pub struct PresetFile {
     pub motor_noise: MotorNoise,
     #[serde(default)]
     pub reward: RewardFile,
+    #[serde(default)]
+    pub learner: LearnerFile,
+    /// Trials of a paper-scale run (what `reproduce` runs by default).
+    #[serde(default = "default_trials")]
+    pub trials: u64,
+}
+
+fn default_trials() -> u64 {
+    30_000
 }
 
 fn default_seed() -> u64 {
@@ -125,6 +134,9 @@ pub struct TaskFile {
     pub control_step: f64,
     /// RK4 sub-steps per control step.
     pub substeps: u32,
+    /// A sub-step across which a muscle goes slack or taut is redone in
+    /// this many pieces (1: never).
+    pub kink_refinement: u32,
     pub working_area: WorkingAreaFile,
 }
 
@@ -136,7 +148,8 @@ impl Default for TaskFile {
             goal_radius: 0.02,
             trial_duration: 1.5,
             control_step: 0.01,
-            substeps: 2,
+            substeps: 4,
+            kink_refinement: 8,
             working_area: WorkingAreaFile::default(),
         }
     }
@@ -241,4 +254,120 @@ pub struct CriterionSchedule {
     pub final_: f64,
     pub ramp_start: u64,
     pub ramp_trials: u64,
+}
+
+/// The actor-critic learner (MODEL.md section 3). Numbers the paper does not
+/// give are ours; README "How the learner's numbers were chosen" says how.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LearnerFile {
+    /// Discount per control step, `γ`.
+    pub discount: f64,
+    /// Eligibility-trace decay `λ` (an extension: 0 is the paper's TD(0)).
+    pub trace_decay: f64,
+    /// Back-propagation rate of the actor.
+    pub actor_rate: f64,
+    /// Back-propagation rate of the critic.
+    pub critic_rate: f64,
+    /// Sigmoid hidden units of the actor (paper: 18).
+    pub actor_hidden: usize,
+    /// Sigmoid hidden units of the critic (paper: 12).
+    pub critic_hidden: usize,
+    /// Input→hidden weights start uniform in `[-init_weight, init_weight]`.
+    pub init_weight: f64,
+    /// Initial weight of the actor's output bias (paper: 1, so the first
+    /// command is sigmoid(1) on every muscle).
+    pub actor_output_bias: f64,
+    /// Initial weight of the critic's output bias.
+    pub critic_output_bias: f64,
+    /// Gaussian receptive fields of the state inputs.
+    pub receptive_fields: ReceptiveFieldsFile,
+    /// Exploration noise (MODEL.md 2.3).
+    pub exploration: ExplorationFile,
+}
+
+impl Default for LearnerFile {
+    fn default() -> Self {
+        Self {
+            discount: 0.99,
+            trace_decay: 0.7,
+            actor_rate: 0.15,
+            critic_rate: 0.1,
+            actor_hidden: 18,
+            critic_hidden: 12,
+            init_weight: 0.1,
+            actor_output_bias: 1.0,
+            critic_output_bias: 0.0,
+            receptive_fields: ReceptiveFieldsFile::default(),
+            exploration: ExplorationFile::default(),
+        }
+    }
+}
+
+/// One row of 1-D Gaussian receptive fields: `count` centres spread evenly
+/// over `range` (ends included), each as wide as the spacing times `width`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldRowFile {
+    pub count: usize,
+    pub range: Vec<f64>,
+    #[serde(default = "one")]
+    pub width: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Receptive fields per input: `θ1`, `θ2`, `θ̇` (both joints), `u_{t-1}`
+/// (each muscle). Defaults: 15 + 15 + 2·10 + 6·6 = 86 units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReceptiveFieldsFile {
+    pub shoulder_angle: FieldRowFile,
+    pub elbow_angle: FieldRowFile,
+    pub angular_velocity: FieldRowFile,
+    pub activation: FieldRowFile,
+}
+
+impl Default for ReceptiveFieldsFile {
+    fn default() -> Self {
+        let row = |count, lo, hi| FieldRowFile {
+            count,
+            range: vec![lo, hi],
+            width: 1.0,
+        };
+        Self {
+            shoulder_angle: row(15, -0.8, 1.2),
+            elbow_angle: row(15, 1.2, 2.8),
+            angular_velocity: row(10, -6.0, 6.0),
+            activation: row(6, 0.0, 1.0),
+        }
+    }
+}
+
+/// Low-pass filtered Gaussian exploration noise whose size shrinks as the
+/// critic's value rises.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExplorationFile {
+    /// Standard deviation of the filtered noise at low value (paper: 0.2).
+    pub initial_sd: f64,
+    /// Standard deviation at high value (paper: 0.01).
+    pub final_sd: f64,
+    /// The scaled value `(1-γ)V̂` at which the sd reaches `final_sd`.
+    pub full_value: f64,
+    /// Low-pass time constant `τ_n`, s (paper: 0.1).
+    pub time_constant: f64,
+}
+
+impl Default for ExplorationFile {
+    fn default() -> Self {
+        Self {
+            initial_sd: 0.2,
+            final_sd: 0.01,
+            full_value: 1.0,
+            time_constant: 0.1,
+        }
+    }
 }

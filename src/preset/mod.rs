@@ -8,11 +8,13 @@ use std::path::Path;
 use nalgebra::Vector2;
 
 pub use file::{
-    ArmFile, CriterionSchedule, Estimator, ForwardModelVariant, LinkFile, MotorNoise, MusclesFile,
-    PresetFile, RewardFile, SensingFile, TaskFile, WorkingAreaFile, PRESET_VERSION,
+    ArmFile, CriterionSchedule, Estimator, ExplorationFile, FieldRowFile, ForwardModelVariant,
+    LearnerFile, LinkFile, MotorNoise, MusclesFile, PresetFile, ReceptiveFieldsFile, RewardFile,
+    SensingFile, TaskFile, WorkingAreaFile, PRESET_VERSION,
 };
 
 use crate::error::{Error, Result};
+use crate::learn::{FieldRow, GaussianFeatures, LearnerParams};
 use crate::sim::{ArmParams, LinkParams, MuscleParams, Plant};
 
 /// The preset `musclelab` opens when none is named.
@@ -90,6 +92,19 @@ pub struct Sensing {
     pub estimator: Estimator,
 }
 
+/// The learner's settings, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Learner {
+    pub params: LearnerParams,
+    pub features: GaussianFeatures,
+    pub actor_hidden: usize,
+    pub critic_hidden: usize,
+    pub init_weight: f64,
+    pub actor_output_bias: f64,
+    pub critic_output_bias: f64,
+    pub exploration: ExplorationFile,
+}
+
 /// A validated preset: everything a run needs, in the types the library uses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
@@ -101,6 +116,9 @@ pub struct Config {
     pub sensing: Sensing,
     pub motor_noise: MotorNoise,
     pub reward: RewardFile,
+    pub learner: Learner,
+    /// Trials of a paper-scale run.
+    pub trials: u64,
     /// The file this was validated from (what checkpoints store).
     pub file: PresetFile,
 }
@@ -263,6 +281,12 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
         t.substeps,
     )?;
     check(
+        (1..=1000).contains(&t.kink_refinement),
+        "task.kink_refinement",
+        "must be in 1..=1000",
+        t.kink_refinement,
+    )?;
+    check(
         t.trial_duration.is_finite() && t.trial_duration > 0.0 && t.trial_duration <= 60.0,
         "task.trial_duration",
         "must be in (0, 60] s",
@@ -372,12 +396,27 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     non_negative("reward.criterion_weight.final", c.final_)?;
     positive("reward.error_unit", r.error_unit)?;
 
+    let learner = validate_learner(&file.learner, dt)?;
+    check(
+        (1..=10_000_000).contains(&file.trials),
+        "trials",
+        "must be in 1..=10000000",
+        file.trials,
+    )?;
+
     let steps_per_trial = (t.trial_duration / dt).round() as usize;
     Ok(Config {
         name: file.name.clone(),
         description: file.description.clone(),
         seed: file.seed,
-        plant: Plant::new(arm, muscles, reference_posture, dt, t.substeps),
+        plant: Plant::new(
+            arm,
+            muscles,
+            reference_posture,
+            dt,
+            t.substeps,
+            t.kink_refinement,
+        ),
         task: Task {
             start,
             goal,
@@ -392,7 +431,122 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
         },
         motor_noise: file.motor_noise,
         reward: file.reward,
+        learner,
+        trials: file.trials,
         file,
+    })
+}
+
+fn validate_learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
+    check(
+        l.discount > 0.0 && l.discount < 1.0,
+        "learner.discount",
+        "must be in (0, 1)",
+        l.discount,
+    )?;
+    check(
+        (0.0..1.0).contains(&l.trace_decay),
+        "learner.trace_decay",
+        "must be in [0, 1)",
+        l.trace_decay,
+    )?;
+    for (field, rate) in [
+        ("learner.actor_rate", l.actor_rate),
+        ("learner.critic_rate", l.critic_rate),
+    ] {
+        check(
+            rate.is_finite() && (0.0..=10.0).contains(&rate),
+            field,
+            "must be in [0, 10]",
+            rate,
+        )?;
+    }
+    for (field, n) in [
+        ("learner.actor_hidden", l.actor_hidden),
+        ("learner.critic_hidden", l.critic_hidden),
+    ] {
+        check((1..=1000).contains(&n), field, "must be in 1..=1000", n)?;
+    }
+    check(
+        l.init_weight.is_finite() && (0.0..=10.0).contains(&l.init_weight),
+        "learner.init_weight",
+        "must be in [0, 10]",
+        l.init_weight,
+    )?;
+    for (field, b) in [
+        ("learner.actor_output_bias", l.actor_output_bias),
+        ("learner.critic_output_bias", l.critic_output_bias),
+    ] {
+        check(
+            b.is_finite() && b.abs() <= 100.0,
+            field,
+            "must be in [-100, 100]",
+            b,
+        )?;
+    }
+    let rf = &l.receptive_fields;
+    let row = |field: &str, r: &FieldRowFile| -> Result<FieldRow, String> {
+        check(
+            (1..=200).contains(&r.count),
+            &format!("{field}.count"),
+            "must be in 1..=200",
+            r.count,
+        )?;
+        let range: [f64; 2] = fixed(&format!("{field}.range"), &r.range)?;
+        check(
+            range[0].is_finite() && range[1].is_finite() && range[0] < range[1],
+            &format!("{field}.range"),
+            "must be [min, max] with min < max",
+            range,
+        )?;
+        positive(&format!("{field}.width"), r.width)?;
+        Ok(FieldRow {
+            count: r.count,
+            lo: range[0],
+            hi: range[1],
+            width: r.width,
+        })
+    };
+    let f = "learner.receptive_fields";
+    let shoulder = row(&format!("{f}.shoulder_angle"), &rf.shoulder_angle)?;
+    let elbow = row(&format!("{f}.elbow_angle"), &rf.elbow_angle)?;
+    let velocity = row(&format!("{f}.angular_velocity"), &rf.angular_velocity)?;
+    let activation = row(&format!("{f}.activation"), &rf.activation)?;
+    let mut rows = vec![shoulder, elbow, velocity.clone(), velocity];
+    rows.extend(std::iter::repeat_n(activation, 6));
+    let e = &l.exploration;
+    for (field, sd) in [
+        ("learner.exploration.initial_sd", e.initial_sd),
+        ("learner.exploration.final_sd", e.final_sd),
+    ] {
+        check(
+            sd.is_finite() && (0.0..=1.0).contains(&sd),
+            field,
+            "must be in [0, 1]",
+            sd,
+        )?;
+    }
+    positive("learner.exploration.full_value", e.full_value)?;
+    check(
+        e.time_constant.is_finite() && e.time_constant >= dt,
+        "learner.exploration.time_constant",
+        &format!("must be at least the control step {dt} s"),
+        e.time_constant,
+    )?;
+    Ok(Learner {
+        params: LearnerParams {
+            discount: l.discount,
+            trace_decay: l.trace_decay,
+            actor_rate: l.actor_rate,
+            critic_rate: l.critic_rate,
+        },
+        features: GaussianFeatures::new(rows),
+        actor_hidden: l.actor_hidden,
+        critic_hidden: l.critic_hidden,
+        init_weight: l.init_weight,
+        actor_output_bias: l.actor_output_bias,
+        critic_output_bias: l.critic_output_bias,
+        exploration: *e,
     })
 }
 

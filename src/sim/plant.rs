@@ -18,6 +18,9 @@ pub struct Plant {
     pub dt: f64,
     /// RK4 sub-steps per control step.
     pub substeps: u32,
+    /// A sub-step in which a muscle goes slack or taut (the `max(0, ·)`
+    /// kink, where RK4 loses its order) is redone in this many pieces.
+    pub kink_refinement: u32,
     jacobian: MuscleJacobian,
 }
 
@@ -35,6 +38,7 @@ impl Plant {
         reference_posture: Vector2<f64>,
         dt: f64,
         substeps: u32,
+        kink_refinement: u32,
     ) -> Self {
         Self {
             arm,
@@ -42,6 +46,7 @@ impl Plant {
             reference_posture,
             dt,
             substeps,
+            kink_refinement,
             jacobian: muscles.jacobian(),
         }
     }
@@ -93,13 +98,38 @@ impl Plant {
         }
     }
 
+    /// Which muscles are slack (their unclamped tension is negative), as bits.
+    #[inline]
+    fn slack_pattern(&self, state: &ArmState, u: &Activation) -> u8 {
+        let stretch = self.jacobian * (state.angle - self.reference_posture);
+        let rate = self.jacobian * state.velocity;
+        let m = &self.muscles;
+        (0..6).fold(0u8, |bits, i| {
+            let k = m.stiffness_base + m.stiffness_gain * u[i];
+            let b = m.viscosity_base + m.viscosity_gain * u[i];
+            let pull = k * (stretch[i] + m.rest_length_gain * u[i]) + b * rate[i];
+            bits | (u8::from(pull < 0.0) << i)
+        })
+    }
+
     /// Advances the arm by one control step `dt` with the command `u` held
-    /// constant (zero-order hold), in `substeps` RK4 sub-steps.
+    /// constant (zero-order hold), in `substeps` RK4 sub-steps; a sub-step
+    /// across which a muscle goes slack or taut is redone in
+    /// `kink_refinement` pieces.
     pub fn step(&self, state: &ArmState, u: &Activation) -> ArmState {
         let h = self.dt / f64::from(self.substeps);
         let mut s = *state;
+        let mut pattern = self.slack_pattern(&s, u);
         for _ in 0..self.substeps {
-            s = self.rk4(&s, u, h);
+            let next = self.rk4(&s, u, h);
+            let next_pattern = self.slack_pattern(&next, u);
+            s = if next_pattern == pattern || self.kink_refinement <= 1 {
+                next
+            } else {
+                let hr = h / f64::from(self.kink_refinement);
+                (0..self.kink_refinement).fold(s, |s, _| self.rk4(&s, u, hr))
+            };
+            pattern = next_pattern;
         }
         s
     }

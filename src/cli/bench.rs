@@ -1,0 +1,37 @@
+//! `musclelab bench`: full-training throughput on one thread.
+
+use std::time::Instant;
+
+use clap::Args;
+
+use musclelab::experiment::Run;
+use musclelab::{preset, Result};
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Preset name or path to a .ron file.
+    #[arg(long, default_value = "fig5-no-delay")]
+    preset: String,
+    /// Control steps of training to time (whole trials, at least this many).
+    #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000_000))]
+    steps: u64,
+}
+
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let config = preset::load(&args.preset)?;
+    let mut run = Run::new(config)?;
+    let start = Instant::now();
+    while run.steps_done < args.steps {
+        run.train_trial();
+    }
+    let wall = start.elapsed().as_secs_f64();
+    println!("preset={}", run.config.name);
+    println!("trials={}", run.trials_done);
+    println!("steps={}", run.steps_done);
+    println!("wall_s={wall:.3}");
+    println!(
+        "steps_per_sec={:.0}",
+        run.steps_done as f64 / wall.max(1e-9)
+    );
+    Ok(())
+}

@@ -1,0 +1,181 @@
+//! `musclelab train`: headless training with a progress bar.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+use musclelab::experiment::checkpoint::{self, KnobChange};
+use musclelab::experiment::metrics::{first_window, last_window, CSV_HEADER};
+use musclelab::experiment::Run;
+use musclelab::{preset, Error, Result};
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    /// Preset name or path to a .ron file (not with --resume).
+    #[arg(long, conflicts_with = "resume", required_unless_present = "resume")]
+    preset: Option<String>,
+    /// Trials to train (more trials, when resuming).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    trials: u64,
+    /// Master seed (overrides the preset's; not with --resume).
+    #[arg(long, conflicts_with = "resume")]
+    seed: Option<u64>,
+    /// Save a checkpoint here at the end (and on Ctrl-C, and with --autosave).
+    #[arg(long, value_name = "CKPT")]
+    save: Option<PathBuf>,
+    /// Continue the run saved in this checkpoint.
+    #[arg(long, value_name = "CKPT")]
+    resume: Option<PathBuf>,
+    /// Write the run's per-trial metrics (all trials so far) to this CSV.
+    #[arg(long, value_name = "CSV")]
+    metrics: Option<PathBuf>,
+    /// Save the checkpoint (and the metrics) every K trials.
+    #[arg(long, value_name = "K", requires = "save", value_parser = clap::value_parser!(u64).range(1..))]
+    autosave: Option<u64>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Window of the moving success rate and the summary means, trials.
+const WINDOW: usize = 1000;
+
+fn write_outputs(args: &TrainArgs, run: &Run, knobs: &[KnobChange]) -> Result<()> {
+    if let Some(path) = &args.save {
+        checkpoint::save(path, run, knobs)?;
+    }
+    if let Some(path) = &args.metrics {
+        let mut csv = String::with_capacity(run.history.len() * 160);
+        csv.push_str(CSV_HEADER);
+        csv.push('\n');
+        for m in &run.history {
+            csv.push_str(&m.csv_row());
+            csv.push('\n');
+        }
+        checkpoint::write_atomically(path, &csv)?;
+    }
+    Ok(())
+}
+
+pub fn run(args: &TrainArgs) -> Result<()> {
+    for path in [&args.save, &args.metrics].into_iter().flatten() {
+        checkpoint::check_writable(path)?;
+    }
+    let (mut run, knobs) = match (&args.resume, &args.preset) {
+        (Some(path), _) => {
+            let loaded = checkpoint::load(path)?;
+            (loaded.run, loaded.knob_changes)
+        }
+        (None, Some(spec)) => {
+            let mut config = preset::load(spec)?;
+            if let Some(seed) = args.seed {
+                config.seed = seed;
+                config.file.seed = seed;
+            }
+            (Run::new(config)?, Vec::new())
+        }
+        (None, None) => return Err(Error::input("give --preset or --resume")),
+    };
+
+    let interrupted = Arc::new(AtomicBool::new(false));
+    {
+        let flag = Arc::clone(&interrupted);
+        // A second handler cannot be installed (tests call run() once per process).
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    }
+
+    let bar = ProgressBar::new(args.trials);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}")
+            .expect("valid template"),
+    );
+    let start = Instant::now();
+    let steps_before = run.steps_done;
+    let first_trial = run.trials_done;
+    for i in 1..=args.trials {
+        if interrupted.load(Ordering::SeqCst) {
+            break;
+        }
+        run.train_trial();
+        if i % 50 == 0 || i == args.trials {
+            let w = last_window(&run.history, WINDOW);
+            bar.set_position(i);
+            bar.set_message(format!(
+                "success {:.0}% reward {:.1}",
+                100.0 * w.success_rate,
+                w.mean_reward
+            ));
+        }
+        if let Some(k) = args.autosave {
+            if i % k == 0 && i != args.trials {
+                write_outputs(args, &run, &knobs)?;
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    write_outputs(args, &run, &knobs)?;
+
+    let steps = run.steps_done - steps_before;
+    let last = last_window(&run.history, WINDOW);
+    let first = first_window(&run.history, WINDOW);
+    let dead = run.history.last().is_some_and(|m| m.mean_activation < 0.02);
+    let trained = run.trials_done - first_trial;
+    if args.json {
+        let summary = serde_json::json!({
+            "preset": run.config.name,
+            "seed": run.config.seed,
+            "trials": run.trials_done,
+            "trials_this_run": trained,
+            "steps": run.steps_done,
+            "wall_s": wall,
+            "steps_per_sec": steps as f64 / wall.max(1e-9),
+            "success_rate_last_1000": last.success_rate,
+            "mean_reward_last_1000": last.mean_reward,
+            "total_muscle_force_first_1000": first.mean_force,
+            "total_muscle_force_last_1000": last.mean_force,
+            "dead_policy": dead,
+            "interrupted": trained < args.trials,
+        });
+        println!("{summary}");
+    } else {
+        println!("preset {} seed {}", run.config.name, run.config.seed);
+        println!(
+            "trained {trained} trials ({} in the run), {steps} steps in {wall:.1} s ({:.0} steps/s)",
+            run.trials_done,
+            steps as f64 / wall.max(1e-9)
+        );
+        println!(
+            "last {} trials: success {:.1}%, reward {:.2} per trial, total muscle force {:.0} N (first {}: {:.0} N)",
+            last.trials,
+            100.0 * last.success_rate,
+            last.mean_reward,
+            last.mean_force,
+            first.trials,
+            first.mean_force
+        );
+        if dead {
+            println!("warning: dead policy: the actor has switched every muscle off");
+        }
+        if let Some(path) = &args.save {
+            println!("checkpoint saved to {}", path.display());
+        }
+    }
+    if trained < args.trials {
+        eprintln!(
+            "musclelab: interrupted after {trained} of {} trials{}",
+            args.trials,
+            if args.save.is_some() {
+                "; checkpoint saved"
+            } else {
+                ""
+            }
+        );
+        std::process::exit(130);
+    }
+    Ok(())
+}

@@ -1,0 +1,325 @@
+//! The per-trial metrics of MODEL.md section 5, defined once and used by the
+//! CLI, the TUI, `reproduce` and the tests.
+
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+/// How a trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Outcome {
+    /// It ran its full duration.
+    Timeout,
+    /// The hand left the working area `S` (reward -1, terminal).
+    LeftWorkingArea,
+    /// The simulation produced a non-finite state; the trial was cut there.
+    Diverged,
+}
+
+/// Metrics of one trial (MODEL.md section 5). Lengths in cm, speeds in cm/s,
+/// forces in N, times in s.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialMetrics {
+    /// Zero-based index of the trial in its run.
+    pub trial: u64,
+    /// Control steps taken.
+    pub steps: u32,
+    pub outcome: Outcome,
+    /// Sum of the rewards of eq. 14 over the trial (unscaled).
+    pub cumulative_reward: f64,
+    /// The hand is in the goal at the end of the trial (and the trial ran
+    /// its full duration).
+    pub reached: bool,
+    /// Time of the first entry into the goal.
+    pub time_to_goal: Option<f64>,
+    /// Distance of the hand from the goal centre at the end.
+    pub final_distance: f64,
+    /// Mean over the trial of `Σ_i T_i`.
+    pub total_muscle_force: f64,
+    /// Mean hand-position error of the internal model `|x - x^M|`, where
+    /// there is one.
+    pub modeling_error: Option<f64>,
+    /// Largest distance of the hand path from the start-goal line.
+    pub straightness: f64,
+    /// RMS hand speed over the last 0.3 s (endpoint oscillation).
+    pub endpoint_rms_speed: f64,
+    /// Peaks of the tangential speed profile.
+    pub speed_peaks: u32,
+    /// Correlation of the tangential speed with the best-fitting
+    /// minimum-jerk profile.
+    pub min_jerk_r: Option<f64>,
+    /// Mean activation over muscles and steps (near 0: a dead policy).
+    pub mean_activation: f64,
+    /// Mean exploration sd over the trial.
+    pub exploration_sd: f64,
+}
+
+/// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,final_distance_cm,total_muscle_force_n,modeling_error_cm,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|v| v.to_string()).unwrap_or_default()
+}
+
+impl TrialMetrics {
+    /// One CSV row (empty cells for metrics that do not apply).
+    pub fn csv_row(&self) -> String {
+        format!(
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.trial,
+            self.steps,
+            self.outcome,
+            self.cumulative_reward,
+            u8::from(self.reached),
+            opt(self.time_to_goal),
+            self.final_distance,
+            self.total_muscle_force,
+            opt(self.modeling_error),
+            self.straightness,
+            self.endpoint_rms_speed,
+            self.speed_peaks,
+            opt(self.min_jerk_r),
+            self.mean_activation,
+            self.exploration_sd,
+        )
+    }
+}
+
+/// The task geometry the metrics need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    pub start: Vector2<f64>,
+    pub goal: Vector2<f64>,
+    pub goal_radius: f64,
+    pub dt: f64,
+}
+
+/// Collects one trial's samples (allocated once, reused every trial).
+#[derive(Clone, Debug)]
+pub struct Recorder {
+    geometry: Geometry,
+    /// Hand speed at each sample, m/s, from the trial's start state on.
+    speed: Vec<f64>,
+    max_off_line: f64,
+    force_sum: f64,
+    model_error_sum: f64,
+    model_error_n: u32,
+    activation_sum: f64,
+    sd_sum: f64,
+    reward: f64,
+    steps: u32,
+    first_entry: Option<f64>,
+    last_hand: Vector2<f64>,
+}
+
+const CM: f64 = 100.0;
+
+impl Recorder {
+    pub fn new(geometry: Geometry, capacity: usize) -> Self {
+        Self {
+            geometry,
+            speed: Vec::with_capacity(capacity + 1),
+            max_off_line: 0.0,
+            force_sum: 0.0,
+            model_error_sum: 0.0,
+            model_error_n: 0,
+            activation_sum: 0.0,
+            sd_sum: 0.0,
+            reward: 0.0,
+            steps: 0,
+            first_entry: None,
+            last_hand: geometry.start,
+        }
+    }
+
+    /// Starts a trial at the hand's start position, at rest.
+    pub fn reset(&mut self, hand: Vector2<f64>) {
+        self.speed.clear();
+        self.speed.push(0.0);
+        self.max_off_line = 0.0;
+        self.force_sum = 0.0;
+        self.model_error_sum = 0.0;
+        self.model_error_n = 0;
+        self.activation_sum = 0.0;
+        self.sd_sum = 0.0;
+        self.reward = 0.0;
+        self.steps = 0;
+        self.first_entry = None;
+        self.last_hand = hand;
+    }
+
+    /// `true` when `hand` is in the goal.
+    pub fn in_goal(&self, hand: &Vector2<f64>) -> bool {
+        (hand - self.geometry.goal).norm() <= self.geometry.goal_radius
+    }
+
+    /// Records one control step: the command sent and the tensions during the
+    /// step, then the state it ended in.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &mut self,
+        mean_activation: f64,
+        tension_sum: f64,
+        exploration_sd: f64,
+        hand: Vector2<f64>,
+        hand_speed: f64,
+        reward: f64,
+        model_error: Option<f64>,
+    ) {
+        self.steps += 1;
+        self.activation_sum += mean_activation;
+        self.force_sum += tension_sum;
+        self.sd_sum += exploration_sd;
+        self.reward += reward;
+        if let Some(e) = model_error {
+            self.model_error_sum += e;
+            self.model_error_n += 1;
+        }
+        self.speed.push(hand_speed);
+        let g = &self.geometry;
+        let axis = g.goal - g.start;
+        let rel = hand - g.start;
+        let off = (axis[0] * rel[1] - axis[1] * rel[0]).abs() / axis.norm();
+        self.max_off_line = self.max_off_line.max(off);
+        if self.first_entry.is_none() && self.in_goal(&hand) {
+            self.first_entry = Some(f64::from(self.steps) * g.dt);
+        }
+        self.last_hand = hand;
+    }
+
+    /// The metrics of the trial recorded since [`Recorder::reset`].
+    pub fn finish(&self, trial: u64, outcome: Outcome) -> TrialMetrics {
+        let g = &self.geometry;
+        let n = f64::from(self.steps.max(1));
+        let tail = ((0.3 / g.dt).round() as usize).max(1).min(self.speed.len());
+        let rms = (self.speed[self.speed.len() - tail..]
+            .iter()
+            .map(|v| v * v)
+            .sum::<f64>()
+            / tail as f64)
+            .sqrt();
+        TrialMetrics {
+            trial,
+            steps: self.steps,
+            outcome,
+            cumulative_reward: self.reward,
+            reached: outcome == Outcome::Timeout && self.in_goal(&self.last_hand),
+            time_to_goal: self.first_entry,
+            final_distance: (self.last_hand - g.goal).norm() * CM,
+            total_muscle_force: self.force_sum / n,
+            modeling_error: (self.model_error_n > 0)
+                .then(|| self.model_error_sum / f64::from(self.model_error_n) * CM),
+            straightness: self.max_off_line * CM,
+            endpoint_rms_speed: rms * CM,
+            speed_peaks: speed_peaks(&self.speed),
+            min_jerk_r: min_jerk_fit(&self.speed, g.dt),
+            mean_activation: self.activation_sum / n,
+            exploration_sd: self.sd_sum / n,
+        }
+    }
+}
+
+/// Peaks of a speed profile: rises of at least `h` from the last valley
+/// followed by a fall of at least `h` (or the end of the trial), with `h` the
+/// larger of 1 cm/s and 10% of the top speed.
+pub fn speed_peaks(speed: &[f64]) -> u32 {
+    let top = speed.iter().copied().fold(0.0, f64::max);
+    let h = (0.1 * top).max(0.01);
+    let mut peaks = 0;
+    let mut valley = f64::INFINITY;
+    let mut candidate: Option<f64> = None;
+    for &v in speed {
+        match candidate {
+            None if v < valley => valley = v,
+            None if v - valley >= h => candidate = Some(v),
+            None => {}
+            Some(c) if v > c => candidate = Some(v),
+            Some(c) if c - v >= h => {
+                peaks += 1;
+                candidate = None;
+                valley = v;
+            }
+            Some(_) => {}
+        }
+    }
+    peaks + u32::from(candidate.is_some())
+}
+
+/// Minimum-jerk speed shape `30 τ² (1-τ)²` for `τ = (t - t0)/T` in `[0, 1]`.
+fn min_jerk_shape(t: f64, onset: f64, duration: f64) -> f64 {
+    let tau = (t - onset) / duration;
+    if (0.0..=1.0).contains(&tau) {
+        30.0 * tau * tau * (1.0 - tau) * (1.0 - tau)
+    } else {
+        0.0
+    }
+}
+
+/// Pearson correlation of `speed` (sampled every `dt` from 0) with the
+/// best-fitting minimum-jerk profile, over onsets 0-0.5 s and durations from
+/// 0.2 s to the trial's length, in 50 ms steps. `None` for a still hand.
+pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
+    let n = speed.len();
+    if n < 4 {
+        return None;
+    }
+    let length = (n - 1) as f64 * dt;
+    let mean = speed.iter().sum::<f64>() / n as f64;
+    let var: f64 = speed.iter().map(|v| (v - mean) * (v - mean)).sum();
+    if var <= 1e-12 {
+        return None;
+    }
+    let mut best: Option<f64> = None;
+    let mut onset = 0.0;
+    while onset <= 0.5 + 1e-9 && onset < length {
+        let mut duration = 0.2;
+        while onset + duration <= length + 1e-9 {
+            let shape = |k: usize| min_jerk_shape(k as f64 * dt, onset, duration);
+            let m_mean = (0..n).map(shape).sum::<f64>() / n as f64;
+            let (mut cov, mut m_var) = (0.0, 0.0);
+            for (k, v) in speed.iter().enumerate() {
+                let m = shape(k) - m_mean;
+                cov += (v - mean) * m;
+                m_var += m * m;
+            }
+            if m_var > 0.0 {
+                let r = cov / (var * m_var).sqrt();
+                best = Some(best.map_or(r, |b: f64| b.max(r)));
+            }
+            duration += 0.05;
+        }
+        onset += 0.05;
+    }
+    best
+}
+
+/// Summary of a window of trials.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Window {
+    pub trials: usize,
+    pub success_rate: f64,
+    pub mean_reward: f64,
+    pub mean_force: f64,
+}
+
+/// Means over the last `n` trials of `history` (fewer if it is shorter).
+pub fn last_window(history: &[TrialMetrics], n: usize) -> Window {
+    window(&history[history.len().saturating_sub(n)..])
+}
+
+/// Means over the first `n` trials of `history` (fewer if it is shorter).
+pub fn first_window(history: &[TrialMetrics], n: usize) -> Window {
+    window(&history[..n.min(history.len())])
+}
+
+fn window(trials: &[TrialMetrics]) -> Window {
+    if trials.is_empty() {
+        return Window::default();
+    }
+    let n = trials.len() as f64;
+    Window {
+        trials: trials.len(),
+        success_rate: trials.iter().filter(|m| m.reached).count() as f64 / n,
+        mean_reward: trials.iter().map(|m| m.cumulative_reward).sum::<f64>() / n,
+        mean_force: trials.iter().map(|m| m.total_muscle_force).sum::<f64>() / n,
+    }
+}

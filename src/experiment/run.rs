@@ -1,0 +1,456 @@
+//! A training run: the trial loop of MODEL.md sections 2-3 around the plant
+//! and the actor-critic, with the TD update of step `k` made once its reward
+//! is observable (step `k + Δ`).
+
+use std::collections::VecDeque;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use super::metrics::{Geometry, Outcome, Recorder, TrialMetrics};
+use crate::error::{Error, Result};
+use crate::learn::{ActorCritic, Command, Evaluation, LearnerState};
+use crate::preset::{Config, Estimator, MotorNoise};
+use crate::sim::{Activation, ArmState};
+
+/// Training (exploration and learning) or a greedy trial (neither).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Train,
+    Greedy,
+}
+
+/// The random streams of a run, all derived from the preset's seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rngs {
+    pub exploration: ChaCha8Rng,
+    pub motor: ChaCha8Rng,
+}
+
+/// Stream numbers of the master seed.
+const STREAM_INIT: u64 = 0;
+const STREAM_EXPLORATION: u64 = 1;
+const STREAM_MOTOR: u64 = 2;
+const STREAM_GREEDY: u64 = 3;
+
+fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
+}
+
+impl Rngs {
+    pub fn new(seed: u64) -> Self {
+        Self {
+            exploration: stream(seed, STREAM_EXPLORATION),
+            motor: stream(seed, STREAM_MOTOR),
+        }
+    }
+}
+
+/// One row of a per-step trace (LAB.md "Trace CSV").
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceRow {
+    /// Time at the start of the step, s.
+    pub t: f64,
+    /// The plant's state at `t`.
+    pub state: [f64; 4],
+    /// The learner's estimate `q̂_t`.
+    pub estimate: [f64; 4],
+    pub hand: [f64; 2],
+    pub estimated_hand: [f64; 2],
+    /// The command sent, `u_t` (actor output plus exploration).
+    pub command: [f64; 6],
+    /// The exploration noise applied, `u_t - A(s_t)`.
+    pub exploration: [f64; 6],
+    /// The activation that reached the plant (after motor noise).
+    pub activation: [f64; 6],
+    /// Muscle tensions at `t` under that activation, N.
+    pub tension: [f64; 6],
+    /// `r_{t+1}`.
+    pub reward: f64,
+    /// The critic's scaled value `(1-γ)V̂(s_t)`.
+    pub value: f64,
+    /// The TD error of the step, scaled.
+    pub td_error: f64,
+}
+
+/// Column names of the trace CSV, in the order of [`TraceRow::csv_row`].
+pub const TRACE_HEADER: &str = "t,theta1,theta2,dtheta1,dtheta2,est_theta1,est_theta2,est_dtheta1,est_dtheta2,hand_x,hand_y,est_hand_x,est_hand_y,u1,u2,u3,u4,u5,u6,n1,n2,n3,n4,n5,n6,a1,a2,a3,a4,a5,a6,T1,T2,T3,T4,T5,T6,reward,value,td_error";
+
+impl TraceRow {
+    pub fn csv_row(&self) -> String {
+        let mut cells: Vec<String> = vec![format!("{}", (self.t * 1e9).round() / 1e9)];
+        let groups: [&[f64]; 8] = [
+            &self.state,
+            &self.estimate,
+            &self.hand,
+            &self.estimated_hand,
+            &self.command,
+            &self.exploration,
+            &self.activation,
+            &self.tension,
+        ];
+        for g in groups {
+            cells.extend(g.iter().map(|v| format!("{v:e}")));
+        }
+        for v in [self.reward, self.value, self.td_error] {
+            cells.push(format!("{v:e}"));
+        }
+        cells.join(",")
+    }
+}
+
+/// A step waiting for its reward to become observable.
+#[derive(Clone, Debug)]
+struct Pending {
+    state: LearnerState,
+    evaluation: Evaluation,
+    /// Weight version `evaluation` was computed with.
+    version: u64,
+    /// `(u - A(s))/σ`.
+    explore: Command,
+    reward: f64,
+    terminal: bool,
+}
+
+/// A run: configuration, learner, random streams and history.
+#[derive(Clone, Debug)]
+pub struct Run {
+    pub config: Config,
+    pub learner: ActorCritic,
+    pub rngs: Rngs,
+    /// Trials completed.
+    pub trials_done: u64,
+    /// Control steps of training completed.
+    pub steps_done: u64,
+    pub history: Vec<TrialMetrics>,
+    /// Weight updates so far in this process (a cache key, not state).
+    version: u64,
+    pending: VecDeque<Pending>,
+    /// Step index of the front of `pending`.
+    first_pending: usize,
+    pool: Vec<Evaluation>,
+    next: Evaluation,
+    observations: VecDeque<ArmState>,
+    recorder: Recorder,
+}
+
+/// Checks that a configuration can be run by this version of the learner.
+pub fn check_runnable(config: &Config) -> Result<()> {
+    if let Estimator::ForwardModel(_) = config.sensing.estimator {
+        return Err(Error::input(format!(
+            "preset `{}`: the ForwardModel estimator is not implemented yet (issue: sensory delay and internal model)",
+            config.name
+        )));
+    }
+    Ok(())
+}
+
+impl Run {
+    /// A fresh run with the paper's initialisation, seeded from the preset.
+    pub fn new(config: Config) -> Result<Self> {
+        check_runnable(&config)?;
+        let l = &config.learner;
+        let mut init = stream(config.seed, STREAM_INIT);
+        let learner = ActorCritic::new(
+            l.params,
+            l.features.clone(),
+            l.actor_hidden,
+            l.critic_hidden,
+            l.init_weight,
+            l.actor_output_bias,
+            l.critic_output_bias,
+            &mut init,
+        );
+        let rngs = Rngs::new(config.seed);
+        Ok(Self::from_parts(config, learner, rngs, 0, 0, Vec::new()))
+    }
+
+    /// A run from saved parts (a checkpoint).
+    pub fn from_parts(
+        config: Config,
+        learner: ActorCritic,
+        rngs: Rngs,
+        trials_done: u64,
+        steps_done: u64,
+        history: Vec<TrialMetrics>,
+    ) -> Self {
+        let t = &config.task;
+        let geometry = Geometry {
+            start: t.start,
+            goal: t.goal,
+            goal_radius: t.goal_radius,
+            dt: config.plant.dt,
+        };
+        let capacity = config.sensing.delay_steps + 2;
+        let next = learner.evaluation();
+        Self {
+            recorder: Recorder::new(geometry, t.steps_per_trial),
+            pending: VecDeque::with_capacity(capacity),
+            first_pending: 0,
+            pool: (0..capacity).map(|_| learner.evaluation()).collect(),
+            next,
+            observations: VecDeque::with_capacity(capacity),
+            config,
+            learner,
+            rngs,
+            trials_done,
+            steps_done,
+            history,
+            version: 0,
+        }
+    }
+
+    /// Trains one trial and appends its metrics to the history.
+    pub fn train_trial(&mut self) -> &TrialMetrics {
+        let mut rngs = self.rngs.clone();
+        let m = self.trial(Mode::Train, &mut rngs, None);
+        self.rngs = rngs;
+        self.trials_done += 1;
+        self.steps_done += u64::from(m.steps);
+        self.history.push(m);
+        self.history.last().expect("just pushed")
+    }
+
+    /// A greedy trial (no exploration, no learning); the run is unchanged.
+    /// Motor noise, if any, comes from a stream of its own, so greedy trials
+    /// never disturb training.
+    pub fn greedy_trial(&mut self, index: u64, trace: Option<&mut Vec<TraceRow>>) -> TrialMetrics {
+        let mut greedy = stream(self.config.seed, STREAM_GREEDY);
+        greedy.set_word_pos(u128::from(index) * 1_000_000);
+        let mut rngs = Rngs {
+            exploration: greedy.clone(),
+            motor: greedy,
+        };
+        self.trial(Mode::Greedy, &mut rngs, trace)
+    }
+
+    /// The learner's state vector `s = (q̂, u_{t-1})`.
+    fn learner_state(estimate: &ArmState, previous: &Activation) -> LearnerState {
+        let q = estimate.to_array();
+        LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
+    }
+
+    /// The estimate `q̂_t` from the observations so far.
+    fn estimate(&self, current: &ArmState) -> ArmState {
+        match self.config.sensing.estimator {
+            Estimator::None => *current,
+            // The oldest kept observation is q_{t-Δ} (q_0 before the first arrives).
+            Estimator::Delayed | Estimator::ForwardModel(_) => {
+                *self.observations.front().unwrap_or(current)
+            }
+        }
+    }
+
+    fn observe(&mut self, state: ArmState) {
+        self.observations.push_back(state);
+        while self.observations.len() > self.config.sensing.delay_steps + 1 {
+            self.observations.pop_front();
+        }
+    }
+
+    /// TD updates for the pending steps whose rewards are observable at step
+    /// `t` (all of them when `t` is `None`, at the end of a trial).
+    /// `current` is the learner's state at `t` (the successor of the newest
+    /// pending step), `None` after a terminal step.
+    fn learn(&mut self, t: Option<usize>, current: Option<&LearnerState>) {
+        let delay = self.config.sensing.delay_steps;
+        while !self.pending.is_empty() {
+            if t.is_some_and(|t| self.first_pending + 1 + delay > t) {
+                break;
+            }
+            let mut rec = self.pending.pop_front().expect("not empty");
+            self.first_pending += 1;
+            if rec.version != self.version {
+                self.learner.evaluate(&rec.state, &mut rec.evaluation);
+            }
+            let next_value = if rec.terminal {
+                None
+            } else if let Some(succ) = self.pending.front() {
+                Some(self.learner.evaluate_value(&succ.state, &mut self.next))
+            } else {
+                current.map(|s| self.learner.evaluate_value(s, &mut self.next))
+            };
+            let delta = self
+                .learner
+                .td_error(rec.evaluation.value(), rec.reward, next_value);
+            self.learner
+                .update(&mut rec.evaluation, &rec.explore, delta);
+            self.version += 1;
+            self.pool.push(rec.evaluation);
+        }
+    }
+
+    fn trial(
+        &mut self,
+        mode: Mode,
+        rngs: &mut Rngs,
+        mut trace: Option<&mut Vec<TraceRow>>,
+    ) -> TrialMetrics {
+        let config = &self.config;
+        let plant = config.plant;
+        let task = config.task;
+        let steps = task.steps_per_trial;
+        let learning = mode == Mode::Train;
+        let exploration = config.learner.exploration;
+        let filter = (-plant.dt / exploration.time_constant).exp();
+        let kick = (1.0 - filter * filter).sqrt();
+        let motor_noise = config.motor_noise;
+        let criterion = config.reward.criterion_weight.at(self.trials_done);
+        let _ = criterion; // the modeling-error term needs the forward model
+        let snapshot = learning.then(|| {
+            (
+                self.learner.actor.weights.clone(),
+                self.learner.critic.weights.clone(),
+            )
+        });
+
+        let mut q = ArmState::at_rest(task.start_posture);
+        let mut previous = Activation::zeros();
+        let mut noise = Command::zeros();
+        self.learner.reset_traces();
+        self.recorder.reset(plant.arm.hand(&q.angle));
+        self.observations.clear();
+        self.observe(q);
+        for rec in self.pending.drain(..) {
+            self.pool.push(rec.evaluation);
+        }
+        self.first_pending = 0;
+        let mut outcome = Outcome::Timeout;
+        let mut estimate = self.estimate(&q);
+        let mut s = Self::learner_state(&estimate, &previous);
+        let mut eval = self.pool.pop().unwrap_or_else(|| self.learner.evaluation());
+        for t in 0..steps {
+            if learning {
+                self.learn(Some(t), Some(&s));
+            }
+            self.learner.evaluate(&s, &mut eval);
+            let action = eval.command();
+            let value = eval.value();
+            let sd = if learning {
+                let level = (value / exploration.full_value).clamp(0.0, 1.0);
+                exploration.initial_sd - (exploration.initial_sd - exploration.final_sd) * level
+            } else {
+                0.0
+            };
+            if learning {
+                for n in noise.iter_mut() {
+                    let xi: f64 = StandardNormal.sample(&mut rngs.exploration);
+                    *n = filter * *n + kick * sd * xi;
+                }
+            }
+            let command = (action + noise).map(|v| v.clamp(0.0, 1.0));
+            let applied = command - action;
+            let explore = if sd > 0.0 {
+                applied / sd
+            } else {
+                Command::zeros()
+            };
+            let activation = match motor_noise {
+                MotorNoise::Off => command,
+                MotorNoise::SignalDependent(k) => command.map(|u| {
+                    let xi: f64 = StandardNormal.sample(&mut rngs.motor);
+                    (u + k * u * xi).clamp(0.0, 1.0)
+                }),
+                MotorNoise::Constant(sigma) => command.map(|u| {
+                    let xi: f64 = StandardNormal.sample(&mut rngs.motor);
+                    (u + sigma * xi).clamp(0.0, 1.0)
+                }),
+            };
+            let tension = plant.tension(&q, &activation);
+            let next = plant.step(&q, &activation);
+            let (reward, terminal) = if !next.is_finite() {
+                outcome = Outcome::Diverged;
+                (-1.0, true)
+            } else {
+                let hand = plant.arm.hand(&next.angle);
+                if !task.working_area.contains(&hand, next.angle[1]) {
+                    outcome = Outcome::LeftWorkingArea;
+                    (-1.0, true)
+                } else if self.recorder.in_goal(&hand) {
+                    (1.0, false)
+                } else {
+                    (0.0, false)
+                }
+            };
+            let (hand, speed) = if next.is_finite() {
+                (
+                    plant.arm.hand(&next.angle),
+                    plant.arm.hand_velocity(&next).norm(),
+                )
+            } else {
+                (plant.arm.hand(&q.angle), 0.0)
+            };
+            self.recorder.step(
+                activation.mean(),
+                tension.sum(),
+                sd,
+                hand,
+                speed,
+                reward,
+                None,
+            );
+            if let Some(rows) = trace.as_deref_mut() {
+                rows.push(TraceRow {
+                    t: t as f64 * plant.dt,
+                    state: q.to_array(),
+                    estimate: estimate.to_array(),
+                    hand: plant.arm.hand(&q.angle).into(),
+                    estimated_hand: plant.arm.hand(&estimate.angle).into(),
+                    command: command.into(),
+                    exploration: applied.into(),
+                    activation: activation.into(),
+                    tension: tension.into(),
+                    reward,
+                    value,
+                    td_error: f64::NAN,
+                });
+            }
+            if outcome == Outcome::Diverged {
+                break;
+            }
+            if learning {
+                self.pending.push_back(Pending {
+                    state: s,
+                    evaluation: eval,
+                    version: self.version,
+                    explore,
+                    reward,
+                    terminal,
+                });
+                eval = self.pool.pop().unwrap_or_else(|| self.learner.evaluation());
+            }
+            q = next;
+            previous = command;
+            self.observe(q);
+            estimate = self.estimate(&q);
+            s = Self::learner_state(&estimate, &previous);
+            if let Some(rows) = trace.as_deref_mut() {
+                let next_value =
+                    (!terminal).then(|| self.learner.evaluate_value(&s, &mut self.next));
+                if let Some(row) = rows.last_mut() {
+                    row.td_error = self.learner.td_error(value, reward, next_value);
+                }
+            }
+            if terminal {
+                break;
+            }
+        }
+        self.pool.push(eval);
+        if learning {
+            let current = (outcome == Outcome::Timeout).then_some(&s);
+            self.learn(None, current);
+            if let Some((actor, critic)) = snapshot {
+                if !self.learner.is_finite() {
+                    self.learner.actor.weights = actor;
+                    self.learner.critic.weights = critic;
+                    outcome = Outcome::Diverged;
+                }
+            }
+        }
+        self.recorder.finish(self.trials_done, outcome)
+    }
+}

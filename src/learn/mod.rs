@@ -1,0 +1,10 @@
+//! Learning: Gauss-Sigmoid networks, the actor-critic (MODEL.md section 3).
+//! Pure library code: no I/O; randomness only from RNGs passed in.
+
+mod actor_critic;
+mod features;
+mod network;
+
+pub use actor_critic::{ActorCritic, Command, Evaluation, LearnerParams, LearnerState, TdStep};
+pub use features::{FieldRow, GaussianFeatures};
+pub use network::{sigmoid, Network, Output, Pass, Weights};
