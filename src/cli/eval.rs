@@ -60,6 +60,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         "trained_trials": run.trials_done,
         "trials": all.len(),
         "reached_fraction": reached.len() as f64 / all.len() as f64,
+        "held_goal_fraction": all.iter().filter(|m| m.held_goal).count() as f64 / all.len() as f64,
         "time_to_goal_s": mean(reached.iter().filter_map(|m| m.time_to_goal)),
         "final_distance_cm": avg(|m| m.final_distance),
         "cumulative_reward": avg(|m| m.cumulative_reward),
@@ -82,6 +83,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         let obj = summary.as_object().expect("an object");
         for key in [
             "reached_fraction",
+            "held_goal_fraction",
             "time_to_goal_s",
             "final_distance_cm",
             "cumulative_reward",

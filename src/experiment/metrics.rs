@@ -31,6 +31,8 @@ pub struct TrialMetrics {
     pub reached: bool,
     /// Time of the first entry into the goal.
     pub time_to_goal: Option<f64>,
+    /// The hand entered the goal and stayed in it until the trial ended.
+    pub held_goal: bool,
     /// Distance of the hand from the goal centre at the end.
     pub final_distance: f64,
     /// Mean over the trial of `Σ_i T_i`.
@@ -54,7 +56,7 @@ pub struct TrialMetrics {
 }
 
 /// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
-pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,final_distance_cm,total_muscle_force_n,modeling_error_cm,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
 
 fn opt(v: Option<f64>) -> String {
     v.map(|v| v.to_string()).unwrap_or_default()
@@ -64,13 +66,14 @@ impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
             self.steps,
             self.outcome,
             self.cumulative_reward,
             u8::from(self.reached),
             opt(self.time_to_goal),
+            u8::from(self.held_goal),
             self.final_distance,
             self.total_muscle_force,
             opt(self.modeling_error),
@@ -108,6 +111,7 @@ pub struct Recorder {
     reward: f64,
     steps: u32,
     first_entry: Option<f64>,
+    left_goal_after_entry: bool,
     last_hand: Vector2<f64>,
 }
 
@@ -127,6 +131,7 @@ impl Recorder {
             reward: 0.0,
             steps: 0,
             first_entry: None,
+            left_goal_after_entry: false,
             last_hand: geometry.start,
         }
     }
@@ -144,6 +149,7 @@ impl Recorder {
         self.reward = 0.0;
         self.steps = 0;
         self.first_entry = None;
+        self.left_goal_after_entry = false;
         self.last_hand = hand;
     }
 
@@ -180,8 +186,12 @@ impl Recorder {
         let rel = hand - g.start;
         let off = (axis[0] * rel[1] - axis[1] * rel[0]).abs() / axis.norm();
         self.max_off_line = self.max_off_line.max(off);
-        if self.first_entry.is_none() && self.in_goal(&hand) {
+        let in_goal = self.in_goal(&hand);
+        if self.first_entry.is_none() && in_goal {
             self.first_entry = Some(f64::from(self.steps) * g.dt);
+        }
+        if self.first_entry.is_some() && !in_goal {
+            self.left_goal_after_entry = true;
         }
         self.last_hand = hand;
     }
@@ -197,13 +207,15 @@ impl Recorder {
             .sum::<f64>()
             / tail as f64)
             .sqrt();
+        let reached = outcome == Outcome::Timeout && self.in_goal(&self.last_hand);
         TrialMetrics {
             trial,
             steps: self.steps,
             outcome,
             cumulative_reward: self.reward,
-            reached: outcome == Outcome::Timeout && self.in_goal(&self.last_hand),
+            reached,
             time_to_goal: self.first_entry,
+            held_goal: reached && !self.left_goal_after_entry,
             final_distance: (self.last_hand - g.goal).norm() * CM,
             total_muscle_force: self.force_sum / n,
             modeling_error: (self.model_error_n > 0)
@@ -273,15 +285,19 @@ pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
     while onset <= 0.5 + 1e-9 && onset < length {
         let mut duration = 0.2;
         while onset + duration <= length + 1e-9 {
-            let shape = |k: usize| min_jerk_shape(k as f64 * dt, onset, duration);
-            let m_mean = (0..n).map(shape).sum::<f64>() / n as f64;
-            let (mut cov, mut m_var) = (0.0, 0.0);
-            for (k, v) in speed.iter().enumerate() {
-                let m = shape(k) - m_mean;
-                cov += (v - mean) * m;
-                m_var += m * m;
+            // The shape is zero outside [onset, onset + duration]: sum there.
+            let first = (onset / dt).ceil() as usize;
+            let last = (((onset + duration) / dt).floor() as usize).min(n - 1);
+            let (mut sm, mut smm, mut svm) = (0.0, 0.0, 0.0);
+            for (k, v) in speed.iter().enumerate().take(last + 1).skip(first) {
+                let m = min_jerk_shape(k as f64 * dt, onset, duration);
+                sm += m;
+                smm += m * m;
+                svm += v * m;
             }
-            if m_var > 0.0 {
+            let cov = svm - sm * mean;
+            let m_var = smm - sm * sm / n as f64;
+            if m_var > 1e-12 {
                 let r = cov / (var * m_var).sqrt();
                 best = Some(best.map_or(r, |b: f64| b.max(r)));
             }

@@ -106,7 +106,6 @@ impl TraceRow {
 /// A step waiting for its reward to become observable.
 #[derive(Clone, Debug)]
 struct Pending {
-    state: LearnerState,
     evaluation: Evaluation,
     /// Weight version `evaluation` was computed with.
     version: u64,
@@ -204,6 +203,11 @@ impl Run {
         }
     }
 
+    /// TD updates made by this process so far.
+    pub fn updates(&self) -> u64 {
+        self.version
+    }
+
     /// Trains one trial and appends its metrics to the history.
     pub fn train_trial(&mut self) -> &TrialMetrics {
         let mut rngs = self.rngs.clone();
@@ -254,9 +258,10 @@ impl Run {
 
     /// TD updates for the pending steps whose rewards are observable at step
     /// `t` (all of them when `t` is `None`, at the end of a trial).
-    /// `current` is the learner's state at `t` (the successor of the newest
-    /// pending step), `None` after a terminal step.
-    fn learn(&mut self, t: Option<usize>, current: Option<&LearnerState>) {
+    /// `current` holds the receptive fields of the learner's state at `t`
+    /// (the successor of the newest pending step); `None` after a terminal
+    /// step.
+    fn learn(&mut self, t: Option<usize>, mut current: Option<&mut Evaluation>) {
         let delay = self.config.sensing.delay_steps;
         while !self.pending.is_empty() {
             if t.is_some_and(|t| self.first_pending + 1 + delay > t) {
@@ -265,14 +270,16 @@ impl Run {
             let mut rec = self.pending.pop_front().expect("not empty");
             self.first_pending += 1;
             if rec.version != self.version {
-                self.learner.evaluate(&rec.state, &mut rec.evaluation);
+                self.learner.forward(&mut rec.evaluation);
             }
             let next_value = if rec.terminal {
                 None
-            } else if let Some(succ) = self.pending.front() {
-                Some(self.learner.evaluate_value(&succ.state, &mut self.next))
+            } else if let Some(succ) = self.pending.front_mut() {
+                Some(self.learner.forward_value(&mut succ.evaluation))
             } else {
-                current.map(|s| self.learner.evaluate_value(s, &mut self.next))
+                current
+                    .as_deref_mut()
+                    .map(|ev| self.learner.forward_value(ev))
             };
             let delta = self
                 .learner
@@ -311,7 +318,9 @@ impl Run {
         let mut q = ArmState::at_rest(task.start_posture);
         let mut previous = Activation::zeros();
         let mut noise = Command::zeros();
-        self.learner.reset_traces();
+        if learning {
+            self.learner.reset_traces();
+        }
         self.recorder.reset(plant.arm.hand(&q.angle));
         self.observations.clear();
         self.observe(q);
@@ -324,10 +333,11 @@ impl Run {
         let mut s = Self::learner_state(&estimate, &previous);
         let mut eval = self.pool.pop().unwrap_or_else(|| self.learner.evaluation());
         for t in 0..steps {
+            self.learner.set_state(&s, &mut eval);
             if learning {
-                self.learn(Some(t), Some(&s));
+                self.learn(Some(t), Some(&mut eval));
             }
-            self.learner.evaluate(&s, &mut eval);
+            self.learner.forward(&mut eval);
             let action = eval.command();
             let value = eval.value();
             let sd = if learning {
@@ -414,7 +424,6 @@ impl Run {
             }
             if learning {
                 self.pending.push_back(Pending {
-                    state: s,
                     evaluation: eval,
                     version: self.version,
                     explore,
@@ -429,8 +438,10 @@ impl Run {
             estimate = self.estimate(&q);
             s = Self::learner_state(&estimate, &previous);
             if let Some(rows) = trace.as_deref_mut() {
-                let next_value =
-                    (!terminal).then(|| self.learner.evaluate_value(&s, &mut self.next));
+                let next_value = (!terminal).then(|| {
+                    self.learner.set_state(&s, &mut self.next);
+                    self.learner.forward_value(&mut self.next)
+                });
                 if let Some(row) = rows.last_mut() {
                     row.td_error = self.learner.td_error(value, reward, next_value);
                 }
@@ -439,9 +450,13 @@ impl Run {
                 break;
             }
         }
-        self.pool.push(eval);
         if learning {
-            let current = (outcome == Outcome::Timeout).then_some(&s);
+            let current = if outcome == Outcome::Timeout {
+                self.learner.set_state(&s, &mut eval);
+                Some(&mut eval)
+            } else {
+                None
+            };
             self.learn(None, current);
             if let Some((actor, critic)) = snapshot {
                 if !self.learner.is_finite() {
@@ -451,6 +466,7 @@ impl Run {
                 }
             }
         }
+        self.pool.push(eval);
         self.recorder.finish(self.trials_done, outcome)
     }
 }

@@ -126,16 +126,25 @@ impl ActorCritic {
 
     /// Receptive fields of `s` into `ev`, then both networks.
     pub fn evaluate(&self, s: &LearnerState, ev: &mut Evaluation) {
+        self.set_state(s, ev);
+        self.forward(ev);
+    }
+
+    /// Writes the receptive fields of `s` into `ev` (both networks' inputs).
+    pub fn set_state(&self, s: &LearnerState, ev: &mut Evaluation) {
         self.features.compute(s.as_slice(), ev.actor.input_mut());
         let n = self.features.len();
         ev.critic.input.as_mut_slice()[..n].copy_from_slice(&ev.actor.input.as_slice()[..n]);
+    }
+
+    /// Both networks on the receptive fields already in `ev`.
+    pub fn forward(&self, ev: &mut Evaluation) {
         self.actor.forward(&mut ev.actor);
         self.critic.forward(&mut ev.critic);
     }
 
-    /// The critic alone at `s` (its receptive fields written into `ev`).
-    pub fn evaluate_value(&self, s: &LearnerState, ev: &mut Evaluation) -> f64 {
-        self.features.compute(s.as_slice(), ev.critic.input_mut());
+    /// The critic alone on the receptive fields already in `ev`.
+    pub fn forward_value(&self, ev: &mut Evaluation) -> f64 {
         self.critic.forward(&mut ev.critic);
         ev.value()
     }
@@ -161,20 +170,20 @@ impl ActorCritic {
     /// toward `V̂ + δ`" and "toward `A + δ n`").
     pub fn update(&mut self, ev: &mut Evaluation, explore: &Command, td_error: f64) -> TdStep {
         let decay = self.params.discount * self.params.trace_decay;
-        self.critic
-            .accumulate_gradient(&mut ev.critic, &[1.0], decay, &mut self.critic_trace);
-        self.actor.accumulate_gradient(
+        self.critic.trace_update(
+            &mut ev.critic,
+            &[1.0],
+            decay,
+            &mut self.critic_trace,
+            self.params.critic_rate * td_error,
+        );
+        self.actor.trace_update(
             &mut ev.actor,
             explore.as_slice(),
             decay,
             &mut self.actor_trace,
+            self.params.actor_rate * td_error,
         );
-        self.critic
-            .weights
-            .add_scaled(self.params.critic_rate * td_error, &self.critic_trace);
-        self.actor
-            .weights
-            .add_scaled(self.params.actor_rate * td_error, &self.actor_trace);
         TdStep { td_error }
     }
 

@@ -52,8 +52,44 @@ impl GaussianFeatures {
     }
 
     /// Writes the activations of `x` into `out[..len]`.
+    ///
+    /// Along a row the centres are evenly spaced, so with `z_j` the distance
+    /// to centre `j` in widths, `φ_{j±1} = φ_j · exp(±z_j d - d²/2)` with
+    /// `d` the spacing in widths: three `exp` per row instead of one per
+    /// field, walking outward from the nearest centre (where `φ` is largest,
+    /// so values that underflow are truly negligible).
     pub fn compute(&self, x: &[f64], out: &mut [f64]) {
         debug_assert_eq!(x.len(), self.rows.len());
+        let mut k = 0;
+        for (row, &xd) in self.rows.iter().zip(x) {
+            let n = row.count;
+            let spacing = row.spacing();
+            let d = 1.0 / row.width; // centre spacing in widths
+            let z0 = (xd - row.lo) / (spacing * row.width); // from centre 0
+            let nearest = (z0 / d).round().clamp(0.0, (n - 1) as f64) as usize;
+            let z = z0 - nearest as f64 * d;
+            let q = (-d * d).exp();
+            let cells = &mut out[k..k + n];
+            cells[nearest] = (-0.5 * z * z).exp();
+            // upward: φ_{j+1}/φ_j = exp(z_j d - d²/2), shrinking by q each step
+            let mut ratio = (z * d - 0.5 * d * d).exp();
+            for j in nearest + 1..n {
+                cells[j] = cells[j - 1] * ratio;
+                ratio *= q;
+            }
+            // downward: φ_{j-1}/φ_j = exp(-z_j d - d²/2)
+            let mut ratio = (-z * d - 0.5 * d * d).exp();
+            for j in (0..nearest).rev() {
+                cells[j] = cells[j + 1] * ratio;
+                ratio *= q;
+            }
+            k += n;
+        }
+    }
+
+    /// The same activations computed directly, one `exp` per field (the
+    /// definition [`GaussianFeatures::compute`] is tested against).
+    pub fn compute_direct(&self, x: &[f64], out: &mut [f64]) {
         let mut k = 0;
         for (row, &xd) in self.rows.iter().zip(x) {
             let spacing = row.spacing();

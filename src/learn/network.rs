@@ -169,10 +169,10 @@ impl Network {
         }
     }
 
-    /// Back-propagation: with `g` the weights of the outputs, sets
-    /// `acc ← decay·acc + ∇_w Σ_i g_i·out_i` at the point of `pass`
-    /// (an eligibility trace when `decay > 0`, the plain gradient when 0).
-    pub fn accumulate_gradient(&self, pass: &mut Pass, g: &[f64], decay: f64, acc: &mut Weights) {
+    /// Back-propagation of `Σ_i g_i·out_i` to the deltas of both layers,
+    /// kept in `pass` for [`Network::accumulate_gradient`] and
+    /// [`Network::trace_update`].
+    fn backprop(&self, pass: &mut Pass, g: &[f64]) {
         let n_hidden = self.hidden();
         for (i, d) in pass.output_grad.iter_mut().enumerate() {
             let slope = match self.output_kind {
@@ -189,7 +189,64 @@ impl Network {
             let h = pass.hidden[j];
             *d *= h * (1.0 - h);
         }
+    }
+
+    /// Sets `acc ← decay·acc + ∇_w Σ_i g_i·out_i` at the point of `pass`
+    /// (the plain gradient when `decay` is 0).
+    pub fn accumulate_gradient(&self, pass: &mut Pass, g: &[f64], decay: f64, acc: &mut Weights) {
+        self.backprop(pass, g);
         acc.output.ger(1.0, &pass.output_grad, &pass.hidden, decay);
         acc.hidden.ger(1.0, &pass.hidden_grad, &pass.input, decay);
+    }
+
+    /// One TD(λ) step in a single sweep over the weights:
+    /// `e ← decay·e + ∇_w Σ_i g_i·out_i`, then `w += step·e`.
+    pub fn trace_update(
+        &mut self,
+        pass: &mut Pass,
+        g: &[f64],
+        decay: f64,
+        trace: &mut Weights,
+        step: f64,
+    ) {
+        self.backprop(pass, g);
+        sweep(
+            &mut self.weights.output,
+            &mut trace.output,
+            &pass.output_grad,
+            &pass.hidden,
+            decay,
+            step,
+        );
+        sweep(
+            &mut self.weights.hidden,
+            &mut trace.hidden,
+            &pass.hidden_grad,
+            &pass.input,
+            decay,
+            step,
+        );
+    }
+}
+
+/// `e ← decay·e + d xᵀ; w += step·e` over a column-major matrix.
+#[inline]
+fn sweep(
+    w: &mut DMatrix<f64>,
+    e: &mut DMatrix<f64>,
+    d: &DVector<f64>,
+    x: &DVector<f64>,
+    decay: f64,
+    step: f64,
+) {
+    let rows = d.len();
+    let d = d.as_slice();
+    let w = w.as_mut_slice().chunks_exact_mut(rows);
+    let e = e.as_mut_slice().chunks_exact_mut(rows);
+    for ((wc, ec), &xj) in w.zip(e).zip(x.iter()) {
+        for ((wi, ei), &di) in wc.iter_mut().zip(ec.iter_mut()).zip(d) {
+            *ei = decay * *ei + di * xj;
+            *wi += step * *ei;
+        }
     }
 }

@@ -1,0 +1,21 @@
+//! Paper-scale learning checks. They take tens of seconds each, so they are
+//! `#[ignore]`d in the default suite; run them with
+//! `cargo test --release --test paper_scale -- --ignored`.
+
+use musclelab::experiment::metrics::last_window;
+use musclelab::experiment::Run;
+use musclelab::preset;
+
+#[test]
+#[ignore = "paper scale: about 25 s"]
+fn fig5_no_delay_learns_the_reach_within_30000_trials() {
+    let config = preset::load("fig5-no-delay").unwrap();
+    let mut run = Run::new(config).unwrap();
+    for _ in 0..30_000 {
+        run.train_trial();
+    }
+    let last = last_window(&run.history, 1000);
+    assert!(last.success_rate >= 0.7, "success {:.3}", last.success_rate);
+    let greedy = run.greedy_trial(0, None);
+    assert!(greedy.reached && greedy.held_goal, "{greedy:?}");
+}
