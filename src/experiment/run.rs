@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::metrics::{Geometry, Outcome, Recorder, TrialMetrics};
 use crate::error::{Error, Result};
 use crate::learn::{ActorCritic, Command, Evaluation, LearnerState};
-use crate::preset::{Config, Estimator, MotorNoise};
+use crate::preset::{self, Config, Estimator, MotorNoise, PresetFile};
 use crate::sim::{Activation, ArmState};
 
 /// Training (exploration and learning) or a greedy trial (neither).
@@ -210,13 +210,48 @@ impl Run {
 
     /// Trains one trial and appends its metrics to the history.
     pub fn train_trial(&mut self) -> &TrialMetrics {
+        self.train_trial_traced(None)
+    }
+
+    /// Trains one trial, recording its per-step trace into `trace` (the TD
+    /// errors of a training trace are NaN: they are computed when each
+    /// step's reward is observed, possibly after the step).
+    pub fn train_trial_traced(&mut self, trace: Option<&mut Vec<TraceRow>>) -> &TrialMetrics {
         let mut rngs = self.rngs.clone();
-        let m = self.trial(Mode::Train, &mut rngs, None);
+        let m = self.trial(Mode::Train, &mut rngs, trace);
         self.rngs = rngs;
         self.trials_done += 1;
         self.steps_done += u64::from(m.steps);
         self.history.push(m);
         self.history.last().expect("just pushed")
+    }
+
+    /// Applies a changed configuration at a trial boundary (a knob of the
+    /// terminal lab): sensing, noise, reward, rates and exploration may
+    /// change; the learner's architecture may not.
+    pub fn reconfigure(&mut self, file: PresetFile) -> Result<()> {
+        let config = preset::validate(file).map_err(Error::input)?;
+        check_runnable(&config)?;
+        let (old, new) = (&self.config.learner, &config.learner);
+        if (old.features != new.features)
+            || (old.actor_hidden, old.critic_hidden) != (new.actor_hidden, new.critic_hidden)
+        {
+            return Err(Error::input(
+                "the learner's receptive fields and hidden layers cannot change during a run",
+            ));
+        }
+        let mut learner = self.learner.clone();
+        learner.params = config.learner.params;
+        let history = std::mem::take(&mut self.history);
+        *self = Self::from_parts(
+            config,
+            learner,
+            self.rngs.clone(),
+            self.trials_done,
+            self.steps_done,
+            history,
+        );
+        Ok(())
     }
 
     /// A greedy trial (no exploration, no learning); the run is unchanged.
