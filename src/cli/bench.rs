@@ -10,7 +10,7 @@ use musclelab::{preset, Result};
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     /// Preset name or path to a .ron file.
-    #[arg(long, default_value = "fig5-no-delay")]
+    #[arg(long, default_value = preset::DEFAULT_PRESET)]
     preset: String,
     /// Control steps of training to time (whole trials, at least this many).
     #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000_000))]

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::metrics::TrialMetrics;
 use super::run::{Rngs, Run};
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, Network, Output, Weights};
+use crate::learn::{ActorCritic, ForwardModel, Network, Output, Weights};
 use crate::preset::{self, PresetFile};
 
 /// What the first field of every checkpoint says.
@@ -122,6 +122,8 @@ pub struct CheckpointFile {
     pub steps_done: u64,
     pub actor: NetworkFile,
     pub critic: NetworkFile,
+    /// The neural forward model, when the run has one.
+    pub forward_model: Option<NetworkFile>,
     pub rngs: Rngs,
     pub history: Vec<TrialMetrics>,
 }
@@ -139,6 +141,7 @@ impl CheckpointFile {
             steps_done: run.steps_done,
             actor: NetworkFile::from_network(&run.learner.actor),
             critic: NetworkFile::from_network(&run.learner.critic),
+            forward_model: run.model().map(|m| NetworkFile::from_network(&m.network)),
             rngs: run.rngs.clone(),
             history: run.history.clone(),
         }
@@ -178,6 +181,25 @@ impl CheckpointFile {
         let fresh = Run::new(config.clone()).map_err(|e| e.to_string())?;
         let actor = self.actor.to_network("actor", &fresh.learner.actor)?;
         let critic = self.critic.to_network("critic", &fresh.learner.critic)?;
+        let model = match (&self.forward_model, fresh.model()) {
+            (Some(file), Some(like)) => Some(ForwardModel::from_network(
+                config.forward_model.params,
+                file.to_network("forward model", &like.network)?,
+            )),
+            (Some(file), None) => {
+                // A model trained earlier in the run, kept while the estimator is off.
+                let like = Network {
+                    weights: Weights::zeros(6, config.forward_model.hidden, 4),
+                    output_kind: Output::Linear,
+                };
+                Some(ForwardModel::from_network(
+                    config.forward_model.params,
+                    file.to_network("forward model", &like)?,
+                ))
+            }
+            (None, Some(_)) => return Err("the forward model's weights are missing".to_string()),
+            (None, None) => None,
+        };
         let learner = ActorCritic::from_networks(
             config.learner.params,
             config.learner.features.clone(),
@@ -187,6 +209,7 @@ impl CheckpointFile {
         Ok(Run::from_parts(
             config,
             learner,
+            model,
             self.rngs,
             self.trials_done,
             self.steps_done,

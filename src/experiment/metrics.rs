@@ -40,6 +40,11 @@ pub struct TrialMetrics {
     /// Mean hand-position error of the internal model `|x - x^M|`, where
     /// there is one.
     pub modeling_error: Option<f64>,
+    /// Largest hand-position error of the internal model over the trial.
+    pub max_modeling_error: Option<f64>,
+    /// The forward model's mean squared one-step error on held-out plant
+    /// transitions (normalised units), after the trial.
+    pub model_test_error: Option<f64>,
     /// Largest distance of the hand path from the start-goal line.
     pub straightness: f64,
     /// RMS hand speed over the last 0.3 s (endpoint oscillation).
@@ -56,7 +61,7 @@ pub struct TrialMetrics {
 }
 
 /// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
-pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
 
 fn opt(v: Option<f64>) -> String {
     v.map(|v| v.to_string()).unwrap_or_default()
@@ -66,7 +71,7 @@ impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
             self.steps,
             self.outcome,
@@ -77,6 +82,8 @@ impl TrialMetrics {
             self.final_distance,
             self.total_muscle_force,
             opt(self.modeling_error),
+            opt(self.max_modeling_error),
+            opt(self.model_test_error),
             self.straightness,
             self.endpoint_rms_speed,
             self.speed_peaks,
@@ -106,6 +113,7 @@ pub struct Recorder {
     force_sum: f64,
     model_error_sum: f64,
     model_error_n: u32,
+    model_error_max: f64,
     activation_sum: f64,
     sd_sum: f64,
     reward: f64,
@@ -126,6 +134,7 @@ impl Recorder {
             force_sum: 0.0,
             model_error_sum: 0.0,
             model_error_n: 0,
+            model_error_max: 0.0,
             activation_sum: 0.0,
             sd_sum: 0.0,
             reward: 0.0,
@@ -144,6 +153,7 @@ impl Recorder {
         self.force_sum = 0.0;
         self.model_error_sum = 0.0;
         self.model_error_n = 0;
+        self.model_error_max = 0.0;
         self.activation_sum = 0.0;
         self.sd_sum = 0.0;
         self.reward = 0.0;
@@ -179,6 +189,7 @@ impl Recorder {
         if let Some(e) = model_error {
             self.model_error_sum += e;
             self.model_error_n += 1;
+            self.model_error_max = self.model_error_max.max(e);
         }
         self.speed.push(hand_speed);
         let g = &self.geometry;
@@ -220,6 +231,8 @@ impl Recorder {
             total_muscle_force: self.force_sum / n,
             modeling_error: (self.model_error_n > 0)
                 .then(|| self.model_error_sum / f64::from(self.model_error_n) * CM),
+            max_modeling_error: (self.model_error_n > 0).then_some(self.model_error_max * CM),
+            model_test_error: None,
             straightness: self.max_off_line * CM,
             endpoint_rms_speed: rms * CM,
             speed_peaks: speed_peaks(&self.speed),

@@ -3,6 +3,10 @@
 pub mod checkpoint;
 pub mod metrics;
 mod run;
+pub mod sensing;
 
 pub use metrics::{Outcome, TrialMetrics};
-pub use run::{check_runnable, Mode, Rngs, Run, TraceRow, TRACE_HEADER};
+pub use run::{
+    apply_motor_noise, check_runnable, step_reward, Mode, Rngs, Run, TraceRow, UpdateRecord,
+    TRACE_HEADER,
+};

@@ -10,8 +10,9 @@ use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use super::metrics::{Geometry, Outcome, Recorder, TrialMetrics};
+use super::sensing::Sensing;
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, Command, Evaluation, LearnerState};
+use crate::learn::{ActorCritic, Command, Evaluation, ForwardModel, LearnerState, Transition};
 use crate::preset::{self, Config, Estimator, MotorNoise, PresetFile};
 use crate::sim::{Activation, ArmState};
 
@@ -34,6 +35,8 @@ const STREAM_INIT: u64 = 0;
 const STREAM_EXPLORATION: u64 = 1;
 const STREAM_MOTOR: u64 = 2;
 const STREAM_GREEDY: u64 = 3;
+const STREAM_MODEL: u64 = 4;
+const STREAM_TEST_SET: u64 = 5;
 
 fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -103,6 +106,17 @@ impl TraceRow {
     }
 }
 
+/// One TD update, as logged by [`Run::log_updates`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UpdateRecord {
+    /// The step `k` that was learned.
+    pub step: usize,
+    /// The step `t` at which it was learned; `None`: at the end of the trial.
+    pub at: Option<usize>,
+    /// The reward `r_{k+1}` it used.
+    pub reward: f64,
+}
+
 /// A step waiting for its reward to become observable.
 #[derive(Clone, Debug)]
 struct Pending {
@@ -133,19 +147,24 @@ pub struct Run {
     first_pending: usize,
     pool: Vec<Evaluation>,
     next: Evaluation,
-    observations: VecDeque<ArmState>,
+    sensing: Sensing,
+    /// Held-out plant transitions for the forward model's one-step error.
+    test_set: Vec<Transition>,
+    /// When on, every TD update of the current trial is logged here.
+    update_log: Option<Vec<UpdateRecord>>,
     recorder: Recorder,
 }
 
 /// Checks that a configuration can be run by this version of the learner.
-pub fn check_runnable(config: &Config) -> Result<()> {
-    if let Estimator::ForwardModel(_) = config.sensing.estimator {
-        return Err(Error::input(format!(
-            "preset `{}`: the ForwardModel estimator is not implemented yet (issue: sensory delay and internal model)",
-            config.name
-        )));
-    }
+pub fn check_runnable(_config: &Config) -> Result<()> {
     Ok(())
+}
+
+/// A fresh forward model for `config` (deterministic from its seed).
+fn fresh_model(config: &Config) -> ForwardModel {
+    let f = &config.forward_model;
+    let mut rng = stream(config.seed, STREAM_MODEL);
+    ForwardModel::new(f.params, f.hidden, f.init_weight, &mut rng)
 }
 
 impl Run {
@@ -165,13 +184,24 @@ impl Run {
             &mut init,
         );
         let rngs = Rngs::new(config.seed);
-        Ok(Self::from_parts(config, learner, rngs, 0, 0, Vec::new()))
+        let model = matches!(config.sensing.estimator, Estimator::ForwardModel(_))
+            .then(|| fresh_model(&config));
+        Ok(Self::from_parts(
+            config,
+            learner,
+            model,
+            rngs,
+            0,
+            0,
+            Vec::new(),
+        ))
     }
 
     /// A run from saved parts (a checkpoint).
     pub fn from_parts(
         config: Config,
         learner: ActorCritic,
+        model: Option<ForwardModel>,
         rngs: Rngs,
         trials_done: u64,
         steps_done: u64,
@@ -186,13 +216,29 @@ impl Run {
         };
         let capacity = config.sensing.delay_steps + 2;
         let next = learner.evaluation();
+        let model = model.map(|mut m| {
+            m.params = config.forward_model.params;
+            m
+        });
+        let test_set = if model.is_some() {
+            let mut rng = stream(config.seed, STREAM_TEST_SET);
+            super::sensing::test_transitions(
+                &config,
+                config.forward_model.test_transitions,
+                &mut rng,
+            )
+        } else {
+            Vec::new()
+        };
         Self {
             recorder: Recorder::new(geometry, t.steps_per_trial),
             pending: VecDeque::with_capacity(capacity),
             first_pending: 0,
             pool: (0..capacity).map(|_| learner.evaluation()).collect(),
             next,
-            observations: VecDeque::with_capacity(capacity),
+            sensing: Sensing::new(&config, model),
+            test_set,
+            update_log: None,
             config,
             learner,
             rngs,
@@ -201,6 +247,17 @@ impl Run {
             history,
             version: 0,
         }
+    }
+
+    /// Turns the log of TD updates on (cleared at the start of each trial)
+    /// or off.
+    pub fn log_updates(&mut self, on: bool) {
+        self.update_log = on.then(Vec::new);
+    }
+
+    /// The TD updates of the latest trial, when logging is on.
+    pub fn update_log(&self) -> Option<&[UpdateRecord]> {
+        self.update_log.as_deref()
     }
 
     /// TD updates made by this process so far.
@@ -243,9 +300,15 @@ impl Run {
         let mut learner = self.learner.clone();
         learner.params = config.learner.params;
         let history = std::mem::take(&mut self.history);
+        let model = match (self.sensing.model.take(), config.sensing.estimator) {
+            (Some(m), _) => Some(m),
+            (None, Estimator::ForwardModel(_)) => Some(fresh_model(&config)),
+            (None, _) => None,
+        };
         *self = Self::from_parts(
             config,
             learner,
+            model,
             self.rngs.clone(),
             self.trials_done,
             self.steps_done,
@@ -267,28 +330,15 @@ impl Run {
         self.trial(Mode::Greedy, &mut rngs, trace)
     }
 
+    /// The forward model, if the run has one.
+    pub fn model(&self) -> Option<&ForwardModel> {
+        self.sensing.model.as_ref()
+    }
+
     /// The learner's state vector `s = (q̂, u_{t-1})`.
     fn learner_state(estimate: &ArmState, previous: &Activation) -> LearnerState {
         let q = estimate.to_array();
         LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
-    }
-
-    /// The estimate `q̂_t` from the observations so far.
-    fn estimate(&self, current: &ArmState) -> ArmState {
-        match self.config.sensing.estimator {
-            Estimator::None => *current,
-            // The oldest kept observation is q_{t-Δ} (q_0 before the first arrives).
-            Estimator::Delayed | Estimator::ForwardModel(_) => {
-                *self.observations.front().unwrap_or(current)
-            }
-        }
-    }
-
-    fn observe(&mut self, state: ArmState) {
-        self.observations.push_back(state);
-        while self.observations.len() > self.config.sensing.delay_steps + 1 {
-            self.observations.pop_front();
-        }
     }
 
     /// TD updates for the pending steps whose rewards are observable at step
@@ -303,6 +353,13 @@ impl Run {
                 break;
             }
             let mut rec = self.pending.pop_front().expect("not empty");
+            if let Some(log) = self.update_log.as_mut() {
+                log.push(UpdateRecord {
+                    step: self.first_pending,
+                    at: t,
+                    reward: rec.reward,
+                });
+            }
             self.first_pending += 1;
             if rec.version != self.version {
                 self.learner.forward(&mut rec.evaluation);
@@ -342,11 +399,15 @@ impl Run {
         let kick = (1.0 - filter * filter).sqrt();
         let motor_noise = config.motor_noise;
         let criterion = config.reward.criterion_weight.at(self.trials_done);
-        let _ = criterion; // the modeling-error term needs the forward model
+        let error_unit = config.reward.error_unit;
         let snapshot = learning.then(|| {
             (
                 self.learner.actor.weights.clone(),
                 self.learner.critic.weights.clone(),
+                self.sensing
+                    .model
+                    .as_ref()
+                    .map(|m| m.network.weights.clone()),
             )
         });
 
@@ -357,14 +418,17 @@ impl Run {
             self.learner.reset_traces();
         }
         self.recorder.reset(plant.arm.hand(&q.angle));
-        self.observations.clear();
-        self.observe(q);
+        self.sensing.reset(q);
         for rec in self.pending.drain(..) {
             self.pool.push(rec.evaluation);
         }
         self.first_pending = 0;
+        if let Some(log) = self.update_log.as_mut() {
+            log.clear();
+        }
+        let uses_model = self.sensing.uses_model();
         let mut outcome = Outcome::Timeout;
-        let mut estimate = self.estimate(&q);
+        let mut estimate = self.sensing.estimate(&plant);
         let mut s = Self::learner_state(&estimate, &previous);
         let mut eval = self.pool.pop().unwrap_or_else(|| self.learner.evaluation());
         for t in 0..steps {
@@ -394,41 +458,33 @@ impl Run {
             } else {
                 Command::zeros()
             };
-            let activation = match motor_noise {
-                MotorNoise::Off => command,
-                MotorNoise::SignalDependent(k) => command.map(|u| {
-                    let xi: f64 = StandardNormal.sample(&mut rngs.motor);
-                    (u + k * u * xi).clamp(0.0, 1.0)
-                }),
-                MotorNoise::Constant(sigma) => command.map(|u| {
-                    let xi: f64 = StandardNormal.sample(&mut rngs.motor);
-                    (u + sigma * xi).clamp(0.0, 1.0)
-                }),
-            };
+            let activation = apply_motor_noise(motor_noise, &command, &mut rngs.motor);
             let tension = plant.tension(&q, &activation);
             let next = plant.step(&q, &activation);
-            let (reward, terminal) = if !next.is_finite() {
-                outcome = Outcome::Diverged;
-                (-1.0, true)
-            } else {
-                let hand = plant.arm.hand(&next.angle);
-                if !task.working_area.contains(&hand, next.angle[1]) {
+            let mut terminal = true;
+            let mut reward = -1.0;
+            let mut model_error = None;
+            let (mut hand, mut speed) = (plant.arm.hand(&q.angle), 0.0);
+            let mut next_estimate = estimate;
+            if next.is_finite() {
+                self.sensing.advance(&plant, &command, next, learning);
+                next_estimate = self.sensing.estimate(&plant);
+                hand = plant.arm.hand(&next.angle);
+                speed = plant.arm.hand_velocity(&next).norm();
+                model_error =
+                    uses_model.then(|| (hand - plant.arm.hand(&next_estimate.angle)).norm());
+                if !next_estimate.is_finite() {
+                    outcome = Outcome::Diverged;
+                } else if !task.working_area.contains(&hand, next.angle[1]) {
                     outcome = Outcome::LeftWorkingArea;
-                    (-1.0, true)
-                } else if self.recorder.in_goal(&hand) {
-                    (1.0, false)
                 } else {
-                    (0.0, false)
+                    terminal = false;
+                    let r_e = model_error.map_or(0.0, |e| (e / error_unit).powi(2));
+                    reward = step_reward(self.recorder.in_goal(&hand), criterion, r_e);
                 }
-            };
-            let (hand, speed) = if next.is_finite() {
-                (
-                    plant.arm.hand(&next.angle),
-                    plant.arm.hand_velocity(&next).norm(),
-                )
             } else {
-                (plant.arm.hand(&q.angle), 0.0)
-            };
+                outcome = Outcome::Diverged;
+            }
             self.recorder.step(
                 activation.mean(),
                 tension.sum(),
@@ -436,7 +492,7 @@ impl Run {
                 hand,
                 speed,
                 reward,
-                None,
+                model_error,
             );
             if let Some(rows) = trace.as_deref_mut() {
                 rows.push(TraceRow {
@@ -469,15 +525,14 @@ impl Run {
             }
             q = next;
             previous = command;
-            self.observe(q);
-            estimate = self.estimate(&q);
+            estimate = next_estimate;
             s = Self::learner_state(&estimate, &previous);
-            if let Some(rows) = trace.as_deref_mut() {
-                let next_value = (!terminal).then(|| {
-                    self.learner.set_state(&s, &mut self.next);
-                    self.learner.forward_value(&mut self.next)
-                });
-                if let Some(row) = rows.last_mut() {
+            if !learning {
+                if let Some(row) = trace.as_deref_mut().and_then(|rows| rows.last_mut()) {
+                    let next_value = (!terminal).then(|| {
+                        self.learner.set_state(&s, &mut self.next);
+                        self.learner.forward_value(&mut self.next)
+                    });
                     row.td_error = self.learner.td_error(value, reward, next_value);
                 }
             }
@@ -493,15 +548,58 @@ impl Run {
                 None
             };
             self.learn(None, current);
-            if let Some((actor, critic)) = snapshot {
-                if !self.learner.is_finite() {
+            let model_finite = self
+                .sensing
+                .model
+                .as_ref()
+                .is_none_or(|m| m.network.weights.is_finite());
+            if let Some((actor, critic, model)) = snapshot {
+                if !self.learner.is_finite() || !model_finite {
                     self.learner.actor.weights = actor;
                     self.learner.critic.weights = critic;
+                    if let (Some(m), Some(w)) = (self.sensing.model.as_mut(), model) {
+                        m.network.weights = w;
+                    }
                     outcome = Outcome::Diverged;
                 }
             }
         }
         self.pool.push(eval);
-        self.recorder.finish(self.trials_done, outcome)
+        let mut metrics = self.recorder.finish(self.trials_done, outcome);
+        if let Some(model) = self.sensing.model.as_mut() {
+            metrics.model_test_error = Some(model.test_error(&self.test_set));
+        }
+        metrics
+    }
+}
+
+/// The reward of paper eq. 14 for a step that stayed in the working area
+/// `S`: `1 - c·r_E` in the goal, 0 outside it (leaving `S` gives -1 and
+/// ends the trial).
+pub fn step_reward(in_goal: bool, criterion_weight: f64, r_e: f64) -> f64 {
+    if in_goal {
+        1.0 - criterion_weight * r_e
+    } else {
+        0.0
+    }
+}
+
+/// Biological motor noise, unknown to the learner (MODEL.md 2.3), added to
+/// the command before the plant; the result is clamped to `[0, 1]`.
+pub fn apply_motor_noise(
+    noise: MotorNoise,
+    u: &Activation,
+    rng: &mut impl rand::Rng,
+) -> Activation {
+    match noise {
+        MotorNoise::Off => *u,
+        MotorNoise::SignalDependent(k) => u.map(|u| {
+            let xi: f64 = StandardNormal.sample(rng);
+            (u + k * u * xi).clamp(0.0, 1.0)
+        }),
+        MotorNoise::Constant(sigma) => u.map(|u| {
+            let xi: f64 = StandardNormal.sample(rng);
+            (u + sigma * xi).clamp(0.0, 1.0)
+        }),
     }
 }

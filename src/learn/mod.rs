@@ -3,8 +3,10 @@
 
 mod actor_critic;
 mod features;
+mod forward_model;
 mod network;
 
 pub use actor_critic::{ActorCritic, Command, Evaluation, LearnerParams, LearnerState, TdStep};
 pub use features::{FieldRow, GaussianFeatures};
+pub use forward_model::{ForwardModel, ForwardModelParams, Transition};
 pub use network::{sigmoid, Network, Output, Pass, Weights};

@@ -31,6 +31,8 @@ pub struct PresetFile {
     pub reward: RewardFile,
     #[serde(default)]
     pub learner: LearnerFile,
+    #[serde(default)]
+    pub forward_model: ForwardModelFile,
     /// Trials of a paper-scale run (what `reproduce` runs by default).
     #[serde(default = "default_trials")]
     pub trials: u64,
@@ -368,6 +370,40 @@ impl Default for ExplorationFile {
             final_sd: 0.01,
             full_value: 1.0,
             time_constant: 0.1,
+        }
+    }
+}
+
+/// The neural forward model (MODEL.md 2.2), used by the `ForwardModel`
+/// estimator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ForwardModelFile {
+    /// Sigmoid hidden units (paper: 12).
+    pub hidden: usize,
+    /// Back-propagation rate (paper: 0.1).
+    pub rate: f64,
+    /// Initial weights uniform in `[-init_weight, init_weight]`.
+    pub init_weight: f64,
+    /// Inputs `(θ1, θ2, θ̇1, θ̇2, τ1, τ2)` enter as `(x - centre) / scale`.
+    pub input_centre: Vec<f64>,
+    pub input_scale: Vec<f64>,
+    /// Targets `Δq` per control step are learned as `Δq / scale`.
+    pub target_scale: Vec<f64>,
+    /// Held-out plant transitions the one-step error is measured on.
+    pub test_transitions: usize,
+}
+
+impl Default for ForwardModelFile {
+    fn default() -> Self {
+        Self {
+            hidden: 12,
+            rate: 0.1,
+            init_weight: 0.5,
+            input_centre: vec![0.2, 2.0, 0.0, 0.0, 0.0, 0.0],
+            input_scale: vec![0.5, 0.5, 3.0, 3.0, 5.0, 5.0],
+            target_scale: vec![0.05, 0.05, 0.5, 0.5],
+            test_transitions: 300,
         }
     }
 }

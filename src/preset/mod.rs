@@ -8,13 +8,13 @@ use std::path::Path;
 use nalgebra::Vector2;
 
 pub use file::{
-    ArmFile, CriterionSchedule, Estimator, ExplorationFile, FieldRowFile, ForwardModelVariant,
-    LearnerFile, LinkFile, MotorNoise, MusclesFile, PresetFile, ReceptiveFieldsFile, RewardFile,
-    SensingFile, TaskFile, WorkingAreaFile, PRESET_VERSION,
+    ArmFile, CriterionSchedule, Estimator, ExplorationFile, FieldRowFile, ForwardModelFile,
+    ForwardModelVariant, LearnerFile, LinkFile, MotorNoise, MusclesFile, PresetFile,
+    ReceptiveFieldsFile, RewardFile, SensingFile, TaskFile, WorkingAreaFile, PRESET_VERSION,
 };
 
 use crate::error::{Error, Result};
-use crate::learn::{FieldRow, GaussianFeatures, LearnerParams};
+use crate::learn::{FieldRow, ForwardModelParams, GaussianFeatures, LearnerParams};
 use crate::sim::{ArmParams, LinkParams, MuscleParams, Plant};
 
 /// The preset `musclelab` opens when none is named.
@@ -105,6 +105,15 @@ pub struct Learner {
     pub exploration: ExplorationFile,
 }
 
+/// The forward model's settings, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForwardModelConfig {
+    pub params: ForwardModelParams,
+    pub hidden: usize,
+    pub init_weight: f64,
+    pub test_transitions: usize,
+}
+
 /// A validated preset: everything a run needs, in the types the library uses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
@@ -117,6 +126,7 @@ pub struct Config {
     pub motor_noise: MotorNoise,
     pub reward: RewardFile,
     pub learner: Learner,
+    pub forward_model: ForwardModelConfig,
     /// Trials of a paper-scale run.
     pub trials: u64,
     /// The file this was validated from (what checkpoints store).
@@ -397,6 +407,7 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     positive("reward.error_unit", r.error_unit)?;
 
     let learner = validate_learner(&file.learner, dt)?;
+    let forward_model = validate_forward_model(&file.forward_model)?;
     check(
         (1..=10_000_000).contains(&file.trials),
         "trials",
@@ -432,6 +443,7 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
         motor_noise: file.motor_noise,
         reward: file.reward,
         learner,
+        forward_model,
         trials: file.trials,
         file,
     })
@@ -547,6 +559,59 @@ fn validate_learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
         actor_output_bias: l.actor_output_bias,
         critic_output_bias: l.critic_output_bias,
         exploration: *e,
+    })
+}
+
+fn validate_forward_model(f: &ForwardModelFile) -> Result<ForwardModelConfig, String> {
+    check(
+        (1..=1000).contains(&f.hidden),
+        "forward_model.hidden",
+        "must be in 1..=1000",
+        f.hidden,
+    )?;
+    check(
+        f.rate.is_finite() && (0.0..=10.0).contains(&f.rate),
+        "forward_model.rate",
+        "must be in [0, 10]",
+        f.rate,
+    )?;
+    check(
+        f.init_weight.is_finite() && (0.0..=10.0).contains(&f.init_weight),
+        "forward_model.init_weight",
+        "must be in [0, 10]",
+        f.init_weight,
+    )?;
+    let input_centre: [f64; 6] = fixed("forward_model.input_centre", &f.input_centre)?;
+    check(
+        input_centre.iter().all(|v| v.is_finite()),
+        "forward_model.input_centre",
+        "must be finite",
+        input_centre,
+    )?;
+    let input_scale: [f64; 6] = fixed("forward_model.input_scale", &f.input_scale)?;
+    for (i, v) in input_scale.iter().enumerate() {
+        positive(&format!("forward_model.input_scale[{i}]"), *v)?;
+    }
+    let target_scale: [f64; 4] = fixed("forward_model.target_scale", &f.target_scale)?;
+    for (i, v) in target_scale.iter().enumerate() {
+        positive(&format!("forward_model.target_scale[{i}]"), *v)?;
+    }
+    check(
+        (1..=100_000).contains(&f.test_transitions),
+        "forward_model.test_transitions",
+        "must be in 1..=100000",
+        f.test_transitions,
+    )?;
+    Ok(ForwardModelConfig {
+        params: ForwardModelParams {
+            rate: f.rate,
+            input_centre,
+            input_scale,
+            target_scale,
+        },
+        hidden: f.hidden,
+        init_weight: f.init_weight,
+        test_transitions: f.test_transitions,
     })
 }
 
