@@ -50,7 +50,12 @@ fn the_same_preset_and_seed_give_byte_identical_checkpoints_and_metrics() {
 #[test]
 fn resuming_is_exact() {
     let dir = tempfile::tempdir().unwrap();
-    for preset in ["fig5-no-delay", "fig6-delay100-nomodel"] {
+    for preset in [
+        "fig5-no-delay",
+        "fig6-delay100-nomodel",
+        "fig9-mme-delay100",
+        "fig7-delay200-model",
+    ] {
         let (whole, whole_csv) =
             train(dir.path(), "whole", &["--preset", preset, "--trials", "50"]);
         let (part, _) = train(dir.path(), "part", &["--preset", preset, "--trials", "30"]);

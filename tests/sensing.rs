@@ -170,7 +170,7 @@ fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
             f.task.goal = vec![0.0, 0.30];
             f.task.goal_radius = 0.05;
             f.reward.criterion_weight.initial = 2.0;
-            f.reward.criterion_weight.ramp_start = 1_000;
+            f.reward.criterion_weight.final_ = 2.0;
             f.reward.error_unit = unit;
         });
         let mut run = Run::new(config).unwrap();
@@ -222,4 +222,35 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
         .history
         .iter()
         .all(|m| m.modeling_error.is_some() && m.model_test_error.is_some()));
+}
+
+#[test]
+fn the_criterion_weight_follows_its_schedule() {
+    let schedule = preset::CriterionSchedule {
+        initial: 5.0,
+        final_: 10.0,
+        start: 100,
+        after_success: 0.9,
+        ramp_trials: 50,
+    };
+    assert!(!schedule.switches_on(99, 1.0), "not before `start`");
+    assert!(
+        !schedule.switches_on(100, 0.89),
+        "not before the reach is learned"
+    );
+    assert!(schedule.switches_on(100, 0.9));
+    assert_eq!(schedule.at(500, None), 0.0);
+    assert_eq!(schedule.at(119, Some(120)), 0.0);
+    assert_eq!(schedule.at(120, Some(120)), 5.0);
+    assert_eq!(schedule.at(145, Some(120)), 7.5);
+    assert_eq!(schedule.at(170, Some(120)), 10.0);
+    assert_eq!(schedule.at(10_000, Some(120)), 10.0);
+    // The paper's preset switches it on from the first trial.
+    let mut run = Run::new(preset::load("fig9-mme-delay100").unwrap()).unwrap();
+    run.train_trial();
+    assert!(run.criterion_weight() > 0.0);
+    // A run without the criterion never switches it on.
+    let mut run = Run::new(preset::load("fig7-delay200-model").unwrap()).unwrap();
+    run.train_trial();
+    assert_eq!(run.criterion_weight(), 0.0);
 }

@@ -13,7 +13,7 @@ use super::metrics::{Geometry, Outcome, Recorder, TrialMetrics};
 use super::sensing::Sensing;
 use crate::error::{Error, Result};
 use crate::learn::{ActorCritic, Command, Evaluation, ForwardModel, LearnerState, Transition};
-use crate::preset::{self, Config, Estimator, MotorNoise, PresetFile};
+use crate::preset::{self, Config, CriterionSchedule, Estimator, MotorNoise, PresetFile};
 use crate::sim::{Activation, ArmState};
 
 /// Training (exploration and learning) or a greedy trial (neither).
@@ -150,6 +150,9 @@ pub struct Run {
     sensing: Sensing,
     /// Held-out plant transitions for the forward model's one-step error.
     test_set: Vec<Transition>,
+    /// The trial at which the MME criterion switched on (derived from the
+    /// history, so it needs no saving).
+    criterion_on: Option<u64>,
     /// When on, every TD update of the current trial is logged here.
     update_log: Option<Vec<UpdateRecord>>,
     recorder: Recorder,
@@ -216,6 +219,7 @@ impl Run {
         };
         let capacity = config.sensing.delay_steps + 2;
         let next = learner.evaluation();
+        let criterion_on = criterion_switch(&config.reward.criterion_weight, &history);
         let model = model.map(|mut m| {
             m.params = config.forward_model.params;
             m
@@ -239,6 +243,7 @@ impl Run {
             sensing: Sensing::new(&config, model),
             test_set,
             update_log: None,
+            criterion_on,
             config,
             learner,
             rngs,
@@ -247,6 +252,25 @@ impl Run {
             history,
             version: 0,
         }
+    }
+
+    /// Switches the MME criterion on when its schedule says so.
+    fn update_criterion(&mut self) {
+        if self.criterion_on.is_none() {
+            let schedule = self.config.reward.criterion_weight;
+            let success = super::metrics::last_window(&self.history, 1000).success_rate;
+            if schedule.switches_on(self.trials_done, success) {
+                self.criterion_on = Some(self.trials_done);
+            }
+        }
+    }
+
+    /// The criterion weight `c` of the next trial.
+    pub fn criterion_weight(&self) -> f64 {
+        self.config
+            .reward
+            .criterion_weight
+            .at(self.trials_done, self.criterion_on)
     }
 
     /// Turns the log of TD updates on (cleared at the start of each trial)
@@ -274,6 +298,7 @@ impl Run {
     /// errors of a training trace are NaN: they are computed when each
     /// step's reward is observed, possibly after the step).
     pub fn train_trial_traced(&mut self, trace: Option<&mut Vec<TraceRow>>) -> &TrialMetrics {
+        self.update_criterion();
         let mut rngs = self.rngs.clone();
         let m = self.trial(Mode::Train, &mut rngs, trace);
         self.rngs = rngs;
@@ -398,7 +423,10 @@ impl Run {
         let filter = (-plant.dt / exploration.time_constant).exp();
         let kick = (1.0 - filter * filter).sqrt();
         let motor_noise = config.motor_noise;
-        let criterion = config.reward.criterion_weight.at(self.trials_done);
+        let criterion = config
+            .reward
+            .criterion_weight
+            .at(self.trials_done, self.criterion_on);
         let error_unit = config.reward.error_unit;
         let snapshot = learning.then(|| {
             (
@@ -571,6 +599,31 @@ impl Run {
         }
         metrics
     }
+}
+
+/// The trial at which `schedule` switched the criterion on over `history`
+/// (the same rule [`Run`] applies before each trial, replayed).
+fn criterion_switch(schedule: &CriterionSchedule, history: &[TrialMetrics]) -> Option<u64> {
+    let window = 1000;
+    let mut reached = 0usize;
+    for t in 0..=history.len() {
+        if t > 0 {
+            reached += usize::from(history[t - 1].reached);
+            if t > window {
+                reached -= usize::from(history[t - 1 - window].reached);
+            }
+        }
+        let n = t.min(window);
+        let rate = if n == 0 {
+            0.0
+        } else {
+            reached as f64 / n as f64
+        };
+        if schedule.switches_on(t as u64, rate) {
+            return Some(t as u64);
+        }
+    }
+    None
 }
 
 /// The reward of paper eq. 14 for a step that stayed in the working area

@@ -246,15 +246,19 @@ impl Default for RewardFile {
     }
 }
 
-/// `c` is `initial` until trial `ramp_start`, then rises linearly to `final`
-/// over `ramp_trials` trials.
+/// `c` is 0 until the criterion switches on: at trial `start`, or later if
+/// `after_success` > 0, at the first trial from `start` on at which the
+/// success rate over the last 1,000 trials has reached `after_success`
+/// ("as learning progresses"). From there `c` rises linearly from `initial`
+/// to `final` over `ramp_trials` trials (the paper: 5 rising to 10).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct CriterionSchedule {
     pub initial: f64,
     #[serde(rename = "final")]
     pub final_: f64,
-    pub ramp_start: u64,
+    pub start: u64,
+    pub after_success: f64,
     pub ramp_trials: u64,
 }
 

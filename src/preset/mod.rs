@@ -404,6 +404,12 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     let c = &r.criterion_weight;
     non_negative("reward.criterion_weight.initial", c.initial)?;
     non_negative("reward.criterion_weight.final", c.final_)?;
+    check(
+        (0.0..=1.0).contains(&c.after_success),
+        "reward.criterion_weight.after_success",
+        "must be in [0, 1]",
+        c.after_success,
+    )?;
     positive("reward.error_unit", r.error_unit)?;
 
     let learner = validate_learner(&file.learner, dt)?;
@@ -616,15 +622,25 @@ fn validate_forward_model(f: &ForwardModelFile) -> Result<ForwardModelConfig, St
 }
 
 impl CriterionSchedule {
-    /// The criterion weight `c` at (zero-based) trial `trial`.
-    pub fn at(&self, trial: u64) -> f64 {
-        if trial < self.ramp_start {
-            self.initial
-        } else if self.ramp_trials == 0 {
-            self.final_
-        } else {
-            let f = ((trial - self.ramp_start) as f64 / self.ramp_trials as f64).min(1.0);
-            self.initial + (self.final_ - self.initial) * f
+    /// The criterion weight `c` at (zero-based) trial `trial`, when the
+    /// criterion switched on at trial `on` (`None`: not yet).
+    pub fn at(&self, trial: u64, on: Option<u64>) -> f64 {
+        match on {
+            Some(on) if trial >= on => {
+                if self.ramp_trials == 0 {
+                    self.final_
+                } else {
+                    let f = ((trial - on) as f64 / self.ramp_trials as f64).min(1.0);
+                    self.initial + (self.final_ - self.initial) * f
+                }
+            }
+            _ => 0.0,
         }
+    }
+
+    /// Whether the criterion switches on at trial `trial`, given the success
+    /// rate over the last 1,000 trials.
+    pub fn switches_on(&self, trial: u64, success_rate: f64) -> bool {
+        trial >= self.start && (self.after_success <= 0.0 || success_rate >= self.after_success)
     }
 }
