@@ -29,18 +29,20 @@ fn every_file_in_presets_is_embedded_and_valid() {
 
 #[test]
 fn the_papers_conditions_are_set_as_model_md_section_4_says() {
-    use preset::{Estimator, ForwardModelVariant::OpenLoop, MotorNoise};
+    use preset::{
+        Estimator, ForwardModelVariant::Anchored, ForwardModelVariant::OpenLoop, MotorNoise,
+    };
     let cases = [
         ("fig5-no-delay", 0, Estimator::None),
         ("fig6-delay50-nomodel", 5, Estimator::Delayed),
         ("fig6-delay100-nomodel", 10, Estimator::Delayed),
         ("fig6-delay200-nomodel", 20, Estimator::Delayed),
         ("fig7-delay200-model", 20, Estimator::ForwardModel(OpenLoop)),
-        ("fig9-mme-delay100", 10, Estimator::ForwardModel(OpenLoop)),
+        ("fig9-mme-delay100", 10, Estimator::ForwardModel(Anchored)),
         (
             "fig11-constant-noise",
             10,
-            Estimator::ForwardModel(OpenLoop),
+            Estimator::ForwardModel(Anchored),
         ),
     ];
     for (name, delay, estimator) in cases {

@@ -171,6 +171,7 @@ fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
             f.task.goal_radius = 0.05;
             f.reward.criterion_weight.initial = 2.0;
             f.reward.criterion_weight.final_ = 2.0;
+            f.reward.criterion_weight.after_success = 0.0;
             f.reward.error_unit = unit;
         });
         let mut run = Run::new(config).unwrap();
@@ -245,10 +246,18 @@ fn the_criterion_weight_follows_its_schedule() {
     assert_eq!(schedule.at(145, Some(120)), 7.5);
     assert_eq!(schedule.at(170, Some(120)), 10.0);
     assert_eq!(schedule.at(10_000, Some(120)), 10.0);
-    // The paper's preset switches it on from the first trial.
+    // fig9 switches it on once the reach is learned, not before.
     let mut run = Run::new(preset::load("fig9-mme-delay100").unwrap()).unwrap();
     run.train_trial();
-    assert!(run.criterion_weight() > 0.0);
+    assert_eq!(run.criterion_weight(), 0.0);
+    // From the first trial when `after_success` is 0.
+    let config = config_with("fig9-mme-delay100", |f| {
+        f.reward.criterion_weight.after_success = 0.0
+    });
+    let mut run = Run::new(config).unwrap();
+    assert_eq!(run.criterion_weight(), 3.0);
+    run.train_trial();
+    assert_eq!(run.criterion_weight(), 3.0);
     // A run without the criterion never switches it on.
     let mut run = Run::new(preset::load("fig7-delay200-model").unwrap()).unwrap();
     run.train_trial();
