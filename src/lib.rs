@@ -5,11 +5,13 @@
 //! The library holds the model; the binary's commands are thin front ends.
 //! - [`sim`]: the plant (MODEL.md section 1).
 //! - [`preset`]: experiment files and their validation.
+//! - [`reproduce`]: the paper's experiments, their claims and the report.
 
 pub mod error;
 pub mod experiment;
 pub mod learn;
 pub mod preset;
+pub mod reproduce;
 pub mod sim;
 
 pub use error::{Error, Result};

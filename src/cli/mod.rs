@@ -3,6 +3,7 @@
 mod bench;
 mod eval;
 mod presets;
+mod reproduce;
 mod simulate;
 mod train;
 
@@ -34,6 +35,9 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Full-training throughput on one thread; last line `steps_per_sec=N`.
     Bench(bench::BenchArgs),
+    /// The paper's experiments (MODEL.md section 4) for several seeds on all
+    /// cores: CSVs, SVG figures, a Markdown report of the claims.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Runs the parsed command line.
@@ -44,6 +48,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Train(args)) => train::run(&args),
         Some(Command::Eval(args)) => eval::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Reproduce(args)) => reproduce::run(&args),
         None => {
             use clap::CommandFactory;
             Cli::command()

@@ -1,0 +1,394 @@
+//! The written outputs of `reproduce`: `summary.csv`, the SVG figures,
+//! `REPORT.md` and the comparison table printed at the end.
+
+use std::fmt::Write;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+use super::claims::ClaimVerdict;
+use super::svg::{self, Chart, Circle, Mark, Series};
+use super::{ConditionReport, Options, Outcome, CURVE_WINDOW, MEANS_HEADER, VERSION, WINDOW};
+
+/// Status cell of a summary row.
+pub const RAN: &str = "ran";
+/// Status cell of a condition that could not run.
+pub const NOT_RUN: &str = "not run";
+
+/// The header of `summary.csv`.
+pub fn summary_header() -> String {
+    let mut cols: Vec<String> = ["condition", "seed", "status", "trials", "window_trials"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    cols.extend(MEANS_HEADER.iter().map(|m| format!("last_{m}")));
+    cols.push("first_total_muscle_force_n".to_string());
+    cols.extend(MEANS_HEADER.iter().map(|m| format!("greedy_{m}")));
+    cols.join(",")
+}
+
+/// `summary.csv`: one row per condition and seed; the means over the last
+/// [`WINDOW`] training trials, the first window's total force, and the
+/// greedy trial's metrics. Rows of a condition that did not run have the
+/// status `not run` and empty metric cells.
+pub fn summary_csv(conditions: &[ConditionReport], seeds: u64) -> String {
+    let mut out = summary_header();
+    out.push('\n');
+    let blank = MEANS_HEADER.len() * 2 + 1;
+    for c in conditions {
+        if c.not_run.is_some() || c.runs.is_empty() {
+            for seed in 1..=seeds {
+                let _ = writeln!(
+                    out,
+                    "{},{seed},{NOT_RUN},{},{}",
+                    c.name,
+                    c.trials,
+                    ",".repeat(blank)
+                );
+            }
+            continue;
+        }
+        for r in &c.runs {
+            let s = &r.summary;
+            let mut cells = vec![
+                c.name.clone(),
+                s.seed.to_string(),
+                RAN.to_string(),
+                s.trials.to_string(),
+                s.last.trials.to_string(),
+            ];
+            cells.extend(s.last.cells());
+            cells.push(s.first_force.to_string());
+            cells.extend(s.greedy.cells());
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn seed_series(
+    c: &ConditionReport,
+    points: impl Fn(&super::RunRecord) -> &[(f64, f64)],
+) -> Vec<Series> {
+    c.runs
+        .iter()
+        .map(|r| Series {
+            label: format!("seed {}", r.summary.seed),
+            points: points(r).to_vec(),
+        })
+        .collect()
+}
+
+/// File names of a condition's figures under `figures/`.
+pub fn figure_names(condition: &str) -> [String; 3] {
+    [
+        format!("{condition}-path.svg"),
+        format!("{condition}-speed.svg"),
+        format!("{condition}-curves.svg"),
+    ]
+}
+
+/// A condition's figures, `(file name, SVG)`: the greedy hand path, the
+/// greedy tangential-speed profile, and the learning curves (reward and
+/// total muscle force, moving averages). None for a condition that did not run.
+pub fn figures(c: &ConditionReport) -> Vec<(String, String)> {
+    if c.runs.is_empty() {
+        return Vec::new();
+    }
+    let [path_file, speed_file, curves_file] = figure_names(&c.name);
+    let path = Chart {
+        title: format!("{}: greedy hand path", c.name),
+        x_label: "x (cm)".into(),
+        y_label: "y (cm)".into(),
+        series: seed_series(c, |r| &r.path),
+        circles: vec![Circle {
+            centre: c.goal,
+            radius: c.goal_radius,
+            label: "goal".into(),
+        }],
+        marks: vec![Mark {
+            at: c.start,
+            label: "start".into(),
+        }],
+        equal_aspect: true,
+        y_from_zero: false,
+    };
+    let speed = Chart {
+        title: format!("{}: greedy tangential speed", c.name),
+        x_label: "time (s)".into(),
+        y_label: "hand speed (cm/s)".into(),
+        series: seed_series(c, |r| &r.speed),
+        y_from_zero: true,
+        ..Chart::default()
+    };
+    let reward = Chart {
+        title: format!("{}: reward per trial ({CURVE_WINDOW}-trial mean)", c.name),
+        x_label: "trial".into(),
+        y_label: "cumulative reward".into(),
+        series: seed_series(c, |r| &r.reward_curve),
+        ..Chart::default()
+    };
+    let force = Chart {
+        title: format!("{}: total muscle force ({CURVE_WINDOW}-trial mean)", c.name),
+        x_label: "trial".into(),
+        y_label: "total muscle force (N)".into(),
+        series: seed_series(c, |r| &r.force_curve),
+        y_from_zero: true,
+        ..Chart::default()
+    };
+    vec![
+        (path_file, svg::document(&[path])),
+        (speed_file, svg::document(&[speed])),
+        (curves_file, svg::document(&[reward, force])),
+    ]
+}
+
+/// A Markdown table cell: no pipes, no line breaks.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+fn pct(v: f64) -> String {
+    format!("{:.1}%", 100.0 * v)
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "n/a".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// `YYYY-MM-DD HH:MM UTC` for a Unix time (days-to-civil, proleptic
+/// Gregorian).
+pub fn utc(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02} UTC",
+        rem / 3600,
+        (rem % 3600) / 60
+    )
+}
+
+/// The claims as a Markdown table.
+fn claims_table(claims: &[ClaimVerdict]) -> String {
+    let mut out = String::from(
+        "| figure | the paper | criterion | measured | verdict |\n|---|---|---|---|---|\n",
+    );
+    for v in claims {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | **{}** |",
+            v.figure,
+            cell(v.claim),
+            cell(v.criterion),
+            cell(&v.measured),
+            v.verdict
+        );
+    }
+    out
+}
+
+fn conditions_table(conditions: &[ConditionReport]) -> String {
+    let mut out = String::from(
+        "| condition | trials | seeds | success (last window) | reward per trial | total force first → last window (N) | greedy: held goal | final distance (cm) | straightness (cm) | endpoint RMS speed (cm/s) | speed peaks | minimum-jerk r | modeling error (cm) | wall (s, summed) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in conditions {
+        let Ok(m) = c.means() else {
+            let why = c.not_run.clone().unwrap_or_default();
+            let _ = writeln!(
+                out,
+                "| `{}` | {} | - | not run: {} | | | | | | | | | | |",
+                c.name,
+                c.trials,
+                cell(&why)
+            );
+            continue;
+        };
+        let per_seed: Vec<String> = c
+            .runs
+            .iter()
+            .map(|r| format!("{:.1}", 100.0 * r.summary.last.success_rate))
+            .collect();
+        let greedy_mean = |f: fn(&super::MetricMeans) -> Option<f64>| {
+            super::mean(c.runs.iter().filter_map(|r| f(&r.summary.greedy)))
+        };
+        let held = c
+            .runs
+            .iter()
+            .filter(|r| r.summary.greedy.held_goal_rate > 0.5)
+            .count();
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {}{} | {:.2} | {:.0} → {:.0} | {held}/{} | {} | {:.2} | {:.2} | {:.1} | {} | {} | {:.1} |",
+            c.name,
+            c.trials,
+            m.seeds,
+            pct(m.success),
+            if c.runs.len() > 1 {
+                format!(" ({}%)", per_seed.join(", "))
+            } else {
+                String::new()
+            },
+            m.reward,
+            m.force_first,
+            m.force_last,
+            m.seeds,
+            opt(greedy_mean(|g| Some(g.final_distance)), 2),
+            m.greedy_straightness,
+            m.greedy_rms_speed,
+            m.greedy_peaks,
+            opt(m.greedy_min_jerk_r, 3),
+            opt(greedy_mean(|g| g.modeling_error), 3),
+            c.wall
+        );
+    }
+    out
+}
+
+/// `REPORT.md`: how it was produced, the claims with their numbers and
+/// verdicts, the per-condition numbers, and the figures. Links are relative
+/// to the output directory, each prefixed with `options.report_links`.
+pub fn markdown(options: &Options, outcome: &Outcome) -> String {
+    let link = &options.report_links;
+    let mut out = String::new();
+    let now = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let trials: Vec<String> = {
+        let mut t: Vec<u64> = outcome.conditions.iter().map(|c| c.trials).collect();
+        t.dedup();
+        t.iter().map(u64::to_string).collect()
+    };
+    let _ = writeln!(out, "# Reproduction of Izawa, Kondo & Ito (2003)\n");
+    let _ = writeln!(out, "Produced by `{VERSION}` with\n");
+    let _ = writeln!(out, "```sh\n{}\n```\n", options.command_line);
+    let _ = writeln!(
+        out,
+        "- seeds: 1..={} ({} per condition)",
+        options.seeds, options.seeds
+    );
+    let _ = writeln!(
+        out,
+        "- trials per run: {}{}",
+        trials.join(" / "),
+        if options.trials.is_some() {
+            " (`--trials`, every condition)"
+        } else {
+            " (each preset's paper-scale `trials`)"
+        }
+    );
+    let _ = writeln!(out, "- worker threads (`--jobs`): {}", options.jobs);
+    let _ = writeln!(
+        out,
+        "- wall time: {:.1} s (finished {})",
+        outcome.wall,
+        utc(now)
+    );
+    let _ = writeln!(
+        out,
+        "\nEvery number is a mean over the seeds. \"Last window\" and \"first window\" are the last and first {WINDOW} training trials of a run (all of them when a run is shorter, so the two overlap below {} trials); \"greedy\" is one trial after training with the exploration noise off and no learning. The metrics are those of MODEL.md section 5: success = hand in the goal at the end of the trial; straightness = largest distance of the hand path from the start-goal line; endpoint RMS speed over the last 0.3 s; minimum-jerk r = correlation of the tangential speed with the best-fitting minimum-jerk profile. `{}` is the control of `fig9-mme-delay100` with the criterion weight c = 0.\n",
+        2 * WINDOW,
+        super::claims::FIG9_C0
+    );
+    let _ = writeln!(out, "## The paper's claims\n");
+    out.push_str(&claims_table(&outcome.claims));
+    let _ = writeln!(
+        out,
+        "\nVerdicts: `holds` when the criterion is met by these numbers, `does not hold` when not, `not run` when a condition it needs did not run.\n"
+    );
+    let _ = writeln!(out, "## Conditions\n");
+    out.push_str(&conditions_table(&outcome.conditions));
+    let _ = writeln!(
+        out,
+        "\nPer-seed numbers: [`summary.csv`]({link}summary.csv); per-trial metrics and greedy traces of every run: `{link}runs/<condition>-seed<k>-metrics.csv` and `-greedy.csv`.\n"
+    );
+    let _ = writeln!(out, "## Figures\n");
+    for c in &outcome.conditions {
+        let _ = writeln!(out, "### `{}`\n\n{}\n", c.name, c.description);
+        if c.runs.is_empty() {
+            let _ = writeln!(
+                out,
+                "not run: {}\n",
+                c.not_run.as_deref().unwrap_or("no run finished")
+            );
+            continue;
+        }
+        let [path, speed, curves] = figure_names(&c.name);
+        let _ = writeln!(
+            out,
+            "![{0}: greedy hand path]({link}figures/{path}) ![{0}: greedy tangential speed]({link}figures/{speed})\n\n![{0}: learning curves]({link}figures/{curves})\n",
+            c.name
+        );
+    }
+    out
+}
+
+/// The claims and verdicts as a plain-text table for the terminal.
+pub fn console_table(claims: &[ClaimVerdict]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "{:<6} {:<14} measured", "claim", "verdict");
+    for v in claims {
+        let _ = writeln!(
+            out,
+            "{:<6} {:<14} {}",
+            v.figure,
+            v.verdict.to_string(),
+            v.measured
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn utc_dates_are_right() {
+        assert_eq!(utc(0), "1970-01-01 00:00 UTC");
+        assert_eq!(utc(951_782_400), "2000-02-29 00:00 UTC");
+        assert_eq!(utc(1_797_169_016), "2026-12-13 13:36 UTC");
+    }
+
+    #[test]
+    fn the_summary_header_has_last_first_and_greedy_columns() {
+        let h = summary_header();
+        assert!(h.starts_with(
+            "condition,seed,status,trials,window_trials,last_cumulative_reward,last_success_rate,"
+        ));
+        assert!(h.contains(",first_total_muscle_force_n,greedy_cumulative_reward,"));
+        assert!(h.ends_with(",greedy_exploration_sd"));
+        assert_eq!(h.split(',').count(), 5 + 2 * MEANS_HEADER.len() + 1);
+    }
+
+    #[test]
+    fn not_run_rows_have_every_column() {
+        let c = ConditionReport {
+            name: "fig7-delay200-model".into(),
+            description: String::new(),
+            trials: 3,
+            start: (0.0, 30.0),
+            goal: (25.0, 30.0),
+            goal_radius: 2.0,
+            runs: Vec::new(),
+            not_run: Some("not implemented".into()),
+            wall: 0.0,
+        };
+        let csv = summary_csv(&[c], 2);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 3);
+        for l in &lines[1..] {
+            assert_eq!(l.split(',').count(), lines[0].split(',').count());
+            assert!(l.contains(",not run,3,"));
+        }
+    }
+}

@@ -1,0 +1,353 @@
+//! Hand-written SVG line charts: the figures of `musclelab reproduce`.
+
+use std::fmt::Write;
+
+/// Line colours, one per series (seed), cycled.
+const PALETTE: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+];
+
+/// One line of a chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// A circle in data coordinates (the goal).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Circle {
+    pub centre: (f64, f64),
+    pub radius: f64,
+    pub label: String,
+}
+
+/// A cross in data coordinates (the start).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mark {
+    pub at: (f64, f64),
+    pub label: String,
+}
+
+/// A line chart with labelled axes.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Chart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub circles: Vec<Circle>,
+    pub marks: Vec<Mark>,
+    /// Same scale on both axes (a hand path in the plane).
+    pub equal_aspect: bool,
+    /// Include zero in the y range.
+    pub y_from_zero: bool,
+}
+
+/// Width and height of one chart panel, px.
+pub const PANEL: (f64, f64) = (640.0, 400.0);
+const MARGIN_LEFT: f64 = 70.0;
+const MARGIN_RIGHT: f64 = 20.0;
+const MARGIN_TOP: f64 = 36.0;
+const MARGIN_BOTTOM: f64 = 50.0;
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Tick positions covering `[lo, hi]` at a 1-2-5 step.
+fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return vec![lo];
+    }
+    let raw = span / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|s| span / s <= 7.0)
+        .unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
+fn tick_label(v: f64) -> String {
+    let v = if v.abs() < 1e-12 { 0.0 } else { v };
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+/// Data range of the chart, padded, never empty.
+fn range(values: impl Iterator<Item = f64>, from_zero: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    if from_zero {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    if hi - lo < 1e-9 {
+        let pad = if hi.abs() > 1e-9 { 0.1 * hi.abs() } else { 1.0 };
+        return (lo - pad, hi + pad);
+    }
+    let pad = 0.05 * (hi - lo);
+    (if from_zero && lo >= 0.0 { lo } else { lo - pad }, hi + pad)
+}
+
+impl Chart {
+    /// Draws the chart into `out` with its top-left corner at `(x0, y0)`.
+    pub fn render_into(&self, out: &mut String, x0: f64, y0: f64) {
+        let (w, h) = PANEL;
+        let (pw, ph) = (
+            w - MARGIN_LEFT - MARGIN_RIGHT,
+            h - MARGIN_TOP - MARGIN_BOTTOM,
+        );
+        let xs = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0))
+            .chain(
+                self.circles
+                    .iter()
+                    .flat_map(|c| [c.centre.0 - c.radius, c.centre.0 + c.radius]),
+            )
+            .chain(self.marks.iter().map(|m| m.at.0));
+        let ys = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .chain(
+                self.circles
+                    .iter()
+                    .flat_map(|c| [c.centre.1 - c.radius, c.centre.1 + c.radius]),
+            )
+            .chain(self.marks.iter().map(|m| m.at.1));
+        let (mut xlo, mut xhi) = range(xs, false);
+        let (mut ylo, mut yhi) = range(ys, self.y_from_zero);
+        if self.equal_aspect {
+            // Widen the narrower range so one data unit is as long on both axes.
+            let scale = (pw / (xhi - xlo)).min(ph / (yhi - ylo));
+            let (cx, cy) = ((xlo + xhi) / 2.0, (ylo + yhi) / 2.0);
+            (xlo, xhi) = (cx - pw / scale / 2.0, cx + pw / scale / 2.0);
+            (ylo, yhi) = (cy - ph / scale / 2.0, cy + ph / scale / 2.0);
+        }
+        let left = x0 + MARGIN_LEFT;
+        let top = y0 + MARGIN_TOP;
+        let sx = move |x: f64| left + (x - xlo) / (xhi - xlo) * pw;
+        let sy = move |y: f64| top + ph - (y - ylo) / (yhi - ylo) * ph;
+
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.1}" y="{:.1}" font-size="15" text-anchor="middle" font-weight="bold">{}</text>"##,
+            left + pw / 2.0,
+            y0 + 22.0,
+            escape(&self.title)
+        );
+        let _ = writeln!(
+            out,
+            r##"<rect x="{left:.1}" y="{top:.1}" width="{pw:.1}" height="{ph:.1}" fill="white" stroke="#444"/>"##
+        );
+        for t in ticks(xlo, xhi) {
+            let x = sx(t);
+            let _ = writeln!(
+                out,
+                r##"<line x1="{x:.1}" y1="{top:.1}" x2="{x:.1}" y2="{:.1}" stroke="#e4e4e4"/><text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle">{}</text>"##,
+                top + ph,
+                top + ph + 16.0,
+                tick_label(t)
+            );
+        }
+        for t in ticks(ylo, yhi) {
+            let y = sy(t);
+            let _ = writeln!(
+                out,
+                r##"<line x1="{left:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end">{}</text>"##,
+                left + pw,
+                left - 6.0,
+                y + 4.0,
+                tick_label(t)
+            );
+        }
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.1}" y="{:.1}" font-size="13" text-anchor="middle">{}</text>"##,
+            left + pw / 2.0,
+            top + ph + 38.0,
+            escape(&self.x_label)
+        );
+        let (lx, ly) = (x0 + 18.0, top + ph / 2.0);
+        let _ = writeln!(
+            out,
+            r##"<text x="{lx:.1}" y="{ly:.1}" font-size="13" text-anchor="middle" transform="rotate(-90 {lx:.1} {ly:.1})">{}</text>"##,
+            escape(&self.y_label)
+        );
+        let _ = writeln!(
+            out,
+            r##"<clipPath id="clip{}"><rect x="{left:.1}" y="{top:.1}" width="{pw:.1}" height="{ph:.1}"/></clipPath>"##,
+            clip_id(x0, y0)
+        );
+        let _ = writeln!(out, r##"<g clip-path="url(#clip{})">"##, clip_id(x0, y0));
+        for c in &self.circles {
+            let r = c.radius / (xhi - xlo) * pw;
+            let _ = writeln!(
+                out,
+                r##"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="#ffe9a8" stroke="#b8860b" stroke-width="1.5"/>"##,
+                sx(c.centre.0),
+                sy(c.centre.1)
+            );
+        }
+        for (i, s) in self.series.iter().enumerate() {
+            let colour = PALETTE[i % PALETTE.len()];
+            let mut d = String::new();
+            let mut pen_down = false;
+            for &(x, y) in &s.points {
+                if !(x.is_finite() && y.is_finite()) {
+                    pen_down = false;
+                    continue;
+                }
+                let _ = write!(
+                    d,
+                    "{}{:.1},{:.1} ",
+                    if pen_down { "L" } else { "M" },
+                    sx(x),
+                    sy(y)
+                );
+                pen_down = true;
+            }
+            if !d.is_empty() {
+                let _ = writeln!(
+                    out,
+                    r##"<path d="{}" fill="none" stroke="{colour}" stroke-width="1.6"/>"##,
+                    d.trim_end()
+                );
+            }
+        }
+        for m in &self.marks {
+            let (x, y) = (sx(m.at.0), sy(m.at.1));
+            let _ = writeln!(
+                out,
+                r##"<path d="M{:.1},{:.1} L{:.1},{:.1} M{:.1},{:.1} L{:.1},{:.1}" stroke="black" stroke-width="2"/>"##,
+                x - 6.0,
+                y - 6.0,
+                x + 6.0,
+                y + 6.0,
+                x - 6.0,
+                y + 6.0,
+                x + 6.0,
+                y - 6.0
+            );
+        }
+        let _ = writeln!(out, "</g>");
+        // Legend: series, then the circles and marks.
+        let mut entries: Vec<(String, &str)> = self
+            .series
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.label.clone(), PALETTE[i % PALETTE.len()]))
+            .collect();
+        entries.extend(self.circles.iter().map(|c| (c.label.clone(), "#b8860b")));
+        entries.extend(
+            self.marks
+                .iter()
+                .map(|m| (format!("× {}", m.label), "black")),
+        );
+        for (k, (label, colour)) in entries.iter().enumerate() {
+            let y = top + 14.0 + 16.0 * k as f64;
+            let x = left + pw - 150.0;
+            let _ = writeln!(
+                out,
+                r##"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{y:.1}" font-size="12">{}</text>"##,
+                y - 4.0,
+                x + 18.0,
+                y - 4.0,
+                x + 24.0,
+                escape(label)
+            );
+        }
+    }
+}
+
+fn clip_id(x0: f64, y0: f64) -> String {
+    format!("{}_{}", x0 as i64, y0 as i64)
+}
+
+/// An SVG document with the charts stacked vertically.
+pub fn document(charts: &[Chart]) -> String {
+    let (w, h) = PANEL;
+    let total = h * charts.len().max(1) as f64;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{total:.0}" viewBox="0 0 {w:.0} {total:.0}" font-family="sans-serif">"##
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect width="{w:.0}" height="{total:.0}" fill="white"/>"##
+    );
+    for (i, c) in charts.iter().enumerate() {
+        c.render_into(&mut out, 0.0, h * i as f64);
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        assert_eq!(ticks(0.0, 10.0), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        let t = ticks(-0.37, 1.21);
+        assert!(t.len() >= 3 && t.len() <= 8, "{t:?}");
+        assert!(t.iter().all(|v| (-0.37..=1.21).contains(v)));
+        assert_eq!(ticks(1.0, 1.0), vec![1.0]);
+        assert_eq!(tick_label(0.30000000000000004), "0.3");
+        assert_eq!(tick_label(-0.0), "0");
+    }
+
+    #[test]
+    fn a_document_is_well_formed_and_skips_non_finite_points() {
+        let chart = Chart {
+            title: "a <b> & c".into(),
+            x_label: "x (cm)".into(),
+            y_label: "y (cm)".into(),
+            series: vec![Series {
+                label: "seed 1".into(),
+                points: vec![(0.0, 0.0), (1.0, f64::NAN), (2.0, 1.0), (3.0, 2.0)],
+            }],
+            circles: vec![Circle {
+                centre: (2.0, 1.0),
+                radius: 0.5,
+                label: "goal".into(),
+            }],
+            marks: vec![Mark {
+                at: (0.0, 0.0),
+                label: "start".into(),
+            }],
+            equal_aspect: true,
+            y_from_zero: false,
+        };
+        let svg = document(&[chart.clone(), chart]);
+        assert!(svg.starts_with("<svg ") && svg.ends_with("</svg>\n"));
+        assert!(svg.contains("a &lt;b&gt; &amp; c"));
+        assert!(!svg.contains("NaN"));
+        assert_eq!(
+            svg.matches("<path d=\"M").count(),
+            4,
+            "a line and a mark, twice"
+        );
+        assert_eq!(svg.matches("<circle").count(), 2);
+    }
+}
