@@ -262,6 +262,15 @@ impl Chart {
                 .iter()
                 .map(|m| (format!("× {}", m.label), "black")),
         );
+        if !entries.is_empty() {
+            let _ = writeln!(
+                out,
+                r##"<rect x="{:.1}" y="{:.1}" width="144" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ccc"/>"##,
+                left + pw - 156.0,
+                top + 3.0,
+                16.0 * entries.len() as f64 + 4.0
+            );
+        }
         for (k, (label, colour)) in entries.iter().enumerate() {
             let y = top + 14.0 + 16.0 * k as f64;
             let x = left + pw - 150.0;
