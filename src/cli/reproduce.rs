@@ -11,8 +11,8 @@ use musclelab::Result;
 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
-    /// Trials per run for every condition (default: each preset's
-    /// paper-scale count, 30,000; 15,000 for fig6).
+    /// Trials per run for every condition (default: each preset's `trials`
+    /// field, the paper's scale).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
     trials: Option<u64>,
     /// Seeds per condition (seeds 1..=K).
