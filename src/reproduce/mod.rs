@@ -265,7 +265,12 @@ pub fn prepare_dir(out: &Path) -> Result<()> {
                 dir.display()
             ))
         })?;
-        checkpoint::check_writable(&dir.join(".musclelab-write-test"))?;
+        checkpoint::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
+            Error::input(format!(
+                "{}: cannot write in the directory ({e})",
+                dir.display()
+            ))
+        })?;
     }
     Ok(())
 }
@@ -447,7 +452,22 @@ pub fn execute(
     let work = || loop {
         let i = next.fetch_add(1, Ordering::Relaxed);
         let Some(job) = plan.jobs.get(i) else { break };
-        let r = run_job(&plan.conditions[job.condition], job, out, progress);
+        let condition = &plan.conditions[job.condition];
+        // A panicking run (a bug) is reported like a run that could not start.
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            run_job(condition, job, out, progress)
+        }))
+        .unwrap_or_else(|panic| {
+            let why = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            Err(RunError::NotRun(format!(
+                "seed {}: the run panicked: {why}",
+                job.seed
+            )))
+        });
         if let Ok(mut slots) = results.lock() {
             slots[i] = Some(r);
         }
