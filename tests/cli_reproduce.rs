@@ -102,7 +102,7 @@ fn every_condition_runs_or_says_not_run_and_every_file_is_written() {
     assert!(VERSION.starts_with(&format!("musclelab {} (", env!("CARGO_PKG_VERSION"))));
     assert!(report_md.contains("musclelab reproduce --trials 3 --seeds 1 --jobs 2 --out "));
     assert!(report_md.contains("- seeds: 1..=1"));
-    assert!(report_md.contains("- worker threads (`--jobs`): 2"));
+    assert!(report_md.contains("- worker threads (`--jobs`): 2 ("));
     assert!(report_md.contains("- wall time: "));
     for figure in ["fig5", "fig6", "fig7", "fig9", "fig11"] {
         let line = report_md

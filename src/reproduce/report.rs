@@ -286,7 +286,12 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
             " (each preset's paper-scale `trials`)"
         }
     );
-    let _ = writeln!(out, "- worker threads (`--jobs`): {}", options.jobs);
+    let _ = writeln!(
+        out,
+        "- worker threads (`--jobs`): {} ({} cores available)",
+        options.jobs,
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
     let _ = writeln!(
         out,
         "- wall time: {:.1} s (finished {})",
