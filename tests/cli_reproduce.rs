@@ -90,11 +90,9 @@ fn every_condition_runs_or_says_not_run_and_every_file_is_written() {
             other => panic!("{name}: status {other}"),
         }
     }
-    // The conditions without a forward model run on every branch.
+    // Every condition runs, the forward-model ones included.
     for (name, _, status) in &rows {
-        if name.starts_with("fig5") || name.starts_with("fig6") {
-            assert_eq!(status, "ran", "{name}");
-        }
+        assert_eq!(status, "ran", "{name}");
     }
 
     // The report: version, command line, settings, and a verdict per claim.
