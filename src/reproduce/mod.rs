@@ -632,9 +632,10 @@ mod tests {
         }
         let c0 = condition_config(claims::FIG9_C0).unwrap();
         let fig9 = condition_config(claims::FIG9).unwrap();
-        assert_eq!(c0.reward.criterion_weight.at(0), 0.0);
-        assert_eq!(c0.reward.criterion_weight.at(1_000_000), 0.0);
-        assert!(fig9.reward.criterion_weight.at(0) > 0.0);
+        // Whenever the criterion switches on, c is 0 in the control, > 0 in fig9.
+        assert_eq!(c0.reward.criterion_weight.at(0, Some(0)), 0.0);
+        assert_eq!(c0.reward.criterion_weight.at(1_000_000, Some(0)), 0.0);
+        assert!(fig9.reward.criterion_weight.at(0, Some(0)) > 0.0);
         assert_eq!(c0.sensing, fig9.sensing);
         assert_eq!(c0.motor_noise, fig9.motor_noise);
     }
@@ -676,6 +677,8 @@ mod tests {
             final_distance: 1.0,
             total_muscle_force: 1000.0,
             modeling_error: None,
+            max_modeling_error: None,
+            model_test_error: None,
             straightness: 2.0,
             endpoint_rms_speed: 1.0,
             speed_peaks: 1,
