@@ -5,11 +5,13 @@
 //! The library holds the model; the binary's commands are thin front ends.
 //! - [`sim`]: the plant (MODEL.md section 1).
 //! - [`preset`]: experiment files and their validation.
+//! - [`tui`]: the terminal lab, a front end over [`experiment`].
 
 pub mod error;
 pub mod experiment;
 pub mod learn;
 pub mod preset;
 pub mod sim;
+pub mod tui;
 
 pub use error::{Error, Result};

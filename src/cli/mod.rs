@@ -5,6 +5,7 @@ mod eval;
 mod presets;
 mod simulate;
 mod train;
+mod tui;
 
 use clap::{Parser, Subcommand};
 
@@ -34,6 +35,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Full-training throughput on one thread; last line `steps_per_sec=N`.
     Bench(bench::BenchArgs),
+    /// The terminal lab (also what `musclelab` alone opens).
+    Tui(tui::TuiArgs),
 }
 
 /// Runs the parsed command line.
@@ -44,12 +47,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Train(args)) => train::run(&args),
         Some(Command::Eval(args)) => eval::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
-        None => {
-            use clap::CommandFactory;
-            Cli::command()
-                .print_help()
-                .map_err(|e| musclelab::Error::failure(e.to_string()))?;
-            Ok(())
-        }
+        Some(Command::Tui(args)) => tui::run(&args),
+        None => tui::run(&tui::TuiArgs::default()),
     }
 }

@@ -1,0 +1,415 @@
+//! The lab's state and its `update(Msg)`: keys and snapshots in, commands
+//! out (collected in [`App::outbox`]). No terminal here, so tests need none.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
+
+use ratatui::crossterm::event::KeyEvent;
+
+use super::keys::{action_for, Action};
+use super::knobs::{step_number, KnobId, Knobs, Setting, Speed, KNOB_IDS, REPLAY_SPEEDS};
+use super::theme::Theme;
+use super::trainer::{Command, Level, Message, Replay, Snapshot};
+use crate::preset::EMBEDDED;
+
+/// What happened.
+#[derive(Clone, Debug)]
+pub enum Msg {
+    Key(KeyEvent),
+    Resize,
+    Snapshot(Box<Snapshot>),
+    /// Wall time passed since the last tick (drives the replay).
+    Tick(Duration),
+}
+
+/// A list to pick from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picker {
+    pub kind: PickerKind,
+    pub items: Vec<String>,
+    pub selected: usize,
+}
+
+/// What a [`Picker`] picks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PickerKind {
+    Preset,
+    Checkpoint,
+}
+
+/// What is drawn over the panels.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Overlay {
+    None,
+    Help,
+    Picker(Picker),
+}
+
+/// Pause after a replay ends before the next one starts, s.
+pub const REPLAY_HOLD: f64 = 0.6;
+
+/// The lab's state.
+pub struct App {
+    pub theme: Theme,
+    pub snapshot: Option<Snapshot>,
+    /// The knob values shown (ahead of the trainer while commands are in flight).
+    pub knobs: Option<Knobs>,
+    /// Index into [`KNOB_IDS`].
+    pub selected: usize,
+    pub replay_speed: f64,
+    pub overlay: Overlay,
+    /// The newest message and whether the lab made it itself.
+    pub status: Option<Message>,
+    /// Commands for the trainer, drained by the event loop.
+    pub outbox: Vec<Command>,
+    pub quit: bool,
+    /// The replay being shown and how far into it, s.
+    pub replay: Option<Arc<Replay>>,
+    pub replay_t: f64,
+    /// Where `o` looks for checkpoints.
+    pub dir: PathBuf,
+    sent: u64,
+    seen_message: u64,
+    replay_requested: bool,
+    dirty: bool,
+    drawn_frame: usize,
+}
+
+impl App {
+    /// A lab with nothing received yet.
+    pub fn new(theme: Theme, dir: PathBuf) -> Self {
+        Self {
+            theme,
+            snapshot: None,
+            knobs: None,
+            selected: 0,
+            replay_speed: 1.0,
+            overlay: Overlay::None,
+            status: None,
+            outbox: Vec::new(),
+            quit: false,
+            replay: None,
+            replay_t: 0.0,
+            dir,
+            sent: 0,
+            seen_message: 0,
+            replay_requested: false,
+            dirty: true,
+            drawn_frame: usize::MAX,
+        }
+    }
+
+    /// `true` when the screen is out of date.
+    pub fn needs_redraw(&self) -> bool {
+        self.dirty
+    }
+
+    /// Marks the screen as drawn.
+    pub fn drawn(&mut self) {
+        self.dirty = false;
+        self.drawn_frame = self.frame_index();
+    }
+
+    /// `true` while a replay is moving (the loop then ticks at frame rate).
+    pub fn animating(&self) -> bool {
+        self.replay.is_some()
+    }
+
+    /// The frame of the replay shown now.
+    pub fn frame_index(&self) -> usize {
+        match &self.replay {
+            Some(r) if !r.frames.is_empty() => {
+                ((self.replay_t / r.dt) as usize).min(r.frames.len() - 1)
+            }
+            _ => 0,
+        }
+    }
+
+    /// A message of the lab's own.
+    fn say(&mut self, level: Level, text: impl Into<String>) {
+        self.status = Some(Message {
+            seq: 0,
+            level,
+            text: text.into(),
+        });
+        self.dirty = true;
+    }
+
+    /// The knob selected now.
+    pub fn selected_knob(&self) -> KnobId {
+        KNOB_IDS[self.selected % KNOB_IDS.len()]
+    }
+
+    /// Applies one message.
+    pub fn update(&mut self, msg: Msg) {
+        match msg {
+            Msg::Key(key) => {
+                if let Some(action) = action_for(&key) {
+                    self.act(action);
+                    self.dirty = true;
+                }
+            }
+            Msg::Resize => self.dirty = true,
+            Msg::Snapshot(s) => self.receive(*s),
+            Msg::Tick(dt) => self.tick(dt.as_secs_f64()),
+        }
+    }
+
+    fn receive(&mut self, s: Snapshot) {
+        for m in &s.messages {
+            if m.seq > self.seen_message {
+                self.seen_message = m.seq;
+                self.status = Some(m.clone());
+            }
+        }
+        if s.acked >= self.sent {
+            self.knobs = Some(s.knobs);
+        }
+        if self.replay.is_none() {
+            if let Some(r) = &s.replay {
+                self.start_replay(Arc::clone(r));
+            }
+        }
+        // A greedy trial is shown at once.
+        if let (Some(r), Some(cur)) = (&s.replay, &self.replay) {
+            if r.greedy && r.id > cur.id {
+                let r = Arc::clone(r);
+                self.start_replay(r);
+            }
+        }
+        self.snapshot = Some(s);
+        self.dirty = true;
+    }
+
+    fn start_replay(&mut self, r: Arc<Replay>) {
+        self.replay = Some(r);
+        self.replay_t = 0.0;
+        self.replay_requested = false;
+        self.dirty = true;
+    }
+
+    fn tick(&mut self, dt: f64) {
+        let Some(cur) = self.replay.clone() else {
+            return;
+        };
+        self.replay_t += dt * self.replay_speed;
+        if self.replay_t > cur.duration() + REPLAY_HOLD * self.replay_speed {
+            let newer = self
+                .snapshot
+                .as_ref()
+                .and_then(|s| s.replay.clone())
+                .filter(|r| r.id > cur.id);
+            if let Some(r) = newer {
+                self.start_replay(r);
+            } else {
+                if !self.replay_requested {
+                    self.outbox.push(Command::WantReplay);
+                    self.replay_requested = true;
+                }
+                let paused = self.knobs.is_some_and(|k| k.speed == Speed::Paused);
+                if paused {
+                    // No new trial is coming: show this one again.
+                    self.replay_t = 0.0;
+                } else {
+                    self.replay_t = cur.duration();
+                }
+            }
+        }
+        if self.frame_index() != self.drawn_frame {
+            self.dirty = true;
+        }
+    }
+
+    fn act(&mut self, action: Action) {
+        if action == Action::Quit {
+            self.quit = true;
+            return;
+        }
+        match &mut self.overlay {
+            Overlay::Help => {
+                if matches!(action, Action::Help | Action::Cancel | Action::Confirm) {
+                    self.overlay = Overlay::None;
+                }
+                return;
+            }
+            Overlay::Picker(p) => {
+                let n = p.items.len().max(1);
+                match action {
+                    Action::KnobUp => p.selected = (p.selected + n - 1) % n,
+                    Action::KnobDown => p.selected = (p.selected + 1) % n,
+                    Action::Cancel => self.overlay = Overlay::None,
+                    Action::Confirm => {
+                        let picked = p.items.get(p.selected).cloned();
+                        let kind = p.kind;
+                        self.overlay = Overlay::None;
+                        if let Some(item) = picked {
+                            self.pick(kind, item);
+                        }
+                    }
+                    Action::Help => self.overlay = Overlay::Help,
+                    _ => {}
+                }
+                return;
+            }
+            Overlay::None => {}
+        }
+        match action {
+            Action::Pause => {
+                let paused = self.knobs.is_some_and(|k| k.speed == Speed::Paused);
+                let speed = if paused { Speed::Full } else { Speed::Paused };
+                self.set(Setting::Speed(speed));
+            }
+            Action::KnobUp => self.selected = (self.selected + KNOB_IDS.len() - 1) % KNOB_IDS.len(),
+            Action::KnobDown => self.selected = (self.selected + 1) % KNOB_IDS.len(),
+            Action::Decrease => self.adjust(-1),
+            Action::Increase => self.adjust(1),
+            Action::ReplayFaster => self.replay_step(1),
+            Action::ReplaySlower => self.replay_step(-1),
+            Action::Save => {
+                if self.snapshot.as_ref().is_some_and(|s| s.run.is_some()) {
+                    self.outbox.push(Command::Save);
+                    self.say(Level::Info, "saving at the end of this trial...");
+                } else {
+                    self.say(Level::Error, "no run to save: pick a preset with p");
+                }
+            }
+            Action::Open => self.open_picker(PickerKind::Checkpoint),
+            Action::Preset => self.open_picker(PickerKind::Preset),
+            Action::Greedy => {
+                if self.snapshot.as_ref().is_some_and(|s| s.run.is_some()) {
+                    self.outbox.push(Command::Greedy);
+                    self.say(Level::Info, "running a greedy trial...");
+                } else {
+                    self.say(Level::Error, "no run: pick a preset with p");
+                }
+            }
+            Action::Ascii => {
+                self.theme.ascii = !self.theme.ascii;
+                let mode = if self.theme.ascii { "ASCII" } else { "braille" };
+                self.say(Level::Info, format!("arm view: {mode}"));
+            }
+            Action::Help => self.overlay = Overlay::Help,
+            Action::Confirm | Action::Cancel | Action::Quit => {}
+        }
+    }
+
+    fn replay_step(&mut self, dir: i32) {
+        if let Some(v) = step_number(&REPLAY_SPEEDS, self.replay_speed, dir) {
+            self.replay_speed = v;
+        }
+        self.say(Level::Info, format!("replay speed {}x", self.replay_speed));
+    }
+
+    fn adjust(&mut self, dir: i32) {
+        let knob = self.selected_knob();
+        if knob == KnobId::Replay {
+            self.replay_step(dir);
+            return;
+        }
+        let Some(knobs) = self.knobs else {
+            self.say(Level::Warn, "no run yet");
+            return;
+        };
+        match knob.step(&knobs, dir) {
+            Some(setting) => {
+                self.set(setting);
+                if !matches!(setting, Setting::Speed(_)) {
+                    let value = self
+                        .knobs
+                        .map(|k| knob.value(&k, self.replay_speed))
+                        .unwrap_or_default();
+                    self.say(
+                        Level::Info,
+                        format!("{} -> {value}: applies at the next trial", knob.label()),
+                    );
+                }
+            }
+            None => self.say(
+                Level::Info,
+                format!("{}: at the end of its range", knob.label()),
+            ),
+        }
+    }
+
+    /// Sends a knob change and shows it at once.
+    fn set(&mut self, setting: Setting) {
+        self.sent += 1;
+        self.outbox.push(Command::Set {
+            setting,
+            seq: self.sent,
+        });
+        if let Some(k) = self.knobs {
+            self.knobs = Some(k.with(setting));
+        }
+    }
+
+    /// `true` while a knob change has not been confirmed by the trainer.
+    pub fn knobs_pending(&self) -> bool {
+        self.snapshot.as_ref().is_some_and(|s| s.acked < self.sent)
+    }
+
+    fn open_picker(&mut self, kind: PickerKind) {
+        let items: Vec<String> = match kind {
+            PickerKind::Preset => EMBEDDED.iter().map(|(n, _)| n.to_string()).collect(),
+            PickerKind::Checkpoint => self.checkpoints(),
+        };
+        if items.is_empty() {
+            self.say(
+                Level::Warn,
+                format!("no *.ckpt files in {}", self.dir.display()),
+            );
+            return;
+        }
+        let current = self.snapshot.as_ref().and_then(|s| match kind {
+            PickerKind::Preset => s.run.as_ref().map(|r| r.preset.clone()),
+            PickerKind::Checkpoint => s.save_path.clone(),
+        });
+        let selected = current
+            .and_then(|c| {
+                items
+                    .iter()
+                    .position(|i| *i == c || self.dir.join(i).display().to_string() == c)
+            })
+            .unwrap_or(0);
+        self.overlay = Overlay::Picker(Picker {
+            kind,
+            items,
+            selected,
+        });
+    }
+
+    /// The `*.ckpt` files of [`App::dir`], newest first.
+    fn checkpoints(&self) -> Vec<String> {
+        let Ok(entries) = std::fs::read_dir(&self.dir) else {
+            return Vec::new();
+        };
+        let mut files: Vec<(std::time::SystemTime, String)> = entries
+            .flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "ckpt"))
+            .map(|e| {
+                let t = e
+                    .metadata()
+                    .and_then(|m| m.modified())
+                    .unwrap_or(std::time::UNIX_EPOCH);
+                (t, e.file_name().to_string_lossy().into_owned())
+            })
+            .collect();
+        files.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+        files.into_iter().map(|(_, n)| n).collect()
+    }
+
+    fn pick(&mut self, kind: PickerKind, item: String) {
+        match kind {
+            PickerKind::Preset => {
+                self.outbox.push(Command::Preset(item.clone()));
+                self.say(Level::Info, format!("starting a fresh run of `{item}`..."));
+            }
+            PickerKind::Checkpoint => {
+                let path = self.dir.join(&item);
+                self.outbox.push(Command::Open(path));
+                self.say(Level::Info, format!("opening {item}..."));
+            }
+        }
+    }
+}

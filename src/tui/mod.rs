@@ -1,0 +1,206 @@
+//! The terminal lab (LAB.md "TUI"): watch the arm learn, turn the knobs,
+//! save and resume.
+//!
+//! Elm-style: keys and snapshots become [`app::Msg`]s, [`app::App::update`]
+//! changes the state, [`ui`] draws `&App`. Training runs on a thread of its
+//! own ([`trainer`]); an input thread and the trainer feed one bounded event
+//! channel, the trainer with `try_send` (a snapshot is dropped when the
+//! channel is full), so neither the lab nor training ever waits on the other.
+
+pub mod app;
+pub mod keys;
+pub mod knobs;
+pub mod theme;
+pub mod trainer;
+pub mod ui;
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError, SyncSender};
+use std::sync::Arc;
+use std::thread;
+use std::time::{Duration, Instant};
+
+use ratatui::crossterm::event::{self, Event as TermEvent};
+
+use crate::error::{Error, Result};
+use crate::experiment::{checkpoint, Run};
+use crate::preset;
+use app::{App, Msg};
+use theme::Theme;
+use trainer::{Command, Level, Summary, Trainer};
+
+/// What feeds the lab's one event channel.
+#[derive(Debug)]
+pub enum Event {
+    /// A terminal event from the input thread.
+    Input(TermEvent),
+    /// A snapshot from the trainer.
+    Snapshot(Box<trainer::Snapshot>),
+}
+
+/// What the lab starts with.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Start {
+    /// A fresh run of a preset (embedded name or path).
+    Preset(String),
+    /// The run of a checkpoint.
+    Resume(PathBuf),
+}
+
+/// The lab's options (the `tui` command's flags).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Options {
+    pub start: Start,
+    pub ascii: bool,
+}
+
+/// Events the channel holds before the trainer's snapshots are dropped.
+const EVENT_CAPACITY: usize = 16;
+/// Frame interval: the lab redraws at most this often.
+const FRAME: Duration = Duration::from_millis(33);
+
+/// The trainer the lab starts with. A preset or checkpoint that cannot be
+/// read is an error here (exit 2); a preset this version cannot run opens
+/// the lab without a run and says why.
+pub fn start_trainer(start: &Start) -> Result<Trainer> {
+    let dir = PathBuf::new();
+    match start {
+        Start::Preset(spec) => {
+            let config = preset::load(spec)?;
+            match Run::new(config) {
+                Ok(run) => Ok(Trainer::new(Some(run), Vec::new(), None, dir)),
+                Err(e) => {
+                    let mut t = Trainer::new(None, Vec::new(), None, dir);
+                    t.say(Level::Error, format!("cannot run `{spec}`: {e}"));
+                    Ok(t)
+                }
+            }
+        }
+        Start::Resume(path) => {
+            let loaded = checkpoint::load(path)?;
+            let trial = loaded.run.trials_done;
+            let mut t = Trainer::new(
+                Some(loaded.run),
+                loaded.knob_changes,
+                Some(path.clone()),
+                dir,
+            );
+            t.say(
+                Level::Info,
+                format!("resumed {} at trial {trial}", path.display()),
+            );
+            Ok(t)
+        }
+    }
+}
+
+fn input_loop(events: SyncSender<Event>, stop: Arc<AtomicBool>) {
+    while !stop.load(Ordering::SeqCst) {
+        match event::poll(Duration::from_millis(100)) {
+            Ok(true) => match event::read() {
+                Ok(ev) => {
+                    if events.send(Event::Input(ev)).is_err() {
+                        return;
+                    }
+                }
+                Err(_) => return,
+            },
+            Ok(false) => {}
+            Err(_) => return,
+        }
+    }
+}
+
+fn to_msg(ev: Event) -> Option<Msg> {
+    match ev {
+        Event::Input(TermEvent::Key(k)) => Some(Msg::Key(k)),
+        Event::Input(TermEvent::Resize(_, _)) => Some(Msg::Resize),
+        Event::Input(_) => None,
+        Event::Snapshot(s) => Some(Msg::Snapshot(s)),
+    }
+}
+
+/// Runs the lab until `q`; returns the session's training totals.
+pub fn run(options: &Options) -> Result<Summary> {
+    let trainer = start_trainer(&options.start)?;
+    let theme = Theme::from_env(options.ascii);
+    let mut app = App::new(theme, PathBuf::from("."));
+
+    let (events_tx, events_rx) = mpsc::sync_channel::<Event>(EVENT_CAPACITY);
+    let (commands_tx, commands_rx) = mpsc::channel::<Command>();
+    let mut terminal = ratatui::try_init()
+        .map_err(|e| Error::failure(format!("cannot open the terminal: {e}")))?;
+    let trainer_events = events_tx.clone();
+    let trainer_thread = thread::Builder::new()
+        .name("musclelab-trainer".into())
+        .spawn(move || trainer::run_loop(trainer, commands_rx, trainer_events));
+    let stop = Arc::new(AtomicBool::new(false));
+    let input_stop = Arc::clone(&stop);
+    let input_thread = thread::Builder::new()
+        .name("musclelab-input".into())
+        .spawn(move || input_loop(events_tx, input_stop));
+    let (trainer_thread, input_thread) = match (trainer_thread, input_thread) {
+        (Ok(t), Ok(i)) => (t, i),
+        _ => {
+            ratatui::restore();
+            return Err(Error::failure("cannot start the lab's threads"));
+        }
+    };
+
+    let mut result = Ok(());
+    let mut last_tick = Instant::now();
+    let mut last_draw: Option<Instant> = None;
+    loop {
+        let since_draw = last_draw.map_or(FRAME, |t| t.elapsed());
+        let timeout = if app.needs_redraw() {
+            FRAME.saturating_sub(since_draw)
+        } else if app.animating() {
+            FRAME
+        } else {
+            Duration::from_millis(250)
+        };
+        match events_rx.recv_timeout(timeout) {
+            Ok(ev) => {
+                if let Some(m) = to_msg(ev) {
+                    app.update(m);
+                }
+                while let Ok(ev) = events_rx.try_recv() {
+                    if let Some(m) = to_msg(ev) {
+                        app.update(m);
+                    }
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => break,
+        }
+        let now = Instant::now();
+        app.update(Msg::Tick(now - last_tick));
+        last_tick = now;
+        for c in app.outbox.drain(..) {
+            let _ = commands_tx.send(c);
+        }
+        if app.quit {
+            break;
+        }
+        if trainer_thread.is_finished() {
+            result = Err(Error::failure("the training thread stopped unexpectedly"));
+            break;
+        }
+        if app.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME) {
+            if let Err(e) = terminal.draw(|f| f.render_widget(&app, f.area())) {
+                result = Err(Error::failure(format!("cannot draw: {e}")));
+                break;
+            }
+            app.drawn();
+            last_draw = Some(Instant::now());
+        }
+    }
+    ratatui::restore();
+    stop.store(true, Ordering::SeqCst);
+    let _ = commands_tx.send(Command::Quit);
+    drop(events_rx);
+    let summary = trainer_thread.join().unwrap_or_default();
+    let _ = input_thread.join();
+    result.map(|()| summary)
+}

@@ -1,0 +1,139 @@
+//! Colours and glyphs, chosen once from `NO_COLOR` and `--ascii`.
+
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::symbols;
+
+/// How the lab draws: with or without colour, braille or plain ASCII.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Theme {
+    /// Colours on (off when `NO_COLOR` is set and not empty).
+    pub color: bool,
+    /// Plain ASCII glyphs in the arm view, the sparklines and the bars.
+    pub ascii: bool,
+}
+
+/// ASCII levels for sparklines.
+pub const ASCII_BARS: symbols::bar::Set<'static> = symbols::bar::Set {
+    full: "#",
+    seven_eighths: "#",
+    three_quarters: "=",
+    five_eighths: "=",
+    half: "-",
+    three_eighths: "-",
+    one_quarter: "_",
+    one_eighth: "_",
+    empty: " ",
+};
+
+impl Theme {
+    /// The theme for this process: `NO_COLOR` from the environment.
+    pub fn from_env(ascii: bool) -> Self {
+        let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
+        Self {
+            color: !no_color,
+            ascii,
+        }
+    }
+
+    fn fg(&self, c: Color) -> Style {
+        if self.color {
+            Style::new().fg(c)
+        } else {
+            Style::new()
+        }
+    }
+
+    /// Panel borders.
+    pub fn border(&self) -> Style {
+        self.fg(Color::DarkGray)
+    }
+
+    /// Panel titles.
+    pub fn title(&self) -> Style {
+        self.fg(Color::Cyan).add_modifier(Modifier::BOLD)
+    }
+
+    /// Labels and secondary text.
+    pub fn dim(&self) -> Style {
+        if self.color {
+            Style::new().fg(Color::Gray)
+        } else {
+            Style::new().add_modifier(Modifier::DIM)
+        }
+    }
+
+    /// Values.
+    pub fn value(&self) -> Style {
+        self.fg(Color::White).add_modifier(Modifier::BOLD)
+    }
+
+    /// The selected row.
+    pub fn selected(&self) -> Style {
+        if self.color {
+            Style::new().fg(Color::Black).bg(Color::Cyan)
+        } else {
+            Style::new().add_modifier(Modifier::REVERSED)
+        }
+    }
+
+    /// Keys in the footer and the help.
+    pub fn key(&self) -> Style {
+        self.fg(Color::Yellow).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn info(&self) -> Style {
+        self.fg(Color::Green)
+    }
+
+    pub fn warn(&self) -> Style {
+        self.fg(Color::Yellow).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn error(&self) -> Style {
+        self.fg(Color::Red).add_modifier(Modifier::BOLD)
+    }
+
+    /// The arm (colour of canvas shapes; `Reset` without colour).
+    pub fn arm(&self) -> Color {
+        self.color_or(Color::White)
+    }
+
+    /// The internal model's ghost arm.
+    pub fn ghost(&self) -> Color {
+        self.color_or(Color::DarkGray)
+    }
+
+    pub fn goal(&self) -> Color {
+        self.color_or(Color::Green)
+    }
+
+    pub fn trail(&self) -> Color {
+        self.color_or(Color::Yellow)
+    }
+
+    pub fn area(&self) -> Color {
+        self.color_or(Color::DarkGray)
+    }
+
+    /// Sparklines and bars.
+    pub fn chart(&self) -> Style {
+        self.fg(Color::Cyan)
+    }
+
+    fn color_or(&self, c: Color) -> Color {
+        if self.color {
+            c
+        } else {
+            Color::Reset
+        }
+    }
+
+    /// Bar glyphs for sparklines.
+    pub fn bars(&self) -> symbols::bar::Set<'static> {
+        if self.ascii {
+            ASCII_BARS
+        } else {
+            symbols::bar::NINE_LEVELS
+        }
+    }
+}
