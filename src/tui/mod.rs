@@ -72,7 +72,7 @@ pub fn start_trainer(start: &Start) -> Result<Trainer> {
                 Ok(run) => Ok(Trainer::new(Some(run), Vec::new(), None, dir)),
                 Err(e) => {
                     let mut t = Trainer::new(None, Vec::new(), None, dir);
-                    t.say(Level::Error, format!("cannot run `{spec}`: {e}"));
+                    t.say(Level::Error, format!("cannot start a run: {e}"));
                     Ok(t)
                 }
             }

@@ -538,7 +538,7 @@ impl Trainer {
                         format!("new run of preset `{name}` from trial {trials}"),
                     );
                 }
-                Err(e) => self.say(Level::Error, format!("cannot start `{name}`: {e}")),
+                Err(e) => self.say(Level::Error, format!("cannot start a run: {e}")),
             }
         }
         if let Some(path) = self.open_requested.take() {
@@ -717,6 +717,12 @@ impl Trainer {
                 (n1 - n0) as f64 / t1.duration_since(*t0).as_secs_f64()
             }
             _ => 0.0,
+        };
+        let trials_per_sec = if self.training() {
+            trials_per_sec
+        } else {
+            self.rate.clear();
+            0.0
         };
         let run = self.run.as_ref().map(|run| RunView {
             preset: run.config.name.clone(),

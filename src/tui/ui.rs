@@ -44,13 +44,14 @@ pub struct Areas {
     pub footer: Rect,
 }
 
-/// The layout of the panels on `area` (at least 80x24).
-pub fn areas(area: Rect) -> Areas {
+/// The layout of the panels on `area` (at least 80x24), with
+/// `message_rows` (1 or 2) for the message line.
+pub fn areas(area: Rect, message_rows: u16) -> Areas {
     let bottom_height = if area.height >= 40 { 14 } else { 10 };
     let [main, status, message, footer] = Layout::vertical([
         Constraint::Fill(1),
         Constraint::Length(1),
-        Constraint::Length(1),
+        Constraint::Length(message_rows.clamp(1, 2)),
         Constraint::Length(1),
     ])
     .areas(area);
@@ -89,7 +90,19 @@ impl Widget for &App {
             too_small(&self.theme, area, buf);
             return;
         }
-        let a = areas(area);
+        let message_len = self
+            .status
+            .as_ref()
+            .map_or(0, |m| m.text.chars().count() + 1)
+            + if dead_policy(self).is_some() { 60 } else { 0 };
+        let a = areas(
+            area,
+            if message_len > usize::from(area.width) {
+                2
+            } else {
+                1
+            },
+        );
         ArmView(self).render(a.arm, buf);
         CurvesPanel(self).render(a.curves, buf);
         KnobsPanel(self).render(a.knobs, buf);
@@ -394,10 +407,15 @@ impl Widget for ArmView<'_> {
     }
 }
 
-/// `values` averaged down to at most `width` points.
+/// `values` stretched or averaged to `width` points.
 pub fn resample(values: &[f64], width: usize) -> Vec<f64> {
-    if values.len() <= width || width == 0 {
-        return values.to_vec();
+    if values.is_empty() || width == 0 {
+        return Vec::new();
+    }
+    if values.len() <= width {
+        return (0..width)
+            .map(|i| values[i * values.len() / width])
+            .collect();
     }
     (0..width)
         .map(|i| {
@@ -453,7 +471,7 @@ fn spark<'a>(theme: &Theme, values: &[f64], lo: f64, hi: f64, width: u16) -> Spa
                 if hi > lo {
                     1 + ((v - lo) / (hi - lo) * 999.0).round() as u64
                 } else {
-                    500
+                    125
                 }
             })
         })
@@ -519,7 +537,11 @@ impl Widget for CurvesPanel<'_> {
         ];
         for ((label, values, now, factor), rect) in series.into_iter().zip(rows.iter()) {
             let scaled: Vec<f64> = values.iter().map(|v| v * factor).collect();
-            let r = range(&scaled);
+            let r = if label.starts_with("success") {
+                range(&scaled).map(|_| (0.0, 100.0))
+            } else {
+                range(&scaled)
+            };
             let scale = match r {
                 Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
                 None if label.starts_with("model") => "no internal model".into(),
@@ -568,7 +590,8 @@ impl Widget for KnobsPanel<'_> {
         let bottom = if app.knobs_pending() {
             " change pending... ".to_string()
         } else {
-            format!(" {recorded} changes recorded ")
+            let s = if recorded == 1 { "" } else { "s" };
+            format!(" {recorded} change{s} recorded ")
         };
         let b = block(theme, title).title_bottom(Line::styled(bottom, theme.dim()));
         let inner = b.inner(area);
@@ -783,6 +806,14 @@ impl Widget for StatusLine<'_> {
     }
 }
 
+/// The latest trial when the policy is dead (every muscle off).
+fn dead_policy(app: &App) -> Option<&crate::experiment::TrialMetrics> {
+    app.snapshot
+        .as_ref()
+        .and_then(|s| s.run.as_ref())
+        .and_then(|r| r.latest.as_ref().filter(|_| r.dead_policy))
+}
+
 /// The newest message, and the dead-policy warning.
 pub struct MessageLine<'a>(pub &'a App);
 
@@ -791,12 +822,7 @@ impl Widget for MessageLine<'_> {
         let app = self.0;
         let theme = &app.theme;
         let mut spans = Vec::new();
-        let dead = app
-            .snapshot
-            .as_ref()
-            .and_then(|s| s.run.as_ref())
-            .and_then(|r| r.latest.as_ref().filter(|_| r.dead_policy));
-        if let Some(m) = dead {
+        if let Some(m) = dead_policy(app) {
             spans.push(Span::styled(
                 format!(
                     " DEAD POLICY: every muscle off (mean activation {:.3}) ",
@@ -813,7 +839,9 @@ impl Widget for MessageLine<'_> {
             };
             spans.push(Span::styled(format!(" {}", m.text), style));
         }
-        Line::from(spans).render(area, buf);
+        Paragraph::new(Line::from(spans))
+            .wrap(Wrap { trim: true })
+            .render(area, buf);
     }
 }
 

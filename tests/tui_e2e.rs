@@ -1,0 +1,185 @@
+//! End to end: the real binary in a pseudo-terminal. It trains (the trial
+//! counter advances), a knob is turned, `s` saves, `q` quits; then
+//! `musclelab eval` loads the checkpoint and the checkpoint records the knob
+//! change. Timeouts are generous (slow, shared CI machines); nothing here
+//! asserts on timing.
+
+use std::io::{Read, Write};
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+use std::thread;
+use std::time::{Duration, Instant};
+
+use portable_pty::{native_pty_system, CommandBuilder, PtySize};
+
+const ROWS: u16 = 30;
+const COLS: u16 = 100;
+const WAIT: Duration = Duration::from_secs(60);
+
+/// The screen as a terminal emulator sees the bytes the lab wrote.
+struct Screen {
+    parser: Arc<Mutex<vt100::Parser>>,
+}
+
+impl Screen {
+    fn contents(&self) -> String {
+        self.parser.lock().unwrap().screen().contents()
+    }
+
+    /// Waits until `pred` holds for the screen; panics with the screen after
+    /// [`WAIT`].
+    fn wait_for(&self, what: &str, pred: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let s = self.contents();
+            if pred(&s) {
+                return s;
+            }
+            if start.elapsed() > WAIT {
+                panic!("timed out waiting for {what}; the screen:\n{s}");
+            }
+            thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+/// The number after "trial " on the status line.
+fn trial_counter(screen: &str) -> Option<u64> {
+    screen.lines().find_map(|l| {
+        let i = l.find(" trial ")?;
+        let rest = &l[i + 7..];
+        let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+        // The status line's counter is followed by the trials/s figure.
+        (rest[digits.len()..].starts_with("  ") && rest.contains("trials/s"))
+            .then(|| digits.parse().ok())
+            .flatten()
+    })
+}
+
+fn musclelab() -> &'static str {
+    env!("CARGO_BIN_EXE_musclelab")
+}
+
+#[test]
+fn train_turn_a_knob_save_quit_and_evaluate_in_a_real_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let pty = native_pty_system()
+        .openpty(PtySize {
+            rows: ROWS,
+            cols: COLS,
+            pixel_width: 0,
+            pixel_height: 0,
+        })
+        .unwrap();
+    let mut cmd = CommandBuilder::new(musclelab());
+    cmd.args(["tui", "--preset", "fig5-no-delay"]);
+    cmd.cwd(dir.path());
+    cmd.env("TERM", "xterm-256color");
+    cmd.env_remove("NO_COLOR");
+    let mut child = pty.slave.spawn_command(cmd).unwrap();
+    drop(pty.slave);
+
+    let parser = Arc::new(Mutex::new(vt100::Parser::new(
+        ROWS.try_into().unwrap(),
+        COLS.try_into().unwrap(),
+        0,
+    )));
+    let mut reader = pty.master.try_clone_reader().unwrap();
+    let mut writer = pty.master.take_writer().unwrap();
+    let feed = Arc::clone(&parser);
+    // The reader answers the terminal's queries it cannot (none are made by
+    // the lab), and feeds everything to the emulator until the pty closes.
+    let reader_thread = thread::spawn(move || {
+        let mut buf = [0u8; 8192];
+        loop {
+            match reader.read(&mut buf) {
+                Ok(0) | Err(_) => break,
+                Ok(n) => feed.lock().unwrap().process(&buf[..n]),
+            }
+        }
+    });
+    let screen = Screen { parser };
+    let mut send = |bytes: &[u8]| {
+        writer.write_all(bytes).unwrap();
+        writer.flush().unwrap();
+    };
+
+    // Training starts at once and the counter advances.
+    let first = screen.wait_for("the trial counter", |s| trial_counter(s).is_some());
+    let n0 = trial_counter(&first).unwrap();
+    let later = screen.wait_for("the trial counter to advance", |s| {
+        trial_counter(s).is_some_and(|n| n > n0)
+    });
+    assert!(trial_counter(&later).unwrap() > n0);
+
+    // Select the exploration knob (Tab x5) and turn it up (Right).
+    for _ in 0..5 {
+        send(b"\t");
+    }
+    screen.wait_for("the exploration knob selected", |s| {
+        s.contains("> exploration")
+    });
+    send(b"\x1b[C");
+    screen.wait_for("the knob change applied", |s| {
+        s.contains("exploration_sd = 0.25") && s.contains("1 change recorded")
+    });
+
+    // Save to the default name, shown on the status line.
+    let name = "fig5-no-delay-seed1.ckpt";
+    assert!(screen.contents().contains(name), "{}", screen.contents());
+    send(b"s");
+    let saved = screen.wait_for("the save", |s| s.contains(&format!("saved {name}")));
+    assert!(saved.contains("at trial"), "{saved}");
+
+    // The help lists every key.
+    send(b"?");
+    screen.wait_for("the help", |s| s.contains("Help: every key"));
+    send(b"\x1b");
+    screen.wait_for("the help closed", |s| !s.contains("Help: every key"));
+
+    send(b"q");
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if start.elapsed() > WAIT {
+            let _ = child.kill();
+            panic!("the lab did not quit on q; screen:\n{}", screen.contents());
+        }
+        thread::sleep(Duration::from_millis(100));
+    };
+    assert!(status.success(), "exit status {status:?}");
+    drop(pty.master);
+    let _ = reader_thread.join();
+
+    // The checkpoint loads and records the knob change.
+    let ckpt = dir.path().join(name);
+    check_checkpoint(&ckpt);
+}
+
+fn check_checkpoint(ckpt: &Path) {
+    let out = std::process::Command::new(musclelab())
+        .args(["eval", "--checkpoint"])
+        .arg(ckpt)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "eval failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["preset"], "fig5-no-delay");
+    assert!(summary["trained_trials"].as_u64().unwrap() > 0);
+
+    let text = std::fs::read_to_string(ckpt).unwrap();
+    let file: musclelab::experiment::checkpoint::CheckpointFile = ron::from_str(&text).unwrap();
+    assert_eq!(file.knob_changes.len(), 1, "{:?}", file.knob_changes);
+    let change = &file.knob_changes[0];
+    assert_eq!(change.knob, "exploration_sd");
+    assert_eq!(change.value, "0.25");
+    assert!(change.trial > 0 && change.trial <= file.trials_done);
+    assert_eq!(file.preset.learner.exploration.initial_sd, 0.25);
+}

@@ -1,0 +1,244 @@
+//! Rendering of the terminal lab with ratatui's `TestBackend`: every panel
+//! at 80x24 and at larger sizes, the help overlay, the pickers, the
+//! too-small notice, ASCII mode and NO_COLOR. Snapshots live in
+//! `tests/snapshots/`.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use musclelab::experiment::Run;
+use musclelab::preset;
+use musclelab::tui::app::{App, Msg};
+use musclelab::tui::theme::Theme;
+use musclelab::tui::trainer::{Command, Trainer};
+use musclelab::tui::ui::{areas, MIN_HEIGHT, MIN_WIDTH};
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::layout::Rect;
+use ratatui::style::Color;
+use ratatui::Terminal;
+
+/// A lab showing a fig5 run after 40 trials, the last one replayed at 0.5 s.
+fn lab(color: bool, ascii: bool) -> App {
+    let run = Run::new(preset::load("fig5-no-delay").unwrap()).unwrap();
+    let mut trainer = Trainer::new(Some(run), Vec::new(), None, PathBuf::new());
+    for i in 0..40 {
+        if i == 39 {
+            trainer.handle(Command::WantReplay);
+        }
+        trainer.train_one();
+    }
+    let mut snapshot = trainer.snapshot();
+    snapshot.trials_per_sec = 1234.0;
+    let mut app = App::new(Theme { color, ascii }, PathBuf::from("."));
+    app.update(Msg::Snapshot(Box::new(snapshot)));
+    app.update(Msg::Tick(Duration::from_millis(500)));
+    app
+}
+
+fn render(app: &App, width: u16, height: u16) -> Buffer {
+    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
+    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
+    terminal.backend().buffer().clone()
+}
+
+/// The buffer's text, one line per row.
+fn text(buf: &Buffer) -> String {
+    let area = buf.area;
+    let mut out = String::new();
+    for y in 0..area.height {
+        for x in 0..area.width {
+            out.push_str(buf[(x, y)].symbol());
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The text inside `rect` of `buf`.
+fn text_in(buf: &Buffer, rect: Rect) -> String {
+    let mut out = String::new();
+    for y in rect.top()..rect.bottom() {
+        for x in rect.left()..rect.right() {
+            out.push_str(buf[(x, y)].symbol());
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn key(code: KeyCode) -> Msg {
+    Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
+}
+
+const SIZES: [(u16, u16); 3] = [(80, 24), (120, 40), (200, 60)];
+
+#[test]
+fn the_whole_lab_at_80x24_120x40_and_200x60() {
+    let app = lab(true, false);
+    for (w, h) in SIZES {
+        let buf = render(&app, w, h);
+        insta::assert_snapshot!(format!("lab_{w}x{h}"), text(&buf));
+    }
+}
+
+#[test]
+fn every_panel_shows_its_content_at_small_and_large_sizes() {
+    let app = lab(true, false);
+    for (w, h) in SIZES {
+        let buf = render(&app, w, h);
+        let a = areas(buf.area, 1);
+        let arm = text_in(&buf, a.arm);
+        assert!(arm.contains("Arm: trial 40"), "{arm}");
+        assert!(
+            arm.contains('@') && arm.contains('O'),
+            "hand and shoulder: {arm}"
+        );
+        let curves = text_in(&buf, a.curves);
+        for label in [
+            "reward/trial",
+            "muscle force N",
+            "success %",
+            "model error cm",
+        ] {
+            assert!(curves.contains(label), "{label} in {curves}");
+        }
+        assert!(curves.contains("Curves: 40 trials"), "{curves}");
+        let knobs = text_in(&buf, a.knobs);
+        for label in [
+            "delay",
+            "estimator",
+            "motor noise",
+            "noise level",
+            "criterion c",
+            "exploration",
+            "training",
+            "replay speed",
+        ] {
+            assert!(knobs.contains(label), "{label} in {knobs}");
+        }
+        assert!(knobs.contains("> delay"), "the first knob is selected");
+        let trial = text_in(&buf, a.trial);
+        for name in musclelab::sim::MUSCLE_NAMES {
+            assert!(trial.contains(name), "{name} in {trial}");
+        }
+        assert!(trial.contains("cm/s") && trial.contains(" N"), "{trial}");
+        let status = text_in(&buf, a.status);
+        assert!(status.contains("trial 40"), "{status}");
+        assert!(status.contains("1234 trials/s"), "{status}");
+        assert!(status.contains("fig5-no-delay-seed1.ckpt"), "{status}");
+        let footer = text_in(&buf, a.footer);
+        for hint in ["pause", "save", "open", "preset", "greedy", "help", "quit"] {
+            assert!(footer.contains(hint), "{hint} in {footer}");
+        }
+    }
+    // The preset and seed are on the status line where there is room.
+    let buf = render(&app, 200, 60);
+    let status = text_in(&buf, areas(buf.area, 1).status);
+    assert!(status.contains("fig5-no-delay seed 1"), "{status}");
+}
+
+#[test]
+fn the_help_overlay_lists_every_key() {
+    let mut app = lab(true, false);
+    app.update(key(KeyCode::Char('?')));
+    for (w, h) in [(80, 24), (200, 60)] {
+        let buf = render(&app, w, h);
+        let screen = text(&buf);
+        for b in musclelab::tui::keys::KEYS {
+            assert!(screen.contains(b.label), "{} in the help", b.label);
+            assert!(screen.contains(b.help), "{} in the help", b.help);
+        }
+        insta::assert_snapshot!(format!("help_{w}x{h}"), screen);
+    }
+    app.update(key(KeyCode::Esc));
+    assert!(!text(&render(&app, 80, 24)).contains("every key"));
+}
+
+#[test]
+fn the_preset_picker_lists_the_embedded_presets() {
+    let mut app = lab(true, false);
+    app.update(key(KeyCode::Char('p')));
+    let buf = render(&app, 80, 24);
+    let screen = text(&buf);
+    for (name, _) in preset::EMBEDDED {
+        assert!(screen.contains(name), "{name}");
+    }
+    insta::assert_snapshot!("preset_picker_80x24", screen);
+}
+
+#[test]
+fn below_80x24_a_too_small_notice_instead_of_panels() {
+    let app = lab(true, false);
+    for (w, h) in [
+        (MIN_WIDTH - 1, MIN_HEIGHT),
+        (MIN_WIDTH, MIN_HEIGHT - 1),
+        (40, 10),
+    ] {
+        let screen = text(&render(&app, w, h));
+        assert!(screen.contains("terminal too small"), "{w}x{h}: {screen}");
+        assert!(screen.contains(&format!("{w}x{h} here")), "{screen}");
+        assert!(!screen.contains("Knobs"), "no panels at {w}x{h}");
+    }
+    insta::assert_snapshot!("too_small_60x20", text(&render(&app, 60, 20)));
+    // Tiny screens do not panic.
+    for (w, h) in [(1, 1), (5, 2), (0, 0)] {
+        render(&app, w, h);
+    }
+}
+
+#[test]
+fn ascii_mode_draws_only_ascii() {
+    let app = lab(true, true);
+    for (w, h) in [(80, 24), (200, 60)] {
+        let screen = text(&render(&app, w, h));
+        let odd: Vec<char> = screen.chars().filter(|c| !c.is_ascii()).collect();
+        assert!(odd.is_empty(), "non-ASCII {odd:?} in\n{screen}");
+        assert!(screen.contains('#'), "the arm");
+        insta::assert_snapshot!(format!("ascii_{w}x{h}"), screen);
+    }
+    // The `a` key switches a braille lab to ASCII.
+    let mut app = lab(true, false);
+    assert!(text(&render(&app, 80, 24)).chars().any(|c| !c.is_ascii()));
+    app.update(key(KeyCode::Char('a')));
+    assert!(text(&render(&app, 80, 24)).chars().all(|c| c.is_ascii()));
+}
+
+#[test]
+fn no_color_means_no_colour_anywhere() {
+    let app = lab(false, false);
+    let mut app_help = lab(false, false);
+    app_help.update(key(KeyCode::Char('?')));
+    for a in [&app, &app_help] {
+        let buf = render(a, 120, 40);
+        for cell in buf.content() {
+            assert_eq!(cell.fg, Color::Reset, "fg of {:?}", cell.symbol());
+            assert_eq!(cell.bg, Color::Reset, "bg of {:?}", cell.symbol());
+        }
+    }
+    // And colour is used otherwise.
+    let buf = render(&lab(true, false), 120, 40);
+    assert!(buf.content().iter().any(|c| c.fg != Color::Reset));
+}
+
+#[test]
+fn a_lab_without_a_run_says_why() {
+    let mut trainer = Trainer::new(None, Vec::new(), None, PathBuf::new());
+    trainer.say(
+        musclelab::tui::trainer::Level::Error,
+        "cannot start a run: preset `x`: not implemented yet",
+    );
+    let mut app = App::new(
+        Theme {
+            color: true,
+            ascii: false,
+        },
+        PathBuf::from("."),
+    );
+    app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    let screen = text(&render(&app, 80, 24));
+    assert!(screen.contains("no run"), "{screen}");
+    assert!(screen.contains("not implemented yet"), "{screen}");
+    assert!(screen.contains("press p"), "{screen}");
+}
