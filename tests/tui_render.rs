@@ -200,9 +200,9 @@ fn ascii_mode_draws_only_ascii() {
     }
     // The `a` key switches a braille lab to ASCII.
     let mut app = lab(true, false);
-    assert!(text(&render(&app, 80, 24)).chars().any(|c| !c.is_ascii()));
+    assert!(!text(&render(&app, 80, 24)).is_ascii());
     app.update(key(KeyCode::Char('a')));
-    assert!(text(&render(&app, 80, 24)).chars().all(|c| c.is_ascii()));
+    assert!(text(&render(&app, 80, 24)).is_ascii());
 }
 
 #[test]

@@ -336,6 +336,8 @@ pub struct Trainer {
     messages: VecDeque<Message>,
     message_seq: u64,
     save_path: Option<PathBuf>,
+    /// The checkpoint this lab last wrote for the current run.
+    own_file: Option<FileStamp>,
     last_checkpoint: Option<(String, u64)>,
     dir: PathBuf,
     rate: VecDeque<(Instant, u64)>,
@@ -388,13 +390,23 @@ fn numbered(path: &Path, k: u32) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// What identifies a file the lab wrote: its path, size and modification time.
+pub type FileStamp = (PathBuf, u64, Option<std::time::SystemTime>);
+
+fn stamp(path: &Path) -> Option<FileStamp> {
+    let m = std::fs::metadata(path).ok()?;
+    Some((path.to_path_buf(), m.len(), m.modified().ok()))
+}
+
 /// Where to save `run` when asked for `wanted`: `wanted` itself if it is
 /// free or holds an earlier state of this run, else the first free (or
-/// ours) of `wanted-2`, `wanted-3`, ...
-pub fn resolve_save_path(wanted: &Path, run: &Run) -> PathBuf {
+/// ours) of `wanted-2`, `wanted-3`, ... `own` is the file this lab last
+/// wrote for the run, if unchanged since (no need to read it back).
+pub fn resolve_save_path(wanted: &Path, run: &Run, own: Option<&FileStamp>) -> PathBuf {
     let mut candidate = wanted.to_path_buf();
     for k in 2..10_000 {
-        if !candidate.exists() || is_same_run(&candidate, run) {
+        let ours = own.is_some_and(|o| stamp(&candidate).as_ref() == Some(o));
+        if ours || !candidate.exists() || is_same_run(&candidate, run) {
             return candidate;
         }
         candidate = numbered(wanted, k);
@@ -451,6 +463,7 @@ impl Trainer {
             messages: VecDeque::new(),
             message_seq: 0,
             save_path: None,
+            own_file: None,
             last_checkpoint: None,
             dir,
             rate: VecDeque::new(),
@@ -474,6 +487,7 @@ impl Trainer {
         self.curves = CurveBuilder::from_history(&run.history);
         self.save_path = Some(save_path.unwrap_or_else(|| default_save_path(&self.dir, &run)));
         self.knob_changes = knob_changes;
+        self.own_file = None;
         self.replay = None;
         self.want_trace = true;
         self.greedy_count = 0;
@@ -645,7 +659,7 @@ impl Trainer {
             .save_path
             .clone()
             .unwrap_or_else(|| default_save_path(&self.dir, run));
-        let path = resolve_save_path(&wanted, run);
+        let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
         let trial = run.trials_done;
         match checkpoint::save(&path, run, &self.knob_changes) {
             Ok(()) => {
@@ -659,6 +673,7 @@ impl Trainer {
                     )
                 };
                 self.last_checkpoint = Some((label, trial));
+                self.own_file = stamp(&path);
                 self.save_path = Some(path);
                 self.say(Level::Info, text);
             }

@@ -543,6 +543,7 @@ impl Widget for CurvesPanel<'_> {
                 range(&scaled)
             };
             let scale = match r {
+                Some(_) if label.starts_with("success") => "[0 .. 100]".to_string(),
                 Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
                 None if label.starts_with("model") => "no internal model".into(),
                 None => String::new(),
