@@ -545,11 +545,11 @@ impl Trainer {
             self.pending.clear();
             match preset::load(&name).and_then(Run::new) {
                 Ok(run) => {
-                    let trials = run.trials_done;
+                    let seed = run.config.seed;
                     self.install(run, Vec::new(), None);
                     self.say(
                         Level::Info,
-                        format!("new run of preset `{name}` from trial {trials}"),
+                        format!("fresh run of preset `{name}`, seed {seed}"),
                     );
                 }
                 Err(e) => self.say(Level::Error, format!("cannot start a run: {e}")),

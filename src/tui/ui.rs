@@ -597,8 +597,9 @@ impl Widget for KnobsPanel<'_> {
         let b = block(theme, title).title_bottom(Line::styled(bottom, theme.dim()));
         let inner = b.inner(area);
         b.render(area, buf);
-        let Some(knobs) = app.knobs else {
-            Line::styled("no run", theme.dim()).render(inner, buf);
+        let has_run = app.snapshot.as_ref().is_some_and(|s| s.run.is_some());
+        let Some(knobs) = app.knobs.filter(|_| has_run) else {
+            Line::styled("no run: press p to pick a preset", theme.dim()).render(inner, buf);
             return;
         };
         let lines: Vec<Line> = KNOB_IDS
@@ -712,7 +713,7 @@ impl Widget for TrialPanel<'_> {
                 );
         }
         let name_w = 21usize;
-        let bar_w = usize::from(bars.width).saturating_sub(name_w + 7);
+        let bar_w = usize::from(bars.width).saturating_sub(name_w + 7).min(60);
         let (full, empty) = if theme.ascii {
             ("#", ".")
         } else {
@@ -841,7 +842,7 @@ impl Widget for MessageLine<'_> {
             spans.push(Span::styled(format!(" {}", m.text), style));
         }
         Paragraph::new(Line::from(spans))
-            .wrap(Wrap { trim: true })
+            .wrap(Wrap { trim: false })
             .render(area, buf);
     }
 }
