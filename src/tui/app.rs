@@ -16,8 +16,11 @@ use crate::preset::EMBEDDED;
 /// What happened.
 #[derive(Clone, Debug)]
 pub enum Msg {
+    /// A key press.
     Key(KeyEvent),
+    /// The terminal was resized.
     Resize,
+    /// A snapshot from the trainer.
     Snapshot(Box<Snapshot>),
     /// Wall time passed since the last tick (drives the replay).
     Tick(Duration),
@@ -26,23 +29,31 @@ pub enum Msg {
 /// A list to pick from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Picker {
+    /// What is picked.
     pub kind: PickerKind,
+    /// The items shown.
     pub items: Vec<String>,
+    /// Index of the highlighted item.
     pub selected: usize,
 }
 
 /// What a [`Picker`] picks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PickerKind {
+    /// An embedded preset (a fresh run).
     Preset,
+    /// A checkpoint file.
     Checkpoint,
 }
 
 /// What is drawn over the panels.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Overlay {
+    /// Nothing: the panels only.
     None,
+    /// The help: every key.
     Help,
+    /// A list to pick from.
     Picker(Picker),
 }
 
@@ -51,21 +62,27 @@ pub const REPLAY_HOLD: f64 = 0.6;
 
 /// The lab's state.
 pub struct App {
+    /// Colours and glyphs.
     pub theme: Theme,
+    /// The newest snapshot from the trainer.
     pub snapshot: Option<Snapshot>,
     /// The knob values shown (ahead of the trainer while commands are in flight).
     pub knobs: Option<Knobs>,
     /// Index into [`KNOB_IDS`].
     pub selected: usize,
+    /// Replay speed, times real time.
     pub replay_speed: f64,
+    /// What is drawn over the panels.
     pub overlay: Overlay,
     /// The newest message and whether the lab made it itself.
     pub status: Option<Message>,
     /// Commands for the trainer, drained by the event loop.
     pub outbox: Vec<Command>,
+    /// Set by `q` / `Ctrl-C`: the loop ends.
     pub quit: bool,
     /// The replay being shown and how far into it, s.
     pub replay: Option<Arc<Replay>>,
+    /// Replay time, s.
     pub replay_t: f64,
     /// Where `o` looks for checkpoints.
     pub dir: PathBuf,

@@ -6,35 +6,55 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 /// What a key asks the lab to do.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Action {
+    /// Pause or resume training.
     Pause,
+    /// Select the knob (or list item) above.
     KnobUp,
+    /// Select the knob (or list item) below.
     KnobDown,
+    /// Turn the selected knob down.
     Decrease,
+    /// Turn the selected knob up.
     Increase,
+    /// Save a checkpoint.
     Save,
+    /// Open a checkpoint.
     Open,
+    /// Pick a preset.
     Preset,
+    /// Run a greedy trial.
     Greedy,
+    /// Switch braille / ASCII.
     Ascii,
+    /// Replay faster.
     ReplayFaster,
+    /// Replay slower.
     ReplaySlower,
+    /// Show / hide the help.
     Help,
+    /// Pick the highlighted item of a list.
     Confirm,
+    /// Close the help or a list.
     Cancel,
+    /// Quit.
     Quit,
 }
 
 /// A key as the table spells it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Key {
+    /// A key without Ctrl.
     Code(KeyCode),
+    /// Ctrl and a letter.
     Ctrl(char),
 }
 
 /// One row of the table.
 #[derive(Clone, Copy, Debug)]
 pub struct Binding {
+    /// What the keys do.
     pub action: Action,
+    /// The keys that do it.
     pub keys: &'static [Key],
     /// The keys as the help shows them.
     pub label: &'static str,

@@ -31,8 +31,11 @@ impl Speed {
 /// The kind of motor noise, without its level.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum NoiseKind {
+    /// No motor noise.
     Off,
+    /// `sd = κ·u`.
     SignalDependent,
+    /// `sd = σ0`.
     Constant,
 }
 
@@ -52,7 +55,9 @@ impl NoiseKind {
 pub struct Knobs {
     /// Sensory delay, ms.
     pub delay_ms: u32,
+    /// Estimator mode.
     pub estimator: Estimator,
+    /// Motor-noise kind.
     pub noise_kind: NoiseKind,
     /// Motor-noise level (`κ` or `σ0`); kept while the noise is off.
     pub noise_level: f64,
@@ -62,6 +67,7 @@ pub struct Knobs {
     pub criterion_ramp: Option<(f64, f64)>,
     /// Initial exploration sd (the exploration level).
     pub exploration: f64,
+    /// Training speed (the lab's, not recorded).
     pub speed: Speed,
 }
 
@@ -175,12 +181,19 @@ impl Knobs {
 /// One knob change, sent from the lab to the trainer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Setting {
+    /// Sensory delay, ms.
     Delay(u32),
+    /// Estimator mode.
     Estimator(Estimator),
+    /// Motor-noise kind.
     NoiseKind(NoiseKind),
+    /// Motor-noise level.
     NoiseLevel(f64),
+    /// Constant criterion weight `c`.
     Criterion(f64),
+    /// Initial exploration sd.
     Exploration(f64),
+    /// Training speed.
     Speed(Speed),
 }
 
@@ -194,12 +207,19 @@ impl Setting {
 /// The knobs in the order the panel lists them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KnobId {
+    /// Sensory delay.
     Delay,
+    /// Estimator mode.
     Estimator,
+    /// Motor-noise kind.
     NoiseKind,
+    /// Motor-noise level.
     NoiseLevel,
+    /// Criterion weight `c`.
     Criterion,
+    /// Exploration level.
     Exploration,
+    /// Training speed.
     Speed,
     /// Replay speed of the arm view (the lab's own, not the run's).
     Replay,

@@ -7,6 +7,8 @@
 //! channel, the trainer with `try_send` (a snapshot is dropped when the
 //! channel is full), so neither the lab nor training ever waits on the other.
 
+#![warn(missing_docs)]
+
 pub mod app;
 pub mod keys;
 pub mod knobs;
@@ -51,7 +53,9 @@ pub enum Start {
 /// The lab's options (the `tui` command's flags).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Options {
+    /// What to train.
     pub start: Start,
+    /// Start in plain ASCII.
     pub ascii: bool,
 }
 

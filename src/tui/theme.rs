@@ -81,14 +81,17 @@ impl Theme {
         self.fg(Color::Yellow).add_modifier(Modifier::BOLD)
     }
 
+    /// Information messages.
     pub fn info(&self) -> Style {
         self.fg(Color::Green)
     }
 
+    /// Warnings.
     pub fn warn(&self) -> Style {
         self.fg(Color::Yellow).add_modifier(Modifier::BOLD)
     }
 
+    /// Errors.
     pub fn error(&self) -> Style {
         self.fg(Color::Red).add_modifier(Modifier::BOLD)
     }
@@ -103,14 +106,17 @@ impl Theme {
         self.color_or(Color::DarkGray)
     }
 
+    /// The goal circle and the start mark.
     pub fn goal(&self) -> Color {
         self.color_or(Color::Green)
     }
 
+    /// The hand trail.
     pub fn trail(&self) -> Color {
         self.color_or(Color::Yellow)
     }
 
+    /// The working area.
     pub fn area(&self) -> Color {
         self.color_or(Color::DarkGray)
     }

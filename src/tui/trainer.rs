@@ -33,7 +33,12 @@ pub const DEAD_ACTIVATION: f64 = 0.02;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
     /// Change a knob; `seq` numbers the lab's knob commands.
-    Set { setting: Setting, seq: u64 },
+    Set {
+        /// The knob and its new value.
+        setting: Setting,
+        /// Numbers the lab's knob commands (acknowledged in snapshots).
+        seq: u64,
+    },
     /// Trace the next training trial for the replay.
     WantReplay,
     /// Run a greedy trial (no exploration, no learning) and replay it.
@@ -51,27 +56,37 @@ pub enum Command {
 /// How serious a message is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Level {
+    /// Something was done.
     Info,
+    /// Something needs attention.
     Warn,
+    /// Something could not be done.
     Error,
 }
 
 /// A status-line message, numbered so the lab shows each once.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Message {
+    /// Increases with every message.
     pub seq: u64,
+    /// How serious it is.
     pub level: Level,
+    /// What it says.
     pub text: String,
 }
 
 /// What the arm view draws around the arm, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scene {
+    /// Hand start, m.
     pub start: [f64; 2],
+    /// Goal centre, m.
     pub goal: [f64; 2],
+    /// Goal radius, m.
     pub goal_radius: f64,
     /// Working area `S`: `[x_min, x_max]`, `[y_min, y_max]`.
     pub area_x: (f64, f64),
+    /// Working-area `y` range, m.
     pub area_y: (f64, f64),
     /// Upper arm plus forearm.
     pub reach: f64,
@@ -80,12 +95,17 @@ pub struct Scene {
 /// One control step of a replayed trial, ready to draw.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame {
+    /// Time at the start of the step, s.
     pub t: f64,
+    /// Elbow position, m.
     pub elbow: [f64; 2],
+    /// Hand position, m.
     pub hand: [f64; 2],
     /// The learner's estimate (the internal model's arm, with one).
     pub ghost_elbow: [f64; 2],
+    /// The estimated hand position, m.
     pub ghost_hand: [f64; 2],
+    /// Muscle tensions, N.
     pub tension: [f64; 6],
     /// Tangential hand speed, cm/s.
     pub speed: f64,
@@ -96,10 +116,15 @@ pub struct Frame {
 pub struct Replay {
     /// Increases with every replay the trainer makes.
     pub id: u64,
+    /// Zero-based index of the trial in its run.
     pub trial: u64,
+    /// A greedy trial (no exploration, no learning).
     pub greedy: bool,
+    /// Control step, s.
     pub dt: f64,
+    /// One frame per control step.
     pub frames: Vec<Frame>,
+    /// The trial's metrics.
     pub metrics: TrialMetrics,
 }
 
@@ -152,6 +177,7 @@ impl Replay {
 pub struct Curves {
     /// Trials per point.
     pub bucket: u64,
+    /// Cumulative reward per trial.
     pub reward: Vec<f64>,
     /// Total muscle force, N.
     pub force: Vec<f64>,
@@ -275,15 +301,23 @@ impl CurveBuilder {
 /// The run part of a snapshot.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunView {
+    /// Preset name.
     pub preset: String,
+    /// Master seed.
     pub seed: u64,
+    /// Trials completed.
     pub trials_done: u64,
+    /// Training control steps completed.
     pub steps_done: u64,
+    /// Metrics of the newest trial.
     pub latest: Option<TrialMetrics>,
+    /// Learning curves over the run.
     pub curves: Curves,
     /// Over the last [`SUCCESS_WINDOW`] trials.
     pub success_rate: f64,
+    /// The newest trial's mean activation is below [`DEAD_ACTIVATION`].
     pub dead_policy: bool,
+    /// What the arm view draws around the arm.
     pub scene: Scene,
 }
 
@@ -296,6 +330,7 @@ pub struct Snapshot {
     pub knobs: Knobs,
     /// The newest knob command (`Command::Set::seq`) handled.
     pub acked: u64,
+    /// The newest messages (the lab shows those it has not seen).
     pub messages: Vec<Message>,
     /// Where `s` will save.
     pub save_path: Option<String>,
@@ -303,6 +338,7 @@ pub struct Snapshot {
     pub last_checkpoint: Option<(String, u64)>,
     /// Training trials per second, recently.
     pub trials_per_sec: f64,
+    /// The newest traced trial.
     pub replay: Option<Arc<Replay>>,
     /// Knob changes recorded for the checkpoint.
     pub knob_changes: usize,
@@ -311,8 +347,11 @@ pub struct Snapshot {
 /// Totals of a lab session, printed when it ends.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Summary {
+    /// Training trials run.
     pub trials: u64,
+    /// Training control steps run.
     pub steps: u64,
+    /// Wall time of the session, s.
     pub wall_s: f64,
 }
 

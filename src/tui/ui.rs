@@ -18,6 +18,7 @@ use crate::sim::MUSCLE_NAMES;
 
 /// The smallest screen the lab draws on.
 pub const MIN_WIDTH: u16 = 80;
+/// See [`MIN_WIDTH`].
 pub const MIN_HEIGHT: u16 = 24;
 
 /// ASCII borders for `--ascii`.
@@ -35,12 +36,19 @@ const ASCII_BORDER: symbols::border::Set<'static> = symbols::border::Set {
 /// Where the panels go on a screen of a given size.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Areas {
+    /// The arm view.
     pub arm: Rect,
+    /// The learning curves.
     pub curves: Rect,
+    /// The knobs.
     pub knobs: Rect,
+    /// The shown trial.
     pub trial: Rect,
+    /// The status line.
     pub status: Rect,
+    /// The message line.
     pub message: Rect,
+    /// The key hints.
     pub footer: Rect,
 }
 
