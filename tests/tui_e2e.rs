@@ -60,49 +60,96 @@ fn musclelab() -> &'static str {
     env!("CARGO_BIN_EXE_musclelab")
 }
 
+/// The lab running in a pseudo-terminal.
+struct Lab {
+    screen: Screen,
+    child: Box<dyn portable_pty::Child + Send + Sync>,
+    writer: Box<dyn Write + Send>,
+    master: Box<dyn portable_pty::MasterPty + Send>,
+    reader_thread: thread::JoinHandle<()>,
+}
+
+impl Lab {
+    fn spawn(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Self {
+        let pty = native_pty_system()
+            .openpty(PtySize {
+                rows: ROWS,
+                cols: COLS,
+                pixel_width: 0,
+                pixel_height: 0,
+            })
+            .unwrap();
+        let mut cmd = CommandBuilder::new(musclelab());
+        cmd.args(args);
+        cmd.cwd(dir);
+        cmd.env("TERM", "xterm-256color");
+        cmd.env_remove("NO_COLOR");
+        for (k, v) in env {
+            cmd.env(k, v);
+        }
+        let child = pty.slave.spawn_command(cmd).unwrap();
+        drop(pty.slave);
+        let parser = Arc::new(Mutex::new(vt100::Parser::new(
+            ROWS.try_into().unwrap(),
+            COLS.try_into().unwrap(),
+            0,
+        )));
+        let mut reader = pty.master.try_clone_reader().unwrap();
+        let writer = pty.master.take_writer().unwrap();
+        let feed = Arc::clone(&parser);
+        // Feed everything the lab writes to the emulator until the pty closes.
+        let reader_thread = thread::spawn(move || {
+            let mut buf = [0u8; 8192];
+            loop {
+                match reader.read(&mut buf) {
+                    Ok(0) | Err(_) => break,
+                    Ok(n) => feed.lock().unwrap().process(&buf[..n]),
+                }
+            }
+        });
+        Self {
+            screen: Screen { parser },
+            child,
+            writer,
+            master: pty.master,
+            reader_thread,
+        }
+    }
+
+    fn send(&mut self, bytes: &[u8]) {
+        self.writer.write_all(bytes).unwrap();
+        self.writer.flush().unwrap();
+    }
+
+    /// Sends `q` and waits for a clean exit.
+    fn quit(mut self) {
+        self.send(b"q");
+        let start = Instant::now();
+        let status = loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                break status;
+            }
+            if start.elapsed() > WAIT {
+                let _ = self.child.kill();
+                panic!(
+                    "the lab did not quit on q; screen:\n{}",
+                    self.screen.contents()
+                );
+            }
+            thread::sleep(Duration::from_millis(100));
+        };
+        assert!(status.success(), "exit status {status:?}");
+        drop(self.writer);
+        drop(self.master);
+        let _ = self.reader_thread.join();
+    }
+}
+
 #[test]
 fn train_turn_a_knob_save_quit_and_evaluate_in_a_real_terminal() {
     let dir = tempfile::tempdir().unwrap();
-    let pty = native_pty_system()
-        .openpty(PtySize {
-            rows: ROWS,
-            cols: COLS,
-            pixel_width: 0,
-            pixel_height: 0,
-        })
-        .unwrap();
-    let mut cmd = CommandBuilder::new(musclelab());
-    cmd.args(["tui", "--preset", "fig5-no-delay"]);
-    cmd.cwd(dir.path());
-    cmd.env("TERM", "xterm-256color");
-    cmd.env_remove("NO_COLOR");
-    let mut child = pty.slave.spawn_command(cmd).unwrap();
-    drop(pty.slave);
-
-    let parser = Arc::new(Mutex::new(vt100::Parser::new(
-        ROWS.try_into().unwrap(),
-        COLS.try_into().unwrap(),
-        0,
-    )));
-    let mut reader = pty.master.try_clone_reader().unwrap();
-    let mut writer = pty.master.take_writer().unwrap();
-    let feed = Arc::clone(&parser);
-    // The reader answers the terminal's queries it cannot (none are made by
-    // the lab), and feeds everything to the emulator until the pty closes.
-    let reader_thread = thread::spawn(move || {
-        let mut buf = [0u8; 8192];
-        loop {
-            match reader.read(&mut buf) {
-                Ok(0) | Err(_) => break,
-                Ok(n) => feed.lock().unwrap().process(&buf[..n]),
-            }
-        }
-    });
-    let screen = Screen { parser };
-    let mut send = |bytes: &[u8]| {
-        writer.write_all(bytes).unwrap();
-        writer.flush().unwrap();
-    };
+    let mut lab = Lab::spawn(dir.path(), &["tui", "--preset", "fig5-no-delay"], &[]);
+    let screen = &lab.screen;
 
     // Training starts at once and the counter advances.
     let first = screen.wait_for("the trial counter", |s| trial_counter(s).is_some());
@@ -114,44 +161,38 @@ fn train_turn_a_knob_save_quit_and_evaluate_in_a_real_terminal() {
 
     // Select the exploration knob (Tab x5) and turn it up (Right).
     for _ in 0..5 {
-        send(b"\t");
+        lab.send(b"\t");
     }
-    screen.wait_for("the exploration knob selected", |s| {
+    lab.screen.wait_for("the exploration knob selected", |s| {
         s.contains("> exploration")
     });
-    send(b"\x1b[C");
-    screen.wait_for("the knob change applied", |s| {
+    lab.send(b"\x1b[C");
+    lab.screen.wait_for("the knob change applied", |s| {
         s.contains("exploration_sd = 0.25") && s.contains("1 change recorded")
     });
 
     // Save to the default name, shown on the status line.
     let name = "fig5-no-delay-seed1.ckpt";
-    assert!(screen.contents().contains(name), "{}", screen.contents());
-    send(b"s");
-    let saved = screen.wait_for("the save", |s| s.contains(&format!("saved {name}")));
+    assert!(
+        lab.screen.contents().contains(name),
+        "{}",
+        lab.screen.contents()
+    );
+    lab.send(b"s");
+    let saved = lab
+        .screen
+        .wait_for("the save", |s| s.contains(&format!("saved {name}")));
     assert!(saved.contains("at trial"), "{saved}");
 
     // The help lists every key.
-    send(b"?");
-    screen.wait_for("the help", |s| s.contains("Help: every key"));
-    send(b"\x1b");
-    screen.wait_for("the help closed", |s| !s.contains("Help: every key"));
+    lab.send(b"?");
+    lab.screen
+        .wait_for("the help", |s| s.contains("Help: every key"));
+    lab.send(b"\x1b");
+    lab.screen
+        .wait_for("the help closed", |s| !s.contains("Help: every key"));
 
-    send(b"q");
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
-        }
-        if start.elapsed() > WAIT {
-            let _ = child.kill();
-            panic!("the lab did not quit on q; screen:\n{}", screen.contents());
-        }
-        thread::sleep(Duration::from_millis(100));
-    };
-    assert!(status.success(), "exit status {status:?}");
-    drop(pty.master);
-    let _ = reader_thread.join();
+    lab.quit();
 
     // The checkpoint loads and records the knob change.
     let ckpt = dir.path().join(name);
@@ -182,4 +223,30 @@ fn check_checkpoint(ckpt: &Path) {
     assert_eq!(change.value, "0.25");
     assert!(change.trial > 0 && change.trial <= file.trials_done);
     assert_eq!(file.preset.learner.exploration.initial_sd, 0.25);
+}
+
+#[test]
+fn musclelab_alone_opens_the_lab_on_the_default_preset_and_honours_no_color() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab = Lab::spawn(dir.path(), &[], &[("NO_COLOR", "1")]);
+    let name = musclelab::preset::DEFAULT_PRESET;
+    // Either it trains, or (in a build that cannot run the preset) it says
+    // why; both name the preset on screen.
+    let s = lab.screen.wait_for("the default preset", |s| {
+        s.contains(name) && s.contains("quit")
+    });
+    assert!(!s.contains("panicked"), "{s}");
+    {
+        let parser = lab.screen.parser.lock().unwrap();
+        let screen = parser.screen();
+        for row in 0..ROWS {
+            for col in 0..COLS {
+                if let Some(cell) = screen.cell(row, col) {
+                    assert_eq!(cell.fgcolor(), vt100::Color::Default, "fg at {row},{col}");
+                    assert_eq!(cell.bgcolor(), vt100::Color::Default, "bg at {row},{col}");
+                }
+            }
+        }
+    }
+    lab.quit();
 }
