@@ -423,7 +423,11 @@ impl App {
                 self.say(Level::Info, format!("starting a fresh run of `{item}`..."));
             }
             PickerKind::Checkpoint => {
-                let path = self.dir.join(&item);
+                let path = if self.dir == std::path::Path::new(".") {
+                    PathBuf::from(&item)
+                } else {
+                    self.dir.join(&item)
+                };
                 self.outbox.push(Command::Open(path));
                 self.say(Level::Info, format!("opening {item}..."));
             }

@@ -79,28 +79,28 @@ pub const KEYS: &[Binding] = &[
     Binding {
         action: Action::KnobUp,
         keys: &[Code(Up), Code(BackTab), Code(Char('k'))],
-        label: "↑ / shift-Tab",
+        label: "↑ / shift-Tab / k",
         hint: "",
         help: "select the knob above (or the item above in a list)",
     },
     Binding {
         action: Action::KnobDown,
         keys: &[Code(Down), Code(Tab), Code(Char('j'))],
-        label: "↓ / Tab",
+        label: "↓ / Tab / j",
         hint: "knob",
         help: "select the knob below (or the item below in a list)",
     },
     Binding {
         action: Action::Decrease,
         keys: &[Code(Left), Code(Char('h'))],
-        label: "←",
+        label: "← / h",
         hint: "",
         help: "turn the selected knob down (applies at the next trial)",
     },
     Binding {
         action: Action::Increase,
         keys: &[Code(Right), Code(Char('l'))],
-        label: "→",
+        label: "→ / l",
         hint: "set",
         help: "turn the selected knob up (applies at the next trial)",
     },
@@ -130,7 +130,7 @@ pub const KEYS: &[Binding] = &[
         keys: &[Code(Char('g'))],
         label: "g",
         hint: "greedy",
-        help: "run and replay a greedy trial (no exploration, no learning)",
+        help: "replay a greedy trial (no exploration, no learning)",
     },
     Binding {
         action: Action::Ascii,
@@ -142,7 +142,7 @@ pub const KEYS: &[Binding] = &[
     Binding {
         action: Action::ReplayFaster,
         keys: &[Code(Char('+')), Code(Char('='))],
-        label: "+",
+        label: "+ / =",
         hint: "",
         help: "replay faster",
     },
@@ -227,7 +227,7 @@ pub fn footer() -> Vec<(&'static str, &'static str)> {
         Action::KnobDown => "↑↓",
         Action::Increase => "←→",
         Action::Quit => "q",
-        _ => b.label,
+        _ => b.label.split(' ').next().unwrap_or(b.label),
     };
     KEYS.iter()
         .filter(|b| !b.hint.is_empty())

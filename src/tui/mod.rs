@@ -90,6 +90,7 @@ pub fn start_trainer(start: &Start) -> Result<Trainer> {
                 Some(path.clone()),
                 dir,
             );
+            t.opened_from(path, trial);
             t.say(
                 Level::Info,
                 format!("resumed {} at trial {trial}", path.display()),

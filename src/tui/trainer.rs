@@ -535,6 +535,12 @@ impl Trainer {
         self.changed = true;
     }
 
+    /// Records that the run came from the checkpoint `path` at `trial`.
+    pub fn opened_from(&mut self, path: &Path, trial: u64) {
+        self.last_checkpoint = Some((path.display().to_string(), trial));
+        self.changed = true;
+    }
+
     /// Adds a status-line message.
     pub fn say(&mut self, level: Level, text: impl Into<String>) {
         self.message_seq += 1;

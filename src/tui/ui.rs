@@ -154,11 +154,17 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 }
 
 fn help(theme: &Theme, area: Rect, buf: &mut Buffer) {
+    let width = KEYS
+        .iter()
+        .map(|b| label(b, theme.ascii).chars().count())
+        .max()
+        .unwrap_or(0)
+        + 1;
     let mut lines: Vec<Line> = KEYS
         .iter()
         .map(|b| {
             Line::from(vec![
-                Span::styled(format!(" {:<14}", label(b, theme.ascii)), theme.key()),
+                Span::styled(format!(" {:<width$}", label(b, theme.ascii)), theme.key()),
                 Span::raw(b.help),
             ])
         })
