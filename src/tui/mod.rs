@@ -134,8 +134,10 @@ pub fn run(options: &Options) -> Result<Summary> {
 
     let (events_tx, events_rx) = mpsc::sync_channel::<Event>(EVENT_CAPACITY);
     let (commands_tx, commands_rx) = mpsc::channel::<Command>();
-    let mut terminal = ratatui::try_init()
-        .map_err(|e| Error::failure(format!("cannot open the terminal: {e}")))?;
+    let mut terminal = ratatui::try_init().map_err(|e| {
+        ratatui::restore();
+        Error::failure(format!("cannot open the terminal: {e}"))
+    })?;
     let trainer_events = events_tx.clone();
     let trainer_thread = thread::Builder::new()
         .name("musclelab-trainer".into())

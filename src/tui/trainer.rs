@@ -784,6 +784,10 @@ impl Trainer {
             self.rate.clear();
             0.0
         };
+        if let (Some(run), Some(_)) = (&self.run, self.knobs.criterion_ramp) {
+            // A preset's ramp of `c` moves on with the trials.
+            self.knobs.criterion = run.config.reward.criterion_weight.at(run.trials_done);
+        }
         let run = self.run.as_ref().map(|run| RunView {
             preset: run.config.name.clone(),
             seed: run.config.seed,
