@@ -187,17 +187,18 @@ fn an_estimator_the_library_rejects_leaves_the_run_unchanged() {
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
     );
     exchange(&mut a, &mut trainer);
-    let expected =
-        musclelab::experiment::check_runnable(&preset::load("fig7-delay200-model").unwrap());
     let (level, text) = last_message(&mut trainer);
-    match expected {
-        Err(e) => {
-            // This build has no forward model: the library's message shows.
-            assert_eq!(level, Level::Error);
-            assert!(
-                text.contains(&e.to_string()[e.to_string().find("the ").unwrap_or(0)..]),
-                "{text}"
-            );
+    let runnable =
+        musclelab::experiment::check_runnable(&preset::load("fig7-delay200-model").unwrap());
+    if let Err(e) = &runnable {
+        // This build has no forward model: the library's message shows.
+        assert_eq!(level, Level::Error, "{text}");
+        let e = e.to_string();
+        assert!(text.contains(&e[e.find("the ").unwrap_or(0)..]), "{text}");
+    }
+    match level {
+        Level::Error => {
+            assert!(text.starts_with("knob not changed"), "{text}");
             assert_eq!(trainer.run().unwrap().config, before);
             assert!(trainer.knob_changes().is_empty());
             assert_eq!(
@@ -207,12 +208,13 @@ fn an_estimator_the_library_rejects_leaves_the_run_unchanged() {
             );
             assert!(a.status.as_ref().unwrap().text.contains("knob not changed"));
         }
-        Ok(()) => {
-            assert_eq!(level, Level::Info, "{text}");
+        _ => {
+            assert!(runnable.is_ok(), "{text}");
             assert_eq!(
                 trainer.run().unwrap().config.sensing.estimator,
                 Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
             );
+            assert_eq!(trainer.knob_changes().len(), 1);
         }
     }
 }
