@@ -4,13 +4,18 @@
 //! `tests/snapshots/`.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Duration;
 
 use musclelab::experiment::Run;
+use musclelab::experiment::{Outcome, TrialMetrics};
 use musclelab::preset;
 use musclelab::tui::app::{App, Msg};
+use musclelab::tui::knobs::{Knobs, Speed};
 use musclelab::tui::theme::Theme;
-use musclelab::tui::trainer::{Command, Trainer};
+use musclelab::tui::trainer::{
+    Command, Curves, Frame, Level, Message, Replay, RunView, Scene, Snapshot, Trainer,
+};
 use musclelab::tui::ui::{areas, MIN_HEIGHT, MIN_WIDTH};
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
@@ -19,8 +24,124 @@ use ratatui::layout::Rect;
 use ratatui::style::Color;
 use ratatui::Terminal;
 
-/// A lab showing a fig5 run after 40 trials, the last one replayed at 0.5 s.
+/// A made-up but plausible snapshot, independent of the learner (so model
+/// changes do not move the pictures): 12,000 trials of `fig5-no-delay`, the
+/// shown trial a minimum-jerk reach from the start to the goal, the ghost
+/// arm 50 ms behind.
+fn synthetic_snapshot() -> Snapshot {
+    let config = preset::load("fig5-no-delay").unwrap();
+    let arm = config.plant.arm;
+    let task = config.task;
+    let dt = config.plant.dt;
+    let steps = task.steps_per_trial;
+    let hand_at = |k: usize| {
+        let tau = (k as f64 * dt / 0.6).min(1.0);
+        let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+        task.start + (task.goal - task.start) * s
+    };
+    let pt = |v: nalgebra::Vector2<f64>| [v[0], v[1]];
+    let frames: Vec<Frame> = (0..steps)
+        .map(|k| {
+            let hand = hand_at(k);
+            let ghost = hand_at(k.saturating_sub(5));
+            let q = arm.inverse_kinematics(&hand).unwrap();
+            let g = arm.inverse_kinematics(&ghost).unwrap();
+            let next = hand_at(k + 1);
+            let t = k as f64 * dt;
+            Frame {
+                t,
+                elbow: pt(arm.elbow(&q)),
+                hand: pt(hand),
+                ghost_elbow: pt(arm.elbow(&g)),
+                ghost_hand: pt(ghost),
+                tension: std::array::from_fn(|i| {
+                    250.0 + 120.0 * (4.0 * t + i as f64).sin() - 20.0 * i as f64
+                }),
+                speed: (next - hand).norm() / dt * 100.0,
+            }
+        })
+        .collect();
+    let metrics = TrialMetrics {
+        trial: 11_999,
+        steps: steps as u32,
+        outcome: Outcome::Timeout,
+        cumulative_reward: 118.0,
+        reached: true,
+        time_to_goal: Some(0.55),
+        held_goal: true,
+        final_distance: 0.4,
+        total_muscle_force: 1620.0,
+        modeling_error: Some(0.21),
+        straightness: 0.3,
+        endpoint_rms_speed: 0.8,
+        speed_peaks: 1,
+        min_jerk_r: Some(0.99),
+        mean_activation: 0.45,
+        exploration_sd: 0.03,
+    };
+    let n = 188;
+    let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();
+    let learn = |x: f64| 1.0 / (1.0 + (-(x - 0.6) * 14.0).exp());
+    let curves = Curves {
+        bucket: 64,
+        reward: curve(&|x| -0.5 + 120.0 * learn(x)),
+        force: curve(&|x| 1950.0 - 330.0 * learn(x)),
+        success: curve(&|x| learn(x).min(1.0)),
+        model_error: curve(&|x| 0.2 + 3.0 * (1.0 - x).powi(3)),
+    };
+    let knobs = Knobs::from_file(&config.file, 12_000, 0.02, Speed::Full);
+    let scene = Scene {
+        start: pt(task.start),
+        goal: pt(task.goal),
+        goal_radius: task.goal_radius,
+        area_x: task.working_area.x,
+        area_y: task.working_area.y,
+        reach: arm.upper_arm.length + arm.forearm.length,
+    };
+    Snapshot {
+        run: Some(RunView {
+            preset: config.name.clone(),
+            seed: config.seed,
+            trials_done: 12_000,
+            steps_done: 1_500_000,
+            latest: Some(metrics.clone()),
+            curves,
+            success_rate: 0.97,
+            dead_policy: false,
+            scene,
+        }),
+        knobs,
+        acked: 0,
+        messages: vec![Message {
+            seq: 1,
+            level: Level::Info,
+            text: "from trial 9000: exploration_sd = 0.25".into(),
+        }],
+        save_path: Some("fig5-no-delay-seed1.ckpt".into()),
+        last_checkpoint: Some(("fig5-no-delay-seed1.ckpt".into(), 11_000)),
+        trials_per_sec: 1234.0,
+        replay: Some(Arc::new(Replay {
+            id: 7,
+            trial: 11_999,
+            greedy: false,
+            dt,
+            frames,
+            metrics,
+        })),
+        knob_changes: 1,
+    }
+}
+
+/// A lab showing [`synthetic_snapshot`], the trial replayed up to 0.5 s.
 fn lab(color: bool, ascii: bool) -> App {
+    let mut app = App::new(Theme { color, ascii }, PathBuf::from("."));
+    app.update(Msg::Snapshot(Box::new(synthetic_snapshot())));
+    app.update(Msg::Tick(Duration::from_millis(500)));
+    app
+}
+
+/// The snapshot of a real run: 40 trials of `fig5-no-delay`.
+fn real_lab() -> App {
     let run = Run::new(preset::load("fig5-no-delay").unwrap()).unwrap();
     let mut trainer = Trainer::new(Some(run), Vec::new(), None, PathBuf::new());
     for i in 0..40 {
@@ -29,10 +150,14 @@ fn lab(color: bool, ascii: bool) -> App {
         }
         trainer.train_one();
     }
-    let mut snapshot = trainer.snapshot();
-    snapshot.trials_per_sec = 1234.0;
-    let mut app = App::new(Theme { color, ascii }, PathBuf::from("."));
-    app.update(Msg::Snapshot(Box::new(snapshot)));
+    let mut app = App::new(
+        Theme {
+            color: true,
+            ascii: false,
+        },
+        PathBuf::from("."),
+    );
+    app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     app.update(Msg::Tick(Duration::from_millis(500)));
     app
 }
@@ -90,7 +215,7 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         let buf = render(&app, w, h);
         let a = areas(buf.area, 1);
         let arm = text_in(&buf, a.arm);
-        assert!(arm.contains("Arm: trial 40"), "{arm}");
+        assert!(arm.contains("Arm: trial 12000"), "{arm}");
         assert!(
             arm.contains('@') && arm.contains('O'),
             "hand and shoulder: {arm}"
@@ -104,7 +229,10 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         ] {
             assert!(curves.contains(label), "{label} in {curves}");
         }
-        assert!(curves.contains("Curves: 40 trials"), "{curves}");
+        assert!(
+            curves.contains("Curves: 12000 trials, 64 per column"),
+            "{curves}"
+        );
         let knobs = text_in(&buf, a.knobs);
         for label in [
             "delay",
@@ -124,8 +252,14 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
             assert!(trial.contains(name), "{name} in {trial}");
         }
         assert!(trial.contains("cm/s") && trial.contains(" N"), "{trial}");
+        assert!(
+            trial.contains("Trial 12000: reward 118, reached"),
+            "{trial}"
+        );
+        assert!(curves.contains("0.21"), "the modeling error now: {curves}");
+        assert!(knobs.contains("1 change recorded"), "{knobs}");
         let status = text_in(&buf, a.status);
-        assert!(status.contains("trial 40"), "{status}");
+        assert!(status.contains("trial 12000"), "{status}");
         assert!(status.contains("1234 trials/s"), "{status}");
         assert!(status.contains("fig5-no-delay-seed1.ckpt"), "{status}");
         let footer = text_in(&buf, a.footer);
@@ -137,6 +271,18 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
     let buf = render(&app, 200, 60);
     let status = text_in(&buf, areas(buf.area, 1).status);
     assert!(status.contains("fig5-no-delay seed 1"), "{status}");
+}
+
+#[test]
+fn a_real_run_renders_at_every_size() {
+    let app = real_lab();
+    for (w, h) in SIZES {
+        let buf = render(&app, w, h);
+        let a = areas(buf.area, 1);
+        assert!(text_in(&buf, a.arm).contains("Arm: trial 40"));
+        assert!(text_in(&buf, a.status).contains("trial 40"));
+        assert!(text_in(&buf, a.curves).contains("no internal model"));
+    }
 }
 
 #[test]

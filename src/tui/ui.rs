@@ -233,8 +233,17 @@ pub struct ArmView<'a>(pub &'a App);
 /// World bounds `(x, y)` showing the working area at equal scale in a
 /// `cols` x `rows` cell area (a cell is about twice as tall as wide).
 fn world_bounds(scene: &Scene, cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
-    let (x0, x1) = (scene.area_x.0.min(-0.02) - 0.02, scene.area_x.1 + 0.02);
-    let (y0, y1) = (scene.area_y.0.min(0.0) - 0.03, scene.area_y.1 + 0.02);
+    // The working area, the shoulder, and room for an elbow a little below
+    // the shoulder (reaching postures have θ1 down to about -0.2 rad).
+    let elbow_room = 0.2 * scene.reach / 2.0;
+    let (x0, x1) = (
+        scene.area_x.0.min(-0.02) - 0.02,
+        scene.area_x.1.max(scene.reach / 2.0) + 0.02,
+    );
+    let (y0, y1) = (
+        scene.area_y.0.min(0.0) - elbow_room - 0.02,
+        scene.area_y.1 + 0.02,
+    );
     let (w, h) = (f64::from(cols.max(1)), 2.0 * f64::from(rows.max(1)));
     let scale = ((x1 - x0) / w).max((y1 - y0) / h);
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
