@@ -6,6 +6,7 @@
 //! - [`sim`]: the plant (MODEL.md section 1).
 //! - [`preset`]: experiment files and their validation.
 //! - [`reproduce`]: the paper's experiments, their claims and the report.
+//! - [`tui`]: the terminal lab, a front end over [`experiment`].
 
 pub mod error;
 pub mod experiment;
@@ -13,5 +14,6 @@ pub mod learn;
 pub mod preset;
 pub mod reproduce;
 pub mod sim;
+pub mod tui;
 
 pub use error::{Error, Result};

@@ -6,6 +6,7 @@ mod presets;
 mod reproduce;
 mod simulate;
 mod train;
+mod tui;
 
 use clap::{Parser, Subcommand};
 
@@ -38,6 +39,8 @@ pub enum Command {
     /// The paper's experiments (MODEL.md section 4) for several seeds on all
     /// cores: CSVs, SVG figures, a Markdown report of the claims.
     Reproduce(reproduce::ReproduceArgs),
+    /// The terminal lab (also what `musclelab` alone opens).
+    Tui(tui::TuiArgs),
 }
 
 /// Runs the parsed command line.
@@ -49,12 +52,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Eval(args)) => eval::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Reproduce(args)) => reproduce::run(&args),
-        None => {
-            use clap::CommandFactory;
-            Cli::command()
-                .print_help()
-                .map_err(|e| musclelab::Error::failure(e.to_string()))?;
-            Ok(())
-        }
+        Some(Command::Tui(args)) => tui::run(&args),
+        None => tui::run(&tui::TuiArgs::default()),
     }
 }
