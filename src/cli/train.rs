@@ -9,7 +9,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use musclelab::experiment::checkpoint::{self, KnobChange};
-use musclelab::experiment::metrics::{first_window, last_window, CSV_HEADER};
+use musclelab::experiment::metrics::{first_window, history_csv, last_window};
 use musclelab::experiment::Run;
 use musclelab::{preset, Error, Result};
 
@@ -49,14 +49,7 @@ fn write_outputs(args: &TrainArgs, run: &Run, knobs: &[KnobChange]) -> Result<()
         checkpoint::save(path, run, knobs)?;
     }
     if let Some(path) = &args.metrics {
-        let mut csv = String::with_capacity(run.history.len() * 160);
-        csv.push_str(CSV_HEADER);
-        csv.push('\n');
-        for m in &run.history {
-            csv.push_str(&m.csv_row());
-            csv.push('\n');
-        }
-        checkpoint::write_atomically(path, &csv)?;
+        checkpoint::write_atomically(path, &history_csv(&run.history))?;
     }
     Ok(())
 }

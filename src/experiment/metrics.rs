@@ -94,6 +94,18 @@ impl TrialMetrics {
     }
 }
 
+/// The metrics CSV of a run's history: the header, then a row per trial.
+pub fn history_csv(history: &[TrialMetrics]) -> String {
+    let mut csv = String::with_capacity((history.len() + 1) * 160);
+    csv.push_str(CSV_HEADER);
+    csv.push('\n');
+    for m in history {
+        csv.push_str(&m.csv_row());
+        csv.push('\n');
+    }
+    csv
+}
+
 /// The task geometry the metrics need.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Geometry {

@@ -16,7 +16,7 @@ use std::time::Instant;
 
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
-use crate::experiment::metrics::{first_window, CSV_HEADER};
+use crate::experiment::metrics::{first_window, history_csv};
 use crate::experiment::{Run, TrialMetrics, TRACE_HEADER};
 use crate::preset::{self, Config, Estimator};
 use crate::sim::ArmState;
@@ -383,13 +383,7 @@ pub fn run_job(
     let greedy = run.greedy_trial(0, Some(&mut trace));
 
     let stem = run_stem(&condition.name, job.seed);
-    let mut csv = String::with_capacity(run.history.len() * 160);
-    csv.push_str(CSV_HEADER);
-    csv.push('\n');
-    for m in &run.history {
-        csv.push_str(&m.csv_row());
-        csv.push('\n');
-    }
+    let csv = history_csv(&run.history);
     let runs = out.join("runs");
     checkpoint::write_atomically(&runs.join(format!("{stem}-metrics.csv")), &csv)
         .map_err(RunError::Failed)?;
