@@ -189,7 +189,7 @@ fn an_estimator_the_library_rejects_leaves_the_run_unchanged() {
     exchange(&mut a, &mut trainer);
     let (level, text) = last_message(&mut trainer);
     let runnable =
-        musclelab::experiment::check_runnable(&preset::load("fig7-delay200-model").unwrap());
+        musclelab::experiment::Run::new(preset::load("fig7-delay200-model").unwrap()).map(|_| ());
     if let Err(e) = &runnable {
         // This build has no forward model: the library's message shows.
         assert_eq!(level, Level::Error, "{text}");

@@ -170,7 +170,6 @@ impl CheckpointFile {
             ));
         }
         let config = preset::validate(self.preset).map_err(|e| format!("preset: {e}"))?;
-        super::run::check_runnable(&config).map_err(|e| e.to_string())?;
         if self.history.len() as u64 != self.trials_done {
             return Err(format!(
                 "history has {} trials but trials_done is {}",

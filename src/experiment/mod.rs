@@ -7,6 +7,5 @@ pub mod sensing;
 
 pub use metrics::{Outcome, TrialMetrics};
 pub use run::{
-    apply_motor_noise, check_runnable, step_reward, Mode, Rngs, Run, TraceRow, UpdateRecord,
-    TRACE_HEADER,
+    apply_motor_noise, step_reward, Mode, Rngs, Run, TraceRow, UpdateRecord, TRACE_HEADER,
 };

@@ -158,11 +158,6 @@ pub struct Run {
     recorder: Recorder,
 }
 
-/// Checks that a configuration can be run by this version of the learner.
-pub fn check_runnable(_config: &Config) -> Result<()> {
-    Ok(())
-}
-
 /// A fresh forward model for `config` (deterministic from its seed).
 fn fresh_model(config: &Config) -> ForwardModel {
     let f = &config.forward_model;
@@ -173,7 +168,6 @@ fn fresh_model(config: &Config) -> ForwardModel {
 impl Run {
     /// A fresh run with the paper's initialisation, seeded from the preset.
     pub fn new(config: Config) -> Result<Self> {
-        check_runnable(&config)?;
         let l = &config.learner;
         let mut init = stream(config.seed, STREAM_INIT);
         let learner = ActorCritic::new(
@@ -313,7 +307,6 @@ impl Run {
     /// change; the learner's architecture may not.
     pub fn reconfigure(&mut self, file: PresetFile) -> Result<()> {
         let config = preset::validate(file).map_err(Error::input)?;
-        check_runnable(&config)?;
         let (old, new) = (&self.config.learner, &config.learner);
         if (old.features != new.features)
             || (old.actor_hidden, old.critic_hidden) != (new.actor_hidden, new.critic_hidden)

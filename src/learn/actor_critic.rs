@@ -44,13 +44,6 @@ impl Evaluation {
     }
 }
 
-/// What one TD update did.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TdStep {
-    /// The TD error, in scaled units.
-    pub td_error: f64,
-}
-
 /// Actor, critic, their eligibility traces and their shared receptive fields.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ActorCritic {
@@ -168,7 +161,7 @@ impl ActorCritic {
     /// `e_c ← γλ e_c + ∇V̂`; actor: `w += α_a δ e_a` with
     /// `e_a ← γλ e_a + ∇ Σ_i explore_i·A_i` (for λ = 0, the paper's "train
     /// toward `V̂ + δ`" and "toward `A + δ n`").
-    pub fn update(&mut self, ev: &mut Evaluation, explore: &Command, td_error: f64) -> TdStep {
+    pub fn update(&mut self, ev: &mut Evaluation, explore: &Command, td_error: f64) {
         let decay = self.params.discount * self.params.trace_decay;
         self.critic.trace_update(
             &mut ev.critic,
@@ -184,17 +177,10 @@ impl ActorCritic {
             &mut self.actor_trace,
             self.params.actor_rate * td_error,
         );
-        TdStep { td_error }
     }
 
     /// `true` when every weight of both networks is finite.
     pub fn is_finite(&self) -> bool {
         self.actor.weights.is_finite() && self.critic.weights.is_finite()
-    }
-
-    /// The eligibility traces, for checkpoints of a run stopped mid-trial
-    /// (never needed at trial boundaries, where they are empty).
-    pub fn traces(&self) -> (&Weights, &Weights) {
-        (&self.actor_trace, &self.critic_trace)
     }
 }
