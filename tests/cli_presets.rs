@@ -1,14 +1,12 @@
 //! Presets: the embedded files, `musclelab presets`, and bad preset files.
 
+mod common;
+
+use common::musclelab;
 use std::path::Path;
 
-use assert_cmd::Command;
 use musclelab::preset;
 use predicates::prelude::*;
-
-fn musclelab() -> Command {
-    Command::cargo_bin("musclelab").unwrap()
-}
 
 #[test]
 fn every_file_in_presets_is_embedded_and_valid() {

@@ -1,16 +1,14 @@
 //! `musclelab reproduce`, driven through the real binary at tiny scale.
 
+mod common;
+
+use common::musclelab;
 use std::path::Path;
 
-use assert_cmd::Command;
 use musclelab::experiment::metrics::CSV_HEADER;
 use musclelab::experiment::TRACE_HEADER;
 use musclelab::reproduce::{report, CONDITIONS, VERSION};
 use predicates::prelude::*;
-
-fn musclelab() -> Command {
-    Command::cargo_bin("musclelab").unwrap()
-}
 
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))

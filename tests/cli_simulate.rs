@@ -1,13 +1,11 @@
 //! `musclelab simulate`, driven through the real binary.
 
-use assert_cmd::Command;
+mod common;
+
+use common::musclelab;
 use musclelab::preset;
 use musclelab::sim::{Activation, ArmState};
 use predicates::prelude::*;
-
-fn musclelab() -> Command {
-    Command::cargo_bin("musclelab").unwrap()
-}
 
 fn rows(stdout: &[u8]) -> Vec<Vec<f64>> {
     let text = std::str::from_utf8(stdout).unwrap();

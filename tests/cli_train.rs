@@ -1,13 +1,11 @@
 //! `musclelab train`, `eval` and `bench`, driven through the real binary.
 
+mod common;
+
+use common::musclelab;
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
-
-fn musclelab() -> Command {
-    Command::cargo_bin("musclelab").unwrap()
-}
 
 fn train(dir: &Path, name: &str, args: &[&str]) -> (PathBuf, PathBuf) {
     let ckpt = dir.join(format!("{name}.ckpt"));

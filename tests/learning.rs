@@ -100,7 +100,7 @@ fn a_trace_update_with_zero_decay_is_a_plain_gradient_step() {
 #[test]
 fn initialisation_follows_the_paper() {
     let config = preset::load("fig5-no-delay").unwrap();
-    let run = Run::new(config).unwrap();
+    let run = Run::new(config);
     let actor = &run.learner.actor.weights;
     let h = actor.output.ncols() - 1;
     // hidden→output weights 0 except the bias weight, which is 1
@@ -232,7 +232,7 @@ fn every_step_is_learned_exactly_once_whatever_the_delay() {
         ("fig6-delay50-nomodel", 5),
         ("fig6-delay200-nomodel", 20),
     ] {
-        let mut run = Run::new(preset::load(name).unwrap()).unwrap();
+        let mut run = Run::new(preset::load(name).unwrap());
         for _ in 0..5 {
             let before = run.updates();
             let steps = run.train_trial().steps;
@@ -244,7 +244,7 @@ fn every_step_is_learned_exactly_once_whatever_the_delay() {
 
 #[test]
 fn the_delayed_estimate_is_the_state_delta_steps_ago() {
-    let mut run = Run::new(preset::load("fig6-delay100-nomodel").unwrap()).unwrap();
+    let mut run = Run::new(preset::load("fig6-delay100-nomodel").unwrap());
     for _ in 0..3 {
         run.train_trial();
     }
@@ -264,8 +264,8 @@ fn the_delayed_estimate_is_the_state_delta_steps_ago() {
 #[test]
 fn greedy_trials_neither_learn_nor_disturb_training() {
     let config = preset::load("fig5-no-delay").unwrap();
-    let mut a = Run::new(config.clone()).unwrap();
-    let mut b = Run::new(config).unwrap();
+    let mut a = Run::new(config.clone());
+    let mut b = Run::new(config);
     for i in 0..6 {
         if i % 2 == 0 {
             let before = a.learner.clone();

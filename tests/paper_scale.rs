@@ -10,7 +10,7 @@ use musclelab::preset;
 #[ignore = "paper scale: about 25 s"]
 fn fig5_no_delay_learns_the_reach_within_30000_trials() {
     let config = preset::load("fig5-no-delay").unwrap();
-    let mut run = Run::new(config).unwrap();
+    let mut run = Run::new(config);
     for _ in 0..30_000 {
         run.train_trial();
     }

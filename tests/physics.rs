@@ -1,6 +1,9 @@
 //! The physics facts of MODEL.md section 1, checked on the library.
 
+mod common;
+
 use approx::assert_relative_eq;
+use common::sigmoid;
 use musclelab::preset;
 use musclelab::sim::{Activation, ArmState, Plant};
 use nalgebra::Vector2;
@@ -10,10 +13,6 @@ fn plant() -> Plant {
     preset::load("fig5-no-delay")
         .expect("embedded preset")
         .plant
-}
-
-fn sigmoid(x: f64) -> f64 {
-    1.0 / (1.0 + (-x).exp())
 }
 
 /// Integrates one control step with `n` RK4 sub-steps (the zero-order-hold

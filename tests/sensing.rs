@@ -24,7 +24,7 @@ fn each_td_update_happens_once_its_reward_is_observable_and_uses_that_steps_rewa
                 Estimator::Delayed
             };
         });
-        let mut run = Run::new(config).unwrap();
+        let mut run = Run::new(config);
         run.log_updates(true);
         for _ in 0..4 {
             let mut rows = Vec::new();
@@ -155,7 +155,7 @@ fn reward_cases_of_eq_14() {
     let config = config_with("fig5-no-delay", |f| {
         f.task.working_area.x = vec![-0.2, 0.005]
     });
-    let mut run = Run::new(config).unwrap();
+    let mut run = Run::new(config);
     let m = run.train_trial().clone();
     assert_eq!(m.outcome, Outcome::LeftWorkingArea);
     assert!(m.steps < 150);
@@ -174,7 +174,7 @@ fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
             f.reward.criterion_weight.after_success = 0.0;
             f.reward.error_unit = unit;
         });
-        let mut run = Run::new(config).unwrap();
+        let mut run = Run::new(config);
         let mut rows = Vec::new();
         run.greedy_trial(0, Some(&mut rows));
         let mut checked = 0;
@@ -204,7 +204,7 @@ fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
 #[test]
 fn the_forward_model_is_saved_and_resumed_exactly() {
     let config = preset::load("fig7-delay200-model").unwrap();
-    let mut run = Run::new(config).unwrap();
+    let mut run = Run::new(config);
     for _ in 0..5 {
         run.train_trial();
     }
@@ -247,19 +247,19 @@ fn the_criterion_weight_follows_its_schedule() {
     assert_eq!(schedule.at(170, Some(120)), 10.0);
     assert_eq!(schedule.at(10_000, Some(120)), 10.0);
     // fig9 switches it on once the reach is learned, not before.
-    let mut run = Run::new(preset::load("fig9-mme-delay100").unwrap()).unwrap();
+    let mut run = Run::new(preset::load("fig9-mme-delay100").unwrap());
     run.train_trial();
     assert_eq!(run.criterion_weight(), 0.0);
     // From the first trial when `after_success` is 0.
     let config = config_with("fig9-mme-delay100", |f| {
         f.reward.criterion_weight.after_success = 0.0
     });
-    let mut run = Run::new(config).unwrap();
+    let mut run = Run::new(config);
     assert_eq!(run.criterion_weight(), 3.0);
     run.train_trial();
     assert_eq!(run.criterion_weight(), 3.0);
     // A run without the criterion never switches it on.
-    let mut run = Run::new(preset::load("fig7-delay200-model").unwrap()).unwrap();
+    let mut run = Run::new(preset::load("fig7-delay200-model").unwrap());
     run.train_trial();
     assert_eq!(run.criterion_weight(), 0.0);
 }

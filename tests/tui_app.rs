@@ -21,7 +21,7 @@ fn fig5(seed: Option<u64>) -> Run {
         config.seed = s;
         config.file.seed = s;
     }
-    Run::new(config).unwrap()
+    Run::new(config)
 }
 
 fn trainer_in(dir: &Path, run: Run) -> Trainer {
@@ -173,10 +173,9 @@ fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
 }
 
 #[test]
-fn an_estimator_the_library_rejects_leaves_the_run_unchanged() {
+fn an_estimator_knob_change_applies_at_the_next_trial() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
-    let before = trainer.run().unwrap().config.clone();
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     a.selected = 1; // estimator
@@ -188,35 +187,12 @@ fn an_estimator_the_library_rejects_leaves_the_run_unchanged() {
     );
     exchange(&mut a, &mut trainer);
     let (level, text) = last_message(&mut trainer);
-    let runnable =
-        musclelab::experiment::Run::new(preset::load("fig7-delay200-model").unwrap()).map(|_| ());
-    if let Err(e) = &runnable {
-        // This build has no forward model: the library's message shows.
-        assert_eq!(level, Level::Error, "{text}");
-        let e = e.to_string();
-        assert!(text.contains(&e[e.find("the ").unwrap_or(0)..]), "{text}");
-    }
-    match level {
-        Level::Error => {
-            assert!(text.starts_with("knob not changed"), "{text}");
-            assert_eq!(trainer.run().unwrap().config, before);
-            assert!(trainer.knob_changes().is_empty());
-            assert_eq!(
-                a.knobs.unwrap().estimator,
-                Estimator::None,
-                "the lab shows the run's value again"
-            );
-            assert!(a.status.as_ref().unwrap().text.contains("knob not changed"));
-        }
-        _ => {
-            assert!(runnable.is_ok(), "{text}");
-            assert_eq!(
-                trainer.run().unwrap().config.sensing.estimator,
-                Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
-            );
-            assert_eq!(trainer.knob_changes().len(), 1);
-        }
-    }
+    assert_ne!(level, Level::Error, "{text}");
+    assert_eq!(
+        trainer.run().unwrap().config.sensing.estimator,
+        Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
+    );
+    assert_eq!(trainer.knob_changes().len(), 1);
 }
 
 #[test]

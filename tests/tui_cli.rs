@@ -1,12 +1,10 @@
 //! `musclelab tui` flags: bad input is reported before the terminal is
 //! touched, with exit code 2.
 
-use assert_cmd::Command;
-use predicates::prelude::*;
+mod common;
 
-fn musclelab() -> Command {
-    Command::cargo_bin("musclelab").unwrap()
-}
+use common::musclelab;
+use predicates::prelude::*;
 
 #[test]
 fn an_unknown_preset_is_bad_input() {

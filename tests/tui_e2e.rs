@@ -4,6 +4,9 @@
 //! change. Timeouts are generous (slow, shared CI machines); nothing here
 //! asserts on timing.
 
+mod common;
+
+use common::musclelab_path as musclelab;
 use std::io::{Read, Write};
 use std::path::Path;
 use std::sync::{Arc, Mutex};
@@ -54,10 +57,6 @@ fn trial_counter(screen: &str) -> Option<u64> {
             .then(|| digits.parse().ok())
             .flatten()
     })
-}
-
-fn musclelab() -> &'static str {
-    env!("CARGO_BIN_EXE_musclelab")
 }
 
 /// The lab running in a pseudo-terminal.

@@ -144,7 +144,7 @@ fn lab(color: bool, ascii: bool) -> App {
 
 /// The snapshot of a real run: 40 trials of `fig5-no-delay`.
 fn real_lab() -> App {
-    let run = Run::new(preset::load("fig5-no-delay").unwrap()).unwrap();
+    let run = Run::new(preset::load("fig5-no-delay").unwrap());
     let mut trainer = Trainer::new(Some(run), Vec::new(), None, PathBuf::new());
     for i in 0..40 {
         if i == 39 {

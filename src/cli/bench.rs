@@ -19,7 +19,7 @@ pub struct BenchArgs {
 
 pub fn run(args: &BenchArgs) -> Result<()> {
     let config = preset::load(&args.preset)?;
-    let mut run = Run::new(config)?;
+    let mut run = Run::new(config);
     let start = Instant::now();
     while run.steps_done < args.steps {
         run.train_trial();

@@ -69,7 +69,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
                 config.seed = seed;
                 config.file.seed = seed;
             }
-            (Run::new(config)?, Vec::new())
+            (Run::new(config), Vec::new())
         }
         (None, None) => return Err(Error::input("give --preset or --resume")),
     };

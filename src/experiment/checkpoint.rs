@@ -177,7 +177,7 @@ impl CheckpointFile {
                 self.trials_done
             ));
         }
-        let fresh = Run::new(config.clone()).map_err(|e| e.to_string())?;
+        let fresh = Run::new(config.clone());
         let actor = self.actor.to_network("actor", &fresh.learner.actor)?;
         let critic = self.critic.to_network("critic", &fresh.learner.critic)?;
         let model = match (&self.forward_model, fresh.model()) {

@@ -167,7 +167,7 @@ fn fresh_model(config: &Config) -> ForwardModel {
 
 impl Run {
     /// A fresh run with the paper's initialisation, seeded from the preset.
-    pub fn new(config: Config) -> Result<Self> {
+    pub fn new(config: Config) -> Self {
         let l = &config.learner;
         let mut init = stream(config.seed, STREAM_INIT);
         let learner = ActorCritic::new(
@@ -183,15 +183,7 @@ impl Run {
         let rngs = Rngs::new(config.seed);
         let model = matches!(config.sensing.estimator, Estimator::ForwardModel(_))
             .then(|| fresh_model(&config));
-        Ok(Self::from_parts(
-            config,
-            learner,
-            model,
-            rngs,
-            0,
-            0,
-            Vec::new(),
-        ))
+        Self::from_parts(config, learner, model, rngs, 0, 0, Vec::new())
     }
 
     /// A run from saved parts (a checkpoint).

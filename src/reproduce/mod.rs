@@ -370,7 +370,7 @@ pub fn run_job(
     let mut config = condition.config.clone();
     config.seed = job.seed;
     config.file.seed = job.seed;
-    let mut run = Run::new(config).map_err(|e| RunError::NotRun(e.to_string()))?;
+    let mut run = Run::new(config);
     const BATCH: u64 = 20;
     for i in 1..=job.trials {
         run.train_trial();

@@ -72,14 +72,7 @@ pub fn start_trainer(start: &Start) -> Result<Trainer> {
     match start {
         Start::Preset(spec) => {
             let config = preset::load(spec)?;
-            match Run::new(config) {
-                Ok(run) => Ok(Trainer::new(Some(run), Vec::new(), None, dir)),
-                Err(e) => {
-                    let mut t = Trainer::new(None, Vec::new(), None, dir);
-                    t.say(Level::Error, format!("cannot start a run: {e}"));
-                    Ok(t)
-                }
-            }
+            Ok(Trainer::new(Some(Run::new(config)), Vec::new(), None, dir))
         }
         Start::Resume(path) => {
             let loaded = checkpoint::load(path)?;

@@ -588,7 +588,7 @@ impl Trainer {
     pub fn boundary(&mut self) {
         if let Some(name) = self.preset_requested.take() {
             self.pending.clear();
-            match preset::load(&name).and_then(Run::new) {
+            match preset::load(&name).map(Run::new) {
                 Ok(run) => {
                     let seed = run.config.seed;
                     self.install(run, Vec::new(), None);
