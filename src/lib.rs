@@ -3,11 +3,21 @@
 //! learning with neural internal model".
 //!
 //! The library holds the model; the binary's commands are thin front ends.
-//! - [`sim`]: the plant (MODEL.md section 1).
-//! - [`preset`]: experiment files and their validation.
+//! The layers point down: front ends → [`reproduce`] → [`experiment`] →
+//! [`learn`], [`sim`]; [`preset`] produces the [`config`] every layer reads.
+//! - [`sim`]: the plant, arm and muscles (MODEL.md section 1).
+//! - [`learn`]: Gauss-Sigmoid networks, the actor-critic and the neural
+//!   forward model (MODEL.md sections 2-3).
+//! - [`config`]: the validated configuration of a run.
+//! - [`preset`]: the RON preset files, embedded and on disk, and their
+//!   validation into a [`config::Config`].
+//! - [`experiment`]: runs and their trial loop, metrics, traces and
+//!   checkpoints (MODEL.md sections 2, 5).
 //! - [`reproduce`]: the paper's experiments, their claims and the report.
 //! - [`tui`]: the terminal lab, a front end over [`experiment`].
+//! - [`error`]: the error type and its exit codes.
 
+pub mod config;
 pub mod error;
 pub mod experiment;
 pub mod learn;

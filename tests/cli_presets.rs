@@ -27,7 +27,7 @@ fn every_file_in_presets_is_embedded_and_valid() {
 
 #[test]
 fn the_papers_conditions_are_set_as_model_md_section_4_says() {
-    use preset::{
+    use musclelab::config::{
         Estimator, ForwardModelVariant::Anchored, ForwardModelVariant::OpenLoop, MotorNoise,
     };
     let cases = [

@@ -3,8 +3,8 @@
 use approx::assert_relative_eq;
 use musclelab::experiment::Run;
 use musclelab::learn::{
-    ActorCritic, Command, FieldRow, GaussianFeatures, LearnerParams, LearnerState, Network, Output,
-    Weights,
+    ActorCritic, FieldRow, GaussianFeatures, LearnerParams, LearnerState, MotorCommand, Network,
+    Output, Weights,
 };
 use musclelab::preset;
 use rand::SeedableRng;
@@ -209,7 +209,7 @@ fn a_td_update_moves_the_value_toward_the_target() {
     let mut ev = l.evaluation();
     l.evaluate(&s, &mut ev);
     let before = ev.value();
-    let explore = Command::from_element(1.0);
+    let explore = MotorCommand::from_element(1.0);
     let a_before = ev.command();
     l.update(&mut ev, &explore, 0.2);
     l.evaluate(&s, &mut ev);

@@ -1,14 +1,16 @@
 //! Delay, the internal model, motor noise and the reward (MODEL.md 2.2-2.4).
 
-use musclelab::experiment::sensing::Sensing;
+use musclelab::config::{Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise};
+use musclelab::experiment::observer::Observer;
 use musclelab::experiment::{apply_motor_noise, step_reward, Outcome, Run};
-use musclelab::preset::{self, Estimator, ForwardModelVariant, MotorNoise};
+use musclelab::preset::{self, PresetFile};
 use musclelab::sim::{Activation, ArmState};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn config_with(name: &str, edit: impl FnOnce(&mut preset::PresetFile)) -> preset::Config {
-    let mut file = preset::load(name).unwrap().file;
+/// Preset `name` with `edit` made to its file, validated.
+fn config_with(name: &str, edit: impl FnOnce(&mut PresetFile)) -> Config {
+    let mut file = PresetFile::from(&preset::load(name).unwrap());
     edit(&mut file);
     preset::validate(file).unwrap()
 }
@@ -60,7 +62,7 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
                 f.sensing.estimator = Estimator::ForwardModel(variant);
             });
             let plant = config.plant;
-            let mut sensing = Sensing::with_exact_model(&config);
+            let mut sensing = Observer::with_exact_model(&config);
             let mut q = ArmState::at_rest(config.task.start_posture);
             sensing.reset(q);
             let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -72,7 +74,7 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
                 );
                 let u = Activation::from_fn(|_, _| rng.random_range(0.2..0.9));
                 q = plant.step(&q, &u);
-                sensing.advance(&plant, &u, q, false);
+                sensing.advance(&plant, &u, q);
             }
         }
     }
@@ -82,7 +84,7 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
 fn the_delayed_observation_arrives_exactly_delta_later() {
     let config = config_with("fig6-delay100-nomodel", |_| {});
     let plant = config.plant;
-    let mut sensing = Sensing::new(&config, None);
+    let mut sensing = Observer::new(&config, None);
     let mut states = vec![ArmState::at_rest(config.task.start_posture)];
     sensing.reset(states[0]);
     for t in 0..60 {
@@ -95,7 +97,7 @@ fn the_delayed_observation_arrives_exactly_delta_later() {
             &Activation::from_fn(|i, _| if i % 2 == 0 { u[i] } else { 0.5 }),
         );
         states.push(next);
-        sensing.advance(&plant, &u, next, false);
+        sensing.advance(&plant, &u, next);
     }
 }
 
@@ -227,7 +229,7 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
 
 #[test]
 fn the_criterion_weight_follows_its_schedule() {
-    let schedule = preset::CriterionSchedule {
+    let schedule = CriterionSchedule {
         initial: 5.0,
         final_: 10.0,
         start: 100,

@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+use musclelab::config::{Estimator, ForwardModelVariant, MotorNoise};
 use musclelab::experiment::checkpoint;
 use musclelab::experiment::Run;
-use musclelab::preset::{self, Estimator, ForwardModelVariant};
+use musclelab::preset;
 use musclelab::tui::app::{App, Msg, Overlay};
 use musclelab::tui::keys::{action_for, Key, KEYS};
 use musclelab::tui::knobs::{Setting, Speed};
@@ -19,7 +20,6 @@ fn fig5(seed: Option<u64>) -> Run {
     let mut config = preset::load("fig5-no-delay").unwrap();
     if let Some(s) = seed {
         config.seed = s;
-        config.file.seed = s;
     }
     Run::new(config)
 }
@@ -215,7 +215,7 @@ fn noise_kind_and_level_make_the_motor_noise() {
     trainer.boundary();
     assert_eq!(
         trainer.run().unwrap().config.motor_noise,
-        preset::MotorNoise::SignalDependent(0.05)
+        MotorNoise::SignalDependent(0.05)
     );
     assert_eq!(trainer.knob_changes()[0].value, "SignalDependent(0.05)");
 }

@@ -91,7 +91,8 @@ fn synthetic_snapshot() -> Snapshot {
         success: curve(&|x| learn(x).min(1.0)),
         model_error: curve(&|x| 0.2 + 3.0 * (1.0 - x).powi(3)),
     };
-    let knobs = Knobs::from_file(&config.file, 12_000, 0.02, Speed::Full);
+    // fig9's criterion switches on once the reach is learned: still 0 here.
+    let knobs = Knobs::from_config(&config, 0.0, 0.02, Speed::Full);
     let scene = Scene {
         start: pt(task.start),
         goal: pt(task.goal),

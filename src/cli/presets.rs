@@ -33,7 +33,7 @@ pub fn run(args: &PresetsArgs) -> Result<()> {
         }
         Some(PresetsAction::Show { name }) => {
             let config = preset::load(name)?;
-            println!("{}", preset::to_ron(&config.file));
+            println!("{}", preset::to_ron(&config));
         }
     }
     Ok(())

@@ -67,7 +67,6 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             let mut config = preset::load(spec)?;
             if let Some(seed) = args.seed {
                 config.seed = seed;
-                config.file.seed = seed;
             }
             (Run::new(config), Vec::new())
         }

@@ -10,7 +10,8 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::metrics::TrialMetrics;
-use super::run::{Rngs, Run};
+use super::rngs::Rngs;
+use super::run::Run;
 use crate::error::{Error, Result};
 use crate::learn::{ActorCritic, ForwardModel, Network, Output, Weights};
 use crate::preset::{self, PresetFile};
@@ -135,7 +136,7 @@ impl CheckpointFile {
             format: FORMAT.to_string(),
             version: CHECKPOINT_VERSION,
             written_by: env!("CARGO_PKG_VERSION").to_string(),
-            preset: run.config.file.clone(),
+            preset: PresetFile::from(&run.config),
             knob_changes: knob_changes.to_vec(),
             trials_done: run.trials_done,
             steps_done: run.steps_done,

@@ -4,6 +4,8 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+use crate::config::Task;
+
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Outcome {
@@ -106,19 +108,25 @@ pub fn history_csv(history: &[TrialMetrics]) -> String {
     csv
 }
 
-/// The task geometry the metrics need.
+/// What one control step contributes to the metrics: the command sent and
+/// the tensions during the step, then the state it ended in.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Geometry {
-    pub start: Vector2<f64>,
-    pub goal: Vector2<f64>,
-    pub goal_radius: f64,
-    pub dt: f64,
+pub struct StepSample {
+    pub mean_activation: f64,
+    pub tension_sum: f64,
+    pub exploration_sd: f64,
+    pub hand: Vector2<f64>,
+    pub in_goal: bool,
+    pub hand_speed: f64,
+    pub reward: f64,
+    pub model_error: Option<f64>,
 }
 
 /// Collects one trial's samples (allocated once, reused every trial).
 #[derive(Clone, Debug)]
 pub struct Recorder {
-    geometry: Geometry,
+    task: Task,
+    dt: f64,
     /// Hand speed at each sample, m/s, from the trial's start state on.
     speed: Vec<f64>,
     max_off_line: f64,
@@ -133,14 +141,18 @@ pub struct Recorder {
     first_entry: Option<f64>,
     left_goal_after_entry: bool,
     last_hand: Vector2<f64>,
+    last_in_goal: bool,
 }
 
 const CM: f64 = 100.0;
 
 impl Recorder {
-    pub fn new(geometry: Geometry, capacity: usize) -> Self {
+    /// A recorder for trials of `task` with control step `dt`.
+    pub fn new(task: Task, dt: f64) -> Self {
+        let capacity = task.steps_per_trial;
         Self {
-            geometry,
+            task,
+            dt,
             speed: Vec::with_capacity(capacity + 1),
             max_off_line: 0.0,
             force_sum: 0.0,
@@ -153,7 +165,8 @@ impl Recorder {
             steps: 0,
             first_entry: None,
             left_goal_after_entry: false,
-            last_hand: geometry.start,
+            last_hand: task.start,
+            last_in_goal: false,
         }
     }
 
@@ -173,64 +186,49 @@ impl Recorder {
         self.first_entry = None;
         self.left_goal_after_entry = false;
         self.last_hand = hand;
+        self.last_in_goal = self.task.in_goal(&hand);
     }
 
-    /// `true` when `hand` is in the goal.
-    pub fn in_goal(&self, hand: &Vector2<f64>) -> bool {
-        (hand - self.geometry.goal).norm() <= self.geometry.goal_radius
-    }
-
-    /// Records one control step: the command sent and the tensions during the
-    /// step, then the state it ended in.
-    #[allow(clippy::too_many_arguments)]
-    pub fn step(
-        &mut self,
-        mean_activation: f64,
-        tension_sum: f64,
-        exploration_sd: f64,
-        hand: Vector2<f64>,
-        hand_speed: f64,
-        reward: f64,
-        model_error: Option<f64>,
-    ) {
+    /// Records one control step.
+    pub fn step(&mut self, sample: &StepSample) {
         self.steps += 1;
-        self.activation_sum += mean_activation;
-        self.force_sum += tension_sum;
-        self.sd_sum += exploration_sd;
-        self.reward += reward;
-        if let Some(e) = model_error {
+        self.activation_sum += sample.mean_activation;
+        self.force_sum += sample.tension_sum;
+        self.sd_sum += sample.exploration_sd;
+        self.reward += sample.reward;
+        if let Some(e) = sample.model_error {
             self.model_error_sum += e;
             self.model_error_n += 1;
             self.model_error_max = self.model_error_max.max(e);
         }
-        self.speed.push(hand_speed);
-        let g = &self.geometry;
-        let axis = g.goal - g.start;
-        let rel = hand - g.start;
+        self.speed.push(sample.hand_speed);
+        let axis = self.task.goal - self.task.start;
+        let rel = sample.hand - self.task.start;
         let off = (axis[0] * rel[1] - axis[1] * rel[0]).abs() / axis.norm();
         self.max_off_line = self.max_off_line.max(off);
-        let in_goal = self.in_goal(&hand);
-        if self.first_entry.is_none() && in_goal {
-            self.first_entry = Some(f64::from(self.steps) * g.dt);
+        if self.first_entry.is_none() && sample.in_goal {
+            self.first_entry = Some(f64::from(self.steps) * self.dt);
         }
-        if self.first_entry.is_some() && !in_goal {
+        if self.first_entry.is_some() && !sample.in_goal {
             self.left_goal_after_entry = true;
         }
-        self.last_hand = hand;
+        self.last_hand = sample.hand;
+        self.last_in_goal = sample.in_goal;
     }
 
     /// The metrics of the trial recorded since [`Recorder::reset`].
     pub fn finish(&self, trial: u64, outcome: Outcome) -> TrialMetrics {
-        let g = &self.geometry;
         let n = f64::from(self.steps.max(1));
-        let tail = ((0.3 / g.dt).round() as usize).max(1).min(self.speed.len());
+        let tail = ((0.3 / self.dt).round() as usize)
+            .max(1)
+            .min(self.speed.len());
         let rms = (self.speed[self.speed.len() - tail..]
             .iter()
             .map(|v| v * v)
             .sum::<f64>()
             / tail as f64)
             .sqrt();
-        let reached = outcome == Outcome::Timeout && self.in_goal(&self.last_hand);
+        let reached = outcome == Outcome::Timeout && self.last_in_goal;
         TrialMetrics {
             trial,
             steps: self.steps,
@@ -239,7 +237,7 @@ impl Recorder {
             reached,
             time_to_goal: self.first_entry,
             held_goal: reached && !self.left_goal_after_entry,
-            final_distance: (self.last_hand - g.goal).norm() * CM,
+            final_distance: (self.last_hand - self.task.goal).norm() * CM,
             total_muscle_force: self.force_sum / n,
             modeling_error: (self.model_error_n > 0)
                 .then(|| self.model_error_sum / f64::from(self.model_error_n) * CM),
@@ -248,7 +246,7 @@ impl Recorder {
             straightness: self.max_off_line * CM,
             endpoint_rms_speed: rms * CM,
             speed_peaks: speed_peaks(&self.speed),
-            min_jerk_r: min_jerk_fit(&self.speed, g.dt),
+            min_jerk_r: min_jerk_fit(&self.speed, self.dt),
             mean_activation: self.activation_sum / n,
             exploration_sd: self.sd_sum / n,
         }

@@ -1,11 +1,25 @@
 //! Experiments: trials, runs and their metrics (MODEL.md sections 2, 5).
+//!
+//! [`Run`] owns a run's state and its trial loop (`run.rs`); the loop's
+//! parts live beside it: the noises (`noise.rs`), what the learner observes
+//! through the delay (`observer.rs`), the delayed TD queue (`td.rs`), the
+//! criterion's switch-on rule over a history (`criterion.rs`), the random
+//! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
+//! trace (`trace.rs`) and checkpoints (`checkpoint.rs`).
 
 pub mod checkpoint;
+mod criterion;
 pub mod metrics;
+mod noise;
+pub mod observer;
+mod rngs;
 mod run;
-pub mod sensing;
+mod td;
+mod trace;
 
 pub use metrics::{Outcome, TrialMetrics};
-pub use run::{
-    apply_motor_noise, step_reward, Mode, Rngs, Run, TraceRow, UpdateRecord, TRACE_HEADER,
-};
+pub use noise::apply_motor_noise;
+pub use rngs::Rngs;
+pub use run::{step_reward, Mode, Run};
+pub use td::UpdateRecord;
+pub use trace::{TraceRow, TRACE_HEADER};

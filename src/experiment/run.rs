@@ -1,132 +1,31 @@
 //! A training run: the trial loop of MODEL.md sections 2-3 around the plant
-//! and the actor-critic, with the TD update of step `k` made once its reward
-//! is observable (step `k + Δ`).
+//! and the actor-critic. One control step, in order: the learner's state
+//! estimate, the actor's command plus exploration, motor noise, the plant
+//! ([`Run::environment_step`]), the forward model's training on what has
+//! just become observable, the metrics and trace, and the delayed TD update
+//! ([`DelayedTd`]).
 
-use std::collections::VecDeque;
+use nalgebra::Vector2;
 
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
-use serde::{Deserialize, Serialize};
-
-use super::metrics::{Geometry, Outcome, Recorder, TrialMetrics};
-use super::sensing::Sensing;
+use super::criterion::{switch_trial, switches_on_after};
+use super::metrics::{Outcome, Recorder, StepSample, TrialMetrics};
+use super::noise::{apply_motor_noise, ExplorationNoise};
+use super::observer::{test_transitions, Observed, Observer};
+use super::rngs::{stream, Rngs, STREAM_INIT, STREAM_MODEL, STREAM_TEST_SET};
+use super::td::{DelayedTd, UpdateRecord};
+use super::trace::TraceRow;
+use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, Command, Evaluation, ForwardModel, LearnerState, Transition};
-use crate::preset::{self, Config, CriterionSchedule, Estimator, MotorNoise, PresetFile};
-use crate::sim::{Activation, ArmState};
+use crate::learn::{
+    ActorCritic, Evaluation, ForwardModel, LearnerState, MotorCommand, Transition, Weights,
+};
+use crate::sim::{Activation, ArmState, Plant, Tension};
 
 /// Training (exploration and learning) or a greedy trial (neither).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
     Train,
     Greedy,
-}
-
-/// The random streams of a run, all derived from the preset's seed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Rngs {
-    pub exploration: ChaCha8Rng,
-    pub motor: ChaCha8Rng,
-}
-
-/// Stream numbers of the master seed.
-const STREAM_INIT: u64 = 0;
-const STREAM_EXPLORATION: u64 = 1;
-const STREAM_MOTOR: u64 = 2;
-const STREAM_GREEDY: u64 = 3;
-const STREAM_MODEL: u64 = 4;
-const STREAM_TEST_SET: u64 = 5;
-
-fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(stream);
-    rng
-}
-
-impl Rngs {
-    pub fn new(seed: u64) -> Self {
-        Self {
-            exploration: stream(seed, STREAM_EXPLORATION),
-            motor: stream(seed, STREAM_MOTOR),
-        }
-    }
-}
-
-/// One row of a per-step trace (LAB.md "Trace CSV").
-#[derive(Clone, Debug, PartialEq)]
-pub struct TraceRow {
-    /// Time at the start of the step, s.
-    pub t: f64,
-    /// The plant's state at `t`.
-    pub state: [f64; 4],
-    /// The learner's estimate `q̂_t`.
-    pub estimate: [f64; 4],
-    pub hand: [f64; 2],
-    pub estimated_hand: [f64; 2],
-    /// The command sent, `u_t` (actor output plus exploration).
-    pub command: [f64; 6],
-    /// The exploration noise applied, `u_t - A(s_t)`.
-    pub exploration: [f64; 6],
-    /// The activation that reached the plant (after motor noise).
-    pub activation: [f64; 6],
-    /// Muscle tensions at `t` under that activation, N.
-    pub tension: [f64; 6],
-    /// `r_{t+1}`.
-    pub reward: f64,
-    /// The critic's scaled value `(1-γ)V̂(s_t)`.
-    pub value: f64,
-    /// The TD error of the step, scaled.
-    pub td_error: f64,
-}
-
-/// Column names of the trace CSV, in the order of [`TraceRow::csv_row`].
-pub const TRACE_HEADER: &str = "t,theta1,theta2,dtheta1,dtheta2,est_theta1,est_theta2,est_dtheta1,est_dtheta2,hand_x,hand_y,est_hand_x,est_hand_y,u1,u2,u3,u4,u5,u6,n1,n2,n3,n4,n5,n6,a1,a2,a3,a4,a5,a6,T1,T2,T3,T4,T5,T6,reward,value,td_error";
-
-impl TraceRow {
-    pub fn csv_row(&self) -> String {
-        let mut cells: Vec<String> = vec![format!("{}", (self.t * 1e9).round() / 1e9)];
-        let groups: [&[f64]; 8] = [
-            &self.state,
-            &self.estimate,
-            &self.hand,
-            &self.estimated_hand,
-            &self.command,
-            &self.exploration,
-            &self.activation,
-            &self.tension,
-        ];
-        for g in groups {
-            cells.extend(g.iter().map(|v| format!("{v:e}")));
-        }
-        for v in [self.reward, self.value, self.td_error] {
-            cells.push(format!("{v:e}"));
-        }
-        cells.join(",")
-    }
-}
-
-/// One TD update, as logged by [`Run::log_updates`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UpdateRecord {
-    /// The step `k` that was learned.
-    pub step: usize,
-    /// The step `t` at which it was learned; `None`: at the end of the trial.
-    pub at: Option<usize>,
-    /// The reward `r_{k+1}` it used.
-    pub reward: f64,
-}
-
-/// A step waiting for its reward to become observable.
-#[derive(Clone, Debug)]
-struct Pending {
-    evaluation: Evaluation,
-    /// Weight version `evaluation` was computed with.
-    version: u64,
-    /// `(u - A(s))/σ`.
-    explore: Command,
-    reward: f64,
-    terminal: bool,
 }
 
 /// A run: configuration, learner, random streams and history.
@@ -140,22 +39,80 @@ pub struct Run {
     /// Control steps of training completed.
     pub steps_done: u64,
     pub history: Vec<TrialMetrics>,
-    /// Weight updates so far in this process (a cache key, not state).
-    version: u64,
-    pending: VecDeque<Pending>,
-    /// Step index of the front of `pending`.
-    first_pending: usize,
-    pool: Vec<Evaluation>,
-    next: Evaluation,
-    sensing: Sensing,
+    td: DelayedTd,
+    /// Scratch evaluation for the TD errors of a greedy trace.
+    scratch: Evaluation,
+    observer: Observer,
     /// Held-out plant transitions for the forward model's one-step error.
     test_set: Vec<Transition>,
     /// The trial at which the MME criterion switched on (derived from the
     /// history, so it needs no saving).
     criterion_on: Option<u64>,
-    /// When on, every TD update of the current trial is logged here.
-    update_log: Option<Vec<UpdateRecord>>,
     recorder: Recorder,
+}
+
+/// What went out in one control step: the command `u_t` the learner sent
+/// and the activation that reached the plant (after motor noise).
+struct Sent {
+    command: Activation,
+    activation: Activation,
+}
+
+/// What the plant did in one control step, as the learner will see it.
+struct EnvStep {
+    /// `q_{t+1}`.
+    next: ArmState,
+    /// Tensions over the step, N.
+    tension: Tension,
+    /// The hand at `q_{t+1}` (at `q_t` if the plant diverged).
+    hand: Vector2<f64>,
+    in_goal: bool,
+    /// Tangential hand speed at `q_{t+1}`, m/s.
+    speed: f64,
+    /// The learner's estimate `q̂_{t+1}`.
+    estimate: ArmState,
+    /// `|x - x^M|`, m, with a forward-model estimator.
+    model_error: Option<f64>,
+    /// `r_{t+1}` (paper eq. 14).
+    reward: f64,
+    /// How the trial ends here; `None`: it goes on.
+    end: Option<Outcome>,
+}
+
+/// The weights at the start of a training trial, restored if the trial
+/// makes any of them non-finite.
+struct Rollback {
+    actor: Weights,
+    critic: Weights,
+    model: Option<Weights>,
+}
+
+impl Rollback {
+    fn take(learner: &ActorCritic, model: Option<&ForwardModel>) -> Self {
+        Self {
+            actor: learner.actor.weights.clone(),
+            critic: learner.critic.weights.clone(),
+            model: model.map(|m| m.network.weights.clone()),
+        }
+    }
+
+    /// Restores the weights if any became non-finite; `true` if it did.
+    fn restore_if_diverged(
+        self,
+        learner: &mut ActorCritic,
+        model: Option<&mut ForwardModel>,
+    ) -> bool {
+        let model_finite = model.as_ref().is_none_or(|m| m.network.weights.is_finite());
+        if learner.is_finite() && model_finite {
+            return false;
+        }
+        learner.actor.weights = self.actor;
+        learner.critic.weights = self.critic;
+        if let (Some(m), Some(w)) = (model, self.model) {
+            m.network.weights = w;
+        }
+        true
+    }
 }
 
 /// A fresh forward model for `config` (deterministic from its seed).
@@ -163,6 +120,23 @@ fn fresh_model(config: &Config) -> ForwardModel {
     let f = &config.forward_model;
     let mut rng = stream(config.seed, STREAM_MODEL);
     ForwardModel::new(f.params, f.hidden, f.init_weight, &mut rng)
+}
+
+/// The learner's state vector `s = (q̂, u_{t-1})`.
+fn learner_state(estimate: &ArmState, previous: &Activation) -> LearnerState {
+    let q = estimate.to_array();
+    LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
+}
+
+/// The reward of paper eq. 14 for a step that stayed in the working area
+/// `S`: `1 - c·r_E` in the goal, 0 outside it (leaving `S` gives -1 and
+/// ends the trial).
+pub fn step_reward(in_goal: bool, criterion_weight: f64, r_e: f64) -> f64 {
+    if in_goal {
+        1.0 - criterion_weight * r_e
+    } else {
+        0.0
+    }
 }
 
 impl Run {
@@ -181,8 +155,7 @@ impl Run {
             &mut init,
         );
         let rngs = Rngs::new(config.seed);
-        let model = matches!(config.sensing.estimator, Estimator::ForwardModel(_))
-            .then(|| fresh_model(&config));
+        let model = config.sensing.uses_model().then(|| fresh_model(&config));
         Self::from_parts(config, learner, model, rngs, 0, 0, Vec::new())
     }
 
@@ -196,39 +169,23 @@ impl Run {
         steps_done: u64,
         history: Vec<TrialMetrics>,
     ) -> Self {
-        let t = &config.task;
-        let geometry = Geometry {
-            start: t.start,
-            goal: t.goal,
-            goal_radius: t.goal_radius,
-            dt: config.plant.dt,
-        };
-        let capacity = config.sensing.delay_steps + 2;
-        let next = learner.evaluation();
-        let criterion_on = criterion_switch(&config.reward.criterion_weight, &history);
+        let criterion_on = switch_trial(&config.reward.criterion_weight, &history);
         let model = model.map(|mut m| {
             m.params = config.forward_model.params;
             m
         });
         let test_set = if model.is_some() {
             let mut rng = stream(config.seed, STREAM_TEST_SET);
-            super::sensing::test_transitions(
-                &config,
-                config.forward_model.test_transitions,
-                &mut rng,
-            )
+            test_transitions(&config, config.forward_model.test_transitions, &mut rng)
         } else {
             Vec::new()
         };
         Self {
-            recorder: Recorder::new(geometry, t.steps_per_trial),
-            pending: VecDeque::with_capacity(capacity),
-            first_pending: 0,
-            pool: (0..capacity).map(|_| learner.evaluation()).collect(),
-            next,
-            sensing: Sensing::new(&config, model),
+            recorder: Recorder::new(config.task, config.plant.dt),
+            td: DelayedTd::new(config.sensing.delay_steps, &learner),
+            scratch: learner.evaluation(),
+            observer: Observer::new(&config, model),
             test_set,
-            update_log: None,
             criterion_on,
             config,
             learner,
@@ -236,18 +193,6 @@ impl Run {
             trials_done,
             steps_done,
             history,
-            version: 0,
-        }
-    }
-
-    /// Switches the MME criterion on when its schedule says so.
-    fn update_criterion(&mut self) {
-        if self.criterion_on.is_none() {
-            let schedule = self.config.reward.criterion_weight;
-            let success = super::metrics::last_window(&self.history, 1000).success_rate;
-            if schedule.switches_on(self.trials_done, success) {
-                self.criterion_on = Some(self.trials_done);
-            }
         }
     }
 
@@ -262,17 +207,22 @@ impl Run {
     /// Turns the log of TD updates on (cleared at the start of each trial)
     /// or off.
     pub fn log_updates(&mut self, on: bool) {
-        self.update_log = on.then(Vec::new);
+        self.td.log_updates(on);
     }
 
     /// The TD updates of the latest trial, when logging is on.
     pub fn update_log(&self) -> Option<&[UpdateRecord]> {
-        self.update_log.as_deref()
+        self.td.update_log()
     }
 
     /// TD updates made by this process so far.
     pub fn updates(&self) -> u64 {
-        self.version
+        self.td.updates()
+    }
+
+    /// The forward model, if the run has one.
+    pub fn model(&self) -> Option<&ForwardModel> {
+        self.observer.model()
     }
 
     /// Trains one trial and appends its metrics to the history.
@@ -284,7 +234,11 @@ impl Run {
     /// errors of a training trace are NaN: they are computed when each
     /// step's reward is observed, possibly after the step).
     pub fn train_trial_traced(&mut self, trace: Option<&mut Vec<TraceRow>>) -> &TrialMetrics {
-        self.update_criterion();
+        if self.criterion_on.is_none()
+            && switches_on_after(&self.config.reward.criterion_weight, &self.history)
+        {
+            self.criterion_on = Some(self.trials_done);
+        }
         let mut rngs = self.rngs.clone();
         let m = self.trial(Mode::Train, &mut rngs, trace);
         self.rngs = rngs;
@@ -294,11 +248,18 @@ impl Run {
         self.history.last().expect("just pushed")
     }
 
+    /// A greedy trial (no exploration, no learning); the run is unchanged.
+    /// Motor noise, if any, comes from a stream of its own, so greedy trials
+    /// never disturb training.
+    pub fn greedy_trial(&mut self, index: u64, trace: Option<&mut Vec<TraceRow>>) -> TrialMetrics {
+        let mut rngs = Rngs::greedy(self.config.seed, index);
+        self.trial(Mode::Greedy, &mut rngs, trace)
+    }
+
     /// Applies a changed configuration at a trial boundary (a knob of the
     /// terminal lab): sensing, noise, reward, rates and exploration may
     /// change; the learner's architecture may not.
-    pub fn reconfigure(&mut self, file: PresetFile) -> Result<()> {
-        let config = preset::validate(file).map_err(Error::input)?;
+    pub fn reconfigure(&mut self, config: Config) -> Result<()> {
         let (old, new) = (&self.config.learner, &config.learner);
         if (old.features != new.features)
             || (old.actor_hidden, old.critic_hidden) != (new.actor_hidden, new.critic_hidden)
@@ -310,10 +271,11 @@ impl Run {
         let mut learner = self.learner.clone();
         learner.params = config.learner.params;
         let history = std::mem::take(&mut self.history);
-        let model = match (self.sensing.model.take(), config.sensing.estimator) {
+        let observer = std::mem::replace(&mut self.observer, Observer::new(&config, None));
+        let model = match (observer.into_model(), config.sensing.uses_model()) {
             (Some(m), _) => Some(m),
-            (None, Estimator::ForwardModel(_)) => Some(fresh_model(&config)),
-            (None, _) => None,
+            (None, true) => Some(fresh_model(&config)),
+            (None, false) => None,
         };
         *self = Self::from_parts(
             config,
@@ -327,69 +289,75 @@ impl Run {
         Ok(())
     }
 
-    /// A greedy trial (no exploration, no learning); the run is unchanged.
-    /// Motor noise, if any, comes from a stream of its own, so greedy trials
-    /// never disturb training.
-    pub fn greedy_trial(&mut self, index: u64, trace: Option<&mut Vec<TraceRow>>) -> TrialMetrics {
-        let mut greedy = stream(self.config.seed, STREAM_GREEDY);
-        greedy.set_word_pos(u128::from(index) * 1_000_000);
-        let mut rngs = Rngs {
-            exploration: greedy.clone(),
-            motor: greedy,
-        };
-        self.trial(Mode::Greedy, &mut rngs, trace)
-    }
-
-    /// The forward model, if the run has one.
-    pub fn model(&self) -> Option<&ForwardModel> {
-        self.sensing.model.as_ref()
-    }
-
-    /// The learner's state vector `s = (q̂, u_{t-1})`.
-    fn learner_state(estimate: &ArmState, previous: &Activation) -> LearnerState {
-        let q = estimate.to_array();
-        LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
-    }
-
-    /// TD updates for the pending steps whose rewards are observable at step
-    /// `t` (all of them when `t` is `None`, at the end of a trial).
-    /// `current` holds the receptive fields of the learner's state at `t`
-    /// (the successor of the newest pending step); `None` after a terminal
-    /// step.
-    fn learn(&mut self, t: Option<usize>, mut current: Option<&mut Evaluation>) {
-        let delay = self.config.sensing.delay_steps;
-        while !self.pending.is_empty() {
-            if t.is_some_and(|t| self.first_pending + 1 + delay > t) {
-                break;
-            }
-            let mut rec = self.pending.pop_front().expect("not empty");
-            if let Some(log) = self.update_log.as_mut() {
-                log.push(UpdateRecord {
-                    step: self.first_pending,
-                    at: t,
-                    reward: rec.reward,
-                });
-            }
-            self.first_pending += 1;
-            if rec.version != self.version {
-                self.learner.forward(&mut rec.evaluation);
-            }
-            let next_value = if rec.terminal {
-                None
-            } else if let Some(succ) = self.pending.front_mut() {
-                Some(self.learner.forward_value(&mut succ.evaluation))
-            } else {
-                current
-                    .as_deref_mut()
-                    .map(|ev| self.learner.forward_value(ev))
+    /// One control step of the world from `q` (hand at `hand`, estimated
+    /// as `estimate`): the plant under what was `sent`, what the learner
+    /// observes of it (and, when `learning`, the forward model's training on
+    /// the transition that has just become observable), the working area
+    /// and the reward with criterion weight `criterion`.
+    fn environment_step(
+        &mut self,
+        (q, hand, estimate): (&ArmState, Vector2<f64>, &ArmState),
+        sent: &Sent,
+        criterion: f64,
+        learning: bool,
+    ) -> EnvStep {
+        let plant = self.config.plant;
+        let task = self.config.task;
+        let (next, tension) = plant.step_with_tension(q, &sent.activation);
+        if !next.is_finite() {
+            return EnvStep {
+                next,
+                tension,
+                hand,
+                in_goal: task.in_goal(&hand),
+                speed: 0.0,
+                estimate: *estimate,
+                model_error: None,
+                reward: -1.0,
+                end: Some(Outcome::Diverged),
             };
-            let delta = self
-                .learner
-                .td_error(rec.evaluation.value(), rec.reward, next_value);
-            self.learner
-                .update(&mut rec.evaluation, &rec.explore, delta);
-            self.version += 1;
-            self.pool.push(rec.evaluation);
+        }
+        if let Some(seen) = self.observer.advance(&plant, &sent.command, next) {
+            if learning {
+                self.train_model(&plant, &seen);
+            }
+        }
+        let estimate = self.observer.estimate(&plant);
+        let hand = plant.arm.hand(&next.angle);
+        let in_goal = task.in_goal(&hand);
+        let model_error = self
+            .config
+            .sensing
+            .uses_model()
+            .then(|| (hand - plant.arm.hand(&estimate.angle)).norm());
+        let (reward, end) = if !estimate.is_finite() {
+            (-1.0, Some(Outcome::Diverged))
+        } else if !task.working_area.contains(&hand, next.angle[1]) {
+            (-1.0, Some(Outcome::LeftWorkingArea))
+        } else {
+            let unit = self.config.reward.error_unit;
+            let r_e = model_error.map_or(0.0, |e| (e / unit).powi(2));
+            (step_reward(in_goal, criterion, r_e), None)
+        };
+        EnvStep {
+            next,
+            tension,
+            hand,
+            in_goal,
+            speed: plant.arm.hand_velocity(&next).norm(),
+            estimate,
+            model_error,
+            reward,
+            end,
+        }
+    }
+
+    /// One step of the forward model on an observed transition: from
+    /// `(q_{t-Δ}, τ^M(q_{t-Δ}, u_{t-Δ}))` to `q_{t+1-Δ} - q_{t-Δ}`.
+    fn train_model(&mut self, plant: &Plant, seen: &Observed) {
+        if let Some(model) = self.observer.trainable_model() {
+            let torque = plant.torque(&seen.before, &seen.command);
+            model.train(&seen.before, &torque, &seen.change());
         }
     }
 
@@ -399,245 +367,135 @@ impl Run {
         rngs: &mut Rngs,
         mut trace: Option<&mut Vec<TraceRow>>,
     ) -> TrialMetrics {
-        let config = &self.config;
-        let plant = config.plant;
-        let task = config.task;
-        let steps = task.steps_per_trial;
         let learning = mode == Mode::Train;
-        let exploration = config.learner.exploration;
-        let filter = (-plant.dt / exploration.time_constant).exp();
-        let kick = (1.0 - filter * filter).sqrt();
-        let motor_noise = config.motor_noise;
-        let criterion = config
-            .reward
-            .criterion_weight
-            .at(self.trials_done, self.criterion_on);
-        let error_unit = config.reward.error_unit;
-        let snapshot = learning.then(|| {
-            (
-                self.learner.actor.weights.clone(),
-                self.learner.critic.weights.clone(),
-                self.sensing
-                    .model
-                    .as_ref()
-                    .map(|m| m.network.weights.clone()),
-            )
-        });
+        let plant = self.config.plant;
+        let task = self.config.task;
+        let exploration = self.config.learner.exploration;
+        let motor_noise = self.config.motor_noise;
+        let criterion = self.criterion_weight();
+        let rollback = learning.then(|| Rollback::take(&self.learner, self.observer.model()));
 
         let mut q = ArmState::at_rest(task.start_posture);
+        let mut hand = plant.arm.hand(&q.angle);
         let mut previous = Activation::zeros();
-        let mut noise = Command::zeros();
+        let mut noise = ExplorationNoise::new(&exploration, plant.dt);
         if learning {
             self.learner.reset_traces();
         }
-        self.recorder.reset(plant.arm.hand(&q.angle));
-        self.sensing.reset(q);
-        for rec in self.pending.drain(..) {
-            self.pool.push(rec.evaluation);
-        }
-        self.first_pending = 0;
-        if let Some(log) = self.update_log.as_mut() {
-            log.clear();
-        }
-        let uses_model = self.sensing.uses_model();
+        self.recorder.reset(hand);
+        self.observer.reset(q);
+        self.td.reset();
         let mut outcome = Outcome::Timeout;
-        let mut estimate = self.sensing.estimate(&plant);
-        let mut s = Self::learner_state(&estimate, &previous);
-        let mut eval = self.pool.pop().unwrap_or_else(|| self.learner.evaluation());
-        for t in 0..steps {
+        let mut estimate = self.observer.estimate(&plant);
+        let mut s = learner_state(&estimate, &previous);
+        let mut eval = self.td.evaluation(&self.learner);
+        for t in 0..task.steps_per_trial {
             self.learner.set_state(&s, &mut eval);
             if learning {
-                self.learn(Some(t), Some(&mut eval));
+                self.td.learn(&mut self.learner, Some(t), Some(&mut eval));
             }
             self.learner.forward(&mut eval);
             let action = eval.command();
             let value = eval.value();
-            let sd = if learning {
-                let level = (value / exploration.full_value).clamp(0.0, 1.0);
-                exploration.initial_sd - (exploration.initial_sd - exploration.final_sd) * level
-            } else {
-                0.0
-            };
+            let sd = if learning { exploration.sd(value) } else { 0.0 };
             if learning {
-                for n in noise.iter_mut() {
-                    let xi: f64 = StandardNormal.sample(&mut rngs.exploration);
-                    *n = filter * *n + kick * sd * xi;
-                }
+                noise.advance(sd, &mut rngs.exploration);
             }
-            let command = (action + noise).map(|v| v.clamp(0.0, 1.0));
+            let command = (action + noise.value()).map(|v| v.clamp(0.0, 1.0));
             let applied = command - action;
             let explore = if sd > 0.0 {
                 applied / sd
             } else {
-                Command::zeros()
+                MotorCommand::zeros()
             };
-            let activation = apply_motor_noise(motor_noise, &command, &mut rngs.motor);
-            let tension = plant.tension(&q, &activation);
-            let next = plant.step(&q, &activation);
-            let mut terminal = true;
-            let mut reward = -1.0;
-            let mut model_error = None;
-            let (mut hand, mut speed) = (plant.arm.hand(&q.angle), 0.0);
-            let mut next_estimate = estimate;
-            if next.is_finite() {
-                self.sensing.advance(&plant, &command, next, learning);
-                next_estimate = self.sensing.estimate(&plant);
-                hand = plant.arm.hand(&next.angle);
-                speed = plant.arm.hand_velocity(&next).norm();
-                model_error =
-                    uses_model.then(|| (hand - plant.arm.hand(&next_estimate.angle)).norm());
-                if !next_estimate.is_finite() {
-                    outcome = Outcome::Diverged;
-                } else if !task.working_area.contains(&hand, next.angle[1]) {
-                    outcome = Outcome::LeftWorkingArea;
-                } else {
-                    terminal = false;
-                    let r_e = model_error.map_or(0.0, |e| (e / error_unit).powi(2));
-                    reward = step_reward(self.recorder.in_goal(&hand), criterion, r_e);
-                }
-            } else {
-                outcome = Outcome::Diverged;
-            }
-            self.recorder.step(
-                activation.mean(),
-                tension.sum(),
-                sd,
-                hand,
-                speed,
-                reward,
-                model_error,
-            );
+            let sent = Sent {
+                command,
+                activation: apply_motor_noise(motor_noise, &command, &mut rngs.motor),
+            };
+            let step = self.environment_step((&q, hand, &estimate), &sent, criterion, learning);
+            self.recorder.step(&StepSample {
+                mean_activation: sent.activation.mean(),
+                tension_sum: step.tension.sum(),
+                exploration_sd: sd,
+                hand: step.hand,
+                in_goal: step.in_goal,
+                hand_speed: step.speed,
+                reward: step.reward,
+                model_error: step.model_error,
+            });
             if let Some(rows) = trace.as_deref_mut() {
                 rows.push(TraceRow {
                     t: t as f64 * plant.dt,
                     state: q.to_array(),
                     estimate: estimate.to_array(),
-                    hand: plant.arm.hand(&q.angle).into(),
+                    hand: hand.into(),
                     estimated_hand: plant.arm.hand(&estimate.angle).into(),
                     command: command.into(),
                     exploration: applied.into(),
-                    activation: activation.into(),
-                    tension: tension.into(),
-                    reward,
+                    activation: sent.activation.into(),
+                    tension: step.tension.into(),
+                    reward: step.reward,
                     value,
                     td_error: f64::NAN,
                 });
             }
+            if let Some(end) = step.end {
+                outcome = end;
+            }
             if outcome == Outcome::Diverged {
                 break;
             }
+            let terminal = step.end.is_some();
             if learning {
-                self.pending.push_back(Pending {
-                    evaluation: eval,
-                    version: self.version,
-                    explore,
-                    reward,
-                    terminal,
-                });
-                eval = self.pool.pop().unwrap_or_else(|| self.learner.evaluation());
+                self.td.push(eval, explore, step.reward, terminal);
+                eval = self.td.evaluation(&self.learner);
             }
-            q = next;
+            q = step.next;
+            hand = step.hand;
             previous = command;
-            estimate = next_estimate;
-            s = Self::learner_state(&estimate, &previous);
+            estimate = step.estimate;
+            s = learner_state(&estimate, &previous);
             if !learning {
                 if let Some(row) = trace.as_deref_mut().and_then(|rows| rows.last_mut()) {
-                    let next_value = (!terminal).then(|| {
-                        self.learner.set_state(&s, &mut self.next);
-                        self.learner.forward_value(&mut self.next)
-                    });
-                    row.td_error = self.learner.td_error(value, reward, next_value);
+                    row.td_error = self.greedy_td_error(&s, value, step.reward, terminal);
                 }
             }
             if terminal {
                 break;
             }
         }
-        if learning {
+        if let Some(rollback) = rollback {
             let current = if outcome == Outcome::Timeout {
                 self.learner.set_state(&s, &mut eval);
                 Some(&mut eval)
             } else {
                 None
             };
-            self.learn(None, current);
-            let model_finite = self
-                .sensing
-                .model
-                .as_ref()
-                .is_none_or(|m| m.network.weights.is_finite());
-            if let Some((actor, critic, model)) = snapshot {
-                if !self.learner.is_finite() || !model_finite {
-                    self.learner.actor.weights = actor;
-                    self.learner.critic.weights = critic;
-                    if let (Some(m), Some(w)) = (self.sensing.model.as_mut(), model) {
-                        m.network.weights = w;
-                    }
-                    outcome = Outcome::Diverged;
-                }
+            self.td.learn(&mut self.learner, None, current);
+            if rollback.restore_if_diverged(&mut self.learner, self.observer.trainable_model()) {
+                outcome = Outcome::Diverged;
             }
         }
-        self.pool.push(eval);
+        self.td.recycle(eval);
         let mut metrics = self.recorder.finish(self.trials_done, outcome);
-        if let Some(model) = self.sensing.model.as_mut() {
+        if let Some(model) = self.observer.trainable_model() {
             metrics.model_test_error = Some(model.test_error(&self.test_set));
         }
         metrics
     }
-}
 
-/// The trial at which `schedule` switched the criterion on over `history`
-/// (the same rule [`Run`] applies before each trial, replayed).
-fn criterion_switch(schedule: &CriterionSchedule, history: &[TrialMetrics]) -> Option<u64> {
-    let window = 1000;
-    let mut reached = 0usize;
-    for t in 0..=history.len() {
-        if t > 0 {
-            reached += usize::from(history[t - 1].reached);
-            if t > window {
-                reached -= usize::from(history[t - 1 - window].reached);
-            }
-        }
-        let n = t.min(window);
-        let rate = if n == 0 {
-            0.0
-        } else {
-            reached as f64 / n as f64
-        };
-        if schedule.switches_on(t as u64, rate) {
-            return Some(t as u64);
-        }
-    }
-    None
-}
-
-/// The reward of paper eq. 14 for a step that stayed in the working area
-/// `S`: `1 - c·r_E` in the goal, 0 outside it (leaving `S` gives -1 and
-/// ends the trial).
-pub fn step_reward(in_goal: bool, criterion_weight: f64, r_e: f64) -> f64 {
-    if in_goal {
-        1.0 - criterion_weight * r_e
-    } else {
-        0.0
-    }
-}
-
-/// Biological motor noise, unknown to the learner (MODEL.md 2.3), added to
-/// the command before the plant; the result is clamped to `[0, 1]`.
-pub fn apply_motor_noise(
-    noise: MotorNoise,
-    u: &Activation,
-    rng: &mut impl rand::Rng,
-) -> Activation {
-    match noise {
-        MotorNoise::Off => *u,
-        MotorNoise::SignalDependent(k) => u.map(|u| {
-            let xi: f64 = StandardNormal.sample(rng);
-            (u + k * u * xi).clamp(0.0, 1.0)
-        }),
-        MotorNoise::Constant(sigma) => u.map(|u| {
-            let xi: f64 = StandardNormal.sample(rng);
-            (u + sigma * xi).clamp(0.0, 1.0)
-        }),
+    /// The TD error of a greedy step that led to state `s` (for its trace).
+    fn greedy_td_error(
+        &mut self,
+        s: &LearnerState,
+        value: f64,
+        reward: f64,
+        terminal: bool,
+    ) -> f64 {
+        let next_value = (!terminal).then(|| {
+            self.learner.set_state(s, &mut self.scratch);
+            self.learner.forward_value(&mut self.scratch)
+        });
+        self.learner.td_error(value, reward, next_value)
     }
 }

@@ -13,8 +13,8 @@ use super::network::{Network, Output, Pass, Weights};
 
 /// The learner's state `s_t = (q̂_t, u_{t-1})`: 4 joint values, 6 activations.
 pub type LearnerState = SVector<f64, 10>;
-/// Six muscle commands.
-pub type Command = SVector<f64, 6>;
+/// The six muscle commands `u` (activations in `[0, 1]`).
+pub type MotorCommand = SVector<f64, 6>;
 
 /// Rates and discounts of the learner.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,8 +34,8 @@ pub struct Evaluation {
 
 impl Evaluation {
     /// The actor's command `A(s)`.
-    pub fn command(&self) -> Command {
-        Command::from_iterator(self.actor.output.iter().copied())
+    pub fn command(&self) -> MotorCommand {
+        MotorCommand::from_iterator(self.actor.output.iter().copied())
     }
 
     /// The critic's scaled value `(1-γ)V̂(s)`.
@@ -161,7 +161,7 @@ impl ActorCritic {
     /// `e_c ← γλ e_c + ∇V̂`; actor: `w += α_a δ e_a` with
     /// `e_a ← γλ e_a + ∇ Σ_i explore_i·A_i` (for λ = 0, the paper's "train
     /// toward `V̂ + δ`" and "toward `A + δ n`").
-    pub fn update(&mut self, ev: &mut Evaluation, explore: &Command, td_error: f64) {
+    pub fn update(&mut self, ev: &mut Evaluation, explore: &MotorCommand, td_error: f64) {
         let decay = self.params.discount * self.params.trace_decay;
         self.critic.trace_update(
             &mut ev.critic,

@@ -46,6 +46,11 @@ impl GaussianFeatures {
         self.len == 0
     }
 
+    /// The rows, one per input dimension.
+    pub fn rows(&self) -> &[FieldRow] {
+        &self.rows
+    }
+
     /// Number of input dimensions.
     pub fn inputs(&self) -> usize {
         self.rows.len()

@@ -6,7 +6,7 @@ mod features;
 mod forward_model;
 mod network;
 
-pub use actor_critic::{ActorCritic, Command, Evaluation, LearnerParams, LearnerState};
+pub use actor_critic::{ActorCritic, Evaluation, LearnerParams, LearnerState, MotorCommand};
 pub use features::{FieldRow, GaussianFeatures};
 pub use forward_model::{ForwardModel, ForwardModelParams, Transition};
 pub use network::{sigmoid, Network, Output, Pass, Weights};

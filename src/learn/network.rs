@@ -63,15 +63,6 @@ impl Weights {
             .chain(self.output.iter())
             .all(|w| w.is_finite())
     }
-
-    /// All weights, hidden layer first, each matrix in column-major order.
-    pub fn flatten(&self) -> Vec<f64> {
-        self.hidden
-            .iter()
-            .chain(self.output.iter())
-            .copied()
-            .collect()
-    }
 }
 
 /// The values a forward pass leaves behind, kept for back-propagation.

@@ -1,7 +1,15 @@
-//! The preset file format (RON). Plain data with serde defaults; unknown
-//! fields are rejected. [`super::validate`] turns it into a [`super::Config`].
+//! The preset file format (RON): plain data with serde defaults; unknown
+//! fields are rejected. [`super::validate`] turns it into a [`Config`];
+//! [`PresetFile::from`] writes a [`Config`] back (checkpoints, `presets
+//! show`).
 
 use serde::{Deserialize, Serialize};
+
+use crate::config::{
+    Config, CriterionSchedule, Estimator, Exploration, MotorNoise, ReferencePosture,
+};
+use crate::learn::FieldRow;
+use crate::sim::LinkParams;
 
 /// The current preset format version.
 pub const PRESET_VERSION: u32 = 1;
@@ -197,36 +205,6 @@ impl Default for SensingFile {
     }
 }
 
-/// How the learner's state estimate `q̂_t` is formed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Estimator {
-    /// No delay: `q̂_t = q_t`.
-    None,
-    /// The delayed observation: `q̂_t = q_{t-Δ}` (paper Fig. 6).
-    Delayed,
-    /// The neural internal model's estimate (paper Fig. 7-11).
-    ForwardModel(ForwardModelVariant),
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ForwardModelVariant {
-    /// The paper's: roll the model forward from the known initial state.
-    OpenLoop,
-    /// Smith predictor: restart each step from the newest observation.
-    Anchored,
-}
-
-/// Biological motor noise, unknown to the learner (MODEL.md 2.3).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
-pub enum MotorNoise {
-    #[default]
-    Off,
-    /// `sd = κ·u_i`.
-    SignalDependent(f64),
-    /// `sd = σ0`.
-    Constant(f64),
-}
-
 /// Reward of paper eq. 13-14.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -244,22 +222,6 @@ impl Default for RewardFile {
             error_unit: 0.01,
         }
     }
-}
-
-/// `c` is 0 until the criterion switches on: at trial `start`, or later if
-/// `after_success` > 0, at the first trial from `start` on at which the
-/// success rate over the last 1,000 trials has reached `after_success`
-/// ("as learning progresses"). From there `c` rises linearly from `initial`
-/// to `final` over `ramp_trials` trials (the paper: 5 rising to 10).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct CriterionSchedule {
-    pub initial: f64,
-    #[serde(rename = "final")]
-    pub final_: f64,
-    pub start: u64,
-    pub after_success: f64,
-    pub ramp_trials: u64,
 }
 
 /// The actor-critic learner (MODEL.md section 3). Numbers the paper does not
@@ -408,6 +370,124 @@ impl Default for ForwardModelFile {
             input_scale: vec![0.5, 0.5, 3.0, 3.0, 5.0, 5.0],
             target_scale: vec![0.05, 0.05, 0.5, 0.5],
             test_transitions: 300,
+        }
+    }
+}
+
+impl From<&LinkParams> for LinkFile {
+    fn from(l: &LinkParams) -> Self {
+        Self {
+            mass: l.mass,
+            length: l.length,
+            centre_of_mass: l.centre_of_mass,
+            inertia: l.inertia,
+        }
+    }
+}
+
+impl From<&FieldRow> for FieldRowFile {
+    fn from(r: &FieldRow) -> Self {
+        Self {
+            count: r.count,
+            range: vec![r.lo, r.hi],
+            width: r.width,
+        }
+    }
+}
+
+impl From<&Exploration> for ExplorationFile {
+    fn from(e: &Exploration) -> Self {
+        Self {
+            initial_sd: e.initial_sd,
+            final_sd: e.final_sd,
+            full_value: e.full_value,
+            time_constant: e.time_constant,
+        }
+    }
+}
+
+impl From<&Config> for PresetFile {
+    /// The file that validates to `config` (every field written out).
+    fn from(config: &Config) -> Self {
+        let plant = &config.plant;
+        let m = &plant.muscles;
+        let task = &config.task;
+        let wa = &task.working_area;
+        let l = &config.learner;
+        let rows = l.features.rows();
+        let f = &config.forward_model;
+        Self {
+            version: PRESET_VERSION,
+            name: config.name.clone(),
+            description: config.description.clone(),
+            seed: config.seed,
+            arm: ArmFile {
+                upper_arm: (&plant.arm.upper_arm).into(),
+                forearm: (&plant.arm.forearm).into(),
+            },
+            muscles: MusclesFile {
+                moment_arms: m.moment_arms.to_vec(),
+                stiffness_base: m.stiffness_base,
+                stiffness_gain: m.stiffness_gain,
+                viscosity_base: m.viscosity_base,
+                viscosity_gain: m.viscosity_gain,
+                rest_length_gain: m.rest_length_gain,
+                reference_posture: match config.reference_posture {
+                    ReferencePosture::Start => None,
+                    ReferencePosture::Angles(p) => Some(vec![p[0], p[1]]),
+                },
+            },
+            task: TaskFile {
+                start: vec![task.start[0], task.start[1]],
+                goal: vec![task.goal[0], task.goal[1]],
+                goal_radius: task.goal_radius,
+                trial_duration: task.trial_duration,
+                control_step: plant.dt,
+                substeps: plant.substeps,
+                kink_refinement: plant.kink_refinement,
+                working_area: WorkingAreaFile {
+                    x: vec![wa.x.0, wa.x.1],
+                    y: vec![wa.y.0, wa.y.1],
+                    elbow: vec![wa.elbow.0, wa.elbow.1],
+                },
+            },
+            sensing: SensingFile {
+                delay: config.sensing.delay,
+                estimator: config.sensing.estimator,
+            },
+            motor_noise: config.motor_noise,
+            reward: RewardFile {
+                criterion_weight: config.reward.criterion_weight,
+                error_unit: config.reward.error_unit,
+            },
+            learner: LearnerFile {
+                discount: l.params.discount,
+                trace_decay: l.params.trace_decay,
+                actor_rate: l.params.actor_rate,
+                critic_rate: l.params.critic_rate,
+                actor_hidden: l.actor_hidden,
+                critic_hidden: l.critic_hidden,
+                init_weight: l.init_weight,
+                actor_output_bias: l.actor_output_bias,
+                critic_output_bias: l.critic_output_bias,
+                receptive_fields: ReceptiveFieldsFile {
+                    shoulder_angle: (&rows[0]).into(),
+                    elbow_angle: (&rows[1]).into(),
+                    angular_velocity: (&rows[2]).into(),
+                    activation: (&rows[4]).into(),
+                },
+                exploration: (&l.exploration).into(),
+            },
+            forward_model: ForwardModelFile {
+                hidden: f.hidden,
+                rate: f.params.rate,
+                init_weight: f.init_weight,
+                input_centre: f.params.input_centre.to_vec(),
+                input_scale: f.params.input_scale.to_vec(),
+                target_scale: f.params.target_scale.to_vec(),
+                test_transitions: f.test_transitions,
+            },
+            trials: config.trials,
         }
     }
 }

@@ -14,11 +14,12 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
+use crate::config::{Config, Estimator};
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
 use crate::experiment::metrics::{first_window, history_csv};
 use crate::experiment::{Run, TrialMetrics, TRACE_HEADER};
-use crate::preset::{self, Config, Estimator};
+use crate::preset;
 use crate::sim::ArmState;
 
 use claims::{ClaimVerdict, ConditionMeans, Results};
@@ -49,12 +50,13 @@ pub const CONDITIONS: [&str; 8] = [
 /// [`claims::FIG9_C0`] the `fig9` preset with the criterion weight `c` at 0.
 pub fn condition_config(name: &str) -> Result<Config> {
     if name == claims::FIG9_C0 {
-        let mut file = preset::load(claims::FIG9)?.file;
-        file.reward.criterion_weight.initial = 0.0;
-        file.reward.criterion_weight.final_ = 0.0;
-        file.name = name.to_string();
-        file.description = format!("{} (control: c = 0)", file.description);
-        return preset::validate(file).map_err(|e| Error::input(format!("{name}: {e}")));
+        let mut config = preset::load(claims::FIG9)?;
+        let c = &mut config.reward.criterion_weight;
+        c.initial = 0.0;
+        c.final_ = 0.0;
+        config.name = name.to_string();
+        config.description = format!("{} (control: c = 0)", config.description);
+        return Ok(config);
     }
     if !CONDITIONS.contains(&name) {
         return Err(unknown(name));
@@ -369,7 +371,6 @@ pub fn run_job(
     let start = Instant::now();
     let mut config = condition.config.clone();
     config.seed = job.seed;
-    config.file.seed = job.seed;
     let mut run = Run::new(config);
     const BATCH: u64 = 20;
     for i in 1..=job.trials {

@@ -82,11 +82,16 @@ impl Plant {
     /// One classic RK4 step of length `h` under a constant command.
     #[inline]
     pub fn rk4(&self, s: &ArmState, u: &Activation, h: f64) -> ArmState {
+        self.rk4_from(s, self.derivative(s, u), u, h)
+    }
+
+    /// [`Plant::rk4`] with the first stage's derivative `k1` at `s` given.
+    #[inline]
+    fn rk4_from(&self, s: &ArmState, k1: Derivative, u: &Activation, h: f64) -> ArmState {
         let advance = |d: &Derivative, f: f64| ArmState {
             angle: s.angle + d.angle * (h * f),
             velocity: s.velocity + d.velocity * (h * f),
         };
-        let k1 = self.derivative(s, u);
         let k2 = self.derivative(&advance(&k1, 0.5), u);
         let k3 = self.derivative(&advance(&k2, 0.5), u);
         let k4 = self.derivative(&advance(&k3, 1.0), u);
@@ -117,11 +122,25 @@ impl Plant {
     /// across which a muscle goes slack or taut is redone in
     /// `kink_refinement` pieces.
     pub fn step(&self, state: &ArmState, u: &Activation) -> ArmState {
+        self.step_with_tension(state, u).0
+    }
+
+    /// [`Plant::step`], also giving the tensions at `state` under `u`
+    /// (computed once: they are the first RK4 stage's).
+    pub fn step_with_tension(&self, state: &ArmState, u: &Activation) -> (ArmState, Tension) {
         let h = self.dt / f64::from(self.substeps);
+        let tension = self.tension(state, u);
+        let mut k1 = Some(Derivative {
+            angle: state.velocity,
+            velocity: self
+                .arm
+                .acceleration(state, &joint_torque(&self.jacobian, &tension)),
+        });
         let mut s = *state;
         let mut pattern = self.slack_pattern(&s, u);
         for _ in 0..self.substeps {
-            let next = self.rk4(&s, u, h);
+            let first = k1.take().unwrap_or_else(|| self.derivative(&s, u));
+            let next = self.rk4_from(&s, first, u, h);
             let next_pattern = self.slack_pattern(&next, u);
             s = if next_pattern == pattern || self.kink_refinement <= 1 {
                 next
@@ -131,7 +150,7 @@ impl Plant {
             };
             pattern = next_pattern;
         }
-        s
+        (s, tension)
     }
 
     /// Mechanical energy: kinetic plus the elastic energy of the stretched

@@ -1,7 +1,11 @@
 //! The knobs of the lab: their values, how `←/→` steps them, and how a
-//! change maps onto the run's preset (applied by [`crate::experiment::Run::reconfigure`]).
+//! change maps onto the run's configuration (applied by
+//! [`crate::experiment::Run::reconfigure`]).
 
-use crate::preset::{Estimator, ForwardModelVariant, MotorNoise, PresetFile};
+use crate::config::{
+    Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise, Sensing,
+};
+use crate::experiment::Run;
 
 /// How fast the trainer runs trials.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -75,28 +79,31 @@ pub struct Knobs {
 pub const DEFAULT_NOISE_LEVEL: f64 = 0.02;
 
 impl Knobs {
-    /// The knobs of `file` at trial `trial`; `noise_level` is kept when the
-    /// file's noise is off.
-    pub fn from_file(file: &PresetFile, trial: u64, noise_level: f64, speed: Speed) -> Self {
-        let (noise_kind, noise_level) = match file.motor_noise {
+    /// The knobs of `run` before its next trial; `noise_level` is kept when
+    /// the run's noise is off.
+    pub fn from_run(run: &Run, noise_level: f64, speed: Speed) -> Self {
+        Self::from_config(&run.config, run.criterion_weight(), noise_level, speed)
+    }
+
+    /// The knobs of `config` when the criterion weight is `criterion`.
+    pub fn from_config(config: &Config, criterion: f64, noise_level: f64, speed: Speed) -> Self {
+        let (noise_kind, noise_level) = match config.motor_noise {
             MotorNoise::Off => (NoiseKind::Off, noise_level),
             MotorNoise::SignalDependent(k) => (NoiseKind::SignalDependent, k),
             MotorNoise::Constant(s) => (NoiseKind::Constant, s),
         };
-        let c = &file.reward.criterion_weight;
+        let c = &config.reward.criterion_weight;
         // A schedule (a ramp, or a switch-on later in the run) moves with the
         // run; the trainer refreshes the shown value from the run.
-        let scheduled = c.initial != c.final_ || c.start > 0 || c.after_success > 0.0;
-        let criterion_ramp = scheduled.then_some((c.initial, c.final_));
-        let on = (c.after_success <= 0.0).then_some(c.start);
+        let criterion_ramp = c.is_scheduled().then_some((c.initial, c.final_));
         Self {
-            delay_ms: (file.sensing.delay * 1000.0).round().max(0.0) as u32,
-            estimator: file.sensing.estimator,
+            delay_ms: (config.sensing.delay * 1000.0).round().max(0.0) as u32,
+            estimator: config.sensing.estimator,
             noise_kind,
             noise_level,
-            criterion: c.at(trial, on),
+            criterion,
             criterion_ramp,
-            exploration: file.learner.exploration.initial_sd,
+            exploration: config.learner.exploration.initial_sd,
             speed,
         }
     }
@@ -132,35 +139,38 @@ impl Knobs {
         }
     }
 
-    /// `file` with these knobs' run settings (everything but the speed).
-    /// Fields whose knob did not move from `from` are left as they are, so
-    /// a ramp of `c` survives a change of another knob.
-    pub fn apply(&self, from: &Knobs, file: &PresetFile) -> PresetFile {
-        let mut f = file.clone();
-        if self.delay_ms != from.delay_ms {
-            f.sensing.delay = f64::from(self.delay_ms) / 1000.0;
-        }
-        if self.estimator != from.estimator {
-            f.sensing.estimator = self.estimator;
+    /// `config` with these knobs' run settings (everything but the speed),
+    /// checked as a preset's would be. Settings whose knob did not move
+    /// from `from` are left as they are, so a ramp of `c` survives a change
+    /// of another knob.
+    pub fn apply(&self, from: &Knobs, config: &Config) -> Result<Config, String> {
+        let mut c = config.clone();
+        if self.delay_ms != from.delay_ms || self.estimator != from.estimator {
+            let delay = if self.delay_ms != from.delay_ms {
+                f64::from(self.delay_ms) / 1000.0
+            } else {
+                c.sensing.delay
+            };
+            let estimator = if self.estimator != from.estimator {
+                self.estimator
+            } else {
+                c.sensing.estimator
+            };
+            c.sensing = Sensing::new(delay, estimator, c.plant.dt)?;
         }
         if self.noise_kind != from.noise_kind
             || (self.noise_kind != NoiseKind::Off && self.noise_level != from.noise_level)
         {
-            f.motor_noise = self.motor_noise();
+            c.motor_noise = self.motor_noise().validated()?;
         }
         if self.criterion != from.criterion || self.criterion_ramp != from.criterion_ramp {
-            let c = &mut f.reward.criterion_weight;
-            c.initial = self.criterion;
-            c.final_ = self.criterion;
             // A constant c, from the next trial on.
-            c.start = 0;
-            c.after_success = 0.0;
-            c.ramp_trials = 0;
+            c.reward.criterion_weight = CriterionSchedule::constant(self.criterion)?;
         }
         if self.exploration != from.exploration {
-            f.learner.exploration.initial_sd = self.exploration;
+            c.learner.exploration = c.learner.exploration.with_initial_sd(self.exploration)?;
         }
-        f
+        Ok(c)
     }
 
     /// The recorded changes from `old` to `self`: `(knob, value)` pairs, in

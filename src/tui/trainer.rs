@@ -480,7 +480,7 @@ impl Trainer {
             knob_changes: Vec::new(),
             knobs: Knobs {
                 delay_ms: 0,
-                estimator: preset::Estimator::None,
+                estimator: crate::config::Estimator::None,
                 noise_kind: super::knobs::NoiseKind::Off,
                 noise_level: DEFAULT_NOISE_LEVEL,
                 criterion: 0.0,
@@ -517,12 +517,7 @@ impl Trainer {
 
     /// Replaces the run.
     fn install(&mut self, run: Run, knob_changes: Vec<KnobChange>, save_path: Option<PathBuf>) {
-        self.knobs = Knobs::from_file(
-            &run.config.file,
-            run.trials_done,
-            self.knobs.noise_level,
-            self.knobs.speed,
-        );
+        self.knobs = Knobs::from_run(&run, self.knobs.noise_level, self.knobs.speed);
         self.curves = CurveBuilder::from_history(&run.history);
         self.save_path = Some(save_path.unwrap_or_else(|| default_save_path(&self.dir, &run)));
         self.knob_changes = knob_changes;
@@ -639,8 +634,14 @@ impl Trainer {
             self.say(Level::Error, "no run: pick a preset with p");
             return;
         };
-        let file = new.apply(&self.knobs, &run.config.file);
-        if file == run.config.file {
+        let config = match new.apply(&self.knobs, &run.config) {
+            Ok(config) => config,
+            Err(e) => {
+                self.say(Level::Error, format!("knob not changed: {e}"));
+                return;
+            }
+        };
+        if config == run.config {
             self.knobs = new;
             let text = match setting {
                 Setting::NoiseLevel(l) => format!("noise level {l} (noise is off)"),
@@ -649,7 +650,7 @@ impl Trainer {
             self.say(Level::Info, text);
             return;
         }
-        match run.reconfigure(file) {
+        match run.reconfigure(config) {
             Ok(()) => {
                 let trial = run.trials_done;
                 let changes = new.changes_from(&self.knobs);

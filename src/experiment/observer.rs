@@ -1,18 +1,36 @@
 //! What the learner knows of the arm (MODEL.md 2.2): the delay line of
 //! observations, the commands sent since the newest observation, and the
-//! neural forward model with its open-loop state.
+//! internal model's estimate `q̂_t` (delayed, open-loop or anchored).
 
 use std::collections::VecDeque;
 
 use rand::Rng;
 
+use crate::config::{Config, Estimator, ForwardModelVariant};
 use crate::learn::{ForwardModel, Transition};
-use crate::preset::{Config, Estimator, ForwardModelVariant};
 use crate::sim::{Activation, ArmState, Plant};
 
-/// The sensory side of a trial.
+/// A transition that has just become observable: `before` under `command`
+/// led to `after` (both observed states).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Observed {
+    pub before: ArmState,
+    pub command: Activation,
+    pub after: ArmState,
+}
+
+impl Observed {
+    /// `after - before`, the forward model's target.
+    pub fn change(&self) -> [f64; 4] {
+        let (a, b) = (self.before.to_array(), self.after.to_array());
+        [b[0] - a[0], b[1] - a[1], b[2] - a[2], b[3] - a[3]]
+    }
+}
+
+/// The sensory side of a trial: an observer of the arm's state through a
+/// delay, with the forward model as its internal model.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Sensing {
+pub struct Observer {
     estimator: Estimator,
     delay: usize,
     /// True states `q_{t-Δ} ..= q_t`; only the front has been observed.
@@ -21,23 +39,23 @@ pub struct Sensing {
     commands: VecDeque<Activation>,
     /// The open-loop internal state `q^M_t`.
     model_state: ArmState,
-    /// The neural forward model (with the `ForwardModel` estimator).
-    pub model: Option<ForwardModel>,
+    /// The neural forward model (kept while the estimator does not use it).
+    model: Option<ForwardModel>,
     /// Use the plant itself as the internal model (a perfect model: for
     /// tests and as a baseline), instead of `model`.
     exact: bool,
 }
 
-impl Sensing {
+impl Observer {
+    /// The observer of `config`'s sensing, with `model` as its forward model.
     pub fn new(config: &Config, model: Option<ForwardModel>) -> Self {
         let delay = config.sensing.delay_steps;
-        let start = ArmState::at_rest(config.task.start_posture);
         Self {
             estimator: config.sensing.estimator,
             delay,
             line: VecDeque::with_capacity(delay + 2),
             commands: VecDeque::with_capacity(delay + 1),
-            model_state: start,
+            model_state: ArmState::at_rest(config.task.start_posture),
             model,
             exact: false,
         }
@@ -51,17 +69,31 @@ impl Sensing {
         }
     }
 
+    /// The forward model, if there is one.
+    pub fn model(&self) -> Option<&ForwardModel> {
+        self.model.as_ref()
+    }
+
+    /// The forward model to train (none when the internal model is exact).
+    pub fn trainable_model(&mut self) -> Option<&mut ForwardModel> {
+        if self.exact {
+            None
+        } else {
+            self.model.as_mut()
+        }
+    }
+
+    /// Gives the forward model back (to a reconfigured run).
+    pub fn into_model(self) -> Option<ForwardModel> {
+        self.model
+    }
+
     /// The internal model's prediction of the state after `u` from `q`.
     fn predict(&mut self, plant: &Plant, q: &ArmState, u: &Activation) -> ArmState {
         match self.model.as_mut() {
             Some(model) if !self.exact => model.advance(q, &plant.torque(q, u)),
             _ => plant.step(q, u),
         }
-    }
-
-    /// `true` when the estimate comes from the forward model.
-    pub fn uses_model(&self) -> bool {
-        matches!(self.estimator, Estimator::ForwardModel(_))
     }
 
     /// A trial starts at rest at the known state `q0`.
@@ -95,25 +127,32 @@ impl Sensing {
     }
 
     /// After the command `u_t` was sent and the plant reached `next`
-    /// (`q_{t+1}`): advances the open-loop model, moves the delay line on,
-    /// and (when `learn`) trains the model on the transition that has just
-    /// become observable, `(q_{t-Δ}, τ^M(q_{t-Δ}, u_{t-Δ})) → q_{t+1-Δ} - q_{t-Δ}`.
-    pub fn advance(&mut self, plant: &Plant, command: &Activation, next: ArmState, learn: bool) {
+    /// (`q_{t+1}`): advances the open-loop model and moves the delay line
+    /// on. Returns the transition that has just become observable,
+    /// `q_{t-Δ} → q_{t+1-Δ}` under `u_{t-Δ}` (none while the line fills).
+    pub fn advance(
+        &mut self,
+        plant: &Plant,
+        command: &Activation,
+        next: ArmState,
+    ) -> Option<Observed> {
         if self.estimator == Estimator::ForwardModel(ForwardModelVariant::OpenLoop) {
             let q = self.model_state;
             self.model_state = self.predict(plant, &q, command);
         }
         self.line.push_back(next);
         self.commands.push_back(*command);
-        while self.line.len() > self.delay + 1 {
-            let old = self.line.pop_front().expect("longer than delay + 1");
-            let u = self.commands.pop_front().expect("one command per step");
-            if let (true, false, Some(model)) = (learn, self.exact, self.model.as_mut()) {
-                let new = self.line.front().expect("not empty");
-                let (a, b) = (old.to_array(), new.to_array());
-                let change = [b[0] - a[0], b[1] - a[1], b[2] - a[2], b[3] - a[3]];
-                model.train(&old, &plant.torque(&old, &u), &change);
-            }
+        if self.line.len() > self.delay + 1 {
+            let before = self.line.pop_front().expect("longer than delay + 1");
+            let command = self.commands.pop_front().expect("one command per step");
+            let after = *self.line.front().expect("not empty");
+            Some(Observed {
+                before,
+                command,
+                after,
+            })
+        } else {
+            None
         }
     }
 }

@@ -1,0 +1,332 @@
+//! The validated configuration of a run: the one thing the simulation
+//! reads. [`crate::preset`] parses a RON file into these types (once,
+//! checking every field); the lab's knobs change them through the
+//! constructors here, which check the same rules.
+
+mod check;
+
+pub use check::{check, in_range, is_multiple, non_negative, positive};
+
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+use crate::learn::{ForwardModelParams, GaussianFeatures, LearnerParams};
+use crate::sim::Plant;
+
+/// Trials over which a run's moving success rate and its summaries are
+/// taken (the criterion's switch-on rule, `train`'s summary, the reports).
+pub const WINDOW_TRIALS: usize = 1000;
+
+/// A validated preset: everything a run needs, in the types the library
+/// uses, and every value the preset file gave (so the file can be written
+/// back, see `preset::PresetFile::from`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config {
+    pub name: String,
+    pub description: String,
+    /// Master seed; every random stream of a run derives from it.
+    pub seed: u64,
+    pub plant: Plant,
+    /// The reference posture as the preset gave it (`plant` holds the
+    /// resolved one).
+    pub reference_posture: ReferencePosture,
+    pub task: Task,
+    pub sensing: Sensing,
+    pub motor_noise: MotorNoise,
+    pub reward: Reward,
+    pub learner: Learner,
+    pub forward_model: ForwardModelConfig,
+    /// Trials of a paper-scale run.
+    pub trials: u64,
+}
+
+/// Where the muscles' rest lengths are measured from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReferencePosture {
+    /// The posture with the hand at the task's start.
+    Start,
+    /// Given joint angles `[θ1, θ2]`, rad.
+    Angles(Vector2<f64>),
+}
+
+/// The reaching task, in SI units and control steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Task {
+    pub start: Vector2<f64>,
+    pub goal: Vector2<f64>,
+    pub goal_radius: f64,
+    /// Joint angles with the hand at `start`.
+    pub start_posture: Vector2<f64>,
+    /// Trial length, s.
+    pub trial_duration: f64,
+    /// Control steps per trial.
+    pub steps_per_trial: usize,
+    pub working_area: WorkingArea,
+}
+
+impl Task {
+    /// `true` when `hand` is in the goal circle.
+    pub fn in_goal(&self, hand: &Vector2<f64>) -> bool {
+        (hand - self.goal).norm() <= self.goal_radius
+    }
+}
+
+/// The working area `S`: the hand in a box and the elbow in an open range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorkingArea {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub elbow: (f64, f64),
+}
+
+impl WorkingArea {
+    /// `true` when the hand at `hand` with elbow angle `theta2` is inside `S`.
+    pub fn contains(&self, hand: &Vector2<f64>, theta2: f64) -> bool {
+        hand[0] >= self.x.0
+            && hand[0] <= self.x.1
+            && hand[1] >= self.y.0
+            && hand[1] <= self.y.1
+            && theta2 > self.elbow.0
+            && theta2 < self.elbow.1
+    }
+}
+
+/// How the learner's state estimate `q̂_t` is formed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Estimator {
+    /// No delay: `q̂_t = q_t`.
+    None,
+    /// The delayed observation: `q̂_t = q_{t-Δ}` (paper Fig. 6).
+    Delayed,
+    /// The neural internal model's estimate (paper Fig. 7-11).
+    ForwardModel(ForwardModelVariant),
+}
+
+/// How the forward model forms the estimate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ForwardModelVariant {
+    /// The paper's: roll the model forward from the known initial state.
+    OpenLoop,
+    /// Smith predictor: restart each step from the newest observation.
+    Anchored,
+}
+
+/// Sensing: the sensory delay and the estimator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sensing {
+    /// Sensory delay `Δ`, s, as given.
+    pub delay: f64,
+    /// `Δ` in control steps.
+    pub delay_steps: usize,
+    pub estimator: Estimator,
+}
+
+impl Sensing {
+    /// A delay of `delay` s (a multiple of the control step `dt`, at most
+    /// 2 s) with `estimator` (`None` only without a delay).
+    pub fn new(delay: f64, estimator: Estimator, dt: f64) -> Result<Self, String> {
+        check(
+            delay.is_finite() && (0.0..=2.0).contains(&delay),
+            "sensing.delay",
+            "must be in [0, 2] s",
+            delay,
+        )?;
+        check(
+            is_multiple(delay, dt),
+            "sensing.delay",
+            &format!("must be a multiple of the control step {dt} s"),
+            delay,
+        )?;
+        let delay_steps = (delay / dt).round() as usize;
+        check(
+            !(delay_steps > 0 && estimator == Estimator::None),
+            "sensing.estimator",
+            "`None` means no delay; with a delay use `Delayed` or `ForwardModel(..)`",
+            estimator,
+        )?;
+        Ok(Self {
+            delay,
+            delay_steps,
+            estimator,
+        })
+    }
+
+    /// `true` when the estimate comes from the forward model.
+    pub fn uses_model(&self) -> bool {
+        matches!(self.estimator, Estimator::ForwardModel(_))
+    }
+}
+
+/// Biological motor noise, unknown to the learner (MODEL.md 2.3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum MotorNoise {
+    #[default]
+    Off,
+    /// `sd = κ·u_i`.
+    SignalDependent(f64),
+    /// `sd = σ0`.
+    Constant(f64),
+}
+
+impl MotorNoise {
+    /// Checks the level (in `[0, 1]`).
+    pub fn validated(self) -> Result<Self, String> {
+        match self {
+            MotorNoise::Off => {}
+            MotorNoise::SignalDependent(k) | MotorNoise::Constant(k) => {
+                check(
+                    k.is_finite() && (0.0..=1.0).contains(&k),
+                    "motor_noise",
+                    "level must be in [0, 1]",
+                    k,
+                )?;
+            }
+        }
+        Ok(self)
+    }
+}
+
+/// Reward of paper eq. 13-14.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reward {
+    /// Criterion weight `c` of the modeling-error term over training.
+    pub criterion_weight: CriterionSchedule,
+    /// Length unit of `r_E`, m (0.01: `r_E` in cm²).
+    pub error_unit: f64,
+}
+
+/// `c` is 0 until the criterion switches on: at trial `start`, or later if
+/// `after_success` > 0, at the first trial from `start` on at which the
+/// success rate over the last [`WINDOW_TRIALS`] trials has reached
+/// `after_success` ("as learning progresses"). From there `c` rises
+/// linearly from `initial` to `final` over `ramp_trials` trials (the paper:
+/// 5 rising to 10).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct CriterionSchedule {
+    pub initial: f64,
+    #[serde(rename = "final")]
+    pub final_: f64,
+    pub start: u64,
+    pub after_success: f64,
+    pub ramp_trials: u64,
+}
+
+impl CriterionSchedule {
+    /// A constant `c`, on from the first trial.
+    pub fn constant(c: f64) -> Result<Self, String> {
+        Self {
+            initial: c,
+            final_: c,
+            ..Self::default()
+        }
+        .validated()
+    }
+
+    /// Checks the weights and the switch-on threshold.
+    pub fn validated(self) -> Result<Self, String> {
+        non_negative("reward.criterion_weight.initial", self.initial)?;
+        non_negative("reward.criterion_weight.final", self.final_)?;
+        check(
+            (0.0..=1.0).contains(&self.after_success),
+            "reward.criterion_weight.after_success",
+            "must be in [0, 1]",
+            self.after_success,
+        )?;
+        Ok(self)
+    }
+
+    /// `true` when `c` is not one constant from the first trial (a ramp, or
+    /// a switch-on later in the run).
+    pub fn is_scheduled(&self) -> bool {
+        self.initial != self.final_ || self.start > 0 || self.after_success > 0.0
+    }
+
+    /// The criterion weight `c` at (zero-based) trial `trial`, when the
+    /// criterion switched on at trial `on` (`None`: not yet).
+    pub fn at(&self, trial: u64, on: Option<u64>) -> f64 {
+        match on {
+            Some(on) if trial >= on => {
+                if self.ramp_trials == 0 {
+                    self.final_
+                } else {
+                    let f = ((trial - on) as f64 / self.ramp_trials as f64).min(1.0);
+                    self.initial + (self.final_ - self.initial) * f
+                }
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// The switch-on rule: whether the criterion is on from trial `trial`
+    /// when the success rate over the last [`WINDOW_TRIALS`] trials before
+    /// it is `success_rate` (`experiment::criterion` applies it to a run).
+    pub fn switches_on(&self, trial: u64, success_rate: f64) -> bool {
+        trial >= self.start && (self.after_success <= 0.0 || success_rate >= self.after_success)
+    }
+}
+
+/// Low-pass filtered Gaussian exploration noise whose size shrinks as the
+/// critic's value rises (MODEL.md 2.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exploration {
+    /// Standard deviation of the filtered noise at low value (paper: 0.2).
+    pub initial_sd: f64,
+    /// Standard deviation at high value (paper: 0.01).
+    pub final_sd: f64,
+    /// The scaled value `(1-γ)V̂` at which the sd reaches `final_sd`.
+    pub full_value: f64,
+    /// Low-pass time constant `τ_n`, s (paper: 0.1).
+    pub time_constant: f64,
+}
+
+impl Exploration {
+    /// The noise sd at the scaled value `value`: `initial_sd` at 0 or
+    /// below, `final_sd` from `full_value` on, linear between.
+    pub fn sd(&self, value: f64) -> f64 {
+        let level = (value / self.full_value).clamp(0.0, 1.0);
+        self.initial_sd - (self.initial_sd - self.final_sd) * level
+    }
+
+    /// The exploration with another initial sd (in `[0, 1]`).
+    pub fn with_initial_sd(self, sd: f64) -> Result<Self, String> {
+        check_sd("learner.exploration.initial_sd", sd)?;
+        Ok(Self {
+            initial_sd: sd,
+            ..self
+        })
+    }
+}
+
+/// An exploration sd: in `[0, 1]`.
+pub fn check_sd(field: &str, sd: f64) -> Result<(), String> {
+    check(
+        sd.is_finite() && (0.0..=1.0).contains(&sd),
+        field,
+        "must be in [0, 1]",
+        sd,
+    )
+}
+
+/// The learner's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Learner {
+    pub params: LearnerParams,
+    pub features: GaussianFeatures,
+    pub actor_hidden: usize,
+    pub critic_hidden: usize,
+    pub init_weight: f64,
+    pub actor_output_bias: f64,
+    pub critic_output_bias: f64,
+    pub exploration: Exploration,
+}
+
+/// The forward model's settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForwardModelConfig {
+    pub params: ForwardModelParams,
+    pub hidden: usize,
+    pub init_weight: f64,
+    /// Held-out plant transitions the one-step error is measured on.
+    pub test_transitions: usize,
+}

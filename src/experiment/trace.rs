@@ -1,0 +1,55 @@
+//! The per-step trace of a trial (LAB.md "Trace CSV"): what `eval
+//! --trace`, the lab's replay and `reproduce`'s greedy CSVs show.
+
+/// One row of a per-step trace (LAB.md "Trace CSV").
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceRow {
+    /// Time at the start of the step, s.
+    pub t: f64,
+    /// The plant's state at `t`.
+    pub state: [f64; 4],
+    /// The learner's estimate `q̂_t`.
+    pub estimate: [f64; 4],
+    pub hand: [f64; 2],
+    pub estimated_hand: [f64; 2],
+    /// The command sent, `u_t` (actor output plus exploration).
+    pub command: [f64; 6],
+    /// The exploration noise applied, `u_t - A(s_t)`.
+    pub exploration: [f64; 6],
+    /// The activation that reached the plant (after motor noise).
+    pub activation: [f64; 6],
+    /// Muscle tensions at `t` under that activation, N.
+    pub tension: [f64; 6],
+    /// `r_{t+1}`.
+    pub reward: f64,
+    /// The critic's scaled value `(1-γ)V̂(s_t)`.
+    pub value: f64,
+    /// The TD error of the step, scaled.
+    pub td_error: f64,
+}
+
+/// Column names of the trace CSV, in the order of [`TraceRow::csv_row`].
+pub const TRACE_HEADER: &str = "t,theta1,theta2,dtheta1,dtheta2,est_theta1,est_theta2,est_dtheta1,est_dtheta2,hand_x,hand_y,est_hand_x,est_hand_y,u1,u2,u3,u4,u5,u6,n1,n2,n3,n4,n5,n6,a1,a2,a3,a4,a5,a6,T1,T2,T3,T4,T5,T6,reward,value,td_error";
+
+impl TraceRow {
+    pub fn csv_row(&self) -> String {
+        let mut cells: Vec<String> = vec![format!("{}", (self.t * 1e9).round() / 1e9)];
+        let groups: [&[f64]; 8] = [
+            &self.state,
+            &self.estimate,
+            &self.hand,
+            &self.estimated_hand,
+            &self.command,
+            &self.exploration,
+            &self.activation,
+            &self.tension,
+        ];
+        for g in groups {
+            cells.extend(g.iter().map(|v| format!("{v:e}")));
+        }
+        for v in [self.reward, self.value, self.td_error] {
+            cells.push(format!("{v:e}"));
+        }
+        cells.join(",")
+    }
+}
