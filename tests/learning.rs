@@ -91,7 +91,8 @@ fn a_trace_update_with_zero_decay_is_a_plain_gradient_step() {
     let mut trace = Weights::zeros(3, 2, 2);
     net.trace_update(&mut pass, &[1.0, -0.5], 0.0, &mut trace, 0.1);
     let mut expected = start.weights.clone();
-    expected.add_scaled(0.1, &grad);
+    expected.hidden += &grad.hidden * 0.1;
+    expected.output += &grad.output * 0.1;
     assert_relative_eq!(net.weights.hidden, expected.hidden, epsilon = 1e-15);
     assert_relative_eq!(net.weights.output, expected.output, epsilon = 1e-15);
     assert_eq!(trace, grad);
@@ -144,6 +145,7 @@ fn receptive_fields_by_recurrence_match_the_definition() {
             width: 1.5,
         },
     ];
+    let rows_again = rows.clone();
     let f = GaussianFeatures::new(rows);
     let (mut a, mut b) = (vec![0.0; 31], vec![0.0; 31]);
     for x in [
@@ -153,9 +155,28 @@ fn receptive_fields_by_recurrence_match_the_definition() {
         [9.0, 0.01, -2.0],
     ] {
         f.compute(&x, &mut a);
-        f.compute_direct(&x, &mut b);
+        direct_features(&rows_again, &x, &mut b);
         for (p, q) in a.iter().zip(&b) {
             assert!((p - q).abs() <= 1e-11 * q + 1e-15, "{p:e} vs {q:e}");
+        }
+    }
+}
+
+/// The receptive fields by their definition, one `exp` per field:
+/// `φ_j = exp(-½ ((x_d - c_j) / w_d)²)`, centres evenly spread over the
+/// row's range, width = spacing times the row's width factor.
+fn direct_features(rows: &[FieldRow], x: &[f64], out: &mut [f64]) {
+    let mut k = 0;
+    for (row, &xd) in rows.iter().zip(x) {
+        let spacing = if row.count > 1 {
+            (row.hi - row.lo) / (row.count - 1) as f64
+        } else {
+            row.hi - row.lo
+        };
+        for j in 0..row.count {
+            let z = (xd - (row.lo + spacing * j as f64)) / (spacing * row.width);
+            out[k] = (-0.5 * z * z).exp();
+            k += 1;
         }
     }
 }
@@ -233,10 +254,11 @@ fn every_step_is_learned_exactly_once_whatever_the_delay() {
         ("fig6-delay200-nomodel", 20),
     ] {
         let mut run = Run::new(preset::load(name).unwrap());
+        run.log_updates(true);
         for _ in 0..5 {
-            let before = run.updates();
             let steps = run.train_trial().steps;
-            assert_eq!(run.updates() - before, u64::from(steps), "{name}");
+            let log = run.update_log().unwrap();
+            assert_eq!(log.len(), steps as usize, "{name}");
         }
         assert_eq!(run.config.sensing.delay_steps, delay);
     }

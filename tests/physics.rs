@@ -110,7 +110,8 @@ fn uniform_activation_holds_the_reference_posture_with_equal_tensions() {
         }
         assert_relative_eq!(s.angle, plant.reference_posture, epsilon = 1e-12);
         assert_relative_eq!(s.velocity, Vector2::zeros(), epsilon = 1e-12);
-        let expected = plant.muscles.uniform_holding_tension(a);
+        let m = &plant.muscles;
+        let expected = (m.stiffness_base + m.stiffness_gain * a) * m.rest_length_gain * a;
         for t in plant.tension(&s, &u).iter() {
             assert_relative_eq!(*t, expected, max_relative = 1e-12, epsilon = 1e-9);
         }

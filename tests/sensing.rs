@@ -62,7 +62,8 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
                 f.sensing.estimator = Estimator::ForwardModel(variant);
             });
             let plant = config.plant;
-            let mut sensing = Observer::with_exact_model(&config);
+            // Without a forward model the observer's internal model is the plant.
+            let mut sensing = Observer::new(&config, None);
             let mut q = ArmState::at_rest(config.task.start_posture);
             sensing.reset(q);
             let mut rng = ChaCha8Rng::seed_from_u64(1);

@@ -1,25 +1,30 @@
 //! Experiments: trials, runs and their metrics (MODEL.md sections 2, 5).
 //!
 //! [`Run`] owns a run's state and its trial loop (`run.rs`); the loop's
-//! parts live beside it: the noises (`noise.rs`), what the learner observes
-//! through the delay (`observer.rs`), the delayed TD queue (`td.rs`), the
+//! parts live beside it: one control step of the world (`environment.rs`),
+//! the noises (`noise.rs`), what the learner observes through the delay
+//! (`observer.rs`), the delayed TD queue (`td.rs`), the divergence rollback
+//! (`rollback.rs`), the
 //! criterion's switch-on rule over a history (`criterion.rs`), the random
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
 //! trace (`trace.rs`) and checkpoints (`checkpoint.rs`).
 
 pub mod checkpoint;
 mod criterion;
+mod environment;
 pub mod metrics;
 mod noise;
 pub mod observer;
 mod rngs;
+mod rollback;
 mod run;
 mod td;
 mod trace;
 
+pub use environment::step_reward;
 pub use metrics::{Outcome, TrialMetrics};
 pub use noise::apply_motor_noise;
 pub use rngs::Rngs;
-pub use run::{step_reward, Mode, Run};
+pub use run::{Mode, Run};
 pub use td::UpdateRecord;
 pub use trace::{TraceRow, TRACE_HEADER};

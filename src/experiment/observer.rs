@@ -39,15 +39,15 @@ pub struct Observer {
     commands: VecDeque<Activation>,
     /// The open-loop internal state `q^M_t`.
     model_state: ArmState,
-    /// The neural forward model (kept while the estimator does not use it).
+    /// The neural forward model (kept while the estimator does not use
+    /// it). Without one, the plant itself is the internal model: a perfect
+    /// model.
     model: Option<ForwardModel>,
-    /// Use the plant itself as the internal model (a perfect model: for
-    /// tests and as a baseline), instead of `model`.
-    exact: bool,
 }
 
 impl Observer {
-    /// The observer of `config`'s sensing, with `model` as its forward model.
+    /// The observer of `config`'s sensing, with `model` as its forward model
+    /// (`None`: the plant itself).
     pub fn new(config: &Config, model: Option<ForwardModel>) -> Self {
         let delay = config.sensing.delay_steps;
         Self {
@@ -57,15 +57,6 @@ impl Observer {
             commands: VecDeque::with_capacity(delay + 1),
             model_state: ArmState::at_rest(config.task.start_posture),
             model,
-            exact: false,
-        }
-    }
-
-    /// The same, with a perfect internal model: the plant itself.
-    pub fn with_exact_model(config: &Config) -> Self {
-        Self {
-            exact: true,
-            ..Self::new(config, None)
         }
     }
 
@@ -74,13 +65,9 @@ impl Observer {
         self.model.as_ref()
     }
 
-    /// The forward model to train (none when the internal model is exact).
-    pub fn trainable_model(&mut self) -> Option<&mut ForwardModel> {
-        if self.exact {
-            None
-        } else {
-            self.model.as_mut()
-        }
+    /// The forward model, to train.
+    pub fn model_mut(&mut self) -> Option<&mut ForwardModel> {
+        self.model.as_mut()
     }
 
     /// Gives the forward model back (to a reconfigured run).
@@ -91,8 +78,8 @@ impl Observer {
     /// The internal model's prediction of the state after `u` from `q`.
     fn predict(&mut self, plant: &Plant, q: &ArmState, u: &Activation) -> ArmState {
         match self.model.as_mut() {
-            Some(model) if !self.exact => model.advance(q, &plant.torque(q, u)),
-            _ => plant.step(q, u),
+            Some(model) => model.advance(q, &plant.torque(q, u)),
+            None => plant.step(q, u),
         }
     }
 

@@ -1,25 +1,23 @@
 //! A training run: the trial loop of MODEL.md sections 2-3 around the plant
 //! and the actor-critic. One control step, in order: the learner's state
 //! estimate, the actor's command plus exploration, motor noise, the plant
-//! ([`Run::environment_step`]), the forward model's training on what has
+//! (`environment.rs`), the forward model's training on what has
 //! just become observable, the metrics and trace, and the delayed TD update
 //! ([`DelayedTd`]).
 
-use nalgebra::Vector2;
-
 use super::criterion::{switch_trial, switches_on_after};
+use super::environment::{environment_step, Now, Sent};
 use super::metrics::{Outcome, Recorder, StepSample, TrialMetrics};
 use super::noise::{apply_motor_noise, ExplorationNoise};
-use super::observer::{test_transitions, Observed, Observer};
+use super::observer::{test_transitions, Observer};
 use super::rngs::{stream, Rngs, STREAM_INIT, STREAM_MODEL, STREAM_TEST_SET};
+use super::rollback::Rollback;
 use super::td::{DelayedTd, UpdateRecord};
 use super::trace::TraceRow;
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::learn::{
-    ActorCritic, Evaluation, ForwardModel, LearnerState, MotorCommand, Transition, Weights,
-};
-use crate::sim::{Activation, ArmState, Plant, Tension};
+use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, MotorCommand, Transition};
+use crate::sim::{Activation, ArmState};
 
 /// Training (exploration and learning) or a greedy trial (neither).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,70 +49,6 @@ pub struct Run {
     recorder: Recorder,
 }
 
-/// What went out in one control step: the command `u_t` the learner sent
-/// and the activation that reached the plant (after motor noise).
-struct Sent {
-    command: Activation,
-    activation: Activation,
-}
-
-/// What the plant did in one control step, as the learner will see it.
-struct EnvStep {
-    /// `q_{t+1}`.
-    next: ArmState,
-    /// Tensions over the step, N.
-    tension: Tension,
-    /// The hand at `q_{t+1}` (at `q_t` if the plant diverged).
-    hand: Vector2<f64>,
-    in_goal: bool,
-    /// Tangential hand speed at `q_{t+1}`, m/s.
-    speed: f64,
-    /// The learner's estimate `q̂_{t+1}`.
-    estimate: ArmState,
-    /// `|x - x^M|`, m, with a forward-model estimator.
-    model_error: Option<f64>,
-    /// `r_{t+1}` (paper eq. 14).
-    reward: f64,
-    /// How the trial ends here; `None`: it goes on.
-    end: Option<Outcome>,
-}
-
-/// The weights at the start of a training trial, restored if the trial
-/// makes any of them non-finite.
-struct Rollback {
-    actor: Weights,
-    critic: Weights,
-    model: Option<Weights>,
-}
-
-impl Rollback {
-    fn take(learner: &ActorCritic, model: Option<&ForwardModel>) -> Self {
-        Self {
-            actor: learner.actor.weights.clone(),
-            critic: learner.critic.weights.clone(),
-            model: model.map(|m| m.network.weights.clone()),
-        }
-    }
-
-    /// Restores the weights if any became non-finite; `true` if it did.
-    fn restore_if_diverged(
-        self,
-        learner: &mut ActorCritic,
-        model: Option<&mut ForwardModel>,
-    ) -> bool {
-        let model_finite = model.as_ref().is_none_or(|m| m.network.weights.is_finite());
-        if learner.is_finite() && model_finite {
-            return false;
-        }
-        learner.actor.weights = self.actor;
-        learner.critic.weights = self.critic;
-        if let (Some(m), Some(w)) = (model, self.model) {
-            m.network.weights = w;
-        }
-        true
-    }
-}
-
 /// A fresh forward model for `config` (deterministic from its seed).
 fn fresh_model(config: &Config) -> ForwardModel {
     let f = &config.forward_model;
@@ -126,17 +60,6 @@ fn fresh_model(config: &Config) -> ForwardModel {
 fn learner_state(estimate: &ArmState, previous: &Activation) -> LearnerState {
     let q = estimate.to_array();
     LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
-}
-
-/// The reward of paper eq. 14 for a step that stayed in the working area
-/// `S`: `1 - c·r_E` in the goal, 0 outside it (leaving `S` gives -1 and
-/// ends the trial).
-pub fn step_reward(in_goal: bool, criterion_weight: f64, r_e: f64) -> f64 {
-    if in_goal {
-        1.0 - criterion_weight * r_e
-    } else {
-        0.0
-    }
 }
 
 impl Run {
@@ -215,11 +138,6 @@ impl Run {
         self.td.update_log()
     }
 
-    /// TD updates made by this process so far.
-    pub fn updates(&self) -> u64 {
-        self.td.updates()
-    }
-
     /// The forward model, if the run has one.
     pub fn model(&self) -> Option<&ForwardModel> {
         self.observer.model()
@@ -289,78 +207,6 @@ impl Run {
         Ok(())
     }
 
-    /// One control step of the world from `q` (hand at `hand`, estimated
-    /// as `estimate`): the plant under what was `sent`, what the learner
-    /// observes of it (and, when `learning`, the forward model's training on
-    /// the transition that has just become observable), the working area
-    /// and the reward with criterion weight `criterion`.
-    fn environment_step(
-        &mut self,
-        (q, hand, estimate): (&ArmState, Vector2<f64>, &ArmState),
-        sent: &Sent,
-        criterion: f64,
-        learning: bool,
-    ) -> EnvStep {
-        let plant = self.config.plant;
-        let task = self.config.task;
-        let (next, tension) = plant.step_with_tension(q, &sent.activation);
-        if !next.is_finite() {
-            return EnvStep {
-                next,
-                tension,
-                hand,
-                in_goal: task.in_goal(&hand),
-                speed: 0.0,
-                estimate: *estimate,
-                model_error: None,
-                reward: -1.0,
-                end: Some(Outcome::Diverged),
-            };
-        }
-        if let Some(seen) = self.observer.advance(&plant, &sent.command, next) {
-            if learning {
-                self.train_model(&plant, &seen);
-            }
-        }
-        let estimate = self.observer.estimate(&plant);
-        let hand = plant.arm.hand(&next.angle);
-        let in_goal = task.in_goal(&hand);
-        let model_error = self
-            .config
-            .sensing
-            .uses_model()
-            .then(|| (hand - plant.arm.hand(&estimate.angle)).norm());
-        let (reward, end) = if !estimate.is_finite() {
-            (-1.0, Some(Outcome::Diverged))
-        } else if !task.working_area.contains(&hand, next.angle[1]) {
-            (-1.0, Some(Outcome::LeftWorkingArea))
-        } else {
-            let unit = self.config.reward.error_unit;
-            let r_e = model_error.map_or(0.0, |e| (e / unit).powi(2));
-            (step_reward(in_goal, criterion, r_e), None)
-        };
-        EnvStep {
-            next,
-            tension,
-            hand,
-            in_goal,
-            speed: plant.arm.hand_velocity(&next).norm(),
-            estimate,
-            model_error,
-            reward,
-            end,
-        }
-    }
-
-    /// One step of the forward model on an observed transition: from
-    /// `(q_{t-Δ}, τ^M(q_{t-Δ}, u_{t-Δ}))` to `q_{t+1-Δ} - q_{t-Δ}`.
-    fn train_model(&mut self, plant: &Plant, seen: &Observed) {
-        if let Some(model) = self.observer.trainable_model() {
-            let torque = plant.torque(&seen.before, &seen.command);
-            model.train(&seen.before, &torque, &seen.change());
-        }
-    }
-
     fn trial(
         &mut self,
         mode: Mode,
@@ -412,7 +258,19 @@ impl Run {
                 command,
                 activation: apply_motor_noise(motor_noise, &command, &mut rngs.motor),
             };
-            let step = self.environment_step((&q, hand, &estimate), &sent, criterion, learning);
+            let now = Now {
+                q: &q,
+                hand,
+                estimate: &estimate,
+            };
+            let step = environment_step(
+                &self.config,
+                &mut self.observer,
+                now,
+                &sent,
+                criterion,
+                learning,
+            );
             self.recorder.step(&StepSample {
                 mean_activation: sent.activation.mean(),
                 tension_sum: step.tension.sum(),
@@ -472,13 +330,13 @@ impl Run {
                 None
             };
             self.td.learn(&mut self.learner, None, current);
-            if rollback.restore_if_diverged(&mut self.learner, self.observer.trainable_model()) {
+            if rollback.restore_if_diverged(&mut self.learner, self.observer.model_mut()) {
                 outcome = Outcome::Diverged;
             }
         }
         self.td.recycle(eval);
         let mut metrics = self.recorder.finish(self.trials_done, outcome);
-        if let Some(model) = self.observer.trainable_model() {
+        if let Some(model) = self.observer.model_mut() {
             metrics.model_test_error = Some(model.test_error(&self.test_set));
         }
         metrics

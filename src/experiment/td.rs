@@ -39,7 +39,8 @@ pub struct DelayedTd {
     /// Step index of the front of `pending`.
     first_pending: usize,
     pool: Vec<Evaluation>,
-    /// Weight updates so far in this process (a cache key, not state).
+    /// Weight updates so far (a cache key: an evaluation made at another
+    /// version is recomputed before it is learned).
     version: u64,
     /// When on, every TD update of the current trial is logged here.
     log: Option<Vec<UpdateRecord>>,
@@ -107,11 +108,6 @@ impl DelayedTd {
     /// The TD updates of the latest trial, when logging is on.
     pub fn update_log(&self) -> Option<&[UpdateRecord]> {
         self.log.as_deref()
-    }
-
-    /// TD updates made so far.
-    pub fn updates(&self) -> u64 {
-        self.version
     }
 
     /// TD updates for the pending steps whose rewards are observable at step

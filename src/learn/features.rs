@@ -91,19 +91,4 @@ impl GaussianFeatures {
             k += n;
         }
     }
-
-    /// The same activations computed directly, one `exp` per field (the
-    /// definition [`GaussianFeatures::compute`] is tested against).
-    pub fn compute_direct(&self, x: &[f64], out: &mut [f64]) {
-        let mut k = 0;
-        for (row, &xd) in self.rows.iter().zip(x) {
-            let spacing = row.spacing();
-            let inv_w = 1.0 / (spacing * row.width);
-            for j in 0..row.count {
-                let z = (xd - (row.lo + spacing * j as f64)) * inv_w;
-                out[k] = (-0.5 * z * z).exp();
-                k += 1;
-            }
-        }
-    }
 }

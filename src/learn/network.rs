@@ -18,14 +18,6 @@ pub fn sigmoid(x: f64) -> f64 {
     1.0 / (1.0 + (-x).exp())
 }
 
-/// `y += a·x`.
-#[inline]
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (y, x) in y.iter_mut().zip(x) {
-        *y += a * x;
-    }
-}
-
 /// Weights of the network. The last column of each matrix multiplies a
 /// constant 1 (the bias unit).
 #[derive(Clone, Debug, PartialEq)]
@@ -48,12 +40,6 @@ impl Weights {
     pub fn clear(&mut self) {
         self.hidden.fill(0.0);
         self.output.fill(0.0);
-    }
-
-    /// `self += a · other`.
-    pub fn add_scaled(&mut self, a: f64, other: &Weights) {
-        axpy(a, other.hidden.as_slice(), self.hidden.as_mut_slice());
-        axpy(a, other.output.as_slice(), self.output.as_mut_slice());
     }
 
     /// `true` when every weight is finite.

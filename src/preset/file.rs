@@ -1,15 +1,11 @@
 //! The preset file format (RON): plain data with serde defaults; unknown
-//! fields are rejected. [`super::validate`] turns it into a [`Config`];
-//! [`PresetFile::from`] writes a [`Config`] back (checkpoints, `presets
-//! show`).
+//! fields are rejected. [`super::validate`] turns it into a
+//! [`Config`](crate::config::Config); `write.rs` writes a config back
+//! (checkpoints, `presets show`).
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{
-    Config, CriterionSchedule, Estimator, Exploration, MotorNoise, ReferencePosture,
-};
-use crate::learn::FieldRow;
-use crate::sim::LinkParams;
+use crate::config::{CriterionSchedule, Estimator, MotorNoise};
 
 /// The current preset format version.
 pub const PRESET_VERSION: u32 = 1;
@@ -370,124 +366,6 @@ impl Default for ForwardModelFile {
             input_scale: vec![0.5, 0.5, 3.0, 3.0, 5.0, 5.0],
             target_scale: vec![0.05, 0.05, 0.5, 0.5],
             test_transitions: 300,
-        }
-    }
-}
-
-impl From<&LinkParams> for LinkFile {
-    fn from(l: &LinkParams) -> Self {
-        Self {
-            mass: l.mass,
-            length: l.length,
-            centre_of_mass: l.centre_of_mass,
-            inertia: l.inertia,
-        }
-    }
-}
-
-impl From<&FieldRow> for FieldRowFile {
-    fn from(r: &FieldRow) -> Self {
-        Self {
-            count: r.count,
-            range: vec![r.lo, r.hi],
-            width: r.width,
-        }
-    }
-}
-
-impl From<&Exploration> for ExplorationFile {
-    fn from(e: &Exploration) -> Self {
-        Self {
-            initial_sd: e.initial_sd,
-            final_sd: e.final_sd,
-            full_value: e.full_value,
-            time_constant: e.time_constant,
-        }
-    }
-}
-
-impl From<&Config> for PresetFile {
-    /// The file that validates to `config` (every field written out).
-    fn from(config: &Config) -> Self {
-        let plant = &config.plant;
-        let m = &plant.muscles;
-        let task = &config.task;
-        let wa = &task.working_area;
-        let l = &config.learner;
-        let rows = l.features.rows();
-        let f = &config.forward_model;
-        Self {
-            version: PRESET_VERSION,
-            name: config.name.clone(),
-            description: config.description.clone(),
-            seed: config.seed,
-            arm: ArmFile {
-                upper_arm: (&plant.arm.upper_arm).into(),
-                forearm: (&plant.arm.forearm).into(),
-            },
-            muscles: MusclesFile {
-                moment_arms: m.moment_arms.to_vec(),
-                stiffness_base: m.stiffness_base,
-                stiffness_gain: m.stiffness_gain,
-                viscosity_base: m.viscosity_base,
-                viscosity_gain: m.viscosity_gain,
-                rest_length_gain: m.rest_length_gain,
-                reference_posture: match config.reference_posture {
-                    ReferencePosture::Start => None,
-                    ReferencePosture::Angles(p) => Some(vec![p[0], p[1]]),
-                },
-            },
-            task: TaskFile {
-                start: vec![task.start[0], task.start[1]],
-                goal: vec![task.goal[0], task.goal[1]],
-                goal_radius: task.goal_radius,
-                trial_duration: task.trial_duration,
-                control_step: plant.dt,
-                substeps: plant.substeps,
-                kink_refinement: plant.kink_refinement,
-                working_area: WorkingAreaFile {
-                    x: vec![wa.x.0, wa.x.1],
-                    y: vec![wa.y.0, wa.y.1],
-                    elbow: vec![wa.elbow.0, wa.elbow.1],
-                },
-            },
-            sensing: SensingFile {
-                delay: config.sensing.delay,
-                estimator: config.sensing.estimator,
-            },
-            motor_noise: config.motor_noise,
-            reward: RewardFile {
-                criterion_weight: config.reward.criterion_weight,
-                error_unit: config.reward.error_unit,
-            },
-            learner: LearnerFile {
-                discount: l.params.discount,
-                trace_decay: l.params.trace_decay,
-                actor_rate: l.params.actor_rate,
-                critic_rate: l.params.critic_rate,
-                actor_hidden: l.actor_hidden,
-                critic_hidden: l.critic_hidden,
-                init_weight: l.init_weight,
-                actor_output_bias: l.actor_output_bias,
-                critic_output_bias: l.critic_output_bias,
-                receptive_fields: ReceptiveFieldsFile {
-                    shoulder_angle: (&rows[0]).into(),
-                    elbow_angle: (&rows[1]).into(),
-                    angular_velocity: (&rows[2]).into(),
-                    activation: (&rows[4]).into(),
-                },
-                exploration: (&l.exploration).into(),
-            },
-            forward_model: ForwardModelFile {
-                hidden: f.hidden,
-                rate: f.params.rate,
-                init_weight: f.init_weight,
-                input_centre: f.params.input_centre.to_vec(),
-                input_scale: f.params.input_scale.to_vec(),
-                target_scale: f.params.target_scale.to_vec(),
-                test_transitions: f.test_transitions,
-            },
-            trials: config.trials,
         }
     }
 }

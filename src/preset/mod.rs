@@ -4,6 +4,7 @@
 
 pub mod file;
 mod validate;
+mod write;
 
 use std::path::Path;
 

@@ -70,12 +70,6 @@ impl MuscleParams {
             (k * (stretch[i] + self.rest_length_gain * u[i]) + b * stretch_rate[i]).max(0.0)
         })
     }
-
-    /// Tension of every muscle when the arm rests at the reference posture
-    /// under uniform activation `a`: `(k0 + k a) r a`.
-    pub fn uniform_holding_tension(&self, a: f64) -> f64 {
-        (self.stiffness_base + self.stiffness_gain * a) * self.rest_length_gain * a
-    }
 }
 
 /// Joint torques from muscle tensions, `τ = -Gᵀ T` (paper eq. 7).

@@ -1,0 +1,130 @@
+//! One control step of the world, as the learner meets it: the plant
+//! under the activation that reached it, what the learner observes of the
+//! result (training the forward model on what has just become observable),
+//! the working area and the reward of paper eq. 14.
+
+use nalgebra::Vector2;
+
+use super::metrics::Outcome;
+use super::observer::{Observed, Observer};
+use crate::config::Config;
+use crate::sim::{Activation, ArmState, Plant, Tension};
+
+/// What went out in one control step: the command `u_t` the learner sent
+/// and the activation that reached the plant (after motor noise).
+pub(super) struct Sent {
+    pub command: Activation,
+    pub activation: Activation,
+}
+
+/// What the plant did in one control step, as the learner will see it.
+pub(super) struct EnvStep {
+    /// `q_{t+1}`.
+    pub next: ArmState,
+    /// Tensions over the step, N.
+    pub tension: Tension,
+    /// The hand at `q_{t+1}` (at `q_t` if the plant diverged).
+    pub hand: Vector2<f64>,
+    pub in_goal: bool,
+    /// Tangential hand speed at `q_{t+1}`, m/s.
+    pub speed: f64,
+    /// The learner's estimate `q̂_{t+1}`.
+    pub estimate: ArmState,
+    /// `|x - x^M|`, m, with a forward-model estimator.
+    pub model_error: Option<f64>,
+    /// `r_{t+1}` (paper eq. 14).
+    pub reward: f64,
+    /// How the trial ends here; `None`: it goes on.
+    pub end: Option<Outcome>,
+}
+
+/// The reward of paper eq. 14 for a step that stayed in the working area
+/// `S`: `1 - c·r_E` in the goal, 0 outside it (leaving `S` gives -1 and
+/// ends the trial).
+pub fn step_reward(in_goal: bool, criterion_weight: f64, r_e: f64) -> f64 {
+    if in_goal {
+        1.0 - criterion_weight * r_e
+    } else {
+        0.0
+    }
+}
+
+/// The arm now: its state `q_t`, the hand there and the learner's
+/// estimate `q̂_t`.
+pub(super) struct Now<'a> {
+    pub q: &'a ArmState,
+    pub hand: Vector2<f64>,
+    pub estimate: &'a ArmState,
+}
+
+/// One control step of `config`'s world from `now`: the plant under what
+/// was `sent`, what `observer` sees of it (and, when `learning`, the
+/// forward model's training on the transition that has just become
+/// observable), the working area and the reward with criterion weight
+/// `criterion`.
+pub(super) fn environment_step(
+    config: &Config,
+    observer: &mut Observer,
+    now: Now<'_>,
+    sent: &Sent,
+    criterion: f64,
+    learning: bool,
+) -> EnvStep {
+    let plant = config.plant;
+    let task = config.task;
+    let (next, tension) = plant.step_with_tension(now.q, &sent.activation);
+    if !next.is_finite() {
+        return EnvStep {
+            next,
+            tension,
+            hand: now.hand,
+            in_goal: task.in_goal(&now.hand),
+            speed: 0.0,
+            estimate: *now.estimate,
+            model_error: None,
+            reward: -1.0,
+            end: Some(Outcome::Diverged),
+        };
+    }
+    if let Some(seen) = observer.advance(&plant, &sent.command, next) {
+        if learning {
+            train_model(observer, &plant, &seen);
+        }
+    }
+    let estimate = observer.estimate(&plant);
+    let hand = plant.arm.hand(&next.angle);
+    let in_goal = task.in_goal(&hand);
+    let model_error = config
+        .sensing
+        .uses_model()
+        .then(|| (hand - plant.arm.hand(&estimate.angle)).norm());
+    let (reward, end) = if !estimate.is_finite() {
+        (-1.0, Some(Outcome::Diverged))
+    } else if !task.working_area.contains(&hand, next.angle[1]) {
+        (-1.0, Some(Outcome::LeftWorkingArea))
+    } else {
+        let unit = config.reward.error_unit;
+        let r_e = model_error.map_or(0.0, |e| (e / unit).powi(2));
+        (step_reward(in_goal, criterion, r_e), None)
+    };
+    EnvStep {
+        next,
+        tension,
+        hand,
+        in_goal,
+        speed: plant.arm.hand_velocity(&next).norm(),
+        estimate,
+        model_error,
+        reward,
+        end,
+    }
+}
+
+/// One step of the forward model on an observed transition: from
+/// `(q_{t-Δ}, τ^M(q_{t-Δ}, u_{t-Δ}))` to `q_{t+1-Δ} - q_{t-Δ}`.
+fn train_model(observer: &mut Observer, plant: &Plant, seen: &Observed) {
+    if let Some(model) = observer.model_mut() {
+        let torque = plant.torque(&seen.before, &seen.command);
+        model.train(&seen.before, &torque, &seen.change());
+    }
+}
