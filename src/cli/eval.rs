@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use musclelab::experiment::checkpoint;
-use musclelab::experiment::{TrialMetrics, TRACE_HEADER};
+use musclelab::experiment::metrics::{mean, Summary};
+use musclelab::experiment::{TraceCsv, TrialMetrics};
 use musclelab::Result;
 
 #[derive(Args, Debug)]
@@ -24,53 +25,46 @@ pub struct EvalArgs {
     json: bool,
 }
 
-fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
-    (n > 0).then(|| sum / n as f64)
-}
-
 pub fn run(args: &EvalArgs) -> Result<()> {
     if let Some(path) = &args.trace {
         checkpoint::check_writable(path)?;
     }
     let mut run = checkpoint::load(&args.checkpoint)?.run;
-    let mut csv = String::new();
-    if args.trace.is_some() {
-        csv.push_str("trial,");
-        csv.push_str(TRACE_HEADER);
-        csv.push('\n');
-    }
+    let mut trace = TraceCsv::numbered();
     let mut all: Vec<TrialMetrics> = Vec::new();
     for k in 0..args.trials {
         let mut rows = Vec::new();
         let m = run.greedy_trial(k, args.trace.as_ref().map(|_| &mut rows));
-        for r in &rows {
-            csv.push_str(&format!("{k},{}\n", r.csv_row()));
-        }
+        trace.push(k, &rows);
         all.push(m);
     }
     if let Some(path) = &args.trace {
-        checkpoint::write_atomically(path, &csv)?;
+        checkpoint::write_atomically(path, trace.as_str())?;
     }
-    let reached: Vec<&TrialMetrics> = all.iter().filter(|m| m.reached).collect();
-    let avg = |f: fn(&TrialMetrics) -> f64| mean(all.iter().map(f));
+    let s = Summary::of(&all);
+    // The time to the goal of the trials that reached it.
+    let time_to_goal = mean(
+        all.iter()
+            .filter(|m| m.reached)
+            .filter_map(|m| m.time_to_goal),
+    );
     let summary = serde_json::json!({
         "checkpoint": args.checkpoint.display().to_string(),
         "preset": run.config.name,
         "trained_trials": run.trials_done,
-        "trials": all.len(),
-        "reached_fraction": reached.len() as f64 / all.len() as f64,
-        "held_goal_fraction": all.iter().filter(|m| m.held_goal).count() as f64 / all.len() as f64,
-        "time_to_goal_s": mean(reached.iter().filter_map(|m| m.time_to_goal)),
-        "final_distance_cm": avg(|m| m.final_distance),
-        "cumulative_reward": avg(|m| m.cumulative_reward),
-        "total_muscle_force_n": avg(|m| m.total_muscle_force),
-        "modeling_error_cm": mean(all.iter().filter_map(|m| m.modeling_error)),
-        "max_modeling_error_cm": all.iter().filter_map(|m| m.max_modeling_error).reduce(f64::max),
-        "straightness_cm": avg(|m| m.straightness),
-        "endpoint_rms_speed_cm_s": avg(|m| m.endpoint_rms_speed),
-        "speed_peaks": avg(|m| f64::from(m.speed_peaks)),
-        "min_jerk_r": mean(all.iter().filter_map(|m| m.min_jerk_r)),
+        "trials": s.trials,
+        "reached_fraction": s.success_rate,
+        "held_goal_fraction": s.held_goal_rate,
+        "time_to_goal_s": time_to_goal,
+        "final_distance_cm": s.final_distance,
+        "cumulative_reward": s.cumulative_reward,
+        "total_muscle_force_n": s.total_muscle_force,
+        "modeling_error_cm": s.modeling_error,
+        "max_modeling_error_cm": s.max_modeling_error,
+        "straightness_cm": s.straightness,
+        "endpoint_rms_speed_cm_s": s.endpoint_rms_speed,
+        "speed_peaks": s.speed_peaks,
+        "min_jerk_r": s.min_jerk_r,
     });
     if args.json {
         println!("{summary}");

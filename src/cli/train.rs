@@ -9,7 +9,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use musclelab::experiment::checkpoint::{self, KnobChange};
-use musclelab::experiment::metrics::{first_window, history_csv, last_window};
+use musclelab::experiment::metrics::{first_window, history_csv, last_window, WINDOW_TRIALS};
 use musclelab::experiment::Run;
 use musclelab::{preset, Error, Result};
 
@@ -40,9 +40,6 @@ pub struct TrainArgs {
     #[arg(long)]
     json: bool,
 }
-
-/// Window of the moving success rate and the summary means, trials.
-const WINDOW: usize = 1000;
 
 fn write_outputs(args: &TrainArgs, run: &Run, knobs: &[KnobChange]) -> Result<()> {
     if let Some(path) = &args.save {
@@ -95,12 +92,12 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         }
         run.train_trial();
         if i % 50 == 0 || i == args.trials {
-            let w = last_window(&run.history, WINDOW);
+            let w = last_window(&run.history, WINDOW_TRIALS);
             bar.set_position(i);
             bar.set_message(format!(
                 "success {:.0}% reward {:.1}",
                 100.0 * w.success_rate,
-                w.mean_reward
+                w.cumulative_reward
             ));
         }
         if let Some(k) = args.autosave {
@@ -114,9 +111,9 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     write_outputs(args, &run, &knobs)?;
 
     let steps = run.steps_done - steps_before;
-    let last = last_window(&run.history, WINDOW);
-    let first = first_window(&run.history, WINDOW);
-    let dead = run.history.last().is_some_and(|m| m.mean_activation < 0.02);
+    let last = last_window(&run.history, WINDOW_TRIALS);
+    let first = first_window(&run.history, WINDOW_TRIALS);
+    let dead = run.history.last().is_some_and(|m| m.is_dead_policy());
     let trained = run.trials_done - first_trial;
     if args.json {
         let summary = serde_json::json!({
@@ -128,9 +125,9 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             "wall_s": wall,
             "steps_per_sec": steps as f64 / wall.max(1e-9),
             "success_rate_last_1000": last.success_rate,
-            "mean_reward_last_1000": last.mean_reward,
-            "total_muscle_force_first_1000": first.mean_force,
-            "total_muscle_force_last_1000": last.mean_force,
+            "mean_reward_last_1000": last.cumulative_reward,
+            "total_muscle_force_first_1000": first.total_muscle_force,
+            "total_muscle_force_last_1000": last.total_muscle_force,
             "dead_policy": dead,
             "interrupted": trained < args.trials,
         });
@@ -146,10 +143,10 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             "last {} trials: success {:.1}%, reward {:.2} per trial, total muscle force {:.0} N (first {}: {:.0} N)",
             last.trials,
             100.0 * last.success_rate,
-            last.mean_reward,
-            last.mean_force,
+            last.cumulative_reward,
+            last.total_muscle_force,
             first.trials,
-            first.mean_force
+            first.total_muscle_force
         );
         if dead {
             println!("warning: dead policy: the actor has switched every muscle off");

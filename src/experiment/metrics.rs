@@ -1,5 +1,10 @@
 //! The per-trial metrics of MODEL.md section 5, defined once and used by the
-//! CLI, the TUI, `reproduce` and the tests.
+//! CLI, the TUI, `reproduce` and the tests; their summaries over a set of
+//! trials are in `metrics/summary.rs` (re-exported here).
+
+mod summary;
+
+pub use summary::{first_window, last_window, mean, Summary, SUMMARY_COLUMNS};
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -333,34 +338,31 @@ pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
     best
 }
 
-/// Summary of a window of trials.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Window {
-    pub trials: usize,
-    pub success_rate: f64,
-    pub mean_reward: f64,
-    pub mean_force: f64,
-}
+/// Trials in the windows the summaries are taken over (the last and first
+/// 1,000 training trials of MODEL.md section 4).
+pub const WINDOW_TRIALS: usize = 1000;
 
-/// Means over the last `n` trials of `history` (fewer if it is shorter).
-pub fn last_window(history: &[TrialMetrics], n: usize) -> Window {
-    window(&history[history.len().saturating_sub(n)..])
-}
+/// Mean activation below which a trial counts as a dead policy: the actor
+/// has switched every muscle off.
+pub const DEAD_POLICY_ACTIVATION: f64 = 0.02;
 
-/// Means over the first `n` trials of `history` (fewer if it is shorter).
-pub fn first_window(history: &[TrialMetrics], n: usize) -> Window {
-    window(&history[..n.min(history.len())])
-}
-
-fn window(trials: &[TrialMetrics]) -> Window {
-    if trials.is_empty() {
-        return Window::default();
+impl TrialMetrics {
+    /// The actor switched every muscle off in this trial (mean activation
+    /// below [`DEAD_POLICY_ACTIVATION`]).
+    pub fn is_dead_policy(&self) -> bool {
+        self.mean_activation < DEAD_POLICY_ACTIVATION
     }
-    let n = trials.len() as f64;
-    Window {
-        trials: trials.len(),
-        success_rate: trials.iter().filter(|m| m.reached).count() as f64 / n,
-        mean_reward: trials.iter().map(|m| m.cumulative_reward).sum::<f64>() / n,
-        mean_force: trials.iter().map(|m| m.total_muscle_force).sum::<f64>() / n,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_dead_policy_has_every_muscle_nearly_off() {
+        let mut m = summary::tests::trial(0);
+        assert!(!m.is_dead_policy());
+        m.mean_activation = 0.019;
+        assert!(m.is_dead_policy());
     }
 }

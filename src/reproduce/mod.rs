@@ -16,8 +16,10 @@ use std::time::Instant;
 
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
-use crate::experiment::metrics::{first_window, history_csv};
-use crate::experiment::{Run, TrialMetrics, TRACE_HEADER};
+use crate::experiment::metrics::{
+    first_window, history_csv, last_window, mean, Summary, WINDOW_TRIALS,
+};
+use crate::experiment::{Run, TraceCsv};
 use crate::preset::{self, Config, Estimator};
 use crate::sim::ArmState;
 
@@ -26,8 +28,6 @@ use claims::{ClaimVerdict, ConditionMeans, Results};
 /// `musclelab <version> (<git commit>[-dirty])`, fixed at build time.
 pub const VERSION: &str = env!("MUSCLELAB_VERSION");
 
-/// Trials in the first and last windows of the summary (MODEL.md section 4).
-pub const WINDOW: usize = 1000;
 /// Trials of the moving averages of the learning-curve figures.
 pub const CURVE_WINDOW: usize = 100;
 /// Points kept per learning curve.
@@ -90,104 +90,17 @@ pub fn parse_only(list: &str) -> Result<Vec<String>> {
         .collect())
 }
 
-/// Means of the per-trial metrics of MODEL.md section 5 over a set of
-/// trials (one trial: its metrics). Rates are fractions; optional metrics
-/// are averaged over the trials that have them.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct MetricMeans {
-    pub trials: usize,
-    pub cumulative_reward: f64,
-    /// Fraction of trials that ended with the hand in the goal.
-    pub success_rate: f64,
-    pub held_goal_rate: f64,
-    pub time_to_goal: Option<f64>,
-    pub final_distance: f64,
-    pub total_muscle_force: f64,
-    pub modeling_error: Option<f64>,
-    pub straightness: f64,
-    pub endpoint_rms_speed: f64,
-    pub speed_peaks: f64,
-    pub min_jerk_r: Option<f64>,
-    pub mean_activation: f64,
-    pub exploration_sd: f64,
-}
-
-/// Column names of [`MetricMeans::cells`].
-pub const MEANS_HEADER: [&str; 13] = [
-    "cumulative_reward",
-    "success_rate",
-    "held_goal_rate",
-    "time_to_goal_s",
-    "final_distance_cm",
-    "total_muscle_force_n",
-    "modeling_error_cm",
-    "straightness_cm",
-    "endpoint_rms_speed_cm_s",
-    "speed_peaks",
-    "min_jerk_r",
-    "mean_activation",
-    "exploration_sd",
-];
-
-fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
-    (n > 0).then(|| sum / n as f64)
-}
-
-impl MetricMeans {
-    /// The means over `trials`.
-    pub fn of(trials: &[TrialMetrics]) -> Self {
-        let avg = |f: fn(&TrialMetrics) -> f64| mean(trials.iter().map(f)).unwrap_or(0.0);
-        Self {
-            trials: trials.len(),
-            cumulative_reward: avg(|m| m.cumulative_reward),
-            success_rate: avg(|m| f64::from(u8::from(m.reached))),
-            held_goal_rate: avg(|m| f64::from(u8::from(m.held_goal))),
-            time_to_goal: mean(trials.iter().filter_map(|m| m.time_to_goal)),
-            final_distance: avg(|m| m.final_distance),
-            total_muscle_force: avg(|m| m.total_muscle_force),
-            modeling_error: mean(trials.iter().filter_map(|m| m.modeling_error)),
-            straightness: avg(|m| m.straightness),
-            endpoint_rms_speed: avg(|m| m.endpoint_rms_speed),
-            speed_peaks: avg(|m| f64::from(m.speed_peaks)),
-            min_jerk_r: mean(trials.iter().filter_map(|m| m.min_jerk_r)),
-            mean_activation: avg(|m| m.mean_activation),
-            exploration_sd: avg(|m| m.exploration_sd),
-        }
-    }
-
-    /// CSV cells in the order of [`MEANS_HEADER`] (empty where none).
-    pub fn cells(&self) -> Vec<String> {
-        let o = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-        vec![
-            self.cumulative_reward.to_string(),
-            self.success_rate.to_string(),
-            self.held_goal_rate.to_string(),
-            o(self.time_to_goal),
-            self.final_distance.to_string(),
-            self.total_muscle_force.to_string(),
-            o(self.modeling_error),
-            self.straightness.to_string(),
-            self.endpoint_rms_speed.to_string(),
-            self.speed_peaks.to_string(),
-            o(self.min_jerk_r),
-            self.mean_activation.to_string(),
-            self.exploration_sd.to_string(),
-        ]
-    }
-}
-
 /// The summary of one run (one condition, one seed).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSummary {
     pub seed: u64,
     pub trials: u64,
-    /// Means over the last [`WINDOW`] training trials.
-    pub last: MetricMeans,
-    /// Total muscle force over the first [`WINDOW`] training trials, N.
+    /// Means over the last [`WINDOW_TRIALS`] training trials.
+    pub last: Summary,
+    /// Total muscle force over the first [`WINDOW_TRIALS`] training trials, N.
     pub first_force: f64,
     /// The greedy trial after training.
-    pub greedy: MetricMeans,
+    pub greedy: Summary,
 }
 
 /// A finished run, reduced to what the summary and the figures need.
@@ -387,18 +300,12 @@ pub fn run_job(
     let runs = out.join("runs");
     checkpoint::write_atomically(&runs.join(format!("{stem}-metrics.csv")), &csv)
         .map_err(RunError::Failed)?;
-    let mut csv = String::with_capacity(trace.len() * 600);
-    csv.push_str(TRACE_HEADER);
-    csv.push('\n');
-    for row in &trace {
-        csv.push_str(&row.csv_row());
-        csv.push('\n');
-    }
-    checkpoint::write_atomically(&runs.join(format!("{stem}-greedy.csv")), &csv)
+    let mut csv = TraceCsv::single();
+    csv.push(0, &trace);
+    checkpoint::write_atomically(&runs.join(format!("{stem}-greedy.csv")), csv.as_str())
         .map_err(RunError::Failed)?;
 
     let history = &run.history;
-    let tail = &history[history.len().saturating_sub(WINDOW)..];
     let rewards: Vec<f64> = history.iter().map(|m| m.cumulative_reward).collect();
     let forces: Vec<f64> = history.iter().map(|m| m.total_muscle_force).collect();
     let arm = &run.config.plant.arm;
@@ -419,9 +326,9 @@ pub fn run_job(
         summary: RunSummary {
             seed: job.seed,
             trials: run.trials_done,
-            last: MetricMeans::of(tail),
-            first_force: first_window(history, WINDOW).mean_force,
-            greedy: MetricMeans::of(std::slice::from_ref(&greedy)),
+            last: last_window(history, WINDOW_TRIALS),
+            first_force: first_window(history, WINDOW_TRIALS).total_muscle_force,
+            greedy: Summary::of(std::slice::from_ref(&greedy)),
         },
         reward_curve: moving_average(&rewards, CURVE_WINDOW),
         force_curve: moving_average(&forces, CURVE_WINDOW),
@@ -656,46 +563,5 @@ mod tests {
         assert!(m.len() <= CURVE_POINTS + 1);
         assert_eq!(m.last().unwrap().0, 30_000.0);
         assert!(moving_average(&[], 100).is_empty());
-    }
-
-    #[test]
-    fn metric_means_average_the_trials() {
-        let mut a = TrialMetrics {
-            trial: 0,
-            steps: 150,
-            outcome: crate::experiment::Outcome::Timeout,
-            cumulative_reward: 10.0,
-            reached: true,
-            time_to_goal: Some(0.5),
-            held_goal: true,
-            final_distance: 1.0,
-            total_muscle_force: 1000.0,
-            modeling_error: None,
-            max_modeling_error: None,
-            model_test_error: None,
-            straightness: 2.0,
-            endpoint_rms_speed: 1.0,
-            speed_peaks: 1,
-            min_jerk_r: Some(0.9),
-            mean_activation: 0.5,
-            exploration_sd: 0.1,
-        };
-        let mut b = a.clone();
-        b.reached = false;
-        b.held_goal = false;
-        b.time_to_goal = None;
-        b.total_muscle_force = 2000.0;
-        b.speed_peaks = 2;
-        a.min_jerk_r = None;
-        let m = MetricMeans::of(&[a, b]);
-        assert_eq!(m.trials, 2);
-        assert_eq!(m.success_rate, 0.5);
-        assert_eq!(m.time_to_goal, Some(0.5));
-        assert_eq!(m.total_muscle_force, 1500.0);
-        assert_eq!(m.speed_peaks, 1.5);
-        assert_eq!(m.min_jerk_r, Some(0.9));
-        assert_eq!(m.modeling_error, None);
-        assert_eq!(m.cells().len(), MEANS_HEADER.len());
-        assert_eq!(m.cells()[6], "");
     }
 }

@@ -6,7 +6,8 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 use super::claims::ClaimVerdict;
 use super::svg::{self, Chart, Circle, Mark, Series};
-use super::{ConditionReport, Options, Outcome, CURVE_WINDOW, MEANS_HEADER, VERSION, WINDOW};
+use super::{ConditionReport, Options, Outcome, CURVE_WINDOW, VERSION};
+use crate::experiment::metrics::{mean, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS};
 
 /// Status cell of a summary row.
 pub const RAN: &str = "ran";
@@ -19,20 +20,20 @@ pub fn summary_header() -> String {
         .iter()
         .map(|s| s.to_string())
         .collect();
-    cols.extend(MEANS_HEADER.iter().map(|m| format!("last_{m}")));
+    cols.extend(SUMMARY_COLUMNS.iter().map(|m| format!("last_{m}")));
     cols.push("first_total_muscle_force_n".to_string());
-    cols.extend(MEANS_HEADER.iter().map(|m| format!("greedy_{m}")));
+    cols.extend(SUMMARY_COLUMNS.iter().map(|m| format!("greedy_{m}")));
     cols.join(",")
 }
 
 /// `summary.csv`: one row per condition and seed; the means over the last
-/// [`WINDOW`] training trials, the first window's total force, and the
+/// [`WINDOW_TRIALS`] training trials, the first window's total force, and the
 /// greedy trial's metrics. Rows of a condition that did not run have the
 /// status `not run` and empty metric cells.
 pub fn summary_csv(conditions: &[ConditionReport], seeds: u64) -> String {
     let mut out = summary_header();
     out.push('\n');
-    let blank = MEANS_HEADER.len() * 2 + 1;
+    let blank = SUMMARY_COLUMNS.len() * 2 + 1;
     for c in conditions {
         if c.not_run.is_some() || c.runs.is_empty() {
             for seed in 1..=seeds {
@@ -217,8 +218,8 @@ fn conditions_table(conditions: &[ConditionReport]) -> String {
             .iter()
             .map(|r| format!("{:.1}", 100.0 * r.summary.last.success_rate))
             .collect();
-        let greedy_mean = |f: fn(&super::MetricMeans) -> Option<f64>| {
-            super::mean(c.runs.iter().filter_map(|r| f(&r.summary.greedy)))
+        let greedy_mean = |f: fn(&Summary) -> Option<f64>| {
+            mean(c.runs.iter().filter_map(|r| f(&r.summary.greedy)))
         };
         let held = c
             .runs
@@ -300,8 +301,8 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
     );
     let _ = writeln!(
         out,
-        "\nEvery number is a mean over the seeds. \"Last window\" and \"first window\" are the last and first {WINDOW} training trials of a run (all of them when a run is shorter, so the two overlap below {} trials); \"greedy\" is one trial after training with the exploration noise off and no learning. The metrics are those of MODEL.md section 5: success = hand in the goal at the end of the trial; straightness = largest distance of the hand path from the start-goal line; endpoint RMS speed over the last 0.3 s; minimum-jerk r = correlation of the tangential speed with the best-fitting minimum-jerk profile. `{}` is the control of `fig9-mme-delay100` with the criterion weight c = 0.\n",
-        2 * WINDOW,
+        "\nEvery number is a mean over the seeds. \"Last window\" and \"first window\" are the last and first {WINDOW_TRIALS} training trials of a run (all of them when a run is shorter, so the two overlap below {} trials); \"greedy\" is one trial after training with the exploration noise off and no learning. The metrics are those of MODEL.md section 5: success = hand in the goal at the end of the trial; straightness = largest distance of the hand path from the start-goal line; endpoint RMS speed over the last 0.3 s; minimum-jerk r = correlation of the tangential speed with the best-fitting minimum-jerk profile. `{}` is the control of `fig9-mme-delay100` with the criterion weight c = 0.\n",
+        2 * WINDOW_TRIALS,
         super::claims::FIG9_C0
     );
     let _ = writeln!(out, "## The paper's claims\n");
@@ -372,7 +373,7 @@ mod tests {
         ));
         assert!(h.contains(",first_total_muscle_force_n,greedy_cumulative_reward,"));
         assert!(h.ends_with(",greedy_exploration_sd"));
-        assert_eq!(h.split(',').count(), 5 + 2 * MEANS_HEADER.len() + 1);
+        assert_eq!(h.split(',').count(), 5 + 2 * SUMMARY_COLUMNS.len() + 1);
     }
 
     #[test]
