@@ -32,7 +32,7 @@ fn summary_rows(dir: &Path) -> Vec<(String, String, String)> {
 }
 
 #[test]
-fn every_condition_runs_or_says_not_run_and_every_file_is_written() {
+fn every_condition_runs_and_every_file_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("repro");
     let assert = musclelab()
@@ -59,41 +59,23 @@ fn every_condition_runs_or_says_not_run_and_every_file_is_written() {
         assert_eq!(seed, "1");
         let stem = out.join("runs").join(format!("{name}-seed1"));
         let figures = ["path", "speed", "curves"].map(|f| format!("figures/{name}-{f}.svg"));
-        match status.as_str() {
-            "ran" => {
-                let metrics = read(&stem.with_file_name(format!("{name}-seed1-metrics.csv")));
-                let mut lines = metrics.lines();
-                assert_eq!(lines.next(), Some(CSV_HEADER));
-                assert_eq!(lines.count(), 3, "{name}: one row per trial");
-                let greedy = read(&stem.with_file_name(format!("{name}-seed1-greedy.csv")));
-                let mut lines = greedy.lines();
-                assert_eq!(lines.next(), Some(TRACE_HEADER));
-                assert!(lines.count() >= 1, "{name}: a greedy trace");
-                for f in &figures {
-                    let svg = read(&out.join(f));
-                    assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"));
-                    assert!(report_md.contains(&format!("]({f})")), "{f} not linked");
-                }
-            }
-            "not run" => {
-                assert!(
-                    report_md.contains(&format!("| `{name}` | 3 | - | not run: ")),
-                    "{name}: the report says why it did not run"
-                );
-                assert!(stdout.contains(&format!("{name}: not run: ")));
-                for f in &figures {
-                    assert!(!out.join(f).exists());
-                }
-            }
-            other => panic!("{name}: status {other}"),
+        assert_eq!(status, "ran", "{name}");
+        let metrics = read(&stem.with_file_name(format!("{name}-seed1-metrics.csv")));
+        let mut lines = metrics.lines();
+        assert_eq!(lines.next(), Some(CSV_HEADER));
+        assert_eq!(lines.count(), 3, "{name}: one row per trial");
+        let greedy = read(&stem.with_file_name(format!("{name}-seed1-greedy.csv")));
+        let mut lines = greedy.lines();
+        assert_eq!(lines.next(), Some(TRACE_HEADER));
+        assert!(lines.count() >= 1, "{name}: a greedy trace");
+        for f in &figures {
+            let svg = read(&out.join(f));
+            assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"));
+            assert!(report_md.contains(&format!("]({f})")), "{f} not linked");
         }
     }
-    // Every condition runs, the forward-model ones included.
-    for (name, _, status) in &rows {
-        assert_eq!(status, "ran", "{name}");
-    }
-
-    // The report: version, command line, settings, and a verdict per claim.
+    // The report: version, command line, settings, and a verdict per claim
+    // (none "not run": every condition was selected).
     assert!(report_md.contains(&format!("Produced by `{VERSION}`")));
     assert!(VERSION.starts_with(&format!("musclelab {} (", env!("CARGO_PKG_VERSION"))));
     assert!(report_md.contains("musclelab reproduce --trials 3 --seeds 1 --jobs 2 --out "));
@@ -106,7 +88,7 @@ fn every_condition_runs_or_says_not_run_and_every_file_is_written() {
             .find(|l| l.starts_with(&format!("| {figure} |")))
             .unwrap_or_else(|| panic!("no claim line for {figure}"));
         assert!(
-            ["**holds**", "**does not hold**", "**not run**"]
+            ["**holds**", "**does not hold**"]
                 .iter()
                 .any(|v| line.ends_with(&format!("{v} |"))),
             "{line}"
@@ -116,7 +98,7 @@ fn every_condition_runs_or_says_not_run_and_every_file_is_written() {
             .find(|l| l.starts_with(&format!("{figure} ")))
             .unwrap_or_else(|| panic!("no printed line for {figure}"));
         assert!(
-            ["holds", "does not hold", "not run"]
+            ["holds", "does not hold"]
                 .iter()
                 .any(|v| printed[6..].trim_start().starts_with(v)),
             "{printed}"

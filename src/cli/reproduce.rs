@@ -94,11 +94,6 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let outcome = outcome?;
 
     print!("{}", report::console_table(&outcome.claims));
-    for c in &outcome.conditions {
-        if let Some(why) = &c.not_run {
-            println!("{}: not run: {why}", c.name);
-        }
-    }
     println!(
         "{} runs in {:.1} s; report written to {}",
         plan.jobs.len(),

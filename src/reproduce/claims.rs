@@ -27,7 +27,7 @@ pub const FORCE_FALL: f64 = 0.40;
 pub enum Verdict {
     Holds,
     DoesNotHold,
-    /// A condition the claim needs did not run (or was not selected).
+    /// A condition the claim needs was not selected (`--only`).
     NotRun,
 }
 
@@ -100,9 +100,9 @@ pub struct ClaimVerdict {
     pub verdict: Verdict,
 }
 
-/// Each condition's means, or why it did not run. A condition missing from
-/// the map was not selected (`--only`).
-pub type Results = BTreeMap<String, Result<ConditionMeans, String>>;
+/// Each condition's means. A condition missing from the map was not
+/// selected (`--only`).
+pub type Results = BTreeMap<String, ConditionMeans>;
 
 fn pct(v: f64) -> String {
     format!("{:.1}%", 100.0 * v)
@@ -118,9 +118,7 @@ fn needed<'a>(results: &'a Results, names: &[&str]) -> Result<Vec<&'a ConditionM
     let mut missing = Vec::new();
     for name in names {
         match results.get(*name) {
-            Some(Ok(m)) if m.seeds > 0 => out.push(m),
-            Some(Ok(_)) => missing.push(format!("{name}: no seed ran")),
-            Some(Err(e)) => missing.push(format!("{name}: {e}")),
+            Some(m) => out.push(m),
             None => missing.push(format!("{name}: not selected")),
         }
     }
@@ -326,7 +324,7 @@ mod tests {
         }
     }
 
-    fn results(entries: Vec<(&str, Result<ConditionMeans, String>)>) -> Results {
+    fn results(entries: Vec<(&str, ConditionMeans)>) -> Results {
         entries
             .into_iter()
             .map(|(n, m)| (n.to_string(), m))
@@ -342,16 +340,16 @@ mod tests {
 
     #[test]
     fn fig5_needs_success_and_a_held_greedy_reach() {
-        let r = results(vec![(FIG5, Ok(means(0.99, 130.0, 0.5)))]);
+        let r = results(vec![(FIG5, means(0.99, 130.0, 0.5))]);
         let v = fig5(&r);
         assert_eq!(v.verdict, Verdict::Holds);
         assert!(v.measured.contains("99.0%"), "{}", v.measured);
         assert!(v.measured.contains("3/3"), "{}", v.measured);
-        let r = results(vec![(FIG5, Ok(means(0.69, 130.0, 0.5)))]);
+        let r = results(vec![(FIG5, means(0.69, 130.0, 0.5))]);
         assert_eq!(fig5(&r).verdict, Verdict::DoesNotHold);
         let mut m = means(0.99, 130.0, 0.5);
         m.greedy_held = 1.0 / 3.0;
-        let r = results(vec![(FIG5, Ok(m))]);
+        let r = results(vec![(FIG5, m)]);
         let v = fig5(&r);
         assert_eq!(v.verdict, Verdict::DoesNotHold);
         assert!(v.measured.contains("1/3"), "{}", v.measured);
@@ -360,9 +358,9 @@ mod tests {
     #[test]
     fn fig6_needs_growing_oscillation_and_a_failure_at_200_ms() {
         let r = results(vec![
-            (FIG6_50, Ok(means(0.43, 60.0, 1.0))),
-            (FIG6_100, Ok(means(0.02, 2.0, 2.0))),
-            (FIG6_200, Ok(means(0.01, 1.0, 3.0))),
+            (FIG6_50, means(0.43, 60.0, 1.0)),
+            (FIG6_100, means(0.02, 2.0, 2.0)),
+            (FIG6_200, means(0.01, 1.0, 3.0)),
         ]);
         let v = fig6(&r);
         assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
@@ -373,23 +371,23 @@ mod tests {
         );
         // Not monotone.
         let r = results(vec![
-            (FIG6_50, Ok(means(0.43, 60.0, 1.0))),
-            (FIG6_100, Ok(means(0.02, 2.0, 3.5))),
-            (FIG6_200, Ok(means(0.01, 1.0, 3.0))),
+            (FIG6_50, means(0.43, 60.0, 1.0)),
+            (FIG6_100, means(0.02, 2.0, 3.5)),
+            (FIG6_200, means(0.01, 1.0, 3.0)),
         ]);
         assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
         // 200 ms learned as well as 50 ms.
         let r = results(vec![
-            (FIG6_50, Ok(means(0.9, 60.0, 1.0))),
-            (FIG6_100, Ok(means(0.9, 2.0, 2.0))),
-            (FIG6_200, Ok(means(0.8, 1.0, 3.0))),
+            (FIG6_50, means(0.9, 60.0, 1.0)),
+            (FIG6_100, means(0.9, 2.0, 2.0)),
+            (FIG6_200, means(0.8, 1.0, 3.0)),
         ]);
         assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
         // Learned at 200 ms, but less than half as often as at 50 ms.
         let r = results(vec![
-            (FIG6_50, Ok(means(1.0, 60.0, 1.0))),
-            (FIG6_100, Ok(means(0.9, 2.0, 2.0))),
-            (FIG6_200, Ok(means(0.5, 1.0, 3.0))),
+            (FIG6_50, means(1.0, 60.0, 1.0)),
+            (FIG6_100, means(0.9, 2.0, 2.0)),
+            (FIG6_200, means(0.5, 1.0, 3.0)),
         ]);
         assert_eq!(fig6(&r).verdict, Verdict::Holds);
     }
@@ -397,23 +395,23 @@ mod tests {
     #[test]
     fn fig7_compares_with_both_fig6_ends() {
         let r = results(vec![
-            (FIG7, Ok(means(1.0, 132.0, 0.5))),
-            (FIG6_50, Ok(means(0.43, 60.0, 1.0))),
-            (FIG6_200, Ok(means(0.01, 1.9, 3.0))),
+            (FIG7, means(1.0, 132.0, 0.5)),
+            (FIG6_50, means(0.43, 60.0, 1.0)),
+            (FIG6_200, means(0.01, 1.9, 3.0)),
         ]);
         let v = fig7(&r);
         assert_eq!(v.verdict, Verdict::Holds);
         assert!(v.measured.contains("132.00"), "{}", v.measured);
         let r = results(vec![
-            (FIG7, Ok(means(1.0, 132.0, 1.5))),
-            (FIG6_50, Ok(means(0.43, 60.0, 1.0))),
-            (FIG6_200, Ok(means(0.01, 1.9, 3.0))),
+            (FIG7, means(1.0, 132.0, 1.5)),
+            (FIG6_50, means(0.43, 60.0, 1.0)),
+            (FIG6_200, means(0.01, 1.9, 3.0)),
         ]);
         assert_eq!(fig7(&r).verdict, Verdict::DoesNotHold);
         let r = results(vec![
-            (FIG7, Ok(means(0.0, 1.0, 0.5))),
-            (FIG6_50, Ok(means(0.43, 60.0, 1.0))),
-            (FIG6_200, Ok(means(0.01, 1.9, 3.0))),
+            (FIG7, means(0.0, 1.0, 0.5)),
+            (FIG6_50, means(0.43, 60.0, 1.0)),
+            (FIG6_200, means(0.01, 1.9, 3.0)),
         ]);
         assert_eq!(fig7(&r).verdict, Verdict::DoesNotHold);
     }
@@ -426,19 +424,19 @@ mod tests {
         mme.greedy_straightness = 1.0;
         mme.greedy_min_jerk_r = Some(0.95);
         let c0 = means(1.0, 130.0, 0.5);
-        let r = results(vec![(FIG9, Ok(mme.clone())), (FIG9_C0, Ok(c0.clone()))]);
+        let r = results(vec![(FIG9, mme.clone()), (FIG9_C0, c0.clone())]);
         let v = fig9(&r);
         assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
         assert!(v.measured.contains("50.0%"), "{}", v.measured);
         // A 12% fall is not enough.
         let mut weak = mme.clone();
         weak.force_last = 1760.0;
-        let r = results(vec![(FIG9, Ok(weak)), (FIG9_C0, Ok(c0.clone()))]);
+        let r = results(vec![(FIG9, weak), (FIG9_C0, c0.clone())]);
         assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
         // No minimum-jerk fit (a still hand) does not count as smoother.
         let mut still = mme;
         still.greedy_min_jerk_r = None;
-        let r = results(vec![(FIG9, Ok(still)), (FIG9_C0, Ok(c0))]);
+        let r = results(vec![(FIG9, still), (FIG9_C0, c0)]);
         let v = fig9(&r);
         assert_eq!(v.verdict, Verdict::DoesNotHold);
         assert!(v.measured.contains("n/a"), "{}", v.measured);
@@ -452,32 +450,27 @@ mod tests {
         let mut constant = means(1.0, 100.0, 0.5);
         constant.force_first = 2000.0;
         constant.force_last = 1900.0;
-        let r = results(vec![(FIG11, Ok(constant.clone())), (FIG9, Ok(mme.clone()))]);
+        let r = results(vec![(FIG11, constant.clone()), (FIG9, mme.clone())]);
         assert_eq!(fig11(&r).verdict, Verdict::Holds);
         constant.force_last = 1400.0; // 30% against 50%: more than half
-        let r = results(vec![(FIG11, Ok(constant.clone())), (FIG9, Ok(mme.clone()))]);
+        let r = results(vec![(FIG11, constant.clone()), (FIG9, mme.clone())]);
         assert_eq!(fig11(&r).verdict, Verdict::DoesNotHold);
         // No contrast when fig9's force does not fall either.
         mme.force_last = 2100.0;
         constant.force_last = 2500.0;
-        let r = results(vec![(FIG11, Ok(constant)), (FIG9, Ok(mme))]);
+        let r = results(vec![(FIG11, constant), (FIG9, mme)]);
         assert_eq!(fig11(&r).verdict, Verdict::DoesNotHold);
     }
 
     #[test]
-    fn a_claim_whose_condition_did_not_run_is_not_run() {
-        let r = results(vec![
-            (
-                FIG7,
-                Err("the ForwardModel estimator is not implemented yet".into()),
-            ),
-            (FIG6_50, Ok(means(0.43, 60.0, 1.0))),
-        ]);
+    fn a_claim_whose_condition_was_not_selected_is_not_run() {
+        let r = results(vec![(FIG6_50, means(0.43, 60.0, 1.0))]);
         let v = fig7(&r);
         assert_eq!(v.verdict, Verdict::NotRun);
-        assert!(v.measured.starts_with("not run: "), "{}", v.measured);
-        assert!(v.measured.contains("not implemented"), "{}", v.measured);
-        assert!(v.measured.contains("fig6-delay200-nomodel: not selected"));
+        assert_eq!(
+            v.measured,
+            "not run: fig7-delay200-model: not selected; fig6-delay200-nomodel: not selected"
+        );
         let all = judge(&Results::new());
         assert_eq!(all.len(), 5);
         assert!(all.iter().all(|v| v.verdict == Verdict::NotRun));

@@ -261,15 +261,6 @@ fn moving_average(values: &[f64], window: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// Why a run produced no record.
-#[derive(Clone, Debug, PartialEq)]
-pub enum RunError {
-    /// The condition cannot run (e.g. an estimator not implemented yet).
-    NotRun(String),
-    /// Its files could not be written.
-    Failed(Error),
-}
-
 /// Trains one run, runs its greedy trial, writes its metrics and greedy
 /// trace CSVs under `out/runs/`, and reduces it to a [`RunRecord`].
 /// `progress` is told of finished training trials.
@@ -278,7 +269,7 @@ pub fn run_job(
     job: &Job,
     out: &Path,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<RunRecord, RunError> {
+) -> Result<RunRecord> {
     let start = Instant::now();
     let mut config = condition.config.clone();
     config.seed = job.seed;
@@ -298,12 +289,10 @@ pub fn run_job(
     let stem = run_stem(&condition.name, job.seed);
     let csv = history_csv(&run.history);
     let runs = out.join("runs");
-    checkpoint::write_atomically(&runs.join(format!("{stem}-metrics.csv")), &csv)
-        .map_err(RunError::Failed)?;
+    checkpoint::write_atomically(&runs.join(format!("{stem}-metrics.csv")), &csv)?;
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
-    checkpoint::write_atomically(&runs.join(format!("{stem}-greedy.csv")), csv.as_str())
-        .map_err(RunError::Failed)?;
+    checkpoint::write_atomically(&runs.join(format!("{stem}-greedy.csv")), csv.as_str())?;
 
     let history = &run.history;
     let rewards: Vec<f64> = history.iter().map(|m| m.cumulative_reward).collect();
@@ -345,16 +334,15 @@ pub fn execute(
     threads: usize,
     out: &Path,
     progress: &(dyn Fn(u64) + Sync),
-) -> Vec<Result<RunRecord, RunError>> {
+) -> Vec<Result<RunRecord>> {
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<RunRecord, RunError>>>> =
-        Mutex::new(vec![None; plan.jobs.len()]);
+    let results: Mutex<Vec<Option<Result<RunRecord>>>> = Mutex::new(vec![None; plan.jobs.len()]);
     let threads = threads.clamp(1, plan.jobs.len().max(1));
     let work = || loop {
         let i = next.fetch_add(1, Ordering::Relaxed);
         let Some(job) = plan.jobs.get(i) else { break };
         let condition = &plan.conditions[job.condition];
-        // A panicking run (a bug) is reported like a run that could not start.
+        // A panicking run (a bug) fails the reproduction once every run is done.
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             run_job(condition, job, out, progress)
         }))
@@ -364,9 +352,9 @@ pub fn execute(
                 .map(|s| s.to_string())
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_default();
-            Err(RunError::NotRun(format!(
-                "seed {}: the run panicked: {why}",
-                job.seed
+            Err(Error::failure(format!(
+                "{}: the run panicked: {why}",
+                run_stem(&condition.name, job.seed)
             )))
         });
         if let Ok(mut slots) = results.lock() {
@@ -389,11 +377,11 @@ pub fn execute(
         .into_inner()
         .unwrap_or_default()
         .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err(RunError::Failed(Error::failure("a worker stopped")))))
+        .map(|r| r.unwrap_or_else(|| Err(Error::failure("a worker stopped"))))
         .collect()
 }
 
-/// A condition's runs (in seed order), or why it did not run.
+/// A condition and its runs (in seed order).
 #[derive(Clone, Debug)]
 pub struct ConditionReport {
     pub name: String,
@@ -404,23 +392,18 @@ pub struct ConditionReport {
     pub goal: (f64, f64),
     pub goal_radius: f64,
     pub runs: Vec<RunRecord>,
-    /// Set when any of its runs could not run.
-    pub not_run: Option<String>,
     /// Summed wall time of its runs, s.
     pub wall: f64,
 }
 
 impl ConditionReport {
-    /// Means over the seeds, for the claims (`Err`: not run).
-    pub fn means(&self) -> Result<ConditionMeans, String> {
-        if let Some(e) = &self.not_run {
-            return Err(e.clone());
-        }
+    /// Means over the seeds, for the claims.
+    pub fn means(&self) -> ConditionMeans {
         let runs = &self.runs;
         let avg = |f: &dyn Fn(&RunSummary) -> f64| {
             mean(runs.iter().map(|r| f(&r.summary))).unwrap_or(0.0)
         };
-        Ok(ConditionMeans {
+        ConditionMeans {
             seeds: runs.len(),
             success: avg(&|s| s.last.success_rate),
             reward: avg(&|s| s.last.cumulative_reward),
@@ -431,7 +414,7 @@ impl ConditionReport {
             greedy_peaks: avg(&|s| s.greedy.speed_peaks),
             greedy_straightness: avg(&|s| s.greedy.straightness),
             greedy_min_jerk_r: mean(runs.iter().filter_map(|r| r.summary.greedy.min_jerk_r)),
-        })
+        }
     }
 }
 
@@ -444,8 +427,9 @@ pub struct Outcome {
     pub wall: f64,
 }
 
-/// Groups the job results by condition, in seed order.
-fn collect(plan: &Plan, results: Vec<Result<RunRecord, RunError>>) -> Result<Vec<ConditionReport>> {
+/// Groups the job results by condition, in seed order (the first error
+/// if any run failed).
+fn collect(plan: &Plan, results: Vec<Result<RunRecord>>) -> Result<Vec<ConditionReport>> {
     let mut reports: Vec<ConditionReport> = plan
         .conditions
         .iter()
@@ -460,28 +444,17 @@ fn collect(plan: &Plan, results: Vec<Result<RunRecord, RunError>>) -> Result<Vec
             goal: (100.0 * c.config.task.goal[0], 100.0 * c.config.task.goal[1]),
             goal_radius: 100.0 * c.config.task.goal_radius,
             runs: Vec::new(),
-            not_run: None,
             wall: 0.0,
         })
         .collect();
     for (job, result) in plan.jobs.iter().zip(results) {
+        let record = result?;
         let report = &mut reports[job.condition];
-        match result {
-            Ok(record) => {
-                report.wall += record.wall;
-                report.runs.push(record);
-            }
-            Err(RunError::NotRun(e)) => {
-                report.not_run.get_or_insert(e);
-            }
-            Err(RunError::Failed(e)) => return Err(e),
-        }
+        report.wall += record.wall;
+        report.runs.push(record);
     }
     for r in &mut reports {
         r.runs.sort_by_key(|run| run.summary.seed);
-        if r.not_run.is_some() {
-            r.runs.clear();
-        }
     }
     Ok(reports)
 }
@@ -510,7 +483,7 @@ pub fn reproduce(
     let out = &options.out;
     checkpoint::write_atomically(
         &out.join("summary.csv"),
-        &report::summary_csv(&outcome.conditions, options.seeds),
+        &report::summary_csv(&outcome.conditions),
     )?;
     for c in &outcome.conditions {
         for (file, svg) in report::figures(c) {

@@ -9,10 +9,8 @@ use super::svg::{self, Chart, Circle, Mark, Series};
 use super::{ConditionReport, Options, Outcome, CURVE_WINDOW, VERSION};
 use crate::experiment::metrics::{mean, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS};
 
-/// Status cell of a summary row.
+/// Status cell of a summary row (every row is a run that finished).
 pub const RAN: &str = "ran";
-/// Status cell of a condition that could not run.
-pub const NOT_RUN: &str = "not run";
 
 /// The header of `summary.csv`.
 pub fn summary_header() -> String {
@@ -28,25 +26,11 @@ pub fn summary_header() -> String {
 
 /// `summary.csv`: one row per condition and seed; the means over the last
 /// [`WINDOW_TRIALS`] training trials, the first window's total force, and the
-/// greedy trial's metrics. Rows of a condition that did not run have the
-/// status `not run` and empty metric cells.
-pub fn summary_csv(conditions: &[ConditionReport], seeds: u64) -> String {
+/// greedy trial's metrics.
+pub fn summary_csv(conditions: &[ConditionReport]) -> String {
     let mut out = summary_header();
     out.push('\n');
-    let blank = SUMMARY_COLUMNS.len() * 2 + 1;
     for c in conditions {
-        if c.not_run.is_some() || c.runs.is_empty() {
-            for seed in 1..=seeds {
-                let _ = writeln!(
-                    out,
-                    "{},{seed},{NOT_RUN},{},{}",
-                    c.name,
-                    c.trials,
-                    ",".repeat(blank)
-                );
-            }
-            continue;
-        }
         for r in &c.runs {
             let s = &r.summary;
             let mut cells = vec![
@@ -90,11 +74,8 @@ pub fn figure_names(condition: &str) -> [String; 3] {
 
 /// A condition's figures, `(file name, SVG)`: the greedy hand path, the
 /// greedy tangential-speed profile, and the learning curves (reward and
-/// total muscle force, moving averages). None for a condition that did not run.
+/// total muscle force, moving averages).
 pub fn figures(c: &ConditionReport) -> Vec<(String, String)> {
-    if c.runs.is_empty() {
-        return Vec::new();
-    }
     let [path_file, speed_file, curves_file] = figure_names(&c.name);
     let path = Chart {
         title: format!("{}: greedy hand path", c.name),
@@ -202,17 +183,7 @@ fn conditions_table(conditions: &[ConditionReport]) -> String {
          |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in conditions {
-        let Ok(m) = c.means() else {
-            let why = c.not_run.clone().unwrap_or_default();
-            let _ = writeln!(
-                out,
-                "| `{}` | {} | - | not run: {} | | | | | | | | | | |",
-                c.name,
-                c.trials,
-                cell(&why)
-            );
-            continue;
-        };
+        let m = c.means();
         let per_seed: Vec<String> = c
             .runs
             .iter()
@@ -309,7 +280,7 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
     out.push_str(&claims_table(&outcome.claims));
     let _ = writeln!(
         out,
-        "\nVerdicts: `holds` when the criterion is met by these numbers, `does not hold` when not, `not run` when a condition it needs did not run.\n"
+        "\nVerdicts: `holds` when the criterion is met by these numbers, `does not hold` when not, `not run` when a condition it needs was not selected (`--only`).\n"
     );
     let _ = writeln!(out, "## Conditions\n");
     out.push_str(&conditions_table(&outcome.conditions));
@@ -320,14 +291,6 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
     let _ = writeln!(out, "## Figures\n");
     for c in &outcome.conditions {
         let _ = writeln!(out, "### `{}`\n\n{}\n", c.name, c.description);
-        if c.runs.is_empty() {
-            let _ = writeln!(
-                out,
-                "not run: {}\n",
-                c.not_run.as_deref().unwrap_or("no run finished")
-            );
-            continue;
-        }
         let [path, speed, curves] = figure_names(&c.name);
         let _ = writeln!(
             out,
@@ -374,27 +337,5 @@ mod tests {
         assert!(h.contains(",first_total_muscle_force_n,greedy_cumulative_reward,"));
         assert!(h.ends_with(",greedy_exploration_sd"));
         assert_eq!(h.split(',').count(), 5 + 2 * SUMMARY_COLUMNS.len() + 1);
-    }
-
-    #[test]
-    fn not_run_rows_have_every_column() {
-        let c = ConditionReport {
-            name: "fig7-delay200-model".into(),
-            description: String::new(),
-            trials: 3,
-            start: (0.0, 30.0),
-            goal: (25.0, 30.0),
-            goal_radius: 2.0,
-            runs: Vec::new(),
-            not_run: Some("not implemented".into()),
-            wall: 0.0,
-        };
-        let csv = summary_csv(&[c], 2);
-        let lines: Vec<&str> = csv.lines().collect();
-        assert_eq!(lines.len(), 3);
-        for l in &lines[1..] {
-            assert_eq!(l.split(',').count(), lines[0].split(',').count());
-            assert!(l.contains(",not run,3,"));
-        }
     }
 }
