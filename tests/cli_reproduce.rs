@@ -7,7 +7,7 @@ use std::path::Path;
 
 use musclelab::experiment::metrics::CSV_HEADER;
 use musclelab::experiment::TRACE_HEADER;
-use musclelab::reproduce::{report, CONDITIONS, VERSION};
+use musclelab::reproduce::{summary, CONDITIONS, VERSION};
 use predicates::prelude::*;
 
 fn read(p: &Path) -> String {
@@ -20,7 +20,7 @@ fn summary_rows(dir: &Path) -> Vec<(String, String, String)> {
     let csv = read(&dir.join("summary.csv"));
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    assert_eq!(header, report::summary_header());
+    assert_eq!(header, summary::header());
     let width = header.split(',').count();
     lines
         .map(|l| {

@@ -1,128 +1,15 @@
-//! The written outputs of `reproduce`: `summary.csv`, the SVG figures,
-//! `REPORT.md` and the comparison table printed at the end.
+//! `REPORT.md` (how it was produced, the claims with their numbers and
+//! verdicts, the per-condition numbers, the figures) and the table of the
+//! claims printed at the end.
 
 use std::fmt::Write;
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use super::claims::ClaimVerdict;
-use super::svg::{self, Chart, Circle, Mark, Series};
-use super::{ConditionReport, Options, Outcome, CURVE_WINDOW, VERSION};
-use crate::experiment::metrics::{mean, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS};
-
-/// Status cell of a summary row (every row is a run that finished).
-pub const RAN: &str = "ran";
-
-/// The header of `summary.csv`.
-pub fn summary_header() -> String {
-    let mut cols: Vec<String> = ["condition", "seed", "status", "trials", "window_trials"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    cols.extend(SUMMARY_COLUMNS.iter().map(|m| format!("last_{m}")));
-    cols.push("first_total_muscle_force_n".to_string());
-    cols.extend(SUMMARY_COLUMNS.iter().map(|m| format!("greedy_{m}")));
-    cols.join(",")
-}
-
-/// `summary.csv`: one row per condition and seed; the means over the last
-/// [`WINDOW_TRIALS`] training trials, the first window's total force, and the
-/// greedy trial's metrics.
-pub fn summary_csv(conditions: &[ConditionReport]) -> String {
-    let mut out = summary_header();
-    out.push('\n');
-    for c in conditions {
-        for r in &c.runs {
-            let s = &r.summary;
-            let mut cells = vec![
-                c.name.clone(),
-                s.seed.to_string(),
-                RAN.to_string(),
-                s.trials.to_string(),
-                s.last.trials.to_string(),
-            ];
-            cells.extend(s.last.cells());
-            cells.push(s.first_force.to_string());
-            cells.extend(s.greedy.cells());
-            out.push_str(&cells.join(","));
-            out.push('\n');
-        }
-    }
-    out
-}
-
-fn seed_series(
-    c: &ConditionReport,
-    points: impl Fn(&super::RunRecord) -> &[(f64, f64)],
-) -> Vec<Series> {
-    c.runs
-        .iter()
-        .map(|r| Series {
-            label: format!("seed {}", r.summary.seed),
-            points: points(r).to_vec(),
-        })
-        .collect()
-}
-
-/// File names of a condition's figures under `figures/`.
-pub fn figure_names(condition: &str) -> [String; 3] {
-    [
-        format!("{condition}-path.svg"),
-        format!("{condition}-speed.svg"),
-        format!("{condition}-curves.svg"),
-    ]
-}
-
-/// A condition's figures, `(file name, SVG)`: the greedy hand path, the
-/// greedy tangential-speed profile, and the learning curves (reward and
-/// total muscle force, moving averages).
-pub fn figures(c: &ConditionReport) -> Vec<(String, String)> {
-    let [path_file, speed_file, curves_file] = figure_names(&c.name);
-    let path = Chart {
-        title: format!("{}: greedy hand path", c.name),
-        x_label: "x (cm)".into(),
-        y_label: "y (cm)".into(),
-        series: seed_series(c, |r| &r.path),
-        circles: vec![Circle {
-            centre: c.goal,
-            radius: c.goal_radius,
-            label: "goal".into(),
-        }],
-        marks: vec![Mark {
-            at: c.start,
-            label: "start".into(),
-        }],
-        equal_aspect: true,
-        y_from_zero: false,
-    };
-    let speed = Chart {
-        title: format!("{}: greedy tangential speed", c.name),
-        x_label: "time (s)".into(),
-        y_label: "hand speed (cm/s)".into(),
-        series: seed_series(c, |r| &r.speed),
-        y_from_zero: true,
-        ..Chart::default()
-    };
-    let reward = Chart {
-        title: format!("{}: reward per trial ({CURVE_WINDOW}-trial mean)", c.name),
-        x_label: "trial".into(),
-        y_label: "cumulative reward".into(),
-        series: seed_series(c, |r| &r.reward_curve),
-        ..Chart::default()
-    };
-    let force = Chart {
-        title: format!("{}: total muscle force ({CURVE_WINDOW}-trial mean)", c.name),
-        x_label: "trial".into(),
-        y_label: "total muscle force (N)".into(),
-        series: seed_series(c, |r| &r.force_curve),
-        y_from_zero: true,
-        ..Chart::default()
-    };
-    vec![
-        (path_file, svg::document(&[path])),
-        (speed_file, svg::document(&[speed])),
-        (curves_file, svg::document(&[reward, force])),
-    ]
-}
+use super::figures;
+use super::results::ConditionReport;
+use super::{Options, Outcome, VERSION};
+use crate::experiment::metrics::{mean, Summary, WINDOW_TRIALS};
 
 /// A Markdown table cell: no pipes, no line breaks.
 fn cell(s: &str) -> String {
@@ -291,7 +178,7 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
     let _ = writeln!(out, "## Figures\n");
     for c in &outcome.conditions {
         let _ = writeln!(out, "### `{}`\n\n{}\n", c.name, c.description);
-        let [path, speed, curves] = figure_names(&c.name);
+        let [path, speed, curves] = figures::file_names(&c.name);
         let _ = writeln!(
             out,
             "![{0}: greedy hand path]({link}figures/{path}) ![{0}: greedy tangential speed]({link}figures/{speed})\n\n![{0}: learning curves]({link}figures/{curves})\n",
@@ -326,16 +213,5 @@ mod tests {
         assert_eq!(utc(0), "1970-01-01 00:00 UTC");
         assert_eq!(utc(951_782_400), "2000-02-29 00:00 UTC");
         assert_eq!(utc(1_797_169_016), "2026-12-13 13:36 UTC");
-    }
-
-    #[test]
-    fn the_summary_header_has_last_first_and_greedy_columns() {
-        let h = summary_header();
-        assert!(h.starts_with(
-            "condition,seed,status,trials,window_trials,last_cumulative_reward,last_success_rate,"
-        ));
-        assert!(h.contains(",first_total_muscle_force_n,greedy_cumulative_reward,"));
-        assert!(h.ends_with(",greedy_exploration_sd"));
-        assert_eq!(h.split(',').count(), 5 + 2 * SUMMARY_COLUMNS.len() + 1);
     }
 }
