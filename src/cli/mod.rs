@@ -8,7 +8,7 @@ mod simulate;
 mod train;
 mod tui;
 
-use clap::{Parser, Subcommand};
+use clap::Parser;
 
 use musclelab::Result;
 
@@ -20,11 +20,13 @@ use musclelab::Result;
 )]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Option<Command>,
+    pub verb: Option<Verb>,
 }
 
-#[derive(Subcommand, Debug)]
-pub enum Command {
+/// What `musclelab <verb>` does (clap's subcommands; distinct from the
+/// learner's and the TUI trainer's `Command`s).
+#[derive(clap::Subcommand, Debug)]
+pub enum Verb {
     /// The plant alone under a constant command, from rest at the reference
     /// posture, no noise; CSV on stdout.
     Simulate(simulate::SimulateArgs),
@@ -45,14 +47,14 @@ pub enum Command {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
-    match cli.command {
-        Some(Command::Simulate(args)) => simulate::run(&args),
-        Some(Command::Presets(args)) => presets::run(&args),
-        Some(Command::Train(args)) => train::run(&args),
-        Some(Command::Eval(args)) => eval::run(&args),
-        Some(Command::Bench(args)) => bench::run(&args),
-        Some(Command::Reproduce(args)) => reproduce::run(&args),
-        Some(Command::Tui(args)) => tui::run(&args),
+    match cli.verb {
+        Some(Verb::Simulate(args)) => simulate::run(&args),
+        Some(Verb::Presets(args)) => presets::run(&args),
+        Some(Verb::Train(args)) => train::run(&args),
+        Some(Verb::Eval(args)) => eval::run(&args),
+        Some(Verb::Bench(args)) => bench::run(&args),
+        Some(Verb::Reproduce(args)) => reproduce::run(&args),
+        Some(Verb::Tui(args)) => tui::run(&args),
         None => tui::run(&tui::TuiArgs::default()),
     }
 }

@@ -89,15 +89,15 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         jobs.min(plan.jobs.len())
     ));
     let progress = |n: u64| bar.inc(n);
-    let outcome = reproduce::reproduce(&options, &plan, &progress);
+    let reproduction = reproduce::reproduce(&options, &plan, &progress);
     bar.finish_and_clear();
-    let outcome = outcome?;
+    let reproduction = reproduction?;
 
-    print!("{}", report::console_table(&outcome.claims));
+    print!("{}", report::console_table(&reproduction.claims));
     println!(
         "{} runs in {:.1} s; report written to {}",
         plan.jobs.len(),
-        outcome.wall,
+        reproduction.wall,
         options.out.join("REPORT.md").display()
     );
     Ok(())

@@ -58,7 +58,7 @@ pub struct Options {
 
 /// Everything a reproduction produced.
 #[derive(Clone, Debug)]
-pub struct Outcome {
+pub struct Reproduction {
     pub conditions: Vec<ConditionReport>,
     pub claims: Vec<ClaimVerdict>,
     /// Wall time of the whole reproduction, s.
@@ -71,7 +71,7 @@ pub fn reproduce(
     options: &Options,
     plan: &Plan,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<Outcome> {
+) -> Result<Reproduction> {
     let start = Instant::now();
     let runs = job::execute(plan, options.jobs, &options.out, progress);
     let conditions = results::collect(plan, runs)?;
@@ -81,18 +81,24 @@ pub fn reproduce(
         .collect();
     let claims = claims::judge(&means);
     let wall = start.elapsed().as_secs_f64();
-    let outcome = Outcome {
+    let reproduction = Reproduction {
         conditions,
         claims,
         wall,
     };
     let out = &options.out;
-    checkpoint::write_atomically(&out.join("summary.csv"), &summary::csv(&outcome.conditions))?;
-    for c in &outcome.conditions {
+    checkpoint::write_atomically(
+        &out.join("summary.csv"),
+        &summary::csv(&reproduction.conditions),
+    )?;
+    for c in &reproduction.conditions {
         for (file, svg) in figures::render(c) {
             checkpoint::write_atomically(&out.join("figures").join(file), &svg)?;
         }
     }
-    checkpoint::write_atomically(&out.join("REPORT.md"), &report::markdown(options, &outcome))?;
-    Ok(outcome)
+    checkpoint::write_atomically(
+        &out.join("REPORT.md"),
+        &report::markdown(options, &reproduction),
+    )?;
+    Ok(reproduction)
 }

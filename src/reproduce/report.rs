@@ -8,7 +8,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use super::claims::ClaimVerdict;
 use super::figures;
 use super::results::ConditionReport;
-use super::{Options, Outcome, VERSION};
+use super::{Options, Reproduction, VERSION};
 use crate::experiment::metrics::{mean, Summary, WINDOW_TRIALS};
 
 /// A Markdown table cell: no pipes, no line breaks.
@@ -115,7 +115,7 @@ fn conditions_table(conditions: &[ConditionReport]) -> String {
 /// `REPORT.md`: how it was produced, the claims with their numbers and
 /// verdicts, the per-condition numbers, and the figures. Links are relative
 /// to the output directory, each prefixed with `options.report_links`.
-pub fn markdown(options: &Options, outcome: &Outcome) -> String {
+pub fn markdown(options: &Options, reproduction: &Reproduction) -> String {
     let link = &options.report_links;
     let mut out = String::new();
     let now = SystemTime::now()
@@ -123,7 +123,7 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
         .map(|d| d.as_secs())
         .unwrap_or(0);
     let trials: Vec<String> = {
-        let mut t: Vec<u64> = outcome.conditions.iter().map(|c| c.trials).collect();
+        let mut t: Vec<u64> = reproduction.conditions.iter().map(|c| c.trials).collect();
         t.dedup();
         t.iter().map(u64::to_string).collect()
     };
@@ -154,7 +154,7 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
     let _ = writeln!(
         out,
         "- wall time: {:.1} s (finished {})",
-        outcome.wall,
+        reproduction.wall,
         utc(now)
     );
     let _ = writeln!(
@@ -164,19 +164,19 @@ pub fn markdown(options: &Options, outcome: &Outcome) -> String {
         super::claims::FIG9_C0
     );
     let _ = writeln!(out, "## The paper's claims\n");
-    out.push_str(&claims_table(&outcome.claims));
+    out.push_str(&claims_table(&reproduction.claims));
     let _ = writeln!(
         out,
         "\nVerdicts: `holds` when the criterion is met by these numbers, `does not hold` when not, `not run` when a condition it needs was not selected (`--only`).\n"
     );
     let _ = writeln!(out, "## Conditions\n");
-    out.push_str(&conditions_table(&outcome.conditions));
+    out.push_str(&conditions_table(&reproduction.conditions));
     let _ = writeln!(
         out,
         "\nPer-seed numbers: [`summary.csv`]({link}summary.csv); per-trial metrics and greedy traces of every run: `{link}runs/<condition>-seed<k>-metrics.csv` and `-greedy.csv`.\n"
     );
     let _ = writeln!(out, "## Figures\n");
-    for c in &outcome.conditions {
+    for c in &reproduction.conditions {
         let _ = writeln!(out, "### `{}`\n\n{}\n", c.name, c.description);
         let [path, speed, curves] = figures::file_names(&c.name);
         let _ = writeln!(
