@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::musclelab;
+use common::{musclelab, refused};
 use std::path::Path;
 
 use musclelab::preset;
@@ -142,12 +142,9 @@ fn base() -> String {
 
 fn rejects(text: &str, message: &str) {
     let (assert, path) = simulate_with(text);
-    assert
-        .code(2)
+    refused(assert, message)
         .stdout(predicate::str::is_empty())
-        .stderr(predicate::str::contains(path))
-        .stderr(predicate::str::contains(message))
-        .stderr(predicate::str::contains("panicked").not());
+        .stderr(predicate::str::contains(path));
 }
 
 #[test]

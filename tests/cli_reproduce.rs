@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::musclelab;
+use common::{musclelab, read_bytes, read_text, refused};
 use std::path::Path;
 
 use musclelab::experiment::metrics::CSV_HEADER;
@@ -10,14 +10,10 @@ use musclelab::experiment::TRACE_HEADER;
 use musclelab::reproduce::{summary, CONDITIONS, VERSION};
 use predicates::prelude::*;
 
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
-
 /// The rows of `summary.csv` as `(condition, seed, status)`, checking that
 /// every row has as many cells as the header.
 fn summary_rows(dir: &Path) -> Vec<(String, String, String)> {
-    let csv = read(&dir.join("summary.csv"));
+    let csv = read_text(dir.join("summary.csv"));
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     assert_eq!(header, summary::header());
@@ -54,22 +50,22 @@ fn every_condition_runs_and_every_file_is_written() {
     let rows = summary_rows(&out);
     let names: Vec<&str> = rows.iter().map(|r| r.0.as_str()).collect();
     assert_eq!(names, CONDITIONS, "one row per condition, in order");
-    let report_md = read(&out.join("REPORT.md"));
+    let report_md = read_text(out.join("REPORT.md"));
     for (name, seed, status) in &rows {
         assert_eq!(seed, "1");
         let stem = out.join("runs").join(format!("{name}-seed1"));
         let figures = ["path", "speed", "curves"].map(|f| format!("figures/{name}-{f}.svg"));
         assert_eq!(status, "ran", "{name}");
-        let metrics = read(&stem.with_file_name(format!("{name}-seed1-metrics.csv")));
+        let metrics = read_text(stem.with_file_name(format!("{name}-seed1-metrics.csv")));
         let mut lines = metrics.lines();
         assert_eq!(lines.next(), Some(CSV_HEADER));
         assert_eq!(lines.count(), 3, "{name}: one row per trial");
-        let greedy = read(&stem.with_file_name(format!("{name}-seed1-greedy.csv")));
+        let greedy = read_text(stem.with_file_name(format!("{name}-seed1-greedy.csv")));
         let mut lines = greedy.lines();
         assert_eq!(lines.next(), Some(TRACE_HEADER));
         assert!(lines.count() >= 1, "{name}: a greedy trace");
         for f in &figures {
-            let svg = read(&out.join(f));
+            let svg = read_text(out.join(f));
             assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"));
             assert!(report_md.contains(&format!("]({f})")), "{f} not linked");
         }
@@ -138,8 +134,8 @@ fn the_number_of_threads_does_not_change_the_results() {
     };
     let (one, two) = (run("1"), run("2"));
     assert_eq!(
-        read(&one.join("summary.csv")),
-        read(&two.join("summary.csv"))
+        read_text(one.join("summary.csv")),
+        read_text(two.join("summary.csv"))
     );
     let rows = summary_rows(&one);
     assert_eq!(rows.len(), 4);
@@ -153,16 +149,16 @@ fn the_number_of_threads_does_not_change_the_results() {
         assert_eq!(files.len(), if sub == "runs" { 8 } else { 6 });
         for f in files {
             assert_eq!(
-                std::fs::read(one.join(sub).join(&f)).unwrap(),
-                std::fs::read(two.join(sub).join(&f)).unwrap(),
+                read_bytes(one.join(sub).join(&f)),
+                read_bytes(two.join(sub).join(&f)),
                 "{sub}/{f:?} differs between --jobs 1 and --jobs 2"
             );
         }
     }
     // Different seeds give different runs.
     assert_ne!(
-        read(&one.join("runs/fig5-no-delay-seed1-metrics.csv")),
-        read(&one.join("runs/fig5-no-delay-seed2-metrics.csv"))
+        read_text(one.join("runs/fig5-no-delay-seed1-metrics.csv")),
+        read_text(one.join("runs/fig5-no-delay-seed2-metrics.csv"))
     );
 }
 
@@ -187,7 +183,7 @@ fn report_links_take_the_prefix() {
         .assert()
         .success()
         .stdout(predicate::str::contains("fig5   "));
-    let md = read(&out.join("REPORT.md"));
+    let md = read_text(out.join("REPORT.md"));
     assert!(md.contains("](reproduction/figures/fig5-no-delay-path.svg)"));
     assert!(md.contains("](reproduction/summary.csv)"));
     assert!(!md.contains("](figures/"));
@@ -207,24 +203,22 @@ fn bad_input_is_exit_code_2_before_any_run() {
         (vec!["--only", "fig5-no-delay,fig99"], "fig99"),
         (vec!["--only", ","], "--only"),
     ] {
-        musclelab()
+        let assert = musclelab()
             .arg("reproduce")
             .args(&args)
             .arg("--out")
             .arg(&out)
-            .assert()
-            .code(2)
-            .stderr(predicate::str::contains(message));
+            .assert();
+        refused(assert, message);
         assert!(!out.exists(), "{args:?}: nothing is written");
     }
     // An output directory that cannot be made: below a regular file.
     let file = dir.path().join("file");
     std::fs::write(&file, "x").unwrap();
-    musclelab()
+    let assert = musclelab()
         .args(["reproduce", "--trials", "1", "--seeds", "1", "--out"])
         .arg(file.join("sub"))
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("cannot create the directory"));
-    assert_eq!(read(&file), "x");
+        .assert();
+    refused(assert, "cannot create the directory");
+    assert_eq!(read_text(&file), "x");
 }

@@ -95,14 +95,9 @@ fn output_round_trips_and_matches_a_fine_reference_integration() {
     assert!(slack, "this command should make a muscle go slack");
 }
 
+/// Refused as bad input, with nothing on stdout.
 fn fails_with(args: &[&str], message: &str) {
-    musclelab()
-        .args(args)
-        .assert()
-        .code(2)
-        .stdout(predicate::str::is_empty())
-        .stderr(predicate::str::contains(message))
-        .stderr(predicate::str::contains("panicked").not());
+    common::fails_with(args, message).stdout(predicate::str::is_empty());
 }
 
 #[test]

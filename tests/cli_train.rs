@@ -2,10 +2,8 @@
 
 mod common;
 
-use common::musclelab;
+use common::{fails_with, musclelab, read_bytes, read_text};
 use std::path::{Path, PathBuf};
-
-use predicates::prelude::*;
 
 fn train(dir: &Path, name: &str, args: &[&str]) -> (PathBuf, PathBuf) {
     let ckpt = dir.join(format!("{name}.ckpt"));
@@ -22,25 +20,25 @@ fn train(dir: &Path, name: &str, args: &[&str]) -> (PathBuf, PathBuf) {
     (ckpt, csv)
 }
 
-fn bytes(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap()
-}
-
 #[test]
 fn the_same_preset_and_seed_give_byte_identical_checkpoints_and_metrics() {
     let dir = tempfile::tempdir().unwrap();
     let args = ["--preset", "fig5-no-delay", "--trials", "40", "--seed", "3"];
     let (a, a_csv) = train(dir.path(), "a", &args);
     let (b, b_csv) = train(dir.path(), "b", &args);
-    assert_eq!(bytes(&a), bytes(&b));
-    assert_eq!(bytes(&a_csv), bytes(&b_csv));
+    assert_eq!(read_bytes(&a), read_bytes(&b));
+    assert_eq!(read_bytes(&a_csv), read_bytes(&b_csv));
     let (c, _) = train(
         dir.path(),
         "c",
         &["--preset", "fig5-no-delay", "--trials", "40", "--seed", "4"],
     );
-    assert_ne!(bytes(&a), bytes(&c), "another seed gives another run");
-    let csv = String::from_utf8(bytes(&a_csv)).unwrap();
+    assert_ne!(
+        read_bytes(&a),
+        read_bytes(&c),
+        "another seed gives another run"
+    );
+    let csv = String::from_utf8(read_bytes(&a_csv)).unwrap();
     assert_eq!(csv.lines().count(), 41);
     assert!(csv.starts_with("trial,steps,outcome,cumulative_reward,reached,"));
 }
@@ -62,10 +60,14 @@ fn resuming_is_exact() {
             "rest",
             &["--resume", part.to_str().unwrap(), "--trials", "20"],
         );
-        assert_eq!(bytes(&whole), bytes(&rest), "{preset}: checkpoints differ");
         assert_eq!(
-            bytes(&whole_csv),
-            bytes(&rest_csv),
+            read_bytes(&whole),
+            read_bytes(&rest),
+            "{preset}: checkpoints differ"
+        );
+        assert_eq!(
+            read_bytes(&whole_csv),
+            read_bytes(&rest_csv),
             "{preset}: metrics differ"
         );
     }
@@ -133,7 +135,7 @@ fn json_summaries_have_the_documented_fields() {
     // No forward model yet: the modeling error is null, not made up.
     assert!(v["modeling_error_cm"].is_null());
     assert!(v.get("time_to_goal_s").is_some() && v.get("min_jerk_r").is_some());
-    let text = std::fs::read_to_string(&trace).unwrap();
+    let text = read_text(&trace);
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&header[..3], &["trial", "t", "theta1"]);
@@ -152,15 +154,6 @@ fn json_summaries_have_the_documented_fields() {
     assert!(rows.len() >= 2 && rows.iter().all(|r| r.split(',').count() == header.len()));
 }
 
-fn fails_with(args: &[&str], message: &str) {
-    musclelab()
-        .args(args)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains(message))
-        .stderr(predicate::str::contains("panicked").not());
-}
-
 #[test]
 fn bad_input_to_train_and_eval_exits_with_code_2() {
     let dir = tempfile::tempdir().unwrap();
@@ -171,7 +164,7 @@ fn bad_input_to_train_and_eval_exits_with_code_2() {
         &["--preset", "fig5-no-delay", "--trials", "5"],
     );
     let good = good.to_str().unwrap().to_string();
-    let text = std::fs::read_to_string(&good).unwrap();
+    let text = read_text(&good);
 
     fails_with(
         &["eval", "--checkpoint", &d("missing.ckpt")],
@@ -301,7 +294,7 @@ fn a_failed_run_never_overwrites_an_existing_checkpoint() {
         "keep",
         &["--preset", "fig5-no-delay", "--trials", "5"],
     );
-    let before = bytes(&ckpt);
+    let before = read_bytes(&ckpt);
     let bad_preset = dir.path().join("bad.ron");
     std::fs::write(&bad_preset, "(version: 1, name: \"x\", arm: (upper_arm: (mass: -1.0, length: 0.35, centre_of_mass: 0.18, inertia: 0.0163), forearm: (mass: 1.44, length: 0.35, centre_of_mass: 0.21, inertia: 0.0164)))").unwrap();
     let corrupt = dir.path().join("corrupt.ckpt");
@@ -329,7 +322,7 @@ fn a_failed_run_never_overwrites_an_existing_checkpoint() {
             .arg(&ckpt)
             .assert()
             .code(2);
-        assert_eq!(bytes(&ckpt), before);
+        assert_eq!(read_bytes(&ckpt), before);
     }
     // No temp files are left behind.
     let names: Vec<String> = std::fs::read_dir(dir.path())

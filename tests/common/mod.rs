@@ -16,3 +16,31 @@ pub fn musclelab_path() -> &'static str {
 pub fn sigmoid(x: f64) -> f64 {
     1.0 / (1.0 + (-x).exp())
 }
+
+/// Checks that the binary refused its input: exit code 2, `message` on
+/// stderr, and no panic. Returns the assertion for further checks.
+pub fn refused(assert: assert_cmd::assert::Assert, message: &str) -> assert_cmd::assert::Assert {
+    use predicates::prelude::*;
+    assert
+        .code(2)
+        .stderr(predicate::str::contains(message))
+        .stderr(predicate::str::contains("panicked").not())
+}
+
+/// Runs the binary with `args` and checks that it refused them
+/// ([`refused`]).
+pub fn fails_with(args: &[&str], message: &str) -> assert_cmd::assert::Assert {
+    refused(musclelab().args(args).assert(), message)
+}
+
+/// A file's text; the panic names the file.
+pub fn read_text(path: impl AsRef<std::path::Path>) -> String {
+    let path = path.as_ref();
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// A file's bytes; the panic names the file.
+pub fn read_bytes(path: impl AsRef<std::path::Path>) -> Vec<u8> {
+    let path = path.as_ref();
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
