@@ -4,8 +4,7 @@
 //! parts live beside it: one control step of the world (`environment.rs`),
 //! the noises (`noise.rs`), what the learner observes through the delay
 //! (`observer.rs`), the delayed TD queue (`td.rs`), the divergence rollback
-//! (`rollback.rs`), the
-//! criterion's switch-on rule over a history (`criterion.rs`), the random
+//! (`rollback.rs`), the criterion's switch-on rule over a history (`criterion.rs`), the random
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
 //! trace (`trace.rs`) and checkpoints (`checkpoint.rs`).
 
@@ -27,4 +26,4 @@ pub use noise::apply_motor_noise;
 pub use rngs::Rngs;
 pub use run::{Mode, Run};
 pub use td::UpdateRecord;
-pub use trace::{TraceRow, TRACE_HEADER};
+pub use trace::{TraceCsv, TraceRow, TRACE_HEADER};
