@@ -25,7 +25,7 @@ fn fig5(seed: Option<u64>) -> Run {
 }
 
 fn trainer_in(dir: &Path, run: Run) -> Trainer {
-    Trainer::new(Some(run), Vec::new(), None, dir.to_path_buf())
+    Trainer::new(run, Vec::new(), None, dir.to_path_buf())
 }
 
 fn app() -> App {
@@ -111,7 +111,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     assert_eq!(a.knobs.unwrap().exploration, 0.25, "shown at once");
     exchange(&mut a, &mut trainer);
     assert!(!a.knobs_pending());
-    let run = trainer.run().unwrap();
+    let run = trainer.run();
     assert_eq!(run.config.learner.exploration.initial_sd, 0.25);
     assert_eq!(run.trials_done, 5);
     let changes = trainer.knob_changes();
@@ -129,7 +129,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     assert!(text.contains("from trial 5") && text.contains("exploration_sd = 0.25"));
     // Training goes on with the new knob.
     trainer.train_one();
-    assert_eq!(trainer.run().unwrap().trials_done, 6);
+    assert_eq!(trainer.run().trials_done, 6);
 }
 
 #[test]
@@ -147,7 +147,7 @@ fn the_latest_value_of_a_knob_wins() {
     assert_eq!(changes.len(), 1, "{changes:?}");
     assert_eq!(changes[0].knob, "criterion_weight");
     assert_eq!(changes[0].value, "0.5");
-    let c = trainer.run().unwrap().config.reward.criterion_weight;
+    let c = trainer.run().config.reward.criterion_weight;
     assert_eq!((c.initial, c.final_), (0.5, 0.5));
 }
 
@@ -160,7 +160,7 @@ fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
         seq: 1,
     });
     trainer.boundary();
-    let run = trainer.run().unwrap();
+    let run = trainer.run();
     assert_eq!(run.config.sensing.delay_steps, 5);
     assert_eq!(run.config.sensing.estimator, Estimator::Delayed);
     let knobs: Vec<&str> = trainer
@@ -189,7 +189,7 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
     let (level, text) = last_message(&mut trainer);
     assert_ne!(level, Level::Error, "{text}");
     assert_eq!(
-        trainer.run().unwrap().config.sensing.estimator,
+        trainer.run().config.sensing.estimator,
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
     );
     assert_eq!(trainer.knob_changes().len(), 1);
@@ -214,7 +214,7 @@ fn noise_kind_and_level_make_the_motor_noise() {
     });
     trainer.boundary();
     assert_eq!(
-        trainer.run().unwrap().config.motor_noise,
+        trainer.run().config.motor_noise,
         preset::MotorNoise::SignalDependent(0.05)
     );
     assert_eq!(trainer.knob_changes()[0].value, "SignalDependent(0.05)");
@@ -290,7 +290,7 @@ fn saving_never_overwrites_another_run() {
     // A different seed never shares the file.
     std::fs::copy(&path, dir.path().join("keep.ckpt")).unwrap();
     let mut seed2 = Trainer::new(
-        Some(fig5(Some(2))),
+        fig5(Some(2)),
         Vec::new(),
         Some(path.clone()),
         dir.path().to_path_buf(),
@@ -323,10 +323,10 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
     trainer.boundary();
     let path = dir.path().join("fig5-no-delay-seed1.ckpt");
 
-    let mut opened = Trainer::new(None, Vec::new(), None, dir.path().to_path_buf());
+    let mut opened = trainer_in(dir.path(), fig5(Some(2)));
     opened.handle(Command::Open(path.clone()));
     opened.boundary();
-    assert_eq!(opened.run().unwrap().trials_done, 2);
+    assert_eq!(opened.run().trials_done, 2);
     assert_eq!(opened.knob_changes().len(), 1);
     assert_eq!(opened.snapshot().knobs.exploration, 0.3);
     opened.train_one();
@@ -346,14 +346,14 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
     assert_eq!(knobs, [(1, "exploration_sd"), (3, "criterion_weight")]);
     assert_eq!(loaded.run.trials_done, 3);
 
-    let mut bad = Trainer::new(None, Vec::new(), None, dir.path().to_path_buf());
+    // A file that is not a checkpoint is reported; the run goes on.
     std::fs::write(dir.path().join("junk.ckpt"), "not a checkpoint").unwrap();
-    bad.handle(Command::Open(dir.path().join("junk.ckpt")));
-    bad.boundary();
-    let (level, text) = last_message(&mut bad);
+    opened.handle(Command::Open(dir.path().join("junk.ckpt")));
+    opened.boundary();
+    let (level, text) = last_message(&mut opened);
     assert_eq!(level, Level::Error);
     assert!(text.contains("junk.ckpt"), "{text}");
-    assert!(bad.run().is_none());
+    assert_eq!(opened.run().trials_done, 3);
 }
 
 #[test]
@@ -365,10 +365,10 @@ fn a_greedy_trial_is_replayed_and_leaves_the_run_unchanged() {
     }
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
-    let before = trainer.run().unwrap().history.clone();
+    let before = trainer.run().history.clone();
     a.update(key(KeyCode::Char('g')));
     exchange(&mut a, &mut trainer);
-    assert_eq!(trainer.run().unwrap().history, before);
+    assert_eq!(trainer.run().history, before);
     let replay = a.replay.clone().unwrap();
     assert!(replay.greedy);
     assert!(!replay.frames.is_empty());
@@ -426,11 +426,11 @@ fn a_preset_that_cannot_run_is_reported_and_the_old_run_goes_on() {
     let (level, text) = last_message(&mut trainer);
     assert_eq!(level, Level::Error);
     assert!(text.contains("no-such-preset"), "{text}");
-    assert_eq!(trainer.run().unwrap().trials_done, 1);
+    assert_eq!(trainer.run().trials_done, 1);
     trainer.handle(Command::Preset("fig6-delay50-nomodel".into()));
     trainer.boundary();
-    assert_eq!(trainer.run().unwrap().config.name, "fig6-delay50-nomodel");
-    assert_eq!(trainer.run().unwrap().trials_done, 0);
+    assert_eq!(trainer.run().config.name, "fig6-delay50-nomodel");
+    assert_eq!(trainer.run().trials_done, 0);
 }
 
 #[test]
@@ -439,7 +439,7 @@ fn a_dead_policy_shows_on_the_message_line() {
     let mut trainer = trainer_in(dir.path(), fig5(None));
     trainer.train_one();
     let mut snapshot = trainer.snapshot();
-    let run = snapshot.run.as_mut().unwrap();
+    let run = &mut snapshot.run;
     run.dead_policy = true;
     run.latest.as_mut().unwrap().mean_activation = 0.004;
     let mut a = app();

@@ -229,8 +229,7 @@ fn musclelab_alone_opens_the_lab_on_the_default_preset_and_honours_no_color() {
     let dir = tempfile::tempdir().unwrap();
     let lab = Lab::spawn(dir.path(), &[], &[("NO_COLOR", "1")]);
     let name = musclelab::preset::DEFAULT_PRESET;
-    // Either it trains, or (in a build that cannot run the preset) it says
-    // why; both name the preset on screen.
+    // It trains the default preset, named on screen.
     let s = lab.screen.wait_for("the default preset", |s| {
         s.contains(name) && s.contains("quit")
     });

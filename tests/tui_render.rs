@@ -101,7 +101,7 @@ fn synthetic_snapshot() -> Snapshot {
         reach: arm.upper_arm.length + arm.forearm.length,
     };
     Snapshot {
-        run: Some(RunView {
+        run: RunView {
             preset: config.name.clone(),
             seed: config.seed,
             trials_done: 12_000,
@@ -111,7 +111,7 @@ fn synthetic_snapshot() -> Snapshot {
             success_rate: 0.97,
             dead_policy: false,
             scene,
-        }),
+        },
         knobs,
         acked: 0,
         messages: vec![Message {
@@ -119,7 +119,7 @@ fn synthetic_snapshot() -> Snapshot {
             level: Level::Info,
             text: "from trial 9000: exploration_sd = 0.25".into(),
         }],
-        save_path: Some("fig5-no-delay-seed1.ckpt".into()),
+        save_path: "fig5-no-delay-seed1.ckpt".into(),
         last_checkpoint: Some(("fig5-no-delay-seed1.ckpt".into(), 11_000)),
         trials_per_sec: 1234.0,
         replay: Some(Arc::new(Replay {
@@ -145,7 +145,7 @@ fn lab(color: bool, ascii: bool) -> App {
 /// The snapshot of a real run: 40 trials of `fig5-no-delay`.
 fn real_lab() -> App {
     let run = Run::new(preset::load("fig5-no-delay").unwrap());
-    let mut trainer = Trainer::new(Some(run), Vec::new(), None, PathBuf::new());
+    let mut trainer = Trainer::new(run, Vec::new(), None, PathBuf::new());
     for i in 0..40 {
         if i == 39 {
             trainer.handle(Command::WantReplay);
@@ -368,25 +368,4 @@ fn no_color_means_no_colour_anywhere() {
     // And colour is used otherwise.
     let buf = render(&lab(true, false), 120, 40);
     assert!(buf.content().iter().any(|c| c.fg != Color::Reset));
-}
-
-#[test]
-fn a_lab_without_a_run_says_why() {
-    let mut trainer = Trainer::new(None, Vec::new(), None, PathBuf::new());
-    trainer.say(
-        musclelab::tui::trainer::Level::Error,
-        "cannot start a run: preset `x`: not implemented yet",
-    );
-    let mut app = App::new(
-        Theme {
-            color: true,
-            ascii: false,
-        },
-        PathBuf::from("."),
-    );
-    app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
-    let screen = text(&render(&app, 80, 24));
-    assert!(screen.contains("no run"), "{screen}");
-    assert!(screen.contains("not implemented yet"), "{screen}");
-    assert!(screen.contains("press p"), "{screen}");
 }

@@ -284,22 +284,14 @@ impl App {
             Action::ReplayFaster => self.replay_step(1),
             Action::ReplaySlower => self.replay_step(-1),
             Action::Save => {
-                if self.snapshot.as_ref().is_some_and(|s| s.run.is_some()) {
-                    self.outbox.push(Command::Save);
-                    self.say(Level::Info, "saving at the end of this trial...");
-                } else {
-                    self.say(Level::Error, "no run to save: pick a preset with p");
-                }
+                self.outbox.push(Command::Save);
+                self.say(Level::Info, "saving at the end of this trial...");
             }
             Action::Open => self.open_picker(PickerKind::Checkpoint),
             Action::Preset => self.open_picker(PickerKind::Preset),
             Action::Greedy => {
-                if self.snapshot.as_ref().is_some_and(|s| s.run.is_some()) {
-                    self.outbox.push(Command::Greedy);
-                    self.say(Level::Info, "running a greedy trial...");
-                } else {
-                    self.say(Level::Error, "no run: pick a preset with p");
-                }
+                self.outbox.push(Command::Greedy);
+                self.say(Level::Info, "running a greedy trial...");
             }
             Action::Ascii => {
                 self.theme.ascii = !self.theme.ascii;
@@ -378,8 +370,8 @@ impl App {
             );
             return;
         }
-        let current = self.snapshot.as_ref().and_then(|s| match kind {
-            PickerKind::Preset => s.run.as_ref().map(|r| r.preset.clone()),
+        let current = self.snapshot.as_ref().map(|s| match kind {
+            PickerKind::Preset => s.run.preset.clone(),
             PickerKind::Checkpoint => s.save_path.clone(),
         });
         let selected = current

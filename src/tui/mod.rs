@@ -26,11 +26,11 @@ use std::time::{Duration, Instant};
 use ratatui::crossterm::event::{self, Event as TermEvent};
 
 use crate::error::{Error, Result};
-use crate::experiment::{checkpoint, Run};
+use crate::experiment::Run;
 use crate::preset;
 use app::{App, Msg};
 use theme::Theme;
-use trainer::{Command, Level, Summary, Trainer};
+use trainer::{Command, Summary, Trainer};
 
 /// What feeds the lab's one event channel.
 #[derive(Debug)]
@@ -64,32 +64,18 @@ const EVENT_CAPACITY: usize = 16;
 /// Frame interval: the lab redraws at most this often.
 const FRAME: Duration = Duration::from_millis(33);
 
-/// The trainer the lab starts with. A preset or checkpoint that cannot be
-/// read is an error here (exit 2); a preset this version cannot run opens
-/// the lab without a run and says why.
-pub fn start_trainer(start: &Start) -> Result<Trainer> {
+/// The trainer the lab starts with; a preset or checkpoint that cannot be
+/// read is an error here (exit 2), before the terminal is touched.
+fn start_trainer(start: &Start) -> Result<Trainer> {
     let dir = PathBuf::new();
     match start {
-        Start::Preset(spec) => {
-            let config = preset::load(spec)?;
-            Ok(Trainer::new(Some(Run::new(config)), Vec::new(), None, dir))
-        }
-        Start::Resume(path) => {
-            let loaded = checkpoint::load(path)?;
-            let trial = loaded.run.trials_done;
-            let mut t = Trainer::new(
-                Some(loaded.run),
-                loaded.knob_changes,
-                Some(path.clone()),
-                dir,
-            );
-            t.opened_from(path, trial);
-            t.say(
-                Level::Info,
-                format!("resumed {} at trial {trial}", path.display()),
-            );
-            Ok(t)
-        }
+        Start::Preset(spec) => Ok(Trainer::new(
+            Run::new(preset::load(spec)?),
+            Vec::new(),
+            None,
+            dir,
+        )),
+        Start::Resume(path) => Trainer::resume(path, dir),
     }
 }
 

@@ -324,8 +324,8 @@ pub struct RunView {
 /// What the trainer publishes for the lab to draw.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Snapshot {
-    /// `None` when no run could be made (the messages say why).
-    pub run: Option<RunView>,
+    /// The run.
+    pub run: RunView,
     /// The knob values in force.
     pub knobs: Knobs,
     /// The newest knob command (`Command::Set::seq`) handled.
@@ -333,7 +333,7 @@ pub struct Snapshot {
     /// The newest messages (the lab shows those it has not seen).
     pub messages: Vec<Message>,
     /// Where `s` will save.
-    pub save_path: Option<String>,
+    pub save_path: String,
     /// The last checkpoint written or opened, and its trial.
     pub last_checkpoint: Option<(String, u64)>,
     /// Training trials per second, recently.
@@ -358,7 +358,7 @@ pub struct Summary {
 /// The trainer's state. [`run_loop`] drives it on its own thread; tests
 /// drive it directly.
 pub struct Trainer {
-    run: Option<Run>,
+    run: Run,
     knob_changes: Vec<KnobChange>,
     knobs: Knobs,
     pending: Vec<Setting>,
@@ -374,7 +374,7 @@ pub struct Trainer {
     curves: CurveBuilder,
     messages: VecDeque<Message>,
     message_seq: u64,
-    save_path: Option<PathBuf>,
+    save_path: PathBuf,
     /// The checkpoint this lab last wrote for the current run.
     own_file: Option<FileStamp>,
     last_checkpoint: Option<(String, u64)>,
@@ -467,27 +467,25 @@ fn scene(run: &Run) -> Scene {
 }
 
 impl Trainer {
-    /// A trainer for `run` (or for none, with `error` saying why), with the
-    /// knob changes recorded so far; checkpoints go to `dir` by default.
+    /// A trainer for `run`, with the knob changes recorded so far, saving to
+    /// `save_path` (by default [`default_save_path`] in `dir`).
     pub fn new(
-        run: Option<Run>,
+        run: Run,
         knob_changes: Vec<KnobChange>,
         save_path: Option<PathBuf>,
         dir: PathBuf,
     ) -> Self {
-        let mut t = Self {
-            run: None,
-            knob_changes: Vec::new(),
-            knobs: Knobs {
-                delay_ms: 0,
-                estimator: preset::Estimator::None,
-                noise_kind: super::knobs::NoiseKind::Off,
-                noise_level: DEFAULT_NOISE_LEVEL,
-                criterion: 0.0,
-                criterion_ramp: None,
-                exploration: 0.0,
-                speed: Speed::Full,
-            },
+        Self {
+            knobs: Knobs::from_file(
+                &run.config.file,
+                run.trials_done,
+                DEFAULT_NOISE_LEVEL,
+                Speed::Full,
+            ),
+            curves: CurveBuilder::from_history(&run.history),
+            save_path: save_path.unwrap_or_else(|| default_save_path(&dir, &run)),
+            run,
+            knob_changes,
             pending: Vec::new(),
             acked: 0,
             want_trace: true,
@@ -498,21 +496,34 @@ impl Trainer {
             replay: None,
             replay_id: 0,
             greedy_count: 0,
-            curves: CurveBuilder::new(),
             messages: VecDeque::new(),
             message_seq: 0,
-            save_path: None,
             own_file: None,
             last_checkpoint: None,
             dir,
             rate: VecDeque::new(),
             summary: Summary::default(),
             changed: true,
-        };
-        if let Some(run) = run {
-            t.install(run, knob_changes, save_path);
         }
-        t
+    }
+
+    /// A trainer for the run saved in the checkpoint at `path`, saving back
+    /// to it; checkpoints of other runs go to `dir` by default.
+    pub fn resume(path: &Path, dir: PathBuf) -> crate::error::Result<Self> {
+        let loaded = checkpoint::load(path)?;
+        let trial = loaded.run.trials_done;
+        let mut t = Self::new(
+            loaded.run,
+            loaded.knob_changes,
+            Some(path.to_path_buf()),
+            dir,
+        );
+        t.last_checkpoint = Some((path.display().to_string(), trial));
+        t.say(
+            Level::Info,
+            format!("resumed {} at trial {trial}", path.display()),
+        );
+        Ok(t)
     }
 
     /// Replaces the run.
@@ -524,25 +535,19 @@ impl Trainer {
             self.knobs.speed,
         );
         self.curves = CurveBuilder::from_history(&run.history);
-        self.save_path = Some(save_path.unwrap_or_else(|| default_save_path(&self.dir, &run)));
+        self.save_path = save_path.unwrap_or_else(|| default_save_path(&self.dir, &run));
         self.knob_changes = knob_changes;
         self.own_file = None;
         self.replay = None;
         self.want_trace = true;
         self.greedy_count = 0;
         self.rate.clear();
-        self.run = Some(run);
-        self.changed = true;
-    }
-
-    /// Records that the run came from the checkpoint `path` at `trial`.
-    pub fn opened_from(&mut self, path: &Path, trial: u64) {
-        self.last_checkpoint = Some((path.display().to_string(), trial));
+        self.run = run;
         self.changed = true;
     }
 
     /// Adds a status-line message.
-    pub fn say(&mut self, level: Level, text: impl Into<String>) {
+    fn say(&mut self, level: Level, text: impl Into<String>) {
         self.message_seq += 1;
         self.messages.push_back(Message {
             seq: self.message_seq,
@@ -555,9 +560,9 @@ impl Trainer {
         self.changed = true;
     }
 
-    /// The run, if there is one.
-    pub fn run(&self) -> Option<&Run> {
-        self.run.as_ref()
+    /// The run.
+    pub fn run(&self) -> &Run {
+        &self.run
     }
 
     /// The knob changes recorded so far.
@@ -635,10 +640,7 @@ impl Trainer {
             self.say(Level::Info, format!("training {}", speed.label()));
             return;
         }
-        let Some(run) = self.run.as_mut() else {
-            self.say(Level::Error, "no run: pick a preset with p");
-            return;
-        };
+        let run = &mut self.run;
         let file = new.apply(&self.knobs, &run.config.file);
         if file == run.config.file {
             self.knobs = new;
@@ -673,10 +675,7 @@ impl Trainer {
     }
 
     fn greedy(&mut self) {
-        let Some(run) = self.run.as_mut() else {
-            self.say(Level::Error, "no run: pick a preset with p");
-            return;
-        };
+        let run = &mut self.run;
         let mut rows = Vec::new();
         let m = run.greedy_trial(self.greedy_count, Some(&mut rows));
         self.greedy_count += 1;
@@ -696,14 +695,8 @@ impl Trainer {
     }
 
     fn save(&mut self) {
-        let Some(run) = self.run.as_ref() else {
-            self.say(Level::Error, "no run to save");
-            return;
-        };
-        let wanted = self
-            .save_path
-            .clone()
-            .unwrap_or_else(|| default_save_path(&self.dir, run));
+        let run = &self.run;
+        let wanted = self.save_path.clone();
         let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
         let trial = run.trials_done;
         match checkpoint::save(&path, run, &self.knob_changes) {
@@ -719,7 +712,7 @@ impl Trainer {
                 };
                 self.last_checkpoint = Some((label, trial));
                 self.own_file = stamp(&path);
-                self.save_path = Some(path);
+                self.save_path = path;
                 self.say(Level::Info, text);
             }
             Err(e) => self.say(Level::Error, format!("not saved: {e}")),
@@ -728,14 +721,12 @@ impl Trainer {
 
     /// `true` when training should run now.
     pub fn training(&self) -> bool {
-        self.run.is_some() && self.knobs.speed != Speed::Paused
+        self.knobs.speed != Speed::Paused
     }
 
     /// Trains one trial (traced when a replay was asked for).
     pub fn train_one(&mut self) {
-        let Some(run) = self.run.as_mut() else {
-            return;
-        };
+        let run = &mut self.run;
         let steps_before = run.steps_done;
         if self.want_trace {
             let mut rows = Vec::with_capacity(run.config.task.steps_per_trial);
@@ -784,11 +775,12 @@ impl Trainer {
             self.rate.clear();
             0.0
         };
-        if let (Some(run), Some(_)) = (&self.run, self.knobs.criterion_ramp) {
+        let run = &self.run;
+        if self.knobs.criterion_ramp.is_some() {
             // A preset's ramp of `c` moves on with the trials.
             self.knobs.criterion = run.criterion_weight();
         }
-        let run = self.run.as_ref().map(|run| RunView {
+        let run = RunView {
             preset: run.config.name.clone(),
             seed: run.config.seed,
             trials_done: run.trials_done,
@@ -801,14 +793,14 @@ impl Trainer {
                 .last()
                 .is_some_and(|m| m.mean_activation < DEAD_ACTIVATION),
             scene: scene(run),
-        });
+        };
         self.changed = false;
         Snapshot {
             run,
             knobs: self.knobs,
             acked: self.acked,
             messages: self.messages.iter().cloned().collect(),
-            save_path: self.save_path.as_ref().map(|p| p.display().to_string()),
+            save_path: self.save_path.display().to_string(),
             last_checkpoint: self.last_checkpoint.clone(),
             trials_per_sec,
             replay: self.replay.clone(),

@@ -288,7 +288,7 @@ impl Widget for ArmView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
         let theme = &app.theme;
-        let run = app.snapshot.as_ref().and_then(|s| s.run.as_ref());
+        let run = app.snapshot.as_ref().map(|s| &s.run);
         let shown = replay_state(app);
         let title = match shown {
             Some((r, _, f)) => format!(
@@ -312,24 +312,7 @@ impl Widget for ArmView<'_> {
         let inner = b.inner(area);
         b.render(area, buf);
         let Some(run) = run else {
-            let text = app
-                .snapshot
-                .as_ref()
-                .and_then(|s| s.messages.iter().rev().find(|m| m.level == Level::Error))
-                .map(|m| m.text.clone());
-            let lines = match (app.snapshot.is_some(), text) {
-                (true, Some(t)) => vec![
-                    Line::styled("no run", theme.error()),
-                    Line::raw(t),
-                    Line::raw(""),
-                    Line::raw("press p to pick a preset"),
-                ],
-                (true, None) => vec![Line::raw("no run: press p to pick a preset")],
-                (false, _) => vec![Line::raw("starting...")],
-            };
-            Paragraph::new(lines)
-                .wrap(Wrap { trim: true })
-                .render(inner, buf);
+            Line::raw("starting...").render(inner, buf);
             return;
         };
         let scene = run.scene;
@@ -513,7 +496,7 @@ impl Widget for CurvesPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
         let theme = &app.theme;
-        let run = app.snapshot.as_ref().and_then(|s| s.run.as_ref());
+        let run = app.snapshot.as_ref().map(|s| &s.run);
         let title = match run {
             Some(r) if r.curves.bucket > 1 => format!(
                 " Curves: {} trials, {} per column ",
@@ -600,7 +583,7 @@ impl Widget for KnobsPanel<'_> {
         let app = self.0;
         let theme = &app.theme;
         let recorded = app.snapshot.as_ref().map_or(0, |s| s.knob_changes);
-        let title = match app.snapshot.as_ref().and_then(|s| s.run.as_ref()) {
+        let title = match app.snapshot.as_ref().map(|s| &s.run) {
             Some(r) => {
                 let t = format!(" Knobs: {} seed {} ", r.preset, r.seed);
                 if t.chars().count() + 2 <= usize::from(area.width) {
@@ -620,9 +603,7 @@ impl Widget for KnobsPanel<'_> {
         let b = block(theme, title).title_bottom(Line::styled(bottom, theme.dim()));
         let inner = b.inner(area);
         b.render(area, buf);
-        let has_run = app.snapshot.as_ref().is_some_and(|s| s.run.is_some());
-        let Some(knobs) = app.knobs.filter(|_| has_run) else {
-            Line::styled("no run: press p to pick a preset", theme.dim()).render(inner, buf);
+        let Some(knobs) = app.knobs else {
             return;
         };
         let lines: Vec<Line> = KNOB_IDS
@@ -772,10 +753,7 @@ impl Widget for StatusLine<'_> {
             Line::styled(" starting...", theme.dim()).render(area, buf);
             return;
         };
-        let Some(run) = &s.run else {
-            Line::styled(" no run: press p to pick a preset", theme.error()).render(area, buf);
-            return;
-        };
+        let run = &s.run;
         let who = vec![
             Span::styled(format!(" {}", run.preset), theme.value()),
             Span::styled(format!(" seed {}", run.seed), theme.dim()),
@@ -797,13 +775,12 @@ impl Widget for StatusLine<'_> {
             Span::styled("  success ", theme.dim()),
             Span::styled(format!("{:.0}%", 100.0 * run.success_rate), theme.value()),
         ];
-        let mut save = Vec::new();
-        if let Some(path) = &s.save_path {
-            save.push(Span::styled("  save: ", theme.dim()));
-            save.push(Span::styled(path.clone(), theme.value()));
-        }
+        let mut save = vec![
+            Span::styled("  save: ", theme.dim()),
+            Span::styled(s.save_path.clone(), theme.value()),
+        ];
         if let Some((path, trial)) = &s.last_checkpoint {
-            if Some(path) == s.save_path.as_ref() {
+            if *path == s.save_path {
                 save.push(Span::styled(format!(" (saved at {trial})"), theme.dim()));
             } else {
                 save.push(Span::styled(
@@ -835,8 +812,7 @@ impl Widget for StatusLine<'_> {
 fn dead_policy(app: &App) -> Option<&crate::experiment::TrialMetrics> {
     app.snapshot
         .as_ref()
-        .and_then(|s| s.run.as_ref())
-        .and_then(|r| r.latest.as_ref().filter(|_| r.dead_policy))
+        .and_then(|s| s.run.latest.as_ref().filter(|_| s.run.dead_policy))
 }
 
 /// The newest message, and the dead-policy warning.
