@@ -1,4 +1,4 @@
-//! The lab's behaviour without a terminal: keys to commands (`App::update`),
+//! The lab's behaviour without a terminal: keys to requests (`App::update`),
 //! and the trainer applying them at trial boundaries, recording knob
 //! changes, saving without overwriting another run, and opening.
 
@@ -12,7 +12,7 @@ use musclelab::tui::app::{App, Msg, Overlay};
 use musclelab::tui::keys::{action_for, Key, KEYS};
 use musclelab::tui::knobs::{Setting, Speed};
 use musclelab::tui::theme::Theme;
-use musclelab::tui::trainer::{Command, Level, Trainer};
+use musclelab::tui::trainer::{Level, Request, Trainer};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 fn fig5(seed: Option<u64>) -> Run {
@@ -42,7 +42,7 @@ fn key(code: KeyCode) -> Msg {
     Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
 }
 
-/// Sends the app's commands to the trainer and applies them, as the trainer
+/// Sends the app's requests to the trainer and applies them, as the trainer
 /// thread does at a trial boundary, then hands the app a snapshot.
 fn exchange(app: &mut App, trainer: &mut Trainer) {
     for c in app.outbox.drain(..) {
@@ -52,8 +52,8 @@ fn exchange(app: &mut App, trainer: &mut Trainer) {
     app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
 }
 
-fn last_message(trainer: &mut Trainer) -> (Level, String) {
-    let m = trainer.snapshot().messages.last().cloned().unwrap();
+fn last_notice(trainer: &mut Trainer) -> (Level, String) {
+    let m = trainer.snapshot().notices.last().cloned().unwrap();
     (m.level, m.text)
 }
 
@@ -102,7 +102,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     a.update(key(KeyCode::Right));
     assert_eq!(
         a.outbox,
-        vec![Command::Set {
+        vec![Request::Set {
             setting: Setting::Exploration(0.25),
             seq: 1
         }]
@@ -124,7 +124,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
         ),
         (5, "exploration_sd", "0.25")
     );
-    let (level, text) = last_message(&mut trainer);
+    let (level, text) = last_notice(&mut trainer);
     assert_eq!(level, Level::Info);
     assert!(text.contains("from trial 5") && text.contains("exploration_sd = 0.25"));
     // Training goes on with the new knob.
@@ -155,7 +155,7 @@ fn the_latest_value_of_a_knob_wins() {
 fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::Delay(50),
         seq: 1,
     });
@@ -186,7 +186,7 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
     );
     exchange(&mut a, &mut trainer);
-    let (level, text) = last_message(&mut trainer);
+    let (level, text) = last_notice(&mut trainer);
     assert_ne!(level, Level::Error, "{text}");
     assert_eq!(
         trainer.run().config.sensing.estimator,
@@ -199,7 +199,7 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
 fn noise_kind_and_level_make_the_motor_noise() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::NoiseLevel(0.05),
         seq: 1,
     });
@@ -208,7 +208,7 @@ fn noise_kind_and_level_make_the_motor_noise() {
         trainer.knob_changes().is_empty(),
         "the level alone does not change an off noise"
     );
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::NoiseKind(musclelab::tui::knobs::NoiseKind::SignalDependent),
         seq: 2,
     });
@@ -246,18 +246,18 @@ fn saving_never_overwrites_another_run() {
     for _ in 0..3 {
         trainer.train_one();
     }
-    trainer.handle(Command::Save);
+    trainer.handle(Request::Save);
     trainer.boundary();
     let path = dir.path().join("fig5-no-delay-seed1.ckpt");
     assert!(path.exists());
-    let (_, text) = last_message(&mut trainer);
+    let (_, text) = last_notice(&mut trainer);
     assert!(
         text.contains("saved") && text.contains("at trial 3"),
         "{text}"
     );
     // The same run, later: saved over its own earlier checkpoint.
     trainer.train_one();
-    trainer.handle(Command::Save);
+    trainer.handle(Request::Save);
     trainer.boundary();
     assert_eq!(checkpoint::load(&path).unwrap().run.trials_done, 4);
     assert!(!dir.path().join("fig5-no-delay-seed1-2.ckpt").exists());
@@ -266,7 +266,7 @@ fn saving_never_overwrites_another_run() {
     // prefix of the saved one (more exploration from its first trial on)
     // finds the name taken and saves beside it.
     let mut other = trainer_in(dir.path(), fig5(None));
-    other.handle(Command::Set {
+    other.handle(Request::Set {
         setting: Setting::Exploration(0.5),
         seq: 1,
     });
@@ -274,10 +274,10 @@ fn saving_never_overwrites_another_run() {
     for _ in 0..5 {
         other.train_one();
     }
-    other.handle(Command::Save);
+    other.handle(Request::Save);
     other.boundary();
     let second = dir.path().join("fig5-no-delay-seed1-2.ckpt");
-    let (_, text) = last_message(&mut other);
+    let (_, text) = last_notice(&mut other);
     assert!(second.exists(), "{text}");
     assert!(text.contains("holds another run"), "{text}");
     assert_eq!(
@@ -296,9 +296,9 @@ fn saving_never_overwrites_another_run() {
         dir.path().to_path_buf(),
     );
     seed2.train_one();
-    seed2.handle(Command::Save);
+    seed2.handle(Request::Save);
     seed2.boundary();
-    let (_, text) = last_message(&mut seed2);
+    let (_, text) = last_notice(&mut seed2);
     assert!(text.contains("holds another run"), "{text}");
     assert!(text.contains("fig5-no-delay-seed1-3.ckpt"), "{text}");
     assert_eq!(
@@ -313,29 +313,29 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
     trainer.train_one();
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::Exploration(0.3),
         seq: 1,
     });
     trainer.boundary();
     trainer.train_one();
-    trainer.handle(Command::Save);
+    trainer.handle(Request::Save);
     trainer.boundary();
     let path = dir.path().join("fig5-no-delay-seed1.ckpt");
 
     let mut opened = trainer_in(dir.path(), fig5(Some(2)));
-    opened.handle(Command::Open(path.clone()));
+    opened.handle(Request::Open(path.clone()));
     opened.boundary();
     assert_eq!(opened.run().trials_done, 2);
     assert_eq!(opened.knob_changes().len(), 1);
     assert_eq!(opened.snapshot().knobs.exploration, 0.3);
     opened.train_one();
-    opened.handle(Command::Set {
+    opened.handle(Request::Set {
         setting: Setting::Criterion(1.0),
         seq: 1,
     });
     opened.boundary();
-    opened.handle(Command::Save);
+    opened.handle(Request::Save);
     opened.boundary();
     let loaded = checkpoint::load(&path).unwrap();
     let knobs: Vec<(u64, &str)> = loaded
@@ -348,9 +348,9 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
 
     // A file that is not a checkpoint is reported; the run goes on.
     std::fs::write(dir.path().join("junk.ckpt"), "not a checkpoint").unwrap();
-    opened.handle(Command::Open(dir.path().join("junk.ckpt")));
+    opened.handle(Request::Open(dir.path().join("junk.ckpt")));
     opened.boundary();
-    let (level, text) = last_message(&mut opened);
+    let (level, text) = last_notice(&mut opened);
     assert_eq!(level, Level::Error);
     assert!(text.contains("junk.ckpt"), "{text}");
     assert_eq!(opened.run().trials_done, 3);
@@ -372,7 +372,7 @@ fn a_greedy_trial_is_replayed_and_leaves_the_run_unchanged() {
     let replay = a.replay.clone().unwrap();
     assert!(replay.greedy);
     assert!(!replay.frames.is_empty());
-    assert!(a.status.as_ref().unwrap().text.starts_with("greedy trial"));
+    assert!(a.notice.as_ref().unwrap().text.starts_with("greedy trial"));
 }
 
 #[test]
@@ -384,7 +384,7 @@ fn the_replay_asks_for_a_new_trial_when_it_ends() {
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     let first = a.replay.clone().unwrap();
     a.update(Msg::Tick(Duration::from_secs(5)));
-    assert_eq!(a.outbox, vec![Command::WantReplay]);
+    assert_eq!(a.outbox, vec![Request::WantReplay]);
     a.update(Msg::Tick(Duration::from_secs(5)));
     assert_eq!(a.outbox.len(), 1, "asked once");
     exchange(&mut a, &mut trainer);
@@ -412,7 +412,7 @@ fn pickers_send_the_picked_preset_and_esc_cancels() {
     a.update(key(KeyCode::Enter));
     assert_eq!(
         a.outbox,
-        vec![Command::Preset(preset::EMBEDDED[1].0.to_string())]
+        vec![Request::Preset(preset::EMBEDDED[1].0.to_string())]
     );
 }
 
@@ -421,13 +421,13 @@ fn a_preset_that_cannot_run_is_reported_and_the_old_run_goes_on() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
     trainer.train_one();
-    trainer.handle(Command::Preset("no-such-preset".into()));
+    trainer.handle(Request::Preset("no-such-preset".into()));
     trainer.boundary();
-    let (level, text) = last_message(&mut trainer);
+    let (level, text) = last_notice(&mut trainer);
     assert_eq!(level, Level::Error);
     assert!(text.contains("no-such-preset"), "{text}");
     assert_eq!(trainer.run().trials_done, 1);
-    trainer.handle(Command::Preset("fig6-delay50-nomodel".into()));
+    trainer.handle(Request::Preset("fig6-delay50-nomodel".into()));
     trainer.boundary();
     assert_eq!(trainer.run().config.name, "fig6-delay50-nomodel");
     assert_eq!(trainer.run().trials_done, 0);

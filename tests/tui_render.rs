@@ -14,7 +14,7 @@ use musclelab::tui::app::{App, Msg};
 use musclelab::tui::knobs::{Knobs, Speed};
 use musclelab::tui::theme::Theme;
 use musclelab::tui::trainer::{
-    Command, Curves, Frame, Level, Message, Replay, RunView, Scene, Snapshot, Trainer,
+    Curves, Frame, Level, Notice, Replay, Request, RunView, Scene, Snapshot, Trainer,
 };
 use musclelab::tui::ui::{areas, MIN_HEIGHT, MIN_WIDTH};
 use ratatui::backend::TestBackend;
@@ -114,7 +114,7 @@ fn synthetic_snapshot() -> Snapshot {
         },
         knobs,
         acked: 0,
-        messages: vec![Message {
+        notices: vec![Notice {
             seq: 1,
             level: Level::Info,
             text: "from trial 9000: exploration_sd = 0.25".into(),
@@ -148,7 +148,7 @@ fn real_lab() -> App {
     let mut trainer = Trainer::new(run, Vec::new(), None, PathBuf::new());
     for i in 0..40 {
         if i == 39 {
-            trainer.handle(Command::WantReplay);
+            trainer.handle(Request::WantReplay);
         }
         trainer.train_one();
     }

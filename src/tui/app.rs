@@ -1,5 +1,5 @@
-//! The lab's state and its `update(Msg)`: keys and snapshots in, commands
-//! out (collected in [`App::outbox`]). No terminal here, so tests need none.
+//! The lab's state and its `update(Msg)`: keys and snapshots in, requests
+//! to the trainer out (collected in [`App::outbox`]). No terminal here, so tests need none.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -10,7 +10,7 @@ use ratatui::crossterm::event::KeyEvent;
 use super::keys::{action_for, Action};
 use super::knobs::{step_number, KnobId, Knobs, Setting, Speed, KNOB_IDS, REPLAY_SPEEDS};
 use super::theme::Theme;
-use super::trainer::{Command, Level, Message, Replay, Snapshot};
+use super::trainer::{Level, Notice, Replay, Request, Snapshot};
 use crate::preset::EMBEDDED;
 
 /// What happened.
@@ -66,7 +66,7 @@ pub struct App {
     pub theme: Theme,
     /// The newest snapshot from the trainer.
     pub snapshot: Option<Snapshot>,
-    /// The knob values shown (ahead of the trainer while commands are in flight).
+    /// The knob values shown (ahead of the trainer while requests are in flight).
     pub knobs: Option<Knobs>,
     /// Index into [`KNOB_IDS`].
     pub selected: usize,
@@ -74,10 +74,11 @@ pub struct App {
     pub replay_speed: f64,
     /// What is drawn over the panels.
     pub overlay: Overlay,
-    /// The newest message and whether the lab made it itself.
-    pub status: Option<Message>,
-    /// Commands for the trainer, drained by the event loop.
-    pub outbox: Vec<Command>,
+    /// The newest notice (the trainer's, or the lab's own with `seq` 0),
+    /// shown on the message line.
+    pub notice: Option<Notice>,
+    /// Requests for the trainer, drained by the event loop.
+    pub outbox: Vec<Request>,
     /// Set by `q` / `Ctrl-C`: the loop ends.
     pub quit: bool,
     /// The replay being shown and how far into it, s.
@@ -87,7 +88,7 @@ pub struct App {
     /// Where `o` looks for checkpoints.
     pub dir: PathBuf,
     sent: u64,
-    seen_message: u64,
+    seen_notice: u64,
     replay_requested: bool,
     dirty: bool,
     drawn_frame: usize,
@@ -103,14 +104,14 @@ impl App {
             selected: 0,
             replay_speed: 1.0,
             overlay: Overlay::None,
-            status: None,
+            notice: None,
             outbox: Vec::new(),
             quit: false,
             replay: None,
             replay_t: 0.0,
             dir,
             sent: 0,
-            seen_message: 0,
+            seen_notice: 0,
             replay_requested: false,
             dirty: true,
             drawn_frame: usize::MAX,
@@ -143,9 +144,9 @@ impl App {
         }
     }
 
-    /// A message of the lab's own.
+    /// A notice of the lab's own.
     fn say(&mut self, level: Level, text: impl Into<String>) {
-        self.status = Some(Message {
+        self.notice = Some(Notice {
             seq: 0,
             level,
             text: text.into(),
@@ -174,10 +175,10 @@ impl App {
     }
 
     fn receive(&mut self, s: Snapshot) {
-        for m in &s.messages {
-            if m.seq > self.seen_message {
-                self.seen_message = m.seq;
-                self.status = Some(m.clone());
+        for m in &s.notices {
+            if m.seq > self.seen_notice {
+                self.seen_notice = m.seq;
+                self.notice = Some(m.clone());
             }
         }
         if s.acked >= self.sent {
@@ -221,7 +222,7 @@ impl App {
                 self.start_replay(r);
             } else {
                 if !self.replay_requested {
-                    self.outbox.push(Command::WantReplay);
+                    self.outbox.push(Request::WantReplay);
                     self.replay_requested = true;
                 }
                 let paused = self.knobs.is_some_and(|k| k.speed == Speed::Paused);
@@ -284,13 +285,13 @@ impl App {
             Action::ReplayFaster => self.replay_step(1),
             Action::ReplaySlower => self.replay_step(-1),
             Action::Save => {
-                self.outbox.push(Command::Save);
+                self.outbox.push(Request::Save);
                 self.say(Level::Info, "saving at the end of this trial...");
             }
             Action::Open => self.open_picker(PickerKind::Checkpoint),
             Action::Preset => self.open_picker(PickerKind::Preset),
             Action::Greedy => {
-                self.outbox.push(Command::Greedy);
+                self.outbox.push(Request::Greedy);
                 self.say(Level::Info, "running a greedy trial...");
             }
             Action::Ascii => {
@@ -344,7 +345,7 @@ impl App {
     /// Sends a knob change and shows it at once.
     fn set(&mut self, setting: Setting) {
         self.sent += 1;
-        self.outbox.push(Command::Set {
+        self.outbox.push(Request::Set {
             setting,
             seq: self.sent,
         });
@@ -411,7 +412,7 @@ impl App {
     fn pick(&mut self, kind: PickerKind, item: String) {
         match kind {
             PickerKind::Preset => {
-                self.outbox.push(Command::Preset(item.clone()));
+                self.outbox.push(Request::Preset(item.clone()));
                 self.say(Level::Info, format!("starting a fresh run of `{item}`..."));
             }
             PickerKind::Checkpoint => {
@@ -420,7 +421,7 @@ impl App {
                 } else {
                     self.dir.join(&item)
                 };
-                self.outbox.push(Command::Open(path));
+                self.outbox.push(Request::Open(path));
                 self.say(Level::Info, format!("opening {item}..."));
             }
         }

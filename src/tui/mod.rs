@@ -30,7 +30,7 @@ use crate::experiment::Run;
 use crate::preset;
 use app::{App, Msg};
 use theme::Theme;
-use trainer::{Command, Summary, Trainer};
+use trainer::{Request, SessionTotals, Trainer};
 
 /// What feeds the lab's one event channel.
 #[derive(Debug)]
@@ -106,13 +106,13 @@ fn to_msg(ev: Event) -> Option<Msg> {
 }
 
 /// Runs the lab until `q`; returns the session's training totals.
-pub fn run(options: &Options) -> Result<Summary> {
+pub fn run(options: &Options) -> Result<SessionTotals> {
     let trainer = start_trainer(&options.start)?;
     let theme = Theme::from_env(options.ascii);
     let mut app = App::new(theme, PathBuf::from("."));
 
     let (events_tx, events_rx) = mpsc::sync_channel::<Event>(EVENT_CAPACITY);
-    let (commands_tx, commands_rx) = mpsc::channel::<Command>();
+    let (requests_tx, requests_rx) = mpsc::channel::<Request>();
     let mut terminal = ratatui::try_init().map_err(|e| {
         ratatui::restore();
         Error::failure(format!("cannot open the terminal: {e}"))
@@ -120,7 +120,7 @@ pub fn run(options: &Options) -> Result<Summary> {
     let trainer_events = events_tx.clone();
     let trainer_thread = thread::Builder::new()
         .name("musclelab-trainer".into())
-        .spawn(move || trainer::run_loop(trainer, commands_rx, trainer_events));
+        .spawn(move || trainer::run_loop(trainer, requests_rx, trainer_events));
     let stop = Arc::new(AtomicBool::new(false));
     let input_stop = Arc::clone(&stop);
     let input_thread = thread::Builder::new()
@@ -164,7 +164,7 @@ pub fn run(options: &Options) -> Result<Summary> {
         app.update(Msg::Tick(now - last_tick));
         last_tick = now;
         for c in app.outbox.drain(..) {
-            let _ = commands_tx.send(c);
+            let _ = requests_tx.send(c);
         }
         if app.quit {
             break;
@@ -184,9 +184,9 @@ pub fn run(options: &Options) -> Result<Summary> {
     }
     ratatui::restore();
     stop.store(true, Ordering::SeqCst);
-    let _ = commands_tx.send(Command::Quit);
+    let _ = requests_tx.send(Request::Quit);
     drop(events_rx);
-    let summary = trainer_thread.join().unwrap_or_default();
+    let totals = trainer_thread.join().unwrap_or_default();
     let _ = input_thread.join();
-    result.map(|()| summary)
+    result.map(|()| totals)
 }

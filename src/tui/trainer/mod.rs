@@ -1,5 +1,5 @@
 //! The training thread: owns the [`Run`], trains trials back to back, applies
-//! the lab's commands at trial boundaries, and publishes compact
+//! the lab's [`Request`]s at trial boundaries, and publishes compact
 //! [`Snapshot`]s with `try_send` on a bounded channel (dropped when full, so
 //! training never waits on the screen).
 
@@ -24,19 +24,19 @@ pub const SUCCESS_WINDOW: usize = 100;
 pub const CURVE_POINTS: usize = 256;
 /// Snapshots published at most this often.
 pub const PUBLISH_INTERVAL: Duration = Duration::from_millis(33);
-/// Messages a snapshot carries (the newest ones).
-const MESSAGES_KEPT: usize = 8;
+/// Notices a snapshot carries (the newest ones).
+const NOTICES_KEPT: usize = 8;
 /// Mean activation below which the policy counts as dead (MODEL.md section 6).
 pub const DEAD_ACTIVATION: f64 = 0.02;
 
-/// A command from the lab to the trainer, applied at the next trial boundary.
+/// A request from the lab to the trainer, applied at the next trial boundary.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Command {
-    /// Change a knob; `seq` numbers the lab's knob commands.
+pub enum Request {
+    /// Change a knob.
     Set {
         /// The knob and its new value.
         setting: Setting,
-        /// Numbers the lab's knob commands (acknowledged in snapshots).
+        /// Numbers the lab's knob requests (acknowledged in [`Snapshot::acked`]).
         seq: u64,
     },
     /// Trace the next training trial for the replay.
@@ -53,7 +53,7 @@ pub enum Command {
     Quit,
 }
 
-/// How serious a message is.
+/// How serious a notice is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Level {
     /// Something was done.
@@ -64,9 +64,9 @@ pub enum Level {
     Error,
 }
 
-/// A status-line message, numbered so the lab shows each once.
+/// A message-line notice, numbered so the lab shows each once.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Message {
+pub struct Notice {
     /// Increases with every message.
     pub seq: u64,
     /// How serious it is.
@@ -328,10 +328,10 @@ pub struct Snapshot {
     pub run: RunView,
     /// The knob values in force.
     pub knobs: Knobs,
-    /// The newest knob command (`Command::Set::seq`) handled.
+    /// The newest knob request (`Request::Set::seq`) handled.
     pub acked: u64,
-    /// The newest messages (the lab shows those it has not seen).
-    pub messages: Vec<Message>,
+    /// The newest notices (the lab shows those it has not seen).
+    pub notices: Vec<Notice>,
     /// Where `s` will save.
     pub save_path: String,
     /// The last checkpoint written or opened, and its trial.
@@ -346,7 +346,7 @@ pub struct Snapshot {
 
 /// Totals of a lab session, printed when it ends.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Summary {
+pub struct SessionTotals {
     /// Training trials run.
     pub trials: u64,
     /// Training control steps run.
@@ -372,15 +372,15 @@ pub struct Trainer {
     replay_id: u64,
     greedy_count: u64,
     curves: CurveBuilder,
-    messages: VecDeque<Message>,
-    message_seq: u64,
+    notices: VecDeque<Notice>,
+    notice_seq: u64,
     save_path: PathBuf,
     /// The checkpoint this lab last wrote for the current run.
     own_file: Option<FileStamp>,
     last_checkpoint: Option<(String, u64)>,
     dir: PathBuf,
     rate: VecDeque<(Instant, u64)>,
-    summary: Summary,
+    totals: SessionTotals,
     changed: bool,
 }
 
@@ -496,13 +496,13 @@ impl Trainer {
             replay: None,
             replay_id: 0,
             greedy_count: 0,
-            messages: VecDeque::new(),
-            message_seq: 0,
+            notices: VecDeque::new(),
+            notice_seq: 0,
             own_file: None,
             last_checkpoint: None,
             dir,
             rate: VecDeque::new(),
-            summary: Summary::default(),
+            totals: SessionTotals::default(),
             changed: true,
         }
     }
@@ -546,16 +546,16 @@ impl Trainer {
         self.changed = true;
     }
 
-    /// Adds a status-line message.
+    /// Adds a notice for the message line.
     fn say(&mut self, level: Level, text: impl Into<String>) {
-        self.message_seq += 1;
-        self.messages.push_back(Message {
-            seq: self.message_seq,
+        self.notice_seq += 1;
+        self.notices.push_back(Notice {
+            seq: self.notice_seq,
             level,
             text: text.into(),
         });
-        while self.messages.len() > MESSAGES_KEPT {
-            self.messages.pop_front();
+        while self.notices.len() > NOTICES_KEPT {
+            self.notices.pop_front();
         }
         self.changed = true;
     }
@@ -570,20 +570,20 @@ impl Trainer {
         &self.knob_changes
     }
 
-    /// Queues a command; returns `false` for [`Command::Quit`].
-    pub fn handle(&mut self, command: Command) -> bool {
-        match command {
-            Command::Set { setting, seq } => {
+    /// Queues a request; returns `false` for [`Request::Quit`].
+    pub fn handle(&mut self, request: Request) -> bool {
+        match request {
+            Request::Set { setting, seq } => {
                 self.pending.retain(|s| !s.same_knob(&setting));
                 self.pending.push(setting);
                 self.acked = self.acked.max(seq);
             }
-            Command::WantReplay => self.want_trace = true,
-            Command::Greedy => self.greedy_requested = true,
-            Command::Save => self.save_requested = true,
-            Command::Open(path) => self.open_requested = Some(path),
-            Command::Preset(name) => self.preset_requested = Some(name),
-            Command::Quit => return false,
+            Request::WantReplay => self.want_trace = true,
+            Request::Greedy => self.greedy_requested = true,
+            Request::Save => self.save_requested = true,
+            Request::Open(path) => self.open_requested = Some(path),
+            Request::Preset(name) => self.preset_requested = Some(name),
+            Request::Quit => return false,
         }
         self.changed = true;
         true
@@ -743,8 +743,8 @@ impl Trainer {
         } else {
             run.train_trial();
         }
-        self.summary.trials += 1;
-        self.summary.steps += run.steps_done - steps_before;
+        self.totals.trials += 1;
+        self.totals.steps += run.steps_done - steps_before;
         if let Some(m) = run.history.last() {
             self.curves.push(m);
         }
@@ -754,7 +754,7 @@ impl Trainer {
     /// What the lab draws now.
     pub fn snapshot(&mut self) -> Snapshot {
         let now = Instant::now();
-        self.rate.push_back((now, self.summary.trials));
+        self.rate.push_back((now, self.totals.trials));
         while self.rate.len() > 2
             && self
                 .rate
@@ -799,7 +799,7 @@ impl Trainer {
             run,
             knobs: self.knobs,
             acked: self.acked,
-            messages: self.messages.iter().cloned().collect(),
+            notices: self.notices.iter().cloned().collect(),
             save_path: self.save_path.display().to_string(),
             last_checkpoint: self.last_checkpoint.clone(),
             trials_per_sec,
@@ -809,19 +809,19 @@ impl Trainer {
     }
 }
 
-/// The trainer thread's loop: commands in, snapshots out, until
-/// [`Command::Quit`] or the lab hangs up. Returns the session's totals.
+/// The trainer thread's loop: requests in, snapshots out, until
+/// [`Request::Quit`] or the lab hangs up. Returns the session's totals.
 pub fn run_loop(
     mut trainer: Trainer,
-    commands: Receiver<Command>,
+    requests: Receiver<Request>,
     events: SyncSender<Event>,
-) -> Summary {
+) -> SessionTotals {
     let started = Instant::now();
     let mut last_publish: Option<Instant> = None;
     let throttle = Duration::from_secs_f64(1.0 / THROTTLED_TRIALS_PER_SEC);
     'outer: loop {
         loop {
-            match commands.try_recv() {
+            match requests.try_recv() {
                 Ok(c) => {
                     if !trainer.handle(c) {
                         break 'outer;
@@ -850,13 +850,13 @@ pub fn run_loop(
         };
         if let Some(wait) = wait {
             let deadline = Instant::now() + wait;
-            // Wake for commands while waiting; apply them at once.
+            // Wake for requests while waiting; queue them at once.
             loop {
                 let left = deadline.saturating_duration_since(Instant::now());
                 if left.is_zero() {
                     break;
                 }
-                match commands.recv_timeout(left) {
+                match requests.recv_timeout(left) {
                     Ok(c) => {
                         if !trainer.handle(c) {
                             break 'outer;
@@ -871,7 +871,7 @@ pub fn run_loop(
             }
         }
     }
-    let mut summary = trainer.summary;
-    summary.wall_s = started.elapsed().as_secs_f64();
-    summary
+    let mut totals = trainer.totals;
+    totals.wall_s = started.elapsed().as_secs_f64();
+    totals
 }

@@ -99,7 +99,7 @@ impl Widget for &App {
             return;
         }
         let message_len = self
-            .status
+            .notice
             .as_ref()
             .map_or(0, |m| m.text.chars().count() + 1)
             + if dead_policy(self).is_some() { 60 } else { 0 };
@@ -832,7 +832,7 @@ impl Widget for MessageLine<'_> {
                 theme.error().add_modifier(Modifier::REVERSED),
             ));
         }
-        if let Some(m) = &app.status {
+        if let Some(m) = &app.notice {
             let style = match m.level {
                 Level::Info => theme.info(),
                 Level::Warn => theme.warn(),
