@@ -1,0 +1,115 @@
+//! What the lab and the trainer say to each other: [`Request`]s in (applied
+//! at the next trial boundary), [`Snapshot`]s out (what the lab draws), and
+//! the [`SessionTotals`] the trainer thread returns when it ends.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use super::curves::Curves;
+use super::scene::{Replay, Scene};
+use crate::experiment::TrialMetrics;
+use crate::tui::knobs::{Knobs, Setting};
+
+/// A request from the lab to the trainer, applied at the next trial boundary.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Request {
+    /// Change a knob.
+    Set {
+        /// The knob and its new value.
+        setting: Setting,
+        /// Numbers the lab's knob requests (acknowledged in [`Snapshot::acked`]).
+        seq: u64,
+    },
+    /// Trace the next training trial for the replay.
+    WantReplay,
+    /// Run a greedy trial (no exploration, no learning) and replay it.
+    Greedy,
+    /// Save a checkpoint (to the default name, or the run's own file).
+    Save,
+    /// Open a checkpoint.
+    Open(PathBuf),
+    /// Start a fresh run of a preset (embedded name or path).
+    Preset(String),
+    /// Stop the thread.
+    Quit,
+}
+
+/// How serious a notice is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    /// Something was done.
+    Info,
+    /// Something needs attention.
+    Warn,
+    /// Something could not be done.
+    Error,
+}
+
+/// A message-line notice, numbered so the lab shows each once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Notice {
+    /// Increases with every message.
+    pub seq: u64,
+    /// How serious it is.
+    pub level: Level,
+    /// What it says.
+    pub text: String,
+}
+
+/// The run part of a snapshot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunView {
+    /// Preset name.
+    pub preset: String,
+    /// Master seed.
+    pub seed: u64,
+    /// Trials completed.
+    pub trials_done: u64,
+    /// Training control steps completed.
+    pub steps_done: u64,
+    /// Metrics of the newest trial.
+    pub latest: Option<TrialMetrics>,
+    /// Learning curves over the run.
+    pub curves: Curves,
+    /// Over the last [`SUCCESS_WINDOW`](super::SUCCESS_WINDOW) trials.
+    pub success_rate: f64,
+    /// The newest trial's mean activation is below
+    /// [`DEAD_ACTIVATION`](super::DEAD_ACTIVATION).
+    pub dead_policy: bool,
+    /// What the arm view draws around the arm.
+    pub scene: Scene,
+}
+
+/// What the trainer publishes for the lab to draw.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    /// The run.
+    pub run: RunView,
+    /// The knob values in force.
+    pub knobs: Knobs,
+    /// The newest knob request (`Request::Set::seq`) handled.
+    pub acked: u64,
+    /// The newest notices (the lab shows those it has not seen).
+    pub notices: Vec<Notice>,
+    /// Where `s` will save.
+    pub save_path: String,
+    /// The last checkpoint written or opened, and its trial.
+    pub last_checkpoint: Option<(String, u64)>,
+    /// Training trials per second, recently.
+    pub trials_per_sec: f64,
+    /// The newest traced trial.
+    pub replay: Option<Arc<Replay>>,
+    /// Knob changes recorded for the checkpoint.
+    pub knob_changes: usize,
+}
+
+/// Totals of a lab session, printed when it ends.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct SessionTotals {
+    /// Training trials run.
+    pub trials: u64,
+    /// Training control steps run.
+    pub steps: u64,
+    /// Wall time of the session, s.
+    pub wall_s: f64,
+}

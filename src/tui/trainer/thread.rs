@@ -1,0 +1,81 @@
+//! The trainer thread's loop: it takes [`Request`]s between trials, trains
+//! at the chosen speed, and publishes [`Snapshot`](super::Snapshot)s with
+//! `try_send` (dropped when the channel is full), so it never waits on the
+//! screen.
+
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError};
+use std::time::{Duration, Instant};
+
+use super::{Request, SessionTotals, Trainer};
+use crate::tui::knobs::{Speed, THROTTLED_TRIALS_PER_SEC};
+use crate::tui::Event;
+
+/// Snapshots published at most this often.
+const PUBLISH_INTERVAL: Duration = Duration::from_millis(33);
+
+/// The trainer thread's loop: requests in, snapshots out, until
+/// [`Request::Quit`] or the lab hangs up. Returns the session's totals.
+pub fn run_loop(
+    mut trainer: Trainer,
+    requests: Receiver<Request>,
+    events: SyncSender<Event>,
+) -> SessionTotals {
+    let started = Instant::now();
+    let mut last_publish: Option<Instant> = None;
+    let throttle = Duration::from_secs_f64(1.0 / THROTTLED_TRIALS_PER_SEC);
+    'outer: loop {
+        loop {
+            match requests.try_recv() {
+                Ok(request) => {
+                    if !trainer.handle(request) {
+                        break 'outer;
+                    }
+                }
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => break 'outer,
+            }
+        }
+        trainer.boundary();
+        let trial_start = Instant::now();
+        if trainer.training() {
+            trainer.train_one();
+        }
+        if trainer.changed && last_publish.is_none_or(|t| t.elapsed() >= PUBLISH_INTERVAL) {
+            last_publish = Some(Instant::now());
+            match events.try_send(Event::Snapshot(Box::new(trainer.snapshot()))) {
+                Ok(()) | Err(TrySendError::Full(_)) => {}
+                Err(TrySendError::Disconnected(_)) => break,
+            }
+        }
+        let wait = match trainer.knobs.speed {
+            _ if !trainer.training() => Some(PUBLISH_INTERVAL),
+            Speed::Throttled => Some(throttle.saturating_sub(trial_start.elapsed())),
+            _ => None,
+        };
+        if let Some(wait) = wait {
+            let deadline = Instant::now() + wait;
+            // Wake for requests while waiting; queue them at once.
+            loop {
+                let left = deadline.saturating_duration_since(Instant::now());
+                if left.is_zero() {
+                    break;
+                }
+                match requests.recv_timeout(left) {
+                    Ok(request) => {
+                        if !trainer.handle(request) {
+                            break 'outer;
+                        }
+                        if !trainer.training() {
+                            break;
+                        }
+                    }
+                    Err(RecvTimeoutError::Timeout) => break,
+                    Err(RecvTimeoutError::Disconnected) => break 'outer,
+                }
+            }
+        }
+    }
+    let mut totals = trainer.totals;
+    totals.wall_s = started.elapsed().as_secs_f64();
+    totals
+}
