@@ -1,0 +1,66 @@
+//! The footer: key hints from the key table, the help and quit hints
+//! always, the others while they fit.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+
+use crate::tui::app::App;
+use crate::tui::keys::footer;
+
+/// Key hints from the key table.
+pub(super) struct Footer<'a>(pub(super) &'a App);
+
+impl Widget for Footer<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let theme = &self.0.theme;
+        let ascii = theme.ascii;
+        let items: Vec<(String, &str)> = footer()
+            .into_iter()
+            .map(|(k, h)| {
+                let k = match (ascii, k) {
+                    (true, "↑↓") => "up/dn",
+                    (true, "←→") => "<-/->",
+                    _ => k,
+                };
+                (k.to_string(), h)
+            })
+            .collect();
+        let width = usize::from(area.width);
+        let text_len: usize = items
+            .iter()
+            .map(|(k, h)| k.chars().count() + h.chars().count() + 1)
+            .sum();
+        // Two spaces between hints when they all fit, else one; then the
+        // last two (help, quit) always show and the rest while they fit.
+        let gap = if text_len + 2 * items.len() < width {
+            2
+        } else {
+            1
+        };
+        let len = |(k, h): &(String, &str)| k.chars().count() + h.chars().count() + 1 + gap;
+        let (rest, tail) = items.split_at(items.len().saturating_sub(2));
+        let lead = gap - 1;
+        // The last hint's trailing gap may fall off the edge.
+        let mut used: usize = tail.iter().map(len).sum::<usize>() + lead - gap;
+        let mut shown: Vec<&(String, &str)> = Vec::new();
+        for item in rest {
+            if used + len(item) > width {
+                break;
+            }
+            used += len(item);
+            shown.push(item);
+        }
+        shown.extend(tail.iter());
+        let mut spans = vec![Span::raw(" ".repeat(lead))];
+        for (k, h) in shown {
+            spans.push(Span::styled(k.clone(), theme.key()));
+            spans.push(Span::styled(
+                format!(" {h}{}", " ".repeat(gap)),
+                theme.dim(),
+            ));
+        }
+        Line::from(spans).render(area, buf);
+    }
+}
