@@ -58,64 +58,112 @@ impl Widget for CurvesPanel<'_> {
         };
         let rows = Layout::vertical([Constraint::Fill(1); 4]).split(inner);
         let latest = run.latest.as_ref();
-        let series: [(&str, &[f64], String, f64); 4] = [
-            (
-                "reward/trial",
-                &run.curves.reward,
-                latest.map_or("-".into(), |m| num(m.cumulative_reward)),
-                1.0,
-            ),
-            (
-                "muscle force N",
-                &run.curves.force,
-                latest.map_or("-".into(), |m| num(m.total_muscle_force)),
-                1.0,
-            ),
-            (
-                "success %",
-                &run.curves.success,
-                format!("{:.0}", 100.0 * run.success_rate),
-                100.0,
-            ),
-            (
-                "model error cm",
-                &run.curves.model_error,
-                latest
+        let curves = [
+            Curve {
+                label: "reward/trial",
+                values: &run.curves.reward,
+                now: latest.map_or("-".into(), |m| num(m.cumulative_reward)),
+                scale: Scale::Fit,
+                note: None,
+                no_points: "",
+            },
+            Curve {
+                label: "muscle force N",
+                values: &run.curves.force,
+                now: latest.map_or("-".into(), |m| num(m.total_muscle_force)),
+                scale: Scale::Fit,
+                note: None,
+                no_points: "",
+            },
+            Curve {
+                label: "success %",
+                values: &run.curves.success,
+                now: format!("{:.0}", 100.0 * run.success_rate),
+                scale: Scale::Percent,
+                note: Some(format!(" (last {SUCCESS_WINDOW})")),
+                no_points: "",
+            },
+            Curve {
+                label: "model error cm",
+                values: &run.curves.model_error,
+                now: latest
                     .and_then(|m| m.modeling_error)
                     .map_or("n/a".into(), num),
-                1.0,
-            ),
+                scale: Scale::Fit,
+                note: None,
+                no_points: "no internal model",
+            },
         ];
-        for ((label, values, now, factor), rect) in series.into_iter().zip(rows.iter()) {
-            let scaled: Vec<f64> = values.iter().map(|v| v * factor).collect();
-            let r = if label.starts_with("success") {
-                range(&scaled).map(|_| (0.0, 100.0))
-            } else {
-                range(&scaled)
-            };
-            let scale = match r {
-                Some(_) if label.starts_with("success") => "[0 .. 100]".to_string(),
-                Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
-                None if label.starts_with("model") => "no internal model".into(),
-                None => String::new(),
-            };
-            let fits = 15 + 7 + 2 + scale.chars().count() + 11 <= usize::from(rect.width);
-            let extra = if label.starts_with("success") && fits {
-                format!(" (last {SUCCESS_WINDOW})")
-            } else {
-                String::new()
-            };
-            let head = Line::from(vec![
-                Span::styled(format!("{label:<15}"), theme.dim()),
-                Span::styled(format!("{now:>7}"), theme.value()),
-                Span::styled(format!("{extra}  {scale}"), theme.dim()),
-            ]);
-            let [h, s] =
-                Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(*rect);
-            head.render(h, buf);
-            if let Some((lo, hi)) = r {
-                spark(theme, &scaled, lo, hi, s.width).render(s, buf);
+        for (curve, rect) in curves.iter().zip(rows.iter()) {
+            curve.render(theme, *rect, buf);
+        }
+    }
+}
+
+/// How a curve's sparkline spans its rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Scale {
+    /// From the curve's finite minimum to its maximum.
+    Fit,
+    /// A fraction, drawn from 0 to 100 %.
+    Percent,
+}
+
+/// One row of the panel: a learning curve and how it is shown.
+struct Curve<'a> {
+    /// The name at the left of the row's head.
+    label: &'static str,
+    /// The curve's points, as the trainer made them.
+    values: &'a [f64],
+    /// The newest trial's value, formatted.
+    now: String,
+    /// How the sparkline spans its rows.
+    scale: Scale,
+    /// Said after the value when the head has room.
+    note: Option<String>,
+    /// Said instead of the range while the curve has no finite point.
+    no_points: &'static str,
+}
+
+impl Curve<'_> {
+    /// The points as drawn, and the range the sparkline spans (`None` while
+    /// there is no finite point).
+    fn scaled(&self) -> (Vec<f64>, Option<(f64, f64)>) {
+        match self.scale {
+            Scale::Fit => {
+                let points = self.values.to_vec();
+                let span = range(&points);
+                (points, span)
             }
+            Scale::Percent => {
+                let points: Vec<f64> = self.values.iter().map(|v| v * 100.0).collect();
+                let span = range(&points).map(|_| (0.0, 100.0));
+                (points, span)
+            }
+        }
+    }
+
+    /// A head line (label, value, note, range) over the sparkline.
+    fn render(&self, theme: &Theme, area: Rect, buf: &mut Buffer) {
+        let (points, span) = self.scaled();
+        let span_text = match (span, self.scale) {
+            (Some(_), Scale::Percent) => "[0 .. 100]".to_string(),
+            (Some((lo, hi)), Scale::Fit) => format!("[{} .. {}]", num(lo), num(hi)),
+            (None, _) => self.no_points.to_string(),
+        };
+        let note = self.note.as_deref().unwrap_or("");
+        let fits = 15 + 7 + note.chars().count() + 2 + span_text.chars().count()
+            <= usize::from(area.width);
+        let note = if fits { note } else { "" };
+        let head = Line::from(vec![
+            Span::styled(format!("{:<15}", self.label), theme.dim()),
+            Span::styled(format!("{:>7}", self.now), theme.value()),
+            Span::styled(format!("{note}  {span_text}"), theme.dim()),
+        ]);
+        let [h, s] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
+        head.render(h, buf);
+        if let Some((lo, hi)) = span {
+            spark(theme, &points, lo, hi, s.width).render(s, buf);
         }
     }
 }
