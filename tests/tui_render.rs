@@ -295,13 +295,24 @@ fn the_help_overlay_lists_every_key() {
         let buf = render(&app, w, h);
         let screen = text(&buf);
         for b in musclelab::tui::keys::KEYS {
-            assert!(screen.contains(b.label), "{} in the help", b.label);
+            assert!(
+                screen.contains(b.label.unicode),
+                "{:?} in the help",
+                b.label
+            );
             assert!(screen.contains(b.help), "{} in the help", b.help);
         }
         insta::assert_snapshot!(format!("help_{w}x{h}"), screen);
     }
     app.update(key(KeyCode::Esc));
     assert!(!text(&render(&app, 80, 24)).contains("every key"));
+    // In ASCII the help spells the keys in ASCII.
+    let mut app = lab(true, true);
+    app.update(key(KeyCode::Char('?')));
+    let screen = text(&render(&app, 80, 24));
+    for b in musclelab::tui::keys::KEYS {
+        assert!(screen.contains(b.label.ascii), "{:?} in the help", b.label);
+    }
 }
 
 #[test]

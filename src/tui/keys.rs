@@ -1,5 +1,6 @@
-//! The one table of keys: it maps key presses to actions and drives both the
-//! footer hints and the `?` help overlay, so help cannot drift from behaviour.
+//! The one table of keys: it maps key presses to actions and drives the
+//! footer hints and the `?` help overlay, in Unicode and in plain ASCII, so
+//! help cannot drift from behaviour.
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
@@ -49,6 +50,55 @@ pub enum Key {
     Ctrl(char),
 }
 
+/// Text for the screen, with its plain-ASCII variant for `--ascii`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Label {
+    /// The text with arrows.
+    pub unicode: &'static str,
+    /// The text in plain ASCII.
+    pub ascii: &'static str,
+}
+
+impl Label {
+    /// Text that is plain ASCII already.
+    const fn plain(text: &'static str) -> Self {
+        Self {
+            unicode: text,
+            ascii: text,
+        }
+    }
+
+    /// Text with arrows, and its ASCII spelling.
+    const fn arrows(unicode: &'static str, ascii: &'static str) -> Self {
+        Self { unicode, ascii }
+    }
+
+    /// The text to draw: the ASCII spelling when `ascii`.
+    pub fn get(self, ascii: bool) -> &'static str {
+        if ascii {
+            self.ascii
+        } else {
+            self.unicode
+        }
+    }
+}
+
+/// A footer hint: the keys, short, and a word for what they do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Hint {
+    /// The keys as the footer shows them.
+    pub keys: Label,
+    /// What they do, in a word.
+    pub text: &'static str,
+}
+
+impl Hint {
+    /// The hint `keys text`.
+    const fn new(keys: Label, text: &'static str) -> Self {
+        Self { keys, text }
+    }
+}
+
 /// One row of the table.
 #[derive(Clone, Copy, Debug)]
 pub struct Binding {
@@ -57,11 +107,11 @@ pub struct Binding {
     /// The keys that do it.
     pub keys: &'static [Key],
     /// The keys as the help shows them.
-    pub label: &'static str,
-    /// The footer hint (empty: not in the footer).
-    pub hint: &'static str,
+    pub label: Label,
     /// What it does, for the help.
     pub help: &'static str,
+    /// The footer's hint (`None`: not in the footer).
+    pub hint: Option<Hint>,
 }
 
 use Key::{Code, Ctrl};
@@ -72,114 +122,114 @@ pub const KEYS: &[Binding] = &[
     Binding {
         action: Action::Pause,
         keys: &[Code(Char(' '))],
-        label: "space",
-        hint: "pause",
+        label: Label::plain("space"),
         help: "pause / resume training",
+        hint: Some(Hint::new(Label::plain("space"), "pause")),
     },
     Binding {
         action: Action::KnobUp,
         keys: &[Code(Up), Code(BackTab), Code(Char('k'))],
-        label: "↑ / shift-Tab / k",
-        hint: "",
+        label: Label::arrows("↑ / shift-Tab / k", "up / shift-Tab / k"),
         help: "select the knob above (or the item above in a list)",
+        hint: None,
     },
     Binding {
         action: Action::KnobDown,
         keys: &[Code(Down), Code(Tab), Code(Char('j'))],
-        label: "↓ / Tab / j",
-        hint: "knob",
+        label: Label::arrows("↓ / Tab / j", "down / Tab / j"),
         help: "select the knob below (or the item below in a list)",
+        hint: Some(Hint::new(Label::arrows("↑↓", "up/dn"), "knob")),
     },
     Binding {
         action: Action::Decrease,
         keys: &[Code(Left), Code(Char('h'))],
-        label: "← / h",
-        hint: "",
+        label: Label::arrows("← / h", "left / h"),
         help: "turn the selected knob down (applies at the next trial)",
+        hint: None,
     },
     Binding {
         action: Action::Increase,
         keys: &[Code(Right), Code(Char('l'))],
-        label: "→ / l",
-        hint: "set",
+        label: Label::arrows("→ / l", "right / l"),
         help: "turn the selected knob up (applies at the next trial)",
+        hint: Some(Hint::new(Label::arrows("←→", "<-/->"), "set")),
     },
     Binding {
         action: Action::Save,
         keys: &[Code(Char('s'))],
-        label: "s",
-        hint: "save",
+        label: Label::plain("s"),
         help: "save a checkpoint (never overwrites another run's file)",
+        hint: Some(Hint::new(Label::plain("s"), "save")),
     },
     Binding {
         action: Action::Open,
         keys: &[Code(Char('o'))],
-        label: "o",
-        hint: "open",
+        label: Label::plain("o"),
         help: "open a checkpoint (*.ckpt in the current directory)",
+        hint: Some(Hint::new(Label::plain("o"), "open")),
     },
     Binding {
         action: Action::Preset,
         keys: &[Code(Char('p'))],
-        label: "p",
-        hint: "preset",
+        label: Label::plain("p"),
         help: "pick a preset and start a fresh run of it",
+        hint: Some(Hint::new(Label::plain("p"), "preset")),
     },
     Binding {
         action: Action::Greedy,
         keys: &[Code(Char('g'))],
-        label: "g",
-        hint: "greedy",
+        label: Label::plain("g"),
         help: "replay a greedy trial (no exploration, no learning)",
+        hint: Some(Hint::new(Label::plain("g"), "greedy")),
     },
     Binding {
         action: Action::Ascii,
         keys: &[Code(Char('a'))],
-        label: "a",
-        hint: "ascii",
+        label: Label::plain("a"),
         help: "switch the arm view between braille and plain ASCII",
+        hint: Some(Hint::new(Label::plain("a"), "ascii")),
     },
     Binding {
         action: Action::ReplayFaster,
         keys: &[Code(Char('+')), Code(Char('='))],
-        label: "+ / =",
-        hint: "",
+        label: Label::plain("+ / ="),
         help: "replay faster",
+        hint: None,
     },
     Binding {
         action: Action::ReplaySlower,
         keys: &[Code(Char('-'))],
-        label: "-",
-        hint: "",
+        label: Label::plain("-"),
         help: "replay slower",
+        hint: None,
     },
     Binding {
         action: Action::Help,
         keys: &[Code(Char('?'))],
-        label: "?",
-        hint: "help",
+        label: Label::plain("?"),
         help: "show / hide this help",
+        hint: Some(Hint::new(Label::plain("?"), "help")),
     },
     Binding {
         action: Action::Confirm,
         keys: &[Code(Enter)],
-        label: "Enter",
-        hint: "",
+        label: Label::plain("Enter"),
         help: "in a list: open the selected item",
+        hint: None,
     },
     Binding {
         action: Action::Cancel,
         keys: &[Code(Esc)],
-        label: "Esc",
-        hint: "",
+        label: Label::plain("Esc"),
         help: "close the help or a list",
+        hint: None,
     },
     Binding {
         action: Action::Quit,
         keys: &[Code(Char('q')), Ctrl('c')],
-        label: "q / Ctrl-C",
-        hint: "quit",
+        label: Label::plain("q / Ctrl-C"),
         help: "quit (quitting does not save: press s first)",
+        hint: Some(Hint::new(Label::plain("q"), "quit")),
     },
 ];
 
@@ -208,29 +258,10 @@ pub fn action_for(event: &KeyEvent) -> Option<Action> {
         .map(|b| b.action)
 }
 
-/// The keys of `b` as the help shows them, in plain ASCII when `ascii`.
-pub fn label(b: &Binding, ascii: bool) -> String {
-    if ascii {
-        b.label
-            .replace('↑', "up")
-            .replace('↓', "down")
-            .replace('←', "left")
-            .replace('→', "right")
-    } else {
-        b.label.to_string()
-    }
-}
-
-/// The footer hints `(keys, hint)`, in table order.
-pub fn footer() -> Vec<(&'static str, &'static str)> {
-    let short = |b: &Binding| match b.action {
-        Action::KnobDown => "↑↓",
-        Action::Increase => "←→",
-        Action::Quit => "q",
-        _ => b.label.split(' ').next().unwrap_or(b.label),
-    };
+/// The footer hints `(keys, what they do)`, in table order, in plain ASCII
+/// when `ascii`.
+pub fn hints(ascii: bool) -> impl Iterator<Item = (&'static str, &'static str)> {
     KEYS.iter()
-        .filter(|b| !b.hint.is_empty())
-        .map(|b| (short(b), b.hint))
-        .collect()
+        .filter_map(|b| b.hint)
+        .map(move |h| (h.keys.get(ascii), h.text))
 }

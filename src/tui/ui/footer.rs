@@ -7,7 +7,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
 use crate::tui::app::App;
-use crate::tui::keys::footer;
+use crate::tui::keys::hints;
 
 /// Key hints from the key table.
 pub(super) struct Footer<'a>(pub(super) &'a App);
@@ -15,18 +15,7 @@ pub(super) struct Footer<'a>(pub(super) &'a App);
 impl Widget for Footer<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = &self.0.theme;
-        let ascii = theme.ascii;
-        let items: Vec<(String, &str)> = footer()
-            .into_iter()
-            .map(|(k, h)| {
-                let k = match (ascii, k) {
-                    (true, "↑↓") => "up/dn",
-                    (true, "←→") => "<-/->",
-                    _ => k,
-                };
-                (k.to_string(), h)
-            })
-            .collect();
+        let items: Vec<(&str, &str)> = hints(theme.ascii).collect();
         let width = usize::from(area.width);
         let text_len: usize = items
             .iter()
@@ -39,12 +28,12 @@ impl Widget for Footer<'_> {
         } else {
             1
         };
-        let len = |(k, h): &(String, &str)| k.chars().count() + h.chars().count() + 1 + gap;
+        let len = |(k, h): &(&str, &str)| k.chars().count() + h.chars().count() + 1 + gap;
         let (rest, tail) = items.split_at(items.len().saturating_sub(2));
         let lead = gap - 1;
         // The last hint's trailing gap may fall off the edge.
         let mut used: usize = tail.iter().map(len).sum::<usize>() + lead - gap;
-        let mut shown: Vec<&(String, &str)> = Vec::new();
+        let mut shown: Vec<&(&str, &str)> = Vec::new();
         for item in rest {
             if used + len(item) > width {
                 break;
@@ -55,7 +44,7 @@ impl Widget for Footer<'_> {
         shown.extend(tail.iter());
         let mut spans = vec![Span::raw(" ".repeat(lead))];
         for (k, h) in shown {
-            spans.push(Span::styled(k.clone(), theme.key()));
+            spans.push(Span::styled(*k, theme.key()));
             spans.push(Span::styled(
                 format!(" {h}{}", " ".repeat(gap)),
                 theme.dim(),

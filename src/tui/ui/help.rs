@@ -7,7 +7,7 @@ use ratatui::widgets::{Clear, Paragraph, Widget};
 
 use super::layout::centered;
 use super::panel::block;
-use crate::tui::keys::{label, KEYS};
+use crate::tui::keys::KEYS;
 use crate::tui::theme::Theme;
 
 /// The help, drawn over the whole screen.
@@ -18,7 +18,7 @@ impl Widget for HelpView<'_> {
         let theme = self.0;
         let width = KEYS
             .iter()
-            .map(|b| label(b, theme.ascii).chars().count())
+            .map(|b| b.label.get(theme.ascii).chars().count())
             .max()
             .unwrap_or(0)
             + 1;
@@ -26,7 +26,10 @@ impl Widget for HelpView<'_> {
             .iter()
             .map(|b| {
                 Line::from(vec![
-                    Span::styled(format!(" {:<width$}", label(b, theme.ascii)), theme.key()),
+                    Span::styled(
+                        format!(" {:<width$}", b.label.get(theme.ascii)),
+                        theme.key(),
+                    ),
                     Span::raw(b.help),
                 ])
             })
