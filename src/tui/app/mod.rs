@@ -1,5 +1,10 @@
 //! The lab's state and its `update(Msg)`: keys and snapshots in, requests
-//! to the trainer out (collected in [`App::outbox`]). No terminal here, so tests need none.
+//! to the trainer out (collected in [`App::outbox`]). No terminal here, so
+//! tests need none. The pickers and the replay clock have modules of their
+//! own.
+
+mod picker;
+mod replay;
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -8,10 +13,12 @@ use std::time::Duration;
 use ratatui::crossterm::event::KeyEvent;
 
 use super::keys::{action_for, Action};
-use super::knobs::{step_number, KnobId, Knobs, Setting, Speed, KNOB_IDS, REPLAY_SPEEDS};
+use super::knobs::{KnobId, Knobs, Setting, Speed, KNOB_IDS};
 use super::theme::Theme;
 use super::trainer::{Level, Notice, Replay, Request, Snapshot};
-use crate::preset::EMBEDDED;
+
+pub use picker::{Picker, PickerKind};
+pub use replay::REPLAY_HOLD;
 
 /// What happened.
 #[derive(Clone, Debug)]
@@ -26,26 +33,6 @@ pub enum Msg {
     Tick(Duration),
 }
 
-/// A list to pick from.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Picker {
-    /// What is picked.
-    pub kind: PickerKind,
-    /// The items shown.
-    pub items: Vec<String>,
-    /// Index of the highlighted item.
-    pub selected: usize,
-}
-
-/// What a [`Picker`] picks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PickerKind {
-    /// An embedded preset (a fresh run).
-    Preset,
-    /// A checkpoint file.
-    Checkpoint,
-}
-
 /// What is drawn over the panels.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Overlay {
@@ -56,9 +43,6 @@ pub enum Overlay {
     /// A list to pick from.
     Picker(Picker),
 }
-
-/// Pause after a replay ends before the next one starts, s.
-pub const REPLAY_HOLD: f64 = 0.6;
 
 /// The lab's state.
 pub struct App {
@@ -129,21 +113,6 @@ impl App {
         self.drawn_frame = self.frame_index();
     }
 
-    /// `true` while a replay is moving (the loop then ticks at frame rate).
-    pub fn animating(&self) -> bool {
-        self.replay.is_some()
-    }
-
-    /// The frame of the replay shown now.
-    pub fn frame_index(&self) -> usize {
-        match &self.replay {
-            Some(r) if !r.frames.is_empty() => {
-                ((self.replay_t / r.dt) as usize).min(r.frames.len() - 1)
-            }
-            _ => 0,
-        }
-    }
-
     /// A notice of the lab's own.
     fn say(&mut self, level: Level, text: impl Into<String>) {
         self.notice = Some(Notice {
@@ -200,74 +169,20 @@ impl App {
         self.dirty = true;
     }
 
-    fn start_replay(&mut self, r: Arc<Replay>) {
-        self.replay = Some(r);
-        self.replay_t = 0.0;
-        self.replay_requested = false;
-        self.dirty = true;
-    }
-
-    fn tick(&mut self, dt: f64) {
-        let Some(cur) = self.replay.clone() else {
-            return;
-        };
-        self.replay_t += dt * self.replay_speed;
-        if self.replay_t > cur.duration() + REPLAY_HOLD * self.replay_speed {
-            let newer = self
-                .snapshot
-                .as_ref()
-                .and_then(|s| s.replay.clone())
-                .filter(|r| r.id > cur.id);
-            if let Some(r) = newer {
-                self.start_replay(r);
-            } else {
-                if !self.replay_requested {
-                    self.outbox.push(Request::WantReplay);
-                    self.replay_requested = true;
-                }
-                let paused = self.knobs.is_some_and(|k| k.speed == Speed::Paused);
-                if paused {
-                    // No new trial is coming: show this one again.
-                    self.replay_t = 0.0;
-                } else {
-                    self.replay_t = cur.duration();
-                }
-            }
-        }
-        if self.frame_index() != self.drawn_frame {
-            self.dirty = true;
-        }
-    }
-
     fn act(&mut self, action: Action) {
         if action == Action::Quit {
             self.quit = true;
             return;
         }
-        match &mut self.overlay {
+        match &self.overlay {
             Overlay::Help => {
                 if matches!(action, Action::Help | Action::Cancel | Action::Confirm) {
                     self.overlay = Overlay::None;
                 }
                 return;
             }
-            Overlay::Picker(p) => {
-                let n = p.items.len().max(1);
-                match action {
-                    Action::KnobUp => p.selected = (p.selected + n - 1) % n,
-                    Action::KnobDown => p.selected = (p.selected + 1) % n,
-                    Action::Cancel => self.overlay = Overlay::None,
-                    Action::Confirm => {
-                        let picked = p.items.get(p.selected).cloned();
-                        let kind = p.kind;
-                        self.overlay = Overlay::None;
-                        if let Some(item) = picked {
-                            self.pick(kind, item);
-                        }
-                    }
-                    Action::Help => self.overlay = Overlay::Help,
-                    _ => {}
-                }
+            Overlay::Picker(_) => {
+                self.picker_act(action);
                 return;
             }
             Overlay::None => {}
@@ -302,13 +217,6 @@ impl App {
             Action::Help => self.overlay = Overlay::Help,
             Action::Confirm | Action::Cancel | Action::Quit => {}
         }
-    }
-
-    fn replay_step(&mut self, dir: i32) {
-        if let Some(v) = step_number(&REPLAY_SPEEDS, self.replay_speed, dir) {
-            self.replay_speed = v;
-        }
-        self.say(Level::Info, format!("replay speed {}x", self.replay_speed));
     }
 
     fn adjust(&mut self, dir: i32) {
@@ -357,73 +265,5 @@ impl App {
     /// `true` while a knob change has not been confirmed by the trainer.
     pub fn knobs_pending(&self) -> bool {
         self.snapshot.as_ref().is_some_and(|s| s.acked < self.sent)
-    }
-
-    fn open_picker(&mut self, kind: PickerKind) {
-        let items: Vec<String> = match kind {
-            PickerKind::Preset => EMBEDDED.iter().map(|(n, _)| n.to_string()).collect(),
-            PickerKind::Checkpoint => self.checkpoints(),
-        };
-        if items.is_empty() {
-            self.say(
-                Level::Warn,
-                format!("no *.ckpt files in {}", self.dir.display()),
-            );
-            return;
-        }
-        let current = self.snapshot.as_ref().map(|s| match kind {
-            PickerKind::Preset => s.run.preset.clone(),
-            PickerKind::Checkpoint => s.save_path.clone(),
-        });
-        let selected = current
-            .and_then(|c| {
-                items
-                    .iter()
-                    .position(|i| *i == c || self.dir.join(i).display().to_string() == c)
-            })
-            .unwrap_or(0);
-        self.overlay = Overlay::Picker(Picker {
-            kind,
-            items,
-            selected,
-        });
-    }
-
-    /// The `*.ckpt` files of [`App::dir`], newest first.
-    fn checkpoints(&self) -> Vec<String> {
-        let Ok(entries) = std::fs::read_dir(&self.dir) else {
-            return Vec::new();
-        };
-        let mut files: Vec<(std::time::SystemTime, String)> = entries
-            .flatten()
-            .filter(|e| e.path().extension().is_some_and(|x| x == "ckpt"))
-            .map(|e| {
-                let t = e
-                    .metadata()
-                    .and_then(|m| m.modified())
-                    .unwrap_or(std::time::UNIX_EPOCH);
-                (t, e.file_name().to_string_lossy().into_owned())
-            })
-            .collect();
-        files.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
-        files.into_iter().map(|(_, n)| n).collect()
-    }
-
-    fn pick(&mut self, kind: PickerKind, item: String) {
-        match kind {
-            PickerKind::Preset => {
-                self.outbox.push(Request::Preset(item.clone()));
-                self.say(Level::Info, format!("starting a fresh run of `{item}`..."));
-            }
-            PickerKind::Checkpoint => {
-                let path = if self.dir == std::path::Path::new(".") {
-                    PathBuf::from(&item)
-                } else {
-                    self.dir.join(&item)
-                };
-                self.outbox.push(Request::Open(path));
-                self.say(Level::Info, format!("opening {item}..."));
-            }
-        }
     }
 }
