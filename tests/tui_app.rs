@@ -2,45 +2,18 @@
 //! and the trainer applying them at trial boundaries, recording knob
 //! changes, saving without overwriting another run, and opening.
 
-use std::path::{Path, PathBuf};
+mod common;
+
 use std::time::Duration;
 
+use common::tui::{app, fig5, key, render, text, trainer_in};
 use musclelab::experiment::checkpoint;
-use musclelab::experiment::Run;
 use musclelab::preset::{self, Estimator, ForwardModelVariant};
 use musclelab::tui::app::{App, Msg, Overlay};
 use musclelab::tui::keys::{action_for, Key, KEYS};
 use musclelab::tui::knobs::{Setting, Speed};
-use musclelab::tui::theme::Theme;
 use musclelab::tui::trainer::{Level, Request, Trainer};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-
-fn fig5(seed: Option<u64>) -> Run {
-    let mut config = preset::load("fig5-no-delay").unwrap();
-    if let Some(s) = seed {
-        config.seed = s;
-        config.file.seed = s;
-    }
-    Run::new(config)
-}
-
-fn trainer_in(dir: &Path, run: Run) -> Trainer {
-    Trainer::new(run, Vec::new(), None, dir.to_path_buf())
-}
-
-fn app() -> App {
-    App::new(
-        Theme {
-            color: true,
-            ascii: false,
-        },
-        PathBuf::from("."),
-    )
-}
-
-fn key(code: KeyCode) -> Msg {
-    Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
-}
 
 /// Sends the app's requests to the trainer and applies them, as the trainer
 /// thread does at a trial boundary, then hands the app a snapshot.
@@ -444,9 +417,7 @@ fn a_dead_policy_shows_on_the_message_line() {
     run.latest.as_mut().unwrap().mean_activation = 0.004;
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(snapshot)));
-    let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(100, 30)).unwrap();
-    terminal.draw(|f| f.render_widget(&a, f.area())).unwrap();
-    let screen = format!("{}", terminal.backend());
+    let screen = text(&render(&a, 100, 30));
     assert!(screen.contains("DEAD POLICY"), "{screen}");
     assert!(screen.contains("0.004"), "{screen}");
 }

@@ -3,26 +3,24 @@
 //! too-small notice, ASCII mode and NO_COLOR. Snapshots live in
 //! `tests/snapshots/`.
 
-use std::path::PathBuf;
+mod common;
+
+use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
-use musclelab::experiment::Run;
+use common::tui::{app, app_with, fig5, key, render, text, text_in, trainer_in};
 use musclelab::experiment::{Outcome, TrialMetrics};
 use musclelab::preset;
 use musclelab::tui::app::{App, Msg};
 use musclelab::tui::knobs::{Knobs, Speed};
 use musclelab::tui::theme::Theme;
 use musclelab::tui::trainer::{
-    Curves, Frame, Level, Notice, Replay, Request, RunView, Scene, Snapshot, Trainer,
+    Curves, Frame, Level, Notice, Replay, Request, RunView, Scene, Snapshot,
 };
 use musclelab::tui::ui::{areas, MIN_HEIGHT, MIN_WIDTH};
-use ratatui::backend::TestBackend;
-use ratatui::buffer::Buffer;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use ratatui::layout::Rect;
+use ratatui::crossterm::event::KeyCode;
 use ratatui::style::Color;
-use ratatui::Terminal;
 
 /// A made-up but plausible snapshot, independent of the learner (so model
 /// changes do not move the pictures): 12,000 trials of `fig5-no-delay`, the
@@ -136,7 +134,7 @@ fn synthetic_snapshot() -> Snapshot {
 
 /// A lab showing [`synthetic_snapshot`], the trial replayed up to 0.5 s.
 fn lab(color: bool, ascii: bool) -> App {
-    let mut app = App::new(Theme { color, ascii }, PathBuf::from("."));
+    let mut app = app_with(Theme { color, ascii });
     app.update(Msg::Snapshot(Box::new(synthetic_snapshot())));
     app.update(Msg::Tick(Duration::from_millis(500)));
     app
@@ -144,59 +142,17 @@ fn lab(color: bool, ascii: bool) -> App {
 
 /// The snapshot of a real run: 40 trials of `fig5-no-delay`.
 fn real_lab() -> App {
-    let run = Run::new(preset::load("fig5-no-delay").unwrap());
-    let mut trainer = Trainer::new(run, Vec::new(), None, PathBuf::new());
+    let mut trainer = trainer_in(Path::new(""), fig5(None));
     for i in 0..40 {
         if i == 39 {
             trainer.handle(Request::WantReplay);
         }
         trainer.train_one();
     }
-    let mut app = App::new(
-        Theme {
-            color: true,
-            ascii: false,
-        },
-        PathBuf::from("."),
-    );
+    let mut app = app();
     app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     app.update(Msg::Tick(Duration::from_millis(500)));
     app
-}
-
-fn render(app: &App, width: u16, height: u16) -> Buffer {
-    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
-    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
-    terminal.backend().buffer().clone()
-}
-
-/// The buffer's text, one line per row.
-fn text(buf: &Buffer) -> String {
-    let area = buf.area;
-    let mut out = String::new();
-    for y in 0..area.height {
-        for x in 0..area.width {
-            out.push_str(buf[(x, y)].symbol());
-        }
-        out.push('\n');
-    }
-    out
-}
-
-/// The text inside `rect` of `buf`.
-fn text_in(buf: &Buffer, rect: Rect) -> String {
-    let mut out = String::new();
-    for y in rect.top()..rect.bottom() {
-        for x in rect.left()..rect.right() {
-            out.push_str(buf[(x, y)].symbol());
-        }
-        out.push('\n');
-    }
-    out
-}
-
-fn key(code: KeyCode) -> Msg {
-    Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
 }
 
 const SIZES: [(u16, u16); 3] = [(80, 24), (120, 40), (200, 60)];
