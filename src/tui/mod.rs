@@ -62,7 +62,7 @@ pub struct Options {
 /// Events the channel holds before the trainer's snapshots are dropped.
 const EVENT_CAPACITY: usize = 16;
 /// Frame interval: the lab redraws at most this often.
-const FRAME: Duration = Duration::from_millis(33);
+const FRAME_INTERVAL: Duration = Duration::from_millis(33);
 
 /// The trainer the lab starts with; a preset or checkpoint that cannot be
 /// read is an error here (exit 2), before the terminal is touched.
@@ -138,11 +138,11 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
     let mut last_tick = Instant::now();
     let mut last_draw: Option<Instant> = None;
     loop {
-        let since_draw = last_draw.map_or(FRAME, |t| t.elapsed());
+        let since_draw = last_draw.map_or(FRAME_INTERVAL, |t| t.elapsed());
         let timeout = if app.needs_redraw() {
-            FRAME.saturating_sub(since_draw)
+            FRAME_INTERVAL.saturating_sub(since_draw)
         } else if app.animating() {
-            FRAME
+            FRAME_INTERVAL
         } else {
             Duration::from_millis(250)
         };
@@ -163,8 +163,8 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
         let now = Instant::now();
         app.update(Msg::Tick(now - last_tick));
         last_tick = now;
-        for c in app.outbox.drain(..) {
-            let _ = requests_tx.send(c);
+        for request in app.outbox.drain(..) {
+            let _ = requests_tx.send(request);
         }
         if app.quit {
             break;
@@ -173,7 +173,7 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
             result = Err(Error::failure("the training thread stopped unexpectedly"));
             break;
         }
-        if app.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME) {
+        if app.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
             if let Err(e) = terminal.draw(|f| f.render_widget(&app, f.area())) {
                 result = Err(Error::failure(format!("cannot draw: {e}")));
                 break;

@@ -230,6 +230,8 @@ impl Trainer {
         }
     }
 
+    /// Makes a knob change: the speed at once, any other by reconfiguring
+    /// the run from this trial on (recorded for the checkpoint).
     fn apply(&mut self, setting: Setting) {
         let new = self.knobs.with(setting);
         if let Setting::Speed(speed) = setting {
@@ -271,6 +273,7 @@ impl Trainer {
         }
     }
 
+    /// Runs a greedy trial (the run's weights untouched) and replays it.
     fn greedy(&mut self) {
         let run = &mut self.run;
         let mut rows = Vec::new();
@@ -291,6 +294,8 @@ impl Trainer {
         self.say(Level::Info, text);
     }
 
+    /// Saves a checkpoint to the save path, or beside it when it holds
+    /// another run's file.
     fn save(&mut self) {
         let run = &self.run;
         let wanted = self.save_path.clone();
@@ -362,7 +367,7 @@ impl Trainer {
             // A preset's ramp of `c` moves on with the trials.
             self.knobs.criterion = run.criterion_weight();
         }
-        let run = RunView {
+        let view = RunView {
             preset: run.config.name.clone(),
             seed: run.config.seed,
             trials_done: run.trials_done,
@@ -378,7 +383,7 @@ impl Trainer {
         };
         self.changed = false;
         Snapshot {
-            run,
+            run: view,
             knobs: self.knobs,
             acked: self.acked,
             notices: self.notices.iter().cloned().collect(),
