@@ -1,48 +1,22 @@
-//! The lab's behaviour without a terminal: keys to commands (`App::update`),
+//! The lab's behaviour without a terminal: keys to requests (`App::update`),
 //! and the trainer applying them at trial boundaries, recording knob
 //! changes, saving without overwriting another run, and opening.
 
-use std::path::{Path, PathBuf};
+mod common;
+
 use std::time::Duration;
 
+use common::tui::{app, fig5, key, render, text, trainer_in};
 use musclelab::config::{Estimator, ForwardModelVariant, MotorNoise};
 use musclelab::experiment::checkpoint;
-use musclelab::experiment::Run;
 use musclelab::preset;
 use musclelab::tui::app::{App, Msg, Overlay};
 use musclelab::tui::keys::{action_for, Key, KEYS};
 use musclelab::tui::knobs::{Setting, Speed};
-use musclelab::tui::theme::Theme;
-use musclelab::tui::trainer::{Command, Level, Trainer};
+use musclelab::tui::trainer::{Level, Request, Trainer};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-fn fig5(seed: Option<u64>) -> Run {
-    let mut config = preset::load("fig5-no-delay").unwrap();
-    if let Some(s) = seed {
-        config.seed = s;
-    }
-    Run::new(config)
-}
-
-fn trainer_in(dir: &Path, run: Run) -> Trainer {
-    Trainer::new(Some(run), Vec::new(), None, dir.to_path_buf())
-}
-
-fn app() -> App {
-    App::new(
-        Theme {
-            color: true,
-            ascii: false,
-        },
-        PathBuf::from("."),
-    )
-}
-
-fn key(code: KeyCode) -> Msg {
-    Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
-}
-
-/// Sends the app's commands to the trainer and applies them, as the trainer
+/// Sends the app's requests to the trainer and applies them, as the trainer
 /// thread does at a trial boundary, then hands the app a snapshot.
 fn exchange(app: &mut App, trainer: &mut Trainer) {
     for c in app.outbox.drain(..) {
@@ -52,8 +26,8 @@ fn exchange(app: &mut App, trainer: &mut Trainer) {
     app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
 }
 
-fn last_message(trainer: &mut Trainer) -> (Level, String) {
-    let m = trainer.snapshot().messages.last().cloned().unwrap();
+fn last_notice(trainer: &mut Trainer) -> (Level, String) {
+    let m = trainer.snapshot().notices.last().cloned().unwrap();
     (m.level, m.text)
 }
 
@@ -102,7 +76,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     a.update(key(KeyCode::Right));
     assert_eq!(
         a.outbox,
-        vec![Command::Set {
+        vec![Request::Set {
             setting: Setting::Exploration(0.25),
             seq: 1
         }]
@@ -111,7 +85,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     assert_eq!(a.knobs.unwrap().exploration, 0.25, "shown at once");
     exchange(&mut a, &mut trainer);
     assert!(!a.knobs_pending());
-    let run = trainer.run().unwrap();
+    let run = trainer.run();
     assert_eq!(run.config.learner.exploration.initial_sd, 0.25);
     assert_eq!(run.trials_done, 5);
     let changes = trainer.knob_changes();
@@ -124,12 +98,12 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
         ),
         (5, "exploration_sd", "0.25")
     );
-    let (level, text) = last_message(&mut trainer);
+    let (level, text) = last_notice(&mut trainer);
     assert_eq!(level, Level::Info);
     assert!(text.contains("from trial 5") && text.contains("exploration_sd = 0.25"));
     // Training goes on with the new knob.
     trainer.train_one();
-    assert_eq!(trainer.run().unwrap().trials_done, 6);
+    assert_eq!(trainer.run().trials_done, 6);
 }
 
 #[test]
@@ -147,7 +121,7 @@ fn the_latest_value_of_a_knob_wins() {
     assert_eq!(changes.len(), 1, "{changes:?}");
     assert_eq!(changes[0].knob, "criterion_weight");
     assert_eq!(changes[0].value, "0.5");
-    let c = trainer.run().unwrap().config.reward.criterion_weight;
+    let c = trainer.run().config.reward.criterion_weight;
     assert_eq!((c.initial, c.final_), (0.5, 0.5));
 }
 
@@ -155,12 +129,12 @@ fn the_latest_value_of_a_knob_wins() {
 fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::Delay(50),
         seq: 1,
     });
     trainer.boundary();
-    let run = trainer.run().unwrap();
+    let run = trainer.run();
     assert_eq!(run.config.sensing.delay_steps, 5);
     assert_eq!(run.config.sensing.estimator, Estimator::Delayed);
     let knobs: Vec<&str> = trainer
@@ -186,10 +160,10 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
     );
     exchange(&mut a, &mut trainer);
-    let (level, text) = last_message(&mut trainer);
+    let (level, text) = last_notice(&mut trainer);
     assert_ne!(level, Level::Error, "{text}");
     assert_eq!(
-        trainer.run().unwrap().config.sensing.estimator,
+        trainer.run().config.sensing.estimator,
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
     );
     assert_eq!(trainer.knob_changes().len(), 1);
@@ -199,7 +173,7 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
 fn noise_kind_and_level_make_the_motor_noise() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::NoiseLevel(0.05),
         seq: 1,
     });
@@ -208,13 +182,13 @@ fn noise_kind_and_level_make_the_motor_noise() {
         trainer.knob_changes().is_empty(),
         "the level alone does not change an off noise"
     );
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::NoiseKind(musclelab::tui::knobs::NoiseKind::SignalDependent),
         seq: 2,
     });
     trainer.boundary();
     assert_eq!(
-        trainer.run().unwrap().config.motor_noise,
+        trainer.run().config.motor_noise,
         MotorNoise::SignalDependent(0.05)
     );
     assert_eq!(trainer.knob_changes()[0].value, "SignalDependent(0.05)");
@@ -246,18 +220,18 @@ fn saving_never_overwrites_another_run() {
     for _ in 0..3 {
         trainer.train_one();
     }
-    trainer.handle(Command::Save);
+    trainer.handle(Request::Save);
     trainer.boundary();
     let path = dir.path().join("fig5-no-delay-seed1.ckpt");
     assert!(path.exists());
-    let (_, text) = last_message(&mut trainer);
+    let (_, text) = last_notice(&mut trainer);
     assert!(
         text.contains("saved") && text.contains("at trial 3"),
         "{text}"
     );
     // The same run, later: saved over its own earlier checkpoint.
     trainer.train_one();
-    trainer.handle(Command::Save);
+    trainer.handle(Request::Save);
     trainer.boundary();
     assert_eq!(checkpoint::load(&path).unwrap().run.trials_done, 4);
     assert!(!dir.path().join("fig5-no-delay-seed1-2.ckpt").exists());
@@ -266,7 +240,7 @@ fn saving_never_overwrites_another_run() {
     // prefix of the saved one (more exploration from its first trial on)
     // finds the name taken and saves beside it.
     let mut other = trainer_in(dir.path(), fig5(None));
-    other.handle(Command::Set {
+    other.handle(Request::Set {
         setting: Setting::Exploration(0.5),
         seq: 1,
     });
@@ -274,10 +248,10 @@ fn saving_never_overwrites_another_run() {
     for _ in 0..5 {
         other.train_one();
     }
-    other.handle(Command::Save);
+    other.handle(Request::Save);
     other.boundary();
     let second = dir.path().join("fig5-no-delay-seed1-2.ckpt");
-    let (_, text) = last_message(&mut other);
+    let (_, text) = last_notice(&mut other);
     assert!(second.exists(), "{text}");
     assert!(text.contains("holds another run"), "{text}");
     assert_eq!(
@@ -290,15 +264,15 @@ fn saving_never_overwrites_another_run() {
     // A different seed never shares the file.
     std::fs::copy(&path, dir.path().join("keep.ckpt")).unwrap();
     let mut seed2 = Trainer::new(
-        Some(fig5(Some(2))),
+        fig5(Some(2)),
         Vec::new(),
         Some(path.clone()),
         dir.path().to_path_buf(),
     );
     seed2.train_one();
-    seed2.handle(Command::Save);
+    seed2.handle(Request::Save);
     seed2.boundary();
-    let (_, text) = last_message(&mut seed2);
+    let (_, text) = last_notice(&mut seed2);
     assert!(text.contains("holds another run"), "{text}");
     assert!(text.contains("fig5-no-delay-seed1-3.ckpt"), "{text}");
     assert_eq!(
@@ -313,29 +287,29 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
     trainer.train_one();
-    trainer.handle(Command::Set {
+    trainer.handle(Request::Set {
         setting: Setting::Exploration(0.3),
         seq: 1,
     });
     trainer.boundary();
     trainer.train_one();
-    trainer.handle(Command::Save);
+    trainer.handle(Request::Save);
     trainer.boundary();
     let path = dir.path().join("fig5-no-delay-seed1.ckpt");
 
-    let mut opened = Trainer::new(None, Vec::new(), None, dir.path().to_path_buf());
-    opened.handle(Command::Open(path.clone()));
+    let mut opened = trainer_in(dir.path(), fig5(Some(2)));
+    opened.handle(Request::Open(path.clone()));
     opened.boundary();
-    assert_eq!(opened.run().unwrap().trials_done, 2);
+    assert_eq!(opened.run().trials_done, 2);
     assert_eq!(opened.knob_changes().len(), 1);
     assert_eq!(opened.snapshot().knobs.exploration, 0.3);
     opened.train_one();
-    opened.handle(Command::Set {
+    opened.handle(Request::Set {
         setting: Setting::Criterion(1.0),
         seq: 1,
     });
     opened.boundary();
-    opened.handle(Command::Save);
+    opened.handle(Request::Save);
     opened.boundary();
     let loaded = checkpoint::load(&path).unwrap();
     let knobs: Vec<(u64, &str)> = loaded
@@ -346,14 +320,14 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
     assert_eq!(knobs, [(1, "exploration_sd"), (3, "criterion_weight")]);
     assert_eq!(loaded.run.trials_done, 3);
 
-    let mut bad = Trainer::new(None, Vec::new(), None, dir.path().to_path_buf());
+    // A file that is not a checkpoint is reported; the run goes on.
     std::fs::write(dir.path().join("junk.ckpt"), "not a checkpoint").unwrap();
-    bad.handle(Command::Open(dir.path().join("junk.ckpt")));
-    bad.boundary();
-    let (level, text) = last_message(&mut bad);
+    opened.handle(Request::Open(dir.path().join("junk.ckpt")));
+    opened.boundary();
+    let (level, text) = last_notice(&mut opened);
     assert_eq!(level, Level::Error);
     assert!(text.contains("junk.ckpt"), "{text}");
-    assert!(bad.run().is_none());
+    assert_eq!(opened.run().trials_done, 3);
 }
 
 #[test]
@@ -365,14 +339,14 @@ fn a_greedy_trial_is_replayed_and_leaves_the_run_unchanged() {
     }
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
-    let before = trainer.run().unwrap().history.clone();
+    let before = trainer.run().history.clone();
     a.update(key(KeyCode::Char('g')));
     exchange(&mut a, &mut trainer);
-    assert_eq!(trainer.run().unwrap().history, before);
+    assert_eq!(trainer.run().history, before);
     let replay = a.replay.clone().unwrap();
     assert!(replay.greedy);
     assert!(!replay.frames.is_empty());
-    assert!(a.status.as_ref().unwrap().text.starts_with("greedy trial"));
+    assert!(a.notice.as_ref().unwrap().text.starts_with("greedy trial"));
 }
 
 #[test]
@@ -384,7 +358,7 @@ fn the_replay_asks_for_a_new_trial_when_it_ends() {
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     let first = a.replay.clone().unwrap();
     a.update(Msg::Tick(Duration::from_secs(5)));
-    assert_eq!(a.outbox, vec![Command::WantReplay]);
+    assert_eq!(a.outbox, vec![Request::WantReplay]);
     a.update(Msg::Tick(Duration::from_secs(5)));
     assert_eq!(a.outbox.len(), 1, "asked once");
     exchange(&mut a, &mut trainer);
@@ -412,7 +386,7 @@ fn pickers_send_the_picked_preset_and_esc_cancels() {
     a.update(key(KeyCode::Enter));
     assert_eq!(
         a.outbox,
-        vec![Command::Preset(preset::EMBEDDED[1].0.to_string())]
+        vec![Request::Preset(preset::EMBEDDED[1].0.to_string())]
     );
 }
 
@@ -421,16 +395,16 @@ fn a_preset_that_cannot_run_is_reported_and_the_old_run_goes_on() {
     let dir = tempfile::tempdir().unwrap();
     let mut trainer = trainer_in(dir.path(), fig5(None));
     trainer.train_one();
-    trainer.handle(Command::Preset("no-such-preset".into()));
+    trainer.handle(Request::Preset("no-such-preset".into()));
     trainer.boundary();
-    let (level, text) = last_message(&mut trainer);
+    let (level, text) = last_notice(&mut trainer);
     assert_eq!(level, Level::Error);
     assert!(text.contains("no-such-preset"), "{text}");
-    assert_eq!(trainer.run().unwrap().trials_done, 1);
-    trainer.handle(Command::Preset("fig6-delay50-nomodel".into()));
+    assert_eq!(trainer.run().trials_done, 1);
+    trainer.handle(Request::Preset("fig6-delay50-nomodel".into()));
     trainer.boundary();
-    assert_eq!(trainer.run().unwrap().config.name, "fig6-delay50-nomodel");
-    assert_eq!(trainer.run().unwrap().trials_done, 0);
+    assert_eq!(trainer.run().config.name, "fig6-delay50-nomodel");
+    assert_eq!(trainer.run().trials_done, 0);
 }
 
 #[test]
@@ -439,14 +413,12 @@ fn a_dead_policy_shows_on_the_message_line() {
     let mut trainer = trainer_in(dir.path(), fig5(None));
     trainer.train_one();
     let mut snapshot = trainer.snapshot();
-    let run = snapshot.run.as_mut().unwrap();
+    let run = &mut snapshot.run;
     run.dead_policy = true;
     run.latest.as_mut().unwrap().mean_activation = 0.004;
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(snapshot)));
-    let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(100, 30)).unwrap();
-    terminal.draw(|f| f.render_widget(&a, f.area())).unwrap();
-    let screen = format!("{}", terminal.backend());
+    let screen = text(&render(&a, 100, 30));
     assert!(screen.contains("DEAD POLICY"), "{screen}");
     assert!(screen.contains("0.004"), "{screen}");
 }

@@ -3,26 +3,24 @@
 //! too-small notice, ASCII mode and NO_COLOR. Snapshots live in
 //! `tests/snapshots/`.
 
-use std::path::PathBuf;
+mod common;
+
+use std::path::Path;
 use std::sync::Arc;
 use std::time::Duration;
 
-use musclelab::experiment::Run;
+use common::tui::{app, app_with, fig5, key, render, text, text_in, trainer_in};
 use musclelab::experiment::{Outcome, TrialMetrics};
 use musclelab::preset;
 use musclelab::tui::app::{App, Msg};
 use musclelab::tui::knobs::{Knobs, Speed};
 use musclelab::tui::theme::Theme;
 use musclelab::tui::trainer::{
-    Command, Curves, Frame, Level, Message, Replay, RunView, Scene, Snapshot, Trainer,
+    Curves, Frame, Level, Notice, Replay, Request, RunView, Scene, Snapshot,
 };
 use musclelab::tui::ui::{areas, MIN_HEIGHT, MIN_WIDTH};
-use ratatui::backend::TestBackend;
-use ratatui::buffer::Buffer;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
-use ratatui::layout::Rect;
+use ratatui::crossterm::event::KeyCode;
 use ratatui::style::Color;
-use ratatui::Terminal;
 
 /// A made-up but plausible snapshot, independent of the learner (so model
 /// changes do not move the pictures): 12,000 trials of `fig5-no-delay`, the
@@ -102,7 +100,7 @@ fn synthetic_snapshot() -> Snapshot {
         reach: arm.upper_arm.length + arm.forearm.length,
     };
     Snapshot {
-        run: Some(RunView {
+        run: RunView {
             preset: config.name.clone(),
             seed: config.seed,
             trials_done: 12_000,
@@ -112,15 +110,15 @@ fn synthetic_snapshot() -> Snapshot {
             success_rate: 0.97,
             dead_policy: false,
             scene,
-        }),
+        },
         knobs,
         acked: 0,
-        messages: vec![Message {
+        notices: vec![Notice {
             seq: 1,
             level: Level::Info,
             text: "from trial 9000: exploration_sd = 0.25".into(),
         }],
-        save_path: Some("fig5-no-delay-seed1.ckpt".into()),
+        save_path: "fig5-no-delay-seed1.ckpt".into(),
         last_checkpoint: Some(("fig5-no-delay-seed1.ckpt".into(), 11_000)),
         trials_per_sec: 1234.0,
         replay: Some(Arc::new(Replay {
@@ -137,7 +135,7 @@ fn synthetic_snapshot() -> Snapshot {
 
 /// A lab showing [`synthetic_snapshot`], the trial replayed up to 0.5 s.
 fn lab(color: bool, ascii: bool) -> App {
-    let mut app = App::new(Theme { color, ascii }, PathBuf::from("."));
+    let mut app = app_with(Theme { color, ascii });
     app.update(Msg::Snapshot(Box::new(synthetic_snapshot())));
     app.update(Msg::Tick(Duration::from_millis(500)));
     app
@@ -145,59 +143,17 @@ fn lab(color: bool, ascii: bool) -> App {
 
 /// The snapshot of a real run: 40 trials of `fig5-no-delay`.
 fn real_lab() -> App {
-    let run = Run::new(preset::load("fig5-no-delay").unwrap());
-    let mut trainer = Trainer::new(Some(run), Vec::new(), None, PathBuf::new());
+    let mut trainer = trainer_in(Path::new(""), fig5(None));
     for i in 0..40 {
         if i == 39 {
-            trainer.handle(Command::WantReplay);
+            trainer.handle(Request::WantReplay);
         }
         trainer.train_one();
     }
-    let mut app = App::new(
-        Theme {
-            color: true,
-            ascii: false,
-        },
-        PathBuf::from("."),
-    );
+    let mut app = app();
     app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     app.update(Msg::Tick(Duration::from_millis(500)));
     app
-}
-
-fn render(app: &App, width: u16, height: u16) -> Buffer {
-    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
-    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
-    terminal.backend().buffer().clone()
-}
-
-/// The buffer's text, one line per row.
-fn text(buf: &Buffer) -> String {
-    let area = buf.area;
-    let mut out = String::new();
-    for y in 0..area.height {
-        for x in 0..area.width {
-            out.push_str(buf[(x, y)].symbol());
-        }
-        out.push('\n');
-    }
-    out
-}
-
-/// The text inside `rect` of `buf`.
-fn text_in(buf: &Buffer, rect: Rect) -> String {
-    let mut out = String::new();
-    for y in rect.top()..rect.bottom() {
-        for x in rect.left()..rect.right() {
-            out.push_str(buf[(x, y)].symbol());
-        }
-        out.push('\n');
-    }
-    out
-}
-
-fn key(code: KeyCode) -> Msg {
-    Msg::Key(KeyEvent::new(code, KeyModifiers::NONE))
 }
 
 const SIZES: [(u16, u16); 3] = [(80, 24), (120, 40), (200, 60)];
@@ -296,13 +252,24 @@ fn the_help_overlay_lists_every_key() {
         let buf = render(&app, w, h);
         let screen = text(&buf);
         for b in musclelab::tui::keys::KEYS {
-            assert!(screen.contains(b.label), "{} in the help", b.label);
+            assert!(
+                screen.contains(b.label.unicode),
+                "{:?} in the help",
+                b.label
+            );
             assert!(screen.contains(b.help), "{} in the help", b.help);
         }
         insta::assert_snapshot!(format!("help_{w}x{h}"), screen);
     }
     app.update(key(KeyCode::Esc));
     assert!(!text(&render(&app, 80, 24)).contains("every key"));
+    // In ASCII the help spells the keys in ASCII.
+    let mut app = lab(true, true);
+    app.update(key(KeyCode::Char('?')));
+    let screen = text(&render(&app, 80, 24));
+    for b in musclelab::tui::keys::KEYS {
+        assert!(screen.contains(b.label.ascii), "{:?} in the help", b.label);
+    }
 }
 
 #[test]
@@ -369,25 +336,4 @@ fn no_color_means_no_colour_anywhere() {
     // And colour is used otherwise.
     let buf = render(&lab(true, false), 120, 40);
     assert!(buf.content().iter().any(|c| c.fg != Color::Reset));
-}
-
-#[test]
-fn a_lab_without_a_run_says_why() {
-    let mut trainer = Trainer::new(None, Vec::new(), None, PathBuf::new());
-    trainer.say(
-        musclelab::tui::trainer::Level::Error,
-        "cannot start a run: preset `x`: not implemented yet",
-    );
-    let mut app = App::new(
-        Theme {
-            color: true,
-            ascii: false,
-        },
-        PathBuf::from("."),
-    );
-    app.update(Msg::Snapshot(Box::new(trainer.snapshot())));
-    let screen = text(&render(&app, 80, 24));
-    assert!(screen.contains("no run"), "{screen}");
-    assert!(screen.contains("not implemented yet"), "{screen}");
-    assert!(screen.contains("press p"), "{screen}");
 }

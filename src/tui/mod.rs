@@ -26,11 +26,11 @@ use std::time::{Duration, Instant};
 use ratatui::crossterm::event::{self, Event as TermEvent};
 
 use crate::error::{Error, Result};
-use crate::experiment::{checkpoint, Run};
+use crate::experiment::Run;
 use crate::preset;
 use app::{App, Msg};
 use theme::Theme;
-use trainer::{Command, Level, Summary, Trainer};
+use trainer::{Request, SessionTotals, Trainer};
 
 /// What feeds the lab's one event channel.
 #[derive(Debug)]
@@ -62,34 +62,20 @@ pub struct Options {
 /// Events the channel holds before the trainer's snapshots are dropped.
 const EVENT_CAPACITY: usize = 16;
 /// Frame interval: the lab redraws at most this often.
-const FRAME: Duration = Duration::from_millis(33);
+const FRAME_INTERVAL: Duration = Duration::from_millis(33);
 
-/// The trainer the lab starts with. A preset or checkpoint that cannot be
-/// read is an error here (exit 2); a preset this version cannot run opens
-/// the lab without a run and says why.
-pub fn start_trainer(start: &Start) -> Result<Trainer> {
+/// The trainer the lab starts with; a preset or checkpoint that cannot be
+/// read is an error here (exit 2), before the terminal is touched.
+fn start_trainer(start: &Start) -> Result<Trainer> {
     let dir = PathBuf::new();
     match start {
-        Start::Preset(spec) => {
-            let config = preset::load(spec)?;
-            Ok(Trainer::new(Some(Run::new(config)), Vec::new(), None, dir))
-        }
-        Start::Resume(path) => {
-            let loaded = checkpoint::load(path)?;
-            let trial = loaded.run.trials_done;
-            let mut t = Trainer::new(
-                Some(loaded.run),
-                loaded.knob_changes,
-                Some(path.clone()),
-                dir,
-            );
-            t.opened_from(path, trial);
-            t.say(
-                Level::Info,
-                format!("resumed {} at trial {trial}", path.display()),
-            );
-            Ok(t)
-        }
+        Start::Preset(spec) => Ok(Trainer::new(
+            Run::new(preset::load(spec)?),
+            Vec::new(),
+            None,
+            dir,
+        )),
+        Start::Resume(path) => Trainer::resume(path, dir),
     }
 }
 
@@ -120,13 +106,13 @@ fn to_msg(ev: Event) -> Option<Msg> {
 }
 
 /// Runs the lab until `q`; returns the session's training totals.
-pub fn run(options: &Options) -> Result<Summary> {
+pub fn run(options: &Options) -> Result<SessionTotals> {
     let trainer = start_trainer(&options.start)?;
     let theme = Theme::from_env(options.ascii);
     let mut app = App::new(theme, PathBuf::from("."));
 
     let (events_tx, events_rx) = mpsc::sync_channel::<Event>(EVENT_CAPACITY);
-    let (commands_tx, commands_rx) = mpsc::channel::<Command>();
+    let (requests_tx, requests_rx) = mpsc::channel::<Request>();
     let mut terminal = ratatui::try_init().map_err(|e| {
         ratatui::restore();
         Error::failure(format!("cannot open the terminal: {e}"))
@@ -134,7 +120,7 @@ pub fn run(options: &Options) -> Result<Summary> {
     let trainer_events = events_tx.clone();
     let trainer_thread = thread::Builder::new()
         .name("musclelab-trainer".into())
-        .spawn(move || trainer::run_loop(trainer, commands_rx, trainer_events));
+        .spawn(move || trainer::run_loop(trainer, requests_rx, trainer_events));
     let stop = Arc::new(AtomicBool::new(false));
     let input_stop = Arc::clone(&stop);
     let input_thread = thread::Builder::new()
@@ -152,11 +138,11 @@ pub fn run(options: &Options) -> Result<Summary> {
     let mut last_tick = Instant::now();
     let mut last_draw: Option<Instant> = None;
     loop {
-        let since_draw = last_draw.map_or(FRAME, |t| t.elapsed());
+        let since_draw = last_draw.map_or(FRAME_INTERVAL, |t| t.elapsed());
         let timeout = if app.needs_redraw() {
-            FRAME.saturating_sub(since_draw)
+            FRAME_INTERVAL.saturating_sub(since_draw)
         } else if app.animating() {
-            FRAME
+            FRAME_INTERVAL
         } else {
             Duration::from_millis(250)
         };
@@ -177,8 +163,8 @@ pub fn run(options: &Options) -> Result<Summary> {
         let now = Instant::now();
         app.update(Msg::Tick(now - last_tick));
         last_tick = now;
-        for c in app.outbox.drain(..) {
-            let _ = commands_tx.send(c);
+        for request in app.outbox.drain(..) {
+            let _ = requests_tx.send(request);
         }
         if app.quit {
             break;
@@ -187,7 +173,7 @@ pub fn run(options: &Options) -> Result<Summary> {
             result = Err(Error::failure("the training thread stopped unexpectedly"));
             break;
         }
-        if app.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME) {
+        if app.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
             if let Err(e) = terminal.draw(|f| f.render_widget(&app, f.area())) {
                 result = Err(Error::failure(format!("cannot draw: {e}")));
                 break;
@@ -198,9 +184,9 @@ pub fn run(options: &Options) -> Result<Summary> {
     }
     ratatui::restore();
     stop.store(true, Ordering::SeqCst);
-    let _ = commands_tx.send(Command::Quit);
+    let _ = requests_tx.send(Request::Quit);
     drop(events_rx);
-    let summary = trainer_thread.join().unwrap_or_default();
+    let totals = trainer_thread.join().unwrap_or_default();
     let _ = input_thread.join();
-    result.map(|()| summary)
+    result.map(|()| totals)
 }

@@ -1,0 +1,388 @@
+//! The trainer: owns the [`Run`], trains trials back to back, applies the
+//! lab's [`Request`]s at trial boundaries (knob changes, greedy trials,
+//! save, open, a fresh preset) and makes the [`Snapshot`]s the lab draws.
+//! [`run_loop`] runs it on a thread of its own.
+
+mod curves;
+mod protocol;
+mod rate;
+mod save_path;
+mod scene;
+mod thread;
+
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use super::knobs::{Knobs, Setting, Speed, DEFAULT_NOISE_LEVEL};
+use crate::error::Result;
+use crate::experiment::checkpoint::{self, KnobChange};
+use crate::experiment::{Run, TrialMetrics};
+use crate::preset;
+use curves::CurveBuilder;
+use rate::TrialRate;
+use save_path::{default_save_path, resolve_save_path, stamp, FileStamp};
+
+pub use curves::{Curves, CURVE_POINTS, SUCCESS_WINDOW};
+pub use protocol::{Level, Notice, Request, RunView, SessionTotals, Snapshot};
+pub use scene::{Frame, Replay, Scene};
+pub use thread::run_loop;
+
+/// Notices a snapshot carries (the newest ones).
+const NOTICES_KEPT: usize = 8;
+
+/// The trainer's state. [`run_loop`] drives it on its own thread; tests
+/// drive it directly.
+pub struct Trainer {
+    run: Run,
+    knob_changes: Vec<KnobChange>,
+    knobs: Knobs,
+    pending: Vec<Setting>,
+    acked: u64,
+    want_trace: bool,
+    greedy_requested: bool,
+    save_requested: bool,
+    open_requested: Option<PathBuf>,
+    preset_requested: Option<String>,
+    replay: Option<Arc<Replay>>,
+    replay_id: u64,
+    greedy_count: u64,
+    curves: CurveBuilder,
+    notices: VecDeque<Notice>,
+    notice_seq: u64,
+    save_path: PathBuf,
+    /// The checkpoint this lab last wrote for the current run.
+    own_file: Option<FileStamp>,
+    last_checkpoint: Option<(String, u64)>,
+    dir: PathBuf,
+    rate: TrialRate,
+    totals: SessionTotals,
+    changed: bool,
+}
+
+impl Trainer {
+    /// A trainer for `run`, with the knob changes recorded so far, saving to
+    /// `save_path` (by default `<preset>-seed<S>.ckpt` in `dir`).
+    pub fn new(
+        run: Run,
+        knob_changes: Vec<KnobChange>,
+        save_path: Option<PathBuf>,
+        dir: PathBuf,
+    ) -> Self {
+        Self {
+            knobs: Knobs::from_run(&run, DEFAULT_NOISE_LEVEL, Speed::Full),
+            curves: CurveBuilder::from_history(&run.history),
+            save_path: save_path.unwrap_or_else(|| default_save_path(&dir, &run)),
+            run,
+            knob_changes,
+            pending: Vec::new(),
+            acked: 0,
+            want_trace: true,
+            greedy_requested: false,
+            save_requested: false,
+            open_requested: None,
+            preset_requested: None,
+            replay: None,
+            replay_id: 0,
+            greedy_count: 0,
+            notices: VecDeque::new(),
+            notice_seq: 0,
+            own_file: None,
+            last_checkpoint: None,
+            dir,
+            rate: TrialRate::default(),
+            totals: SessionTotals::default(),
+            changed: true,
+        }
+    }
+
+    /// A trainer for the run saved in the checkpoint at `path`, saving back
+    /// to it; checkpoints of other runs go to `dir` by default.
+    pub fn resume(path: &Path, dir: PathBuf) -> Result<Self> {
+        let loaded = checkpoint::load(path)?;
+        let trial = loaded.run.trials_done;
+        let mut t = Self::new(
+            loaded.run,
+            loaded.knob_changes,
+            Some(path.to_path_buf()),
+            dir,
+        );
+        t.last_checkpoint = Some((path.display().to_string(), trial));
+        t.say(
+            Level::Info,
+            format!("resumed {} at trial {trial}", path.display()),
+        );
+        Ok(t)
+    }
+
+    /// Replaces the run.
+    fn install(&mut self, run: Run, knob_changes: Vec<KnobChange>, save_path: Option<PathBuf>) {
+        self.knobs = Knobs::from_run(&run, self.knobs.noise_level, self.knobs.speed);
+        self.curves = CurveBuilder::from_history(&run.history);
+        self.save_path = save_path.unwrap_or_else(|| default_save_path(&self.dir, &run));
+        self.knob_changes = knob_changes;
+        self.own_file = None;
+        self.replay = None;
+        self.want_trace = true;
+        self.greedy_count = 0;
+        self.rate.clear();
+        self.run = run;
+        self.changed = true;
+    }
+
+    /// Adds a notice for the message line.
+    fn say(&mut self, level: Level, text: impl Into<String>) {
+        self.notice_seq += 1;
+        self.notices.push_back(Notice {
+            seq: self.notice_seq,
+            level,
+            text: text.into(),
+        });
+        while self.notices.len() > NOTICES_KEPT {
+            self.notices.pop_front();
+        }
+        self.changed = true;
+    }
+
+    /// The run.
+    pub fn run(&self) -> &Run {
+        &self.run
+    }
+
+    /// The knob changes recorded so far.
+    pub fn knob_changes(&self) -> &[KnobChange] {
+        &self.knob_changes
+    }
+
+    /// Queues a request; returns `false` for [`Request::Quit`].
+    pub fn handle(&mut self, request: Request) -> bool {
+        match request {
+            Request::Set { setting, seq } => {
+                self.pending.retain(|s| !s.same_knob(&setting));
+                self.pending.push(setting);
+                self.acked = self.acked.max(seq);
+            }
+            Request::WantReplay => self.want_trace = true,
+            Request::Greedy => self.greedy_requested = true,
+            Request::Save => self.save_requested = true,
+            Request::Open(path) => self.open_requested = Some(path),
+            Request::Preset(name) => self.preset_requested = Some(name),
+            Request::Quit => return false,
+        }
+        self.changed = true;
+        true
+    }
+
+    /// Applies what is queued: this is the trial boundary.
+    pub fn boundary(&mut self) {
+        if let Some(name) = self.preset_requested.take() {
+            self.pending.clear();
+            match preset::load(&name).map(Run::new) {
+                Ok(run) => {
+                    let seed = run.config.seed;
+                    self.install(run, Vec::new(), None);
+                    self.say(
+                        Level::Info,
+                        format!("fresh run of preset `{name}`, seed {seed}"),
+                    );
+                }
+                Err(e) => self.say(Level::Error, format!("cannot start a run: {e}")),
+            }
+        }
+        if let Some(path) = self.open_requested.take() {
+            self.pending.clear();
+            match checkpoint::load(&path) {
+                Ok(loaded) => {
+                    let trial = loaded.run.trials_done;
+                    let label = path.display().to_string();
+                    self.install(loaded.run, loaded.knob_changes, Some(path));
+                    self.last_checkpoint = Some((label.clone(), trial));
+                    self.say(
+                        Level::Info,
+                        format!("opened {label} at trial {trial}; s saves back to it"),
+                    );
+                }
+                Err(e) => self.say(Level::Error, format!("cannot open: {e}")),
+            }
+        }
+        let pending = std::mem::take(&mut self.pending);
+        for setting in pending {
+            self.apply(setting);
+        }
+        if std::mem::take(&mut self.greedy_requested) {
+            self.greedy();
+        }
+        if std::mem::take(&mut self.save_requested) {
+            self.save();
+        }
+    }
+
+    /// Makes a knob change: the speed at once, any other by reconfiguring
+    /// the run from this trial on (recorded for the checkpoint).
+    fn apply(&mut self, setting: Setting) {
+        let new = self.knobs.with(setting);
+        if let Setting::Speed(speed) = setting {
+            self.knobs.speed = speed;
+            self.say(Level::Info, format!("training {}", speed.label()));
+            return;
+        }
+        let config = match new.apply(&self.knobs, &self.run.config) {
+            Ok(config) => config,
+            Err(e) => {
+                self.say(Level::Error, format!("knob not changed: {e}"));
+                return;
+            }
+        };
+        let run = &mut self.run;
+        if config == run.config {
+            self.knobs = new;
+            let text = match setting {
+                Setting::NoiseLevel(l) => format!("noise level {l} (noise is off)"),
+                _ => "no change".to_string(),
+            };
+            self.say(Level::Info, text);
+            return;
+        }
+        match run.reconfigure(config) {
+            Ok(()) => {
+                let trial = run.trials_done;
+                let changes = new.changes_from(&self.knobs);
+                let mut text = Vec::new();
+                for (knob, value) in changes {
+                    text.push(format!("{knob} = {value}"));
+                    self.knob_changes.push(KnobChange {
+                        trial,
+                        knob: knob.to_string(),
+                        value,
+                    });
+                }
+                self.knobs = new;
+                self.say(
+                    Level::Info,
+                    format!("from trial {trial}: {}", text.join(", ")),
+                );
+            }
+            Err(e) => self.say(Level::Error, format!("knob not changed: {e}")),
+        }
+    }
+
+    /// Runs a greedy trial (the run's weights untouched) and replays it.
+    fn greedy(&mut self) {
+        let run = &mut self.run;
+        let mut rows = Vec::new();
+        let m = run.greedy_trial(self.greedy_count, Some(&mut rows));
+        self.greedy_count += 1;
+        self.replay_id += 1;
+        let text = format!(
+            "greedy trial: reward {:.1}, {}",
+            m.cumulative_reward,
+            if m.reached {
+                "reached the goal"
+            } else {
+                "missed the goal"
+            }
+        );
+        let replay = Replay::from_trace(self.replay_id, run, true, &rows, m);
+        self.replay = Some(Arc::new(replay));
+        self.say(Level::Info, text);
+    }
+
+    /// Saves a checkpoint to the save path, or beside it when it holds
+    /// another run's file.
+    fn save(&mut self) {
+        let run = &self.run;
+        let wanted = self.save_path.clone();
+        let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
+        let trial = run.trials_done;
+        match checkpoint::save(&path, run, &self.knob_changes) {
+            Ok(()) => {
+                let label = path.display().to_string();
+                let text = if path == wanted {
+                    format!("saved {label} at trial {trial}")
+                } else {
+                    format!(
+                        "{} holds another run: saved as {label} at trial {trial}",
+                        wanted.display()
+                    )
+                };
+                self.last_checkpoint = Some((label, trial));
+                self.own_file = stamp(&path);
+                self.save_path = path;
+                self.say(Level::Info, text);
+            }
+            Err(e) => self.say(Level::Error, format!("not saved: {e}")),
+        }
+    }
+
+    /// `true` when training should run now.
+    pub fn training(&self) -> bool {
+        self.knobs.speed != Speed::Paused
+    }
+
+    /// Trains one trial (traced when a replay was asked for).
+    pub fn train_one(&mut self) {
+        let run = &mut self.run;
+        let steps_before = run.steps_done;
+        if self.want_trace {
+            let mut rows = Vec::with_capacity(run.config.task.steps_per_trial);
+            let m = run.train_trial_traced(Some(&mut rows)).clone();
+            self.replay_id += 1;
+            self.replay = Some(Arc::new(Replay::from_trace(
+                self.replay_id,
+                run,
+                false,
+                &rows,
+                m,
+            )));
+            self.want_trace = false;
+        } else {
+            run.train_trial();
+        }
+        self.totals.trials += 1;
+        self.totals.steps += run.steps_done - steps_before;
+        if let Some(m) = run.history.last() {
+            self.curves.push(m);
+        }
+        self.changed = true;
+    }
+
+    /// What the lab draws now.
+    pub fn snapshot(&mut self) -> Snapshot {
+        let rate = self.rate.sample(Instant::now(), self.totals.trials);
+        let trials_per_sec = if self.training() {
+            rate
+        } else {
+            self.rate.clear();
+            0.0
+        };
+        let run = &self.run;
+        if self.knobs.criterion_ramp.is_some() {
+            // A preset's ramp of `c` moves on with the trials.
+            self.knobs.criterion = run.criterion_weight();
+        }
+        let view = RunView {
+            preset: run.config.name.clone(),
+            seed: run.config.seed,
+            trials_done: run.trials_done,
+            steps_done: run.steps_done,
+            latest: run.history.last().cloned(),
+            curves: self.curves.curves(),
+            success_rate: self.curves.success_rate(),
+            dead_policy: run.history.last().is_some_and(TrialMetrics::is_dead_policy),
+            scene: Scene::of(run),
+        };
+        self.changed = false;
+        Snapshot {
+            run: view,
+            knobs: self.knobs,
+            acked: self.acked,
+            notices: self.notices.iter().cloned().collect(),
+            save_path: self.save_path.display().to_string(),
+            last_checkpoint: self.last_checkpoint.clone(),
+            trials_per_sec,
+            replay: self.replay.clone(),
+            knob_changes: self.knob_changes.len(),
+        }
+    }
+}

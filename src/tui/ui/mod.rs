@@ -1,0 +1,93 @@
+//! Drawing: `impl Widget for &App`. Everything here reads the [`App`] and
+//! writes a buffer; nothing here changes state. The screen is five panels
+//! ([`layout`]), each a widget of its own module, and an overlay (the help
+//! or a picker) over them; below 80x24 a notice instead.
+
+mod arm;
+mod curves;
+mod footer;
+mod help;
+mod knobs;
+mod layout;
+mod message;
+mod numbers;
+mod panel;
+mod picker;
+mod status;
+mod trial;
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::Line;
+use ratatui::widgets::{Paragraph, Widget, Wrap};
+
+use super::app::{App, Overlay};
+use super::theme::Theme;
+use super::trainer::{Frame, Replay};
+use arm::ArmView;
+use curves::CurvesPanel;
+use footer::Footer;
+use help::HelpView;
+use knobs::KnobsPanel;
+use message::{message_width, MessageLine};
+use picker::PickerView;
+use status::StatusLine;
+use trial::TrialPanel;
+
+pub use layout::{areas, Areas};
+
+/// The smallest screen the lab draws on.
+pub const MIN_WIDTH: u16 = 80;
+/// See [`MIN_WIDTH`].
+pub const MIN_HEIGHT: u16 = 24;
+
+impl Widget for &App {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+            too_small(&self.theme, area, buf);
+            return;
+        }
+        let a = areas(
+            area,
+            if message_width(self) > usize::from(area.width) {
+                2
+            } else {
+                1
+            },
+        );
+        ArmView(self).render(a.arm, buf);
+        CurvesPanel(self).render(a.curves, buf);
+        KnobsPanel(self).render(a.knobs, buf);
+        TrialPanel(self).render(a.trial, buf);
+        StatusLine(self).render(a.status, buf);
+        MessageLine(self).render(a.message, buf);
+        Footer(self).render(a.footer, buf);
+        match &self.overlay {
+            Overlay::None => {}
+            Overlay::Help => HelpView(&self.theme).render(area, buf),
+            Overlay::Picker(_) => PickerView(self).render(area, buf),
+        }
+    }
+}
+
+fn too_small(theme: &Theme, area: Rect, buf: &mut Buffer) {
+    let lines = vec![
+        Line::styled("terminal too small", theme.warn()),
+        Line::raw(format!("{}x{} here", area.width, area.height)),
+        Line::raw(format!("the lab needs {MIN_WIDTH}x{MIN_HEIGHT}")),
+        Line::raw("resize, or press q to quit"),
+    ];
+    let height = (lines.len() as u16).min(area.height);
+    let top = area.y + area.height.saturating_sub(height) / 2;
+    Paragraph::new(lines)
+        .centered()
+        .wrap(Wrap { trim: true })
+        .render(Rect::new(area.x, top, area.width, height), buf);
+}
+
+/// The replay shown now, the index of the frame shown, and that frame.
+fn replay_state(app: &App) -> Option<(&Replay, usize, &Frame)> {
+    let r = app.replay.as_deref()?;
+    let i = app.frame_index();
+    r.frames.get(i).map(|f| (r, i, f))
+}
