@@ -222,10 +222,15 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
     for _ in 0..3 {
         assert_eq!(resumed.train_trial(), run.train_trial());
     }
+    // The model's error along the trial every trial; its held-out one-step
+    // error every `test_every`-th trial.
+    let every = run.config.forward_model.test_every;
+    assert!(every > 1);
     assert!(run
         .history
         .iter()
-        .all(|m| m.modeling_error.is_some() && m.model_test_error.is_some()));
+        .all(|m| m.modeling_error.is_some()
+            && m.model_test_error.is_some() == (m.trial % every == 0)));
 }
 
 #[test]

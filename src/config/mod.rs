@@ -329,4 +329,6 @@ pub struct ForwardModelConfig {
     pub init_weight: f64,
     /// Held-out plant transitions the one-step error is measured on.
     pub test_transitions: usize,
+    /// Training trials between two measurements of that error.
+    pub test_every: u64,
 }

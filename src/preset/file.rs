@@ -354,6 +354,9 @@ pub struct ForwardModelFile {
     pub target_scale: Vec<f64>,
     /// Held-out plant transitions the one-step error is measured on.
     pub test_transitions: usize,
+    /// The one-step error is measured after every `test_every`-th training
+    /// trial (trials 0, N, 2N, ...) and after every greedy trial.
+    pub test_every: u64,
 }
 
 impl Default for ForwardModelFile {
@@ -366,6 +369,7 @@ impl Default for ForwardModelFile {
             input_scale: vec![0.5, 0.5, 3.0, 3.0, 5.0, 5.0],
             target_scale: vec![0.05, 0.05, 0.5, 0.5],
             test_transitions: 300,
+            test_every: 10,
         }
     }
 }

@@ -122,6 +122,7 @@ impl From<&Config> for PresetFile {
                 input_scale: f.params.input_scale.to_vec(),
                 target_scale: f.params.target_scale.to_vec(),
                 test_transitions: f.test_transitions,
+                test_every: f.test_every,
             },
             trials: config.trials,
         }

@@ -46,6 +46,12 @@ pub fn forward_model(f: &ForwardModelFile) -> Result<ForwardModelConfig, String>
         "must be in 1..=100000",
         f.test_transitions,
     )?;
+    check(
+        (1..=1_000_000).contains(&f.test_every),
+        "forward_model.test_every",
+        "must be in 1..=1000000",
+        f.test_every,
+    )?;
     Ok(ForwardModelConfig {
         params: ForwardModelParams {
             rate: f.rate,
@@ -56,5 +62,6 @@ pub fn forward_model(f: &ForwardModelFile) -> Result<ForwardModelConfig, String>
         hidden: f.hidden,
         init_weight: f.init_weight,
         test_transitions: f.test_transitions,
+        test_every: f.test_every,
     })
 }
