@@ -15,11 +15,13 @@
 //!   checkpoints (MODEL.md sections 2, 5).
 //! - [`reproduce`]: the paper's experiments, their claims and the report.
 //! - [`tui`]: the terminal lab, a front end over [`experiment`].
+//! - [`files`]: every file read and written: atomic, bounded, locked.
 //! - [`error`]: the error type and its exit codes.
 
 pub mod config;
 pub mod error;
 pub mod experiment;
+pub mod files;
 pub mod learn;
 pub mod preset;
 pub mod reproduce;

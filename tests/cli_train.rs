@@ -52,12 +52,19 @@ fn resuming_is_exact() {
         "fig9-mme-delay100",
         "fig7-delay200-model",
     ] {
-        let (whole, whole_csv) =
-            train(dir.path(), "whole", &["--preset", preset, "--trials", "50"]);
-        let (part, _) = train(dir.path(), "part", &["--preset", preset, "--trials", "30"]);
+        let (whole, whole_csv) = train(
+            dir.path(),
+            &format!("{preset}-whole"),
+            &["--preset", preset, "--trials", "50"],
+        );
+        let (part, _) = train(
+            dir.path(),
+            &format!("{preset}-part"),
+            &["--preset", preset, "--trials", "30"],
+        );
         let (rest, rest_csv) = train(
             dir.path(),
-            "rest",
+            &format!("{preset}-rest"),
             &["--resume", part.to_str().unwrap(), "--trials", "20"],
         );
         assert_eq!(
@@ -165,6 +172,11 @@ fn bad_input_to_train_and_eval_exits_with_code_2() {
     );
     let good = good.to_str().unwrap().to_string();
     let text = read_text(&good);
+    // Each edited copy of the checkpoint gets the history beside it.
+    let history = read_bytes(format!("{good}.history"));
+    for name in ["truncated", "edited", "nan", "field", "preset"] {
+        std::fs::write(d(&format!("{name}.ckpt.history")), &history).unwrap();
+    }
 
     fails_with(
         &["eval", "--checkpoint", &d("missing.ckpt")],
@@ -186,7 +198,7 @@ fn bad_input_to_train_and_eval_exits_with_code_2() {
     .unwrap();
     fails_with(
         &["eval", "--checkpoint", &d("edited.ckpt")],
-        "history has 5 trials but trials_done is 7",
+        "the history has 5 complete rows but the checkpoint covers 7 trials",
     );
     let at = text.find("hidden_weights: [").unwrap() + "hidden_weights: [".len();
     let end = at + text[at..].find(',').unwrap();

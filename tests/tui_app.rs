@@ -296,6 +296,8 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
     trainer.handle(Request::Save);
     trainer.boundary();
     let path = dir.path().join("fig5-no-delay-seed1.ckpt");
+    // The first lab lets go of the file (its writer holds the lock).
+    drop(trainer);
 
     let mut opened = trainer_in(dir.path(), fig5(Some(2)));
     opened.handle(Request::Open(path.clone()));

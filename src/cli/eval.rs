@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 
 use musclelab::experiment::checkpoint;
+use musclelab::experiment::history::history_path;
 use musclelab::experiment::metrics::{mean, Summary};
 use musclelab::experiment::{TraceCsv, TrialMetrics};
-use musclelab::Result;
+use musclelab::{files, Result};
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -27,7 +28,18 @@ pub struct EvalArgs {
 
 pub fn run(args: &EvalArgs) -> Result<()> {
     if let Some(path) = &args.trace {
-        checkpoint::check_writable(path)?;
+        let history = history_path(&files::real_path(&args.checkpoint));
+        files::refuse_same_file(&[
+            (
+                ("--trace", path.as_path()),
+                ("--checkpoint", args.checkpoint.as_path()),
+            ),
+            (
+                ("--trace", path.as_path()),
+                ("--checkpoint's history", history.as_path()),
+            ),
+        ])?;
+        files::check_writable(path)?;
     }
     let mut run = checkpoint::load(&args.checkpoint)?.run;
     let mut trace = TraceCsv::numbered();
@@ -39,7 +51,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         all.push(m);
     }
     if let Some(path) = &args.trace {
-        checkpoint::write_atomically(path, trace.as_str())?;
+        files::write_atomically(path, trace.as_str())?;
     }
     let s = Summary::of(&all);
     // The time to the goal of the trials that reached it.

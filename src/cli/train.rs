@@ -1,6 +1,6 @@
 //! `musclelab train`: headless training with a progress bar.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -9,9 +9,11 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use musclelab::experiment::checkpoint::{self, KnobChange};
+use musclelab::experiment::checkpoint_writer::CheckpointWriter;
+use musclelab::experiment::history::history_path;
 use musclelab::experiment::metrics::{first_window, history_csv, last_window, WINDOW_TRIALS};
 use musclelab::experiment::Run;
-use musclelab::{preset, Error, Result};
+use musclelab::{files, preset, Error, Result};
 
 #[derive(Args, Debug)]
 pub struct TrainArgs {
@@ -39,36 +41,95 @@ pub struct TrainArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     json: bool,
+    /// Overwrite a --save checkpoint that holds another run.
+    #[arg(long)]
+    force: bool,
 }
 
-fn write_outputs(args: &TrainArgs, run: &Run, knobs: &[KnobChange]) -> Result<()> {
-    if let Some(path) = &args.save {
-        checkpoint::save(path, run, knobs)?;
+/// Writes the checkpoint (through its writer) and the metrics.
+fn write_outputs(
+    args: &TrainArgs,
+    writer: Option<&mut CheckpointWriter>,
+    run: &Run,
+    knobs: &[KnobChange],
+) -> Result<()> {
+    if let Some(writer) = writer {
+        writer.save(run, knobs)?;
     }
     if let Some(path) = &args.metrics {
-        checkpoint::write_atomically(path, &history_csv(&run.history))?;
+        files::write_atomically(path, history_csv(&run.history))?;
     }
     Ok(())
 }
 
-pub fn run(args: &TrainArgs) -> Result<()> {
-    for path in [&args.save, &args.metrics].into_iter().flatten() {
-        checkpoint::check_writable(path)?;
+/// Refuses an output path that is an input or another output (real paths),
+/// before any work; `--save` may be the `--resume` checkpoint.
+fn refuse_clashes(args: &TrainArgs) -> Result<()> {
+    let history = |p: &PathBuf| history_path(&files::real_path(p));
+    let save_history = args.save.as_ref().map(history);
+    let resume_history = args.resume.as_ref().map(history);
+    let preset_file = args
+        .preset
+        .as_deref()
+        .filter(|spec| preset::embedded(spec).is_none())
+        .map(Path::new);
+    let outputs = [
+        ("--save", args.save.as_deref()),
+        ("--save's history", save_history.as_deref()),
+        ("--metrics", args.metrics.as_deref()),
+    ];
+    let inputs = [
+        ("--resume", args.resume.as_deref()),
+        ("--resume's history", resume_history.as_deref()),
+        ("--preset", preset_file),
+    ];
+    let mut pairs = Vec::new();
+    for (i, (out, o)) in outputs.iter().enumerate() {
+        let Some(o) = o else { continue };
+        for (other, p) in outputs[i + 1..].iter().chain(&inputs) {
+            let resume_in_place = matches!(
+                (*out, *other),
+                ("--save", "--resume") | ("--save's history", "--resume's history")
+            );
+            if let (Some(p), false) = (p, resume_in_place) {
+                pairs.push(((*out, *o), (*other, *p)));
+            }
+        }
     }
-    let (mut run, knobs) = match (&args.resume, &args.preset) {
+    files::refuse_same_file(&pairs)
+}
+
+pub fn run(args: &TrainArgs) -> Result<()> {
+    refuse_clashes(args)?;
+    for path in [&args.save, &args.metrics].into_iter().flatten() {
+        files::check_writable(path)?;
+    }
+    let (mut run, knobs, origin) = match (&args.resume, &args.preset) {
         (Some(path), _) => {
             let loaded = checkpoint::load(path)?;
-            (loaded.run, loaded.knob_changes)
+            (loaded.run, loaded.knob_changes, Some(loaded.origin))
         }
         (None, Some(spec)) => {
             let mut config = preset::load(spec)?;
             if let Some(seed) = args.seed {
                 config.seed = seed;
             }
-            (Run::new(config), Vec::new())
+            (Run::new(config), Vec::new(), None)
         }
         (None, None) => return Err(Error::input("give --preset or --resume")),
     };
+    let mut writer = match &args.save {
+        Some(path) => Some(CheckpointWriter::open(
+            path,
+            &run,
+            origin.as_ref(),
+            args.force,
+        )?),
+        None => None,
+    };
+    // The first save before the first trial: a full disk or a device that
+    // refuses writes is found now, not after the run.
+    write_outputs(args, writer.as_mut(), &run, &knobs)?;
 
     let interrupted = Arc::new(AtomicBool::new(false));
     {
@@ -101,13 +162,20 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         }
         if let Some(k) = args.autosave {
             if i % k == 0 && i != args.trials {
-                write_outputs(args, &run, &knobs)?;
+                if let Err(e) = write_outputs(args, writer.as_mut(), &run, &knobs) {
+                    bar.suspend(|| {
+                        eprintln!(
+                            "musclelab: autosave at trial {} failed: {e}; training goes on and the next autosave tries again (the last good checkpoint is kept)",
+                            run.trials_done
+                        )
+                    });
+                }
             }
         }
     }
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    write_outputs(args, &run, &knobs)?;
+    write_outputs(args, writer.as_mut(), &run, &knobs)?;
 
     let steps = run.steps_done - steps_before;
     let last = last_window(&run.history, WINDOW_TRIALS);
@@ -164,6 +232,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
                 ""
             }
         );
+        drop(writer); // releases the lock: exit runs no destructors
         std::process::exit(130);
     }
     Ok(())

@@ -1,25 +1,29 @@
-//! Checkpoints (LAB.md "Files"): RON, versioned, everything a run needs to
-//! resume exactly, written atomically (temp file in the same directory, then
-//! rename).
+//! Checkpoints (docs/REFERENCE.md "Files"): a RON snapshot, versioned, the
+//! size of the model, and the per-trial history in an append-only file
+//! beside it (`history.rs`); together everything a run needs to resume
+//! exactly. Saving is `checkpoint_writer.rs`; all I/O goes through `files`.
 
-use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use super::checkpoint_writer::CheckpointWriter;
+use super::history::{self, HistoryMark};
 use super::metrics::TrialMetrics;
 use super::rngs::Rngs;
 use super::run::Run;
 use crate::error::{Error, Result};
+use crate::files;
 use crate::learn::{ActorCritic, ForwardModel, Network, Output, Weights};
 use crate::preset::{self, PresetFile};
 
 /// What the first field of every checkpoint says.
 pub const FORMAT: &str = "musclelab checkpoint";
 /// The current checkpoint format version.
-pub const CHECKPOINT_VERSION: u32 = 1;
+/// Version 2: the per-trial history moved out of the snapshot into
+/// `<checkpoint>.history`.
+pub const CHECKPOINT_VERSION: u32 = 2;
 
 /// A change of a knob during a run (made in the terminal lab).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -126,12 +130,15 @@ pub struct CheckpointFile {
     /// The neural forward model, when the run has one.
     pub forward_model: Option<NetworkFile>,
     pub rngs: Rngs,
-    pub history: Vec<TrialMetrics>,
+    /// FNV-1a hash of the first `trials_done` rows of the history file
+    /// beside the checkpoint (`<checkpoint>.history`), the rows it covers.
+    pub history_fnv1a: u64,
 }
 
 impl CheckpointFile {
-    /// The state of `run` at a trial boundary.
-    pub fn from_run(run: &Run, knob_changes: &[KnobChange]) -> Self {
+    /// The state of `run` at a trial boundary, its history's rows having
+    /// the hash `history_fnv1a` ([`history::fnv1a`]).
+    pub fn from_run(run: &Run, knob_changes: &[KnobChange], history_fnv1a: u64) -> Self {
         Self {
             format: FORMAT.to_string(),
             version: CHECKPOINT_VERSION,
@@ -144,7 +151,7 @@ impl CheckpointFile {
             critic: NetworkFile::from_network(&run.learner.critic),
             forward_model: run.model().map(|m| NetworkFile::from_network(&m.network)),
             rngs: run.rngs.clone(),
-            history: run.history.clone(),
+            history_fnv1a,
         }
     }
 
@@ -156,8 +163,9 @@ impl CheckpointFile {
         ron::ser::to_string_pretty(self, config).expect("checkpoint types always serialise")
     }
 
-    /// Rebuilds the run; the message says what is wrong with the file.
-    pub fn into_run(self) -> Result<Run, String> {
+    /// Rebuilds the run with its `history` (read from the history file);
+    /// the message says what is wrong with the file.
+    pub fn into_run(self, history: Vec<TrialMetrics>) -> Result<Run, String> {
         if self.format != FORMAT {
             return Err(format!(
                 "not a musclelab checkpoint (format {:?})",
@@ -171,10 +179,10 @@ impl CheckpointFile {
             ));
         }
         let config = preset::validate(self.preset).map_err(|e| format!("preset: {e}"))?;
-        if self.history.len() as u64 != self.trials_done {
+        if history.len() as u64 != self.trials_done {
             return Err(format!(
                 "history has {} trials but trials_done is {}",
-                self.history.len(),
+                history.len(),
                 self.trials_done
             ));
         }
@@ -213,77 +221,84 @@ impl CheckpointFile {
             self.rngs,
             self.trials_done,
             self.steps_done,
-            self.history,
+            history,
         ))
     }
 }
 
-/// A loaded checkpoint: the run and its recorded knob changes.
+/// Where a loaded run came from: the checkpoint's real path and how much of
+/// its history file the snapshot covers (a writer saving back to the same
+/// file appends from there).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Origin {
+    pub snapshot: PathBuf,
+    pub history: HistoryMark,
+}
+
+/// A loaded checkpoint: the run, its recorded knob changes, where it came from.
 pub struct Loaded {
     pub run: Run,
     pub knob_changes: Vec<KnobChange>,
+    pub origin: Origin,
 }
 
-/// Reads and checks a checkpoint.
-pub fn load(path: &Path) -> Result<Loaded> {
+/// The first two fields of any checkpoint, read before the rest.
+#[derive(Deserialize)]
+struct Header {
+    format: String,
+    version: u32,
+}
+
+/// Reads the snapshot at `path` (a regular file of at most
+/// [`files::CHECKPOINT_LIMIT`] bytes).
+pub fn read_file(path: &Path) -> Result<CheckpointFile> {
     let label = path.display();
-    let text = fs::read_to_string(path)
-        .map_err(|e| Error::input(format!("{label}: cannot read the checkpoint: {e}")))?;
-    let file: CheckpointFile = ron::from_str(&text).map_err(|e| {
+    let text = files::read_bounded(path, files::CHECKPOINT_LIMIT, "checkpoint")?;
+    if let Ok(h) = ron::from_str::<Header>(&text) {
+        if h.format == FORMAT && h.version == 1 {
+            return Err(Error::input(format!(
+                "{label}: checkpoint format version 1 is not supported: this musclelab reads version \
+                 {CHECKPOINT_VERSION}, which keeps the per-trial history in a file beside the \
+                 checkpoint; train the run again"
+            )));
+        }
+    }
+    ron::from_str(&text).map_err(|e| {
         Error::input(format!(
             "{label}:{}:{}: {} (not a complete musclelab checkpoint)",
             e.span.start.line, e.span.start.col, e.code
         ))
-    })?;
-    let knob_changes = file.knob_changes.clone();
-    let run = file
-        .into_run()
-        .map_err(|e| Error::input(format!("{label}: {e}")))?;
-    Ok(Loaded { run, knob_changes })
-}
-
-/// Writes `text` to `path` atomically: a temp file in the same directory,
-/// synced, then renamed over `path`. On error `path` is untouched.
-pub fn write_atomically(path: &Path, text: &str) -> Result<()> {
-    let tmp = temp_path(path);
-    let result = (|| {
-        let mut f = fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        Error::failure(format!("{}: cannot write: {e}", path.display()))
     })
 }
 
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
-}
-
-/// Checks, before a run starts, that `path` can be written: its directory
-/// exists and accepts a file, and `path` itself is not a directory.
-pub fn check_writable(path: &Path) -> Result<()> {
+/// Reads and checks a checkpoint and its history.
+pub fn load(path: &Path) -> Result<Loaded> {
     let label = path.display();
-    if path.is_dir() {
-        return Err(Error::input(format!("{label}: is a directory, not a file")));
-    }
-    let tmp = temp_path(path);
-    match fs::File::create(&tmp) {
-        Ok(_) => {
-            let _ = fs::remove_file(&tmp);
-            Ok(())
-        }
-        Err(e) => Err(Error::input(format!("{label}: cannot write here: {e}"))),
-    }
+    let file = read_file(path)?;
+    let snapshot = files::real_path(path);
+    let (rows, mark) = history::read(
+        &history::history_path(&snapshot),
+        file.trials_done,
+        file.history_fnv1a,
+    )
+    .map_err(|e| Error::input(format!("{label}: {e}")))?;
+    let knob_changes = file.knob_changes.clone();
+    let run = file
+        .into_run(rows)
+        .map_err(|e| Error::input(format!("{label}: {e}")))?;
+    Ok(Loaded {
+        run,
+        knob_changes,
+        origin: Origin {
+            snapshot,
+            history: mark,
+        },
+    })
 }
 
-/// Saves `run` to `path` atomically.
+/// Saves `run` to `path` once (its history rewritten beside it), whoever's
+/// file was there: front ends use a [`CheckpointWriter`], which appends and
+/// protects other runs' files.
 pub fn save(path: &Path, run: &Run, knob_changes: &[KnobChange]) -> Result<()> {
-    write_atomically(path, &CheckpointFile::from_run(run, knob_changes).to_ron())
+    CheckpointWriter::open(path, run, None, true)?.save(run, knob_changes)
 }

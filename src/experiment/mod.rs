@@ -6,11 +6,15 @@
 //! (`observer.rs`), the delayed TD queue (`td.rs`), the divergence rollback
 //! (`rollback.rs`), the criterion's switch-on rule over a history (`criterion.rs`), the random
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
-//! trace (`trace.rs`) and checkpoints (`checkpoint.rs`).
+//! trace (`trace.rs`), checkpoints (`checkpoint.rs`), their saving
+//! (`checkpoint_writer.rs`) and their append-only per-trial history
+//! (`history.rs`).
 
 pub mod checkpoint;
+pub mod checkpoint_writer;
 mod criterion;
 mod environment;
+pub mod history;
 pub mod metrics;
 mod noise;
 pub mod observer;

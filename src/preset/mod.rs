@@ -76,8 +76,7 @@ pub fn load(spec: &str) -> Result<Config> {
                     names.join(", ")
                 )));
             }
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| Error::input(format!("{spec}: cannot read: {e}")))?;
+            let text = crate::files::read_bounded(path, crate::files::PRESET_LIMIT, "preset")?;
             (text, source_label(spec, false))
         }
     };

@@ -6,9 +6,9 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::error::Result;
-use crate::experiment::checkpoint;
 use crate::experiment::metrics::{first_window, history_csv, last_window, Summary, WINDOW_TRIALS};
 use crate::experiment::{Run, TraceCsv};
+use crate::files;
 use crate::sim::ArmState;
 
 use super::plan::{Condition, Job, Plan};
@@ -100,10 +100,10 @@ pub fn run_job(
     let stem = run_stem(&condition.name, job.seed);
     let csv = history_csv(&run.history);
     let runs = out.join("runs");
-    checkpoint::write_atomically(&runs.join(format!("{stem}-metrics.csv")), &csv)?;
+    files::write_atomically(&runs.join(format!("{stem}-metrics.csv")), &csv)?;
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
-    checkpoint::write_atomically(&runs.join(format!("{stem}-greedy.csv")), csv.as_str())?;
+    files::write_atomically(&runs.join(format!("{stem}-greedy.csv")), csv.as_str())?;
 
     let history = &run.history;
     let rewards: Vec<f64> = history.iter().map(|m| m.cumulative_reward).collect();

@@ -27,7 +27,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::error::Result;
-use crate::experiment::checkpoint;
+use crate::files;
 
 use claims::{ClaimVerdict, Results};
 use results::ConditionReport;
@@ -87,18 +87,18 @@ pub fn reproduce(
         wall,
     };
     let out = &options.out;
-    checkpoint::write_atomically(
+    files::write_atomically(
         &out.join("summary.csv"),
-        &summary::csv(&reproduction.conditions),
+        summary::csv(&reproduction.conditions),
     )?;
     for c in &reproduction.conditions {
         for (file, svg) in figures::render(c) {
-            checkpoint::write_atomically(&out.join("figures").join(file), &svg)?;
+            files::write_atomically(&out.join("figures").join(file), &svg)?;
         }
     }
-    checkpoint::write_atomically(
+    files::write_atomically(
         &out.join("REPORT.md"),
-        &report::markdown(options, &reproduction),
+        report::markdown(options, &reproduction),
     )?;
     Ok(reproduction)
 }

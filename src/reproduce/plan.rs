@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::config::{Config, Estimator};
 use crate::error::{Error, Result};
-use crate::experiment::checkpoint;
+use crate::files;
 
 use super::conditions::{condition_config, CONDITIONS};
 use super::Options;
@@ -52,7 +52,7 @@ pub fn prepare_dir(out: &Path) -> Result<()> {
                 dir.display()
             ))
         })?;
-        checkpoint::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
+        files::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
             Error::input(format!(
                 "{}: cannot write in the directory ({e})",
                 dir.display()

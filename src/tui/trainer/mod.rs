@@ -17,7 +17,8 @@ use std::time::Instant;
 
 use super::knobs::{Knobs, Setting, Speed, DEFAULT_NOISE_LEVEL};
 use crate::error::Result;
-use crate::experiment::checkpoint::{self, KnobChange};
+use crate::experiment::checkpoint::{self, KnobChange, Origin};
+use crate::experiment::checkpoint_writer::CheckpointWriter;
 use crate::experiment::{Run, TrialMetrics};
 use crate::preset;
 use curves::CurveBuilder;
@@ -54,6 +55,10 @@ pub struct Trainer {
     save_path: PathBuf,
     /// The checkpoint this lab last wrote for the current run.
     own_file: Option<FileStamp>,
+    /// Where the current run was loaded from, if it was.
+    origin: Option<Origin>,
+    /// The writer of the current run's checkpoint (holding its lock).
+    writer: Option<CheckpointWriter>,
     last_checkpoint: Option<(String, u64)>,
     dir: PathBuf,
     rate: TrialRate,
@@ -89,6 +94,8 @@ impl Trainer {
             notices: VecDeque::new(),
             notice_seq: 0,
             own_file: None,
+            origin: None,
+            writer: None,
             last_checkpoint: None,
             dir,
             rate: TrialRate::default(),
@@ -108,6 +115,7 @@ impl Trainer {
             Some(path.to_path_buf()),
             dir,
         );
+        t.origin = Some(loaded.origin);
         t.last_checkpoint = Some((path.display().to_string(), trial));
         t.say(
             Level::Info,
@@ -123,6 +131,8 @@ impl Trainer {
         self.save_path = save_path.unwrap_or_else(|| default_save_path(&self.dir, &run));
         self.knob_changes = knob_changes;
         self.own_file = None;
+        self.origin = None;
+        self.writer = None;
         self.replay = None;
         self.want_trace = true;
         self.greedy_count = 0;
@@ -197,6 +207,7 @@ impl Trainer {
                     let trial = loaded.run.trials_done;
                     let label = path.display().to_string();
                     self.install(loaded.run, loaded.knob_changes, Some(path));
+                    self.origin = Some(loaded.origin);
                     self.last_checkpoint = Some((label.clone(), trial));
                     self.say(
                         Level::Info,
@@ -289,13 +300,21 @@ impl Trainer {
     }
 
     /// Saves a checkpoint to the save path, or beside it when it holds
-    /// another run's file.
+    /// another run's file (the lab's policy: so its writer may overwrite).
     fn save(&mut self) {
         let run = &self.run;
         let wanted = self.save_path.clone();
         let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
         let trial = run.trials_done;
-        match checkpoint::save(&path, run, &self.knob_changes) {
+        if self.writer.as_ref().map(CheckpointWriter::path) != Some(path.as_path()) {
+            self.writer = None;
+            match CheckpointWriter::open(&path, run, self.origin.as_ref(), true) {
+                Ok(w) => self.writer = Some(w),
+                Err(e) => return self.say(Level::Error, format!("not saved: {e}")),
+            }
+        }
+        let writer = self.writer.as_mut().expect("opened above");
+        match writer.save(run, &self.knob_changes) {
             Ok(()) => {
                 let label = path.display().to_string();
                 let text = if path == wanted {

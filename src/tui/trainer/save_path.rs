@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::experiment::checkpoint::CheckpointFile;
+use crate::experiment::checkpoint_writer::earlier_state;
 use crate::experiment::Run;
 
 /// The default checkpoint name of a run: `<preset>-seed<S>.ckpt` in `dir`.
@@ -27,16 +27,7 @@ pub(super) fn default_save_path(dir: &Path, run: &Run) -> PathBuf {
 /// `true` when the checkpoint at `path` is an earlier state of `run`: same
 /// preset and seed, and a history that is a prefix of `run`'s.
 fn is_same_run(path: &Path, run: &Run) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return false;
-    };
-    let Ok(file) = ron::from_str::<CheckpointFile>(&text) else {
-        return false;
-    };
-    file.preset.name == run.config.name
-        && file.preset.seed == run.config.seed
-        && file.history.len() <= run.history.len()
-        && file.history[..] == run.history[..file.history.len()]
+    earlier_state(path, run).is_ok()
 }
 
 /// `path` with `-k` before its extension.

@@ -1,0 +1,171 @@
+//! The append-only per-trial history beside a checkpoint (`x.ckpt.history`):
+//! the metrics CSV's header, then one row per trial (every float written
+//! with Rust's shortest round-trip form, so a row parses back to the same
+//! bits). A save appends the trials since the last save; the checkpoint
+//! snapshot says how many rows it covers and their FNV-1a hash, so rows
+//! beyond it (a crash between the two writes) are ignored and a history of
+//! another run is refused.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+
+use super::metrics::{Outcome, TrialMetrics, CSV_HEADER};
+use crate::files;
+
+/// The longest row read (a row is about 250 bytes).
+const MAX_ROW: u64 = 4096;
+/// FNV-1a's offset basis: the hash of no rows.
+pub const EMPTY_HASH: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// The history file of the checkpoint whose real path is `checkpoint`.
+pub fn history_path(checkpoint: &Path) -> PathBuf {
+    let mut name = checkpoint.file_name().unwrap_or_default().to_os_string();
+    name.push(".history");
+    checkpoint.with_file_name(name)
+}
+
+/// FNV-1a of `bytes`, continued from `hash`.
+pub fn fnv1a(mut hash: u64, bytes: &[u8]) -> u64 {
+    for b in bytes {
+        hash ^= u64::from(*b);
+        hash = hash.wrapping_mul(0x0100_0000_01b3);
+    }
+    hash
+}
+
+/// How much of a history file a snapshot covers: `trials` rows, ending at
+/// byte `bytes` (the header included), with FNV-1a `hash` over the rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HistoryMark {
+    pub trials: u64,
+    pub bytes: u64,
+    pub hash: u64,
+}
+
+impl HistoryMark {
+    /// The mark of a file holding the header only.
+    pub fn empty() -> Self {
+        Self {
+            trials: 0,
+            bytes: CSV_HEADER.len() as u64 + 1,
+            hash: EMPTY_HASH,
+        }
+    }
+
+    /// The mark after appending `rows` (text of `n` rows).
+    pub fn extended(self, rows: &str, n: u64) -> Self {
+        Self {
+            trials: self.trials + n,
+            bytes: self.bytes + rows.len() as u64,
+            hash: fnv1a(self.hash, rows.as_bytes()),
+        }
+    }
+}
+
+/// The rows of `history`, each ending in a newline.
+pub fn rows(history: &[TrialMetrics]) -> String {
+    let mut text = String::with_capacity(history.len() * 256);
+    for m in history {
+        text.push_str(&m.csv_row());
+        text.push('\n');
+    }
+    text
+}
+
+/// Reads the first `trials` rows of the history file `path` and checks
+/// their hash against `hash`; later rows are not read. The message says
+/// what is wrong.
+pub fn read(
+    path: &Path,
+    trials: u64,
+    hash: u64,
+) -> Result<(Vec<TrialMetrics>, HistoryMark), String> {
+    let label = path.display();
+    let file = files::open_regular(path, u64::MAX, "history").map_err(|e| e.to_string())?;
+    let mut reader = BufReader::new(file);
+    let mut line = Vec::new();
+    let mut next = |line: &mut Vec<u8>| -> Result<bool, String> {
+        line.clear();
+        let n = (&mut reader)
+            .take(MAX_ROW)
+            .read_until(b'\n', line)
+            .map_err(|e| format!("{label}: cannot read the history: {e}"))?;
+        Ok(n > 0 && line.ends_with(b"\n"))
+    };
+    if !next(&mut line)? || line != format!("{CSV_HEADER}\n").as_bytes() {
+        return Err(format!(
+            "{label}: not a musclelab history (its first line is not the metrics header)"
+        ));
+    }
+    let mut mark = HistoryMark::empty();
+    let mut history = Vec::with_capacity(trials.min(10_000_000) as usize);
+    while mark.trials < trials {
+        if !next(&mut line)? {
+            return Err(format!(
+                "{label}: the history has {} complete rows but the checkpoint covers {trials} trials",
+                mark.trials
+            ));
+        }
+        let text = std::str::from_utf8(&line[..line.len() - 1]).unwrap_or("");
+        let m = parse_row(text)
+            .ok_or_else(|| format!("{label}:{}: not a metrics row", mark.trials + 2))?;
+        history.push(m);
+        mark.trials += 1;
+        mark.bytes += line.len() as u64;
+        mark.hash = fnv1a(mark.hash, &line);
+    }
+    if mark.hash != hash {
+        return Err(format!(
+            "{label}: the history does not belong to this checkpoint (its first {trials} rows differ from the ones the checkpoint was saved with)"
+        ));
+    }
+    Ok((history, mark))
+}
+
+/// Parses a row written by [`TrialMetrics::csv_row`].
+pub fn parse_row(row: &str) -> Option<TrialMetrics> {
+    let cells: Vec<&str> = row.split(',').collect();
+    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd] =
+        cells[..]
+    else {
+        return None;
+    };
+    let f = |s: &str| s.parse::<f64>().ok();
+    let opt = |s: &str| {
+        if s.is_empty() {
+            Some(None)
+        } else {
+            f(s).map(Some)
+        }
+    };
+    let flag = |s: &str| match s {
+        "0" => Some(false),
+        "1" => Some(true),
+        _ => None,
+    };
+    Some(TrialMetrics {
+        trial: trial.parse().ok()?,
+        steps: steps.parse().ok()?,
+        outcome: match outcome {
+            "Timeout" => Outcome::Timeout,
+            "LeftWorkingArea" => Outcome::LeftWorkingArea,
+            "Diverged" => Outcome::Diverged,
+            _ => return None,
+        },
+        cumulative_reward: f(cumulative_reward)?,
+        reached: flag(reached)?,
+        time_to_goal: opt(time_to_goal)?,
+        held_goal: flag(held_goal)?,
+        final_distance: f(final_distance)?,
+        total_muscle_force: f(total_muscle_force)?,
+        modeling_error: opt(modeling_error)?,
+        max_modeling_error: opt(max_modeling_error)?,
+        model_test_error: opt(model_test_error)?,
+        straightness: f(straightness)?,
+        endpoint_rms_speed: f(endpoint_rms_speed)?,
+        speed_peaks: speed_peaks.parse().ok()?,
+        min_jerk_r: opt(min_jerk_r)?,
+        mean_activation: f(mean_activation)?,
+        exploration_sd: f(exploration_sd)?,
+    })
+}

@@ -1,0 +1,91 @@
+//! Lock files: `<target>.lock` holds the owner's PID and host while a run
+//! owns the target; stale (removed) when that PID is dead on this host.
+
+use std::fs::{self, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::pid_alive;
+use crate::error::{Error, Result};
+
+/// A held lock; released (the lock file removed) on drop.
+#[derive(Debug)]
+pub struct Lock {
+    path: PathBuf,
+}
+
+/// This machine's host name (empty if unknown).
+fn host() -> String {
+    fs::read_to_string("/proc/sys/kernel/hostname")
+        .or_else(|_| fs::read_to_string("/etc/hostname"))
+        .map(|h| h.trim().to_string())
+        .unwrap_or_default()
+}
+
+impl Lock {
+    /// Takes the lock of `target` (its real path): creates `<target>.lock`
+    /// with `create_new`. A lock held by a live process, or by any process
+    /// of another host, is an error (exit code 2) naming the holder; a lock
+    /// of a dead process of this host is removed and taken.
+    pub fn acquire(target: &Path) -> Result<Lock> {
+        let mut name = target.file_name().unwrap_or_default().to_os_string();
+        name.push(".lock");
+        let path = target.with_file_name(name);
+        let me = format!("{} {}\n", std::process::id(), host());
+        for _ in 0..2 {
+            match OpenOptions::new().write(true).create_new(true).open(&path) {
+                Ok(mut f) => {
+                    f.write_all(me.as_bytes())
+                        .and_then(|()| f.sync_all())
+                        .map_err(|e| {
+                            let _ = fs::remove_file(&path);
+                            Error::failure(format!(
+                                "{}: cannot write the lock: {e}",
+                                path.display()
+                            ))
+                        })?;
+                    return Ok(Lock { path });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let text = fs::read_to_string(&path).unwrap_or_default();
+                    let mut words = text.split_whitespace();
+                    let pid = words.next().and_then(|p| p.parse::<u32>().ok());
+                    let holder_host = words.next().unwrap_or("").to_string();
+                    let stale = match pid {
+                        Some(pid) => holder_host == host() && !pid_alive(pid),
+                        None => false,
+                    };
+                    if !stale {
+                        return Err(Error::input(format!(
+                            "{}: in use by another musclelab (process {} on host {}, lock file {}); \
+                             if that process is gone, remove the lock file",
+                            target.display(),
+                            pid.map_or("?".to_string(), |p| p.to_string()),
+                            if holder_host.is_empty() { "?" } else { holder_host.as_str() },
+                            path.display()
+                        )));
+                    }
+                    let _ = fs::remove_file(&path);
+                }
+                Err(e) => {
+                    return Err(Error::input(format!(
+                        "{}: cannot create the lock file {}: {e}",
+                        target.display(),
+                        path.display()
+                    )))
+                }
+            }
+        }
+        Err(Error::input(format!(
+            "{}: cannot take the lock {}",
+            target.display(),
+            path.display()
+        )))
+    }
+}
+
+impl Drop for Lock {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+    }
+}
