@@ -4,6 +4,7 @@
 //! constructors here, which check the same rules.
 
 mod check;
+pub mod limits;
 
 pub use check::{check, in_range, is_multiple, non_negative, positive};
 
@@ -139,6 +140,15 @@ impl Sensing {
         )?;
         let delay_steps = (delay / dt).round() as usize;
         check(
+            delay_steps <= limits::MAX_DELAY_STEPS,
+            "sensing.delay",
+            &format!(
+                "must be at most {} control steps of {dt} s",
+                limits::MAX_DELAY_STEPS
+            ),
+            delay,
+        )?;
+        check(
             !(delay_steps > 0 && estimator == Estimator::None),
             "sensing.estimator",
             "`None` means no delay; with a delay use `Delayed` or `ForwardModel(..)`",
@@ -225,8 +235,9 @@ impl CriterionSchedule {
 
     /// Checks the weights and the switch-on threshold.
     pub fn validated(self) -> Result<Self, String> {
-        non_negative("reward.criterion_weight.initial", self.initial)?;
-        non_negative("reward.criterion_weight.final", self.final_)?;
+        let max = limits::MAX_CRITERION_WEIGHT;
+        in_range("reward.criterion_weight.initial", self.initial, 0.0, max)?;
+        in_range("reward.criterion_weight.final", self.final_, 0.0, max)?;
         check(
             (0.0..=1.0).contains(&self.after_success),
             "reward.criterion_weight.after_success",

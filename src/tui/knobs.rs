@@ -3,7 +3,7 @@
 //! [`crate::experiment::Run::reconfigure`]).
 
 use crate::config::{
-    Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise, Sensing,
+    limits, Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise, Sensing,
 };
 use crate::experiment::Run;
 
@@ -170,6 +170,7 @@ impl Knobs {
         if self.exploration != from.exploration {
             c.learner.exploration = c.learner.exploration.with_initial_sd(self.exploration)?;
         }
+        limits::check_work(&c)?;
         Ok(c)
     }
 

@@ -1,16 +1,17 @@
 //! The `forward_model` section: the neural internal model (MODEL.md 2.2).
 
 use super::fixed;
-use crate::config::{check, positive, ForwardModelConfig};
+use crate::config::limits::{MAX_CENTRE, MAX_HIDDEN, MAX_TEST_TRANSITIONS, SCALE_RANGE};
+use crate::config::{check, in_range, ForwardModelConfig};
 use crate::learn::ForwardModelParams;
 use crate::preset::file::ForwardModelFile;
 
 /// The `forward_model` section.
 pub fn forward_model(f: &ForwardModelFile) -> Result<ForwardModelConfig, String> {
     check(
-        (1..=1000).contains(&f.hidden),
+        (1..=MAX_HIDDEN).contains(&f.hidden),
         "forward_model.hidden",
-        "must be in 1..=1000",
+        &format!("must be in 1..={MAX_HIDDEN}"),
         f.hidden,
     )?;
     check(
@@ -26,24 +27,27 @@ pub fn forward_model(f: &ForwardModelFile) -> Result<ForwardModelConfig, String>
         f.init_weight,
     )?;
     let input_centre: [f64; 6] = fixed("forward_model.input_centre", &f.input_centre)?;
-    check(
-        input_centre.iter().all(|v| v.is_finite()),
-        "forward_model.input_centre",
-        "must be finite",
-        input_centre,
-    )?;
+    for (i, v) in input_centre.iter().enumerate() {
+        in_range(
+            &format!("forward_model.input_centre[{i}]"),
+            *v,
+            -MAX_CENTRE,
+            MAX_CENTRE,
+        )?;
+    }
+    let (lo, hi) = SCALE_RANGE;
     let input_scale: [f64; 6] = fixed("forward_model.input_scale", &f.input_scale)?;
     for (i, v) in input_scale.iter().enumerate() {
-        positive(&format!("forward_model.input_scale[{i}]"), *v)?;
+        in_range(&format!("forward_model.input_scale[{i}]"), *v, lo, hi)?;
     }
     let target_scale: [f64; 4] = fixed("forward_model.target_scale", &f.target_scale)?;
     for (i, v) in target_scale.iter().enumerate() {
-        positive(&format!("forward_model.target_scale[{i}]"), *v)?;
+        in_range(&format!("forward_model.target_scale[{i}]"), *v, lo, hi)?;
     }
     check(
-        (1..=100_000).contains(&f.test_transitions),
+        (1..=MAX_TEST_TRANSITIONS).contains(&f.test_transitions),
         "forward_model.test_transitions",
-        "must be in 1..=100000",
+        &format!("must be in 1..={MAX_TEST_TRANSITIONS}"),
         f.test_transitions,
     )?;
     check(

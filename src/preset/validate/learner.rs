@@ -2,6 +2,7 @@
 //! exploration (MODEL.md section 3).
 
 use super::fixed;
+use crate::config::limits::{MAX_FIELDS, MAX_FIELDS_PER_ROW, MAX_HIDDEN};
 use crate::config::{check, check_sd, positive, Exploration, Learner};
 use crate::learn::{FieldRow, GaussianFeatures, LearnerParams};
 use crate::preset::file::{FieldRowFile, LearnerFile};
@@ -35,7 +36,12 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
         ("learner.actor_hidden", l.actor_hidden),
         ("learner.critic_hidden", l.critic_hidden),
     ] {
-        check((1..=1000).contains(&n), field, "must be in 1..=1000", n)?;
+        check(
+            (1..=MAX_HIDDEN).contains(&n),
+            field,
+            &format!("must be in 1..={MAX_HIDDEN}"),
+            n,
+        )?;
     }
     check(
         l.init_weight.is_finite() && (0.0..=10.0).contains(&l.init_weight),
@@ -57,9 +63,9 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
     let rf = &l.receptive_fields;
     let row = |field: &str, r: &FieldRowFile| -> Result<FieldRow, String> {
         check(
-            (1..=200).contains(&r.count),
+            (1..=MAX_FIELDS_PER_ROW).contains(&r.count),
             &format!("{field}.count"),
-            "must be in 1..=200",
+            &format!("must be in 1..={MAX_FIELDS_PER_ROW}"),
             r.count,
         )?;
         let range: [f64; 2] = fixed(&format!("{field}.range"), &r.range)?;
@@ -82,6 +88,15 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
     let elbow = row(&format!("{f}.elbow_angle"), &rf.elbow_angle)?;
     let velocity = row(&format!("{f}.angular_velocity"), &rf.angular_velocity)?;
     let activation = row(&format!("{f}.activation"), &rf.activation)?;
+    let total = shoulder.count + elbow.count + 2 * velocity.count + 6 * activation.count;
+    check(
+        total <= MAX_FIELDS,
+        f,
+        &format!(
+            "must have at most {MAX_FIELDS} fields in all (shoulder + elbow + 2 x velocity + 6 x activation)"
+        ),
+        total,
+    )?;
     let mut rows = vec![shoulder, elbow, velocity.clone(), velocity];
     rows.extend(std::iter::repeat_n(activation, 6));
     let e = &l.exploration;

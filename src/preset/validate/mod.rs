@@ -10,7 +10,7 @@ mod task;
 use nalgebra::Vector2;
 
 use super::file::{PresetFile, RewardFile, PRESET_VERSION};
-use crate::config::{check, positive, Config, Reward, Sensing};
+use crate::config::{check, in_range, limits, Config, Reward, Sensing};
 use crate::sim::Plant;
 
 /// A list field that must have exactly `N` entries.
@@ -76,7 +76,7 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
         t.substeps,
         t.kink_refinement,
     );
-    Ok(Config {
+    let config = Config {
         name: file.name,
         description: file.description,
         seed: file.seed,
@@ -89,12 +89,14 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
         learner,
         forward_model,
         trials: file.trials,
-    })
+    };
+    limits::check_work(&config)?;
+    Ok(config)
 }
 
 fn reward(r: &RewardFile) -> Result<Reward, String> {
     let criterion_weight = r.criterion_weight.validated()?;
-    positive("reward.error_unit", r.error_unit)?;
+    in_range("reward.error_unit", r.error_unit, 1e-4, 1.0)?;
     Ok(Reward {
         criterion_weight,
         error_unit: r.error_unit,

@@ -1,7 +1,7 @@
 //! The arm's links and the muscles (paper Table I, eq. 1-8).
 
 use super::{fixed, point};
-use crate::config::{non_negative, positive, ReferencePosture, Task};
+use crate::config::{check, non_negative, positive, ReferencePosture, Task};
 use crate::preset::file::{ArmFile, LinkFile, MusclesFile};
 use crate::sim::{ArmParams, LinkParams, MuscleParams};
 use nalgebra::Vector2;
@@ -11,6 +11,12 @@ fn link(field: &str, l: &LinkFile) -> Result<LinkParams, String> {
     positive(&format!("{field}.length"), l.length)?;
     positive(&format!("{field}.inertia"), l.inertia)?;
     non_negative(&format!("{field}.centre_of_mass"), l.centre_of_mass)?;
+    check(
+        l.centre_of_mass <= l.length,
+        &format!("{field}.centre_of_mass"),
+        &format!("must be at most the link's length {} m", l.length),
+        l.centre_of_mass,
+    )?;
     Ok(LinkParams {
         mass: l.mass,
         length: l.length,

@@ -1,9 +1,12 @@
 //! The `task` section: timing, integration, the start, the goal and the
-//! working area `S` (MODEL.md 2.1).
+//! working area `S` (MODEL.md 2.1). The limits on the control step, the
+//! steps per trial and the integration work keep every trial short and its
+//! buffers small (REFERENCE.md "Limits").
 
 use nalgebra::Vector2;
 
 use super::{fixed, interval};
+use crate::config::limits;
 use crate::config::{check, is_multiple, positive, Task, WorkingArea};
 use crate::preset::file::TaskFile;
 use crate::sim::ArmParams;
@@ -12,9 +15,9 @@ use crate::sim::ArmParams;
 pub fn control_step(t: &TaskFile) -> Result<f64, String> {
     let dt = t.control_step;
     check(
-        dt.is_finite() && dt > 0.0 && dt <= 0.1,
+        dt.is_finite() && (limits::MIN_CONTROL_STEP..=0.1).contains(&dt),
         "task.control_step",
-        "must be in (0, 0.1] s",
+        &format!("must be in [{}, 0.1] s", limits::MIN_CONTROL_STEP),
         dt,
     )?;
     Ok(dt)
@@ -22,17 +25,28 @@ pub fn control_step(t: &TaskFile) -> Result<f64, String> {
 
 /// The task, for an arm `arm` and the control step `dt`.
 pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
+    let max = limits::MAX_SUBSTEP_PIECES;
     check(
-        (1..=1000).contains(&t.substeps),
+        (1..=max).contains(&t.substeps),
         "task.substeps",
-        "must be in 1..=1000",
+        &format!("must be in 1..={max}"),
         t.substeps,
     )?;
     check(
-        (1..=1000).contains(&t.kink_refinement),
+        (1..=max).contains(&t.kink_refinement),
         "task.kink_refinement",
-        "must be in 1..=1000",
+        &format!("must be in 1..={max}"),
         t.kink_refinement,
+    )?;
+    let pieces = u64::from(t.substeps) * u64::from(t.kink_refinement);
+    check(
+        pieces <= u64::from(max),
+        "task.substeps",
+        &format!(
+            "times `task.kink_refinement` ({}) must be at most {max}",
+            t.kink_refinement
+        ),
+        t.substeps,
     )?;
     check(
         t.trial_duration.is_finite() && t.trial_duration > 0.0 && t.trial_duration <= 60.0,
@@ -45,6 +59,27 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         "task.trial_duration",
         &format!("must be a multiple of the control step {dt} s"),
         t.trial_duration,
+    )?;
+    let steps_per_trial = (t.trial_duration / dt).round() as usize;
+    check(
+        steps_per_trial <= limits::MAX_STEPS_PER_TRIAL,
+        "task.trial_duration",
+        &format!(
+            "must be at most {} control steps of {dt} s ({} s)",
+            limits::MAX_STEPS_PER_TRIAL,
+            limits::MAX_STEPS_PER_TRIAL as f64 * dt
+        ),
+        t.trial_duration,
+    )?;
+    let work = steps_per_trial as u64 * pieces;
+    check(
+        work <= limits::MAX_RK4_PIECES_PER_TRIAL,
+        "task.substeps",
+        &format!(
+            "times `task.kink_refinement` times the {steps_per_trial} control steps of a trial must be at most {}",
+            limits::MAX_RK4_PIECES_PER_TRIAL
+        ),
+        t.substeps,
     )?;
     let (inner, outer) = arm.reach_annulus();
     let reachable = |field: &str, p: &[f64]| -> Result<Vector2<f64>, String> {
@@ -61,6 +96,7 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
     let start = reachable("task.start", &t.start)?;
     let goal = reachable("task.goal", &t.goal)?;
     positive("task.goal_radius", t.goal_radius)?;
+    let r = t.goal_radius;
     let w = &t.working_area;
     let working_area = WorkingArea {
         x: interval("task.working_area.x", &w.x)?,
@@ -82,13 +118,46 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         "must lie inside the working area",
         &t.start,
     )?;
+    check(
+        goal[0] - r >= working_area.x.0
+            && goal[0] + r <= working_area.x.1
+            && goal[1] - r >= working_area.y.0
+            && goal[1] + r <= working_area.y.1,
+        "task.goal",
+        &format!(
+            "with `task.goal_radius` {r} must lie inside the working area x {:?}, y {:?}",
+            &w.x, &w.y
+        ),
+        &t.goal,
+    )?;
+    let goal_posture = arm
+        .inverse_kinematics(&goal)
+        .ok_or_else(|| format!("`task.goal` is not reachable, got {:?}", &t.goal))?;
+    check(
+        working_area.contains(&goal, goal_posture[1]),
+        "task.goal",
+        &format!(
+            "must lie inside the working area (elbow angle {:.3} rad, `task.working_area.elbow` {:?})",
+            goal_posture[1], &w.elbow
+        ),
+        &t.goal,
+    )?;
+    check(
+        (start - goal).norm() > r,
+        "task.start",
+        &format!(
+            "must not lie in the goal circle (`task.goal` {:?}, radius {r})",
+            &t.goal
+        ),
+        &t.start,
+    )?;
     Ok(Task {
         start,
         goal,
         goal_radius: t.goal_radius,
         start_posture,
         trial_duration: t.trial_duration,
-        steps_per_trial: (t.trial_duration / dt).round() as usize,
+        steps_per_trial,
         working_area,
     })
 }
