@@ -170,6 +170,7 @@ impl CheckpointFile {
                 self.version
             ));
         }
+        super::checkpoint_check::check(&self)?;
         let config = preset::validate(self.preset).map_err(|e| format!("preset: {e}"))?;
         if self.history.len() as u64 != self.trials_done {
             return Err(format!(

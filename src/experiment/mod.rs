@@ -6,9 +6,11 @@
 //! (`observer.rs`), the delayed TD queue (`td.rs`), the divergence rollback
 //! (`rollback.rs`), the criterion's switch-on rule over a history (`criterion.rs`), the random
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
-//! trace (`trace.rs`) and checkpoints (`checkpoint.rs`).
+//! trace (`trace.rs`) and checkpoints (`checkpoint.rs`; their content is
+//! checked in `checkpoint_check.rs`).
 
 pub mod checkpoint;
+mod checkpoint_check;
 mod criterion;
 mod environment;
 pub mod metrics;

@@ -1,0 +1,318 @@
+//! The content of a checkpoint, checked as strictly as a preset before a
+//! run is rebuilt from it: the networks' shapes, the knob changes, the
+//! random streams, the counters and the per-trial history. Every message
+//! names the field and quotes the bad value.
+
+use rand_chacha::ChaCha8Rng;
+
+use super::checkpoint::{CheckpointFile, KnobChange, NetworkFile};
+use super::metrics::{Outcome, TrialMetrics};
+use super::rngs::Rngs;
+use crate::config::check as require;
+use crate::config::{check_sd, Config, CriterionSchedule, Estimator, MotorNoise, Sensing};
+use crate::learn::Output;
+use crate::preset;
+
+/// The knob names a checkpoint's `knob_changes` may hold (the names
+/// `tui::knobs::Knobs::changes_from` writes).
+pub const KNOB_NAMES: [&str; 5] = [
+    "delay_ms",
+    "estimator",
+    "motor_noise",
+    "criterion_weight",
+    "exploration_sd",
+];
+
+/// Most words a training stream may have drawn per control step and per
+/// trial: far above what the exploration and motor noises use (6 Gaussian
+/// draws a step each), so only a position no run can reach is refused.
+const MAX_WORDS_PER_STEP: u128 = 1024;
+
+/// Checks everything in `file` but its format and version (checked first
+/// by `CheckpointFile::into_run`), the history's length against
+/// `trials_done` and the weights' values (checked there after this).
+pub(crate) fn check(file: &CheckpointFile) -> Result<(), String> {
+    let config = preset::validate(file.preset.clone()).map_err(|e| format!("preset: {e}"))?;
+    check_networks(file, &config)?;
+    check_knob_changes(&file.knob_changes, file.trials_done, config.plant.dt)?;
+    check_rngs(file, config.seed)?;
+    check_history(&file.history, config.task.steps_per_trial)?;
+    check_steps_done(&file.history, file.steps_done)
+}
+
+/// The shape `(inputs, hidden, outputs, output kind)` of a network.
+type Shape = (usize, usize, usize, Output);
+
+fn shape_text(s: Shape) -> String {
+    format!("{}x{}x{} {:?}", s.0, s.1, s.2, s.3)
+}
+
+/// Each network has the shape the preset makes: inputs x hidden x outputs
+/// and the kind of its output units.
+fn check_networks(file: &CheckpointFile, config: &Config) -> Result<(), String> {
+    let fields = config.learner.features.len();
+    let model = (6, config.forward_model.hidden, 4, Output::Linear);
+    let networks = [
+        (
+            "actor",
+            Some(&file.actor),
+            (fields, config.learner.actor_hidden, 6, Output::Sigmoid),
+        ),
+        (
+            "critic",
+            Some(&file.critic),
+            (fields, config.learner.critic_hidden, 1, Output::Linear),
+        ),
+        ("forward_model", file.forward_model.as_ref(), model),
+    ];
+    for (field, network, want) in networks {
+        let Some(n) = network else { continue };
+        let got = (n.inputs, n.hidden, n.outputs, n.output);
+        if got != want {
+            return Err(format!(
+                "`{field}`: the network is {} but the preset makes it {}",
+                shape_text(got),
+                shape_text(want)
+            ));
+        }
+        check_weight_count(field, n)?;
+    }
+    if file.forward_model.is_none() && config.sensing.uses_model() {
+        return Err(
+            "`forward_model`: the forward model's weights are missing (the preset's estimator uses it)"
+                .to_string(),
+        );
+    }
+    Ok(())
+}
+
+fn check_weight_count(field: &str, n: &NetworkFile) -> Result<(), String> {
+    let hidden = n.hidden * (n.inputs + 1);
+    let output = n.outputs * (n.hidden + 1);
+    require(
+        n.hidden_weights.len() == hidden,
+        &format!("{field}.hidden_weights"),
+        &format!("must have {hidden} weights"),
+        n.hidden_weights.len(),
+    )?;
+    require(
+        n.output_weights.len() == output,
+        &format!("{field}.output_weights"),
+        &format!("must have {output} weights"),
+        n.output_weights.len(),
+    )
+}
+
+/// Every knob change names a knob of the lab, holds a value that knob
+/// accepts, and comes in trial order at a trial already done.
+pub(crate) fn check_knob_changes(
+    changes: &[KnobChange],
+    trials_done: u64,
+    dt: f64,
+) -> Result<(), String> {
+    let mut last = 0;
+    for (i, c) in changes.iter().enumerate() {
+        let field = format!("knob_changes[{i}]");
+        require(
+            c.trial <= trials_done,
+            &format!("{field}.trial"),
+            &format!("must be at most trials_done ({trials_done})"),
+            c.trial,
+        )?;
+        require(
+            c.trial >= last,
+            &format!("{field}.trial"),
+            &format!("must not be before the change above it (trial {last})"),
+            c.trial,
+        )?;
+        last = c.trial;
+        knob_value(&c.knob, &c.value, dt).map_err(|e| format!("`{field}`: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Checks that `value` is a value of knob `knob` (as the lab writes it),
+/// with the rules of the `config` constructor the knob goes through.
+pub fn knob_value(knob: &str, value: &str, dt: f64) -> Result<(), String> {
+    let bad = |what: &str| format!("knob `{knob}` {what}, got {value:?}");
+    match knob {
+        "delay_ms" => {
+            let ms: u32 = value.parse().map_err(|_| bad("wants whole milliseconds"))?;
+            Sensing::new(f64::from(ms) / 1000.0, Estimator::Delayed, dt)?;
+        }
+        "estimator" => {
+            ron::from_str::<Estimator>(value).map_err(|_| {
+                bad("wants None, Delayed, ForwardModel(OpenLoop) or ForwardModel(Anchored)")
+            })?;
+        }
+        "motor_noise" => {
+            ron::from_str::<MotorNoise>(value)
+                .map_err(|_| bad("wants Off, SignalDependent(level) or Constant(level)"))?
+                .validated()?;
+        }
+        "criterion_weight" => {
+            let c: f64 = value.parse().map_err(|_| bad("wants a number"))?;
+            CriterionSchedule::constant(c)?;
+        }
+        "exploration_sd" => {
+            let sd: f64 = value.parse().map_err(|_| bad("wants a number"))?;
+            check_sd("learner.exploration.initial_sd", sd)?;
+        }
+        _ => {
+            return Err(format!(
+                "unknown knob {knob:?} (knobs: {})",
+                KNOB_NAMES.join(", ")
+            ))
+        }
+    }
+    Ok(())
+}
+
+/// The training streams are the run's: the seed derived from the preset's
+/// master seed, the stream numbers of `rngs.rs`, and a position the run's
+/// steps could have reached. (`rand_chacha` keeps 68 bits of a word
+/// position and drops the rest when it reads one, so a larger position in
+/// the file cannot be seen here.)
+fn check_rngs(file: &CheckpointFile, seed: u64) -> Result<(), String> {
+    let fresh = Rngs::new(seed);
+    let most = MAX_WORDS_PER_STEP * u128::from(file.steps_done.saturating_add(file.trials_done));
+    for (field, got, want) in [
+        (
+            "rngs.exploration",
+            &file.rngs.exploration,
+            &fresh.exploration,
+        ),
+        ("rngs.motor", &file.rngs.motor, &fresh.motor),
+    ] {
+        check_stream(field, got, want, seed, most)?;
+    }
+    Ok(())
+}
+
+fn check_stream(
+    field: &str,
+    got: &ChaCha8Rng,
+    want: &ChaCha8Rng,
+    seed: u64,
+    most: u128,
+) -> Result<(), String> {
+    require(
+        got.get_seed() == want.get_seed(),
+        &format!("{field}.seed"),
+        &format!("must be the one derived from the preset's seed {seed}"),
+        got.get_seed(),
+    )?;
+    require(
+        got.get_stream() == want.get_stream(),
+        &format!("{field}.stream"),
+        &format!("must be {}", want.get_stream()),
+        got.get_stream(),
+    )?;
+    require(
+        got.get_word_pos() <= most,
+        &format!("{field}.word_pos"),
+        &format!("must be at most {most} ({MAX_WORDS_PER_STEP} words per step and trial done)"),
+        got.get_word_pos(),
+    )
+}
+
+/// The per-trial history: trials numbered 0, 1, 2, ... in order, each of
+/// at most `steps_per_trial` steps, with metrics a trial can have (finite;
+/// a diverged trial's modelling errors may be NaN).
+pub fn check_history(history: &[TrialMetrics], steps_per_trial: usize) -> Result<(), String> {
+    for (i, m) in history.iter().enumerate() {
+        let field = |name: &str| format!("history[{i}].{name}");
+        require(
+            m.trial == i as u64,
+            &field("trial"),
+            &format!("must be {i}"),
+            m.trial,
+        )?;
+        require(
+            (1..=steps_per_trial as u64).contains(&u64::from(m.steps)),
+            &field("steps"),
+            &format!("must be in 1..={steps_per_trial} (the preset's steps per trial)"),
+            m.steps,
+        )?;
+        require(
+            m.outcome != Outcome::Timeout || m.steps as usize == steps_per_trial,
+            &field("steps"),
+            &format!("must be {steps_per_trial} in a trial that timed out"),
+            m.steps,
+        )?;
+        require(
+            !m.reached || m.outcome == Outcome::Timeout,
+            &field("reached"),
+            "must be false in a trial that did not run its full duration",
+            m.reached,
+        )?;
+        require(
+            !m.held_goal || m.reached,
+            &field("held_goal"),
+            "must be false in a trial that did not reach the goal",
+            m.held_goal,
+        )?;
+        require(
+            m.speed_peaks <= m.steps,
+            &field("speed_peaks"),
+            "must be at most the trial's steps",
+            m.speed_peaks,
+        )?;
+        for (name, v) in [
+            ("cumulative_reward", m.cumulative_reward),
+            ("final_distance", m.final_distance),
+            ("total_muscle_force", m.total_muscle_force),
+            ("straightness", m.straightness),
+            ("endpoint_rms_speed", m.endpoint_rms_speed),
+        ] {
+            require(v.is_finite(), &field(name), "must be finite", v)?;
+        }
+        for (name, v) in [
+            ("mean_activation", m.mean_activation),
+            ("exploration_sd", m.exploration_sd),
+        ] {
+            require(
+                v.is_finite() && (0.0..=1.0).contains(&v),
+                &field(name),
+                "must be in [0, 1]",
+                v,
+            )?;
+        }
+        for (name, v) in [
+            ("time_to_goal", m.time_to_goal),
+            ("min_jerk_r", m.min_jerk_r),
+        ] {
+            require(
+                v.is_none_or(f64::is_finite),
+                &field(name),
+                "must be finite",
+                v,
+            )?;
+        }
+        let diverged = m.outcome == Outcome::Diverged;
+        for (name, v) in [
+            ("modeling_error", m.modeling_error),
+            ("max_modeling_error", m.max_modeling_error),
+            ("model_test_error", m.model_test_error),
+        ] {
+            require(
+                diverged || v.is_none_or(f64::is_finite),
+                &field(name),
+                "must be finite (outside a diverged trial)",
+                v,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// `steps_done` is the sum of the history's steps.
+pub fn check_steps_done(history: &[TrialMetrics], steps_done: u64) -> Result<(), String> {
+    let sum: u64 = history.iter().map(|m| u64::from(m.steps)).sum();
+    require(
+        steps_done == sum,
+        "steps_done",
+        &format!("must be the sum of the history's steps ({sum})"),
+        steps_done,
+    )
+}

@@ -1,0 +1,96 @@
+//! A checkpoint is checked as strictly as a preset: counters, history,
+//! knob changes, random streams and network shapes that do not fit the run
+//! are refused (exit code 2) with the field and the value.
+
+mod common;
+
+use common::{fails_with, musclelab};
+
+/// A checkpoint of 2 trials of `fig7-delay200-model` (delay, forward model).
+fn checkpoint(dir: &std::path::Path) -> String {
+    let path = dir.join("run.ckpt");
+    musclelab()
+        .args([
+            "train",
+            "--preset",
+            "fig7-delay200-model",
+            "--trials",
+            "2",
+            "--save",
+        ])
+        .arg(&path)
+        .assert()
+        .success();
+    common::read_text(&path)
+}
+
+/// The checkpoint with `from` replaced once by `to` (`from` must occur).
+fn mutated(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from} is not in the checkpoint");
+    text.replacen(from, to, 1)
+}
+
+fn write(dir: &std::path::Path, text: &str) -> String {
+    let path = dir.join("bad.ckpt");
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn inconsistent_or_impossible_content_is_refused_with_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = checkpoint(dir.path());
+    let cases = [
+        ("steps_done: 300", "steps_done: 299", "`steps_done` must be the sum of the history's steps (300), got 299"),
+        ("steps_done: 300", "steps_done: 18446744073709551615", "`steps_done` must be the sum of the history's steps (300), got 18446744073709551615"),
+        ("(trial: 1, steps", "(trial: 7, steps", "`history[1].trial` must be 1, got 7"),
+        ("(trial: 1, steps: 150", "(trial: 1, steps: 999999", "`history[1].steps` must be in 1..=150 (the preset's steps per trial), got 999999"),
+        ("(trial: 1, steps: 150, outcome: Timeout, cumulative_reward: 0.0", "(trial: 1, steps: 150, outcome: Timeout, cumulative_reward: NaN", "`history[1].cumulative_reward` must be finite, got NaN"),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"volume\", value: \"11\")]", "`knob_changes[0]`: unknown knob \"volume\" (knobs: delay_ms, estimator, motor_noise, criterion_weight, exploration_sd)"),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"delay_ms\", value: \"lots\")]", "`knob_changes[0]`: knob `delay_ms` wants whole milliseconds, got \"lots\""),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"delay_ms\", value: \"15\")]", "`knob_changes[0]`: `sensing.delay` must be a multiple of the control step 0.01 s, got 0.015"),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"estimator\", value: \"Psychic\")]", "knob `estimator` wants None, Delayed,"),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"motor_noise\", value: \"Constant(7.0)\")]", "`knob_changes[0]`: `motor_noise` level must be in [0, 1], got 7.0"),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"exploration_sd\", value: \"NaN\")]", "`learner.exploration.initial_sd` must be in [0, 1], got NaN"),
+        ("knob_changes: []", "knob_changes: [(trial: 3, knob: \"criterion_weight\", value: \"1\")]", "`knob_changes[0].trial` must be at most trials_done (2), got 3"),
+        ("knob_changes: []", "knob_changes: [(trial: 2, knob: \"criterion_weight\", value: \"1\"), (trial: 1, knob: \"criterion_weight\", value: \"2\")]", "`knob_changes[1].trial` must not be before the change above it (trial 2), got 1"),
+        ("stream: 1,", "stream: 3,", "`rngs.exploration.stream` must be 1, got 3"),
+        ("stream: 2,", "stream: 1,", "`rngs.motor.stream` must be 2, got 1"),
+        ("seed: (234,", "seed: (235,", "`rngs.exploration.seed` must be the one derived from the preset's seed 1"),
+        ("word_pos: 0)", "word_pos: 1000000000000)", "`rngs.motor.word_pos` must be at most 309248 (1024 words per step and trial done), got 1000000000000"),
+        ("output: Sigmoid", "output: Linear", "`actor`: the network is 86x18x6 Linear but the preset makes it 86x18x6 Sigmoid"),
+        ("hidden: 12,\n        outputs: 1", "hidden: 13,\n        outputs: 1", "`critic`: the network is 86x13x1 Linear but the preset makes it 86x12x1 Linear"),
+        ("trials_done: 2", "trials_done: 3", "history has 2 trials but trials_done is 3"),
+    ];
+    for (from, to, message) in cases {
+        let path = write(dir.path(), &mutated(&good, from, to));
+        fails_with(&["eval", "--checkpoint", &path], message);
+        fails_with(&["train", "--resume", &path, "--trials", "1"], message);
+    }
+}
+
+#[test]
+fn a_nan_force_names_the_history_entry() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = checkpoint(dir.path());
+    let at = good.rfind("total_muscle_force: ").unwrap() + "total_muscle_force: ".len();
+    let end = at + good[at..].find(',').unwrap();
+    let text = format!("{}NaN{}", &good[..at], &good[end..]);
+    let path = write(dir.path(), &text);
+    fails_with(
+        &["eval", "--checkpoint", &path],
+        "`history[1].total_muscle_force` must be finite, got NaN",
+    );
+}
+
+#[test]
+fn the_knob_changes_the_lab_writes_are_accepted() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = checkpoint(dir.path());
+    let changes = "knob_changes: [(trial: 0, knob: \"delay_ms\", value: \"100\"), (trial: 1, knob: \"estimator\", value: \"ForwardModel(Anchored)\"), (trial: 1, knob: \"motor_noise\", value: \"SignalDependent(0.02)\"), (trial: 2, knob: \"criterion_weight\", value: \"0.5\"), (trial: 2, knob: \"exploration_sd\", value: \"0.1\"), (trial: 2, knob: \"motor_noise\", value: \"Off\"), (trial: 2, knob: \"estimator\", value: \"None\")]";
+    let path = write(dir.path(), &mutated(&good, "knob_changes: []", changes));
+    musclelab()
+        .args(["eval", "--checkpoint", &path])
+        .assert()
+        .success();
+}
