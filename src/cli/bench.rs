@@ -13,7 +13,7 @@ pub struct BenchArgs {
     #[arg(long, default_value = preset::DEFAULT_PRESET)]
     preset: String,
     /// Control steps of training to time (whole trials, at least this many).
-    #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..=10_000_000_000))]
+    #[arg(long, default_value_t = 1_000_000, value_parser = super::count(1, 10_000_000_000), allow_negative_numbers = true)]
     steps: u64,
 }
 

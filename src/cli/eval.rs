@@ -15,7 +15,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "CKPT")]
     checkpoint: PathBuf,
     /// Greedy trials to run (they differ only under motor noise).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    #[arg(long, default_value_t = 1, value_parser = super::count(1, 100_000), allow_negative_numbers = true)]
     trials: u64,
     /// Write the per-step trace of every trial to this CSV.
     #[arg(long, value_name = "CSV")]

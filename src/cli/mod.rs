@@ -10,6 +10,25 @@ mod tui;
 
 use clap::Parser;
 
+/// A clap value parser for a whole number in `lo..=hi` whose message says
+/// which bound was broken (negative numbers reach it: the flags that use it
+/// set `allow_negative_numbers`).
+pub fn count(lo: u64, hi: u64) -> impl Fn(&str) -> std::result::Result<u64, String> + Clone {
+    move |text: &str| {
+        let n: i128 = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("must be a whole number, got {text:?}"))?;
+        if n < i128::from(lo) {
+            Err(format!("must be at least {lo}, got {n}"))
+        } else if n > i128::from(hi) {
+            Err(format!("must be at most {hi}, got {n}"))
+        } else {
+            Ok(n as u64)
+        }
+    }
+}
+
 use musclelab::Result;
 
 #[derive(Parser, Debug)]

@@ -13,16 +13,16 @@ use musclelab::Result;
 pub struct ReproduceArgs {
     /// Trials per run for every condition (default: each preset's `trials`
     /// field, the paper's scale).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    #[arg(long, value_parser = super::count(1, 10_000_000), allow_negative_numbers = true)]
     trials: Option<u64>,
     /// Seeds per condition (seeds 1..=K).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    #[arg(long, default_value_t = 3, value_parser = super::count(1, 1000), allow_negative_numbers = true)]
     seeds: u64,
     /// Output directory (created if needed).
     #[arg(long, value_name = "DIR", default_value = "reproduction")]
     out: PathBuf,
     /// Worker threads, one run each (default: the number of cores).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    #[arg(long, value_parser = super::count(1, 1024), allow_negative_numbers = true)]
     jobs: Option<u64>,
     /// Only these conditions, comma-separated (e.g. fig5-no-delay,fig6-delay50-nomodel).
     #[arg(long, value_name = "NAMES")]

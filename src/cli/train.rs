@@ -19,10 +19,10 @@ pub struct TrainArgs {
     #[arg(long, conflicts_with = "resume", required_unless_present = "resume")]
     preset: Option<String>,
     /// Trials to train (more trials, when resuming).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100_000_000))]
+    #[arg(long, value_parser = super::count(1, 100_000_000), allow_negative_numbers = true)]
     trials: u64,
     /// Master seed (overrides the preset's; not with --resume).
-    #[arg(long, conflicts_with = "resume")]
+    #[arg(long, conflicts_with = "resume", value_parser = super::count(0, u64::MAX), allow_negative_numbers = true)]
     seed: Option<u64>,
     /// Save a checkpoint here at the end (and on Ctrl-C, and with --autosave).
     #[arg(long, value_name = "CKPT")]
@@ -34,7 +34,7 @@ pub struct TrainArgs {
     #[arg(long, value_name = "CSV")]
     metrics: Option<PathBuf>,
     /// Save the checkpoint (and the metrics) every K trials.
-    #[arg(long, value_name = "K", requires = "save", value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_name = "K", requires = "save", value_parser = super::count(1, u64::MAX), allow_negative_numbers = true)]
     autosave: Option<u64>,
     /// Print the summary as one JSON object.
     #[arg(long)]

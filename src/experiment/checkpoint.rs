@@ -230,10 +230,11 @@ pub fn load(path: &Path) -> Result<Loaded> {
     let label = path.display();
     let text = fs::read_to_string(path)
         .map_err(|e| Error::input(format!("{label}: cannot read the checkpoint: {e}")))?;
-    let file: CheckpointFile = ron::from_str(&text).map_err(|e| {
+    let text = preset::strip_bom(&text);
+    let file: CheckpointFile = ron::from_str(text).map_err(|e| {
         Error::input(format!(
-            "{label}:{}:{}: {} (not a complete musclelab checkpoint)",
-            e.span.start.line, e.span.start.col, e.code
+            "{} (not a complete musclelab checkpoint)",
+            preset::ron_error(&label.to_string(), text, &e)
         ))
     })?;
     let knob_changes = file.knob_changes.clone();

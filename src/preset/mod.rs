@@ -90,13 +90,74 @@ pub fn parse(text: &str, label: &str) -> Result<Config> {
     validate(file).map_err(|e| Error::input(format!("{label}: {e}")))
 }
 
-/// Parses preset text without validating it.
+/// Parses preset text without validating it (a leading UTF-8 byte-order
+/// mark is skipped).
 pub fn parse_file(text: &str, label: &str) -> Result<PresetFile> {
-    ron::from_str::<PresetFile>(text).map_err(|e| {
-        Error::input(format!(
-            "{label}:{}:{}: {}",
-            e.span.start.line, e.span.start.col, e.code
-        ))
+    let text = strip_bom(text);
+    ron::from_str::<PresetFile>(text).map_err(|e| Error::input(ron_error(label, text, &e)))
+}
+
+/// `text` without a leading UTF-8 byte-order mark (which some editors
+/// write and RON does not allow).
+pub fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// `label:line:col: message` for a RON error in `text`; where ron's message
+/// does not say what was wrong (a fraction or exponent in a whole-number
+/// field reads as "Expected comma"), the field and what it wants are added.
+pub fn ron_error(label: &str, text: &str, e: &ron::error::SpannedError) -> String {
+    let at = e.span.start;
+    let hint = offset(text, at.line, at.col)
+        .and_then(|i| whole_number_hint(text, i))
+        .unwrap_or_default();
+    format!("{label}:{}:{}: {}{hint}", at.line, at.col, e.code)
+}
+
+/// The byte offset of 1-based `line` and `col` (in characters).
+fn offset(text: &str, line: usize, col: usize) -> Option<usize> {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.checked_sub(1)?)
+        .map(str::len)
+        .sum();
+    let rest = text.get(start..)?;
+    let skip = rest.char_indices().nth(col.checked_sub(1)?).map(|(i, _)| i);
+    Some(start + skip.unwrap_or(rest.len()))
+}
+
+/// When the error at byte `i` is the fraction or exponent of a number
+/// (`4.5` where a whole number was wanted): "(`field` wants a whole
+/// number, got `4.5`)".
+fn whole_number_hint(text: &str, i: usize) -> Option<String> {
+    let (before, after) = text.split_at(i);
+    if !after.starts_with(['.', 'e', 'E']) {
+        return None;
+    }
+    let digits = before.len() - before.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+    if digits == 0 {
+        return None;
+    }
+    let head = &before[..before.len() - digits];
+    let head = head.strip_suffix(['-', '+']).unwrap_or(head);
+    let tail = after
+        .find(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '.' | '+' | '-' | '_')))
+        .unwrap_or(after.len());
+    let number = &text[head.len()..i + tail];
+    let field = head
+        .trim_end()
+        .strip_suffix(':')
+        .map(|h| {
+            let h = h.trim_end();
+            let name = h.len()
+                - h.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_')
+                    .len();
+            &h[h.len() - name..]
+        })
+        .filter(|f| !f.is_empty());
+    Some(match field {
+        Some(f) => format!(" (`{f}` wants a whole number, got `{number}`)"),
+        None => format!(" (a whole number is wanted here, got `{number}`)"),
     })
 }
 
