@@ -154,10 +154,11 @@ fn reward_cases_of_eq_14() {
     assert_eq!(step_reward(true, 5.0, 0.1), 0.5);
     assert_eq!(step_reward(true, 10.0, 0.2), -1.0);
     assert_eq!(step_reward(false, 5.0, 0.1), 0.0);
-    // Leaving the working area gives -1 and ends the trial.
-    let config = config_with("fig5-no-delay", |f| {
-        f.task.working_area.x = vec![-0.2, 0.005]
-    });
+    // Leaving the working area gives -1 and ends the trial. (A working
+    // area without the goal is no preset's, so the validated config is
+    // edited.)
+    let mut config = preset::load("fig5-no-delay").unwrap();
+    config.task.working_area.x = (-0.2, 0.005);
     let mut run = Run::new(config);
     let m = run.train_trial().clone();
     assert_eq!(m.outcome, Outcome::LeftWorkingArea);
@@ -167,16 +168,17 @@ fn reward_cases_of_eq_14() {
 
 #[test]
 fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
-    // Goal around the start so the hand is in it from the first step.
+    // Goal around the start so the hand is in it from the first step (no
+    // preset's: the validated config is edited).
     for unit in [0.01, 0.001] {
-        let config = config_with("fig9-mme-delay100", |f| {
-            f.task.goal = vec![0.0, 0.30];
-            f.task.goal_radius = 0.05;
+        let mut config = config_with("fig9-mme-delay100", |f| {
             f.reward.criterion_weight.initial = 2.0;
             f.reward.criterion_weight.final_ = 2.0;
             f.reward.criterion_weight.after_success = 0.0;
             f.reward.error_unit = unit;
         });
+        config.task.goal = nalgebra::Vector2::new(0.0, 0.30);
+        config.task.goal_radius = 0.05;
         let mut run = Run::new(config);
         let mut rows = Vec::new();
         run.greedy_trial(0, Some(&mut rows));
