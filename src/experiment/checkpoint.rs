@@ -178,7 +178,6 @@ impl CheckpointFile {
                 self.version
             ));
         }
-        let config = preset::validate(self.preset).map_err(|e| format!("preset: {e}"))?;
         if history.len() as u64 != self.trials_done {
             return Err(format!(
                 "history has {} trials but trials_done is {}",
@@ -186,6 +185,8 @@ impl CheckpointFile {
                 self.trials_done
             ));
         }
+        super::checkpoint_check::check(&self, &history)?;
+        let config = preset::validate(self.preset).map_err(|e| format!("preset: {e}"))?;
         let fresh = Run::new(config.clone());
         let actor = self.actor.to_network("actor", &fresh.learner.actor)?;
         let critic = self.critic.to_network("critic", &fresh.learner.critic)?;
@@ -254,7 +255,8 @@ struct Header {
 pub fn read_file(path: &Path) -> Result<CheckpointFile> {
     let label = path.display();
     let text = files::read_bounded(path, files::CHECKPOINT_LIMIT, "checkpoint")?;
-    if let Ok(h) = ron::from_str::<Header>(&text) {
+    let text = preset::strip_bom(&text);
+    if let Ok(h) = ron::from_str::<Header>(text) {
         if h.format == FORMAT && h.version == 1 {
             return Err(Error::input(format!(
                 "{label}: checkpoint format version 1 is not supported: this musclelab reads version \
@@ -263,10 +265,10 @@ pub fn read_file(path: &Path) -> Result<CheckpointFile> {
             )));
         }
     }
-    ron::from_str(&text).map_err(|e| {
+    ron::from_str(text).map_err(|e| {
         Error::input(format!(
-            "{label}:{}:{}: {} (not a complete musclelab checkpoint)",
-            e.span.start.line, e.span.start.col, e.code
+            "{} (not a complete musclelab checkpoint)",
+            preset::ron_error(&label.to_string(), text, &e)
         ))
     })
 }
