@@ -92,8 +92,9 @@ fn a_trace_update_with_zero_decay_is_a_plain_gradient_step() {
     net.trace_update(&mut pass, &[1.0, -0.5], 0.0, &mut trace, 0.1);
     let mut expected = start.weights.clone();
     expected.add_scaled(0.1, &grad);
-    assert_relative_eq!(net.weights.hidden, expected.hidden, epsilon = 1e-15);
-    assert_relative_eq!(net.weights.output, expected.output, epsilon = 1e-15);
+    for (w, x) in net.weights.flatten().iter().zip(expected.flatten()) {
+        assert_relative_eq!(*w, x, epsilon = 1e-15);
+    }
     assert_eq!(trace, grad);
 }
 
@@ -104,7 +105,7 @@ fn initialisation_follows_the_paper() {
     let actor = &run.learner.actor.weights;
     let h = actor.output.ncols() - 1;
     // hidden→output weights 0 except the bias weight, which is 1
-    assert!(actor.output.columns(0, h).iter().all(|w| *w == 0.0));
+    assert!((0..h).all(|j| actor.output.column(j).iter().all(|w| *w == 0.0)));
     assert!(actor.output.column(h).iter().all(|w| *w == 1.0));
     // input→hidden weights small and random
     assert!(actor.hidden.iter().all(|w| w.abs() <= 0.1));

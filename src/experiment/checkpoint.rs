@@ -6,13 +6,12 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::metrics::TrialMetrics;
 use super::run::{Rngs, Run};
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, ForwardModel, Network, Output, Weights};
+use crate::learn::{ActorCritic, ForwardModel, Matrix, Network, Output, Weights};
 use crate::preset::{self, PresetFile};
 
 /// What the first field of every checkpoint says.
@@ -49,8 +48,8 @@ impl NetworkFile {
             hidden: n.hidden(),
             outputs: n.outputs(),
             output: n.output_kind,
-            hidden_weights: n.weights.hidden.as_slice().to_vec(),
-            output_weights: n.weights.output.as_slice().to_vec(),
+            hidden_weights: n.weights.hidden.to_column_major(),
+            output_weights: n.weights.output.to_column_major(),
         }
     }
 
@@ -91,12 +90,12 @@ impl NetworkFile {
         }
         Ok(Network {
             weights: Weights {
-                hidden: DMatrix::from_column_slice(
+                hidden: Matrix::from_column_slice(
                     self.hidden,
                     self.inputs + 1,
                     &self.hidden_weights,
                 ),
-                output: DMatrix::from_column_slice(
+                output: Matrix::from_column_slice(
                     self.outputs,
                     self.hidden + 1,
                     &self.output_weights,

@@ -4,9 +4,11 @@
 mod actor_critic;
 mod features;
 mod forward_model;
+pub mod kernels;
+mod matrix;
 mod network;
 
 pub use actor_critic::{ActorCritic, Command, Evaluation, LearnerParams, LearnerState};
 pub use features::{FieldRow, GaussianFeatures};
 pub use forward_model::{ForwardModel, ForwardModelParams, Transition};
-pub use network::{sigmoid, Network, Output, Pass, Weights};
+pub use network::{sigmoid, Matrix, Network, Output, Pass, Weights};

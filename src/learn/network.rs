@@ -2,9 +2,12 @@
 //! It is the sigmoid half of the Gauss-Sigmoid networks of the actor and the
 //! critic, and the neural forward model.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
+
+use super::kernels;
+pub use super::matrix::Matrix;
 
 /// The output units: linear (critic, forward model) or sigmoid (actor).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -31,36 +34,37 @@ fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Weights {
     /// hidden x (inputs + 1)
-    pub hidden: DMatrix<f64>,
+    pub hidden: Matrix,
     /// outputs x (hidden + 1)
-    pub output: DMatrix<f64>,
+    pub output: Matrix,
 }
 
 impl Weights {
     pub fn zeros(inputs: usize, hidden: usize, outputs: usize) -> Self {
         Self {
-            hidden: DMatrix::zeros(hidden, inputs + 1),
-            output: DMatrix::zeros(outputs, hidden + 1),
+            hidden: Matrix::zeros(hidden, inputs + 1),
+            output: Matrix::zeros(outputs, hidden + 1),
         }
     }
 
     /// Sets every weight to zero.
     pub fn clear(&mut self) {
-        self.hidden.fill(0.0);
-        self.output.fill(0.0);
+        self.hidden.padded_mut().fill(0.0);
+        self.output.padded_mut().fill(0.0);
     }
 
-    /// `self += a · other`.
+    /// `self += a · other` (of the same shape).
     pub fn add_scaled(&mut self, a: f64, other: &Weights) {
-        axpy(a, other.hidden.as_slice(), self.hidden.as_mut_slice());
-        axpy(a, other.output.as_slice(), self.output.as_mut_slice());
+        axpy(a, other.hidden.padded(), self.hidden.padded_mut());
+        axpy(a, other.output.padded(), self.output.padded_mut());
     }
 
     /// `true` when every weight is finite.
     pub fn is_finite(&self) -> bool {
         self.hidden
+            .padded()
             .iter()
-            .chain(self.output.iter())
+            .chain(self.output.padded())
             .all(|w| w.is_finite())
     }
 
@@ -81,8 +85,10 @@ pub struct Pass {
     pub input: DVector<f64>,
     pub hidden: DVector<f64>,
     pub output: DVector<f64>,
-    hidden_grad: DVector<f64>,
-    output_grad: DVector<f64>,
+    /// The deltas of back-propagation, padded like the weights' columns
+    /// (the padding stays 0).
+    pub(super) hidden_grad: Vec<f64>,
+    pub(super) output_grad: Vec<f64>,
 }
 
 impl Pass {
@@ -149,54 +155,27 @@ impl Network {
             input,
             hidden,
             output: DVector::zeros(self.outputs()),
-            hidden_grad: DVector::zeros(self.hidden()),
-            output_grad: DVector::zeros(self.outputs()),
+            hidden_grad: vec![0.0; self.weights.hidden.stride()],
+            output_grad: vec![0.0; self.weights.output.stride()],
         }
     }
 
     /// Forward pass on `pass.input` (written with [`Pass::input_mut`]).
     pub fn forward(&self, pass: &mut Pass) {
-        let n_hidden = self.hidden();
-        {
-            let mut h = pass.hidden.rows_mut(0, n_hidden);
-            h.gemv(1.0, &self.weights.hidden, &pass.input, 0.0);
-            h.apply(|v| *v = sigmoid(*v));
-        }
-        pass.output
-            .gemv(1.0, &self.weights.output, &pass.hidden, 0.0);
-        if self.output_kind == Output::Sigmoid {
-            pass.output.apply(|v| *v = sigmoid(*v));
-        }
-    }
-
-    /// Back-propagation of `Σ_i g_i·out_i` to the deltas of both layers,
-    /// kept in `pass` for [`Network::accumulate_gradient`] and
-    /// [`Network::trace_update`].
-    fn backprop(&self, pass: &mut Pass, g: &[f64]) {
-        let n_hidden = self.hidden();
-        for (i, d) in pass.output_grad.iter_mut().enumerate() {
-            let slope = match self.output_kind {
-                Output::Linear => 1.0,
-                Output::Sigmoid => pass.output[i] * (1.0 - pass.output[i]),
-            };
-            *d = g[i] * slope;
-        }
-        // Hidden deltas: (W2[:, ..H]ᵀ d) ⊙ h(1-h).
-        let w_out = self.weights.output.columns(0, n_hidden);
-        pass.hidden_grad
-            .gemv_tr(1.0, &w_out, &pass.output_grad, 0.0);
-        for (j, d) in pass.hidden_grad.iter_mut().enumerate() {
-            let h = pass.hidden[j];
-            *d *= h * (1.0 - h);
-        }
+        kernels::forward(&self.weights, self.output_kind == Output::Sigmoid, pass);
     }
 
     /// Sets `acc ← decay·acc + ∇_w Σ_i g_i·out_i` at the point of `pass`
     /// (the plain gradient when `decay` is 0).
     pub fn accumulate_gradient(&self, pass: &mut Pass, g: &[f64], decay: f64, acc: &mut Weights) {
-        self.backprop(pass, g);
-        acc.output.ger(1.0, &pass.output_grad, &pass.hidden, decay);
-        acc.hidden.ger(1.0, &pass.hidden_grad, &pass.input, decay);
+        kernels::accumulate_gradient(
+            &self.weights,
+            acc,
+            pass,
+            self.output_kind == Output::Sigmoid,
+            g,
+            decay,
+        );
     }
 
     /// One TD(λ) step in a single sweep over the weights:
@@ -209,44 +188,14 @@ impl Network {
         trace: &mut Weights,
         step: f64,
     ) {
-        self.backprop(pass, g);
-        sweep(
-            &mut self.weights.output,
-            &mut trace.output,
-            &pass.output_grad,
-            &pass.hidden,
+        kernels::trace_update(
+            &mut self.weights,
+            trace,
+            pass,
+            self.output_kind == Output::Sigmoid,
+            g,
             decay,
             step,
         );
-        sweep(
-            &mut self.weights.hidden,
-            &mut trace.hidden,
-            &pass.hidden_grad,
-            &pass.input,
-            decay,
-            step,
-        );
-    }
-}
-
-/// `e ← decay·e + d xᵀ; w += step·e` over a column-major matrix.
-#[inline]
-fn sweep(
-    w: &mut DMatrix<f64>,
-    e: &mut DMatrix<f64>,
-    d: &DVector<f64>,
-    x: &DVector<f64>,
-    decay: f64,
-    step: f64,
-) {
-    let rows = d.len();
-    let d = d.as_slice();
-    let w = w.as_mut_slice().chunks_exact_mut(rows);
-    let e = e.as_mut_slice().chunks_exact_mut(rows);
-    for ((wc, ec), &xj) in w.zip(e).zip(x.iter()) {
-        for ((wi, ei), &di) in wc.iter_mut().zip(ec.iter_mut()).zip(d) {
-            *ei = decay * *ei + di * xj;
-            *wi += step * *ei;
-        }
     }
 }
