@@ -105,8 +105,8 @@ fn initialisation_follows_the_paper() {
     let actor = &run.learner.actor.weights;
     let h = actor.output.ncols() - 1;
     // hidden→output weights 0 except the bias weight, which is 1
-    assert!((0..h).all(|j| actor.output.column(j).iter().all(|w| *w == 0.0)));
-    assert!(actor.output.column(h).iter().all(|w| *w == 1.0));
+    assert!((0..h).all(|j| actor.output.column(j).all(|w| *w == 0.0)));
+    assert!(actor.output.column(h).all(|w| *w == 1.0));
     // input→hidden weights small and random
     assert!(actor.hidden.iter().all(|w| w.abs() <= 0.1));
     assert!(actor.hidden.iter().any(|w| *w != 0.0));

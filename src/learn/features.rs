@@ -1,6 +1,8 @@
 //! The Gaussian front end of the Gauss-Sigmoid network (Shibata & Ito):
 //! one row of 1-D Gaussian receptive fields per input dimension.
 
+use super::kernels;
+
 /// One row: centres evenly spread over `[lo, hi]` with a common width.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FieldRow {
@@ -27,14 +29,26 @@ impl FieldRow {
 pub struct GaussianFeatures {
     /// For each input dimension, its row.
     rows: Vec<FieldRow>,
+    /// For each row, `exp(-d²)` with `d` its centre spacing in widths.
+    shrink: Vec<f64>,
     len: usize,
 }
+
+/// Rows whose `exp` [`GaussianFeatures::compute`] takes in one call.
+pub const ROWS_AT_ONCE: usize = 16;
 
 impl GaussianFeatures {
     /// `rows[d]` is the row of input dimension `d`.
     pub fn new(rows: Vec<FieldRow>) -> Self {
         let len = rows.iter().map(|r| r.count).sum();
-        Self { rows, len }
+        let shrink = rows
+            .iter()
+            .map(|r| {
+                let d = 1.0 / r.width;
+                kernels::exp(-d * d)
+            })
+            .collect();
+        Self { rows, shrink, len }
     }
 
     /// Number of receptive fields (the sigmoid layer's inputs).
@@ -57,33 +71,50 @@ impl GaussianFeatures {
     /// to centre `j` in widths, `φ_{j±1} = φ_j · exp(±z_j d - d²/2)` with
     /// `d` the spacing in widths: three `exp` per row instead of one per
     /// field, walking outward from the nearest centre (where `φ` is largest,
-    /// so values that underflow are truly negligible).
+    /// so values that underflow are truly negligible). The `exp` of up to
+    /// [`ROWS_AT_ONCE`] rows are taken together (one vector kernel call).
     pub fn compute(&self, x: &[f64], out: &mut [f64]) {
         debug_assert_eq!(x.len(), self.rows.len());
         let mut k = 0;
-        for (row, &xd) in self.rows.iter().zip(x) {
-            let n = row.count;
-            let spacing = row.spacing();
-            let d = 1.0 / row.width; // centre spacing in widths
-            let z0 = (xd - row.lo) / (spacing * row.width); // from centre 0
-            let nearest = (z0 / d).round().clamp(0.0, (n - 1) as f64) as usize;
-            let z = z0 - nearest as f64 * d;
-            let q = (-d * d).exp();
-            let cells = &mut out[k..k + n];
-            cells[nearest] = (-0.5 * z * z).exp();
-            // upward: φ_{j+1}/φ_j = exp(z_j d - d²/2), shrinking by q each step
-            let mut ratio = (z * d - 0.5 * d * d).exp();
-            for j in nearest + 1..n {
-                cells[j] = cells[j - 1] * ratio;
-                ratio *= q;
+        let chunks = self
+            .rows
+            .chunks(ROWS_AT_ONCE)
+            .zip(self.shrink.chunks(ROWS_AT_ONCE));
+        for ((rows, shrink), x) in chunks.zip(x.chunks(ROWS_AT_ONCE)) {
+            // Per row: the nearest centre, and the arguments of its three exp.
+            let mut nearest = [0usize; ROWS_AT_ONCE];
+            let mut e = [0.0; 3 * ROWS_AT_ONCE];
+            for (i, (row, &xd)) in rows.iter().zip(x).enumerate() {
+                let n = row.count;
+                let spacing = row.spacing();
+                let d = 1.0 / row.width; // centre spacing in widths
+                let z0 = (xd - row.lo) / (spacing * row.width); // from centre 0
+                nearest[i] = (z0 / d).round().clamp(0.0, (n - 1) as f64) as usize;
+                let z = z0 - nearest[i] as f64 * d;
+                e[3 * i] = -0.5 * z * z;
+                // φ_{j+1}/φ_j = exp(z_j d - d²/2) upward, φ_{j-1}/φ_j =
+                // exp(-z_j d - d²/2) downward, shrinking by exp(-d²) a step.
+                e[3 * i + 1] = z * d - 0.5 * d * d;
+                e[3 * i + 2] = -z * d - 0.5 * d * d;
             }
-            // downward: φ_{j-1}/φ_j = exp(-z_j d - d²/2)
-            let mut ratio = (-z * d - 0.5 * d * d).exp();
-            for j in (0..nearest).rev() {
-                cells[j] = cells[j + 1] * ratio;
-                ratio *= q;
+            kernels::exp_all(&mut e[..3 * rows.len()]);
+            for (i, (row, &q)) in rows.iter().zip(shrink).enumerate() {
+                let n = row.count;
+                let cells = &mut out[k..k + n];
+                let j0 = nearest[i];
+                cells[j0] = e[3 * i];
+                let mut ratio = e[3 * i + 1];
+                for j in j0 + 1..n {
+                    cells[j] = cells[j - 1] * ratio;
+                    ratio *= q;
+                }
+                let mut ratio = e[3 * i + 2];
+                for j in (0..j0).rev() {
+                    cells[j] = cells[j + 1] * ratio;
+                    ratio *= q;
+                }
+                k += n;
             }
-            k += n;
         }
     }
 

@@ -16,9 +16,13 @@
 //! operations in the same order; the tests below and `tests/simd.rs` check
 //! it byte for byte.
 
+// The kernels spell out their lanes (`for k in 0..LANES`): that loop is the
+// lane structure every path shares.
+#![allow(clippy::needless_range_loop)]
+
 use std::sync::OnceLock;
 
-use super::network::{sigmoid, Pass, Weights};
+use super::network::{Pass, Weights};
 
 /// A way of running the kernels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,10 +103,16 @@ macro_rules! kernel {
     };
 }
 
-/// Lanes of the widest path (AVX2: 4 × f64). Weight columns are padded to
-/// a multiple of it, and the kernels work in whole blocks of it on every
-/// path.
+/// Lanes of the widest path (AVX2: 4 × f64). Weight columns are stored in
+/// aligned blocks of this many rows, and the kernels work in whole blocks
+/// on every path.
 pub const LANES: usize = 4;
+
+/// One aligned block of [`LANES`] values: the unit of the kernels (one
+/// AVX2 register, two SSE2 registers).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct Lanes(pub [f64; LANES]);
 
 kernel! {
     /// Forward pass of a one-hidden-layer network on `pass.input`.
@@ -136,21 +146,33 @@ kernel! {
     )
 }
 
+kernel! {
+    /// `e^x` ([`exp`]) of every element, in place.
+    fn exp_all / exp_all_on => exp_all_body(v: &mut [f64])
+}
+
+#[inline(always)]
+fn exp_all_body(v: &mut [f64]) {
+    for x in v {
+        *x = exp(*x);
+    }
+}
+
 #[inline(always)]
 fn forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass) {
     let n_hidden = w.hidden.nrows();
     let hidden = &mut pass.hidden.as_mut_slice()[..n_hidden];
     gemv(
-        w.hidden.padded(),
-        w.hidden.stride(),
+        w.hidden.blocks(),
+        w.hidden.blocks_per_column(),
         pass.input.as_slice(),
         hidden,
     );
     sigmoid_all(hidden);
     let output = pass.output.as_mut_slice();
     gemv(
-        w.output.padded(),
-        w.output.stride(),
+        w.output.blocks(),
+        w.output.blocks_per_column(),
         pass.hidden.as_slice(),
         output,
     );
@@ -171,16 +193,16 @@ fn trace_update_body(
 ) {
     backprop(w, pass, sigmoid_output, g);
     sweep(
-        w.output.padded_mut(),
-        e.output.padded_mut(),
+        w.output.blocks_mut(),
+        e.output.blocks_mut(),
         &pass.output_grad,
         pass.hidden.as_slice(),
         decay,
         step,
     );
     sweep(
-        w.hidden.padded_mut(),
-        e.hidden.padded_mut(),
+        w.hidden.blocks_mut(),
+        e.hidden.blocks_mut(),
         &pass.hidden_grad,
         pass.input.as_slice(),
         decay,
@@ -199,13 +221,13 @@ fn accumulate_gradient_body(
 ) {
     backprop(w, pass, sigmoid_output, g);
     accumulate(
-        acc.output.padded_mut(),
+        acc.output.blocks_mut(),
         &pass.output_grad,
         pass.hidden.as_slice(),
         decay,
     );
     accumulate(
-        acc.hidden.padded_mut(),
+        acc.hidden.blocks_mut(),
         &pass.hidden_grad,
         pass.input.as_slice(),
         decay,
@@ -218,76 +240,102 @@ fn accumulate_gradient_body(
 #[inline(always)]
 fn backprop(w: &Weights, pass: &mut Pass, sigmoid_output: bool, g: &[f64]) {
     let n_out = w.output.nrows();
-    let out_grad = &mut pass.output_grad[..n_out];
-    for ((d, &gi), &o) in out_grad.iter_mut().zip(g).zip(pass.output.as_slice()) {
-        *d = if sigmoid_output {
-            gi * (o * (1.0 - o))
+    let output = pass.output.as_slice();
+    for i in 0..n_out {
+        let o = output[i];
+        pass.output_grad[i / LANES].0[i % LANES] = if sigmoid_output {
+            g[i] * (o * (1.0 - o))
         } else {
-            gi
+            g[i]
         };
     }
-    let n_hidden = w.hidden.nrows();
-    let hidden = &pass.hidden.as_slice()[..n_hidden];
-    let w_out = &w.output.padded()[..n_hidden * w.output.stride()];
-    for ((dh, col), &h) in pass
-        .hidden_grad
-        .iter_mut()
-        .zip(w_out.chunks_exact(w.output.stride()))
-        .zip(hidden)
-    {
+    // Each hidden delta sums over every lane of the output blocks in order
+    // (the padding adds 0·0).
+    let blocks = w.output.blocks_per_column();
+    let w_out = w.output.blocks().chunks_exact(blocks);
+    let hidden = &pass.hidden.as_slice()[..w.hidden.nrows()];
+    let hidden_grad = pass.hidden_grad.iter_mut().flat_map(|b| &mut b.0);
+    for ((dh, col), &h) in hidden_grad.zip(w_out).zip(hidden) {
         let mut s = 0.0;
-        for (&wi, &di) in col.iter().zip(out_grad.iter()) {
-            s += wi * di;
+        for (wb, db) in col.iter().zip(&pass.output_grad) {
+            for k in 0..LANES {
+                s += wb.0[k] * db.0[k];
+            }
         }
         *dh = s * (h * (1.0 - h));
     }
 }
 
-/// Runs `$block::<N>(r0, args..)` over rows `0..stride` (a multiple of
-/// [`LANES`]) in blocks of at most 24 rows, whose sums stay in registers.
+/// Runs `$block::<M>(b0, args..)` over the blocks `0..blocks` of a column,
+/// at most 6 blocks (24 rows) at a time, whose values stay in registers.
 macro_rules! by_blocks {
-    ($stride:expr, $block:ident($($arg:expr),* $(,)?)) => {{
-        let stride: usize = $stride;
-        let mut r = 0;
-        while stride - r > 24 {
-            $block::<24>(r, $($arg),*);
-            r += 24;
+    ($blocks:expr, $block:ident($($arg:expr),* $(,)?)) => {{
+        let blocks: usize = $blocks;
+        let mut b = 0;
+        while blocks - b > 6 {
+            $block::<6>(b, $($arg),*);
+            b += 6;
         }
-        match stride - r {
+        match blocks - b {
             0 => {}
-            4 => $block::<4>(r, $($arg),*),
-            8 => $block::<8>(r, $($arg),*),
-            12 => $block::<12>(r, $($arg),*),
-            16 => $block::<16>(r, $($arg),*),
-            20 => $block::<20>(r, $($arg),*),
-            24 => $block::<24>(r, $($arg),*),
-            _ => unreachable!("the stride is a multiple of LANES"),
+            1 => $block::<1>(b, $($arg),*),
+            2 => $block::<2>(b, $($arg),*),
+            3 => $block::<3>(b, $($arg),*),
+            4 => $block::<4>(b, $($arg),*),
+            5 => $block::<5>(b, $($arg),*),
+            _ => $block::<6>(b, $($arg),*),
         }
     }};
 }
 
-/// `out[i] = Σ_j a[i, j]·x[j]` for the padded column-major `a` (`stride`
-/// rows per column, `out.len()` of them real): one running sum per row, over
-/// the columns in order.
+/// `out[i] = Σ_j a[i, j]·x[j]` for the column-major `a` of `blocks` blocks
+/// per column (`out.len()` rows of them real). Each row is one lane: its
+/// sum runs over the even columns and over the odd columns in order, then
+/// adds the two (two chains halve the wait on each addition).
 #[inline(always)]
-fn gemv(a: &[f64], stride: usize, x: &[f64], out: &mut [f64]) {
-    debug_assert_eq!(a.len(), stride * x.len());
-    debug_assert!(out.len() <= stride);
-    by_blocks!(stride, gemv_block(a, stride, x, out));
+fn gemv(a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+    debug_assert_eq!(a.len(), blocks * x.len());
+    debug_assert!(out.len() <= blocks * LANES);
+    by_blocks!(blocks, gemv_block(a, blocks, x, out));
 }
 
-/// Rows `r0..r0 + N` of [`gemv`].
+/// Blocks `b0..b0 + M` of [`gemv`].
 #[inline(always)]
-fn gemv_block<const N: usize>(r0: usize, a: &[f64], stride: usize, x: &[f64], out: &mut [f64]) {
-    let mut acc = [0.0; N];
-    for (col, &xj) in a.chunks_exact(stride).zip(x) {
-        let c: &[f64; N] = col[r0..r0 + N].try_into().expect("N rows");
-        for k in 0..N {
-            acc[k] += c[k] * xj;
+fn gemv_block<const M: usize>(b0: usize, a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+    let mut even = [[0.0; LANES]; M];
+    let mut odd = [[0.0; LANES]; M];
+    let pairs = a.chunks_exact(2 * blocks);
+    let tail = pairs.remainder();
+    for (two, xs) in pairs.zip(x.chunks_exact(2)) {
+        let c0: &[Lanes; M] = two[b0..b0 + M].try_into().expect("M blocks");
+        let c1: &[Lanes; M] = two[blocks + b0..blocks + b0 + M]
+            .try_into()
+            .expect("M blocks");
+        for m in 0..M {
+            for k in 0..LANES {
+                even[m][k] += c0[m].0[k] * xs[0];
+                odd[m][k] += c1[m].0[k] * xs[1];
+            }
         }
     }
-    let real = out.len().min(r0 + N).saturating_sub(r0);
-    out[r0..r0 + real].copy_from_slice(&acc[..real]);
+    if !tail.is_empty() {
+        let c: &[Lanes; M] = tail[b0..b0 + M].try_into().expect("M blocks");
+        let xj = x[x.len() - 1];
+        for m in 0..M {
+            for k in 0..LANES {
+                even[m][k] += c[m].0[k] * xj;
+            }
+        }
+    }
+    let mut sum = [0.0; LANES * 6];
+    for m in 0..M {
+        for k in 0..LANES {
+            sum[m * LANES + k] = even[m][k] + odd[m][k];
+        }
+    }
+    let r0 = b0 * LANES;
+    let real = out.len().saturating_sub(r0).min(M * LANES);
+    out[r0..r0 + real].copy_from_slice(&sum[..real]);
 }
 
 /// The logistic function on every element.
@@ -298,59 +346,125 @@ fn sigmoid_all(v: &mut [f64]) {
     }
 }
 
-/// `e ← decay·e + d xᵀ; w += step·e` over padded column-major matrices
-/// with `d.len()` rows of storage (a multiple of [`LANES`]; `d`'s padding 0
-/// keeps theirs 0).
+/// The logistic function `1 / (1 + e^-x)`, with [`exp`].
 #[inline(always)]
-fn sweep(w: &mut [f64], e: &mut [f64], d: &[f64], x: &[f64], decay: f64, step: f64) {
-    let stride = d.len();
-    debug_assert_eq!(w.len(), stride * x.len());
-    debug_assert_eq!(e.len(), w.len());
-    by_blocks!(stride, sweep_block(w, e, d, x, decay, step));
+pub fn sigmoid(x: f64) -> f64 {
+    1.0 / (1.0 + exp(-x))
 }
 
-/// Rows `r0..r0 + N` of [`sweep`].
+/// `e^x` to within one unit in the last place, in plain IEEE arithmetic
+/// (no FMA, no table, no branch), so that it gives the same bits on every
+/// machine and path, and compiles to vector code where it is called in a
+/// loop. The algorithm of fdlibm's `e_exp.c`: `x = k ln2 + r` with
+/// `|r| ≤ ln2/2`, `e^r` from a rational approximation, then `2^k`. NaN
+/// stays NaN; it overflows to `inf` above 709.78 and underflows to 0 below
+/// -745.13 (through the subnormals, as libm does).
 #[inline(always)]
-fn sweep_block<const N: usize>(
-    r0: usize,
-    w: &mut [f64],
-    e: &mut [f64],
-    d: &[f64],
+pub fn exp(x: f64) -> f64 {
+    const LOG2E: f64 = std::f64::consts::LOG2_E;
+    // fdlibm's constants, bit for bit: ln 2 in two parts (the high part's
+    // last 32 bits zero, so that k·LN2_HI is exact) and the coefficients of
+    // the rational approximation on [-ln2/2, ln2/2].
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    const P1: f64 = f64::from_bits(0x3fc5_5555_5555_553e);
+    const P2: f64 = f64::from_bits(0xbf66_c16c_16be_bd93);
+    const P3: f64 = f64::from_bits(0x3f11_566a_af25_de2c);
+    const P4: f64 = f64::from_bits(0xbebb_bd41_c5d2_6bf1);
+    const P5: f64 = f64::from_bits(0x3e66_3769_72be_a4d0);
+    // Adding 1.5·2^52 rounds to an integer (ties to even) and leaves it in
+    // the low bits of the mantissa.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    // Beyond these e^x is inf or 0 in f64; clamping keeps k in range (and a
+    // NaN passes through: both comparisons are false).
+    let x = x.clamp(-746.0, 710.0);
+    let shifted = x * LOG2E + SHIFT;
+    let k = shifted - SHIFT;
+    let hi = x - k * LN2_HI;
+    let lo = k * LN2_LO;
+    let r = hi - lo;
+    let t = r * r;
+    let c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+    let y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+    // 2^k as two exact powers of two, so that neither overflows nor
+    // underflows before the last product rounds: k = k1 + k2 with
+    // k2 = ±100 near the ends of the range.
+    let k2 = if k > 1000.0 {
+        100.0
+    } else if k < -1000.0 {
+        -100.0
+    } else {
+        0.0
+    };
+    let k1_bits = ((k - k2) + SHIFT).to_bits().wrapping_sub(SHIFT.to_bits());
+    let scale1 = f64::from_bits(k1_bits.wrapping_add(1023) << 52);
+    let scale2 = if k2 > 0.0 {
+        POW2_100
+    } else if k2 < 0.0 {
+        POW2_MINUS_100
+    } else {
+        1.0
+    };
+    y * scale1 * scale2
+}
+
+const POW2_100: f64 = f64::from_bits((1023 + 100) << 52);
+const POW2_MINUS_100: f64 = f64::from_bits((1023 - 100) << 52);
+
+/// `e ← decay·e + d xᵀ; w += step·e` over column-major matrices of
+/// `d.len()` blocks per column (`d`'s padding 0 keeps theirs 0).
+#[inline(always)]
+fn sweep(w: &mut [Lanes], e: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64, step: f64) {
+    let blocks = d.len();
+    debug_assert_eq!(w.len(), blocks * x.len());
+    debug_assert_eq!(e.len(), w.len());
+    by_blocks!(blocks, sweep_block(w, e, d, x, decay, step));
+}
+
+/// Blocks `b0..b0 + M` of [`sweep`].
+#[inline(always)]
+fn sweep_block<const M: usize>(
+    b0: usize,
+    w: &mut [Lanes],
+    e: &mut [Lanes],
+    d: &[Lanes],
     x: &[f64],
     decay: f64,
     step: f64,
 ) {
-    let stride = d.len();
-    let d: [f64; N] = d[r0..r0 + N].try_into().expect("N rows");
+    let blocks = d.len();
+    let d: [Lanes; M] = d[b0..b0 + M].try_into().expect("M blocks");
     for ((wc, ec), &xj) in w
-        .chunks_exact_mut(stride)
-        .zip(e.chunks_exact_mut(stride))
+        .chunks_exact_mut(blocks)
+        .zip(e.chunks_exact_mut(blocks))
         .zip(x)
     {
-        let wc: &mut [f64; N] = (&mut wc[r0..r0 + N]).try_into().expect("N rows");
-        let ec: &mut [f64; N] = (&mut ec[r0..r0 + N]).try_into().expect("N rows");
-        // Everything loaded before anything is stored: whole-register
-        // operations, no alias checks.
-        let (w0, e0) = (*wc, *ec);
-        let mut e1 = [0.0; N];
-        let mut w1 = [0.0; N];
-        for k in 0..N {
-            e1[k] = decay * e0[k] + d[k] * xj;
-            w1[k] = w0[k] + step * e1[k];
+        let wc: &mut [Lanes; M] = (&mut wc[b0..b0 + M]).try_into().expect("M blocks");
+        let ec: &mut [Lanes; M] = (&mut ec[b0..b0 + M]).try_into().expect("M blocks");
+        for m in 0..M {
+            let (w0, e0) = (wc[m].0, ec[m].0);
+            let mut e1 = [0.0; LANES];
+            let mut w1 = [0.0; LANES];
+            for k in 0..LANES {
+                e1[k] = decay * e0[k] + d[m].0[k] * xj;
+                w1[k] = w0[k] + step * e1[k];
+            }
+            ec[m] = Lanes(e1);
+            wc[m] = Lanes(w1);
         }
-        *ec = e1;
-        *wc = w1;
     }
 }
 
 /// `acc ← decay·acc + d xᵀ`, as [`sweep`] without the weights.
 #[inline(always)]
-fn accumulate(acc: &mut [f64], d: &[f64], x: &[f64], decay: f64) {
-    let stride = d.len();
-    debug_assert_eq!(acc.len(), stride * x.len());
-    for (ac, &xj) in acc.chunks_exact_mut(stride).zip(x) {
-        for (a, &di) in ac.iter_mut().zip(d) {
-            *a = decay * *a + di * xj;
+fn accumulate(acc: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64) {
+    let blocks = d.len();
+    debug_assert_eq!(acc.len(), blocks * x.len());
+    for (ac, &xj) in acc.chunks_exact_mut(blocks).zip(x) {
+        for (a, di) in ac.iter_mut().zip(d) {
+            for k in 0..LANES {
+                a.0[k] = decay * a.0[k] + di.0[k] * xj;
+            }
         }
     }
 }
@@ -421,22 +535,82 @@ mod tests {
         }
     }
 
+    /// Distance in units in the last place (finite, same sign).
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
     #[test]
-    fn the_matrix_vector_product_sums_each_row_in_column_order() {
+    fn exp_is_within_one_ulp_of_libm() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut worst, mut differ) = (0, 0);
+        for i in 0..400_000 {
+            let x = match i % 4 {
+                0 => rng.random_range(-1.0..1.0),
+                1 => rng.random_range(-40.0..40.0),
+                2 => rng.random_range(-745.0..709.7),
+                _ => rng.random_range(-1e-3..1e-3),
+            };
+            let (mine, libm) = (exp(x), x.exp());
+            worst = worst.max(ulps(mine, libm));
+            differ += usize::from(mine != libm);
+            assert!(
+                ulps(mine, libm) <= 1,
+                "exp({x:e}) = {mine:e}, libm {libm:e}"
+            );
+        }
+        eprintln!("exp: worst {worst} ulp from libm, {differ} of 400000 differ");
+    }
+
+    #[test]
+    fn exp_at_the_edges() {
+        assert_eq!(exp(0.0), 1.0);
+        assert_eq!(exp(-0.0), 1.0);
+        assert!(exp(f64::NAN).is_nan());
+        assert_eq!(exp(f64::INFINITY), f64::INFINITY);
+        assert_eq!(exp(f64::NEG_INFINITY), 0.0);
+        assert_eq!(exp(709.79), f64::INFINITY);
+        assert_eq!(exp(-745.2), 0.0);
+        assert!(ulps(exp(1.0), std::f64::consts::E) <= 1);
+        for x in [
+            709.0, 709.7, 709.78, -708.0, -708.5, -720.0, -740.0, -745.0, -745.1,
+        ] {
+            let (mine, libm) = (exp(x), x.exp());
+            assert!(ulps(mine, libm) <= 1, "exp({x}) = {mine:e}, libm {libm:e}");
+        }
+        assert!(sigmoid(f64::NAN).is_nan());
+        assert_eq!(sigmoid(-800.0), 0.0);
+        assert_eq!(sigmoid(800.0), 1.0);
+    }
+
+    #[test]
+    fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
         // 1 to 61 rows: every block size, padded rows and several blocks
-        for rows in [1, 3, 4, 7, 18, 19, 24, 25, 61] {
-            let cols = 7;
+        for (rows, cols) in [
+            (1, 7),
+            (3, 6),
+            (4, 1),
+            (7, 2),
+            (18, 87),
+            (19, 7),
+            (24, 13),
+            (61, 5),
+        ] {
             let values: Vec<f64> = (0..rows * cols).map(|k| (k as f64 * 0.37).sin()).collect();
             let a = Matrix::from_column_slice(rows, cols, &values);
             let x: Vec<f64> = (0..cols).map(|j| 1.0 / (j as f64 + 1.5)).collect();
             let mut out = vec![0.0; rows];
-            gemv(a.padded(), a.stride(), &x, &mut out);
+            gemv(a.blocks(), a.blocks_per_column(), &x, &mut out);
             for i in 0..rows {
-                let mut s = 0.0;
-                for j in 0..cols {
-                    s += a[(i, j)] * x[j];
+                let (mut even, mut odd) = (0.0, 0.0);
+                for j in (0..cols).step_by(2) {
+                    even += a[(i, j)] * x[j];
                 }
-                assert_eq!(out[i].to_bits(), s.to_bits(), "row {i} of {rows}");
+                for j in (1..cols).step_by(2) {
+                    odd += a[(i, j)] * x[j];
+                }
+                let s: f64 = even + odd;
+                assert_eq!(out[i].to_bits(), s.to_bits(), "row {i} of {rows}x{cols}");
             }
         }
     }

@@ -1,31 +1,33 @@
-//! The storage of a weight matrix: column-major, each column padded with
-//! zeros to a whole number of SIMD lanes, so that the kernels work on whole
-//! blocks of lanes. Outside `learn` it reads like a plain column-major
-//! matrix of `rows x cols`: the padding never shows.
+//! The storage of a weight matrix: column-major, each column a whole number
+//! of aligned blocks of [`LANES`] values (the rows past the last padded with
+//! zeros), so that the kernels work on whole aligned vectors. Outside
+//! `learn` it reads like a plain column-major `rows x cols` matrix: the
+//! padding never shows.
 
 use std::ops::{Index, IndexMut};
 
-use super::kernels::LANES;
+use super::kernels::{Lanes, LANES};
 
-/// A `rows x cols` matrix, column-major, columns padded to [`LANES`].
+/// A `rows x cols` matrix, column-major, columns padded to blocks of
+/// [`LANES`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Matrix {
     rows: usize,
     cols: usize,
-    /// Rows rounded up to a multiple of [`LANES`]; the padding rows are 0.
-    stride: usize,
-    data: Vec<f64>,
+    /// Blocks per column, `ceil(rows / LANES)`; the padding rows are 0.
+    blocks: usize,
+    data: Vec<Lanes>,
 }
 
 impl Matrix {
     /// All zeros.
     pub fn zeros(rows: usize, cols: usize) -> Self {
-        let stride = rows.div_ceil(LANES) * LANES;
+        let blocks = rows.div_ceil(LANES);
         Self {
             rows,
             cols,
-            stride,
-            data: vec![0.0; stride * cols],
+            blocks,
+            data: vec![Lanes::default(); blocks * cols],
         }
     }
 
@@ -33,8 +35,8 @@ impl Matrix {
     pub fn from_column_slice(rows: usize, cols: usize, values: &[f64]) -> Self {
         assert_eq!(values.len(), rows * cols, "a {rows}x{cols} matrix");
         let mut m = Self::zeros(rows, cols);
-        for (j, column) in values.chunks_exact(rows.max(1)).enumerate().take(cols) {
-            m.column_mut(j).copy_from_slice(column);
+        for (x, v) in m.iter_mut().zip(values) {
+            *x = *v;
         }
         m
     }
@@ -56,29 +58,25 @@ impl Matrix {
         self.len() == 0
     }
 
-    /// Column `j`.
-    pub fn column(&self, j: usize) -> &[f64] {
-        &self.data[j * self.stride..j * self.stride + self.rows]
-    }
-
-    /// Column `j`, to write.
-    pub fn column_mut(&mut self, j: usize) -> &mut [f64] {
-        &mut self.data[j * self.stride..j * self.stride + self.rows]
+    /// The elements of column `j`.
+    pub fn column(&self, j: usize) -> impl Iterator<Item = &f64> + '_ {
+        self.data[j * self.blocks..(j + 1) * self.blocks]
+            .iter()
+            .flat_map(|b| &b.0)
+            .take(self.rows)
     }
 
     /// The elements in column-major order.
     pub fn iter(&self) -> impl Iterator<Item = &f64> + '_ {
-        self.data
-            .chunks_exact(self.stride.max(1))
-            .flat_map(move |c| &c[..self.rows])
+        (0..self.cols).flat_map(move |j| self.column(j))
     }
 
     /// The elements in column-major order, to write.
     pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut f64> + '_ {
         let rows = self.rows;
         self.data
-            .chunks_exact_mut(self.stride.max(1))
-            .flat_map(move |c| &mut c[..rows])
+            .chunks_exact_mut(self.blocks.max(1))
+            .flat_map(move |c| c.iter_mut().flat_map(|b| &mut b.0).take(rows))
     }
 
     /// The elements in column-major order, as a vector.
@@ -91,18 +89,18 @@ impl Matrix {
         self.iter_mut().for_each(|x| *x = v);
     }
 
-    /// Rows of the storage, a multiple of [`LANES`].
-    pub(super) fn stride(&self) -> usize {
-        self.stride
+    /// Blocks per column.
+    pub(super) fn blocks_per_column(&self) -> usize {
+        self.blocks
     }
 
-    /// The storage, padding included (`stride * cols` values).
-    pub(super) fn padded(&self) -> &[f64] {
+    /// The storage, padding included (`blocks_per_column * cols` blocks).
+    pub(super) fn blocks(&self) -> &[Lanes] {
         &self.data
     }
 
     /// The storage, padding included: the caller keeps the padding 0.
-    pub(super) fn padded_mut(&mut self) -> &mut [f64] {
+    pub(super) fn blocks_mut(&mut self) -> &mut [Lanes] {
         &mut self.data
     }
 }
@@ -112,14 +110,14 @@ impl Index<(usize, usize)> for Matrix {
     type Output = f64;
     fn index(&self, (i, j): (usize, usize)) -> &f64 {
         assert!(i < self.rows, "row {i} of {}", self.rows);
-        &self.data[j * self.stride + i]
+        &self.data[j * self.blocks + i / LANES].0[i % LANES]
     }
 }
 
 impl IndexMut<(usize, usize)> for Matrix {
     fn index_mut(&mut self, (i, j): (usize, usize)) -> &mut f64 {
         assert!(i < self.rows, "row {i} of {}", self.rows);
-        &mut self.data[j * self.stride + i]
+        &mut self.data[j * self.blocks + i / LANES].0[i % LANES]
     }
 }
 
@@ -149,15 +147,22 @@ mod tests {
         assert_eq!(m.to_column_major(), values);
         assert_eq!(m[(1, 2)], 12.0);
         assert_eq!(m[11], 12.0);
-        assert_eq!(m.column(1), &[6.0, 7.0, 8.0, 9.0, 10.0]);
+        assert_eq!(
+            m.column(1).copied().collect::<Vec<_>>(),
+            [6.0, 7.0, 8.0, 9.0, 10.0]
+        );
         m.fill(-1.0);
         assert_eq!(m.len(), 15);
-        assert_eq!(m.stride() % LANES, 0);
+        assert_eq!(m.blocks().len(), 2 * 3);
         let padding: Vec<f64> = m
-            .padded()
-            .chunks_exact(m.stride())
-            .flat_map(|c| c[5..].to_vec())
+            .blocks()
+            .chunks_exact(2)
+            .flat_map(|c| c[1].0[1..].to_vec())
             .collect();
         assert!(padding.iter().all(|&p| p == 0.0));
+        assert_eq!(
+            m.blocks().as_ptr() as usize % std::mem::align_of::<Lanes>(),
+            0
+        );
     }
 }

@@ -6,7 +6,7 @@ use nalgebra::DVector;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::kernels;
+use super::kernels::{self, Lanes};
 pub use super::matrix::Matrix;
 
 /// The output units: linear (critic, forward model) or sigmoid (actor).
@@ -16,16 +16,15 @@ pub enum Output {
     Sigmoid,
 }
 
-#[inline]
-pub fn sigmoid(x: f64) -> f64 {
-    1.0 / (1.0 + (-x).exp())
-}
+pub use super::kernels::sigmoid;
 
 /// `y += a·x`.
 #[inline]
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
+fn axpy(a: f64, x: &[Lanes], y: &mut [Lanes]) {
     for (y, x) in y.iter_mut().zip(x) {
-        *y += a * x;
+        for (y, x) in y.0.iter_mut().zip(x.0) {
+            *y += a * x;
+        }
     }
 }
 
@@ -49,23 +48,23 @@ impl Weights {
 
     /// Sets every weight to zero.
     pub fn clear(&mut self) {
-        self.hidden.padded_mut().fill(0.0);
-        self.output.padded_mut().fill(0.0);
+        self.hidden.blocks_mut().fill(Lanes::default());
+        self.output.blocks_mut().fill(Lanes::default());
     }
 
     /// `self += a · other` (of the same shape).
     pub fn add_scaled(&mut self, a: f64, other: &Weights) {
-        axpy(a, other.hidden.padded(), self.hidden.padded_mut());
-        axpy(a, other.output.padded(), self.output.padded_mut());
+        axpy(a, other.hidden.blocks(), self.hidden.blocks_mut());
+        axpy(a, other.output.blocks(), self.output.blocks_mut());
     }
 
     /// `true` when every weight is finite.
     pub fn is_finite(&self) -> bool {
         self.hidden
-            .padded()
+            .blocks()
             .iter()
-            .chain(self.output.padded())
-            .all(|w| w.is_finite())
+            .chain(self.output.blocks())
+            .all(|b| b.0.iter().all(|w| w.is_finite()))
     }
 
     /// All weights, hidden layer first, each matrix in column-major order.
@@ -87,8 +86,8 @@ pub struct Pass {
     pub output: DVector<f64>,
     /// The deltas of back-propagation, padded like the weights' columns
     /// (the padding stays 0).
-    pub(super) hidden_grad: Vec<f64>,
-    pub(super) output_grad: Vec<f64>,
+    pub(super) hidden_grad: Vec<Lanes>,
+    pub(super) output_grad: Vec<Lanes>,
 }
 
 impl Pass {
@@ -126,7 +125,9 @@ impl Network {
                 0.0
             };
         }
-        weights.output.column_mut(hidden).fill(output_bias);
+        for i in 0..outputs {
+            weights.output[(i, hidden)] = output_bias;
+        }
         Self {
             weights,
             output_kind,
@@ -155,8 +156,8 @@ impl Network {
             input,
             hidden,
             output: DVector::zeros(self.outputs()),
-            hidden_grad: vec![0.0; self.weights.hidden.stride()],
-            output_grad: vec![0.0; self.weights.output.stride()],
+            hidden_grad: vec![Lanes::default(); self.weights.hidden.blocks_per_column()],
+            output_grad: vec![Lanes::default(); self.weights.output.blocks_per_column()],
         }
     }
 
