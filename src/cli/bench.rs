@@ -5,6 +5,7 @@ use std::time::Instant;
 use clap::Args;
 
 use musclelab::experiment::Run;
+use musclelab::learn::kernels;
 use musclelab::{preset, Result};
 
 #[derive(Args, Debug)]
@@ -26,6 +27,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let wall = start.elapsed().as_secs_f64();
     println!("preset={}", run.config.name);
+    println!("simd={}", kernels::path().name());
     println!("trials={}", run.trials_done);
     println!("steps={}", run.steps_done);
     println!("wall_s={wall:.3}");
