@@ -34,8 +34,22 @@ pub struct GaussianFeatures {
     len: usize,
 }
 
-/// Rows whose `exp` [`GaussianFeatures::compute`] takes in one call.
-pub const ROWS_AT_ONCE: usize = 16;
+/// Rows whose `exp` [`GaussianFeatures::compute`] takes in one call (the
+/// paper's learner has 10).
+pub const ROWS_AT_ONCE: usize = 10;
+
+/// `x` rounded to an integer, ties to even, without a libm call (adding
+/// and taking away 1.5·2^52 rounds in the current mode); beyond ±2^51, and
+/// for NaN, `x` itself (the caller clamps it).
+#[inline]
+fn round_to_integer(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    if x.abs() < 2.0e15 {
+        (x + SHIFT) - SHIFT
+    } else {
+        x
+    }
+}
 
 impl GaussianFeatures {
     /// `rows[d]` is the row of input dimension `d`.
@@ -89,7 +103,7 @@ impl GaussianFeatures {
                 let spacing = row.spacing();
                 let d = 1.0 / row.width; // centre spacing in widths
                 let z0 = (xd - row.lo) / (spacing * row.width); // from centre 0
-                nearest[i] = (z0 / d).round().clamp(0.0, (n - 1) as f64) as usize;
+                nearest[i] = round_to_integer(z0 / d).clamp(0.0, (n - 1) as f64) as usize;
                 let z = z0 - nearest[i] as f64 * d;
                 e[3 * i] = -0.5 * z * z;
                 // φ_{j+1}/φ_j = exp(z_j d - d²/2) upward, φ_{j-1}/φ_j =

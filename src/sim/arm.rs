@@ -2,6 +2,8 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use super::trig::sin_cos;
+
 /// Mass properties of one link.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinkParams {
@@ -70,17 +72,16 @@ impl ArmParams {
     /// Hand position `(x, y)` for joint angles `θ` (forward kinematics).
     pub fn hand(&self, angle: &Vector2<f64>) -> Vector2<f64> {
         let (l1, l2) = (self.upper_arm.length, self.forearm.length);
-        let a12 = angle[0] + angle[1];
-        Vector2::new(
-            l1 * angle[0].cos() + l2 * a12.cos(),
-            l1 * angle[0].sin() + l2 * a12.sin(),
-        )
+        let (s1, c1) = sin_cos(angle[0]);
+        let (s12, c12) = sin_cos(angle[0] + angle[1]);
+        Vector2::new(l1 * c1 + l2 * c12, l1 * s1 + l2 * s12)
     }
 
     /// Elbow position for joint angles `θ`.
     pub fn elbow(&self, angle: &Vector2<f64>) -> Vector2<f64> {
         let l1 = self.upper_arm.length;
-        Vector2::new(l1 * angle[0].cos(), l1 * angle[0].sin())
+        let (s1, c1) = sin_cos(angle[0]);
+        Vector2::new(l1 * c1, l1 * s1)
     }
 
     /// Hand velocity for a joint state (the kinematic Jacobian times `θ̇`).
@@ -88,9 +89,10 @@ impl ArmParams {
         let (l1, l2) = (self.upper_arm.length, self.forearm.length);
         let (t1, t12) = (state.angle[0], state.angle[0] + state.angle[1]);
         let (w1, w2) = (state.velocity[0], state.velocity[1]);
+        let ((s1, c1), (s12, c12)) = (sin_cos(t1), sin_cos(t12));
         Vector2::new(
-            -l1 * t1.sin() * w1 - l2 * t12.sin() * (w1 + w2),
-            l1 * t1.cos() * w1 + l2 * t12.cos() * (w1 + w2),
+            -l1 * s1 * w1 - l2 * s12 * (w1 + w2),
+            l1 * c1 * w1 + l2 * c12 * (w1 + w2),
         )
     }
 
@@ -116,9 +118,14 @@ impl ArmParams {
 
     /// Inertia matrix `M(θ2)` (paper eq. 12).
     pub fn mass_matrix(&self, theta2: f64) -> Matrix2<f64> {
+        self.mass_matrix_at(sin_cos(theta2).1)
+    }
+
+    /// [`ArmParams::mass_matrix`] from `cos θ2`.
+    #[inline]
+    fn mass_matrix_at(&self, c: f64) -> Matrix2<f64> {
         let (u, f) = (&self.upper_arm, &self.forearm);
         let (l1, s1, s2) = (u.length, u.centre_of_mass, f.centre_of_mass);
-        let c = theta2.cos();
         let m11 = u.mass * s1 * s1
             + u.inertia
             + f.mass * (l1 * l1 + s2 * s2 + 2.0 * l1 * s2 * c)
@@ -131,18 +138,23 @@ impl ArmParams {
     /// Velocity-product torques (Coriolis and centrifugal) of paper eq. 11,
     /// with `h = -m2 l1 s2 sin θ2`.
     pub fn velocity_torques(&self, state: &ArmState) -> Vector2<f64> {
-        let h = -self.forearm.mass
-            * self.upper_arm.length
-            * self.forearm.centre_of_mass
-            * state.angle[1].sin();
+        self.velocity_torques_at(state, sin_cos(state.angle[1]).0)
+    }
+
+    /// [`ArmParams::velocity_torques`] from `sin θ2`.
+    #[inline]
+    fn velocity_torques_at(&self, state: &ArmState, sin2: f64) -> Vector2<f64> {
+        let h = -self.forearm.mass * self.upper_arm.length * self.forearm.centre_of_mass * sin2;
         let (w1, w2) = (state.velocity[0], state.velocity[1]);
         Vector2::new(h * w2 * w2 + 2.0 * h * w1 * w2, -h * w1 * w1)
     }
 
     /// Joint accelerations under joint torques `τ`: solves eq. 11 for `θ̈`.
+    #[inline]
     pub fn acceleration(&self, state: &ArmState, torque: &Vector2<f64>) -> Vector2<f64> {
-        let m = self.mass_matrix(state.angle[1]);
-        let rhs = torque - self.velocity_torques(state);
+        let (sin2, cos2) = sin_cos(state.angle[1]);
+        let m = self.mass_matrix_at(cos2);
+        let rhs = torque - self.velocity_torques_at(state, sin2);
         // M is symmetric positive definite: solve the 2x2 system directly.
         let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
         Vector2::new(

@@ -4,7 +4,9 @@
 mod arm;
 mod muscle;
 mod plant;
+mod trig;
 
 pub use arm::{ArmParams, ArmState, LinkParams};
 pub use muscle::{joint_torque, Activation, MuscleJacobian, MuscleParams, Tension, MUSCLE_NAMES};
 pub use plant::Plant;
+pub use trig::sin_cos;

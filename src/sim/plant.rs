@@ -24,6 +24,15 @@ pub struct Plant {
     jacobian: MuscleJacobian,
 }
 
+/// The coefficients of each muscle under a constant command: `K_i`, `B_i`
+/// and the rest-length shortening `r u_i` (paper eq. 2-4).
+#[derive(Clone, Copy, Debug)]
+struct Drive {
+    stiffness: [f64; 6],
+    viscosity: [f64; 6],
+    rest_shortening: [f64; 6],
+}
+
 /// Time derivative of the state: `(θ̇, θ̈)`.
 #[derive(Clone, Copy, Debug)]
 struct Derivative {
@@ -59,9 +68,7 @@ impl Plant {
     /// Muscle tensions at `state` under activation `u` (paper eq. 1-5).
     #[inline]
     pub fn tension(&self, state: &ArmState, u: &Activation) -> Tension {
-        let stretch = self.jacobian * (state.angle - self.reference_posture);
-        let rate = self.jacobian * state.velocity;
-        self.muscles.tension(&stretch, &rate, u)
+        Tension::from(self.pulls(&self.drive(u), state).map(|p| p.max(0.0)))
     }
 
     /// Joint torques the muscles produce at `state` under `u` (paper eq. 7).
@@ -70,9 +77,34 @@ impl Plant {
         joint_torque(&self.jacobian, &self.tension(state, u))
     }
 
+    /// The per-muscle coefficients of eq. 2-4 under the command `u`, which
+    /// a control step holds constant.
     #[inline]
-    fn derivative(&self, state: &ArmState, u: &Activation) -> Derivative {
-        let torque = self.torque(state, u);
+    fn drive(&self, u: &Activation) -> Drive {
+        let m = &self.muscles;
+        Drive {
+            stiffness: std::array::from_fn(|i| m.stiffness_base + m.stiffness_gain * u[i]),
+            viscosity: std::array::from_fn(|i| m.viscosity_base + m.viscosity_gain * u[i]),
+            rest_shortening: std::array::from_fn(|i| m.rest_length_gain * u[i]),
+        }
+    }
+
+    /// The muscles' pulls before the pull-only clamp,
+    /// `K_i ((G(θ-θ_ref))_i + r u_i) + B_i (G θ̇)_i` (eq. 1, [`MuscleParams::tension`]).
+    #[inline]
+    fn pulls(&self, d: &Drive, state: &ArmState) -> [f64; 6] {
+        let stretch = self.jacobian * (state.angle - self.reference_posture);
+        let rate = self.jacobian * state.velocity;
+        std::array::from_fn(|i| {
+            d.stiffness[i] * (stretch[i] + d.rest_shortening[i]) + d.viscosity[i] * rate[i]
+        })
+    }
+
+    /// `(θ̇, θ̈)` at `state`, from its pulls.
+    #[inline]
+    fn derivative(&self, state: &ArmState, pulls: &[f64; 6]) -> Derivative {
+        let tension = Tension::from(pulls.map(|p| p.max(0.0)));
+        let torque = joint_torque(&self.jacobian, &tension);
         Derivative {
             angle: state.velocity,
             velocity: self.arm.acceleration(state, &torque),
@@ -80,16 +112,23 @@ impl Plant {
     }
 
     /// One classic RK4 step of length `h` under a constant command.
-    #[inline]
     pub fn rk4(&self, s: &ArmState, u: &Activation, h: f64) -> ArmState {
-        let advance = |d: &Derivative, f: f64| ArmState {
-            angle: s.angle + d.angle * (h * f),
-            velocity: s.velocity + d.velocity * (h * f),
+        let d = self.drive(u);
+        self.rk4_from(&d, s, &self.pulls(&d, s), h)
+    }
+
+    /// [`Plant::rk4`] from the pulls at `s` (the first stage's).
+    #[inline]
+    fn rk4_from(&self, d: &Drive, s: &ArmState, pulls: &[f64; 6], h: f64) -> ArmState {
+        let advance = |k: &Derivative, f: f64| ArmState {
+            angle: s.angle + k.angle * (h * f),
+            velocity: s.velocity + k.velocity * (h * f),
         };
-        let k1 = self.derivative(s, u);
-        let k2 = self.derivative(&advance(&k1, 0.5), u);
-        let k3 = self.derivative(&advance(&k2, 0.5), u);
-        let k4 = self.derivative(&advance(&k3, 1.0), u);
+        let stage = |q: ArmState| self.derivative(&q, &self.pulls(d, &q));
+        let k1 = self.derivative(s, pulls);
+        let k2 = stage(advance(&k1, 0.5));
+        let k3 = stage(advance(&k2, 0.5));
+        let k4 = stage(advance(&k3, 1.0));
         let sixth = h / 6.0;
         ArmState {
             angle: s.angle + (k1.angle + (k2.angle + k3.angle) * 2.0 + k4.angle) * sixth,
@@ -100,35 +139,35 @@ impl Plant {
 
     /// Which muscles are slack (their unclamped tension is negative), as bits.
     #[inline]
-    fn slack_pattern(&self, state: &ArmState, u: &Activation) -> u8 {
-        let stretch = self.jacobian * (state.angle - self.reference_posture);
-        let rate = self.jacobian * state.velocity;
-        let m = &self.muscles;
-        (0..6).fold(0u8, |bits, i| {
-            let k = m.stiffness_base + m.stiffness_gain * u[i];
-            let b = m.viscosity_base + m.viscosity_gain * u[i];
-            let pull = k * (stretch[i] + m.rest_length_gain * u[i]) + b * rate[i];
-            bits | (u8::from(pull < 0.0) << i)
-        })
+    fn slack_pattern(pulls: &[f64; 6]) -> u8 {
+        (0..6).fold(0u8, |bits, i| bits | (u8::from(pulls[i] < 0.0) << i))
     }
 
     /// Advances the arm by one control step `dt` with the command `u` held
     /// constant (zero-order hold), in `substeps` RK4 sub-steps; a sub-step
     /// across which a muscle goes slack or taut is redone in
-    /// `kink_refinement` pieces.
+    /// `kink_refinement` pieces. (The pulls at the end of a sub-step give
+    /// both its slack pattern and the next sub-step's first stage.)
     pub fn step(&self, state: &ArmState, u: &Activation) -> ArmState {
         let h = self.dt / f64::from(self.substeps);
+        let d = self.drive(u);
         let mut s = *state;
-        let mut pattern = self.slack_pattern(&s, u);
+        let mut pulls = self.pulls(&d, &s);
+        let mut pattern = Self::slack_pattern(&pulls);
         for _ in 0..self.substeps {
-            let next = self.rk4(&s, u, h);
-            let next_pattern = self.slack_pattern(&next, u);
-            s = if next_pattern == pattern || self.kink_refinement <= 1 {
-                next
+            let next = self.rk4_from(&d, &s, &pulls, h);
+            let next_pulls = self.pulls(&d, &next);
+            let next_pattern = Self::slack_pattern(&next_pulls);
+            if next_pattern == pattern || self.kink_refinement <= 1 {
+                s = next;
+                pulls = next_pulls;
             } else {
                 let hr = h / f64::from(self.kink_refinement);
-                (0..self.kink_refinement).fold(s, |s, _| self.rk4(&s, u, hr))
-            };
+                for _ in 0..self.kink_refinement {
+                    s = self.rk4_from(&d, &s, &self.pulls(&d, &s), hr);
+                }
+                pulls = self.pulls(&d, &s);
+            }
             pattern = next_pattern;
         }
         s
