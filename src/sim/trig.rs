@@ -15,7 +15,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     const PIO2_2: f64 = f64::from_bits(0x3dd0_b461_1a60_0000);
     const PIO2_2T: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
     const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
     // x = n·π/2 + (y0 + y1), |y0| ≤ π/4 (about).
