@@ -36,7 +36,7 @@ fn mutated(text: &str, from: &str, to: &str) -> String {
 fn write_with(dir: &std::path::Path, text: &str, history: Option<&str>) -> String {
     let path = dir.join("bad.ckpt");
     std::fs::write(&path, text).unwrap();
-    let good = common::read_text(&dir.join("run.ckpt.history"));
+    let good = common::read_text(dir.join("run.ckpt.history"));
     std::fs::write(dir.join("bad.ckpt.history"), history.unwrap_or(&good)).unwrap();
     path.to_str().unwrap().to_string()
 }
@@ -79,7 +79,7 @@ fn inconsistent_or_impossible_content_is_refused_with_the_field() {
 fn a_history_that_is_not_the_checkpoints_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let good = checkpoint(dir.path());
-    let history = common::read_text(&dir.path().join("run.ckpt.history"));
+    let history = common::read_text(dir.path().join("run.ckpt.history"));
     // Wrong trial numbers, impossible steps, a NaN force: the rows are not
     // the ones the snapshot was saved with (its hash of them differs).
     for (from, to) in [

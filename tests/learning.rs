@@ -91,10 +91,18 @@ fn a_trace_update_with_zero_decay_is_a_plain_gradient_step() {
     let mut trace = Weights::zeros(3, 2, 2);
     net.trace_update(&mut pass, &[1.0, -0.5], 0.0, &mut trace, 0.1);
     let mut expected = start.weights.clone();
-    expected.hidden += &grad.hidden * 0.1;
-    expected.output += &grad.output * 0.1;
-    assert_relative_eq!(net.weights.hidden, expected.hidden, epsilon = 1e-15);
-    assert_relative_eq!(net.weights.output, expected.output, epsilon = 1e-15);
+    let pairs = [
+        (&mut expected.hidden, &grad.hidden, &net.weights.hidden),
+        (&mut expected.output, &grad.output, &net.weights.output),
+    ];
+    for (e, g, w) in pairs {
+        for (e, g) in e.iter_mut().zip(g.iter()) {
+            *e += 0.1 * g;
+        }
+        for (w, e) in w.iter().zip(e.iter()) {
+            assert_relative_eq!(*w, *e, epsilon = 1e-15);
+        }
+    }
     assert_eq!(trace, grad);
 }
 
@@ -105,8 +113,8 @@ fn initialisation_follows_the_paper() {
     let actor = &run.learner.actor.weights;
     let h = actor.output.ncols() - 1;
     // hidden→output weights 0 except the bias weight, which is 1
-    assert!(actor.output.columns(0, h).iter().all(|w| *w == 0.0));
-    assert!(actor.output.column(h).iter().all(|w| *w == 1.0));
+    assert!((0..h).all(|j| actor.output.column(j).all(|w| *w == 0.0)));
+    assert!(actor.output.column(h).all(|w| *w == 1.0));
     // input→hidden weights small and random
     assert!(actor.hidden.iter().all(|w| w.abs() <= 0.1));
     assert!(actor.hidden.iter().any(|w| *w != 0.0));

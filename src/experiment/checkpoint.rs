@@ -5,7 +5,6 @@
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint_writer::CheckpointWriter;
@@ -15,7 +14,7 @@ use super::rngs::Rngs;
 use super::run::Run;
 use crate::error::{Error, Result};
 use crate::files;
-use crate::learn::{ActorCritic, ForwardModel, Network, Output, Weights};
+use crate::learn::{ActorCritic, ForwardModel, Matrix, Network, Output, Weights};
 use crate::preset::{self, PresetFile};
 
 /// What the first field of every checkpoint says.
@@ -54,8 +53,8 @@ impl NetworkFile {
             hidden: n.hidden(),
             outputs: n.outputs(),
             output: n.output_kind,
-            hidden_weights: n.weights.hidden.as_slice().to_vec(),
-            output_weights: n.weights.output.as_slice().to_vec(),
+            hidden_weights: n.weights.hidden.to_column_major(),
+            output_weights: n.weights.output.to_column_major(),
         }
     }
 
@@ -96,12 +95,12 @@ impl NetworkFile {
         }
         Ok(Network {
             weights: Weights {
-                hidden: DMatrix::from_column_slice(
+                hidden: Matrix::from_column_slice(
                     self.hidden,
                     self.inputs + 1,
                     &self.hidden_weights,
                 ),
-                output: DMatrix::from_column_slice(
+                output: Matrix::from_column_slice(
                     self.outputs,
                     self.hidden + 1,
                     &self.output_weights,

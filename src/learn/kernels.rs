@@ -1,0 +1,619 @@
+//! The learner's numerical kernels (the forward pass and the TD(λ) trace
+//! update of a network), and the one place that chooses how they run.
+//!
+//! Each kernel is written once, as an `#[inline(always)]` body in plain Rust
+//! over explicit blocks of lanes, and compiled twice: as it is (the portable
+//! path: SSE2 on any x86-64, or whatever the target has), and inside a
+//! `#[target_feature(enable = "avx2")]` wrapper, where the same operations
+//! become 4-lane instructions. The path is chosen once per process
+//! ([`path`]): AVX2 when the CPU has it, unless `MUSCLELAB_SIMD=off`.
+//!
+//! Every path gives the same bytes. Matrices are column-major, so a
+//! matrix-vector product keeps one running sum per row (rows are the
+//! lanes), summed over the columns in order; other sums run in index order;
+//! nothing is fused (no FMA: Rust never contracts `a*b + c`, and no path
+//! enables the `fma` feature). So each path performs the same IEEE
+//! operations in the same order; the tests below and `tests/simd.rs` check
+//! it byte for byte.
+
+// The kernels spell out their lanes (`for k in 0..LANES`): that loop is the
+// lane structure every path shares.
+#![allow(clippy::needless_range_loop)]
+
+use std::sync::OnceLock;
+
+use super::network::{Pass, Weights};
+
+/// A way of running the kernels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Path {
+    /// Plain code for the build target (SSE2 on x86-64).
+    Portable,
+    /// The same code compiled for AVX2 (x86-64 only).
+    Avx2,
+}
+
+impl Path {
+    /// Short name, as `musclelab bench` prints it (`simd=avx2`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Path::Portable => "portable",
+            Path::Avx2 => "avx2",
+        }
+    }
+
+    /// `true` when this CPU can run the path.
+    pub fn available(self) -> bool {
+        match self {
+            Path::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Path::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(not(target_arch = "x86_64"))]
+            Path::Avx2 => false,
+        }
+    }
+}
+
+/// The environment variable that forces the portable path (`off`).
+pub const SIMD_VARIABLE: &str = "MUSCLELAB_SIMD";
+
+/// The path this process uses, chosen on first use: the fastest one the CPU
+/// has, or [`Path::Portable`] when `MUSCLELAB_SIMD=off`.
+pub fn path() -> Path {
+    static PATH: OnceLock<Path> = OnceLock::new();
+    *PATH.get_or_init(|| {
+        let off = std::env::var_os(SIMD_VARIABLE).is_some_and(|v| v == "off");
+        if !off && Path::Avx2.available() {
+            Path::Avx2
+        } else {
+            Path::Portable
+        }
+    })
+}
+
+/// Defines `pub(super) fn $name(args)` on the process's path and
+/// `fn $name_on(path, args)` on a given one, both running `$body`.
+macro_rules! kernel {
+    ($(#[$doc:meta])* fn $name:ident / $on:ident => $body:ident ($($arg:ident: $ty:ty),* $(,)?)) => {
+        $(#[$doc])*
+        pub(super) fn $name($($arg: $ty),*) {
+            $on(path(), $($arg),*)
+        }
+
+        /// The same kernel on a given path (which must be available).
+        #[allow(clippy::too_many_arguments)]
+        pub(super) fn $on(path: Path, $($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            #[allow(clippy::too_many_arguments)]
+            unsafe fn avx2($($arg: $ty),*) {
+                $body($($arg),*)
+            }
+            match path {
+                #[cfg(target_arch = "x86_64")]
+                Path::Avx2 => {
+                    assert!(Path::Avx2.available(), "this CPU has no AVX2");
+                    // SAFETY: the CPU has AVX2 (checked just above; `path()`
+                    // only ever picks it after the same check).
+                    unsafe { avx2($($arg),*) }
+                }
+                _ => $body($($arg),*),
+            }
+        }
+    };
+}
+
+/// Lanes of the widest path (AVX2: 4 × f64). Weight columns are stored in
+/// aligned blocks of this many rows, and the kernels work in whole blocks
+/// on every path.
+pub const LANES: usize = 4;
+
+/// One aligned block of [`LANES`] values: the unit of the kernels (one
+/// AVX2 register, two SSE2 registers).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct Lanes(pub [f64; LANES]);
+
+kernel! {
+    /// Forward pass of a one-hidden-layer network on `pass.input`.
+    fn forward / forward_on => forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass)
+}
+
+kernel! {
+    /// Back-propagation of `Σ_i g_i·out_i` at the point of `pass`, then
+    /// `e ← decay·e + ∇_w Σ_i g_i·out_i; w += step·e`, layer by layer.
+    fn trace_update / trace_update_on => trace_update_body(
+        w: &mut Weights,
+        e: &mut Weights,
+        pass: &mut Pass,
+        sigmoid_output: bool,
+        g: &[f64],
+        decay: f64,
+        step: f64,
+    )
+}
+
+kernel! {
+    /// Back-propagation of `Σ_i g_i·out_i` at the point of `pass`, then
+    /// `acc ← decay·acc + ∇_w Σ_i g_i·out_i`.
+    fn accumulate_gradient / accumulate_gradient_on => accumulate_gradient_body(
+        w: &Weights,
+        acc: &mut Weights,
+        pass: &mut Pass,
+        sigmoid_output: bool,
+        g: &[f64],
+        decay: f64,
+    )
+}
+
+kernel! {
+    /// `e^x` ([`exp`]) of every element, in place.
+    fn exp_all / exp_all_on => exp_all_body(v: &mut [f64])
+}
+
+#[inline(always)]
+fn exp_all_body(v: &mut [f64]) {
+    for x in v {
+        *x = exp(*x);
+    }
+}
+
+#[inline(always)]
+fn forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass) {
+    let n_hidden = w.hidden.nrows();
+    let hidden = &mut pass.hidden.as_mut_slice()[..n_hidden];
+    gemv(
+        w.hidden.blocks(),
+        w.hidden.blocks_per_column(),
+        pass.input.as_slice(),
+        hidden,
+    );
+    sigmoid_all(hidden);
+    let output = pass.output.as_mut_slice();
+    gemv(
+        w.output.blocks(),
+        w.output.blocks_per_column(),
+        pass.hidden.as_slice(),
+        output,
+    );
+    if sigmoid_output {
+        sigmoid_all(output);
+    }
+}
+
+#[inline(always)]
+fn trace_update_body(
+    w: &mut Weights,
+    e: &mut Weights,
+    pass: &mut Pass,
+    sigmoid_output: bool,
+    g: &[f64],
+    decay: f64,
+    step: f64,
+) {
+    backprop(w, pass, sigmoid_output, g);
+    sweep(
+        w.output.blocks_mut(),
+        e.output.blocks_mut(),
+        &pass.output_grad,
+        pass.hidden.as_slice(),
+        decay,
+        step,
+    );
+    sweep(
+        w.hidden.blocks_mut(),
+        e.hidden.blocks_mut(),
+        &pass.hidden_grad,
+        pass.input.as_slice(),
+        decay,
+        step,
+    );
+}
+
+#[inline(always)]
+fn accumulate_gradient_body(
+    w: &Weights,
+    acc: &mut Weights,
+    pass: &mut Pass,
+    sigmoid_output: bool,
+    g: &[f64],
+    decay: f64,
+) {
+    backprop(w, pass, sigmoid_output, g);
+    accumulate(
+        acc.output.blocks_mut(),
+        &pass.output_grad,
+        pass.hidden.as_slice(),
+        decay,
+    );
+    accumulate(
+        acc.hidden.blocks_mut(),
+        &pass.hidden_grad,
+        pass.input.as_slice(),
+        decay,
+    );
+}
+
+/// The deltas of both layers for `Σ_i g_i·out_i` (their padding stays 0):
+/// `d_out = g ⊙ out'`, `d_hidden = (W2[:, ..H]ᵀ d_out) ⊙ h(1-h)`, each sum
+/// over the outputs in order.
+#[inline(always)]
+fn backprop(w: &Weights, pass: &mut Pass, sigmoid_output: bool, g: &[f64]) {
+    let n_out = w.output.nrows();
+    let output = pass.output.as_slice();
+    for i in 0..n_out {
+        let o = output[i];
+        pass.output_grad[i / LANES].0[i % LANES] = if sigmoid_output {
+            g[i] * (o * (1.0 - o))
+        } else {
+            g[i]
+        };
+    }
+    // Each hidden delta sums over every lane of the output blocks in order
+    // (the padding adds 0·0).
+    let blocks = w.output.blocks_per_column();
+    let w_out = w.output.blocks().chunks_exact(blocks);
+    let hidden = &pass.hidden.as_slice()[..w.hidden.nrows()];
+    let hidden_grad = pass.hidden_grad.iter_mut().flat_map(|b| &mut b.0);
+    for ((dh, col), &h) in hidden_grad.zip(w_out).zip(hidden) {
+        let mut s = 0.0;
+        for (wb, db) in col.iter().zip(&pass.output_grad) {
+            for k in 0..LANES {
+                s += wb.0[k] * db.0[k];
+            }
+        }
+        *dh = s * (h * (1.0 - h));
+    }
+}
+
+/// Runs `$block::<M>(b0, args..)` over the blocks `0..blocks` of a column,
+/// at most 6 blocks (24 rows) at a time, whose values stay in registers.
+macro_rules! by_blocks {
+    ($blocks:expr, $block:ident($($arg:expr),* $(,)?)) => {{
+        let blocks: usize = $blocks;
+        let mut b = 0;
+        while blocks - b > 6 {
+            $block::<6>(b, $($arg),*);
+            b += 6;
+        }
+        match blocks - b {
+            0 => {}
+            1 => $block::<1>(b, $($arg),*),
+            2 => $block::<2>(b, $($arg),*),
+            3 => $block::<3>(b, $($arg),*),
+            4 => $block::<4>(b, $($arg),*),
+            5 => $block::<5>(b, $($arg),*),
+            _ => $block::<6>(b, $($arg),*),
+        }
+    }};
+}
+
+/// `out[i] = Σ_j a[i, j]·x[j]` for the column-major `a` of `blocks` blocks
+/// per column (`out.len()` rows of them real). Each row is one lane: its
+/// sum runs over the even columns and over the odd columns in order, then
+/// adds the two (two chains halve the wait on each addition).
+#[inline(always)]
+fn gemv(a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+    debug_assert_eq!(a.len(), blocks * x.len());
+    debug_assert!(out.len() <= blocks * LANES);
+    by_blocks!(blocks, gemv_block(a, blocks, x, out));
+}
+
+/// Blocks `b0..b0 + M` of [`gemv`].
+#[inline(always)]
+fn gemv_block<const M: usize>(b0: usize, a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+    let mut even = [[0.0; LANES]; M];
+    let mut odd = [[0.0; LANES]; M];
+    let pairs = a.chunks_exact(2 * blocks);
+    let tail = pairs.remainder();
+    for (two, xs) in pairs.zip(x.chunks_exact(2)) {
+        let c0: &[Lanes; M] = two[b0..b0 + M].try_into().expect("M blocks");
+        let c1: &[Lanes; M] = two[blocks + b0..blocks + b0 + M]
+            .try_into()
+            .expect("M blocks");
+        for m in 0..M {
+            for k in 0..LANES {
+                even[m][k] += c0[m].0[k] * xs[0];
+                odd[m][k] += c1[m].0[k] * xs[1];
+            }
+        }
+    }
+    if !tail.is_empty() {
+        let c: &[Lanes; M] = tail[b0..b0 + M].try_into().expect("M blocks");
+        let xj = x[x.len() - 1];
+        for m in 0..M {
+            for k in 0..LANES {
+                even[m][k] += c[m].0[k] * xj;
+            }
+        }
+    }
+    let mut sum = [0.0; LANES * 6];
+    for m in 0..M {
+        for k in 0..LANES {
+            sum[m * LANES + k] = even[m][k] + odd[m][k];
+        }
+    }
+    let r0 = b0 * LANES;
+    let real = out.len().saturating_sub(r0).min(M * LANES);
+    out[r0..r0 + real].copy_from_slice(&sum[..real]);
+}
+
+/// The logistic function on every element.
+#[inline(always)]
+fn sigmoid_all(v: &mut [f64]) {
+    for x in v {
+        *x = sigmoid(*x);
+    }
+}
+
+/// The logistic function `1 / (1 + e^-x)`, with [`exp`].
+#[inline(always)]
+pub fn sigmoid(x: f64) -> f64 {
+    1.0 / (1.0 + exp(-x))
+}
+
+/// `e^x` to within one unit in the last place, in plain IEEE arithmetic
+/// (no FMA, no table, no branch), so that it gives the same bits on every
+/// machine and path, and compiles to vector code where it is called in a
+/// loop. The algorithm of fdlibm's `e_exp.c`: `x = k ln2 + r` with
+/// `|r| ≤ ln2/2`, `e^r` from a rational approximation, then `2^k`. NaN
+/// stays NaN; it overflows to `inf` above 709.78 and underflows to 0 below
+/// -745.13 (through the subnormals, as libm does).
+#[inline(always)]
+pub fn exp(x: f64) -> f64 {
+    const LOG2E: f64 = std::f64::consts::LOG2_E;
+    // fdlibm's constants, bit for bit: ln 2 in two parts (the high part's
+    // last 32 bits zero, so that k·LN2_HI is exact) and the coefficients of
+    // the rational approximation on [-ln2/2, ln2/2].
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+    const P1: f64 = f64::from_bits(0x3fc5_5555_5555_553e);
+    const P2: f64 = f64::from_bits(0xbf66_c16c_16be_bd93);
+    const P3: f64 = f64::from_bits(0x3f11_566a_af25_de2c);
+    const P4: f64 = f64::from_bits(0xbebb_bd41_c5d2_6bf1);
+    const P5: f64 = f64::from_bits(0x3e66_3769_72be_a4d0);
+    // Adding 1.5·2^52 rounds to an integer (ties to even) and leaves it in
+    // the low bits of the mantissa.
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    // Beyond these e^x is inf or 0 in f64; clamping keeps k in range (and a
+    // NaN passes through: both comparisons are false).
+    let x = x.clamp(-746.0, 710.0);
+    let shifted = x * LOG2E + SHIFT;
+    let k = shifted - SHIFT;
+    let hi = x - k * LN2_HI;
+    let lo = k * LN2_LO;
+    let r = hi - lo;
+    let t = r * r;
+    let c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+    let y = 1.0 - ((lo - (r * c) / (2.0 - c)) - hi);
+    // 2^k as two exact powers of two, so that neither overflows nor
+    // underflows before the last product rounds: k = k1 + k2 with
+    // k2 = ±100 near the ends of the range.
+    let k2 = if k > 1000.0 {
+        100.0
+    } else if k < -1000.0 {
+        -100.0
+    } else {
+        0.0
+    };
+    let k1_bits = ((k - k2) + SHIFT).to_bits().wrapping_sub(SHIFT.to_bits());
+    let scale1 = f64::from_bits(k1_bits.wrapping_add(1023) << 52);
+    let scale2 = if k2 > 0.0 {
+        POW2_100
+    } else if k2 < 0.0 {
+        POW2_MINUS_100
+    } else {
+        1.0
+    };
+    y * scale1 * scale2
+}
+
+const POW2_100: f64 = f64::from_bits((1023 + 100) << 52);
+const POW2_MINUS_100: f64 = f64::from_bits((1023 - 100) << 52);
+
+/// `e ← decay·e + d xᵀ; w += step·e` over column-major matrices of
+/// `d.len()` blocks per column (`d`'s padding 0 keeps theirs 0).
+#[inline(always)]
+fn sweep(w: &mut [Lanes], e: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64, step: f64) {
+    let blocks = d.len();
+    debug_assert_eq!(w.len(), blocks * x.len());
+    debug_assert_eq!(e.len(), w.len());
+    by_blocks!(blocks, sweep_block(w, e, d, x, decay, step));
+}
+
+/// Blocks `b0..b0 + M` of [`sweep`].
+#[inline(always)]
+fn sweep_block<const M: usize>(
+    b0: usize,
+    w: &mut [Lanes],
+    e: &mut [Lanes],
+    d: &[Lanes],
+    x: &[f64],
+    decay: f64,
+    step: f64,
+) {
+    let blocks = d.len();
+    let d: [Lanes; M] = d[b0..b0 + M].try_into().expect("M blocks");
+    for ((wc, ec), &xj) in w
+        .chunks_exact_mut(blocks)
+        .zip(e.chunks_exact_mut(blocks))
+        .zip(x)
+    {
+        let wc: &mut [Lanes; M] = (&mut wc[b0..b0 + M]).try_into().expect("M blocks");
+        let ec: &mut [Lanes; M] = (&mut ec[b0..b0 + M]).try_into().expect("M blocks");
+        for m in 0..M {
+            let (w0, e0) = (wc[m].0, ec[m].0);
+            let mut e1 = [0.0; LANES];
+            let mut w1 = [0.0; LANES];
+            for k in 0..LANES {
+                e1[k] = decay * e0[k] + d[m].0[k] * xj;
+                w1[k] = w0[k] + step * e1[k];
+            }
+            ec[m] = Lanes(e1);
+            wc[m] = Lanes(w1);
+        }
+    }
+}
+
+/// `acc ← decay·acc + d xᵀ`, as [`sweep`] without the weights.
+#[inline(always)]
+fn accumulate(acc: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64) {
+    let blocks = d.len();
+    debug_assert_eq!(acc.len(), blocks * x.len());
+    for (ac, &xj) in acc.chunks_exact_mut(blocks).zip(x) {
+        for (a, di) in ac.iter_mut().zip(d) {
+            for k in 0..LANES {
+                a.0[k] = decay * a.0[k] + di.0[k] * xj;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::{Matrix, Network, Output};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// Forward and trace updates of a network of the given shape, repeated,
+    /// on the given path: every intermediate's bytes.
+    fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -> Vec<u64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut net = Network::new(inputs, hidden, outputs, kind, 0.5, 0.7, &mut rng);
+        let mut trace = Weights::zeros(inputs, hidden, outputs);
+        let mut pass = net.pass();
+        let mut out = Vec::new();
+        for _ in 0..20 {
+            for x in pass.input_mut() {
+                *x = rng.random_range(-1.0..1.0);
+            }
+            forward_on(path, &net.weights, kind == Output::Sigmoid, &mut pass);
+            out.extend(bits(pass.hidden.as_slice()));
+            out.extend(bits(pass.output.as_slice()));
+            let g: Vec<f64> = (0..outputs).map(|_| rng.random_range(-1.0..1.0)).collect();
+            trace_update_on(
+                path,
+                &mut net.weights,
+                &mut trace,
+                &mut pass,
+                kind == Output::Sigmoid,
+                &g,
+                0.693,
+                0.1,
+            );
+            for w in [&net.weights, &trace] {
+                let all: Vec<f64> = w.hidden.iter().chain(w.output.iter()).copied().collect();
+                out.extend(bits(&all));
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn every_available_path_gives_the_portable_paths_bytes() {
+        for path in [Path::Avx2] {
+            if !path.available() {
+                eprintln!("{} not available here: not compared", path.name());
+                continue;
+            }
+            for (i, h, o, kind) in [
+                (86, 18, 6, Output::Sigmoid),
+                (86, 12, 1, Output::Linear),
+                (6, 12, 4, Output::Linear),
+                (5, 37, 3, Output::Sigmoid),
+                (1, 1, 1, Output::Linear),
+            ] {
+                assert!(
+                    run(path, i, h, o, kind) == run(Path::Portable, i, h, o, kind),
+                    "{} differs from portable for {i}-{h}-{o}",
+                    path.name()
+                );
+            }
+        }
+    }
+
+    /// Distance in units in the last place (finite, same sign).
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    #[test]
+    fn exp_is_within_one_ulp_of_libm() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (mut worst, mut differ) = (0, 0);
+        for i in 0..400_000 {
+            let x = match i % 4 {
+                0 => rng.random_range(-1.0..1.0),
+                1 => rng.random_range(-40.0..40.0),
+                2 => rng.random_range(-745.0..709.7),
+                _ => rng.random_range(-1e-3..1e-3),
+            };
+            let (mine, libm) = (exp(x), x.exp());
+            worst = worst.max(ulps(mine, libm));
+            differ += usize::from(mine != libm);
+            assert!(
+                ulps(mine, libm) <= 1,
+                "exp({x:e}) = {mine:e}, libm {libm:e}"
+            );
+        }
+        eprintln!("exp: worst {worst} ulp from libm, {differ} of 400000 differ");
+    }
+
+    #[test]
+    fn exp_at_the_edges() {
+        assert_eq!(exp(0.0), 1.0);
+        assert_eq!(exp(-0.0), 1.0);
+        assert!(exp(f64::NAN).is_nan());
+        assert_eq!(exp(f64::INFINITY), f64::INFINITY);
+        assert_eq!(exp(f64::NEG_INFINITY), 0.0);
+        assert_eq!(exp(709.79), f64::INFINITY);
+        assert_eq!(exp(-745.2), 0.0);
+        assert!(ulps(exp(1.0), std::f64::consts::E) <= 1);
+        for x in [
+            709.0, 709.7, 709.78, -708.0, -708.5, -720.0, -740.0, -745.0, -745.1,
+        ] {
+            let (mine, libm) = (exp(x), x.exp());
+            assert!(ulps(mine, libm) <= 1, "exp({x}) = {mine:e}, libm {libm:e}");
+        }
+        assert!(sigmoid(f64::NAN).is_nan());
+        assert_eq!(sigmoid(-800.0), 0.0);
+        assert_eq!(sigmoid(800.0), 1.0);
+    }
+
+    #[test]
+    fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
+        // 1 to 61 rows: every block size, padded rows and several blocks
+        for (rows, cols) in [
+            (1, 7),
+            (3, 6),
+            (4, 1),
+            (7, 2),
+            (18, 87),
+            (19, 7),
+            (24, 13),
+            (61, 5),
+        ] {
+            let values: Vec<f64> = (0..rows * cols).map(|k| (k as f64 * 0.37).sin()).collect();
+            let a = Matrix::from_column_slice(rows, cols, &values);
+            let x: Vec<f64> = (0..cols).map(|j| 1.0 / (j as f64 + 1.5)).collect();
+            let mut out = vec![0.0; rows];
+            gemv(a.blocks(), a.blocks_per_column(), &x, &mut out);
+            for i in 0..rows {
+                let (mut even, mut odd) = (0.0, 0.0);
+                for j in (0..cols).step_by(2) {
+                    even += a[(i, j)] * x[j];
+                }
+                for j in (1..cols).step_by(2) {
+                    odd += a[(i, j)] * x[j];
+                }
+                let s: f64 = even + odd;
+                assert_eq!(out[i].to_bits(), s.to_bits(), "row {i} of {rows}x{cols}");
+            }
+        }
+    }
+}
