@@ -1,0 +1,148 @@
+//! The kernels' tests: every available path gives the portable path's bytes,
+//! the own `exp` against libm and at its edges, and the sum order.
+
+use super::*;
+use crate::learn::{Matrix, Network, Output};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// Forward and trace updates of a network of the given shape, repeated,
+/// on the given path: every intermediate's bytes.
+fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -> Vec<u64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut net = Network::new(inputs, hidden, outputs, kind, 0.5, 0.7, &mut rng);
+    let mut trace = Weights::zeros(inputs, hidden, outputs);
+    let mut pass = net.pass();
+    let mut out = Vec::new();
+    for _ in 0..20 {
+        for x in pass.input_mut() {
+            *x = rng.random_range(-1.0..1.0);
+        }
+        forward_on(path, &net.weights, kind == Output::Sigmoid, &mut pass);
+        out.extend(bits(pass.hidden.as_slice()));
+        out.extend(bits(pass.output.as_slice()));
+        let g: Vec<f64> = (0..outputs).map(|_| rng.random_range(-1.0..1.0)).collect();
+        trace_update_on(
+            path,
+            &mut net.weights,
+            &mut trace,
+            &mut pass,
+            kind == Output::Sigmoid,
+            &g,
+            0.693,
+            0.1,
+        );
+        for w in [&net.weights, &trace] {
+            let all: Vec<f64> = w.hidden.iter().chain(w.output.iter()).copied().collect();
+            out.extend(bits(&all));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_available_path_gives_the_portable_paths_bytes() {
+    for path in [Path::Avx2] {
+        if !path.available() {
+            eprintln!("{} not available here: not compared", path.name());
+            continue;
+        }
+        for (i, h, o, kind) in [
+            (86, 18, 6, Output::Sigmoid),
+            (86, 12, 1, Output::Linear),
+            (6, 12, 4, Output::Linear),
+            (5, 37, 3, Output::Sigmoid),
+            (1, 1, 1, Output::Linear),
+        ] {
+            assert!(
+                run(path, i, h, o, kind) == run(Path::Portable, i, h, o, kind),
+                "{} differs from portable for {i}-{h}-{o}",
+                path.name()
+            );
+        }
+    }
+}
+
+/// Distance in units in the last place (finite, same sign).
+fn ulps(a: f64, b: f64) -> u64 {
+    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+}
+
+#[test]
+fn exp_is_within_one_ulp_of_libm() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut worst, mut differ) = (0, 0);
+    for i in 0..400_000 {
+        let x = match i % 4 {
+            0 => rng.random_range(-1.0..1.0),
+            1 => rng.random_range(-40.0..40.0),
+            2 => rng.random_range(-745.0..709.7),
+            _ => rng.random_range(-1e-3..1e-3),
+        };
+        let (mine, libm) = (exp(x), x.exp());
+        worst = worst.max(ulps(mine, libm));
+        differ += usize::from(mine != libm);
+        assert!(
+            ulps(mine, libm) <= 1,
+            "exp({x:e}) = {mine:e}, libm {libm:e}"
+        );
+    }
+    eprintln!("exp: worst {worst} ulp from libm, {differ} of 400000 differ");
+}
+
+#[test]
+fn exp_at_the_edges() {
+    assert_eq!(exp(0.0), 1.0);
+    assert_eq!(exp(-0.0), 1.0);
+    assert!(exp(f64::NAN).is_nan());
+    assert_eq!(exp(f64::INFINITY), f64::INFINITY);
+    assert_eq!(exp(f64::NEG_INFINITY), 0.0);
+    assert_eq!(exp(709.79), f64::INFINITY);
+    assert_eq!(exp(-745.2), 0.0);
+    assert!(ulps(exp(1.0), std::f64::consts::E) <= 1);
+    for x in [
+        709.0, 709.7, 709.78, -708.0, -708.5, -720.0, -740.0, -745.0, -745.1,
+    ] {
+        let (mine, libm) = (exp(x), x.exp());
+        assert!(ulps(mine, libm) <= 1, "exp({x}) = {mine:e}, libm {libm:e}");
+    }
+    assert!(sigmoid(f64::NAN).is_nan());
+    assert_eq!(sigmoid(-800.0), 0.0);
+    assert_eq!(sigmoid(800.0), 1.0);
+}
+
+#[test]
+fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
+    // 1 to 61 rows: every block size, padded rows and several blocks
+    for (rows, cols) in [
+        (1, 7),
+        (3, 6),
+        (4, 1),
+        (7, 2),
+        (18, 87),
+        (19, 7),
+        (24, 13),
+        (61, 5),
+    ] {
+        let values: Vec<f64> = (0..rows * cols).map(|k| (k as f64 * 0.37).sin()).collect();
+        let a = Matrix::from_column_slice(rows, cols, &values);
+        let x: Vec<f64> = (0..cols).map(|j| 1.0 / (j as f64 + 1.5)).collect();
+        let mut out = vec![0.0; rows];
+        gemv(a.blocks(), a.blocks_per_column(), &x, &mut out);
+        for i in 0..rows {
+            let (mut even, mut odd) = (0.0, 0.0);
+            for j in (0..cols).step_by(2) {
+                even += a[(i, j)] * x[j];
+            }
+            for j in (1..cols).step_by(2) {
+                odd += a[(i, j)] * x[j];
+            }
+            let s: f64 = even + odd;
+            assert_eq!(out[i].to_bits(), s.to_bits(), "row {i} of {rows}x{cols}");
+        }
+    }
+}
