@@ -236,3 +236,33 @@ fn out_of_range_numbers_are_rejected_with_the_field_named() {
         "`task.start` must lie inside the working area",
     );
 }
+
+#[test]
+fn a_reader_that_goes_away_ends_the_output_quietly() {
+    // `musclelab presets | head`: the pipe closes before the output is
+    // written; the process ends with exit code 0, not a panic.
+    let cases: [&[&str]; 3] = [
+        &["presets"],
+        &["presets", "show", "fig5-no-delay"],
+        &[
+            "simulate",
+            "--activation",
+            "1,0,0.5,0.5,0,1",
+            "--duration",
+            "5",
+        ],
+    ];
+    for args in cases {
+        let mut child = std::process::Command::new(common::musclelab_path())
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+    }
+}

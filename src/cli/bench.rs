@@ -26,12 +26,12 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         run.train_trial();
     }
     let wall = start.elapsed().as_secs_f64();
-    println!("preset={}", run.config.name);
-    println!("simd={}", kernels::path().name());
-    println!("trials={}", run.trials_done);
-    println!("steps={}", run.steps_done);
-    println!("wall_s={wall:.3}");
-    println!(
+    out!("preset={}", run.config.name);
+    out!("simd={}", kernels::path().name());
+    out!("trials={}", run.trials_done);
+    out!("steps={}", run.steps_done);
+    out!("wall_s={wall:.3}");
+    out!(
         "steps_per_sec={:.0}",
         run.steps_done as f64 / wall.max(1e-9)
     );

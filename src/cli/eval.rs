@@ -79,9 +79,9 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         "min_jerk_r": s.min_jerk_r,
     });
     if args.json {
-        println!("{summary}");
+        out!("{summary}");
     } else {
-        println!(
+        out!(
             "{} greedy trial(s) of {} after {} training trials",
             all.len(),
             run.config.name,
@@ -107,10 +107,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
                 .as_f64()
                 .map(|f| format!("{f:.4}"))
                 .unwrap_or_else(|| "n/a".to_string());
-            println!("  {key:24} {text}");
+            out!("  {key:24} {text}");
         }
         if let Some(path) = &args.trace {
-            println!("trace written to {}", path.display());
+            out!("trace written to {}", path.display());
         }
     }
     Ok(())

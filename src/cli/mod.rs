@@ -1,5 +1,14 @@
 //! The command line: clap definitions and one function per subcommand.
 
+/// `println!` for the commands' output on stdout: when the reader has gone
+/// (`musclelab presets | head`), the process ends quietly with exit code 0
+/// instead of panicking.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::cli::print_line(format_args!($($arg)*))
+    };
+}
+
 mod bench;
 mod eval;
 mod presets;
@@ -8,7 +17,28 @@ mod simulate;
 mod train;
 mod tui;
 
+use std::io::Write;
+
 use clap::Parser;
+
+/// Writes one line of output (see [`out!`]); a closed pipe ends the process
+/// quietly, any other write error is reported (exit code 1).
+pub fn print_line(args: std::fmt::Arguments<'_>) {
+    let result = writeln!(std::io::stdout().lock(), "{args}");
+    if let Err(e) = result {
+        exit_on_write_error(&e);
+    }
+}
+
+/// Ends the process after a failed write to stdout: quietly (exit code 0)
+/// when the reader has gone, with a message (exit code 1) otherwise.
+pub fn exit_on_write_error(e: &std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    eprintln!("musclelab: writing the output: {e}");
+    std::process::exit(1);
+}
 
 /// A clap value parser for a whole number in `lo..=hi` whose message says
 /// which bound was broken (negative numbers reach it: the flags that use it

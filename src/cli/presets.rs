@@ -28,12 +28,12 @@ pub fn run(args: &PresetsArgs) -> Result<()> {
                 } else {
                     ""
                 };
-                println!("{name:width$}  {}{marker}", config.description);
+                out!("{name:width$}  {}{marker}", config.description);
             }
         }
         Some(PresetsAction::Show { name }) => {
             let config = preset::load(name)?;
-            println!("{}", preset::to_ron(&config));
+            out!("{}", preset::to_ron(&config));
         }
     }
     Ok(())

@@ -94,7 +94,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let reproduction = reproduction?;
 
     print!("{}", report::console_table(&reproduction.claims));
-    println!(
+    out!(
         "{} runs in {:.1} s; report written to {}",
         plan.jobs.len(),
         reproduction.wall,

@@ -63,7 +63,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let steps = (args.duration / plant.dt + 1e-9).floor() as usize;
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
-    let io = |e: std::io::Error| Error::failure(format!("writing the CSV: {e}"));
+    let io = |e: std::io::Error| {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            super::exit_on_write_error(&e);
+        }
+        Error::failure(format!("writing the CSV: {e}"))
+    };
     writeln!(
         out,
         "t,theta1,theta2,dtheta1,dtheta2,hand_x,hand_y,T1,T2,T3,T4,T5,T6"

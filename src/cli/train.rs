@@ -198,15 +198,15 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             "dead_policy": dead,
             "interrupted": trained < args.trials,
         });
-        println!("{summary}");
+        out!("{summary}");
     } else {
-        println!("preset {} seed {}", run.config.name, run.config.seed);
-        println!(
+        out!("preset {} seed {}", run.config.name, run.config.seed);
+        out!(
             "trained {trained} trials ({} in the run), {steps} steps in {wall:.1} s ({:.0} steps/s)",
             run.trials_done,
             steps as f64 / wall.max(1e-9)
         );
-        println!(
+        out!(
             "last {} trials: success {:.1}%, reward {:.2} per trial, total muscle force {:.0} N (first {}: {:.0} N)",
             last.trials,
             100.0 * last.success_rate,
@@ -216,10 +216,10 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             first.total_muscle_force
         );
         if dead {
-            println!("warning: dead policy: the actor has switched every muscle off");
+            out!("warning: dead policy: the actor has switched every muscle off");
         }
         if let Some(path) = &args.save {
-            println!("checkpoint saved to {}", path.display());
+            out!("checkpoint saved to {}", path.display());
         }
     }
     if trained < args.trials {
