@@ -26,6 +26,7 @@ pub mod learn;
 pub mod preset;
 pub mod reproduce;
 pub mod sim;
+pub mod sweep;
 pub mod tui;
 
 pub use error::{Error, Result};

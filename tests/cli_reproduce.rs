@@ -1,92 +1,67 @@
-//! `musclelab reproduce`, driven through the real binary at tiny scale.
+//! `musclelab reproduce`, driven through the real binary at tiny scale: a
+//! built-in sweep, its claims decided on the gathered tables.
 
 mod common;
 
-use common::{musclelab, read_bytes, read_text, refused};
-use std::path::Path;
+use common::{assert_same_tree, musclelab, read_text, refused, tree};
+use predicates::prelude::*;
 
 use musclelab::experiment::metrics::CSV_HEADER;
 use musclelab::experiment::TRACE_HEADER;
-use musclelab::reproduce::{summary, CONDITIONS, VERSION};
-use predicates::prelude::*;
-
-/// The rows of `summary.csv` as `(condition, seed, status)`, checking that
-/// every row has as many cells as the header.
-fn summary_rows(dir: &Path) -> Vec<(String, String, String)> {
-    let csv = read_text(dir.join("summary.csv"));
-    let mut lines = csv.lines();
-    let header = lines.next().unwrap();
-    assert_eq!(header, summary::header());
-    let width = header.split(',').count();
-    lines
-        .map(|l| {
-            let cells: Vec<&str> = l.split(',').collect();
-            assert_eq!(cells.len(), width, "{l}");
-            (cells[0].into(), cells[1].into(), cells[2].into())
-        })
-        .collect()
-}
+use musclelab::reproduce;
+use musclelab::sweep::result;
 
 #[test]
 fn every_condition_runs_and_every_file_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("repro");
     let assert = musclelab()
-        .args([
-            "reproduce",
-            "--trials",
-            "3",
-            "--seeds",
-            "1",
-            "--jobs",
-            "2",
-            "--out",
-        ])
+        .args(["reproduce", "--trials", "3", "--seeds", "1", "--jobs", "2", "--out"])
         .arg(&out)
         .assert()
         .success();
     let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
 
-    let rows = summary_rows(&out);
-    let names: Vec<&str> = rows.iter().map(|r| r.0.as_str()).collect();
-    assert_eq!(names, CONDITIONS, "one row per condition, in order");
+    let runs = read_text(out.join("runs.csv"));
+    let mut lines = runs.lines();
+    assert_eq!(lines.next(), Some(result::header().as_str()));
+    let names: Vec<String> = lines.map(|l| result::split_line(l)[1].clone()).collect();
+    assert_eq!(names, reproduce::conditions(), "one row per condition, in order");
+    assert_eq!(names.len(), 8);
+    assert!(names.contains(&"fig9-mme-delay100-c0".to_string()));
     let report_md = read_text(out.join("REPORT.md"));
-    for (name, seed, status) in &rows {
-        assert_eq!(seed, "1");
-        let stem = out.join("runs").join(format!("{name}-seed1"));
-        let figures = ["path", "speed", "curves"].map(|f| format!("figures/{name}-{f}.svg"));
-        assert_eq!(status, "ran", "{name}");
-        let metrics = read_text(stem.with_file_name(format!("{name}-seed1-metrics.csv")));
+    for name in &names {
+        let run = out.join("runs").join(format!("{name}-seed1"));
+        let metrics = read_text(run.join("metrics.csv"));
         let mut lines = metrics.lines();
         assert_eq!(lines.next(), Some(CSV_HEADER));
         assert_eq!(lines.count(), 3, "{name}: one row per trial");
-        let greedy = read_text(stem.with_file_name(format!("{name}-seed1-greedy.csv")));
+        let greedy = read_text(run.join("greedy.csv"));
         let mut lines = greedy.lines();
         assert_eq!(lines.next(), Some(TRACE_HEADER));
         assert!(lines.count() >= 1, "{name}: a greedy trace");
-        for f in &figures {
-            let svg = read_text(out.join(f));
+        assert!(run.join("done").exists() && run.join("checkpoint.ckpt").exists());
+        for f in ["curves", "path", "speed"].map(|f| format!("figures/{name}-{f}.svg")) {
+            let svg = read_text(out.join(&f));
             assert!(svg.starts_with("<svg ") && svg.trim_end().ends_with("</svg>"));
             assert!(report_md.contains(&format!("]({f})")), "{f} not linked");
         }
     }
+    let conditions = read_text(out.join("conditions.csv"));
+    assert!(conditions.starts_with("condition,metric,n,mean,sd,ci95_low,ci95_high\n"));
+    assert!(conditions.contains("\nfig5-no-delay,last_success_rate,1,"));
     // The report: version, command line, settings, and a verdict per claim
     // (none "not run": every condition was selected).
-    assert!(report_md.contains(&format!("Produced by `{VERSION}`")));
-    assert!(VERSION.starts_with(&format!("musclelab {} (", env!("CARGO_PKG_VERSION"))));
+    assert!(report_md.contains(&format!("planned by `musclelab {} (", env!("CARGO_PKG_VERSION"))));
     assert!(report_md.contains("musclelab reproduce --trials 3 --seeds 1 --jobs 2 --out "));
-    assert!(report_md.contains("- seeds: 1..=1"));
-    assert!(report_md.contains("- worker threads (`--jobs`): 2 ("));
-    assert!(report_md.contains("- wall time: "));
+    assert!(report_md.contains("- seeds: 1 (1 per condition)"));
     for figure in ["fig5", "fig6", "fig7", "fig9", "fig11"] {
         let line = report_md
             .lines()
             .find(|l| l.starts_with(&format!("| {figure} |")))
             .unwrap_or_else(|| panic!("no claim line for {figure}"));
         assert!(
-            ["**holds**", "**does not hold**"]
-                .iter()
-                .any(|v| line.ends_with(&format!("{v} |"))),
+            ["**holds**", "**does not hold**"].iter().any(|v| line.ends_with(&format!("{v} |"))),
             "{line}"
         );
         let printed = stdout
@@ -94,38 +69,26 @@ fn every_condition_runs_and_every_file_is_written() {
             .find(|l| l.starts_with(&format!("{figure} ")))
             .unwrap_or_else(|| panic!("no printed line for {figure}"));
         assert!(
-            ["holds", "does not hold"]
-                .iter()
-                .any(|v| printed[6..].trim_start().starts_with(v)),
+            ["holds", "does not hold"].iter().any(|v| printed[6..].trim_start().starts_with(v)),
             "{printed}"
         );
     }
     // No temporary files left behind.
-    for sub in ["", "runs", "figures"] {
-        for entry in std::fs::read_dir(out.join(sub)).unwrap() {
-            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
-            assert!(!name.starts_with('.'), "left over: {name}");
-        }
+    for (name, _) in tree(&out, &[]) {
+        let base = name.rsplit('/').next().unwrap();
+        assert!(!base.starts_with('.') && !base.ends_with(".lock") || name.starts_with("locks/"), "left over: {name}");
     }
 }
 
 #[test]
-fn the_number_of_threads_does_not_change_the_results() {
+fn the_number_of_threads_does_not_change_the_results_and_intervals_are_shown() {
     let dir = tempfile::tempdir().unwrap();
     let run = |jobs: &str| {
         let out = dir.path().join(format!("jobs{jobs}"));
         musclelab()
             .args([
-                "reproduce",
-                "--trials",
-                "15",
-                "--seeds",
-                "2",
-                "--only",
-                "fig6-delay50-nomodel,fig5-no-delay",
-                "--jobs",
-                jobs,
-                "--out",
+                "reproduce", "--trials", "15", "--seeds", "2", "--only",
+                "fig6-delay50-nomodel,fig5-no-delay", "--jobs", jobs, "--out",
             ])
             .arg(&out)
             .assert()
@@ -133,33 +96,37 @@ fn the_number_of_threads_does_not_change_the_results() {
         out
     };
     let (one, two) = (run("1"), run("2"));
-    assert_eq!(
-        read_text(one.join("summary.csv")),
-        read_text(two.join("summary.csv"))
-    );
-    let rows = summary_rows(&one);
-    assert_eq!(rows.len(), 4);
-    assert!(rows.iter().all(|r| r.2 == "ran"));
-    for sub in ["runs", "figures"] {
-        let mut files: Vec<_> = std::fs::read_dir(one.join(sub))
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
-        files.sort();
-        assert_eq!(files.len(), if sub == "runs" { 8 } else { 6 });
-        for f in files {
-            assert_eq!(
-                read_bytes(one.join(sub).join(&f)),
-                read_bytes(two.join(sub).join(&f)),
-                "{sub}/{f:?} differs between --jobs 1 and --jobs 2"
-            );
-        }
-    }
+    assert_eq!(read_text(one.join("runs.csv")), read_text(two.join("runs.csv")));
+    assert_eq!(read_text(one.join("conditions.csv")), read_text(two.join("conditions.csv")));
+    assert_same_tree(&tree(&one.join("runs"), &[]), &tree(&two.join("runs"), &[]), "--jobs 1 and --jobs 2");
+    assert_eq!(read_text(one.join("runs.csv")).lines().count(), 5);
     // Different seeds give different runs.
     assert_ne!(
-        read_text(one.join("runs/fig5-no-delay-seed1-metrics.csv")),
-        read_text(one.join("runs/fig5-no-delay-seed2-metrics.csv"))
+        read_text(one.join("runs/fig5-no-delay-seed1/metrics.csv")),
+        read_text(one.join("runs/fig5-no-delay-seed2/metrics.csv"))
     );
+    // Two seeds: every number the claims decide on has an interval.
+    let md = read_text(one.join("REPORT.md"));
+    let fig5 = md.lines().find(|l| l.starts_with("| fig5 |")).unwrap();
+    assert!(fig5.contains("% ["), "{fig5}");
+    // Run again into the same directory: the finished runs are kept.
+    let again = musclelab()
+        .args([
+            "reproduce", "--trials", "15", "--seeds", "2", "--only",
+            "fig6-delay50-nomodel,fig5-no-delay", "--out",
+        ])
+        .arg(&one)
+        .assert()
+        .success();
+    let stderr = String::from_utf8_lossy(&again.get_output().stderr).into_owned();
+    assert!(stderr.contains("continuing it"), "{stderr}");
+    assert!(stderr.contains("0 finished, 4 done before"), "{stderr}");
+    // Other settings into the same directory: refused.
+    let other = musclelab()
+        .args(["reproduce", "--trials", "16", "--seeds", "2", "--out"])
+        .arg(&one)
+        .assert();
+    refused(other, "holds another sweep");
 }
 
 #[test]
@@ -168,16 +135,8 @@ fn report_links_take_the_prefix() {
     let out = dir.path().join("reproduction");
     musclelab()
         .args([
-            "reproduce",
-            "--trials",
-            "2",
-            "--seeds",
-            "1",
-            "--only",
-            "fig5-no-delay",
-            "--report-links",
-            "reproduction/",
-            "--out",
+            "reproduce", "--trials", "2", "--seeds", "1", "--only", "fig5-no-delay",
+            "--report-links", "reproduction/", "--out",
         ])
         .arg(&out)
         .assert()
@@ -185,7 +144,7 @@ fn report_links_take_the_prefix() {
         .stdout(predicate::str::contains("fig5   "));
     let md = read_text(out.join("REPORT.md"));
     assert!(md.contains("](reproduction/figures/fig5-no-delay-path.svg)"));
-    assert!(md.contains("](reproduction/summary.csv)"));
+    assert!(md.contains("](reproduction/runs.csv)"));
     assert!(!md.contains("](figures/"));
     // Claims whose conditions were not selected say so.
     assert!(md.contains("not run: fig6-delay50-nomodel: not selected"));
@@ -202,13 +161,9 @@ fn bad_input_is_exit_code_2_before_any_run() {
         (vec!["--seeds", "x"], "--seeds"),
         (vec!["--only", "fig5-no-delay,fig99"], "fig99"),
         (vec!["--only", ","], "--only"),
+        (vec!["--partition", "x"], "--slurm"),
     ] {
-        let assert = musclelab()
-            .arg("reproduce")
-            .args(&args)
-            .arg("--out")
-            .arg(&out)
-            .assert();
+        let assert = musclelab().arg("reproduce").args(&args).arg("--out").arg(&out).assert();
         refused(assert, message);
         assert!(!out.exists(), "{args:?}: nothing is written");
     }

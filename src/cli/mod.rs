@@ -14,6 +14,7 @@ mod eval;
 mod presets;
 mod reproduce;
 mod simulate;
+mod sweep;
 mod train;
 mod tui;
 
@@ -90,6 +91,8 @@ pub enum Verb {
     /// The paper's experiments (MODEL.md section 4) for several seeds on all
     /// cores: CSVs, SVG figures, a Markdown report of the claims.
     Reproduce(reproduce::ReproduceArgs),
+    /// Many conditions x many seeds: plan, run (all cores or Slurm), status, gather.
+    Sweep(sweep::SweepArgs),
     /// The terminal lab (also what `musclelab` alone opens).
     Tui(tui::TuiArgs),
 }
@@ -103,6 +106,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Verb::Eval(args)) => eval::run(&args),
         Some(Verb::Bench(args)) => bench::run(&args),
         Some(Verb::Reproduce(args)) => reproduce::run(&args),
+        Some(Verb::Sweep(args)) => sweep::run(&args),
         Some(Verb::Tui(args)) => tui::run(&args),
         None => tui::run(&tui::TuiArgs::default()),
     }

@@ -1,13 +1,16 @@
-//! `musclelab reproduce`: the paper's experiments in one command.
+//! `musclelab reproduce`: the paper's experiments in one command, as a
+//! built-in sweep run on all cores (or on Slurm with `--slurm`).
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::time::Instant;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use musclelab::reproduce::{self, report, Options};
-use musclelab::Result;
+use musclelab::reproduce::{self, report};
+use musclelab::sweep::manifest::Manifest;
+use musclelab::sweep::plan::{self, Written};
+use musclelab::sweep::slurm::{self, SlurmOptions};
+use musclelab::{Error, Result};
 
 #[derive(Args, Debug)]
 pub struct ReproduceArgs {
@@ -18,7 +21,8 @@ pub struct ReproduceArgs {
     /// Seeds per condition (seeds 1..=K).
     #[arg(long, default_value_t = 3, value_parser = super::count(1, 1000), allow_negative_numbers = true)]
     seeds: u64,
-    /// Output directory (created if needed).
+    /// Output directory: a sweep directory (created; an unfinished
+    /// reproduction there with the same settings is continued).
     #[arg(long, value_name = "DIR", default_value = "reproduction")]
     out: PathBuf,
     /// Worker threads, one run each (default: the number of cores).
@@ -32,24 +36,26 @@ pub struct ReproduceArgs {
     /// REPORT.md docs/REPRODUCTION.md).
     #[arg(long, value_name = "PREFIX", default_value = "")]
     report_links: String,
+    /// Run on a Slurm cluster: submit an array job and a gather job that
+    /// writes REPORT.md when every run has finished.
+    #[arg(long)]
+    slurm: bool,
+    /// With --slurm: the partition.
+    #[arg(long, requires = "slurm")]
+    partition: Option<String>,
+    /// With --slurm: the time limit per array task (e.g. 01:00:00).
+    #[arg(long, requires = "slurm")]
+    time: Option<String>,
+    /// With --slurm: at most K array tasks at once.
+    #[arg(long, value_name = "K", requires = "slurm", value_parser = super::count(1, 1_000_000), allow_negative_numbers = true)]
+    max_parallel: Option<u64>,
 }
 
 /// The command line as typed, for the report.
 fn command_line() -> String {
-    let quote = |a: String| {
-        if !a.is_empty()
-            && a.chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_./=,:+".contains(c))
-        {
-            a
-        } else {
-            format!("'{}'", a.replace('\'', "'\\''"))
-        }
-    };
-    let mut args = std::env::args();
-    let _ = args.next();
+    let args: Vec<String> = std::env::args().skip(1).collect();
     std::iter::once("musclelab".to_string())
-        .chain(args.map(quote))
+        .chain(args.iter().map(|a| slurm::shell_quote(a)))
         .collect::<Vec<_>>()
         .join(" ")
 }
@@ -59,46 +65,47 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         Some(j) => j as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let only = args
-        .only
-        .as_deref()
-        .map(reproduce::parse_only)
-        .transpose()?;
-    let options = Options {
-        trials: args.trials,
-        seeds: args.seeds,
-        jobs,
-        out: args.out.clone(),
-        only,
-        report_links: args.report_links.clone(),
-        command_line: command_line(),
-    };
-    let plan = reproduce::plan(&options)?;
-
-    let bar = ProgressBar::new(plan.total_trials());
-    if !std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
+    let only = args.only.as_deref().map(reproduce::parse_only).transpose()?;
+    let plan = reproduce::plan(args.seeds, args.trials, only.as_deref())?;
+    let out = &args.out;
+    match plan::write(&plan, out, musclelab::sweep::REPRODUCE)? {
+        Written::New => {}
+        Written::AlreadyPlanned => eprintln!(
+            "musclelab: {} holds this reproduction already: continuing it (finished runs are kept)",
+            out.display()
+        ),
     }
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}")
-            .expect("valid template"),
-    );
-    bar.set_message(format!(
-        "{} runs on {} threads",
-        plan.jobs.len(),
-        jobs.min(plan.jobs.len())
-    ));
-    let progress = |n: u64| bar.inc(n);
-    let reproduction = reproduce::reproduce(&options, &plan, &progress);
-    bar.finish_and_clear();
-    let reproduction = reproduction?;
-
-    print!("{}", report::console_table(&reproduction.claims));
+    let manifest = Manifest::load(out)?;
+    if args.slurm {
+        let dir = std::fs::canonicalize(out).map_err(|e| Error::input(format!("{}: {e}", out.display())))?;
+        let exe = std::env::current_exe()
+            .map_err(|e| Error::failure(format!("cannot find this musclelab's path: {e}")))?;
+        let options = SlurmOptions {
+            partition: args.partition.clone(),
+            time: args.time.clone(),
+            max_parallel: args.max_parallel,
+            runs_per_task: 1,
+        };
+        let (sweep, gather) = slurm::scripts(&manifest, &dir, &exe, &options)?;
+        slurm::write(&dir, &sweep, &gather)?;
+        let (array, gather) = slurm::submit(&dir)?;
+        out!("submitted array job {array} ({} runs) and gather job {gather} (afterok:{array})", manifest.runs.len());
+        out!(
+            "the gather job writes {}; follow with `musclelab sweep status {}`",
+            dir.join("REPORT.md").display(),
+            dir.display()
+        );
+        return Ok(());
+    }
+    let start = Instant::now();
+    super::sweep::run_local(out, &manifest, None, 1, jobs)?;
+    let g = super::sweep::gather_cmd(out, false, &command_line(), &args.report_links)?;
+    print!("{}", report::console_table(&report::judge(&g)));
     out!(
         "{} runs in {:.1} s; report written to {}",
-        plan.jobs.len(),
-        reproduction.wall,
-        options.out.join("REPORT.md").display()
+        manifest.runs.len(),
+        start.elapsed().as_secs_f64(),
+        out.join("REPORT.md").display()
     );
     Ok(())
 }

@@ -15,7 +15,7 @@ pub struct Lock {
 }
 
 /// This machine's host name (empty if unknown).
-fn host() -> String {
+pub fn host() -> String {
     fs::read_to_string("/proc/sys/kernel/hostname")
         .or_else(|_| fs::read_to_string("/etc/hostname"))
         .map(|h| h.trim().to_string())
@@ -87,5 +87,64 @@ impl Lock {
 impl Drop for Lock {
     fn drop(&mut self) {
         let _ = fs::remove_file(&self.path);
+    }
+}
+
+/// A lock held by the kernel (`flock`) on an open file: released when it
+/// is dropped and whenever the process ends, however (a SIGKILL, a lost
+/// node), so a dead holder never blocks anyone. The file is never removed.
+#[derive(Debug)]
+pub struct KernelLock {
+    _file: fs::File,
+}
+
+impl KernelLock {
+    /// Takes the lock of `path` (created if missing) without waiting:
+    /// `Ok(None)` while another process holds it. The holder's PID and host
+    /// are written into the file, for messages.
+    pub fn try_acquire(path: &Path) -> Result<Option<KernelLock>> {
+        let cannot =
+            |e: std::io::Error| Error::failure(format!("{}: cannot lock: {e}", path.display()));
+        let mut file = OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .read(true)
+            .write(true)
+            .open(path)
+            .map_err(cannot)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(fs::TryLockError::WouldBlock) => return Ok(None),
+            Err(fs::TryLockError::Error(e)) => return Err(cannot(e)),
+        }
+        let me = format!("{} {}\n", std::process::id(), host());
+        file.set_len(0)
+            .and_then(|()| file.write_all(me.as_bytes()))
+            .map_err(cannot)?;
+        Ok(Some(KernelLock { _file: file }))
+    }
+
+    /// `true` while some process holds the lock of `path` (read-only: the
+    /// file is opened for reading and nothing is written).
+    pub fn is_held(path: &Path) -> bool {
+        let Ok(file) = fs::File::open(path) else {
+            return false;
+        };
+        match file.try_lock_shared() {
+            Ok(()) => {
+                let _ = file.unlock();
+                false
+            }
+            Err(fs::TryLockError::WouldBlock) => true,
+            Err(fs::TryLockError::Error(_)) => false,
+        }
+    }
+
+    /// The `pid host` written by the lock's last holder.
+    pub fn holder(path: &Path) -> Option<String> {
+        fs::read_to_string(path)
+            .ok()
+            .map(|t| t.trim().to_string())
+            .filter(|t| !t.is_empty())
     }
 }

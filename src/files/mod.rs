@@ -9,7 +9,7 @@ mod target;
 mod temp;
 mod write;
 
-pub use lock::Lock;
+pub use lock::{host, KernelLock, Lock};
 pub use read::{open_regular, read_bounded, CHECKPOINT_LIMIT, PRESET_LIMIT};
 pub use target::{real_path, same_file, Target};
 pub use temp::remove_stale_temps;

@@ -44,6 +44,10 @@ pub const EMBEDDED: &[(&str, &str)] = &[
         include_str!("../../presets/fig9-mme-delay100.ron"),
     ),
     (
+        "fig9-mme-delay100-c0",
+        include_str!("../../presets/fig9-mme-delay100-c0.ron"),
+    ),
+    (
         "fig11-constant-noise",
         include_str!("../../presets/fig11-constant-noise.ron"),
     ),

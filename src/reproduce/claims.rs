@@ -4,6 +4,9 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
+use crate::sweep::gather::ConditionStats;
+use crate::sweep::stats::Stat;
+
 /// The condition names the claims are decided on.
 pub const FIG5: &str = "fig5-no-delay";
 pub const FIG6_50: &str = "fig6-delay50-nomodel";
@@ -51,38 +54,53 @@ impl Verdict {
     }
 }
 
-/// Means over the seeds of one condition: what the claims are decided on.
-/// Windows are the last (first) 1,000 training trials; "greedy" is the
-/// greedy trial after training. Rates are fractions in `[0, 1]`.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// The statistics over the seeds of one condition that the claims are
+/// decided on (on the means; the intervals are shown beside them). Windows
+/// are the last (first) 1,000 training trials; "greedy" is the greedy trial
+/// after training. Rates are fractions in `[0, 1]`.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ConditionMeans {
     /// Seeds that ran.
     pub seeds: usize,
     /// Success rate (hand in the goal at the end) over the last window.
-    pub success: f64,
+    pub success: Stat,
     /// Cumulative reward per trial over the last window.
-    pub reward: f64,
+    pub reward: Stat,
     /// Total muscle force over the first window, N.
-    pub force_first: f64,
+    pub force_first: Stat,
     /// Total muscle force over the last window, N.
-    pub force_last: f64,
+    pub force_last: Stat,
+    /// Relative fall of the total muscle force, `1 - last/first`, per seed.
+    pub force_fall: Option<Stat>,
     /// Fraction of seeds whose greedy trial reached and held the goal.
-    pub greedy_held: f64,
+    pub greedy_held: Stat,
     /// Greedy endpoint RMS speed over the last 0.3 s, cm/s.
-    pub greedy_rms_speed: f64,
+    pub greedy_rms_speed: Stat,
     /// Greedy tangential-speed peaks.
-    pub greedy_peaks: f64,
+    pub greedy_peaks: Stat,
     /// Greedy largest distance from the start-goal line, cm.
-    pub greedy_straightness: f64,
-    /// Greedy minimum-jerk correlation (mean over the seeds that have one).
-    pub greedy_min_jerk_r: Option<f64>,
+    pub greedy_straightness: Stat,
+    /// Greedy minimum-jerk correlation (over the seeds that have one).
+    pub greedy_min_jerk_r: Option<Stat>,
 }
 
 impl ConditionMeans {
-    /// Relative fall of the total muscle force from the first to the last
-    /// window, `1 - last/first` (`None` without a positive first force).
-    pub fn force_fall(&self) -> Option<f64> {
-        (self.force_first > 0.0).then(|| 1.0 - self.force_last / self.force_first)
+    /// The claims' statistics of a gathered condition (`None` when a
+    /// metric every claim needs has no value).
+    pub fn of(c: &ConditionStats) -> Option<ConditionMeans> {
+        Some(ConditionMeans {
+            seeds: c.finished,
+            success: c.get("last_success_rate")?,
+            reward: c.get("last_cumulative_reward")?,
+            force_first: c.get("first_total_muscle_force_n")?,
+            force_last: c.get("last_total_muscle_force_n")?,
+            force_fall: c.get("force_fall"),
+            greedy_held: c.get("greedy_held_goal_rate")?,
+            greedy_rms_speed: c.get("greedy_endpoint_rms_speed_cm_s")?,
+            greedy_peaks: c.get("greedy_speed_peaks")?,
+            greedy_straightness: c.get("greedy_straightness_cm")?,
+            greedy_min_jerk_r: c.get("greedy_min_jerk_r"),
+        })
     }
 }
 
@@ -104,12 +122,16 @@ pub struct ClaimVerdict {
 /// selected (`--only`).
 pub type Results = BTreeMap<String, ConditionMeans>;
 
-fn pct(v: f64) -> String {
-    format!("{:.1}%", 100.0 * v)
+fn pct(s: &Stat) -> String {
+    s.show_pct(1)
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map_or_else(|| "n/a".to_string(), |v| format!("{v:.3}"))
+fn opt(v: Option<Stat>, digits: usize) -> String {
+    v.map_or_else(|| "n/a".to_string(), |v| v.show(digits))
+}
+
+fn opt_pct(v: Option<Stat>) -> String {
+    v.map_or_else(|| "n/a".to_string(), |v| v.show_pct(1))
 }
 
 /// The means of the named conditions, or the "not run" explanation.
@@ -163,13 +185,13 @@ pub fn fig5(results: &Results) -> ClaimVerdict {
         &[FIG5],
         |m| {
             let m = m[0];
-            let held = (m.greedy_held * m.seeds as f64).round() as usize;
-            let ok = m.success >= LEARNED_SUCCESS && m.greedy_held > 0.5;
+            let held = (m.greedy_held.mean * m.seeds as f64).round() as usize;
+            let ok = m.success.mean >= LEARNED_SUCCESS && m.greedy_held.mean > 0.5;
             (
                 ok,
                 format!(
                     "success {}; greedy trial held the goal on {held}/{} seeds",
-                    pct(m.success),
+                    pct(&m.success),
                     m.seeds
                 ),
             )
@@ -187,23 +209,23 @@ pub fn fig6(results: &Results) -> ClaimVerdict {
         &[FIG6_50, FIG6_100, FIG6_200],
         |m| {
             let (a, b, c) = (m[0], m[1], m[2]);
-            let grows = a.greedy_rms_speed < b.greedy_rms_speed
-                && b.greedy_rms_speed < c.greedy_rms_speed;
-            let fails = c.success < NOT_LEARNED_SUCCESS
-                || (a.success > 0.0 && c.success <= 0.5 * a.success);
+            let grows = a.greedy_rms_speed.mean < b.greedy_rms_speed.mean
+                && b.greedy_rms_speed.mean < c.greedy_rms_speed.mean;
+            let fails = c.success.mean < NOT_LEARNED_SUCCESS
+                || (a.success.mean > 0.0 && c.success.mean <= 0.5 * a.success.mean);
             (
                 grows && fails,
                 format!(
-                    "greedy endpoint RMS speed {:.3} / {:.3} / {:.3} cm/s at 50 / 100 / 200 ms (speed peaks {:.1} / {:.1} / {:.1}); success {} / {} / {}",
-                    a.greedy_rms_speed,
-                    b.greedy_rms_speed,
-                    c.greedy_rms_speed,
-                    a.greedy_peaks,
-                    b.greedy_peaks,
-                    c.greedy_peaks,
-                    pct(a.success),
-                    pct(b.success),
-                    pct(c.success)
+                    "greedy endpoint RMS speed {} / {} / {} cm/s at 50 / 100 / 200 ms (speed peaks {} / {} / {}); success {} / {} / {}",
+                    a.greedy_rms_speed.show(3),
+                    b.greedy_rms_speed.show(3),
+                    c.greedy_rms_speed.show(3),
+                    a.greedy_peaks.show(1),
+                    b.greedy_peaks.show(1),
+                    c.greedy_peaks.show(1),
+                    pct(&a.success),
+                    pct(&b.success),
+                    pct(&c.success)
                 ),
             )
         },
@@ -220,12 +242,16 @@ pub fn fig7(results: &Results) -> ClaimVerdict {
         &[FIG7, FIG6_50, FIG6_200],
         |m| {
             let (model, d50, d200) = (m[0], m[1], m[2]);
-            let ok = model.greedy_rms_speed <= d50.greedy_rms_speed && model.reward > d200.reward;
+            let ok = model.greedy_rms_speed.mean <= d50.greedy_rms_speed.mean
+                && model.reward.mean > d200.reward.mean;
             (
                 ok,
                 format!(
-                    "greedy endpoint RMS speed {:.3} cm/s (fig6 50 ms: {:.3}); reward per trial {:.2} (fig6 200 ms: {:.2})",
-                    model.greedy_rms_speed, d50.greedy_rms_speed, model.reward, d200.reward
+                    "greedy endpoint RMS speed {} cm/s (fig6 50 ms: {}); reward per trial {} (fig6 200 ms: {})",
+                    model.greedy_rms_speed.show(3),
+                    d50.greedy_rms_speed.show(3),
+                    model.reward.show(2),
+                    d200.reward.show(2)
                 ),
             )
         },
@@ -238,29 +264,29 @@ pub fn fig9(results: &Results) -> ClaimVerdict {
     decide(
         "fig9",
         "straighter path, bell-shaped tangential velocity with a lower peak; muscle forces fall from ~250 N to 30-100 N",
-        "total muscle force falls >= 40% from the first to the last 1,000 trials; greedy straightness smaller and minimum-jerk r larger than the c = 0 control",
+        "total muscle force falls >= 40% from the first to the last 1,000 trials (mean of the seeds' falls); greedy straightness smaller and minimum-jerk r larger than the c = 0 control",
         results,
         &[FIG9, FIG9_C0],
         |m| {
             let (mme, c0) = (m[0], m[1]);
-            let fall = mme.force_fall();
-            let straighter = mme.greedy_straightness < c0.greedy_straightness;
+            let fall = mme.force_fall;
+            let straighter = mme.greedy_straightness.mean < c0.greedy_straightness.mean;
             let smoother = matches!(
                 (mme.greedy_min_jerk_r, c0.greedy_min_jerk_r),
-                (Some(a), Some(b)) if a > b
+                (Some(a), Some(b)) if a.mean > b.mean
             );
-            let ok = fall.is_some_and(|f| f >= FORCE_FALL) && straighter && smoother;
+            let ok = fall.is_some_and(|f| f.mean >= FORCE_FALL) && straighter && smoother;
             (
                 ok,
                 format!(
-                    "total muscle force {:.0} N -> {:.0} N (fall {}); greedy straightness {:.2} cm (c = 0: {:.2}); minimum-jerk r {} (c = 0: {})",
-                    mme.force_first,
-                    mme.force_last,
-                    fall.map_or_else(|| "n/a".to_string(), pct),
-                    mme.greedy_straightness,
-                    c0.greedy_straightness,
-                    opt(mme.greedy_min_jerk_r),
-                    opt(c0.greedy_min_jerk_r)
+                    "total muscle force {} N -> {} N (fall {}); greedy straightness {} cm (c = 0: {}); minimum-jerk r {} (c = 0: {})",
+                    mme.force_first.show(0),
+                    mme.force_last.show(0),
+                    opt_pct(fall),
+                    mme.greedy_straightness.show(2),
+                    c0.greedy_straightness.show(2),
+                    opt(mme.greedy_min_jerk_r, 3),
+                    opt(c0.greedy_min_jerk_r, 3)
                 ),
             )
         },
@@ -277,17 +303,16 @@ pub fn fig11(results: &Results) -> ClaimVerdict {
         &[FIG11, FIG9],
         |m| {
             let (constant, mme) = (m[0], m[1]);
-            let (f11, f9) = (constant.force_fall(), mme.force_fall());
-            let ok = matches!((f11, f9), (Some(a), Some(b)) if b > 0.0 && a < 0.5 * b);
-            let show = |f: Option<f64>| f.map_or_else(|| "n/a".to_string(), pct);
+            let (f11, f9) = (constant.force_fall, mme.force_fall);
+            let ok = matches!((f11, f9), (Some(a), Some(b)) if b.mean > 0.0 && a.mean < 0.5 * b.mean);
             (
                 ok,
                 format!(
-                    "total muscle force {:.0} N -> {:.0} N (fall {}); fig9: fall {}",
-                    constant.force_first,
-                    constant.force_last,
-                    show(f11),
-                    show(f9)
+                    "total muscle force {} N -> {} N (fall {}); fig9: fall {}",
+                    constant.force_first.show(0),
+                    constant.force_last.show(0),
+                    opt_pct(f11),
+                    opt_pct(f9)
                 ),
             )
         },

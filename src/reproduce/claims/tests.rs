@@ -2,19 +2,35 @@
 
 use super::*;
 
+/// Three seeds around `v` (spread 0.1 of |v|, or 0.01).
+fn p(v: f64) -> Stat {
+    let d = (0.1 * v.abs()).max(0.01);
+    Stat::of(&[v - d, v, v + d]).unwrap()
+}
+
 fn means(success: f64, reward: f64, rms: f64) -> ConditionMeans {
-    ConditionMeans {
+    let mut m = ConditionMeans {
         seeds: 3,
-        success,
-        reward,
-        force_first: 1800.0,
-        force_last: 1750.0,
-        greedy_held: 1.0,
-        greedy_rms_speed: rms,
-        greedy_peaks: 1.0,
-        greedy_straightness: 2.0,
-        greedy_min_jerk_r: Some(0.9),
-    }
+        success: p(success),
+        reward: p(reward),
+        force_first: p(0.0),
+        force_last: p(0.0),
+        force_fall: None,
+        greedy_held: Stat::of(&[1.0, 1.0, 1.0]).unwrap(),
+        greedy_rms_speed: p(rms),
+        greedy_peaks: p(1.0),
+        greedy_straightness: p(2.0),
+        greedy_min_jerk_r: Some(p(0.9)),
+    };
+    force(&mut m, 1800.0, 1750.0);
+    m
+}
+
+/// Sets the first and last window's force and the seeds' fall.
+fn force(m: &mut ConditionMeans, first: f64, last: f64) {
+    m.force_first = p(first);
+    m.force_last = p(last);
+    m.force_fall = Some(p(1.0 - last / first));
 }
 
 fn results(entries: Vec<(&str, ConditionMeans)>) -> Results {
@@ -41,7 +57,7 @@ fn fig5_needs_success_and_a_held_greedy_reach() {
     let r = results(vec![(FIG5, means(0.69, 130.0, 0.5))]);
     assert_eq!(fig5(&r).verdict, Verdict::DoesNotHold);
     let mut m = means(0.99, 130.0, 0.5);
-    m.greedy_held = 1.0 / 3.0;
+    m.greedy_held = Stat::of(&[1.0, 0.0, 0.0]).unwrap();
     let r = results(vec![(FIG5, m)]);
     let v = fig5(&r);
     assert_eq!(v.verdict, Verdict::DoesNotHold);
@@ -58,7 +74,7 @@ fn fig6_needs_growing_oscillation_and_a_failure_at_200_ms() {
     let v = fig6(&r);
     assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
     assert!(
-        v.measured.contains("1.000 / 2.000 / 3.000"),
+        v.measured.contains("1.000 [0.752, 1.248] / 2.000 [1.503, 2.497] / 3.000"),
         "{}",
         v.measured
     );
@@ -112,10 +128,9 @@ fn fig7_compares_with_both_fig6_ends() {
 #[test]
 fn fig9_needs_the_force_fall_and_a_better_path_than_c0() {
     let mut mme = means(1.0, 100.0, 0.5);
-    mme.force_first = 2000.0;
-    mme.force_last = 1000.0;
-    mme.greedy_straightness = 1.0;
-    mme.greedy_min_jerk_r = Some(0.95);
+    force(&mut mme, 2000.0, 1000.0);
+    mme.greedy_straightness = p(1.0);
+    mme.greedy_min_jerk_r = Some(p(0.95));
     let c0 = means(1.0, 130.0, 0.5);
     let r = results(vec![(FIG9, mme.clone()), (FIG9_C0, c0.clone())]);
     let v = fig9(&r);
@@ -123,7 +138,7 @@ fn fig9_needs_the_force_fall_and_a_better_path_than_c0() {
     assert!(v.measured.contains("50.0%"), "{}", v.measured);
     // A 12% fall is not enough.
     let mut weak = mme.clone();
-    weak.force_last = 1760.0;
+    force(&mut weak, 2000.0, 1760.0);
     let r = results(vec![(FIG9, weak), (FIG9_C0, c0.clone())]);
     assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
     // No minimum-jerk fit (a still hand) does not count as smoother.
@@ -138,19 +153,17 @@ fn fig9_needs_the_force_fall_and_a_better_path_than_c0() {
 #[test]
 fn fig11_contrasts_with_fig9() {
     let mut mme = means(1.0, 100.0, 0.5);
-    mme.force_first = 2000.0;
-    mme.force_last = 1000.0;
+    force(&mut mme, 2000.0, 1000.0);
     let mut constant = means(1.0, 100.0, 0.5);
-    constant.force_first = 2000.0;
-    constant.force_last = 1900.0;
+    force(&mut constant, 2000.0, 1900.0);
     let r = results(vec![(FIG11, constant.clone()), (FIG9, mme.clone())]);
     assert_eq!(fig11(&r).verdict, Verdict::Holds);
-    constant.force_last = 1400.0; // 30% against 50%: more than half
+    force(&mut constant, 2000.0, 1400.0); // 30% against 50%: more than half
     let r = results(vec![(FIG11, constant.clone()), (FIG9, mme.clone())]);
     assert_eq!(fig11(&r).verdict, Verdict::DoesNotHold);
     // No contrast when fig9's force does not fall either.
-    mme.force_last = 2100.0;
-    constant.force_last = 2500.0;
+    force(&mut mme, 2000.0, 2100.0);
+    force(&mut constant, 2000.0, 2500.0);
     let r = results(vec![(FIG11, constant), (FIG9, mme)]);
     assert_eq!(fig11(&r).verdict, Verdict::DoesNotHold);
 }

@@ -1,4 +1,4 @@
-//! Hand-written SVG line charts: the figures of `musclelab reproduce`.
+//! Hand-written SVG line charts: the figures of a sweep's report.
 
 use std::fmt::Write;
 
@@ -7,11 +7,13 @@ const PALETTE: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
 ];
 
-/// One line of a chart.
-#[derive(Clone, Debug, PartialEq)]
+/// One line of a chart, with an optional band around it.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Series {
     pub label: String,
     pub points: Vec<(f64, f64)>,
+    /// `(x, low, high)`: a shaded band in the line's colour (a 95% interval).
+    pub band: Vec<(f64, f64, f64)>,
 }
 
 /// A circle in data coordinates (the goal).
@@ -126,7 +128,12 @@ impl Chart {
         let ys = self
             .series
             .iter()
-            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .flat_map(|s| {
+                s.points
+                    .iter()
+                    .map(|p| p.1)
+                    .chain(s.band.iter().flat_map(|b| [b.1, b.2]))
+            })
             .chain(
                 self.circles
                     .iter()
@@ -206,6 +213,28 @@ impl Chart {
                 sx(c.centre.0),
                 sy(c.centre.1)
             );
+        }
+        for (i, s) in self.series.iter().enumerate() {
+            let colour = PALETTE[i % PALETTE.len()];
+            let band: Vec<&(f64, f64, f64)> = s
+                .band
+                .iter()
+                .filter(|b| b.0.is_finite() && b.1.is_finite() && b.2.is_finite())
+                .collect();
+            if band.len() > 1 {
+                let mut d = String::new();
+                for (k, b) in band.iter().enumerate() {
+                    let _ = write!(d, "{}{:.1},{:.1} ", if k == 0 { "M" } else { "L" }, sx(b.0), sy(b.2));
+                }
+                for b in band.iter().rev() {
+                    let _ = write!(d, "L{:.1},{:.1} ", sx(b.0), sy(b.1));
+                }
+                let _ = writeln!(
+                    out,
+                    r##"<path d="{}Z" fill="{colour}" fill-opacity="0.18" stroke="none"/>"##,
+                    d
+                );
+            }
         }
         for (i, s) in self.series.iter().enumerate() {
             let colour = PALETTE[i % PALETTE.len()];
@@ -335,6 +364,7 @@ mod tests {
             series: vec![Series {
                 label: "seed 1".into(),
                 points: vec![(0.0, 0.0), (1.0, f64::NAN), (2.0, 1.0), (3.0, 2.0)],
+                band: vec![(0.0, -1.0, 1.0), (2.0, 0.5, 1.5), (3.0, 1.0, 3.0)],
             }],
             circles: vec![Circle {
                 centre: (2.0, 1.0),
@@ -354,9 +384,10 @@ mod tests {
         assert!(!svg.contains("NaN"));
         assert_eq!(
             svg.matches("<path d=\"M").count(),
-            4,
-            "a line and a mark, twice"
+            6,
+            "a band, a line and a mark, twice"
         );
         assert_eq!(svg.matches("<circle").count(), 2);
+        assert_eq!(svg.matches("fill-opacity=\"0.18\"").count(), 2, "a band, twice");
     }
 }

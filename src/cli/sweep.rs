@@ -1,0 +1,279 @@
+//! `musclelab sweep`: plan, run (locally or as one Slurm array task),
+//! write the Slurm scripts, show the status, gather.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use musclelab::sweep::execute::{self, Tally};
+use musclelab::sweep::file::{Report, SweepFile};
+use musclelab::sweep::manifest::Manifest;
+use musclelab::sweep::plan::{self, Written};
+use musclelab::sweep::slurm::{self, SlurmOptions};
+use musclelab::sweep::{gather, report, status};
+use musclelab::{files, reproduce, Error, Result};
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    action: Action,
+}
+
+#[derive(Subcommand, Debug)]
+enum Action {
+    /// Print an example sweep file.
+    Example,
+    /// Validate every run's preset and write the manifest into DIR.
+    Plan {
+        /// The sweep file (RON).
+        sweep: PathBuf,
+        /// The sweep directory (created; refused if it holds another sweep).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+    /// Run the unfinished runs (all of them, or one Slurm array task's).
+    Run(RunArgs),
+    /// Write DIR/sweep.sbatch (an array job) and DIR/gather.sbatch; --submit submits both.
+    Slurm(SlurmArgs),
+    /// Runs done / running / failed / interrupted / not started, per condition.
+    Status {
+        dir: PathBuf,
+        /// One JSON object, for scripts.
+        #[arg(long)]
+        json: bool,
+    },
+    /// DIR/runs.csv, DIR/conditions.csv (mean, sd, 95% interval), figures and DIR/REPORT.md.
+    Gather {
+        dir: PathBuf,
+        /// Gather the finished runs of an unfinished sweep (and say which are missing).
+        #[arg(long)]
+        partial: bool,
+    },
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    dir: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_parser = super::count(1, 1024), allow_negative_numbers = true)]
+    jobs: Option<u64>,
+    /// Run only array task I (default: $SLURM_ARRAY_TASK_ID if set, else every run).
+    #[arg(long, value_name = "I", value_parser = super::count(0, 10_000_000), allow_negative_numbers = true)]
+    task: Option<u64>,
+    /// Runs per array task.
+    #[arg(long, value_name = "R", default_value_t = 1, value_parser = super::count(1, 1_000_000), allow_negative_numbers = true)]
+    runs_per_task: u64,
+}
+
+#[derive(Args, Debug)]
+pub struct SlurmArgs {
+    dir: PathBuf,
+    /// Slurm partition (default: the cluster's default).
+    #[arg(long)]
+    partition: Option<String>,
+    /// Time limit per array task (e.g. 01:00:00).
+    #[arg(long)]
+    time: Option<String>,
+    /// At most K array tasks at once.
+    #[arg(long, value_name = "K", value_parser = super::count(1, 1_000_000), allow_negative_numbers = true)]
+    max_parallel: Option<u64>,
+    /// Runs per array task (pack short runs).
+    #[arg(long, value_name = "R", default_value_t = 1, value_parser = super::count(1, 1_000_000), allow_negative_numbers = true)]
+    runs_per_task: u64,
+    /// Submit with sbatch and print the job ids.
+    #[arg(long)]
+    submit: bool,
+}
+
+pub fn run(args: &SweepArgs) -> Result<()> {
+    match &args.action {
+        Action::Example => {
+            print!("{}", musclelab::sweep::EXAMPLE);
+            Ok(())
+        }
+        Action::Plan { sweep, out } => plan_cmd(sweep, out),
+        Action::Run(a) => run_cmd(a),
+        Action::Slurm(a) => slurm_cmd(a),
+        Action::Status { dir, json } => {
+            let manifest = Manifest::load(dir)?;
+            let states = status::all(dir, &manifest);
+            if *json {
+                out!("{}", status::json(&manifest, &states));
+            } else {
+                print!("{}", status::table(&manifest, &states));
+            }
+            Ok(())
+        }
+        Action::Gather { dir, partial } => {
+            let g = gather_cmd(dir, *partial, &format!("musclelab sweep gather {}", dir.display()), "")?;
+            out!(
+                "gathered {} of {} runs into {}",
+                g.rows.len(),
+                g.manifest.runs.len(),
+                dir.join("REPORT.md").display()
+            );
+            Ok(())
+        }
+    }
+}
+
+fn plan_cmd(sweep: &Path, out: &Path) -> Result<()> {
+    let label = sweep.display().to_string();
+    let text = files::read_bounded(sweep, files::PRESET_LIMIT, "sweep file")?;
+    let file = SweepFile::parse(&text, &label)?;
+    let plan = plan::expand(&file, &label, &text)?;
+    let written = plan::write(&plan, out, &text)?;
+    let m = &plan.manifest;
+    let trials: u64 = m.runs.iter().map(|r| r.trials).sum();
+    match written {
+        Written::New => out!(
+            "planned {} runs ({} conditions x {} seeds, {trials} trials in all) into {}",
+            m.runs.len(),
+            m.conditions.len(),
+            m.runs.len() / m.conditions.len().max(1),
+            out.display()
+        ),
+        Written::AlreadyPlanned => out!("{}: this sweep is planned there already; nothing changed", out.display()),
+    }
+    Ok(())
+}
+
+/// Stops the workers at the next trial on SIGINT, SIGTERM or SIGHUP
+/// (scancel, a requeue): they save their checkpoints first.
+fn stop_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = Arc::clone(&flag);
+    let _ = ctrlc::set_handler(move || f.store(true, Ordering::SeqCst));
+    flag
+}
+
+/// Runs `ids` of the sweep in `dir` on `jobs` threads with a progress bar
+/// on a terminal; `Err` (exit 1) when a run failed, exit 130 when stopped.
+pub fn run_local(dir: &Path, manifest: &Manifest, task: Option<usize>, per_task: usize, jobs: usize) -> Result<Tally> {
+    let runs = execute::select(manifest, task, per_task)?;
+    let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(dir, r)).collect();
+    let left: u64 = runs.iter().zip(&states).filter(|(_, s)| s.state != status::State::Done).map(|(r, s)| r.trials - s.trials_done).sum();
+    let bar = ProgressBar::new(left);
+    if !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}").expect("valid template"),
+    );
+    let todo = states.iter().filter(|s| s.state != status::State::Done).count();
+    bar.set_message(format!("{todo} runs on {} threads", jobs.min(todo.max(1))));
+    let stop = stop_flag();
+    let tally = execute::run_many(
+        dir,
+        manifest,
+        &runs,
+        jobs,
+        &stop,
+        &|n| bar.inc(n),
+        &|r, o| {
+            if let execute::Outcome::Failed(e) = o {
+                bar.suspend(|| eprintln!("musclelab: run {} failed: {e}", r.id));
+            }
+        },
+    );
+    bar.finish_and_clear();
+    eprintln!(
+        "musclelab: {} finished, {} done before, {} running elsewhere, {} interrupted, {} failed",
+        tally.finished,
+        tally.already_done,
+        tally.busy.len(),
+        tally.interrupted,
+        tally.failed.len()
+    );
+    if tally.interrupted > 0 || stop.load(Ordering::SeqCst) {
+        eprintln!("musclelab: stopped; every run saved its checkpoint and resumes from it when started again");
+        std::process::exit(130);
+    }
+    if !tally.failed.is_empty() {
+        let ids: Vec<&str> = tally.failed.iter().map(|(id, _)| id.as_str()).collect();
+        return Err(Error::failure(format!(
+            "{} run(s) failed: {} (their messages are in runs/<id>/failed; `sweep run` tries them again)",
+            ids.len(),
+            ids.join(", ")
+        )));
+    }
+    Ok(tally)
+}
+
+fn jobs_or_cores(jobs: Option<u64>) -> usize {
+    match jobs {
+        Some(j) => j as usize,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    }
+}
+
+fn run_cmd(a: &RunArgs) -> Result<()> {
+    let manifest = Manifest::load(&a.dir)?;
+    let task = match a.task {
+        Some(t) => Some(t as usize),
+        None => match std::env::var("SLURM_ARRAY_TASK_ID") {
+            Ok(v) => Some(v.trim().parse::<usize>().map_err(|_| {
+                Error::input(format!("SLURM_ARRAY_TASK_ID={v:?} is not a task number"))
+            })?),
+            Err(_) => None,
+        },
+    };
+    run_local(&a.dir, &manifest, task, a.runs_per_task as usize, jobs_or_cores(a.jobs))?;
+    Ok(())
+}
+
+fn slurm_cmd(a: &SlurmArgs) -> Result<()> {
+    let manifest = Manifest::load(&a.dir)?;
+    let dir = std::fs::canonicalize(&a.dir)
+        .map_err(|e| Error::input(format!("{}: {e}", a.dir.display())))?;
+    let exe = std::env::current_exe()
+        .map_err(|e| Error::failure(format!("cannot find this musclelab's path: {e}")))?;
+    let options = SlurmOptions {
+        partition: a.partition.clone(),
+        time: a.time.clone(),
+        max_parallel: a.max_parallel,
+        runs_per_task: a.runs_per_task as usize,
+    };
+    let (sweep, gather) = slurm::scripts(&manifest, &dir, &exe, &options)?;
+    slurm::write(&dir, &sweep, &gather)?;
+    out!(
+        "wrote {} ({} array tasks) and {}",
+        dir.join("sweep.sbatch").display(),
+        slurm::tasks(manifest.runs.len(), options.runs_per_task),
+        dir.join("gather.sbatch").display()
+    );
+    if a.submit {
+        let (array, gather) = slurm::submit(&dir)?;
+        out!("submitted array job {array} and gather job {gather} (afterok:{array})");
+        out!("array_job={array}");
+        out!("gather_job={gather}");
+    } else {
+        out!(
+            "submit with: id=$(sbatch --parsable {0}/sweep.sbatch) && sbatch --dependency=afterok:$id {0}/gather.sbatch",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// Gathers the sweep in `dir` and writes its tables, figures and report
+/// (with the paper's claims for a `reproduce` sweep).
+pub fn gather_cmd(dir: &Path, partial: bool, command: &str, links: &str) -> Result<gather::Gathered> {
+    let g = gather::gather(dir, partial)?;
+    let text = match g.manifest.report {
+        Report::PaperClaims => reproduce::report::markdown(&g, command, links),
+        Report::Conditions => report::markdown(
+            &g,
+            "Sweep report",
+            &format!("Produced with\n\n```sh\n{command}\n```"),
+            "",
+            links,
+        ),
+    };
+    report::write_all(&g, dir, &text)?;
+    Ok(g)
+}

@@ -1,0 +1,202 @@
+//! `musclelab sweep gather`: the finished runs' rows into `runs.csv`, the
+//! per-condition statistics over seeds into `conditions.csv`, and the
+//! learning curves and greedy paths the figures are drawn from.
+
+use std::fs;
+use std::path::Path;
+
+use super::manifest::{run_files, Layout, Manifest, RunSpec};
+use super::result::{self, split_line};
+use super::stats::Stat;
+use super::status::{self, State};
+use crate::error::{Error, Result};
+use crate::files;
+
+/// A finished run's row.
+#[derive(Clone, Debug)]
+pub struct RunRow {
+    pub run: RunSpec,
+    /// The row's line as the run wrote it.
+    pub line: String,
+    /// The metric columns' values (`None`: empty cell).
+    pub values: Vec<Option<f64>>,
+}
+
+/// One condition's statistics over its finished runs.
+#[derive(Clone, Debug)]
+pub struct ConditionStats {
+    pub name: String,
+    pub runs: usize,
+    /// Seeds that finished.
+    pub finished: usize,
+    /// `(metric, stat over the seeds that have a value)`.
+    pub metrics: Vec<(String, Option<Stat>)>,
+}
+
+impl ConditionStats {
+    pub fn get(&self, metric: &str) -> Option<Stat> {
+        self.metrics.iter().find(|(m, _)| m == metric).and_then(|(_, s)| *s)
+    }
+}
+
+/// What gathering found.
+#[derive(Clone, Debug)]
+pub struct Gathered {
+    pub manifest: Manifest,
+    pub columns: Vec<String>,
+    pub rows: Vec<RunRow>,
+    pub conditions: Vec<ConditionStats>,
+    /// Runs that are not finished, with their state.
+    pub unfinished: Vec<(String, State)>,
+}
+
+impl Gathered {
+    pub fn condition(&self, name: &str) -> Option<&ConditionStats> {
+        self.conditions.iter().find(|c| c.name == name && c.finished > 0)
+    }
+
+    /// The finished runs of condition `i`, in seed order of the manifest.
+    pub fn rows_of(&self, i: usize) -> impl Iterator<Item = &RunRow> {
+        self.rows.iter().filter(move |r| r.run.condition == i)
+    }
+
+    /// A metric's values of the finished runs of condition `name`, by seed.
+    pub fn values(&self, name: &str, metric: &str) -> Vec<(u64, f64)> {
+        let Some(col) = self.columns.iter().position(|c| c == metric) else {
+            return Vec::new();
+        };
+        let Some(i) = self.manifest.conditions.iter().position(|c| c.name == name) else {
+            return Vec::new();
+        };
+        self.rows_of(i)
+            .filter_map(|r| r.values[col].map(|v| (r.run.seed, v)))
+            .collect()
+    }
+
+    /// `runs.csv`: the header and every finished run's row, in manifest order.
+    pub fn runs_csv(&self) -> String {
+        let mut out = result::header();
+        out.push('\n');
+        for r in &self.rows {
+            out.push_str(&r.line);
+            out.push('\n');
+        }
+        out
+    }
+
+    /// `conditions.csv`: per condition and metric, n, mean, sd and the 95%
+    /// interval of the mean over the seeds.
+    pub fn conditions_csv(&self) -> String {
+        let mut out = String::from("condition,metric,n,mean,sd,ci95_low,ci95_high\n");
+        for c in &self.conditions {
+            for (m, s) in &c.metrics {
+                match s {
+                    Some(s) => out.push_str(&format!(
+                        "{},{m},{},{},{},{},{}\n",
+                        result::cell(&c.name),
+                        s.n,
+                        s.mean,
+                        s.sd,
+                        s.lo,
+                        s.hi
+                    )),
+                    None => out.push_str(&format!("{},{m},0,,,,\n", result::cell(&c.name))),
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Reads the finished runs of the sweep in `dir`. Unfinished or failed runs
+/// are refused (exit code 2, naming them) unless `partial`.
+pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
+    let manifest = Manifest::load(dir)?;
+    let states = status::all(dir, &manifest);
+    let unfinished: Vec<(String, State)> = manifest
+        .runs
+        .iter()
+        .zip(&states)
+        .filter(|(_, s)| s.state != State::Done)
+        .map(|(r, s)| (r.id.clone(), s.state))
+        .collect();
+    if !unfinished.is_empty() && !partial {
+        let mut by_state = Vec::new();
+        for state in State::ALL {
+            let ids: Vec<&str> = unfinished.iter().filter(|(_, s)| *s == state).map(|(id, _)| id.as_str()).collect();
+            if !ids.is_empty() {
+                let shown: Vec<&str> = ids.iter().take(5).copied().collect();
+                let more = if ids.len() > 5 { format!(" and {} more", ids.len() - 5) } else { String::new() };
+                by_state.push(format!("{} {} ({}{more})", ids.len(), state.name(), shown.join(", ")));
+            }
+        }
+        return Err(Error::input(format!(
+            "{}: {} of {} runs are not finished: {}; `--partial` gathers the finished ones",
+            dir.display(),
+            unfinished.len(),
+            manifest.runs.len(),
+            by_state.join("; ")
+        )));
+    }
+    let layout = Layout::new(dir);
+    let header = result::header();
+    let columns = result::metric_columns();
+    let mut rows = Vec::new();
+    for (run, st) in manifest.runs.iter().zip(&states) {
+        if st.state != State::Done {
+            continue;
+        }
+        let path = layout.run_dir(&run.id).join(run_files::RESULT);
+        let text = files::read_bounded(&path, 1 << 20, "run result")?;
+        let mut lines = text.lines();
+        if lines.next() != Some(header.as_str()) {
+            return Err(Error::input(format!(
+                "{}: its columns are not this musclelab's (written by another version?)",
+                path.display()
+            )));
+        }
+        let line = lines.next().unwrap_or_default().to_string();
+        let cells = split_line(&line);
+        if cells.len() != result::KEY_COLUMNS.len() + columns.len() || cells[0] != run.id {
+            return Err(Error::input(format!("{}: not the result of run `{}`", path.display(), run.id)));
+        }
+        let values = cells[result::KEY_COLUMNS.len()..]
+            .iter()
+            .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
+            .collect();
+        rows.push(RunRow { run: run.clone(), line, values });
+    }
+    let conditions = manifest
+        .conditions
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let mine: Vec<&RunRow> = rows.iter().filter(|r| r.run.condition == i).collect();
+            let metrics = columns
+                .iter()
+                .enumerate()
+                .map(|(k, m)| {
+                    let v: Vec<f64> = mine.iter().filter_map(|r| r.values[k]).collect();
+                    (m.clone(), Stat::of(&v))
+                })
+                .collect();
+            ConditionStats {
+                name: c.name.clone(),
+                runs: manifest.runs.iter().filter(|r| r.condition == i).count(),
+                finished: mine.len(),
+                metrics,
+            }
+        })
+        .collect();
+    Ok(Gathered { manifest, columns, rows, conditions, unfinished })
+}
+
+/// Reads a small numeric CSV (header skipped): its rows of numbers.
+pub fn read_numbers(path: &Path) -> Vec<Vec<f64>> {
+    fs::read_to_string(path)
+        .unwrap_or_default()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect())
+        .collect()
+}

@@ -1,0 +1,404 @@
+//! `musclelab sweep plan`: a sweep file expanded into conditions and runs,
+//! every run's preset validated before anything is written, and the
+//! manifest and presets written into the sweep directory.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+use super::file::{self, SweepFile};
+use super::manifest::{run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION};
+use super::splice;
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::{files, preset};
+
+/// `musclelab <version> (<git commit>[-dirty])`, fixed at build time.
+pub const VERSION: &str = env!("MUSCLELAB_VERSION");
+
+/// A condition with its validated configuration.
+#[derive(Clone, Debug)]
+pub struct Planned {
+    pub condition: Condition,
+    pub config: Config,
+}
+
+/// A sweep planned in memory: the manifest and each condition's config.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub manifest: Manifest,
+    pub configs: Vec<Config>,
+}
+
+/// The name part of an axis (its last segment), or the whole path where
+/// two axes share the last segment.
+fn axis_labels(axes: &[String]) -> Vec<String> {
+    let last = |a: &String| a.rsplit('.').next().unwrap_or(a).to_string();
+    axes.iter()
+        .map(|a| {
+            let l = last(a);
+            if axes.iter().filter(|b| last(b) == l).count() > 1 {
+                a.clone()
+            } else {
+                l
+            }
+        })
+        .collect()
+}
+
+/// Applies `overrides` to the base preset and validates the result.
+/// `label` and `text` are the sweep file's, for the place of a bad axis.
+fn configure(
+    base: &str,
+    overrides: &[(String, String)],
+    what: &str,
+    label: &str,
+    text: &str,
+) -> Result<Config> {
+    let config = preset::load(base).map_err(|e| Error::input(format!("{label}: base `{base}`: {e}")))?;
+    let mut ron_text = preset::to_ron(&config);
+    for (path, value) in overrides {
+        if matches!(path.as_str(), "seed" | "version") {
+            return Err(Error::input(format!(
+                "{}: `{path}` cannot be swept ({})",
+                file::at(label, text, path),
+                if path == "seed" { "the seeds come from `seeds`" } else { "it is the file format's" }
+            )));
+        }
+        ron_text = splice::set(&ron_text, path, value)
+            .map_err(|e| Error::input(format!("{}: {what}: {e}", file::at(label, text, path))))?;
+    }
+    let parsed = preset::parse_file(&ron_text, "").and_then(|f| {
+        preset::validate(f).map_err(Error::input)
+    });
+    parsed.map_err(|e| {
+        let msg = e.to_string();
+        // A RON error carries the place in the generated preset: drop it.
+        let msg = msg.trim_start_matches(':');
+        let msg = match msg.split_once(": ") {
+            Some((place, rest)) if place.chars().all(|c| c.is_ascii_digit() || c == ':') => rest,
+            _ => msg,
+        };
+        let first = overrides.first().map_or("", |(p, _)| p.as_str());
+        Error::input(format!("{}: {what}: {msg}", file::at(label, text, first)))
+    })
+}
+
+/// A file-name-safe slug of a condition name.
+fn slug(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        match c {
+            c if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') => out.push(c),
+            '=' => out.push('-'),
+            ',' | ' ' | ':' | '/' => out.push('_'),
+            _ => {}
+        }
+    }
+    let mut s = out.trim_matches(['_', '-', '.']).to_string();
+    if s.len() > 80 {
+        let hash = crate::experiment::history::fnv1a(0xcbf2_9ce4_8422_2325, name.as_bytes());
+        s.truncate(64);
+        s = format!("{s}~{:08x}", hash as u32).replace('~', "-");
+    }
+    if s.is_empty() {
+        s = "condition".to_string();
+    }
+    s
+}
+
+/// Expands a parsed sweep file into a plan, every condition validated.
+pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
+    let mut planned: Vec<Planned> = Vec::new();
+    for named in &sweep.conditions {
+        let base = named
+            .base
+            .clone()
+            .or_else(|| sweep.base.clone())
+            .expect("checked by SweepFile::parse");
+        let overrides: Vec<(String, String)> = named
+            .set
+            .0
+            .iter()
+            .map(|(k, v)| (k.clone(), v.get_ron().trim().to_string()))
+            .collect();
+        let what = format!("condition `{}`", named.name);
+        let config = configure(&base, &overrides, &what, label, text)?;
+        let trials = named.trials.or(sweep.trials).unwrap_or(config.trials);
+        planned.push(Planned {
+            condition: Condition {
+                name: named.name.clone(),
+                base,
+                overrides,
+                trials,
+            },
+            config,
+        });
+    }
+    let axes: Vec<String> = sweep.axes.0.iter().map(|(k, _)| k.clone()).collect();
+    if !axes.is_empty() {
+        let base = sweep.base.clone().expect("checked by SweepFile::parse");
+        let labels = axis_labels(&axes);
+        // Every value of every axis alone first: the message names the axis.
+        for (axis, values) in &sweep.axes.0 {
+            for v in values {
+                let value = v.get_ron().trim().to_string();
+                let what = format!("axis `{axis}` value `{}`", file::compact(&value));
+                configure(&base, &[(axis.clone(), value)], &what, label, text)?;
+            }
+        }
+        let sizes: Vec<usize> = sweep.axes.0.iter().map(|(_, v)| v.len()).collect();
+        let total: usize = sizes.iter().try_fold(1usize, |acc, n| acc.checked_mul(*n)).unwrap_or(usize::MAX);
+        if total.saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
+            return Err(Error::input(format!(
+                "{label}: the grid has {total} conditions x {} seeds, more than {} runs",
+                sweep.seeds.0.len(),
+                file::MAX_RUNS
+            )));
+        }
+        let base_config = preset::load(&base)?;
+        for k in 0..total {
+            // Mixed radix, the last axis fastest.
+            let mut rest = k;
+            let mut picks = vec![0usize; sizes.len()];
+            for (i, n) in sizes.iter().enumerate().rev() {
+                picks[i] = rest % n;
+                rest /= n;
+            }
+            let overrides: Vec<(String, String)> = sweep
+                .axes
+                .0
+                .iter()
+                .zip(&picks)
+                .map(|((axis, values), &p)| (axis.clone(), values[p].get_ron().trim().to_string()))
+                .collect();
+            let name = overrides
+                .iter()
+                .zip(&labels)
+                .map(|((_, v), l)| format!("{l}={}", file::compact(v)))
+                .collect::<Vec<_>>()
+                .join(",");
+            let what = format!("condition `{name}`");
+            let config = configure(&base, &overrides, &what, label, text)?;
+            let trials = sweep.trials.unwrap_or(base_config.trials);
+            planned.push(Planned {
+                condition: Condition {
+                    name,
+                    base: base.clone(),
+                    overrides,
+                    trials,
+                },
+                config,
+            });
+        }
+    }
+    if planned.is_empty() {
+        let base = sweep.base.clone().expect("checked by SweepFile::parse");
+        let config = configure(&base, &[], "the base preset", label, text)?;
+        let trials = sweep.trials.unwrap_or(config.trials);
+        planned.push(Planned {
+            condition: Condition {
+                name: config.name.clone(),
+                base,
+                overrides: Vec::new(),
+                trials,
+            },
+            config,
+        });
+    }
+    let mut names = BTreeSet::new();
+    if let Some(dup) = planned.iter().find(|p| !names.insert(p.condition.name.clone())) {
+        return Err(Error::input(format!(
+            "{label}: two conditions are named `{}`",
+            dup.condition.name
+        )));
+    }
+    if planned.len().saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
+        return Err(Error::input(format!("{label}: more than {} runs", file::MAX_RUNS)));
+    }
+    // Ids: the condition's slug and the seed; indexed when slugs collide.
+    let slugs: Vec<String> = planned.iter().map(|p| slug(&p.condition.name)).collect();
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for s in &slugs {
+        *counts.entry(s.as_str()).or_default() += 1;
+    }
+    let width = planned.len().to_string().len();
+    let mut runs = Vec::new();
+    for (i, (p, s)) in planned.iter().zip(&slugs).enumerate() {
+        let stem = if counts[s.as_str()] > 1 {
+            format!("c{i:0width$}-{s}")
+        } else {
+            s.clone()
+        };
+        for &seed in &sweep.seeds.0 {
+            runs.push(RunSpec {
+                id: format!("{stem}-seed{seed}"),
+                condition: i,
+                seed,
+                trials: p.condition.trials,
+            });
+        }
+    }
+    let configs = planned.iter().map(|p| p.config.clone()).collect();
+    Ok(Plan {
+        manifest: Manifest {
+            version: MANIFEST_VERSION,
+            planned_by: VERSION.to_string(),
+            autosave: sweep.autosave,
+            report: sweep.report,
+            conditions: planned.into_iter().map(|p| p.condition).collect(),
+            runs,
+        },
+        configs,
+    })
+}
+
+/// A run's effective preset: its condition's configuration with the
+/// run's seed and trials, named after the condition.
+pub fn run_config(plan: &Plan, run: &RunSpec) -> Config {
+    let mut config = plan.configs[run.condition].clone();
+    let condition = &plan.manifest.conditions[run.condition];
+    config.seed = run.seed;
+    config.trials = run.trials;
+    if condition.name != config.name {
+        config.name = if condition.overrides.is_empty() {
+            condition.name.clone()
+        } else {
+            format!("{} [{}]", config.name, condition.name)
+        };
+    }
+    config
+}
+
+/// What [`write`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Written {
+    New,
+    /// The directory held this very sweep already: nothing was changed.
+    AlreadyPlanned,
+}
+
+/// Writes a plan into `dir`: every run's `preset.ron`, the sweep file's
+/// text as `sweep.ron`, and the manifest last. A directory that holds
+/// another sweep, or files that are not a sweep's, is refused (exit code
+/// 2); one that holds this same sweep is left as it is.
+pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
+    let layout = Layout::new(dir);
+    let manifest_path = dir.join(MANIFEST);
+    if manifest_path.exists() {
+        let old = Manifest::load(dir)?;
+        if old.same_sweep(&plan.manifest) {
+            return Ok(Written::AlreadyPlanned);
+        }
+        return Err(Error::input(format!(
+            "{}: holds another sweep ({} runs of {} conditions, planned by {}); plan into a new directory",
+            dir.display(),
+            old.runs.len(),
+            old.conditions.len(),
+            old.planned_by
+        )));
+    }
+    if dir.join("runs").exists() {
+        return Err(Error::input(format!(
+            "{}: has a runs/ directory but no {MANIFEST}: not a sweep this musclelab planned; plan into a new directory",
+            dir.display()
+        )));
+    }
+    for sub in ["", "runs", "locks", "logs"] {
+        let d = dir.join(sub);
+        std::fs::create_dir_all(&d).map_err(|e| {
+            Error::input(format!("{}: cannot create the directory: {e}", d.display()))
+        })?;
+    }
+    files::check_writable(&dir.join(".musclelab-write-test"))
+        .map_err(|e| Error::input(format!("{}: cannot write in the directory ({e})", dir.display())))?;
+    for run in &plan.manifest.runs {
+        let run_dir = layout.run_dir(&run.id);
+        std::fs::create_dir_all(&run_dir).map_err(|e| {
+            Error::failure(format!("{}: cannot create the directory: {e}", run_dir.display()))
+        })?;
+        let config = run_config(plan, run);
+        files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
+    }
+    files::write_atomically(&dir.join("sweep.ron"), sweep_text)?;
+    files::write_atomically(&manifest_path, plan.manifest.to_json())?;
+    Ok(Written::New)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(text: &str) -> Result<Plan> {
+        let f = SweepFile::parse(text, "s.ron")?;
+        expand(&f, "s.ron", text)
+    }
+
+    #[test]
+    fn a_grid_gives_every_combination_with_readable_names_and_stable_ids() {
+        let p = plan(
+            r#"(base: "fig9-mme-delay100", trials: 50, seeds: [1, 2],
+                axes: {"sensing.delay": [0.05, 0.1], "motor_noise": [SignalDependent(0.02), Constant(0.014)]})"#,
+        )
+        .unwrap();
+        let names: Vec<&str> = p.manifest.conditions.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "delay=0.05,motor_noise=SignalDependent(0.02)",
+                "delay=0.05,motor_noise=Constant(0.014)",
+                "delay=0.1,motor_noise=SignalDependent(0.02)",
+                "delay=0.1,motor_noise=Constant(0.014)",
+            ]
+        );
+        assert_eq!(p.manifest.runs.len(), 8);
+        assert_eq!(p.manifest.runs[1].id, "delay-0.05_motor_noise-SignalDependent0.02-seed2");
+        assert!(p.manifest.runs.iter().all(|r| r.trials == 50));
+        assert_eq!(p.configs[3].sensing.delay_steps, 10);
+        assert_ne!(p.configs[0].motor_noise, p.configs[1].motor_noise);
+        let c = run_config(&p, &p.manifest.runs[7]);
+        assert_eq!((c.seed, c.trials), (2, 50));
+        assert_eq!(c.name, "fig9-mme-delay100 [delay=0.1,motor_noise=Constant(0.014)]");
+    }
+
+    #[test]
+    fn named_conditions_have_their_own_bases_and_trials() {
+        let p = plan(
+            r#"(seeds: (1, 3), conditions: [
+                (name: "fig5", base: "fig5-no-delay", trials: 10),
+                (name: "c0", base: "fig9-mme-delay100", set: {"reward.criterion_weight.initial": 0.0, "reward.criterion_weight.final": 0.0}),
+            ])"#,
+        )
+        .unwrap();
+        assert_eq!(p.manifest.runs.len(), 6);
+        assert_eq!(p.manifest.runs[0].id, "fig5-seed1");
+        assert_eq!(p.manifest.runs[0].trials, 10);
+        assert_eq!(p.manifest.runs[3].trials, 30000);
+        assert_eq!(p.configs[1].reward.criterion_weight.final_, 0.0);
+    }
+
+    #[test]
+    fn bad_axes_are_named() {
+        let cases = [
+            (r#"(base: "fig5-no-delay", seeds: [1], axes: {"sensing.dleay": [0.1]})"#, "s.ron:1:44: axis `sensing.dleay` value `0.1`: `sensing.dleay`: `sensing` has no field `dleay`"),
+            (r#"(base: "fig5-no-delay", seeds: [1], axes: {"sensing.delay": ["fast"]})"#, "axis `sensing.delay` value `\"fast\"`"),
+            (r#"(base: "fig5-no-delay", seeds: [1], axes: {"sensing.delay": [-1.0]})"#, "sensing.delay"),
+            (r#"(base: "fig5-no-delay", seeds: [1], axes: {"seed": [3]})"#, "cannot be swept"),
+            (r#"(base: "nope", seeds: [1])"#, "base `nope`"),
+            (r#"(base: "fig5-no-delay", seeds: [1], conditions: [(name: "a"), (name: "a")])"#, "two conditions are named `a`"),
+        ];
+        for (text, want) in cases {
+            let e = plan(text).unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{text}");
+            assert!(e.to_string().contains(want), "{text}:\n{e}\nwanted: {want}");
+        }
+    }
+
+    #[test]
+    fn slugs_are_file_names() {
+        assert_eq!(slug("delay=0.1,motor_noise=Constant(0.014)"), "delay-0.1_motor_noise-Constant0.014");
+        assert_eq!(slug("((("), "condition");
+        let long = "x".repeat(300);
+        assert!(slug(&long).len() <= 80);
+        assert!(super::super::manifest::is_safe_id(&slug("a b/c:d")));
+    }
+}

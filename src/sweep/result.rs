@@ -1,0 +1,168 @@
+//! A finished run's row of `runs.csv` (`runs/<id>/result.csv`: the header
+//! and this one row), its learning curves, and CSV cells.
+
+use crate::experiment::metrics::{first_window, last_window, Summary, WINDOW_TRIALS, SUMMARY_COLUMNS};
+use crate::experiment::{Run, TrialMetrics};
+
+/// The columns that say which run a row is.
+pub const KEY_COLUMNS: [&str; 4] = ["id", "condition", "seed", "trials"];
+
+/// Trials of the moving averages of the learning curves.
+pub const CURVE_WINDOW: usize = 100;
+/// Points kept per learning curve.
+pub const CURVE_POINTS: usize = 600;
+
+/// The metric columns of a row, in order: the last window's means, the
+/// first window's force and the relative fall of the force, whether the
+/// policy died, and the greedy trial's metrics.
+pub fn metric_columns() -> Vec<String> {
+    let mut cols: Vec<String> = SUMMARY_COLUMNS.iter().map(|m| format!("last_{m}")).collect();
+    cols.push("first_total_muscle_force_n".into());
+    cols.push("force_fall".into());
+    cols.push("dead_policy".into());
+    cols.extend(SUMMARY_COLUMNS.iter().map(|m| format!("greedy_{m}")));
+    cols
+}
+
+/// The header of `runs.csv` and of every `result.csv`.
+pub fn header() -> String {
+    let mut cols: Vec<String> = KEY_COLUMNS.iter().map(|s| s.to_string()).collect();
+    cols.extend(metric_columns());
+    cols.join(",")
+}
+
+/// A CSV cell: quoted when it holds a comma, a quote or a line break.
+pub fn cell(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The cells of one CSV line (quoted cells unquoted).
+pub fn split_line(line: &str) -> Vec<String> {
+    let mut cells = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            ('"', true) => quoted = false,
+            ('"', false) if cur.is_empty() => quoted = true,
+            (',', false) => cells.push(std::mem::take(&mut cur)),
+            (c, _) => cur.push(c),
+        }
+    }
+    cells.push(cur);
+    cells
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|v| v.to_string()).unwrap_or_default()
+}
+
+/// The row of a finished run (no line break).
+pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> String {
+    let history = &run.history;
+    let last = last_window(history, WINDOW_TRIALS);
+    let first = first_window(history, WINDOW_TRIALS);
+    let fall = (first.total_muscle_force > 0.0)
+        .then(|| 1.0 - last.total_muscle_force / first.total_muscle_force);
+    let dead = history.last().is_some_and(|m| m.is_dead_policy());
+    let mut cells = vec![
+        cell(id),
+        cell(condition),
+        run.config.seed.to_string(),
+        run.trials_done.to_string(),
+    ];
+    cells.extend(last.cells());
+    cells.push(first.total_muscle_force.to_string());
+    cells.push(opt(fall));
+    cells.push(u8::from(dead).to_string());
+    cells.extend(Summary::of(std::slice::from_ref(greedy)).cells());
+    cells.join(",")
+}
+
+/// Moving averages over `window` values, sampled at up to
+/// [`CURVE_POINTS`] points: `(1-based index, mean)`.
+pub fn moving_average(values: &[f64], window: usize) -> Vec<(u64, f64)> {
+    let window = window.clamp(1, values.len().max(1));
+    let stride = values.len().div_ceil(CURVE_POINTS).max(1);
+    let mut sum = 0.0;
+    let mut out = Vec::new();
+    for (i, v) in values.iter().enumerate() {
+        sum += v;
+        if i >= window {
+            sum -= values[i - window];
+        }
+        let n = (i + 1).min(window);
+        if (i + 1) % stride == 0 || i + 1 == values.len() {
+            out.push(((i + 1) as u64, sum / n as f64));
+        }
+    }
+    out
+}
+
+/// The header of `curves.csv`.
+pub const CURVES_HEADER: &str = "trial,reward,success_rate,total_muscle_force_n";
+
+/// `curves.csv`: [`CURVE_WINDOW`]-trial moving averages of the reward, the
+/// success rate and the total muscle force.
+pub fn curves_csv(history: &[TrialMetrics]) -> String {
+    let reward: Vec<f64> = history.iter().map(|m| m.cumulative_reward).collect();
+    let success: Vec<f64> = history.iter().map(|m| f64::from(u8::from(m.reached))).collect();
+    let force: Vec<f64> = history.iter().map(|m| m.total_muscle_force).collect();
+    let (r, s, f) = (
+        moving_average(&reward, CURVE_WINDOW),
+        moving_average(&success, CURVE_WINDOW),
+        moving_average(&force, CURVE_WINDOW),
+    );
+    let mut out = format!("{CURVES_HEADER}\n");
+    for ((a, b), c) in r.iter().zip(&s).zip(&f) {
+        out.push_str(&format!("{},{},{},{}\n", a.0, a.1, b.1, c.1));
+    }
+    out
+}
+
+/// The header of `path.csv`.
+pub const PATH_HEADER: &str = "t,hand_x_cm,hand_y_cm,speed_cm_s";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_round_trip_through_a_line() {
+        let cells = ["a", "delay=0.1,noise=Constant(0.014)", "say \"hi\"", ""];
+        let line: Vec<String> = cells.iter().map(|c| cell(c)).collect();
+        let line = line.join(",");
+        assert_eq!(split_line(&line), cells);
+    }
+
+    #[test]
+    fn moving_averages_are_windowed_and_sampled() {
+        let v: Vec<f64> = (0..10).map(f64::from).collect();
+        let m = moving_average(&v, 4);
+        assert_eq!(m.len(), 10);
+        assert_eq!(m[0], (1, 0.0));
+        assert_eq!(m[9], (10, 7.5));
+        let long = vec![1.0; 30_000];
+        let m = moving_average(&long, 100);
+        assert!(m.len() <= CURVE_POINTS + 1);
+        assert_eq!(m.last().unwrap().0, 30_000);
+        assert!(moving_average(&[], 100).is_empty());
+    }
+
+    #[test]
+    fn the_header_has_keys_last_first_fall_and_greedy() {
+        let h = header();
+        assert!(h.starts_with("id,condition,seed,trials,last_cumulative_reward,"));
+        assert!(h.contains(",first_total_muscle_force_n,force_fall,dead_policy,greedy_cumulative_reward,"));
+        assert_eq!(h.split(',').count(), 4 + 2 * SUMMARY_COLUMNS.len() + 3);
+    }
+}
