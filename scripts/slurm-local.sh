@@ -6,19 +6,29 @@
 #   start   installs slurm-wlm with apt-get if slurmctld/sbatch are missing,
 #           writes $DIR/slurm.conf (one node "localhost" with all CPUs, one
 #           default partition "debug", no accounting), starts its own munged
-#           (key, socket, pid and log under $DIR/munge), slurmctld and slurmd,
-#           and waits (up to MUSCLELAB_SLURM_TIMEOUT s, default 60) until
-#           sinfo shows the node idle. Already running: says so, exits 0.
+#           (key, socket and pid file in $DIR/munge; the system's munged and
+#           /etc/munge are not used), slurmctld and slurmd, and waits (up to
+#           MUSCLELAB_SLURM_TIMEOUT s, default 60) until sinfo shows the node
+#           idle; if it does not, prints the logs' tails, stops what it
+#           started and exits 1. Already running: says so, exits 0.
 #           Prints `export SLURM_CONF=$DIR/slurm.conf` on stdout, so
 #               eval "$(scripts/slurm-local.sh start)"
 #           sets it in the calling shell.
-#   stop    cancels the cluster's jobs, stops the daemons it started (pid files
-#           in $DIR), kills any job step left behind, removes the
-#           /etc/slurm/slurm.conf link if it made it. Idempotent.
+#   stop    cancels the cluster's jobs, SIGKILLs the processes of job steps
+#           still running after 3 s, stops the daemons it started (pid files
+#           in $DIR), removes the /etc/slurm/slurm.conf link if it made it.
+#           Leaves no process behind; idempotent. See docs/SLURM-LOCAL.md.
 #   status  prints sinfo; exit 0 if the cluster is up, 1 if not.
 #
-# $DIR is $MUSCLELAB_SLURM_DIR, default /tmp/musclelab-slurm. Its logs are
-# $DIR/log/{munged,slurmctld,slurmd}.log; job state lives in $DIR/state.
+# Environment:
+#   MUSCLELAB_SLURM_DIR      state directory $DIR, default /tmp/musclelab-slurm
+#                            (logs in $DIR/log, job state in $DIR/state, kept
+#                            across stop/start)
+#   MUSCLELAB_SLURM_TIMEOUT  seconds start waits for the node, default 60
+#   MUSCLELAB_SLURM_KILLWAIT KillWait: seconds from SIGTERM to SIGKILL on
+#                            scancel, default 30 (Slurm's default)
+#   MUSCLELAB_SLURM_PORT     slurmctld's port, default 6817; slurmd's is +1
+# These are read by start (and the DIR by all); they end up in slurm.conf.
 #
 # /etc/slurm/slurm.conf: so that plain `sbatch`, `squeue`, ... work without
 # SLURM_CONF, start makes /etc/slurm/slurm.conf a symbolic link to
@@ -33,6 +43,7 @@ set -euo pipefail
 DIR=${MUSCLELAB_SLURM_DIR:-/tmp/musclelab-slurm}
 TIMEOUT=${MUSCLELAB_SLURM_TIMEOUT:-60}
 KILLWAIT=${MUSCLELAB_SLURM_KILLWAIT:-30}
+PORT=${MUSCLELAB_SLURM_PORT:-6817} # slurmctld; slurmd listens on PORT+1
 CONF=$DIR/slurm.conf
 ETC_CONF=/etc/slurm/slurm.conf
 NODE=localhost
@@ -51,7 +62,7 @@ live_pid() {
 }
 
 node_state() {
-    SLURM_CONF=$CONF timeout 10 sinfo -h -N -n "$NODE" -o '%t' 2>/dev/null | head -n1
+    SLURM_CONF=$CONF timeout 5 sinfo -h -N -n "$NODE" -o '%t' 2>/dev/null | head -n1
 }
 
 is_up() {
@@ -109,8 +120,8 @@ CredType=cred/munge
 AuthInfo=socket=$DIR/munge/munge.socket,cred_expire=10
 SlurmUser=root
 SlurmdUser=root
-SlurmctldPort=6817
-SlurmdPort=6818
+SlurmctldPort=$PORT
+SlurmdPort=$((PORT + 1))
 MpiDefault=none
 MailProg=/bin/true
 ProctrackType=proctrack/linuxproc
@@ -192,29 +203,40 @@ cmd_start() {
         --pid-file="$DIR/munge/munged.pid" \
         --seed-file="$DIR/munge/munged.seed" \
         --log-file="$DIR/log/munged.log" ||
-        { print_tails; die "munged did not start"; }
+        start_failed "munged did not start"
 
     say "starting slurmctld"
-    slurmctld -f "$CONF" || { print_tails; die "slurmctld did not start"; }
+    slurmctld -f "$CONF" || start_failed "slurmctld did not start"
     say "starting slurmd"
-    slurmd -f "$CONF" -N "$NODE" || { print_tails; die "slurmd did not start"; }
+    slurmd -f "$CONF" -N "$NODE" || start_failed "slurmd did not start"
 
     link_etc_conf
 
-    local waited=0 st=""
-    while ((waited < TIMEOUT)); do
+    local t0=$SECONDS st=""
+    while ((SECONDS - t0 < TIMEOUT)); do
         st=$(node_state || true)
         if [[ $st == idle ]]; then
-            say "up: node $NODE idle after ${waited}s; config $CONF"
+            say "up: node $NODE idle after $((SECONDS - t0))s; config $CONF"
             say "client commands need: export SLURM_CONF=$CONF (or the $ETC_CONF link)"
             printf 'export SLURM_CONF=%s\n' "$CONF"
             return 0
         fi
+        if ((SECONDS - t0 >= 2)); then
+            live_pid "$DIR/run/slurmctld.pid" >/dev/null || start_failed "slurmctld exited"
+            live_pid "$DIR/run/slurmd.pid" >/dev/null || start_failed "slurmd exited"
+        fi
         sleep 1
-        waited=$((waited + 1))
     done
-    say "node $NODE not idle after ${TIMEOUT}s (state: '${st:-none}')"
+    start_failed "node $NODE not idle after ${TIMEOUT}s (state: '${st:-none}')"
+}
+
+# print the logs' tails, stop what was started, exit 1
+start_failed() {
+    say "error: $1"
     print_tails
+    say "stopping what was started; the logs stay in $DIR/log"
+    stop_daemons quiet
+    unlink_etc_conf
     exit 1
 }
 
@@ -293,6 +315,11 @@ cmd_stop() {
         fi
     fi
     kill_steps
+    if [[ ! -d $DIR ]]; then
+        say "not running (no $DIR)"
+        unlink_etc_conf
+        return 0
+    fi
     stop_daemons
     unlink_etc_conf
     say "stopped (state and logs kept in $DIR)"
