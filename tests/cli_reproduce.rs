@@ -16,7 +16,16 @@ fn every_condition_runs_and_every_file_is_written() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("repro");
     let assert = musclelab()
-        .args(["reproduce", "--trials", "3", "--seeds", "1", "--jobs", "2", "--out"])
+        .args([
+            "reproduce",
+            "--trials",
+            "3",
+            "--seeds",
+            "1",
+            "--jobs",
+            "2",
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .success();
@@ -26,7 +35,11 @@ fn every_condition_runs_and_every_file_is_written() {
     let mut lines = runs.lines();
     assert_eq!(lines.next(), Some(result::header().as_str()));
     let names: Vec<String> = lines.map(|l| result::split_line(l)[1].clone()).collect();
-    assert_eq!(names, reproduce::conditions(), "one row per condition, in order");
+    assert_eq!(
+        names,
+        reproduce::conditions(),
+        "one row per condition, in order"
+    );
     assert_eq!(names.len(), 8);
     assert!(names.contains(&"fig9-mme-delay100-c0".to_string()));
     let report_md = read_text(out.join("REPORT.md"));
@@ -52,7 +65,10 @@ fn every_condition_runs_and_every_file_is_written() {
     assert!(conditions.contains("\nfig5-no-delay,last_success_rate,1,"));
     // The report: version, command line, settings, and a verdict per claim
     // (none "not run": every condition was selected).
-    assert!(report_md.contains(&format!("planned by `musclelab {} (", env!("CARGO_PKG_VERSION"))));
+    assert!(report_md.contains(&format!(
+        "planned by `musclelab {} (",
+        env!("CARGO_PKG_VERSION")
+    )));
     assert!(report_md.contains("musclelab reproduce --trials 3 --seeds 1 --jobs 2 --out "));
     assert!(report_md.contains("- seeds: 1 (1 per condition)"));
     for figure in ["fig5", "fig6", "fig7", "fig9", "fig11"] {
@@ -61,7 +77,9 @@ fn every_condition_runs_and_every_file_is_written() {
             .find(|l| l.starts_with(&format!("| {figure} |")))
             .unwrap_or_else(|| panic!("no claim line for {figure}"));
         assert!(
-            ["**holds**", "**does not hold**"].iter().any(|v| line.ends_with(&format!("{v} |"))),
+            ["**holds**", "**does not hold**"]
+                .iter()
+                .any(|v| line.ends_with(&format!("{v} |"))),
             "{line}"
         );
         let printed = stdout
@@ -69,14 +87,19 @@ fn every_condition_runs_and_every_file_is_written() {
             .find(|l| l.starts_with(&format!("{figure} ")))
             .unwrap_or_else(|| panic!("no printed line for {figure}"));
         assert!(
-            ["holds", "does not hold"].iter().any(|v| printed[6..].trim_start().starts_with(v)),
+            ["holds", "does not hold"]
+                .iter()
+                .any(|v| printed[6..].trim_start().starts_with(v)),
             "{printed}"
         );
     }
     // No temporary files left behind.
     for (name, _) in tree(&out, &[]) {
         let base = name.rsplit('/').next().unwrap();
-        assert!(!base.starts_with('.') && !base.ends_with(".lock") || name.starts_with("locks/"), "left over: {name}");
+        assert!(
+            !base.starts_with('.') && !base.ends_with(".lock") || name.starts_with("locks/"),
+            "left over: {name}"
+        );
     }
 }
 
@@ -87,8 +110,16 @@ fn the_number_of_threads_does_not_change_the_results_and_intervals_are_shown() {
         let out = dir.path().join(format!("jobs{jobs}"));
         musclelab()
             .args([
-                "reproduce", "--trials", "15", "--seeds", "2", "--only",
-                "fig6-delay50-nomodel,fig5-no-delay", "--jobs", jobs, "--out",
+                "reproduce",
+                "--trials",
+                "15",
+                "--seeds",
+                "2",
+                "--only",
+                "fig6-delay50-nomodel,fig5-no-delay",
+                "--jobs",
+                jobs,
+                "--out",
             ])
             .arg(&out)
             .assert()
@@ -96,9 +127,19 @@ fn the_number_of_threads_does_not_change_the_results_and_intervals_are_shown() {
         out
     };
     let (one, two) = (run("1"), run("2"));
-    assert_eq!(read_text(one.join("runs.csv")), read_text(two.join("runs.csv")));
-    assert_eq!(read_text(one.join("conditions.csv")), read_text(two.join("conditions.csv")));
-    assert_same_tree(&tree(&one.join("runs"), &[]), &tree(&two.join("runs"), &[]), "--jobs 1 and --jobs 2");
+    assert_eq!(
+        read_text(one.join("runs.csv")),
+        read_text(two.join("runs.csv"))
+    );
+    assert_eq!(
+        read_text(one.join("conditions.csv")),
+        read_text(two.join("conditions.csv"))
+    );
+    assert_same_tree(
+        &tree(&one.join("runs"), &[]),
+        &tree(&two.join("runs"), &[]),
+        "--jobs 1 and --jobs 2",
+    );
     assert_eq!(read_text(one.join("runs.csv")).lines().count(), 5);
     // Different seeds give different runs.
     assert_ne!(
@@ -112,8 +153,14 @@ fn the_number_of_threads_does_not_change_the_results_and_intervals_are_shown() {
     // Run again into the same directory: the finished runs are kept.
     let again = musclelab()
         .args([
-            "reproduce", "--trials", "15", "--seeds", "2", "--only",
-            "fig6-delay50-nomodel,fig5-no-delay", "--out",
+            "reproduce",
+            "--trials",
+            "15",
+            "--seeds",
+            "2",
+            "--only",
+            "fig6-delay50-nomodel,fig5-no-delay",
+            "--out",
         ])
         .arg(&one)
         .assert()
@@ -135,8 +182,16 @@ fn report_links_take_the_prefix() {
     let out = dir.path().join("reproduction");
     musclelab()
         .args([
-            "reproduce", "--trials", "2", "--seeds", "1", "--only", "fig5-no-delay",
-            "--report-links", "reproduction/", "--out",
+            "reproduce",
+            "--trials",
+            "2",
+            "--seeds",
+            "1",
+            "--only",
+            "fig5-no-delay",
+            "--report-links",
+            "reproduction/",
+            "--out",
         ])
         .arg(&out)
         .assert()
@@ -163,7 +218,12 @@ fn bad_input_is_exit_code_2_before_any_run() {
         (vec!["--only", ","], "--only"),
         (vec!["--partition", "x"], "--slurm"),
     ] {
-        let assert = musclelab().arg("reproduce").args(&args).arg("--out").arg(&out).assert();
+        let assert = musclelab()
+            .arg("reproduce")
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .assert();
         refused(assert, message);
         assert!(!out.exists(), "{args:?}: nothing is written");
     }

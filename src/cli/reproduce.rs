@@ -65,7 +65,11 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         Some(j) => j as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let only = args.only.as_deref().map(reproduce::parse_only).transpose()?;
+    let only = args
+        .only
+        .as_deref()
+        .map(reproduce::parse_only)
+        .transpose()?;
     let plan = reproduce::plan(args.seeds, args.trials, only.as_deref())?;
     let out = &args.out;
     match plan::write(&plan, out, musclelab::sweep::REPRODUCE)? {
@@ -77,7 +81,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     }
     let manifest = Manifest::load(out)?;
     if args.slurm {
-        let dir = std::fs::canonicalize(out).map_err(|e| Error::input(format!("{}: {e}", out.display())))?;
+        let dir = std::fs::canonicalize(out)
+            .map_err(|e| Error::input(format!("{}: {e}", out.display())))?;
         let exe = std::env::current_exe()
             .map_err(|e| Error::failure(format!("cannot find this musclelab's path: {e}")))?;
         let options = SlurmOptions {
@@ -89,7 +94,10 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         let (sweep, gather) = slurm::scripts(&manifest, &dir, &exe, &options)?;
         slurm::write(&dir, &sweep, &gather)?;
         let (array, gather) = slurm::submit(&dir)?;
-        out!("submitted array job {array} ({} runs) and gather job {gather} (afterok:{array})", manifest.runs.len());
+        out!(
+            "submitted array job {array} ({} runs) and gather job {gather} (afterok:{array})",
+            manifest.runs.len()
+        );
         out!(
             "the gather job writes {}; follow with `musclelab sweep status {}`",
             dir.join("REPORT.md").display(),

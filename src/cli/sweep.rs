@@ -109,7 +109,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             Ok(())
         }
         Action::Gather { dir, partial } => {
-            let g = gather_cmd(dir, *partial, &format!("musclelab sweep gather {}", dir.display()), "")?;
+            let g = gather_cmd(
+                dir,
+                *partial,
+                &format!("musclelab sweep gather {}", dir.display()),
+                "",
+            )?;
             out!(
                 "gathered {} of {} runs into {}",
                 g.rows.len(),
@@ -137,7 +142,10 @@ fn plan_cmd(sweep: &Path, out: &Path) -> Result<()> {
             m.runs.len() / m.conditions.len().max(1),
             out.display()
         ),
-        Written::AlreadyPlanned => out!("{}: this sweep is planned there already; nothing changed", out.display()),
+        Written::AlreadyPlanned => out!(
+            "{}: this sweep is planned there already; nothing changed",
+            out.display()
+        ),
     }
     Ok(())
 }
@@ -153,18 +161,33 @@ fn stop_flag() -> Arc<AtomicBool> {
 
 /// Runs `ids` of the sweep in `dir` on `jobs` threads with a progress bar
 /// on a terminal; `Err` (exit 1) when a run failed, exit 130 when stopped.
-pub fn run_local(dir: &Path, manifest: &Manifest, task: Option<usize>, per_task: usize, jobs: usize) -> Result<Tally> {
+pub fn run_local(
+    dir: &Path,
+    manifest: &Manifest,
+    task: Option<usize>,
+    per_task: usize,
+    jobs: usize,
+) -> Result<Tally> {
     let runs = execute::select(manifest, task, per_task)?;
     let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(dir, r)).collect();
-    let left: u64 = runs.iter().zip(&states).filter(|(_, s)| s.state != status::State::Done).map(|(r, s)| r.trials - s.trials_done).sum();
+    let left: u64 = runs
+        .iter()
+        .zip(&states)
+        .filter(|(_, s)| s.state != status::State::Done)
+        .map(|(r, s)| r.trials - s.trials_done)
+        .sum();
     let bar = ProgressBar::new(left);
     if !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
     bar.set_style(
-        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}").expect("valid template"),
+        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}")
+            .expect("valid template"),
     );
-    let todo = states.iter().filter(|s| s.state != status::State::Done).count();
+    let todo = states
+        .iter()
+        .filter(|s| s.state != status::State::Done)
+        .count();
     bar.set_message(format!("{todo} runs on {} threads", jobs.min(todo.max(1))));
     let stop = stop_flag();
     let tally = execute::run_many(
@@ -222,7 +245,13 @@ fn run_cmd(a: &RunArgs) -> Result<()> {
             Err(_) => None,
         },
     };
-    run_local(&a.dir, &manifest, task, a.runs_per_task as usize, jobs_or_cores(a.jobs))?;
+    run_local(
+        &a.dir,
+        &manifest,
+        task,
+        a.runs_per_task as usize,
+        jobs_or_cores(a.jobs),
+    )?;
     Ok(())
 }
 
@@ -262,7 +291,12 @@ fn slurm_cmd(a: &SlurmArgs) -> Result<()> {
 
 /// Gathers the sweep in `dir` and writes its tables, figures and report
 /// (with the paper's claims for a `reproduce` sweep).
-pub fn gather_cmd(dir: &Path, partial: bool, command: &str, links: &str) -> Result<gather::Gathered> {
+pub fn gather_cmd(
+    dir: &Path,
+    partial: bool,
+    command: &str,
+    links: &str,
+) -> Result<gather::Gathered> {
     let g = gather::gather(dir, partial)?;
     let text = match g.manifest.report {
         Report::PaperClaims => reproduce::report::markdown(&g, command, links),

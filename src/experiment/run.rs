@@ -336,7 +336,10 @@ impl Run {
         }
         self.td.recycle(eval);
         let mut metrics = self.recorder.finish(self.trials_done, outcome);
-        let tested = !learning || self.trials_done.is_multiple_of(self.config.forward_model.test_every);
+        let tested = !learning
+            || self
+                .trials_done
+                .is_multiple_of(self.config.forward_model.test_every);
         if let (true, Some(model)) = (tested, self.observer.model_mut()) {
             metrics.model_test_error = Some(model.test_error(&self.test_set));
         }

@@ -304,7 +304,8 @@ pub fn fig11(results: &Results) -> ClaimVerdict {
         |m| {
             let (constant, mme) = (m[0], m[1]);
             let (f11, f9) = (constant.force_fall, mme.force_fall);
-            let ok = matches!((f11, f9), (Some(a), Some(b)) if b.mean > 0.0 && a.mean < 0.5 * b.mean);
+            let ok =
+                matches!((f11, f9), (Some(a), Some(b)) if b.mean > 0.0 && a.mean < 0.5 * b.mean);
             (
                 ok,
                 format!(

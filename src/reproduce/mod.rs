@@ -14,18 +14,27 @@ use crate::sweep::{self, plan::Plan};
 
 /// The condition names of the built-in sweep, in its order.
 pub fn conditions() -> Vec<String> {
-    builtin().conditions.iter().map(|c| c.name.clone()).collect()
+    builtin()
+        .conditions
+        .iter()
+        .map(|c| c.name.clone())
+        .collect()
 }
 
 fn builtin() -> SweepFile {
-    SweepFile::parse(sweep::REPRODUCE, "presets/sweeps/reproduce.ron").expect("the built-in sweep parses")
+    SweepFile::parse(sweep::REPRODUCE, "presets/sweeps/reproduce.ron")
+        .expect("the built-in sweep parses")
 }
 
 /// Parses a comma-separated list of condition names (`--only`), keeping
 /// the built-in order.
 pub fn parse_only(list: &str) -> Result<Vec<String>> {
     let all = conditions();
-    let names: Vec<&str> = list.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+    let names: Vec<&str> = list
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
     if names.is_empty() {
         return Err(Error::input("--only: give at least one condition name"));
     }
@@ -35,7 +44,10 @@ pub fn parse_only(list: &str) -> Result<Vec<String>> {
             all.join(", ")
         )));
     }
-    Ok(all.into_iter().filter(|c| names.contains(&c.as_str())).collect())
+    Ok(all
+        .into_iter()
+        .filter(|c| names.contains(&c.as_str()))
+        .collect())
 }
 
 /// The built-in sweep with seeds `1..=seeds`, every run's trials set to
@@ -44,7 +56,8 @@ pub fn sweep_file(seeds: u64, trials: Option<u64>, only: Option<&[String]>) -> S
     let mut file = builtin();
     file.seeds = Seeds((1..=seeds).collect());
     if let Some(names) = only {
-        file.conditions.retain(|c: &NamedCondition| names.contains(&c.name));
+        file.conditions
+            .retain(|c: &NamedCondition| names.contains(&c.name));
     }
     if trials.is_some() {
         for c in &mut file.conditions {

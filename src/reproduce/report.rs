@@ -46,7 +46,11 @@ fn per_seed_table(g: &Gathered) -> String {
         ("force_fall", "force fall", 100.0),
         ("greedy_held_goal_rate", "greedy held", 1.0),
         ("greedy_straightness_cm", "straightness (cm)", 1.0),
-        ("greedy_endpoint_rms_speed_cm_s", "endpoint RMS speed (cm/s)", 1.0),
+        (
+            "greedy_endpoint_rms_speed_cm_s",
+            "endpoint RMS speed (cm/s)",
+            1.0,
+        ),
         ("greedy_min_jerk_r", "min-jerk r", 1.0),
     ];
     let mut out = String::from("| condition | seed |");
@@ -105,7 +109,13 @@ pub fn markdown(g: &Gathered, command: &str, links: &str) -> String {
         seeds.len(),
         trials.join(" / ")
     );
-    sweep_report::markdown(g, "Reproduction of Izawa, Kondo & Ito (2003)", &intro, &sections, links)
+    sweep_report::markdown(
+        g,
+        "Reproduction of Izawa, Kondo & Ito (2003)",
+        &intro,
+        &sections,
+        links,
+    )
 }
 
 /// The claims and verdicts as a plain-text table for the terminal.
@@ -113,7 +123,13 @@ pub fn console_table(claims: &[ClaimVerdict]) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{:<6} {:<14} measured", "claim", "verdict");
     for v in claims {
-        let _ = writeln!(out, "{:<6} {:<14} {}", v.figure, v.verdict.to_string(), v.measured);
+        let _ = writeln!(
+            out,
+            "{:<6} {:<14} {}",
+            v.figure,
+            v.verdict.to_string(),
+            v.measured
+        );
     }
     out
 }

@@ -61,7 +61,9 @@ fn cost(run: &RunSpec, dir: &Path) -> u64 {
 }
 
 fn now() -> u64 {
-    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0, |d| d.as_secs())
+    SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
 }
 
 /// Appends a line to the run's log (`logs/<id>.log`: where and when it
@@ -119,8 +121,16 @@ pub fn run_one(
     let start = Instant::now();
     let outcome = train(&layout, manifest, spec, stop, tick);
     match &outcome {
-        Ok(Outcome::Finished) => log(&layout, &spec.id, &format!("finished wall_s={:.3}", start.elapsed().as_secs_f64())),
-        Ok(Outcome::Interrupted) => log(&layout, &spec.id, &format!("interrupted wall_s={:.3}", start.elapsed().as_secs_f64())),
+        Ok(Outcome::Finished) => log(
+            &layout,
+            &spec.id,
+            &format!("finished wall_s={:.3}", start.elapsed().as_secs_f64()),
+        ),
+        Ok(Outcome::Interrupted) => log(
+            &layout,
+            &spec.id,
+            &format!("interrupted wall_s={:.3}", start.elapsed().as_secs_f64()),
+        ),
         Ok(_) => {}
         Err(e) => {
             log(&layout, &spec.id, &format!("failed: {e}"));
@@ -162,7 +172,11 @@ fn train(
             spec.trials
         )));
     }
-    log(layout, &spec.id, &format!("start at trial {}", run.trials_done));
+    log(
+        layout,
+        &spec.id,
+        &format!("start at trial {}", run.trials_done),
+    );
     let mut writer = CheckpointWriter::open(&ckpt, &run, origin.as_ref(), false)?;
     if origin.is_none() {
         writer.save(&run, &[])?;
@@ -178,7 +192,10 @@ fn train(
         }
         if run.trials_done % manifest.autosave == 0 && run.trials_done < spec.trials {
             if let Err(e) = writer.save(&run, &[]) {
-                eprintln!("musclelab: {}: autosave at trial {} failed: {e}; the run goes on", spec.id, run.trials_done);
+                eprintln!(
+                    "musclelab: {}: autosave at trial {} failed: {e}; the run goes on",
+                    spec.id, run.trials_done
+                );
             }
         }
     }
@@ -194,12 +211,25 @@ fn train(
     let mut path = format!("{}\n", result::PATH_HEADER);
     for r in &trace {
         let v = arm.hand_velocity(&ArmState::from_array(r.state)).norm();
-        path.push_str(&format!("{},{},{},{}\n", r.t, 100.0 * r.hand[0], 100.0 * r.hand[1], 100.0 * v));
+        path.push_str(&format!(
+            "{},{},{},{}\n",
+            r.t,
+            100.0 * r.hand[0],
+            100.0 * r.hand[1],
+            100.0 * v
+        ));
     }
     files::write_atomically(&run_dir.join(run_files::PATH), path)?;
-    files::write_atomically(&run_dir.join(run_files::CURVES), result::curves_csv(&run.history))?;
+    files::write_atomically(
+        &run_dir.join(run_files::CURVES),
+        result::curves_csv(&run.history),
+    )?;
     let condition = &manifest.conditions[spec.condition].name;
-    let row = format!("{}\n{}\n", result::header(), result::row(&spec.id, condition, &run, &greedy));
+    let row = format!(
+        "{}\n{}\n",
+        result::header(),
+        result::row(&spec.id, condition, &run, &greedy)
+    );
     files::write_atomically(&run_dir.join(run_files::RESULT), row)?;
     files::write_atomically(&run_dir.join(run_files::DONE), format!("{}\n", spec.id))?;
     Ok(Outcome::Finished)
@@ -235,7 +265,8 @@ pub fn run_many(
         &order,
         |r| r.id.clone(),
         |r| {
-            let o = run_one(dir, manifest, r, stop, tick).unwrap_or_else(|e| Outcome::Failed(e.to_string()));
+            let o = run_one(dir, manifest, r, stop, tick)
+                .unwrap_or_else(|e| Outcome::Failed(e.to_string()));
             progress(r, &o);
             Ok(o)
         },
@@ -247,10 +278,13 @@ pub fn run_many(
             Ok(Outcome::AlreadyDone) => tally.already_done += 1,
             Ok(Outcome::Busy) => tally.busy.push(r.id.clone()),
             Ok(Outcome::Interrupted) => tally.interrupted += 1,
-            Ok(Outcome::Failed(e)) | Err(crate::Error::Failure(e)) | Err(crate::Error::Input(e)) => {
+            Ok(Outcome::Failed(e))
+            | Err(crate::Error::Failure(e))
+            | Err(crate::Error::Input(e)) => {
                 let run_dir = Layout::new(dir).run_dir(&r.id);
                 if !run_dir.join(run_files::FAILED).exists() {
-                    let _ = files::write_atomically(&run_dir.join(run_files::FAILED), format!("{e}\n"));
+                    let _ =
+                        files::write_atomically(&run_dir.join(run_files::FAILED), format!("{e}\n"));
                 }
                 tally.failed.push((r.id.clone(), e));
             }

@@ -126,7 +126,10 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for Ordered<V> {
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
                 f.write_str("a map { \"section.field\": value, ... }")
             }
-            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> std::result::Result<Self::Value, A::Error> {
+            fn visit_map<A: MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> std::result::Result<Self::Value, A::Error> {
                 let mut out: Vec<(String, V)> = Vec::new();
                 while let Some(key) = map.next_key::<String>()? {
                     if out.iter().any(|(k, _)| *k == key) {
@@ -151,22 +154,29 @@ impl SweepFile {
     pub fn parse(text: &str, label: &str) -> Result<SweepFile> {
         let text = preset::strip_bom(text);
         // `base: "x"`, not `base: Some("x")`.
-        let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
         let file: SweepFile = options
             .from_str(text)
             .map_err(|e| Error::input(preset::ron_error(label, text, &e)))?;
         if file.seeds.0.is_empty() {
-            return Err(Error::input(format!("{label}: seeds: give at least one seed")));
+            return Err(Error::input(format!(
+                "{label}: seeds: give at least one seed"
+            )));
         }
         let mut seen = std::collections::BTreeSet::new();
         if let Some(dup) = file.seeds.0.iter().find(|s| !seen.insert(**s)) {
-            return Err(Error::input(format!("{label}: seeds: seed {dup} is given twice")));
+            return Err(Error::input(format!(
+                "{label}: seeds: seed {dup} is given twice"
+            )));
         }
         if file.trials == Some(0) || file.conditions.iter().any(|c| c.trials == Some(0)) {
             return Err(Error::input(format!("{label}: trials must be at least 1")));
         }
         if file.autosave == 0 {
-            return Err(Error::input(format!("{label}: autosave must be at least 1 trial")));
+            return Err(Error::input(format!(
+                "{label}: autosave must be at least 1 trial"
+            )));
         }
         for (axis, values) in &file.axes.0 {
             if values.is_empty() {
@@ -241,7 +251,9 @@ pub fn compact(ron: &str) -> String {
             c => out.push(c),
         }
     }
-    out.replace(", )", ")").replace(", ]", "]").replace(", }", "}")
+    out.replace(", )", ")")
+        .replace(", ]", "]")
+        .replace(", }", "}")
         .trim_end_matches(", ")
         .to_string()
 }
@@ -280,12 +292,18 @@ mod tests {
             ("(base: \"x\", seeds: [1, 1])", "seed 1 is given twice"),
             ("(base: \"x\", seeds: (5, 2))", "empty"),
             ("(base: \"x\", seeds: 3)", "a list like"),
-            ("(base: \"x\", seeds: [1], axes: {\"a\": []})", "s.ron:1:32: axis `a` has no values"),
+            (
+                "(base: \"x\", seeds: [1], axes: {\"a\": []})",
+                "s.ron:1:32: axis `a` has no values",
+            ),
             ("(base: \"x\", seeds: [1], colour: 3)", "s.ron:1:25"),
             ("(seeds: [1], axes: {\"a\": [1]})", "need a `base`"),
             ("(seeds: [1])", "give a `base`"),
             ("(base: \"x\", seeds: [1], trials: 0)", "at least 1"),
-            ("(base: \"x\", seeds: [1], axes: {\"a\": [1], \"a\": [2]})", "given twice"),
+            (
+                "(base: \"x\", seeds: [1], axes: {\"a\": [1], \"a\": [2]})",
+                "given twice",
+            ),
         ];
         for (text, want) in bad {
             let e = SweepFile::parse(text, "s.ron").unwrap_err();

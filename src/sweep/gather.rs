@@ -35,7 +35,10 @@ pub struct ConditionStats {
 
 impl ConditionStats {
     pub fn get(&self, metric: &str) -> Option<Stat> {
-        self.metrics.iter().find(|(m, _)| m == metric).and_then(|(_, s)| *s)
+        self.metrics
+            .iter()
+            .find(|(m, _)| m == metric)
+            .and_then(|(_, s)| *s)
     }
 }
 
@@ -52,7 +55,9 @@ pub struct Gathered {
 
 impl Gathered {
     pub fn condition(&self, name: &str) -> Option<&ConditionStats> {
-        self.conditions.iter().find(|c| c.name == name && c.finished > 0)
+        self.conditions
+            .iter()
+            .find(|c| c.name == name && c.finished > 0)
     }
 
     /// The finished runs of condition `i`, in seed order of the manifest.
@@ -123,11 +128,24 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
     if !unfinished.is_empty() && !partial {
         let mut by_state = Vec::new();
         for state in State::ALL {
-            let ids: Vec<&str> = unfinished.iter().filter(|(_, s)| *s == state).map(|(id, _)| id.as_str()).collect();
+            let ids: Vec<&str> = unfinished
+                .iter()
+                .filter(|(_, s)| *s == state)
+                .map(|(id, _)| id.as_str())
+                .collect();
             if !ids.is_empty() {
                 let shown: Vec<&str> = ids.iter().take(5).copied().collect();
-                let more = if ids.len() > 5 { format!(" and {} more", ids.len() - 5) } else { String::new() };
-                by_state.push(format!("{} {} ({}{more})", ids.len(), state.name(), shown.join(", ")));
+                let more = if ids.len() > 5 {
+                    format!(" and {} more", ids.len() - 5)
+                } else {
+                    String::new()
+                };
+                by_state.push(format!(
+                    "{} {} ({}{more})",
+                    ids.len(),
+                    state.name(),
+                    shown.join(", ")
+                ));
             }
         }
         return Err(Error::input(format!(
@@ -158,13 +176,21 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
         let line = lines.next().unwrap_or_default().to_string();
         let cells = split_line(&line);
         if cells.len() != result::KEY_COLUMNS.len() + columns.len() || cells[0] != run.id {
-            return Err(Error::input(format!("{}: not the result of run `{}`", path.display(), run.id)));
+            return Err(Error::input(format!(
+                "{}: not the result of run `{}`",
+                path.display(),
+                run.id
+            )));
         }
         let values = cells[result::KEY_COLUMNS.len()..]
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
             .collect();
-        rows.push(RunRow { run: run.clone(), line, values });
+        rows.push(RunRow {
+            run: run.clone(),
+            line,
+            values,
+        });
     }
     let conditions = manifest
         .conditions
@@ -188,7 +214,13 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
             }
         })
         .collect();
-    Ok(Gathered { manifest, columns, rows, conditions, unfinished })
+    Ok(Gathered {
+        manifest,
+        columns,
+        rows,
+        conditions,
+        unfinished,
+    })
 }
 
 /// Reads a small numeric CSV (header skipped): its rows of numbers.
@@ -197,6 +229,10 @@ pub fn read_numbers(path: &Path) -> Vec<Vec<f64>> {
         .unwrap_or_default()
         .lines()
         .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|c| c.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
         .collect()
 }

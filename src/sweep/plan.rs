@@ -6,7 +6,9 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use super::file::{self, SweepFile};
-use super::manifest::{run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION};
+use super::manifest::{
+    run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION,
+};
 use super::splice;
 use crate::config::Config;
 use crate::error::{Error, Result};
@@ -54,22 +56,26 @@ fn configure(
     label: &str,
     text: &str,
 ) -> Result<Config> {
-    let config = preset::load(base).map_err(|e| Error::input(format!("{label}: base `{base}`: {e}")))?;
+    let config =
+        preset::load(base).map_err(|e| Error::input(format!("{label}: base `{base}`: {e}")))?;
     let mut ron_text = preset::to_ron(&config);
     for (path, value) in overrides {
         if matches!(path.as_str(), "seed" | "version") {
             return Err(Error::input(format!(
                 "{}: `{path}` cannot be swept ({})",
                 file::at(label, text, path),
-                if path == "seed" { "the seeds come from `seeds`" } else { "it is the file format's" }
+                if path == "seed" {
+                    "the seeds come from `seeds`"
+                } else {
+                    "it is the file format's"
+                }
             )));
         }
         ron_text = splice::set(&ron_text, path, value)
             .map_err(|e| Error::input(format!("{}: {what}: {e}", file::at(label, text, path))))?;
     }
-    let parsed = preset::parse_file(&ron_text, "").and_then(|f| {
-        preset::validate(f).map_err(Error::input)
-    });
+    let parsed =
+        preset::parse_file(&ron_text, "").and_then(|f| preset::validate(f).map_err(Error::input));
     parsed.map_err(|e| {
         let msg = e.to_string();
         // A RON error carries the place in the generated preset: drop it.
@@ -147,7 +153,10 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
             }
         }
         let sizes: Vec<usize> = sweep.axes.0.iter().map(|(_, v)| v.len()).collect();
-        let total: usize = sizes.iter().try_fold(1usize, |acc, n| acc.checked_mul(*n)).unwrap_or(usize::MAX);
+        let total: usize = sizes
+            .iter()
+            .try_fold(1usize, |acc, n| acc.checked_mul(*n))
+            .unwrap_or(usize::MAX);
         if total.saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
             return Err(Error::input(format!(
                 "{label}: the grid has {total} conditions x {} seeds, more than {} runs",
@@ -206,14 +215,20 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
         });
     }
     let mut names = BTreeSet::new();
-    if let Some(dup) = planned.iter().find(|p| !names.insert(p.condition.name.clone())) {
+    if let Some(dup) = planned
+        .iter()
+        .find(|p| !names.insert(p.condition.name.clone()))
+    {
         return Err(Error::input(format!(
             "{label}: two conditions are named `{}`",
             dup.condition.name
         )));
     }
     if planned.len().saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
-        return Err(Error::input(format!("{label}: more than {} runs", file::MAX_RUNS)));
+        return Err(Error::input(format!(
+            "{label}: more than {} runs",
+            file::MAX_RUNS
+        )));
     }
     // Ids: the condition's slug and the seed; indexed when slugs collide.
     let slugs: Vec<String> = planned.iter().map(|p| slug(&p.condition.name)).collect();
@@ -309,12 +324,19 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             Error::input(format!("{}: cannot create the directory: {e}", d.display()))
         })?;
     }
-    files::check_writable(&dir.join(".musclelab-write-test"))
-        .map_err(|e| Error::input(format!("{}: cannot write in the directory ({e})", dir.display())))?;
+    files::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
+        Error::input(format!(
+            "{}: cannot write in the directory ({e})",
+            dir.display()
+        ))
+    })?;
     for run in &plan.manifest.runs {
         let run_dir = layout.run_dir(&run.id);
         std::fs::create_dir_all(&run_dir).map_err(|e| {
-            Error::failure(format!("{}: cannot create the directory: {e}", run_dir.display()))
+            Error::failure(format!(
+                "{}: cannot create the directory: {e}",
+                run_dir.display()
+            ))
         })?;
         let config = run_config(plan, run);
         files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
@@ -340,7 +362,12 @@ mod tests {
                 axes: {"sensing.delay": [0.05, 0.1], "motor_noise": [SignalDependent(0.02), Constant(0.014)]})"#,
         )
         .unwrap();
-        let names: Vec<&str> = p.manifest.conditions.iter().map(|c| c.name.as_str()).collect();
+        let names: Vec<&str> = p
+            .manifest
+            .conditions
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
         assert_eq!(
             names,
             [
@@ -351,13 +378,19 @@ mod tests {
             ]
         );
         assert_eq!(p.manifest.runs.len(), 8);
-        assert_eq!(p.manifest.runs[1].id, "delay-0.05_motor_noise-SignalDependent0.02-seed2");
+        assert_eq!(
+            p.manifest.runs[1].id,
+            "delay-0.05_motor_noise-SignalDependent0.02-seed2"
+        );
         assert!(p.manifest.runs.iter().all(|r| r.trials == 50));
         assert_eq!(p.configs[3].sensing.delay_steps, 10);
         assert_ne!(p.configs[0].motor_noise, p.configs[1].motor_noise);
         let c = run_config(&p, &p.manifest.runs[7]);
         assert_eq!((c.seed, c.trials), (2, 50));
-        assert_eq!(c.name, "fig9-mme-delay100 [delay=0.1,motor_noise=Constant(0.014)]");
+        assert_eq!(
+            c.name,
+            "fig9-mme-delay100 [delay=0.1,motor_noise=Constant(0.014)]"
+        );
     }
 
     #[test]
@@ -395,7 +428,10 @@ mod tests {
 
     #[test]
     fn slugs_are_file_names() {
-        assert_eq!(slug("delay=0.1,motor_noise=Constant(0.014)"), "delay-0.1_motor_noise-Constant0.014");
+        assert_eq!(
+            slug("delay=0.1,motor_noise=Constant(0.014)"),
+            "delay-0.1_motor_noise-Constant0.014"
+        );
         assert_eq!(slug("((("), "condition");
         let long = "x".repeat(300);
         assert!(slug(&long).len() <= 80);

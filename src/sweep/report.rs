@@ -27,7 +27,11 @@ pub fn utc(secs: u64) -> String {
     let d = doy - (153 * mp + 2) / 5 + 1;
     let m = if mp < 10 { mp + 3 } else { mp - 9 };
     let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}-{m:02}-{d:02} {:02}:{:02} UTC", rem / 3600, (rem % 3600) / 60)
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02} UTC",
+        rem / 3600,
+        (rem % 3600) / 60
+    )
 }
 
 /// A Markdown table cell: no pipes, no line breaks.
@@ -51,7 +55,11 @@ pub fn figure_stem(g: &Gathered, i: usize) -> String {
 /// The figure files of condition `i`: curves, path, speed.
 pub fn figure_files(g: &Gathered, i: usize) -> [String; 3] {
     let stem = figure_stem(g, i);
-    [format!("{stem}-curves.svg"), format!("{stem}-path.svg"), format!("{stem}-speed.svg")]
+    [
+        format!("{stem}-curves.svg"),
+        format!("{stem}-path.svg"),
+        format!("{stem}-speed.svg"),
+    ]
 }
 
 /// Mean and 95% band over runs of curves sampled at the same points.
@@ -61,7 +69,11 @@ fn banded(label: &str, curves: &[Vec<Vec<f64>>], column: usize, scale: f64) -> S
     let mut band = Vec::new();
     for k in 0..len {
         let x = curves[0][k][0];
-        let v: Vec<f64> = curves.iter().map(|c| scale * c[k][column]).filter(|v| v.is_finite()).collect();
+        let v: Vec<f64> = curves
+            .iter()
+            .map(|c| scale * c[k][column])
+            .filter(|v| v.is_finite())
+            .collect();
         if let Some(s) = Stat::of(&v) {
             points.push((x, s.mean));
             if s.n > 1 {
@@ -69,7 +81,11 @@ fn banded(label: &str, curves: &[Vec<Vec<f64>>], column: usize, scale: f64) -> S
             }
         }
     }
-    Series { label: label.to_string(), points, band }
+    Series {
+        label: label.to_string(),
+        points,
+        band,
+    }
 }
 
 /// Each finished run's curves of condition `i`.
@@ -87,10 +103,15 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
     let mut overview_success = Vec::new();
     let mut overview_force = Vec::new();
     for (i, c) in g.manifest.conditions.iter().enumerate() {
-        let Some(first) = g.rows_of(i).next() else { continue };
+        let Some(first) = g.rows_of(i).next() else {
+            continue;
+        };
         let curves = curves_of(g, &layout, i);
         let n = curves.len();
-        let label = format!("mean of {n} seed{} (95% band)", if n == 1 { "" } else { "s" });
+        let label = format!(
+            "mean of {n} seed{} (95% band)",
+            if n == 1 { "" } else { "s" }
+        );
         let chart = |title: &str, y: &str, col: usize, scale: f64| Chart {
             title: format!("{}: {title} ({CURVE_WINDOW}-trial mean)", c.name),
             x_label: "trial".into(),
@@ -109,14 +130,29 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
         let [curves_file, path_file, speed_file] = figure_files(g, i);
         out.push((curves_file, svg::document(&charts)));
 
-        let config = preset::load(&layout.run_dir(&first.run.id).join(run_files::PRESET).display().to_string()).ok();
+        let config = preset::load(
+            &layout
+                .run_dir(&first.run.id)
+                .join(run_files::PRESET)
+                .display()
+                .to_string(),
+        )
+        .ok();
         let mut paths = Vec::new();
         let mut speeds = Vec::new();
         for r in g.rows_of(i) {
             let rows = read_numbers(&layout.run_dir(&r.run.id).join(run_files::PATH));
             let label = format!("seed {}", r.run.seed);
-            paths.push(Series { label: label.clone(), points: rows.iter().map(|p| (p[1], p[2])).collect(), ..Series::default() });
-            speeds.push(Series { label, points: rows.iter().map(|p| (p[0], p[3])).collect(), ..Series::default() });
+            paths.push(Series {
+                label: label.clone(),
+                points: rows.iter().map(|p| (p[1], p[2])).collect(),
+                ..Series::default()
+            });
+            speeds.push(Series {
+                label,
+                points: rows.iter().map(|p| (p[0], p[3])).collect(),
+                ..Series::default()
+            });
         }
         let (circles, marks) = match &config {
             Some(cfg) => (
@@ -125,7 +161,10 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
                     radius: 100.0 * cfg.task.goal_radius,
                     label: "goal".into(),
                 }],
-                vec![Mark { at: (100.0 * cfg.task.start[0], 100.0 * cfg.task.start[1]), label: "start".into() }],
+                vec![Mark {
+                    at: (100.0 * cfg.task.start[0], 100.0 * cfg.task.start[1]),
+                    label: "start".into(),
+                }],
             ),
             None => (Vec::new(), Vec::new()),
         };
@@ -159,7 +198,9 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             "overview.svg".to_string(),
             svg::document(&[
                 Chart {
-                    title: format!("success rate by condition ({CURVE_WINDOW}-trial mean, 95% band)"),
+                    title: format!(
+                        "success rate by condition ({CURVE_WINDOW}-trial mean, 95% band)"
+                    ),
                     x_label: "trial".into(),
                     y_label: "success (%)".into(),
                     series: overview_success,
@@ -167,7 +208,9 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
                     ..Chart::default()
                 },
                 Chart {
-                    title: format!("total muscle force by condition ({CURVE_WINDOW}-trial mean, 95% band)"),
+                    title: format!(
+                        "total muscle force by condition ({CURVE_WINDOW}-trial mean, 95% band)"
+                    ),
                     x_label: "trial".into(),
                     y_label: "total muscle force (N)".into(),
                     series: overview_force,
@@ -197,7 +240,12 @@ pub fn conditions_table(g: &Gathered) -> String {
     );
     for c in &g.conditions {
         if c.finished == 0 {
-            let _ = writeln!(out, "| `{}` | 0/{} | not finished | | | | | | | | |", cell(&c.name), c.runs);
+            let _ = writeln!(
+                out,
+                "| `{}` | 0/{} | not finished | | | | | | | | |",
+                cell(&c.name),
+                c.runs
+            );
             continue;
         }
         let _ = writeln!(
@@ -248,8 +296,16 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
         g.rows.len()
     );
     if !g.unfinished.is_empty() {
-        let ids: Vec<String> = g.unfinished.iter().map(|(id, s)| format!("`{id}` ({})", s.name())).collect();
-        let _ = writeln!(out, "- **partial**: not finished and left out: {}", ids.join(", "));
+        let ids: Vec<String> = g
+            .unfinished
+            .iter()
+            .map(|(id, s)| format!("`{id}` ({})", s.name()))
+            .collect();
+        let _ = writeln!(
+            out,
+            "- **partial**: not finished and left out: {}",
+            ids.join(", ")
+        );
     }
     let _ = writeln!(
         out,
@@ -260,7 +316,10 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
     out.push_str(&conditions_table(g));
     let _ = writeln!(out, "\n## Figures\n");
     if g.conditions.iter().any(|c| c.finished > 0) {
-        let _ = writeln!(out, "![success rate and force by condition]({links}figures/overview.svg)\n");
+        let _ = writeln!(
+            out,
+            "![success rate and force by condition]({links}figures/overview.svg)\n"
+        );
     }
     for (i, c) in g.manifest.conditions.iter().enumerate() {
         if g.rows_of(i).next().is_none() {
@@ -269,7 +328,11 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
         let [curves, path, speed] = figure_files(g, i);
         let _ = writeln!(out, "### `{}`\n", cell(&c.name));
         if !c.overrides.is_empty() {
-            let set: Vec<String> = c.overrides.iter().map(|(p, v)| format!("`{p}: {}`", super::file::compact(v))).collect();
+            let set: Vec<String> = c
+                .overrides
+                .iter()
+                .map(|(p, v)| format!("`{p}: {}`", super::file::compact(v)))
+                .collect();
             let _ = writeln!(out, "`{}` with {}\n", c.base, set.join(", "));
         } else {
             let _ = writeln!(out, "preset `{}`\n", c.base);
@@ -290,7 +353,10 @@ pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
     files::write_atomically(&dir.join("conditions.csv"), g.conditions_csv())?;
     let figures_dir = dir.join("figures");
     std::fs::create_dir_all(&figures_dir).map_err(|e| {
-        crate::Error::failure(format!("{}: cannot create the directory: {e}", figures_dir.display()))
+        crate::Error::failure(format!(
+            "{}: cannot create the directory: {e}",
+            figures_dir.display()
+        ))
     })?;
     for (file, svg) in figures(g, dir) {
         files::write_atomically(&dir.join("figures").join(file), svg)?;

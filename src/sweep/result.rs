@@ -1,7 +1,9 @@
 //! A finished run's row of `runs.csv` (`runs/<id>/result.csv`: the header
 //! and this one row), its learning curves, and CSV cells.
 
-use crate::experiment::metrics::{first_window, last_window, Summary, WINDOW_TRIALS, SUMMARY_COLUMNS};
+use crate::experiment::metrics::{
+    first_window, last_window, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS,
+};
 use crate::experiment::{Run, TrialMetrics};
 
 /// The columns that say which run a row is.
@@ -16,7 +18,10 @@ pub const CURVE_POINTS: usize = 600;
 /// first window's force and the relative fall of the force, whether the
 /// policy died, and the greedy trial's metrics.
 pub fn metric_columns() -> Vec<String> {
-    let mut cols: Vec<String> = SUMMARY_COLUMNS.iter().map(|m| format!("last_{m}")).collect();
+    let mut cols: Vec<String> = SUMMARY_COLUMNS
+        .iter()
+        .map(|m| format!("last_{m}"))
+        .collect();
     cols.push("first_total_muscle_force_n".into());
     cols.push("force_fall".into());
     cols.push("dead_policy".into());
@@ -115,7 +120,10 @@ pub const CURVES_HEADER: &str = "trial,reward,success_rate,total_muscle_force_n"
 /// success rate and the total muscle force.
 pub fn curves_csv(history: &[TrialMetrics]) -> String {
     let reward: Vec<f64> = history.iter().map(|m| m.cumulative_reward).collect();
-    let success: Vec<f64> = history.iter().map(|m| f64::from(u8::from(m.reached))).collect();
+    let success: Vec<f64> = history
+        .iter()
+        .map(|m| f64::from(u8::from(m.reached)))
+        .collect();
     let force: Vec<f64> = history.iter().map(|m| m.total_muscle_force).collect();
     let (r, s, f) = (
         moving_average(&reward, CURVE_WINDOW),
@@ -162,7 +170,9 @@ mod tests {
     fn the_header_has_keys_last_first_fall_and_greedy() {
         let h = header();
         assert!(h.starts_with("id,condition,seed,trials,last_cumulative_reward,"));
-        assert!(h.contains(",first_total_muscle_force_n,force_fall,dead_policy,greedy_cumulative_reward,"));
+        assert!(h.contains(
+            ",first_total_muscle_force_n,force_fall,dead_policy,greedy_cumulative_reward,"
+        ));
         assert_eq!(h.split(',').count(), 4 + 2 * SUMMARY_COLUMNS.len() + 3);
     }
 }

@@ -23,7 +23,10 @@ pub struct SlurmOptions {
 
 /// Quotes a word for a POSIX shell.
 pub fn shell_quote(s: &str) -> String {
-    if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c)) {
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
         s.to_string()
     } else {
         format!("'{}'", s.replace('\'', "'\\''"))
@@ -32,8 +35,13 @@ pub fn shell_quote(s: &str) -> String {
 
 /// Refuses a value that would break a `#SBATCH` line.
 fn plain(flag: &str, v: &str) -> Result<()> {
-    if v.is_empty() || v.chars().any(|c| c.is_whitespace() || c.is_control() || c == '\'' || c == '"') {
-        return Err(Error::input(format!("{flag} {v:?}: give one word without spaces or quotes")));
+    if v.is_empty()
+        || v.chars()
+            .any(|c| c.is_whitespace() || c.is_control() || c == '\'' || c == '"')
+    {
+        return Err(Error::input(format!(
+            "{flag} {v:?}: give one word without spaces or quotes"
+        )));
     }
     Ok(())
 }
@@ -45,7 +53,12 @@ pub fn tasks(runs: usize, per_task: usize) -> usize {
 
 /// The two scripts, `(sweep.sbatch, gather.sbatch)`, for the sweep in the
 /// absolute directory `dir` run by the binary `exe`.
-pub fn scripts(manifest: &Manifest, dir: &Path, exe: &Path, o: &SlurmOptions) -> Result<(String, String)> {
+pub fn scripts(
+    manifest: &Manifest,
+    dir: &Path,
+    exe: &Path,
+    o: &SlurmOptions,
+) -> Result<(String, String)> {
     if let Some(p) = &o.partition {
         plain("--partition", p)?;
     }
@@ -68,7 +81,10 @@ pub fn scripts(manifest: &Manifest, dir: &Path, exe: &Path, o: &SlurmOptions) ->
         o.runs_per_task
     ));
     sweep.push_str("#SBATCH --job-name=musclelab-sweep\n");
-    sweep.push_str(&format!("#SBATCH --array=0-{}{throttle}\n", n.saturating_sub(1)));
+    sweep.push_str(&format!(
+        "#SBATCH --array=0-{}{throttle}\n",
+        n.saturating_sub(1)
+    ));
     sweep.push_str(&opt_line("partition", &o.partition, "PARTITION"));
     sweep.push_str(&opt_line("time", &o.time, "01:00:00"));
     sweep.push_str("#SBATCH --ntasks=1\n");
@@ -76,7 +92,10 @@ pub fn scripts(manifest: &Manifest, dir: &Path, exe: &Path, o: &SlurmOptions) ->
     sweep.push_str("#SBATCH --mem-per-cpu=1G\n");
     sweep.push_str("#SBATCH --requeue\n");
     sweep.push_str("#SBATCH --open-mode=append\n");
-    sweep.push_str(&format!("#SBATCH --output={}/slurm/%A_%a.out\n", shell_quote(&dir_s)));
+    sweep.push_str(&format!(
+        "#SBATCH --output={}/slurm/%A_%a.out\n",
+        shell_quote(&dir_s)
+    ));
     sweep.push_str("set -eu\n");
     sweep.push_str(&format!("MUSCLELAB={}\n", shell_quote(&exe_s)));
     sweep.push_str(&format!("SWEEP={}\n", shell_quote(&dir_s)));
@@ -93,7 +112,10 @@ pub fn scripts(manifest: &Manifest, dir: &Path, exe: &Path, o: &SlurmOptions) ->
     gather.push_str("#SBATCH --time=00:30:00\n");
     gather.push_str("#SBATCH --ntasks=1\n");
     gather.push_str("#SBATCH --cpus-per-task=1\n");
-    gather.push_str(&format!("#SBATCH --output={}/slurm/gather_%j.out\n", shell_quote(&dir_s)));
+    gather.push_str(&format!(
+        "#SBATCH --output={}/slurm/gather_%j.out\n",
+        shell_quote(&dir_s)
+    ));
     gather.push_str("set -eu\n");
     gather.push_str(&format!("MUSCLELAB={}\n", shell_quote(&exe_s)));
     gather.push_str(&format!("SWEEP={}\n", shell_quote(&dir_s)));
@@ -104,8 +126,12 @@ pub fn scripts(manifest: &Manifest, dir: &Path, exe: &Path, o: &SlurmOptions) ->
 /// Writes the scripts into `dir` (and the `slurm/` directory of their logs).
 pub fn write(dir: &Path, sweep: &str, gather: &str) -> Result<()> {
     let logs = dir.join("slurm");
-    std::fs::create_dir_all(&logs)
-        .map_err(|e| Error::input(format!("{}: cannot create the directory: {e}", logs.display())))?;
+    std::fs::create_dir_all(&logs).map_err(|e| {
+        Error::input(format!(
+            "{}: cannot create the directory: {e}",
+            logs.display()
+        ))
+    })?;
     files::write_atomically(&dir.join("sweep.sbatch"), sweep)?;
     files::write_atomically(&dir.join("gather.sbatch"), gather)
 }
@@ -117,7 +143,11 @@ pub fn sbatch(args: &[&str], script: &Path) -> Result<String> {
         .args(args)
         .arg(script)
         .output()
-        .map_err(|e| Error::failure(format!("sbatch: cannot run it ({e}); is Slurm installed and on PATH?")))?;
+        .map_err(|e| {
+            Error::failure(format!(
+                "sbatch: cannot run it ({e}); is Slurm installed and on PATH?"
+            ))
+        })?;
     if !out.status.success() {
         return Err(Error::failure(format!(
             "sbatch {}: {}",
@@ -128,7 +158,9 @@ pub fn sbatch(args: &[&str], script: &Path) -> Result<String> {
     let text = String::from_utf8_lossy(&out.stdout);
     let id = text.trim().split(';').next().unwrap_or("").to_string();
     if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
-        return Err(Error::failure(format!("sbatch printed no job id: {text:?}")));
+        return Err(Error::failure(format!(
+            "sbatch printed no job id: {text:?}"
+        )));
     }
     Ok(id)
 }
@@ -137,7 +169,10 @@ pub fn sbatch(args: &[&str], script: &Path) -> Result<String> {
 pub fn submit(dir: &Path) -> Result<(String, String)> {
     let array = sbatch(&[], &dir.join("sweep.sbatch"))?;
     let dep = format!("--dependency=afterok:{array}");
-    let gather = sbatch(&[&dep, "--kill-on-invalid-dep=yes"], &dir.join("gather.sbatch"))?;
+    let gather = sbatch(
+        &[&dep, "--kill-on-invalid-dep=yes"],
+        &dir.join("gather.sbatch"),
+    )?;
     Ok((array, gather))
 }
 

@@ -50,7 +50,10 @@ impl Stat {
         if self.n < 2 {
             return format!("{:.digits$} (n = 1)", self.mean);
         }
-        format!("{:.digits$} [{:.digits$}, {:.digits$}]", self.mean, self.lo, self.hi)
+        format!(
+            "{:.digits$} [{:.digits$}, {:.digits$}]",
+            self.mean, self.lo, self.hi
+        )
     }
 
     /// As [`show`](Self::show), in percent.
@@ -65,7 +68,10 @@ impl Stat {
         if self.n < 2 {
             return format!("{:.digits$}% (n = 1)", p.mean);
         }
-        format!("{:.digits$}% [{:.digits$}, {:.digits$}]", p.mean, p.lo, p.hi)
+        format!(
+            "{:.digits$}% [{:.digits$}, {:.digits$}]",
+            p.mean, p.lo, p.hi
+        )
     }
 
     /// `true` when the interval lies wholly above (below) zero.
@@ -209,7 +215,10 @@ mod tests {
     fn stats_of_hand_computed_values() {
         assert!(Stat::of(&[]).is_none());
         let one = Stat::of(&[2.5]).unwrap();
-        assert_eq!((one.n, one.mean, one.sd, one.lo, one.hi), (1, 2.5, 0.0, 2.5, 2.5));
+        assert_eq!(
+            (one.n, one.mean, one.sd, one.lo, one.hi),
+            (1, 2.5, 0.0, 2.5, 2.5)
+        );
         assert!(!one.excludes_zero());
         // 1, 2, 3, 4, 5: mean 3, sd sqrt(2.5), half-width 2.776 sd / sqrt(5).
         let s = Stat::of(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();

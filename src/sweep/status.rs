@@ -30,7 +30,13 @@ impl State {
             State::NotStarted => "not started",
         }
     }
-    pub const ALL: [State; 5] = [State::Done, State::Running, State::Failed, State::Interrupted, State::NotStarted];
+    pub const ALL: [State; 5] = [
+        State::Done,
+        State::Running,
+        State::Failed,
+        State::Interrupted,
+        State::NotStarted,
+    ];
 }
 
 /// A run's state and progress.
@@ -59,17 +65,41 @@ pub fn of(dir: &Path, run: &RunSpec) -> RunStatus {
     let lock = layout.lock(&run.id);
     let ckpt = run_dir.join(run_files::CHECKPOINT);
     if run_dir.join(run_files::DONE).exists() {
-        return RunStatus { state: State::Done, trials_done: run.trials, holder: None, error: None };
+        return RunStatus {
+            state: State::Done,
+            trials_done: run.trials,
+            holder: None,
+            error: None,
+        };
     }
     let trials_done = history_rows(&history_path(&ckpt)).min(run.trials);
     if KernelLock::is_held(&lock) {
-        return RunStatus { state: State::Running, trials_done, holder: KernelLock::holder(&lock), error: None };
+        return RunStatus {
+            state: State::Running,
+            trials_done,
+            holder: KernelLock::holder(&lock),
+            error: None,
+        };
     }
     if let Ok(e) = fs::read_to_string(run_dir.join(run_files::FAILED)) {
-        return RunStatus { state: State::Failed, trials_done, holder: None, error: Some(e.trim().to_string()) };
+        return RunStatus {
+            state: State::Failed,
+            trials_done,
+            holder: None,
+            error: Some(e.trim().to_string()),
+        };
     }
-    let state = if ckpt.exists() { State::Interrupted } else { State::NotStarted };
-    RunStatus { state, trials_done, holder: None, error: None }
+    let state = if ckpt.exists() {
+        State::Interrupted
+    } else {
+        State::NotStarted
+    };
+    RunStatus {
+        state,
+        trials_done,
+        holder: None,
+        error: None,
+    }
 }
 
 /// Every run's state, in manifest order.
@@ -81,7 +111,10 @@ pub fn all(dir: &Path, manifest: &Manifest) -> Vec<RunStatus> {
 pub fn counts(states: &[RunStatus]) -> [usize; 5] {
     let mut c = [0; 5];
     for s in states {
-        c[State::ALL.iter().position(|x| *x == s.state).expect("a state")] += 1;
+        c[State::ALL
+            .iter()
+            .position(|x| *x == s.state)
+            .expect("a state")] += 1;
     }
     c
 }
@@ -127,17 +160,47 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
     let _ = writeln!(
         out,
         "{} runs: {} done, {} running, {} failed, {} interrupted, {} not started",
-        states.len(), c[0], c[1], c[2], c[3], c[4]
+        states.len(),
+        c[0],
+        c[1],
+        c[2],
+        c[3],
+        c[4]
     );
-    let width = manifest.conditions.iter().map(|c| c.name.len()).max().unwrap_or(9).max(9);
-    let _ = writeln!(out, "{:<width$}  {:>4} {:>7} {:>6} {:>11} {:>11}  trials", "condition", "done", "running", "failed", "interrupted", "not started");
+    let width = manifest
+        .conditions
+        .iter()
+        .map(|c| c.name.len())
+        .max()
+        .unwrap_or(9)
+        .max(9);
+    let _ = writeln!(
+        out,
+        "{:<width$}  {:>4} {:>7} {:>6} {:>11} {:>11}  trials",
+        "condition", "done", "running", "failed", "interrupted", "not started"
+    );
     for (i, cond) in manifest.conditions.iter().enumerate() {
-        let mine: Vec<&RunStatus> = manifest.runs.iter().zip(states).filter(|(r, _)| r.condition == i).map(|(_, s)| s).collect();
+        let mine: Vec<&RunStatus> = manifest
+            .runs
+            .iter()
+            .zip(states)
+            .filter(|(r, _)| r.condition == i)
+            .map(|(_, s)| s)
+            .collect();
         let owned: Vec<RunStatus> = mine.iter().map(|s| (*s).clone()).collect();
         let k = counts(&owned);
         let done: u64 = mine.iter().map(|s| s.trials_done).sum();
-        let total: u64 = manifest.runs.iter().filter(|r| r.condition == i).map(|r| r.trials).sum();
-        let _ = writeln!(out, "{:<width$}  {:>4} {:>7} {:>6} {:>11} {:>11}  {done}/{total}", cond.name, k[0], k[1], k[2], k[3], k[4]);
+        let total: u64 = manifest
+            .runs
+            .iter()
+            .filter(|r| r.condition == i)
+            .map(|r| r.trials)
+            .sum();
+        let _ = writeln!(
+            out,
+            "{:<width$}  {:>4} {:>7} {:>6} {:>11} {:>11}  {done}/{total}",
+            cond.name, k[0], k[1], k[2], k[3], k[4]
+        );
     }
     for (r, s) in manifest.runs.iter().zip(states) {
         if let Some(e) = &s.error {

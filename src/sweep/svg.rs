@@ -224,7 +224,13 @@ impl Chart {
             if band.len() > 1 {
                 let mut d = String::new();
                 for (k, b) in band.iter().enumerate() {
-                    let _ = write!(d, "{}{:.1},{:.1} ", if k == 0 { "M" } else { "L" }, sx(b.0), sy(b.2));
+                    let _ = write!(
+                        d,
+                        "{}{:.1},{:.1} ",
+                        if k == 0 { "M" } else { "L" },
+                        sx(b.0),
+                        sy(b.2)
+                    );
                 }
                 for b in band.iter().rev() {
                     let _ = write!(d, "L{:.1},{:.1} ", sx(b.0), sy(b.1));
@@ -388,6 +394,10 @@ mod tests {
             "a band, a line and a mark, twice"
         );
         assert_eq!(svg.matches("<circle").count(), 2);
-        assert_eq!(svg.matches("fill-opacity=\"0.18\"").count(), 2, "a band, twice");
+        assert_eq!(
+            svg.matches("fill-opacity=\"0.18\"").count(),
+            2,
+            "a band, twice"
+        );
     }
 }

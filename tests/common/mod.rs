@@ -57,7 +57,11 @@ pub fn tree(dir: &std::path::Path, skip: &[&str]) -> std::collections::BTreeMap<
     ) {
         for entry in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
             let path = entry.unwrap().path();
-            let rel = path.strip_prefix(root).unwrap().to_string_lossy().into_owned();
+            let rel = path
+                .strip_prefix(root)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
             if path.is_dir() {
                 if !skip.contains(&rel.as_str()) {
                     walk(root, &path, skip, out);

@@ -74,7 +74,8 @@ fn fig6_needs_growing_oscillation_and_a_failure_at_200_ms() {
     let v = fig6(&r);
     assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
     assert!(
-        v.measured.contains("1.000 [0.752, 1.248] / 2.000 [1.503, 2.497] / 3.000"),
+        v.measured
+            .contains("1.000 [0.752, 1.248] / 2.000 [1.503, 2.497] / 3.000"),
         "{}",
         v.measured
     );
