@@ -2,7 +2,7 @@
 # golden-outputs.sh BIN OUTDIR: byte-comparable outputs of every embedded preset
 # and two custom ones (checkpoints, metrics CSVs, greedy traces, eval and train
 # JSON without timings, `presets show`, `simulate`, a tiny `reproduce`'s
-# summary.csv and runs/), and a resume check (train N then --resume M equals
+# runs.csv, conditions.csv and runs/), and a resume check (train N then --resume M equals
 # train N+M). For refactors that must not change results:
 #   scripts/golden-outputs.sh old/musclelab /tmp/a
 #   scripts/golden-outputs.sh target/release/musclelab /tmp/b
@@ -32,4 +32,5 @@ for p in $($BIN presets | awk '{print $1}') mme-early.ron open-const.ron; do
 done
 $BIN simulate --activation 1,0,0.5,0.5,0,1 --duration 1.0 > simulate.csv
 $BIN reproduce --trials 150 --seeds 1 --out repro >/dev/null 2>&1
-rm -f repro/REPORT.md
+# What says when and by which build it ran is not a result.
+rm -rf repro/REPORT.md repro/logs repro/locks repro/figures repro/manifest.json
