@@ -511,6 +511,14 @@ fn bad_sweeps_are_refused_naming_the_axis() {
         ),
         (r#"(base: "fig5-no-delay", seeds: [1]"#, ":1:"),
         ("", ":1:1:"),
+        (
+            r#"(base: "fig5-no-delay", seeds: [1], trials: 100000000)"#,
+            "trials must be in 1..=10000000",
+        ),
+        (
+            r#"(base: "fig5-no-delay", seeds: (1, 1001), axes: {"learner.actor_rate": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0], "learner.critic_rate": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]})"#,
+            "100 conditions x 1001 seeds, more than 100000 runs",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let file = tmp.path().join(format!("bad{i}.ron"));

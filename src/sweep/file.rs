@@ -146,7 +146,7 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for Ordered<V> {
 }
 
 /// The largest number of runs a sweep may plan.
-pub const MAX_RUNS: usize = 1_000_000;
+pub const MAX_RUNS: usize = 100_000;
 
 impl SweepFile {
     /// Parses sweep text; `label` names its source in messages

@@ -89,6 +89,17 @@ fn configure(
     })
 }
 
+/// The trials of a run, in the range a preset's `trials` may take.
+fn check_trials(trials: u64, what: &str, label: &str) -> Result<u64> {
+    if (1..=10_000_000).contains(&trials) {
+        Ok(trials)
+    } else {
+        Err(Error::input(format!(
+            "{label}: {what}: trials must be in 1..=10000000, got {trials}"
+        )))
+    }
+}
+
 /// A file-name-safe slug of a condition name.
 fn slug(name: &str) -> String {
     let mut out = String::new();
@@ -129,7 +140,11 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
             .collect();
         let what = format!("condition `{}`", named.name);
         let config = configure(&base, &overrides, &what, label, text)?;
-        let trials = named.trials.or(sweep.trials).unwrap_or(config.trials);
+        let trials = check_trials(
+            named.trials.or(sweep.trials).unwrap_or(config.trials),
+            &what,
+            label,
+        )?;
         planned.push(Planned {
             condition: Condition {
                 name: named.name.clone(),
@@ -188,7 +203,7 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                 .join(",");
             let what = format!("condition `{name}`");
             let config = configure(&base, &overrides, &what, label, text)?;
-            let trials = sweep.trials.unwrap_or(base_config.trials);
+            let trials = check_trials(sweep.trials.unwrap_or(base_config.trials), &what, label)?;
             planned.push(Planned {
                 condition: Condition {
                     name,
@@ -203,7 +218,11 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
     if planned.is_empty() {
         let base = sweep.base.clone().expect("checked by SweepFile::parse");
         let config = configure(&base, &[], "the base preset", label, text)?;
-        let trials = sweep.trials.unwrap_or(config.trials);
+        let trials = check_trials(
+            sweep.trials.unwrap_or(config.trials),
+            "the base preset",
+            label,
+        )?;
         planned.push(Planned {
             condition: Condition {
                 name: config.name.clone(),
