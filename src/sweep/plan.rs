@@ -337,31 +337,52 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             dir.display()
         )));
     }
-    for sub in ["", "runs", "locks", "logs"] {
-        let d = dir.join(sub);
-        std::fs::create_dir_all(&d).map_err(|e| {
-            Error::input(format!("{}: cannot create the directory: {e}", d.display()))
-        })?;
-    }
+    std::fs::create_dir_all(dir).map_err(|e| {
+        Error::input(format!(
+            "{}: cannot create the directory: {e}",
+            dir.display()
+        ))
+    })?;
     files::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
         Error::input(format!(
             "{}: cannot write in the directory ({e})",
             dir.display()
         ))
     })?;
-    for run in &plan.manifest.runs {
-        let run_dir = layout.run_dir(&run.id);
-        std::fs::create_dir_all(&run_dir).map_err(|e| {
-            Error::failure(format!(
-                "{}: cannot create the directory: {e}",
-                run_dir.display()
-            ))
-        })?;
-        let config = run_config(plan, run);
-        files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
+    let made: Vec<std::path::PathBuf> = ["runs", "locks", "logs"]
+        .iter()
+        .map(|s| dir.join(s))
+        .filter(|d| !d.exists())
+        .collect();
+    let result = (|| -> Result<()> {
+        for d in &made {
+            std::fs::create_dir_all(d).map_err(|e| {
+                Error::failure(format!("{}: cannot create the directory: {e}", d.display()))
+            })?;
+        }
+        for run in &plan.manifest.runs {
+            let run_dir = layout.run_dir(&run.id);
+            std::fs::create_dir_all(&run_dir).map_err(|e| {
+                Error::failure(format!(
+                    "{}: cannot create the directory: {e}",
+                    run_dir.display()
+                ))
+            })?;
+            let config = run_config(plan, run);
+            files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
+        }
+        files::write_atomically(&dir.join("sweep.ron"), sweep_text)?;
+        files::write_atomically(&manifest_path, plan.manifest.to_json())
+    })();
+    if let Err(e) = result {
+        // Leave no half-planned sweep behind (a full disk): what this plan
+        // made goes, so the same plan can be tried again.
+        for d in &made {
+            let _ = std::fs::remove_dir_all(d);
+        }
+        let _ = std::fs::remove_file(dir.join("sweep.ron"));
+        return Err(e);
     }
-    files::write_atomically(&dir.join("sweep.ron"), sweep_text)?;
-    files::write_atomically(&manifest_path, plan.manifest.to_json())?;
     Ok(Written::New)
 }
 
