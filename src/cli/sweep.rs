@@ -169,6 +169,14 @@ pub fn run_local(
     jobs: usize,
 ) -> Result<Tally> {
     let runs = execute::select(manifest, task, per_task)?;
+    if manifest.planned_by != plan::VERSION {
+        eprintln!(
+            "musclelab: warning: {} was planned by `{}` and runs with `{}`: runs started or resumed by another build give its numbers",
+            dir.display(),
+            manifest.planned_by,
+            plan::VERSION
+        );
+    }
     let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(dir, r)).collect();
     let left: u64 = runs
         .iter()
