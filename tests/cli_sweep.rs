@@ -332,6 +332,11 @@ fn killed_runs_resume_to_the_bytes_of_an_uninterrupted_run() {
     let killed = plan(tmp.path(), "killed", text);
     let mut child = spawn_run(&killed, "1");
     wait_for_trials(&killed.join("runs").join(id), 250, &mut child);
+    // While it trains, status sees it running (its lock held) and who holds it.
+    let s = status_json(&killed);
+    assert_eq!(s["runs"][0]["state"], "running", "{s}");
+    let holder = s["runs"][0]["holder"].as_str().unwrap().to_string();
+    assert!(holder.starts_with(&format!("{} ", child.id())), "{holder}");
     child.kill().unwrap();
     child.wait().unwrap();
     let s = status_json(&killed);
