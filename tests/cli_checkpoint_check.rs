@@ -96,6 +96,40 @@ fn a_history_that_is_not_the_checkpoints_is_refused() {
     }
 }
 
+/// A history written before the shape metrics (18 columns, without
+/// `peak_speed_cm_s` .. `cocontraction_n`) is refused with a message that
+/// says so; the new one, written and read back, loads.
+#[test]
+fn a_history_without_the_shape_metrics_is_refused_with_a_clear_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = checkpoint(dir.path());
+    let history = common::read_text(dir.path().join("run.ckpt.history"));
+    let header = history.lines().next().unwrap();
+    assert!(header.ends_with(
+        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n"
+    ));
+    let old: String = history
+        .lines()
+        .map(|l| l.split(',').take(18).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let path = write_with(dir.path(), &good, Some(&old));
+    for args in [
+        vec!["eval", "--checkpoint", &path],
+        vec!["train", "--resume", &path, "--trials", "1"],
+    ] {
+        fails_with(
+            &args,
+            "this history was written by an older musclelab, without the metrics peak_speed_cm_s",
+        );
+    }
+    // The new history, as written, loads and evaluates.
+    let path = write_with(dir.path(), &good, None);
+    musclelab()
+        .args(["eval", "--json", "--checkpoint", &path])
+        .assert()
+        .success();
+}
+
 #[test]
 fn the_knob_changes_the_lab_writes_are_accepted() {
     let dir = tempfile::tempdir().unwrap();

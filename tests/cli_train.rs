@@ -136,9 +136,16 @@ fn json_summaries_have_the_documented_fields() {
         "straightness_cm",
         "endpoint_rms_speed_cm_s",
         "speed_peaks",
+        "peak_speed_cm_s",
+        "straightness_ratio",
+        "endpoint_vibration_cm",
+        "cocontraction_n",
     ] {
         assert!(v[key].is_number(), "eval --json: {key} = {}", v[key]);
     }
+    // The ratio is a number where the hand moved, null where it never did.
+    assert!(v["peak_to_mean_speed"].is_number() || v["peak_to_mean_speed"].is_null());
+    assert!(v.get("peak_to_mean_speed").is_some());
     // No forward model yet: the modeling error is null, not made up.
     assert!(v["modeling_error_cm"].is_null());
     assert!(v.get("time_to_goal_s").is_some() && v.get("min_jerk_r").is_some());

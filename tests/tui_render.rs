@@ -78,6 +78,11 @@ fn synthetic_snapshot() -> Snapshot {
         min_jerk_r: Some(0.99),
         mean_activation: 0.45,
         exploration_sd: 0.03,
+        peak_speed: 55.0,
+        peak_to_mean_speed: Some(1.9),
+        straightness_ratio: 0.012,
+        endpoint_vibration: 0.05,
+        cocontraction: 420.0,
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();

@@ -77,6 +77,11 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         "endpoint_rms_speed_cm_s": s.endpoint_rms_speed,
         "speed_peaks": s.speed_peaks,
         "min_jerk_r": s.min_jerk_r,
+        "peak_speed_cm_s": s.peak_speed,
+        "peak_to_mean_speed": s.peak_to_mean_speed,
+        "straightness_ratio": s.straightness_ratio,
+        "endpoint_vibration_cm": s.endpoint_vibration,
+        "cocontraction_n": s.cocontraction,
     });
     if args.json {
         out!("{summary}");
@@ -101,6 +106,11 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             "endpoint_rms_speed_cm_s",
             "speed_peaks",
             "min_jerk_r",
+            "peak_speed_cm_s",
+            "peak_to_mean_speed",
+            "straightness_ratio",
+            "endpoint_vibration_cm",
+            "cocontraction_n",
         ] {
             let v = &obj[key];
             let text = v

@@ -265,6 +265,10 @@ pub fn check_history(history: &[TrialMetrics], steps_per_trial: usize) -> Result
             ("total_muscle_force", m.total_muscle_force),
             ("straightness", m.straightness),
             ("endpoint_rms_speed", m.endpoint_rms_speed),
+            ("peak_speed", m.peak_speed),
+            ("straightness_ratio", m.straightness_ratio),
+            ("endpoint_vibration", m.endpoint_vibration),
+            ("cocontraction", m.cocontraction),
         ] {
             require(v.is_finite(), &field(name), "must be finite", v)?;
         }
@@ -282,6 +286,7 @@ pub fn check_history(history: &[TrialMetrics], steps_per_trial: usize) -> Result
         for (name, v) in [
             ("time_to_goal", m.time_to_goal),
             ("min_jerk_r", m.min_jerk_r),
+            ("peak_to_mean_speed", m.peak_to_mean_speed),
         ] {
             require(
                 v.is_none_or(f64::is_finite),

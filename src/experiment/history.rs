@@ -9,7 +9,7 @@
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::metrics::{Outcome, TrialMetrics, CSV_HEADER};
+use super::metrics::{Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER};
 use crate::files;
 
 /// The longest row read (a row is about 250 bytes).
@@ -92,7 +92,16 @@ pub fn read(
             .map_err(|e| format!("{label}: cannot read the history: {e}"))?;
         Ok(n > 0 && line.ends_with(b"\n"))
     };
-    if !next(&mut line)? || line != format!("{CSV_HEADER}\n").as_bytes() {
+    let complete = next(&mut line)?;
+    if complete && line == format!("{OLD_CSV_HEADER}\n").as_bytes() {
+        return Err(format!(
+            "{label}: this history was written by an older musclelab, without the metrics \
+             peak_speed_cm_s, peak_to_mean_speed, straightness_ratio, endpoint_vibration_cm and \
+             cocontraction_n, which cannot be recomputed from it: continue that run with the \
+             musclelab that wrote it, or train it again with this one"
+        ));
+    }
+    if !complete || line != format!("{CSV_HEADER}\n").as_bytes() {
         return Err(format!(
             "{label}: not a musclelab history (its first line is not the metrics header)"
         ));
@@ -125,7 +134,7 @@ pub fn read(
 /// Parses a row written by [`TrialMetrics::csv_row`].
 pub fn parse_row(row: &str) -> Option<TrialMetrics> {
     let cells: Vec<&str> = row.split(',').collect();
-    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd] =
+    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction] =
         cells[..]
     else {
         return None;
@@ -167,5 +176,10 @@ pub fn parse_row(row: &str) -> Option<TrialMetrics> {
         min_jerk_r: opt(min_jerk_r)?,
         mean_activation: f(mean_activation)?,
         exploration_sd: f(exploration_sd)?,
+        peak_speed: f(peak_speed)?,
+        peak_to_mean_speed: opt(peak_to_mean_speed)?,
+        straightness_ratio: f(straightness_ratio)?,
+        endpoint_vibration: f(endpoint_vibration)?,
+        cocontraction: f(cocontraction)?,
     })
 }

@@ -3,9 +3,14 @@
 //! trials are in `metrics/summary.rs` (re-exported here).
 
 mod min_jerk;
+mod shape;
 mod summary;
 
 pub use min_jerk::min_jerk_fit;
+pub use shape::{
+    cocontraction, endpoint_vibration, peak_speed, peak_to_mean_speed, MOVING_FRACTION, STILL_PEAK,
+    VIBRATION_AVERAGE, VIBRATION_WINDOW,
+};
 pub use summary::{first_window, last_window, mean, Summary, SUMMARY_COLUMNS};
 
 use nalgebra::Vector2;
@@ -67,10 +72,27 @@ pub struct TrialMetrics {
     pub mean_activation: f64,
     /// Mean exploration sd over the trial.
     pub exploration_sd: f64,
+    /// Largest tangential hand speed of the trial.
+    pub peak_speed: f64,
+    /// Peak over mean tangential speed of the movement
+    /// ([`peak_to_mean_speed`]); `None` for a hand that never moved.
+    pub peak_to_mean_speed: Option<f64>,
+    /// `straightness` over the start-goal distance (dimensionless).
+    pub straightness_ratio: f64,
+    /// RMS distance of the hand from its low-pass-filtered path over the
+    /// last 0.5 s ([`endpoint_vibration`]).
+    pub endpoint_vibration: f64,
+    /// Mean over the control steps of the summed smaller tension of each
+    /// antagonist pair ([`cocontraction`]).
+    pub cocontraction: f64,
 }
 
 /// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
-pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n";
+
+/// The header of histories written before the shape metrics (`peak_speed_cm_s`
+/// to `cocontraction_n`) were added: refused with a message saying so.
+pub const OLD_CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd";
 
 fn opt(v: Option<f64>) -> String {
     v.map(|v| v.to_string()).unwrap_or_default()
@@ -80,7 +102,7 @@ impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
             self.steps,
             self.outcome,
@@ -99,6 +121,11 @@ impl TrialMetrics {
             opt(self.min_jerk_r),
             self.mean_activation,
             self.exploration_sd,
+            self.peak_speed,
+            opt(self.peak_to_mean_speed),
+            self.straightness_ratio,
+            self.endpoint_vibration,
+            self.cocontraction,
         )
     }
 }
@@ -121,6 +148,8 @@ pub fn history_csv(history: &[TrialMetrics]) -> String {
 pub struct StepSample {
     pub mean_activation: f64,
     pub tension_sum: f64,
+    /// [`cocontraction`] of the step's tensions.
+    pub cocontraction: f64,
     pub exploration_sd: f64,
     pub hand: Vector2<f64>,
     pub in_goal: bool,
@@ -136,6 +165,9 @@ pub struct Recorder {
     dt: f64,
     /// Hand speed at each sample, m/s, from the trial's start state on.
     speed: Vec<f64>,
+    /// Hand position at each sample, m, from the trial's start state on.
+    hand: Vec<Vector2<f64>>,
+    cocontraction_sum: f64,
     max_off_line: f64,
     force_sum: f64,
     model_error_sum: f64,
@@ -161,6 +193,8 @@ impl Recorder {
             task,
             dt,
             speed: Vec::with_capacity(capacity + 1),
+            hand: Vec::with_capacity(capacity + 1),
+            cocontraction_sum: 0.0,
             max_off_line: 0.0,
             force_sum: 0.0,
             model_error_sum: 0.0,
@@ -181,6 +215,9 @@ impl Recorder {
     pub fn reset(&mut self, hand: Vector2<f64>) {
         self.speed.clear();
         self.speed.push(0.0);
+        self.hand.clear();
+        self.hand.push(hand);
+        self.cocontraction_sum = 0.0;
         self.max_off_line = 0.0;
         self.force_sum = 0.0;
         self.model_error_sum = 0.0;
@@ -201,6 +238,7 @@ impl Recorder {
         self.steps += 1;
         self.activation_sum += sample.mean_activation;
         self.force_sum += sample.tension_sum;
+        self.cocontraction_sum += sample.cocontraction;
         self.sd_sum += sample.exploration_sd;
         self.reward += sample.reward;
         if let Some(e) = sample.model_error {
@@ -209,6 +247,7 @@ impl Recorder {
             self.model_error_max = self.model_error_max.max(e);
         }
         self.speed.push(sample.hand_speed);
+        self.hand.push(sample.hand);
         let axis = self.task.goal - self.task.start;
         let rel = sample.hand - self.task.start;
         let off = (axis[0] * rel[1] - axis[1] * rel[0]).abs() / axis.norm();
@@ -236,6 +275,8 @@ impl Recorder {
             / tail as f64)
             .sqrt();
         let reached = outcome == Outcome::Timeout && self.last_in_goal;
+        let vibration = endpoint_vibration(&self.hand, self.dt);
+        let distance = (self.task.goal - self.task.start).norm();
         TrialMetrics {
             trial,
             steps: self.steps,
@@ -256,6 +297,11 @@ impl Recorder {
             min_jerk_r: min_jerk_fit(&self.speed, self.dt),
             mean_activation: self.activation_sum / n,
             exploration_sd: self.sd_sum / n,
+            peak_speed: peak_speed(&self.speed) * CM,
+            peak_to_mean_speed: peak_to_mean_speed(&self.speed),
+            straightness_ratio: self.max_off_line / distance,
+            endpoint_vibration: vibration * CM,
+            cocontraction: self.cocontraction_sum / n,
         }
     }
 }
@@ -305,6 +351,76 @@ impl TrialMetrics {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A hand-made trial through the recorder: a 25 cm minimum-jerk reach
+    /// along the start-goal line, 0.6 s from 0.1 s, with a sideways bump of
+    /// 1 cm at its middle, then at rest; tensions 300/100 N in every pair.
+    #[test]
+    fn the_recorder_measures_a_hand_made_reach() {
+        let task = crate::preset::load("fig5-no-delay").unwrap().task;
+        let dt = 0.01;
+        let mut r = Recorder::new(task, dt);
+        r.reset(task.start);
+        let axis = task.goal - task.start;
+        let distance = axis.norm();
+        let normal = Vector2::new(-axis[1], axis[0]) / distance;
+        let tension = crate::sim::Tension::from([300.0, 100.0, 300.0, 100.0, 100.0, 300.0]);
+        for k in 1..=task.steps_per_trial {
+            let tau = ((k as f64 * dt - 0.1) / 0.6).clamp(0.0, 1.0);
+            let along = distance * tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+            let bump = 0.01 * (std::f64::consts::PI * tau).sin().powi(2);
+            let speed = distance / 0.6 * 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau);
+            let hand = task.start + axis / distance * along + normal * bump;
+            r.step(&StepSample {
+                mean_activation: 0.3,
+                tension_sum: tension.sum(),
+                cocontraction: cocontraction(&tension),
+                exploration_sd: 0.0,
+                hand,
+                in_goal: task.in_goal(&hand),
+                hand_speed: speed,
+                reward: 0.0,
+                model_error: None,
+            });
+        }
+        let m = r.finish(0, Outcome::Timeout);
+        assert!((m.straightness - 1.0).abs() < 1e-9, "{}", m.straightness);
+        assert!((m.straightness_ratio - 0.01 / distance).abs() < 1e-9);
+        assert!((m.peak_speed - 1.875 * distance / 0.6 * CM).abs() < 1e-9);
+        let ratio = m.peak_to_mean_speed.unwrap();
+        assert!((ratio - 1.875).abs() < 1e-2, "{ratio}");
+        assert!(m.endpoint_vibration < 1e-12, "{}", m.endpoint_vibration);
+        assert_eq!(m.cocontraction, 300.0);
+        // The row round-trips through the history's parser.
+        let back = crate::experiment::history::parse_row(&m.csv_row()).unwrap();
+        assert_eq!(back, m);
+        assert_eq!(
+            m.csv_row().split(',').count(),
+            CSV_HEADER.split(',').count()
+        );
+        // A trial in which the hand never moves has no peak-to-mean ratio:
+        // an empty cell.
+        r.reset(task.start);
+        r.step(&StepSample {
+            mean_activation: 0.0,
+            tension_sum: 0.0,
+            cocontraction: 0.0,
+            exploration_sd: 0.0,
+            hand: task.start,
+            in_goal: false,
+            hand_speed: 0.0,
+            reward: 0.0,
+            model_error: None,
+        });
+        let still = r.finish(1, Outcome::Timeout);
+        assert_eq!(still.peak_to_mean_speed, None);
+        assert_eq!(still.endpoint_vibration, 0.0);
+        assert!(
+            still.csv_row().ends_with(",0,,0,0,0"),
+            "{}",
+            still.csv_row()
+        );
+    }
 
     #[test]
     fn a_dead_policy_has_every_muscle_nearly_off() {

@@ -7,7 +7,7 @@
 
 use super::criterion::{switch_trial, switches_on_after};
 use super::environment::{environment_step, Now, Sent};
-use super::metrics::{Outcome, Recorder, StepSample, TrialMetrics};
+use super::metrics::{cocontraction, Outcome, Recorder, StepSample, TrialMetrics};
 use super::noise::{apply_motor_noise, ExplorationNoise};
 use super::observer::{test_transitions, Observer};
 use super::rngs::{stream, Rngs, STREAM_INIT, STREAM_MODEL, STREAM_TEST_SET};
@@ -274,6 +274,7 @@ impl Run {
             self.recorder.step(&StepSample {
                 mean_activation: sent.activation.mean(),
                 tension_sum: step.tension.sum(),
+                cocontraction: cocontraction(&step.tension),
                 exploration_sd: sd,
                 hand: step.hand,
                 in_goal: step.in_goal,

@@ -35,10 +35,15 @@ pub struct Summary {
     pub min_jerk_r: Option<f64>,
     pub mean_activation: f64,
     pub exploration_sd: f64,
+    pub peak_speed: f64,
+    pub peak_to_mean_speed: Option<f64>,
+    pub straightness_ratio: f64,
+    pub endpoint_vibration: f64,
+    pub cocontraction: f64,
 }
 
 /// Names of the columns of [`Summary::columns`].
-pub const SUMMARY_COLUMNS: [&str; 13] = [
+pub const SUMMARY_COLUMNS: [&str; 18] = [
     "cumulative_reward",
     "success_rate",
     "held_goal_rate",
@@ -52,6 +57,11 @@ pub const SUMMARY_COLUMNS: [&str; 13] = [
     "min_jerk_r",
     "mean_activation",
     "exploration_sd",
+    "peak_speed_cm_s",
+    "peak_to_mean_speed",
+    "straightness_ratio",
+    "endpoint_vibration_cm",
+    "cocontraction_n",
 ];
 
 impl Summary {
@@ -78,12 +88,17 @@ impl Summary {
             min_jerk_r: some(|m| m.min_jerk_r),
             mean_activation: avg(|m| m.mean_activation),
             exploration_sd: avg(|m| m.exploration_sd),
+            peak_speed: avg(|m| m.peak_speed),
+            peak_to_mean_speed: some(|m| m.peak_to_mean_speed),
+            straightness_ratio: avg(|m| m.straightness_ratio),
+            endpoint_vibration: avg(|m| m.endpoint_vibration),
+            cocontraction: avg(|m| m.cocontraction),
         }
     }
 
     /// The means as `(name, value)` in the order of [`SUMMARY_COLUMNS`]
     /// (`None` where no trial has the metric).
-    pub fn columns(&self) -> [(&'static str, Option<f64>); 13] {
+    pub fn columns(&self) -> [(&'static str, Option<f64>); SUMMARY_COLUMNS.len()] {
         let values = [
             Some(self.cumulative_reward),
             Some(self.success_rate),
@@ -98,6 +113,11 @@ impl Summary {
             self.min_jerk_r,
             Some(self.mean_activation),
             Some(self.exploration_sd),
+            Some(self.peak_speed),
+            self.peak_to_mean_speed,
+            Some(self.straightness_ratio),
+            Some(self.endpoint_vibration),
+            Some(self.cocontraction),
         ];
         std::array::from_fn(|i| (SUMMARY_COLUMNS[i], values[i]))
     }
@@ -144,6 +164,11 @@ pub(super) mod tests {
             min_jerk_r: Some(0.9),
             mean_activation: 0.5,
             exploration_sd: 0.1,
+            peak_speed: 60.0,
+            peak_to_mean_speed: Some(1.9),
+            straightness_ratio: 0.08,
+            endpoint_vibration: 0.2,
+            cocontraction: 400.0,
         }
     }
 
@@ -158,6 +183,9 @@ pub(super) mod tests {
         b.speed_peaks = 2;
         b.max_modeling_error = Some(0.7);
         a.min_jerk_r = None;
+        a.peak_to_mean_speed = None;
+        b.cocontraction = 600.0;
+        b.endpoint_vibration = 0.4;
         let s = Summary::of(&[a, b]);
         assert_eq!(s.trials, 2);
         assert_eq!(s.success_rate, 0.5);
@@ -168,11 +196,17 @@ pub(super) mod tests {
         assert_eq!(s.min_jerk_r, Some(0.9));
         assert_eq!(s.modeling_error, None);
         assert_eq!(s.max_modeling_error, Some(0.7));
+        assert_eq!(s.peak_to_mean_speed, Some(1.9));
+        assert_eq!(s.cocontraction, 500.0);
+        assert!((s.endpoint_vibration - 0.3).abs() < 1e-15);
+        assert_eq!(s.peak_speed, 60.0);
+        assert_eq!(s.straightness_ratio, 0.08);
         let cells = s.cells();
         assert_eq!(cells.len(), SUMMARY_COLUMNS.len());
         assert_eq!(cells[0], "10");
         assert_eq!(cells[6], "", "no modeling error: an empty cell");
         assert_eq!(s.columns()[5], ("total_muscle_force_n", Some(1500.0)));
+        assert_eq!(s.columns()[17], ("cocontraction_n", Some(500.0)));
         assert_eq!(Summary::of(&[]), Summary::default());
     }
 
