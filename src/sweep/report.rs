@@ -236,7 +236,7 @@ pub fn show_pct(s: Option<Stat>, digits: usize) -> String {
 /// The conditions' table: the main metrics, mean [95% interval].
 pub fn conditions_table(g: &Gathered) -> String {
     let mut out = String::from(
-        "| condition | seeds | success (last 1,000) | reward per trial | total force, first → last 1,000 (N) | force fall | greedy: held goal | straightness (cm) | endpoint RMS speed (cm/s) | speed peaks | minimum-jerk r |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| condition | seeds | success (last 1,000) | reward per trial | total force, first → last 1,000 (N) | force fall | greedy: held goal | straightness (cm) | endpoint RMS speed (cm/s) | endpoint vibration (cm) | peak speed (cm/s) | peak/mean speed | minimum-jerk r |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in &g.conditions {
         if c.finished == 0 {
@@ -250,7 +250,7 @@ pub fn conditions_table(g: &Gathered) -> String {
         }
         let _ = writeln!(
             out,
-            "| `{}` | {}/{} | {} | {} | {} → {} | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {}/{} | {} | {} | {} → {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             cell(&c.name),
             c.finished,
             c.runs,
@@ -262,7 +262,9 @@ pub fn conditions_table(g: &Gathered) -> String {
             show_pct(c.get("greedy_held_goal_rate"), 0),
             show(c.get("greedy_straightness_cm"), 2),
             show(c.get("greedy_endpoint_rms_speed_cm_s"), 3),
-            show(c.get("greedy_speed_peaks"), 1),
+            show(c.get("greedy_endpoint_vibration_cm"), 3),
+            show(c.get("greedy_peak_speed_cm_s"), 0),
+            show(c.get("greedy_peak_to_mean_speed"), 2),
             show(c.get("greedy_min_jerk_r"), 3),
         );
     }
