@@ -236,13 +236,14 @@ impl Run {
         let mut s = learner_state(&estimate, &previous);
         let mut eval = self.td.evaluation(&self.learner);
         for t in 0..task.steps_per_trial {
-            self.learner.set_state(&s, &mut eval);
+            self.learner.set_state(&s, self.td.slot_mut(eval));
             if learning {
-                self.td.learn(&mut self.learner, Some(t), Some(&mut eval));
+                self.td.learn(&mut self.learner, Some(t), Some(eval));
             }
-            self.learner.forward(&mut eval);
-            let action = eval.command();
-            let value = eval.value();
+            let ev = self.td.slot_mut(eval);
+            self.learner.forward(ev);
+            let action = ev.command();
+            let value = ev.value();
             let sd = if learning { exploration.sd(value) } else { 0.0 };
             if learning {
                 noise.advance(sd, &mut rngs.exploration);
@@ -324,8 +325,8 @@ impl Run {
         }
         if let Some(rollback) = rollback {
             let current = if outcome == Outcome::Timeout {
-                self.learner.set_state(&s, &mut eval);
-                Some(&mut eval)
+                self.learner.set_state(&s, self.td.slot_mut(eval));
+                Some(eval)
             } else {
                 None
             };

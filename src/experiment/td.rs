@@ -21,8 +21,9 @@ pub struct UpdateRecord {
 /// A step waiting for its reward to become observable.
 #[derive(Clone, Debug)]
 struct Pending {
-    evaluation: Evaluation,
-    /// Weight version `evaluation` was computed with.
+    /// The slot of its evaluation.
+    slot: Slot,
+    /// Weight version the evaluation was computed with.
     version: u64,
     /// `(u - A(s))/σ`.
     explore: MotorCommand,
@@ -30,15 +31,22 @@ struct Pending {
     terminal: bool,
 }
 
-/// The steps of the current trial not learned yet, and a pool of
-/// evaluations (allocated once, reused every step).
+/// The index of an evaluation in a [`DelayedTd`]'s slots: evaluations stay
+/// where they are (no moves of their scratch space per step).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Slot(usize);
+
+/// The steps of the current trial not learned yet, and the evaluations
+/// they use (allocated once, reused every step).
 #[derive(Clone, Debug)]
 pub struct DelayedTd {
     delay: usize,
     pending: VecDeque<Pending>,
     /// Step index of the front of `pending`.
     first_pending: usize,
-    pool: Vec<Evaluation>,
+    slots: Vec<Evaluation>,
+    /// The slots in use by no pending step.
+    free: Vec<Slot>,
     /// Weight updates so far (a cache key: an evaluation made at another
     /// version is recomputed before it is learned).
     version: u64,
@@ -54,7 +62,8 @@ impl DelayedTd {
             delay,
             pending: VecDeque::with_capacity(capacity),
             first_pending: 0,
-            pool: (0..capacity).map(|_| learner.evaluation()).collect(),
+            slots: (0..capacity).map(|_| learner.evaluation()).collect(),
+            free: (0..capacity).rev().map(Slot).collect(),
             version: 0,
             log: None,
         }
@@ -63,7 +72,7 @@ impl DelayedTd {
     /// Starts a trial: nothing pending, the log cleared.
     pub fn reset(&mut self) {
         for rec in self.pending.drain(..) {
-            self.pool.push(rec.evaluation);
+            self.free.push(rec.slot);
         }
         self.first_pending = 0;
         if let Some(log) = self.log.as_mut() {
@@ -71,27 +80,29 @@ impl DelayedTd {
         }
     }
 
-    /// Scratch space for one step's evaluation.
-    pub fn evaluation(&mut self, learner: &ActorCritic) -> Evaluation {
-        self.pool.pop().unwrap_or_else(|| learner.evaluation())
+    /// A free slot for one step's evaluation.
+    pub fn evaluation(&mut self, learner: &ActorCritic) -> Slot {
+        self.free.pop().unwrap_or_else(|| {
+            self.slots.push(learner.evaluation());
+            Slot(self.slots.len() - 1)
+        })
     }
 
-    /// Gives an evaluation back to the pool.
-    pub fn recycle(&mut self, evaluation: Evaluation) {
-        self.pool.push(evaluation);
+    /// The evaluation in `slot`, to write.
+    pub fn slot_mut(&mut self, slot: Slot) -> &mut Evaluation {
+        &mut self.slots[slot.0]
     }
 
-    /// Queues the step just taken (`evaluation` at its state, with the
-    /// current weights).
-    pub fn push(
-        &mut self,
-        evaluation: Evaluation,
-        explore: MotorCommand,
-        reward: f64,
-        terminal: bool,
-    ) {
+    /// Gives a slot back.
+    pub fn recycle(&mut self, slot: Slot) {
+        self.free.push(slot);
+    }
+
+    /// Queues the step just taken (the evaluation in `slot` at its state,
+    /// with the current weights).
+    pub fn push(&mut self, slot: Slot, explore: MotorCommand, reward: f64, terminal: bool) {
         self.pending.push_back(Pending {
-            evaluation,
+            slot,
             version: self.version,
             explore,
             reward,
@@ -112,20 +123,15 @@ impl DelayedTd {
 
     /// TD updates for the pending steps whose rewards are observable at step
     /// `t` (all of them when `t` is `None`, at the end of a trial).
-    /// `current` holds the receptive fields of the learner's state at `t`
-    /// (the successor of the newest pending step); `None` after a terminal
-    /// step.
-    pub fn learn(
-        &mut self,
-        learner: &mut ActorCritic,
-        t: Option<usize>,
-        mut current: Option<&mut Evaluation>,
-    ) {
+    /// `current` is the slot of the receptive fields of the learner's state
+    /// at `t` (the successor of the newest pending step); `None` after a
+    /// terminal step.
+    pub fn learn(&mut self, learner: &mut ActorCritic, t: Option<usize>, current: Option<Slot>) {
         while !self.pending.is_empty() {
             if t.is_some_and(|t| self.first_pending + 1 + self.delay > t) {
                 break;
             }
-            let mut rec = self.pending.pop_front().expect("not empty");
+            let rec = self.pending.pop_front().expect("not empty");
             if let Some(log) = self.log.as_mut() {
                 log.push(UpdateRecord {
                     step: self.first_pending,
@@ -135,19 +141,20 @@ impl DelayedTd {
             }
             self.first_pending += 1;
             if rec.version != self.version {
-                learner.forward(&mut rec.evaluation);
+                learner.forward(&mut self.slots[rec.slot.0]);
             }
             let next_value = if rec.terminal {
                 None
-            } else if let Some(succ) = self.pending.front_mut() {
-                Some(learner.forward_value(&mut succ.evaluation))
+            } else if let Some(succ) = self.pending.front() {
+                Some(learner.forward_value(&mut self.slots[succ.slot.0]))
             } else {
-                current.as_deref_mut().map(|ev| learner.forward_value(ev))
+                current.map(|c| learner.forward_value(&mut self.slots[c.0]))
             };
-            let delta = learner.td_error(rec.evaluation.value(), rec.reward, next_value);
-            learner.update(&mut rec.evaluation, &rec.explore, delta);
+            let ev = &mut self.slots[rec.slot.0];
+            let delta = learner.td_error(ev.value(), rec.reward, next_value);
+            learner.update(ev, &rec.explore, delta);
             self.version += 1;
-            self.pool.push(rec.evaluation);
+            self.free.push(rec.slot);
         }
     }
 }

@@ -166,19 +166,17 @@ fn forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass) {
         w.hidden.blocks(),
         w.hidden.blocks_per_column(),
         pass.input.as_slice(),
+        true,
         hidden,
     );
-    sigmoid_all(hidden);
     let output = pass.output.as_mut_slice();
     gemv(
         w.output.blocks(),
         w.output.blocks_per_column(),
         pass.hidden.as_slice(),
+        sigmoid_output,
         output,
     );
-    if sigmoid_output {
-        sigmoid_all(output);
-    }
 }
 
 #[inline(always)]
@@ -291,17 +289,26 @@ macro_rules! by_blocks {
 /// `out[i] = Σ_j a[i, j]·x[j]` for the column-major `a` of `blocks` blocks
 /// per column (`out.len()` rows of them real). Each row is one lane: its
 /// sum runs over the even columns and over the odd columns in order, then
-/// adds the two (two chains halve the wait on each addition).
+/// adds the two (two chains halve the wait on each addition). With
+/// `sigmoid`, the logistic function of each sum (on whole blocks, the
+/// padding rows' values computed and dropped: no scalar tail).
 #[inline(always)]
-fn gemv(a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+fn gemv(a: &[Lanes], blocks: usize, x: &[f64], sigmoid: bool, out: &mut [f64]) {
     debug_assert_eq!(a.len(), blocks * x.len());
     debug_assert!(out.len() <= blocks * LANES);
-    by_blocks!(blocks, gemv_block(a, blocks, x, out));
+    by_blocks!(blocks, gemv_block(a, blocks, x, sigmoid, out));
 }
 
 /// Blocks `b0..b0 + M` of [`gemv`].
 #[inline(always)]
-fn gemv_block<const M: usize>(b0: usize, a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+fn gemv_block<const M: usize>(
+    b0: usize,
+    a: &[Lanes],
+    blocks: usize,
+    x: &[f64],
+    sigmoid: bool,
+    out: &mut [f64],
+) {
     let mut even = [[0.0; LANES]; M];
     let mut odd = [[0.0; LANES]; M];
     let pairs = a.chunks_exact(2 * blocks);
@@ -332,6 +339,9 @@ fn gemv_block<const M: usize>(b0: usize, a: &[Lanes], blocks: usize, x: &[f64], 
         for k in 0..LANES {
             sum[m * LANES + k] = even[m][k] + odd[m][k];
         }
+    }
+    if sigmoid {
+        sigmoid_all(&mut sum[..M * LANES]);
     }
     let r0 = b0 * LANES;
     let real = out.len().saturating_sub(r0).min(M * LANES);

@@ -132,7 +132,7 @@ fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
         let a = Matrix::from_column_slice(rows, cols, &values);
         let x: Vec<f64> = (0..cols).map(|j| 1.0 / (j as f64 + 1.5)).collect();
         let mut out = vec![0.0; rows];
-        gemv(a.blocks(), a.blocks_per_column(), &x, &mut out);
+        gemv(a.blocks(), a.blocks_per_column(), &x, false, &mut out);
         for i in 0..rows {
             let (mut even, mut odd) = (0.0, 0.0);
             for j in (0..cols).step_by(2) {
