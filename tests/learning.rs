@@ -17,25 +17,35 @@ fn rng() -> ChaCha8Rng {
 /// `Σ_i g_i·out_i` for a network at an input.
 fn objective(net: &Network, x: &[f64], g: &[f64]) -> f64 {
     let mut pass = net.pass();
-    pass.input_mut().copy_from_slice(x);
+    for (i, &v) in pass.input_mut().iter_mut().zip(x) {
+        *i = v as f32;
+    }
     net.forward(&mut pass);
-    pass.output.iter().zip(g).map(|(o, g)| o * g).sum()
+    pass.output
+        .iter()
+        .zip(g)
+        .map(|(o, g)| f64::from(*o) * g)
+        .sum()
 }
 
 fn check_gradient(kind: Output) {
     let mut net = Network::new(5, 4, 3, kind, 0.8, 0.3, &mut rng());
     // Make the output layer non-trivial so every path is exercised.
     for (k, w) in net.weights.output.iter_mut().enumerate() {
-        *w += 0.1 * (k as f64 - 6.0);
+        *w += 0.1 * (k as f32 - 6.0);
     }
     let x = [0.3, -0.7, 0.9, 0.05, -0.2];
     let g = [0.5, -1.2, 0.8];
     let mut pass = net.pass();
-    pass.input_mut().copy_from_slice(&x);
+    for (i, &v) in pass.input_mut().iter_mut().zip(&x) {
+        *i = v as f32;
+    }
     net.forward(&mut pass);
     let mut grad = Weights::zeros(5, 4, 3);
     net.accumulate_gradient(&mut pass, &g, 0.0, &mut grad);
-    let h = 1e-6;
+    // The networks are f32: a step large enough to stand above their
+    // rounding, with the central difference's O(h²) error in the tolerance.
+    let h = 1.0 / 64.0;
     let mut checked = 0;
     for layer in 0..2 {
         let len = if layer == 0 {
@@ -59,10 +69,11 @@ fn check_gradient(kind: Output) {
                     grad.output[k],
                 )
             };
-            *p += h;
-            *m -= h;
+            *p += h as f32;
+            *m -= h as f32;
             let numeric = (objective(&plus, &x, &g) - objective(&minus, &x, &g)) / (2.0 * h);
-            assert_relative_eq!(analytic, numeric, epsilon = 1e-8, max_relative = 1e-6);
+            let analytic = f64::from(analytic);
+            assert_relative_eq!(analytic, numeric, epsilon = 2e-4, max_relative = 1e-3);
             checked += 1;
         }
     }
@@ -84,7 +95,7 @@ fn a_trace_update_with_zero_decay_is_a_plain_gradient_step() {
     let mut net = Network::new(3, 2, 2, Output::Sigmoid, 0.5, 1.0, &mut rng());
     let start = net.clone();
     let mut pass = net.pass();
-    pass.input_mut().copy_from_slice(&[0.2, 0.4, -0.1]);
+    pass.input_mut().copy_from_slice(&[0.2, 0.4, -0.1f32]);
     net.forward(&mut pass);
     let mut grad = Weights::zeros(3, 2, 2);
     net.accumulate_gradient(&mut pass.clone(), &[1.0, -0.5], 0.0, &mut grad);
@@ -100,7 +111,7 @@ fn a_trace_update_with_zero_decay_is_a_plain_gradient_step() {
             *e += 0.1 * g;
         }
         for (w, e) in w.iter().zip(e.iter()) {
-            assert_relative_eq!(*w, *e, epsilon = 1e-15);
+            assert_eq!(w.to_bits(), e.to_bits());
         }
     }
     assert_eq!(trace, grad);
@@ -127,7 +138,7 @@ fn initialisation_follows_the_paper() {
     let mut ev = run.learner.evaluation();
     run.learner.evaluate(&LearnerState::zeros(), &mut ev);
     for a in ev.command().iter() {
-        assert_relative_eq!(*a, 1.0 / (1.0 + (-1.0f64).exp()), epsilon = 1e-15);
+        assert_relative_eq!(*a, 1.0 / (1.0 + (-1.0f64).exp()), epsilon = 1e-7);
     }
 }
 

@@ -35,12 +35,12 @@ pub struct Evaluation {
 impl Evaluation {
     /// The actor's command `A(s)`.
     pub fn command(&self) -> MotorCommand {
-        MotorCommand::from_iterator(self.actor.output.iter().copied())
+        MotorCommand::from_iterator(self.actor.output.iter().map(|&a| f64::from(a)))
     }
 
     /// The critic's scaled value `(1-γ)V̂(s)`.
     pub fn value(&self) -> f64 {
-        self.critic.output[0]
+        f64::from(self.critic.output[0])
     }
 }
 

@@ -51,6 +51,24 @@ fn round_to_integer(x: f64) -> f64 {
     }
 }
 
+/// The element type [`GaussianFeatures::compute`] writes: f64, or f32 (the
+/// networks' inputs), rounded from the f64 value.
+pub trait Field: Copy {
+    fn from_f64(v: f64) -> Self;
+}
+
+impl Field for f64 {
+    fn from_f64(v: f64) -> Self {
+        v
+    }
+}
+
+impl Field for f32 {
+    fn from_f64(v: f64) -> Self {
+        v as f32
+    }
+}
+
 impl GaussianFeatures {
     /// `rows[d]` is the row of input dimension `d`.
     pub fn new(rows: Vec<FieldRow>) -> Self {
@@ -84,7 +102,7 @@ impl GaussianFeatures {
         self.rows.len()
     }
 
-    /// Writes the activations of `x` into `out[..len]`.
+    /// Writes the activations of `x` into `out[..len]` (computed in f64).
     ///
     /// Along a row the centres are evenly spaced, so with `z_j` the distance
     /// to centre `j` in widths, `φ_{j±1} = φ_j · exp(±z_j d - d²/2)` with
@@ -92,7 +110,7 @@ impl GaussianFeatures {
     /// field, walking outward from the nearest centre (where `φ` is largest,
     /// so values that underflow are truly negligible). The `exp` of up to
     /// [`ROWS_AT_ONCE`] rows are taken together (one vector kernel call).
-    pub fn compute(&self, x: &[f64], out: &mut [f64]) {
+    pub fn compute<T: Field>(&self, x: &[f64], out: &mut [T]) {
         debug_assert_eq!(x.len(), self.rows.len());
         let mut k = 0;
         let chunks = self
@@ -121,15 +139,17 @@ impl GaussianFeatures {
                 let n = row.count;
                 let cells = &mut out[k..k + n];
                 let j0 = nearest[i];
-                cells[j0] = e[3 * i];
-                let mut ratio = e[3 * i + 1];
-                for j in j0 + 1..n {
-                    cells[j] = cells[j - 1] * ratio;
+                cells[j0] = T::from_f64(e[3 * i]);
+                let (mut phi, mut ratio) = (e[3 * i], e[3 * i + 1]);
+                for cell in &mut cells[j0 + 1..] {
+                    phi *= ratio;
+                    *cell = T::from_f64(phi);
                     ratio *= q;
                 }
-                let mut ratio = e[3 * i + 2];
-                for j in (0..j0).rev() {
-                    cells[j] = cells[j + 1] * ratio;
+                let (mut phi, mut ratio) = (e[3 * i], e[3 * i + 2]);
+                for cell in cells[..j0].iter_mut().rev() {
+                    phi *= ratio;
+                    *cell = T::from_f64(phi);
                     ratio *= q;
                 }
                 k += n;

@@ -36,7 +36,7 @@ impl ForwardModel {
         let mut network = Network::new(6, hidden, 4, Output::Linear, init, 0.0, rng);
         for w in network.weights.output.iter_mut() {
             *w = if init > 0.0 {
-                rng.random_range(-init..=init)
+                rng.random_range(-init..=init) as f32
             } else {
                 0.0
             };
@@ -67,7 +67,7 @@ impl ForwardModel {
         ];
         let p = &self.params;
         for (i, x) in self.pass.input_mut().iter_mut().enumerate() {
-            *x = (raw[i] - p.input_centre[i]) / p.input_scale[i];
+            *x = ((raw[i] - p.input_centre[i]) / p.input_scale[i]) as f32;
         }
     }
 
@@ -76,11 +76,12 @@ impl ForwardModel {
         self.load_input(q, torque);
         self.network.forward(&mut self.pass);
         let s = &self.params.target_scale;
+        let o = &self.pass.output;
         [
-            self.pass.output[0] * s[0],
-            self.pass.output[1] * s[1],
-            self.pass.output[2] * s[2],
-            self.pass.output[3] * s[3],
+            f64::from(o[0]) * s[0],
+            f64::from(o[1]) * s[1],
+            f64::from(o[2]) * s[2],
+            f64::from(o[3]) * s[3],
         ]
     }
 
@@ -103,7 +104,7 @@ impl ForwardModel {
         let s = self.params.target_scale;
         let mut err = [0.0; 4];
         for i in 0..4 {
-            err[i] = target[i] / s[i] - self.pass.output[i];
+            err[i] = target[i] / s[i] - f64::from(self.pass.output[i]);
         }
         self.network.trace_update(
             &mut self.pass,

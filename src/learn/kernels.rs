@@ -8,6 +8,10 @@
 //! become 4-lane instructions. The path is chosen once per process
 //! ([`path`]): AVX2 when the CPU has it, unless `MUSCLELAB_SIMD=off`.
 //!
+//! The networks compute in single precision (f32: 8 lanes per AVX2
+//! register); the receptive fields, the plant and everything outside the
+//! networks stay f64.
+//!
 //! Every path gives the same bytes. Matrices are column-major, so a
 //! matrix-vector product keeps one running sum per row (rows are the
 //! lanes), summed over the columns in order; other sums run in index order;
@@ -103,16 +107,16 @@ macro_rules! kernel {
     };
 }
 
-/// Lanes of the widest path (AVX2: 4 × f64). Weight columns are stored in
+/// Lanes of the widest path (AVX2: 8 × f32). Weight columns are stored in
 /// aligned blocks of this many rows, and the kernels work in whole blocks
 /// on every path.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 /// One aligned block of [`LANES`] values: the unit of the kernels (one
 /// AVX2 register, two SSE2 registers).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(32))]
-pub struct Lanes(pub [f64; LANES]);
+pub struct Lanes(pub [f32; LANES]);
 
 kernel! {
     /// Forward pass of a one-hidden-layer network on `pass.input`.
@@ -190,6 +194,7 @@ fn trace_update_body(
     step: f64,
 ) {
     backprop(w, pass, sigmoid_output, g);
+    let (decay, step) = (decay as f32, step as f32);
     sweep(
         w.output.blocks_mut(),
         e.output.blocks_mut(),
@@ -218,6 +223,7 @@ fn accumulate_gradient_body(
     decay: f64,
 ) {
     backprop(w, pass, sigmoid_output, g);
+    let decay = decay as f32;
     accumulate(
         acc.output.blocks_mut(),
         &pass.output_grad,
@@ -240,11 +246,11 @@ fn backprop(w: &Weights, pass: &mut Pass, sigmoid_output: bool, g: &[f64]) {
     let n_out = w.output.nrows();
     let output = pass.output.as_slice();
     for i in 0..n_out {
-        let o = output[i];
+        let (o, gi) = (output[i], g[i] as f32);
         pass.output_grad[i / LANES].0[i % LANES] = if sigmoid_output {
-            g[i] * (o * (1.0 - o))
+            gi * (o * (1.0 - o))
         } else {
-            g[i]
+            gi
         };
     }
     // Each hidden delta sums over every lane of the output blocks in order
@@ -293,7 +299,7 @@ macro_rules! by_blocks {
 /// `sigmoid`, the logistic function of each sum (on whole blocks, the
 /// padding rows' values computed and dropped: no scalar tail).
 #[inline(always)]
-fn gemv(a: &[Lanes], blocks: usize, x: &[f64], sigmoid: bool, out: &mut [f64]) {
+fn gemv(a: &[Lanes], blocks: usize, x: &[f32], sigmoid: bool, out: &mut [f32]) {
     debug_assert_eq!(a.len(), blocks * x.len());
     debug_assert!(out.len() <= blocks * LANES);
     by_blocks!(blocks, gemv_block(a, blocks, x, sigmoid, out));
@@ -305,9 +311,9 @@ fn gemv_block<const M: usize>(
     b0: usize,
     a: &[Lanes],
     blocks: usize,
-    x: &[f64],
+    x: &[f32],
     sigmoid: bool,
-    out: &mut [f64],
+    out: &mut [f32],
 ) {
     let mut even = [[0.0; LANES]; M];
     let mut odd = [[0.0; LANES]; M];
@@ -350,16 +356,55 @@ fn gemv_block<const M: usize>(
 
 /// The logistic function on every element.
 #[inline(always)]
-fn sigmoid_all(v: &mut [f64]) {
+fn sigmoid_all(v: &mut [f32]) {
     for x in v {
         *x = sigmoid(*x);
     }
 }
 
-/// The logistic function `1 / (1 + e^-x)`, with [`exp`].
+/// The logistic function `1 / (1 + e^-x)` in f32, with [`exp_f32`].
 #[inline(always)]
-pub fn sigmoid(x: f64) -> f64 {
-    1.0 / (1.0 + exp(-x))
+pub fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + exp_f32(-x))
+}
+
+/// `e^x` in f32 for the sigmoid, within 2 units in the last place over the
+/// normal range, in plain IEEE arithmetic (no FMA, no table, no branch,
+/// no division), so that it gives the same bits on every machine and path
+/// and compiles to 8-lane code in a loop. Cephes' `expf`: `x = k ln2 + r`
+/// with `|r| ≤ ln2/2`, `e^r` from a polynomial of degree 7, then `2^k`.
+/// The argument is clamped to `[-87.3, 88.7]`, where the result is a
+/// normal number (below, e^x is at most 1.2e-38, above 3.3e38: the
+/// sigmoid rounds to 1 or to a value below 3e-39 either way); NaN stays NaN.
+#[inline(always)]
+pub fn exp_f32(x: f32) -> f32 {
+    const LOG2E: f32 = std::f32::consts::LOG2_E;
+    // ln 2 in two parts (the high part exact in 9 bits, so that k·C1 is
+    // exact for |k| < 2^15).
+    const C1: f32 = 0.693_359_4;
+    const C2: f32 = -2.121_944_4e-4;
+    const P0: f32 = 1.987_569_1e-4;
+    const P1: f32 = 1.398_199_9e-3;
+    const P2: f32 = 8.333_452e-3;
+    const P3: f32 = 4.166_579_6e-2;
+    const P4: f32 = 1.666_666_5e-1;
+    const P5: f32 = 0.5; // Cephes: 5.0000001201e-1, which rounds to 0.5
+                         // Adding 1.5·2^23 rounds to an integer (ties to even) and leaves it in
+                         // the low bits of the mantissa.
+    const SHIFT: f32 = 12_582_912.0;
+    let x = x.clamp(-87.3, 88.7);
+    let shifted = x * LOG2E + SHIFT;
+    let k = shifted - SHIFT;
+    let r = (x - k * C1) - k * C2;
+    let r2 = r * r;
+    let p = (((((P0 * r + P1) * r + P2) * r + P3) * r + P4) * r + P5) * r2 + r + 1.0;
+    // k is in [-126, 128]: 2^k as one power of two, except k = 128 (x near
+    // 88.7), done as 2·2^127.
+    let k_bits = shifted.to_bits().wrapping_sub(SHIFT.to_bits()) as i32;
+    let top = i32::from(k_bits > 127);
+    let biased = k_bits.wrapping_sub(top).wrapping_add(127) as u32;
+    let scale = f32::from_bits(biased.wrapping_shl(23));
+    p * scale * (1.0 + top as f32)
 }
 
 /// `e^x` to within one unit in the last place, in plain IEEE arithmetic
@@ -424,7 +469,7 @@ const POW2_MINUS_100: f64 = f64::from_bits((1023 - 100) << 52);
 /// `e ← decay·e + d xᵀ; w += step·e` over column-major matrices of
 /// `d.len()` blocks per column (`d`'s padding 0 keeps theirs 0).
 #[inline(always)]
-fn sweep(w: &mut [Lanes], e: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64, step: f64) {
+fn sweep(w: &mut [Lanes], e: &mut [Lanes], d: &[Lanes], x: &[f32], decay: f32, step: f32) {
     let blocks = d.len();
     debug_assert_eq!(w.len(), blocks * x.len());
     debug_assert_eq!(e.len(), w.len());
@@ -438,9 +483,9 @@ fn sweep_block<const M: usize>(
     w: &mut [Lanes],
     e: &mut [Lanes],
     d: &[Lanes],
-    x: &[f64],
-    decay: f64,
-    step: f64,
+    x: &[f32],
+    decay: f32,
+    step: f32,
 ) {
     let blocks = d.len();
     let d: [Lanes; M] = d[b0..b0 + M].try_into().expect("M blocks");
@@ -467,7 +512,7 @@ fn sweep_block<const M: usize>(
 
 /// `acc ← decay·acc + d xᵀ`, as [`sweep`] without the weights.
 #[inline(always)]
-fn accumulate(acc: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64) {
+fn accumulate(acc: &mut [Lanes], d: &[Lanes], x: &[f32], decay: f32) {
     let blocks = d.len();
     debug_assert_eq!(acc.len(), blocks * x.len());
     for (ac, &xj) in acc.chunks_exact_mut(blocks).zip(x) {

@@ -1,6 +1,7 @@
 //! A one-hidden-layer sigmoid network, trained by plain back-propagation.
 //! It is the sigmoid half of the Gauss-Sigmoid networks of the actor and the
-//! critic, and the neural forward model.
+//! critic, and the neural forward model. Weights, traces and the values of
+//! a pass are f32 (see `kernels`).
 
 use nalgebra::DVector;
 use rand::Rng;
@@ -56,9 +57,9 @@ impl Weights {
 /// The input and hidden vectors end with the bias unit's constant 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pass {
-    pub input: DVector<f64>,
-    pub hidden: DVector<f64>,
-    pub output: DVector<f64>,
+    pub input: DVector<f32>,
+    pub hidden: DVector<f32>,
+    pub output: DVector<f32>,
     /// The deltas of back-propagation, padded like the weights' columns
     /// (the padding stays 0).
     pub(super) hidden_grad: Vec<Lanes>,
@@ -67,7 +68,7 @@ pub struct Pass {
 
 impl Pass {
     /// The inputs, without the bias unit: write them before [`Network::forward`].
-    pub fn input_mut(&mut self) -> &mut [f64] {
+    pub fn input_mut(&mut self) -> &mut [f32] {
         let n = self.input.len() - 1;
         &mut self.input.as_mut_slice()[..n]
     }
@@ -95,13 +96,13 @@ impl Network {
         let mut weights = Weights::zeros(inputs, hidden, outputs);
         for w in weights.hidden.iter_mut() {
             *w = if init > 0.0 {
-                rng.random_range(-init..=init)
+                rng.random_range(-init..=init) as f32
             } else {
                 0.0
             };
         }
         for i in 0..outputs {
-            weights.output[(i, hidden)] = output_bias;
+            weights.output[(i, hidden)] = output_bias as f32;
         }
         Self {
             weights,

@@ -6,13 +6,13 @@ use crate::learn::{Matrix, Network, Output};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn bits(v: &[f64]) -> Vec<u64> {
+fn bits(v: &[f32]) -> Vec<u32> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
 /// Forward and trace updates of a network of the given shape, repeated,
 /// on the given path: every intermediate's bytes.
-fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -> Vec<u64> {
+fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -> Vec<u32> {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let mut net = Network::new(inputs, hidden, outputs, kind, 0.5, 0.7, &mut rng);
     let mut trace = Weights::zeros(inputs, hidden, outputs);
@@ -37,7 +37,7 @@ fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -
             0.1,
         );
         for w in [&net.weights, &trace] {
-            let all: Vec<f64> = w.hidden.iter().chain(w.output.iter()).copied().collect();
+            let all: Vec<f32> = w.hidden.iter().chain(w.output.iter()).copied().collect();
             out.extend(bits(&all));
         }
     }
@@ -56,6 +56,7 @@ fn every_available_path_gives_the_portable_paths_bytes() {
             (86, 12, 1, Output::Linear),
             (6, 12, 4, Output::Linear),
             (5, 37, 3, Output::Sigmoid),
+            (4, 61, 9, Output::Sigmoid),
             (1, 1, 1, Output::Linear),
         ] {
             assert!(
@@ -110,9 +111,58 @@ fn exp_at_the_edges() {
         let (mine, libm) = (exp(x), x.exp());
         assert!(ulps(mine, libm) <= 1, "exp({x}) = {mine:e}, libm {libm:e}");
     }
-    assert!(sigmoid(f64::NAN).is_nan());
-    assert_eq!(sigmoid(-800.0), 0.0);
+}
+
+/// Distance in f32 units in the last place (finite, same sign).
+fn ulps_f32(a: f32, b: f32) -> u32 {
+    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs() as u32
+}
+
+#[test]
+fn exp_f32_is_within_two_ulps_over_the_normal_range() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let (mut worst, mut differ) = (0, 0);
+    for i in 0..400_000 {
+        let x: f32 = match i % 4 {
+            0 => rng.random_range(-1.0..1.0),
+            1 => rng.random_range(-20.0..20.0),
+            2 => rng.random_range(-87.3..88.7),
+            _ => rng.random_range(-1e-3..1e-3),
+        };
+        // e^x correctly rounded to f32 (f64 has 29 bits to spare).
+        let (mine, exact) = (exp_f32(x), (f64::from(x)).exp() as f32);
+        worst = worst.max(ulps_f32(mine, exact));
+        differ += usize::from(mine != exact);
+        assert!(
+            ulps_f32(mine, exact) <= 2,
+            "exp_f32({x:e}) = {mine:e}, exact {exact:e}"
+        );
+    }
+    eprintln!("exp_f32: worst {worst} ulp, {differ} of 400000 not correctly rounded");
+}
+
+#[test]
+fn exp_f32_and_the_sigmoid_at_the_edges() {
+    assert_eq!(exp_f32(0.0), 1.0);
+    assert_eq!(exp_f32(-0.0), 1.0);
+    assert!(exp_f32(f32::NAN).is_nan());
+    // clamped to the normal range
+    assert_eq!(exp_f32(f32::INFINITY), exp_f32(88.7));
+    assert!(exp_f32(88.7).is_finite() && exp_f32(88.7) > 3.0e38);
+    assert_eq!(exp_f32(f32::NEG_INFINITY), exp_f32(-87.3));
+    assert!(exp_f32(-87.3).is_normal());
+    for x in [88.0f32, 88.5, 88.7, -86.0, -87.0, -87.3, 1.0, -1.0] {
+        let exact = (f64::from(x)).exp() as f32;
+        assert!(ulps_f32(exp_f32(x), exact) <= 2, "exp_f32({x})");
+    }
+    assert!(sigmoid(f32::NAN).is_nan());
+    assert!(sigmoid(-800.0) < 1e-38);
     assert_eq!(sigmoid(800.0), 1.0);
+    assert_eq!(sigmoid(0.0), 0.5);
+    for x in [-20.0f32, -3.0, -0.5, 0.25, 2.0, 15.0] {
+        let exact = (1.0 / (1.0 + (-f64::from(x)).exp())) as f32;
+        assert!(ulps_f32(sigmoid(x), exact) <= 2, "sigmoid({x})");
+    }
 }
 
 #[test]
@@ -130,7 +180,7 @@ fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
     ] {
         let values: Vec<f64> = (0..rows * cols).map(|k| (k as f64 * 0.37).sin()).collect();
         let a = Matrix::from_column_slice(rows, cols, &values);
-        let x: Vec<f64> = (0..cols).map(|j| 1.0 / (j as f64 + 1.5)).collect();
+        let x: Vec<f32> = (0..cols).map(|j| 1.0 / (j as f32 + 1.5)).collect();
         let mut out = vec![0.0; rows];
         gemv(a.blocks(), a.blocks_per_column(), &x, false, &mut out);
         for i in 0..rows {
@@ -141,7 +191,7 @@ fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
             for j in (1..cols).step_by(2) {
                 odd += a[(i, j)] * x[j];
             }
-            let s: f64 = even + odd;
+            let s: f32 = even + odd;
             assert_eq!(out[i].to_bits(), s.to_bits(), "row {i} of {rows}x{cols}");
         }
     }
