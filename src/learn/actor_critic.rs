@@ -9,6 +9,7 @@ use nalgebra::SVector;
 use rand::Rng;
 
 use super::features::GaussianFeatures;
+use super::kernels;
 use super::network::{Network, Output, Pass, Weights};
 
 /// The learner's state `s_t = (q̂_t, u_{t-1})`: 4 joint values, 6 activations.
@@ -132,8 +133,14 @@ impl ActorCritic {
 
     /// Both networks on the receptive fields already in `ev`.
     pub fn forward(&self, ev: &mut Evaluation) {
-        self.actor.forward(&mut ev.actor);
-        self.critic.forward(&mut ev.critic);
+        kernels::forward_pair(
+            &self.actor.weights,
+            self.actor.output_kind == Output::Sigmoid,
+            &mut ev.actor,
+            &self.critic.weights,
+            self.critic.output_kind == Output::Sigmoid,
+            &mut ev.critic,
+        );
     }
 
     /// The critic alone on the receptive fields already in `ev`.

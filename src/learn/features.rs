@@ -31,7 +31,24 @@ pub struct GaussianFeatures {
     rows: Vec<FieldRow>,
     /// For each row, `exp(-d²)` with `d` its centre spacing in widths.
     shrink: Vec<f64>,
+    /// For each row, the constants of [`GaussianFeatures::compute`].
+    consts: Vec<RowConsts>,
     len: usize,
+}
+
+/// What [`GaussianFeatures::compute`] needs of a row, computed once (the
+/// same expressions, so the same values).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RowConsts {
+    lo: f64,
+    /// The centre spacing times the width factor: one width.
+    width: f64,
+    /// The centre spacing in widths, `1 / width factor`.
+    d: f64,
+    /// `0.5 d²`.
+    half_d2: f64,
+    /// The last centre's index.
+    last: f64,
 }
 
 /// Rows whose `exp` [`GaussianFeatures::compute`] takes in one call (the
@@ -80,7 +97,25 @@ impl GaussianFeatures {
                 kernels::exp(-d * d)
             })
             .collect();
-        Self { rows, shrink, len }
+        let consts = rows
+            .iter()
+            .map(|r| {
+                let d = 1.0 / r.width;
+                RowConsts {
+                    lo: r.lo,
+                    width: r.spacing() * r.width,
+                    d,
+                    half_d2: 0.5 * d * d,
+                    last: (r.count - 1) as f64,
+                }
+            })
+            .collect();
+        Self {
+            rows,
+            shrink,
+            consts,
+            len,
+        }
     }
 
     /// Number of receptive fields (the sigmoid layer's inputs).
@@ -116,23 +151,22 @@ impl GaussianFeatures {
         let chunks = self
             .rows
             .chunks(ROWS_AT_ONCE)
-            .zip(self.shrink.chunks(ROWS_AT_ONCE));
-        for ((rows, shrink), x) in chunks.zip(x.chunks(ROWS_AT_ONCE)) {
+            .zip(self.shrink.chunks(ROWS_AT_ONCE))
+            .zip(self.consts.chunks(ROWS_AT_ONCE));
+        for (((rows, shrink), consts), x) in chunks.zip(x.chunks(ROWS_AT_ONCE)) {
             // Per row: the nearest centre, and the arguments of its three exp.
             let mut nearest = [0usize; ROWS_AT_ONCE];
             let mut e = [0.0; 3 * ROWS_AT_ONCE];
-            for (i, (row, &xd)) in rows.iter().zip(x).enumerate() {
-                let n = row.count;
-                let spacing = row.spacing();
-                let d = 1.0 / row.width; // centre spacing in widths
-                let z0 = (xd - row.lo) / (spacing * row.width); // from centre 0
-                nearest[i] = round_to_integer(z0 / d).clamp(0.0, (n - 1) as f64) as usize;
+            for (i, (c, &xd)) in consts.iter().zip(x).enumerate() {
+                let d = c.d; // centre spacing in widths
+                let z0 = (xd - c.lo) / c.width; // from centre 0
+                nearest[i] = round_to_integer(z0 / d).clamp(0.0, c.last) as usize;
                 let z = z0 - nearest[i] as f64 * d;
                 e[3 * i] = -0.5 * z * z;
                 // φ_{j+1}/φ_j = exp(z_j d - d²/2) upward, φ_{j-1}/φ_j =
                 // exp(-z_j d - d²/2) downward, shrinking by exp(-d²) a step.
-                e[3 * i + 1] = z * d - 0.5 * d * d;
-                e[3 * i + 2] = -z * d - 0.5 * d * d;
+                e[3 * i + 1] = z * d - c.half_d2;
+                e[3 * i + 2] = -z * d - c.half_d2;
             }
             kernels::exp_all(&mut e[..3 * rows.len()]);
             for (i, (row, &q)) in rows.iter().zip(shrink).enumerate() {

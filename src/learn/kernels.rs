@@ -124,6 +124,21 @@ kernel! {
 }
 
 kernel! {
+    /// Forward passes of two networks with as many inputs (the actor and
+    /// the critic on the same receptive fields): the same operations as two
+    /// [`forward`]s, their hidden layers in one sweep over the columns (so
+    /// that the two sums' latencies overlap).
+    fn forward_pair / forward_pair_on => forward_pair_body(
+        wa: &Weights,
+        sigmoid_a: bool,
+        pa: &mut Pass,
+        wc: &Weights,
+        sigmoid_c: bool,
+        pc: &mut Pass,
+    )
+}
+
+kernel! {
     /// Back-propagation of `Σ_i g_i·out_i` at the point of `pass`, then
     /// `e ← decay·e + ∇_w Σ_i g_i·out_i; w += step·e`, layer by layer.
     fn trace_update / trace_update_on => trace_update_body(
@@ -181,6 +196,59 @@ fn forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass) {
         sigmoid_output,
         output,
     );
+}
+
+#[inline(always)]
+fn forward_pair_body(
+    wa: &Weights,
+    sigmoid_a: bool,
+    pa: &mut Pass,
+    wc: &Weights,
+    sigmoid_c: bool,
+    pc: &mut Pass,
+) {
+    let (ba, bc) = (wa.hidden.blocks_per_column(), wc.hidden.blocks_per_column());
+    let (na, nc) = (wa.hidden.nrows(), wc.hidden.nrows());
+    let ha = &mut pa.hidden.as_mut_slice()[..na];
+    let hc = &mut pc.hidden.as_mut_slice()[..nc];
+    let (xa, xc) = (pa.input.as_slice(), pc.input.as_slice());
+    let (a, c) = (wa.hidden.blocks(), wc.hidden.blocks());
+    macro_rules! pair {
+        ($(($ma:literal, $mc:literal)),*) => {
+            match (ba, bc) {
+                $(($ma, $mc) if xa.len() == xc.len() => {
+                    gemv2::<$ma, $mc>(a, xa, ha, c, xc, hc)
+                })*
+                _ => {
+                    gemv(a, ba, xa, true, ha);
+                    gemv(c, bc, xc, true, hc);
+                }
+            }
+        };
+    }
+    pair!(
+        (1, 1),
+        (1, 2),
+        (1, 3),
+        (2, 1),
+        (2, 2),
+        (2, 3),
+        (3, 1),
+        (3, 2),
+        (3, 3),
+        (4, 1),
+        (4, 2),
+        (4, 3)
+    );
+    for (w, sigmoid, pass) in [(wa, sigmoid_a, pa), (wc, sigmoid_c, pc)] {
+        gemv(
+            w.output.blocks(),
+            w.output.blocks_per_column(),
+            pass.hidden.as_slice(),
+            sigmoid,
+            pass.output.as_mut_slice(),
+        );
+    }
 }
 
 #[inline(always)]
@@ -352,6 +420,73 @@ fn gemv_block<const M: usize>(
     let r0 = b0 * LANES;
     let real = out.len().saturating_sub(r0).min(M * LANES);
     out[r0..r0 + real].copy_from_slice(&sum[..real]);
+}
+
+/// Two [`gemv`]s of whole matrices (`MA` and `MC` blocks a column) with
+/// as many columns, each followed by the sigmoid, in one loop over the
+/// columns: each row's operations are those of [`gemv_block`].
+#[inline(always)]
+fn gemv2<const MA: usize, const MC: usize>(
+    a: &[Lanes],
+    xa: &[f32],
+    out_a: &mut [f32],
+    c: &[Lanes],
+    xc: &[f32],
+    out_c: &mut [f32],
+) {
+    debug_assert_eq!(xa.len(), xc.len());
+    debug_assert_eq!(a.len(), MA * xa.len());
+    debug_assert_eq!(c.len(), MC * xc.len());
+    let mut even_a = [[0.0; LANES]; MA];
+    let mut odd_a = [[0.0; LANES]; MA];
+    let mut even_c = [[0.0; LANES]; MC];
+    let mut odd_c = [[0.0; LANES]; MC];
+    let pairs = a
+        .chunks_exact(2 * MA)
+        .zip(c.chunks_exact(2 * MC))
+        .zip(xa.chunks_exact(2).zip(xc.chunks_exact(2)));
+    for ((ta, tc), (ya, yc)) in pairs {
+        for m in 0..MA {
+            for k in 0..LANES {
+                even_a[m][k] += ta[m].0[k] * ya[0];
+                odd_a[m][k] += ta[MA + m].0[k] * ya[1];
+            }
+        }
+        for m in 0..MC {
+            for k in 0..LANES {
+                even_c[m][k] += tc[m].0[k] * yc[0];
+                odd_c[m][k] += tc[MC + m].0[k] * yc[1];
+            }
+        }
+    }
+    if xa.len() % 2 == 1 {
+        let (ta, ya) = (&a[a.len() - MA..], xa[xa.len() - 1]);
+        let (tc, yc) = (&c[c.len() - MC..], xc[xc.len() - 1]);
+        for m in 0..MA {
+            for k in 0..LANES {
+                even_a[m][k] += ta[m].0[k] * ya;
+            }
+        }
+        for m in 0..MC {
+            for k in 0..LANES {
+                even_c[m][k] += tc[m].0[k] * yc;
+            }
+        }
+    }
+    let mut sum = [0.0; LANES * 8];
+    for m in 0..MA {
+        for k in 0..LANES {
+            sum[m * LANES + k] = even_a[m][k] + odd_a[m][k];
+        }
+    }
+    for m in 0..MC {
+        for k in 0..LANES {
+            sum[(MA + m) * LANES + k] = even_c[m][k] + odd_c[m][k];
+        }
+    }
+    sigmoid_all(&mut sum[..(MA + MC) * LANES]);
+    out_a.copy_from_slice(&sum[..out_a.len()]);
+    out_c.copy_from_slice(&sum[MA * LANES..MA * LANES + out_c.len()]);
 }
 
 /// The logistic function on every element.

@@ -196,3 +196,35 @@ fn the_matrix_vector_product_sums_each_row_over_even_then_odd_columns() {
         }
     }
 }
+
+#[test]
+fn a_pair_of_forward_passes_gives_the_bytes_of_two() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    // the paper's actor and critic, a pair without a joint kernel (5 blocks),
+    // and unequal input counts (two passes, one after the other)
+    for ((ia, ha, oa), (ic, hc, oc)) in [
+        ((86, 18, 6), (86, 12, 1)),
+        ((7, 37, 3), (7, 3, 2)),
+        ((5, 8, 2), (6, 9, 1)),
+    ] {
+        let a = Network::new(ia, ha, oa, Output::Sigmoid, 0.5, 0.7, &mut rng);
+        let c = Network::new(ic, hc, oc, Output::Linear, 0.5, 0.2, &mut rng);
+        let (mut pa, mut pc) = (a.pass(), c.pass());
+        for x in pa.input_mut().iter_mut().chain(pc.input_mut()) {
+            *x = rng.random_range(-1.0..1.0);
+        }
+        let (mut qa, mut qc) = (pa.clone(), pc.clone());
+        forward_on(Path::Portable, &a.weights, true, &mut qa);
+        forward_on(Path::Portable, &c.weights, false, &mut qc);
+        for path in [Path::Portable, Path::Avx2] {
+            if !path.available() {
+                continue;
+            }
+            forward_pair_on(path, &a.weights, true, &mut pa, &c.weights, false, &mut pc);
+            for (p, q) in [(&pa, &qa), (&pc, &qc)] {
+                assert_eq!(bits(p.hidden.as_slice()), bits(q.hidden.as_slice()));
+                assert_eq!(bits(p.output.as_slice()), bits(q.output.as_slice()));
+            }
+        }
+    }
+}
