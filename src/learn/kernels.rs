@@ -387,16 +387,20 @@ fn gemv_block<const M: usize>(
     let mut odd = [[0.0; LANES]; M];
     let pairs = a.chunks_exact(2 * blocks);
     let tail = pairs.remainder();
-    for (two, xs) in pairs.zip(x.chunks_exact(2)) {
-        let c0: &[Lanes; M] = two[b0..b0 + M].try_into().expect("M blocks");
-        let c1: &[Lanes; M] = two[blocks + b0..blocks + b0 + M]
-            .try_into()
-            .expect("M blocks");
-        for m in 0..M {
-            for k in 0..LANES {
-                even[m][k] += c0[m].0[k] * xs[0];
-                odd[m][k] += c1[m].0[k] * xs[1];
-            }
+    if b0 == 0 && blocks == M {
+        // Whole columns: slices of constant length, no bounds to check.
+        for (two, xs) in a.chunks_exact(2 * M).zip(x.chunks_exact(2)) {
+            let c0: &[Lanes; M] = two[..M].try_into().expect("M blocks");
+            let c1: &[Lanes; M] = two[M..].try_into().expect("M blocks");
+            gemv_pair(&mut even, &mut odd, c0, c1, xs);
+        }
+    } else {
+        for (two, xs) in pairs.zip(x.chunks_exact(2)) {
+            let c0: &[Lanes; M] = two[b0..b0 + M].try_into().expect("M blocks");
+            let c1: &[Lanes; M] = two[blocks + b0..blocks + b0 + M]
+                .try_into()
+                .expect("M blocks");
+            gemv_pair(&mut even, &mut odd, c0, c1, xs);
         }
     }
     if !tail.is_empty() {
@@ -487,6 +491,23 @@ fn gemv2<const MA: usize, const MC: usize>(
     sigmoid_all(&mut sum[..(MA + MC) * LANES]);
     out_a.copy_from_slice(&sum[..out_a.len()]);
     out_c.copy_from_slice(&sum[MA * LANES..MA * LANES + out_c.len()]);
+}
+
+/// Two columns of [`gemv_block`]: the even one into `even`, the odd one into `odd`.
+#[inline(always)]
+fn gemv_pair<const M: usize>(
+    even: &mut [[f32; LANES]; M],
+    odd: &mut [[f32; LANES]; M],
+    c0: &[Lanes; M],
+    c1: &[Lanes; M],
+    xs: &[f32],
+) {
+    for m in 0..M {
+        for k in 0..LANES {
+            even[m][k] += c0[m].0[k] * xs[0];
+            odd[m][k] += c1[m].0[k] * xs[1];
+        }
+    }
 }
 
 /// The logistic function on every element.
@@ -624,24 +645,53 @@ fn sweep_block<const M: usize>(
 ) {
     let blocks = d.len();
     let d: [Lanes; M] = d[b0..b0 + M].try_into().expect("M blocks");
-    for ((wc, ec), &xj) in w
-        .chunks_exact_mut(blocks)
-        .zip(e.chunks_exact_mut(blocks))
-        .zip(x)
-    {
-        let wc: &mut [Lanes; M] = (&mut wc[b0..b0 + M]).try_into().expect("M blocks");
-        let ec: &mut [Lanes; M] = (&mut ec[b0..b0 + M]).try_into().expect("M blocks");
-        for m in 0..M {
-            let (w0, e0) = (wc[m].0, ec[m].0);
-            let mut e1 = [0.0; LANES];
-            let mut w1 = [0.0; LANES];
-            for k in 0..LANES {
-                e1[k] = decay * e0[k] + d[m].0[k] * xj;
-                w1[k] = w0[k] + step * e1[k];
-            }
-            ec[m] = Lanes(e1);
-            wc[m] = Lanes(w1);
+    let columns = w.chunks_exact_mut(blocks).zip(e.chunks_exact_mut(blocks));
+    if b0 == 0 && blocks == M {
+        // Whole columns: slices of constant length, no bounds to check.
+        for ((wc, ec), &xj) in columns.zip(x) {
+            sweep_column(
+                wc.try_into().expect("M blocks"),
+                ec.try_into().expect("M blocks"),
+                &d,
+                xj,
+                decay,
+                step,
+            );
         }
+    } else {
+        for ((wc, ec), &xj) in columns.zip(x) {
+            sweep_column(
+                (&mut wc[b0..b0 + M]).try_into().expect("M blocks"),
+                (&mut ec[b0..b0 + M]).try_into().expect("M blocks"),
+                &d,
+                xj,
+                decay,
+                step,
+            );
+        }
+    }
+}
+
+/// One column's blocks of [`sweep_block`].
+#[inline(always)]
+fn sweep_column<const M: usize>(
+    wc: &mut [Lanes; M],
+    ec: &mut [Lanes; M],
+    d: &[Lanes; M],
+    xj: f32,
+    decay: f32,
+    step: f32,
+) {
+    for m in 0..M {
+        let (w0, e0) = (wc[m].0, ec[m].0);
+        let mut e1 = [0.0; LANES];
+        let mut w1 = [0.0; LANES];
+        for k in 0..LANES {
+            e1[k] = decay * e0[k] + d[m].0[k] * xj;
+            w1[k] = w0[k] + step * e1[k];
+        }
+        ec[m] = Lanes(e1);
+        wc[m] = Lanes(w1);
     }
 }
 
