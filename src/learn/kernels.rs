@@ -8,6 +8,10 @@
 //! become 4-lane instructions. The path is chosen once per process
 //! ([`path`]): AVX2 when the CPU has it, unless `MUSCLELAB_SIMD=off`.
 //!
+//! The networks compute in single precision (f32: 8 lanes per AVX2
+//! register); the receptive fields, the plant and everything outside the
+//! networks stay f64.
+//!
 //! Every path gives the same bytes. Matrices are column-major, so a
 //! matrix-vector product keeps one running sum per row (rows are the
 //! lanes), summed over the columns in order; other sums run in index order;
@@ -103,20 +107,35 @@ macro_rules! kernel {
     };
 }
 
-/// Lanes of the widest path (AVX2: 4 × f64). Weight columns are stored in
+/// Lanes of the widest path (AVX2: 8 × f32). Weight columns are stored in
 /// aligned blocks of this many rows, and the kernels work in whole blocks
 /// on every path.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 /// One aligned block of [`LANES`] values: the unit of the kernels (one
 /// AVX2 register, two SSE2 registers).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C, align(32))]
-pub struct Lanes(pub [f64; LANES]);
+pub struct Lanes(pub [f32; LANES]);
 
 kernel! {
     /// Forward pass of a one-hidden-layer network on `pass.input`.
     fn forward / forward_on => forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass)
+}
+
+kernel! {
+    /// Forward passes of two networks with as many inputs (the actor and
+    /// the critic on the same receptive fields): the same operations as two
+    /// [`forward`]s, their hidden layers in one sweep over the columns (so
+    /// that the two sums' latencies overlap).
+    fn forward_pair / forward_pair_on => forward_pair_body(
+        wa: &Weights,
+        sigmoid_a: bool,
+        pa: &mut Pass,
+        wc: &Weights,
+        sigmoid_c: bool,
+        pc: &mut Pass,
+    )
 }
 
 kernel! {
@@ -166,18 +185,69 @@ fn forward_body(w: &Weights, sigmoid_output: bool, pass: &mut Pass) {
         w.hidden.blocks(),
         w.hidden.blocks_per_column(),
         pass.input.as_slice(),
+        true,
         hidden,
     );
-    sigmoid_all(hidden);
     let output = pass.output.as_mut_slice();
     gemv(
         w.output.blocks(),
         w.output.blocks_per_column(),
         pass.hidden.as_slice(),
+        sigmoid_output,
         output,
     );
-    if sigmoid_output {
-        sigmoid_all(output);
+}
+
+#[inline(always)]
+fn forward_pair_body(
+    wa: &Weights,
+    sigmoid_a: bool,
+    pa: &mut Pass,
+    wc: &Weights,
+    sigmoid_c: bool,
+    pc: &mut Pass,
+) {
+    let (ba, bc) = (wa.hidden.blocks_per_column(), wc.hidden.blocks_per_column());
+    let (na, nc) = (wa.hidden.nrows(), wc.hidden.nrows());
+    let ha = &mut pa.hidden.as_mut_slice()[..na];
+    let hc = &mut pc.hidden.as_mut_slice()[..nc];
+    let (xa, xc) = (pa.input.as_slice(), pc.input.as_slice());
+    let (a, c) = (wa.hidden.blocks(), wc.hidden.blocks());
+    macro_rules! pair {
+        ($(($ma:literal, $mc:literal)),*) => {
+            match (ba, bc) {
+                $(($ma, $mc) if xa.len() == xc.len() => {
+                    gemv2::<$ma, $mc>(a, xa, ha, c, xc, hc)
+                })*
+                _ => {
+                    gemv(a, ba, xa, true, ha);
+                    gemv(c, bc, xc, true, hc);
+                }
+            }
+        };
+    }
+    pair!(
+        (1, 1),
+        (1, 2),
+        (1, 3),
+        (2, 1),
+        (2, 2),
+        (2, 3),
+        (3, 1),
+        (3, 2),
+        (3, 3),
+        (4, 1),
+        (4, 2),
+        (4, 3)
+    );
+    for (w, sigmoid, pass) in [(wa, sigmoid_a, pa), (wc, sigmoid_c, pc)] {
+        gemv(
+            w.output.blocks(),
+            w.output.blocks_per_column(),
+            pass.hidden.as_slice(),
+            sigmoid,
+            pass.output.as_mut_slice(),
+        );
     }
 }
 
@@ -192,6 +262,7 @@ fn trace_update_body(
     step: f64,
 ) {
     backprop(w, pass, sigmoid_output, g);
+    let (decay, step) = (decay as f32, step as f32);
     sweep(
         w.output.blocks_mut(),
         e.output.blocks_mut(),
@@ -220,6 +291,7 @@ fn accumulate_gradient_body(
     decay: f64,
 ) {
     backprop(w, pass, sigmoid_output, g);
+    let decay = decay as f32;
     accumulate(
         acc.output.blocks_mut(),
         &pass.output_grad,
@@ -242,11 +314,11 @@ fn backprop(w: &Weights, pass: &mut Pass, sigmoid_output: bool, g: &[f64]) {
     let n_out = w.output.nrows();
     let output = pass.output.as_slice();
     for i in 0..n_out {
-        let o = output[i];
+        let (o, gi) = (output[i], g[i] as f32);
         pass.output_grad[i / LANES].0[i % LANES] = if sigmoid_output {
-            g[i] * (o * (1.0 - o))
+            gi * (o * (1.0 - o))
         } else {
-            g[i]
+            gi
         };
     }
     // Each hidden delta sums over every lane of the output blocks in order
@@ -291,31 +363,44 @@ macro_rules! by_blocks {
 /// `out[i] = Σ_j a[i, j]·x[j]` for the column-major `a` of `blocks` blocks
 /// per column (`out.len()` rows of them real). Each row is one lane: its
 /// sum runs over the even columns and over the odd columns in order, then
-/// adds the two (two chains halve the wait on each addition).
+/// adds the two (two chains halve the wait on each addition). With
+/// `sigmoid`, the logistic function of each sum (on whole blocks, the
+/// padding rows' values computed and dropped: no scalar tail).
 #[inline(always)]
-fn gemv(a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+fn gemv(a: &[Lanes], blocks: usize, x: &[f32], sigmoid: bool, out: &mut [f32]) {
     debug_assert_eq!(a.len(), blocks * x.len());
     debug_assert!(out.len() <= blocks * LANES);
-    by_blocks!(blocks, gemv_block(a, blocks, x, out));
+    by_blocks!(blocks, gemv_block(a, blocks, x, sigmoid, out));
 }
 
 /// Blocks `b0..b0 + M` of [`gemv`].
 #[inline(always)]
-fn gemv_block<const M: usize>(b0: usize, a: &[Lanes], blocks: usize, x: &[f64], out: &mut [f64]) {
+fn gemv_block<const M: usize>(
+    b0: usize,
+    a: &[Lanes],
+    blocks: usize,
+    x: &[f32],
+    sigmoid: bool,
+    out: &mut [f32],
+) {
     let mut even = [[0.0; LANES]; M];
     let mut odd = [[0.0; LANES]; M];
     let pairs = a.chunks_exact(2 * blocks);
     let tail = pairs.remainder();
-    for (two, xs) in pairs.zip(x.chunks_exact(2)) {
-        let c0: &[Lanes; M] = two[b0..b0 + M].try_into().expect("M blocks");
-        let c1: &[Lanes; M] = two[blocks + b0..blocks + b0 + M]
-            .try_into()
-            .expect("M blocks");
-        for m in 0..M {
-            for k in 0..LANES {
-                even[m][k] += c0[m].0[k] * xs[0];
-                odd[m][k] += c1[m].0[k] * xs[1];
-            }
+    if b0 == 0 && blocks == M {
+        // Whole columns: slices of constant length, no bounds to check.
+        for (two, xs) in a.chunks_exact(2 * M).zip(x.chunks_exact(2)) {
+            let c0: &[Lanes; M] = two[..M].try_into().expect("M blocks");
+            let c1: &[Lanes; M] = two[M..].try_into().expect("M blocks");
+            gemv_pair(&mut even, &mut odd, c0, c1, xs);
+        }
+    } else {
+        for (two, xs) in pairs.zip(x.chunks_exact(2)) {
+            let c0: &[Lanes; M] = two[b0..b0 + M].try_into().expect("M blocks");
+            let c1: &[Lanes; M] = two[blocks + b0..blocks + b0 + M]
+                .try_into()
+                .expect("M blocks");
+            gemv_pair(&mut even, &mut odd, c0, c1, xs);
         }
     }
     if !tail.is_empty() {
@@ -333,23 +418,149 @@ fn gemv_block<const M: usize>(b0: usize, a: &[Lanes], blocks: usize, x: &[f64], 
             sum[m * LANES + k] = even[m][k] + odd[m][k];
         }
     }
+    if sigmoid {
+        sigmoid_all(&mut sum[..M * LANES]);
+    }
     let r0 = b0 * LANES;
     let real = out.len().saturating_sub(r0).min(M * LANES);
     out[r0..r0 + real].copy_from_slice(&sum[..real]);
 }
 
+/// Two [`gemv`]s of whole matrices (`MA` and `MC` blocks a column) with
+/// as many columns, each followed by the sigmoid, in one loop over the
+/// columns: each row's operations are those of [`gemv_block`].
+#[inline(always)]
+fn gemv2<const MA: usize, const MC: usize>(
+    a: &[Lanes],
+    xa: &[f32],
+    out_a: &mut [f32],
+    c: &[Lanes],
+    xc: &[f32],
+    out_c: &mut [f32],
+) {
+    debug_assert_eq!(xa.len(), xc.len());
+    debug_assert_eq!(a.len(), MA * xa.len());
+    debug_assert_eq!(c.len(), MC * xc.len());
+    let mut even_a = [[0.0; LANES]; MA];
+    let mut odd_a = [[0.0; LANES]; MA];
+    let mut even_c = [[0.0; LANES]; MC];
+    let mut odd_c = [[0.0; LANES]; MC];
+    let pairs = a
+        .chunks_exact(2 * MA)
+        .zip(c.chunks_exact(2 * MC))
+        .zip(xa.chunks_exact(2).zip(xc.chunks_exact(2)));
+    for ((ta, tc), (ya, yc)) in pairs {
+        for m in 0..MA {
+            for k in 0..LANES {
+                even_a[m][k] += ta[m].0[k] * ya[0];
+                odd_a[m][k] += ta[MA + m].0[k] * ya[1];
+            }
+        }
+        for m in 0..MC {
+            for k in 0..LANES {
+                even_c[m][k] += tc[m].0[k] * yc[0];
+                odd_c[m][k] += tc[MC + m].0[k] * yc[1];
+            }
+        }
+    }
+    if xa.len() % 2 == 1 {
+        let (ta, ya) = (&a[a.len() - MA..], xa[xa.len() - 1]);
+        let (tc, yc) = (&c[c.len() - MC..], xc[xc.len() - 1]);
+        for m in 0..MA {
+            for k in 0..LANES {
+                even_a[m][k] += ta[m].0[k] * ya;
+            }
+        }
+        for m in 0..MC {
+            for k in 0..LANES {
+                even_c[m][k] += tc[m].0[k] * yc;
+            }
+        }
+    }
+    let mut sum = [0.0; LANES * 8];
+    for m in 0..MA {
+        for k in 0..LANES {
+            sum[m * LANES + k] = even_a[m][k] + odd_a[m][k];
+        }
+    }
+    for m in 0..MC {
+        for k in 0..LANES {
+            sum[(MA + m) * LANES + k] = even_c[m][k] + odd_c[m][k];
+        }
+    }
+    sigmoid_all(&mut sum[..(MA + MC) * LANES]);
+    out_a.copy_from_slice(&sum[..out_a.len()]);
+    out_c.copy_from_slice(&sum[MA * LANES..MA * LANES + out_c.len()]);
+}
+
+/// Two columns of [`gemv_block`]: the even one into `even`, the odd one into `odd`.
+#[inline(always)]
+fn gemv_pair<const M: usize>(
+    even: &mut [[f32; LANES]; M],
+    odd: &mut [[f32; LANES]; M],
+    c0: &[Lanes; M],
+    c1: &[Lanes; M],
+    xs: &[f32],
+) {
+    for m in 0..M {
+        for k in 0..LANES {
+            even[m][k] += c0[m].0[k] * xs[0];
+            odd[m][k] += c1[m].0[k] * xs[1];
+        }
+    }
+}
+
 /// The logistic function on every element.
 #[inline(always)]
-fn sigmoid_all(v: &mut [f64]) {
+fn sigmoid_all(v: &mut [f32]) {
     for x in v {
         *x = sigmoid(*x);
     }
 }
 
-/// The logistic function `1 / (1 + e^-x)`, with [`exp`].
+/// The logistic function `1 / (1 + e^-x)` in f32, with [`exp_f32`].
 #[inline(always)]
-pub fn sigmoid(x: f64) -> f64 {
-    1.0 / (1.0 + exp(-x))
+pub fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + exp_f32(-x))
+}
+
+/// `e^x` in f32 for the sigmoid, within 2 units in the last place over the
+/// normal range, in plain IEEE arithmetic (no FMA, no table, no branch,
+/// no division), so that it gives the same bits on every machine and path
+/// and compiles to 8-lane code in a loop. Cephes' `expf`: `x = k ln2 + r`
+/// with `|r| ≤ ln2/2`, `e^r` from a polynomial of degree 7, then `2^k`.
+/// The argument is clamped to `[-87.3, 88.7]`, where the result is a
+/// normal number (below, e^x is at most 1.2e-38, above 3.3e38: the
+/// sigmoid rounds to 1 or to a value below 3e-39 either way); NaN stays NaN.
+#[inline(always)]
+pub fn exp_f32(x: f32) -> f32 {
+    const LOG2E: f32 = std::f32::consts::LOG2_E;
+    // ln 2 in two parts (the high part exact in 9 bits, so that k·C1 is
+    // exact for |k| < 2^15).
+    const C1: f32 = 0.693_359_4;
+    const C2: f32 = -2.121_944_4e-4;
+    const P0: f32 = 1.987_569_1e-4;
+    const P1: f32 = 1.398_199_9e-3;
+    const P2: f32 = 8.333_452e-3;
+    const P3: f32 = 4.166_579_6e-2;
+    const P4: f32 = 1.666_666_5e-1;
+    const P5: f32 = 0.5; // Cephes: 5.0000001201e-1, which rounds to 0.5
+                         // Adding 1.5·2^23 rounds to an integer (ties to even) and leaves it in
+                         // the low bits of the mantissa.
+    const SHIFT: f32 = 12_582_912.0;
+    let x = x.clamp(-87.3, 88.7);
+    let shifted = x * LOG2E + SHIFT;
+    let k = shifted - SHIFT;
+    let r = (x - k * C1) - k * C2;
+    let r2 = r * r;
+    let p = (((((P0 * r + P1) * r + P2) * r + P3) * r + P4) * r + P5) * r2 + r + 1.0;
+    // k is in [-126, 128]: 2^k as one power of two, except k = 128 (x near
+    // 88.7), done as 2·2^127.
+    let k_bits = shifted.to_bits().wrapping_sub(SHIFT.to_bits()) as i32;
+    let top = i32::from(k_bits > 127);
+    let biased = k_bits.wrapping_sub(top).wrapping_add(127) as u32;
+    let scale = f32::from_bits(biased.wrapping_shl(23));
+    p * scale * (1.0 + top as f32)
 }
 
 /// `e^x` to within one unit in the last place, in plain IEEE arithmetic
@@ -414,7 +625,7 @@ const POW2_MINUS_100: f64 = f64::from_bits((1023 - 100) << 52);
 /// `e ← decay·e + d xᵀ; w += step·e` over column-major matrices of
 /// `d.len()` blocks per column (`d`'s padding 0 keeps theirs 0).
 #[inline(always)]
-fn sweep(w: &mut [Lanes], e: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64, step: f64) {
+fn sweep(w: &mut [Lanes], e: &mut [Lanes], d: &[Lanes], x: &[f32], decay: f32, step: f32) {
     let blocks = d.len();
     debug_assert_eq!(w.len(), blocks * x.len());
     debug_assert_eq!(e.len(), w.len());
@@ -428,36 +639,65 @@ fn sweep_block<const M: usize>(
     w: &mut [Lanes],
     e: &mut [Lanes],
     d: &[Lanes],
-    x: &[f64],
-    decay: f64,
-    step: f64,
+    x: &[f32],
+    decay: f32,
+    step: f32,
 ) {
     let blocks = d.len();
     let d: [Lanes; M] = d[b0..b0 + M].try_into().expect("M blocks");
-    for ((wc, ec), &xj) in w
-        .chunks_exact_mut(blocks)
-        .zip(e.chunks_exact_mut(blocks))
-        .zip(x)
-    {
-        let wc: &mut [Lanes; M] = (&mut wc[b0..b0 + M]).try_into().expect("M blocks");
-        let ec: &mut [Lanes; M] = (&mut ec[b0..b0 + M]).try_into().expect("M blocks");
-        for m in 0..M {
-            let (w0, e0) = (wc[m].0, ec[m].0);
-            let mut e1 = [0.0; LANES];
-            let mut w1 = [0.0; LANES];
-            for k in 0..LANES {
-                e1[k] = decay * e0[k] + d[m].0[k] * xj;
-                w1[k] = w0[k] + step * e1[k];
-            }
-            ec[m] = Lanes(e1);
-            wc[m] = Lanes(w1);
+    let columns = w.chunks_exact_mut(blocks).zip(e.chunks_exact_mut(blocks));
+    if b0 == 0 && blocks == M {
+        // Whole columns: slices of constant length, no bounds to check.
+        for ((wc, ec), &xj) in columns.zip(x) {
+            sweep_column(
+                wc.try_into().expect("M blocks"),
+                ec.try_into().expect("M blocks"),
+                &d,
+                xj,
+                decay,
+                step,
+            );
         }
+    } else {
+        for ((wc, ec), &xj) in columns.zip(x) {
+            sweep_column(
+                (&mut wc[b0..b0 + M]).try_into().expect("M blocks"),
+                (&mut ec[b0..b0 + M]).try_into().expect("M blocks"),
+                &d,
+                xj,
+                decay,
+                step,
+            );
+        }
+    }
+}
+
+/// One column's blocks of [`sweep_block`].
+#[inline(always)]
+fn sweep_column<const M: usize>(
+    wc: &mut [Lanes; M],
+    ec: &mut [Lanes; M],
+    d: &[Lanes; M],
+    xj: f32,
+    decay: f32,
+    step: f32,
+) {
+    for m in 0..M {
+        let (w0, e0) = (wc[m].0, ec[m].0);
+        let mut e1 = [0.0; LANES];
+        let mut w1 = [0.0; LANES];
+        for k in 0..LANES {
+            e1[k] = decay * e0[k] + d[m].0[k] * xj;
+            w1[k] = w0[k] + step * e1[k];
+        }
+        ec[m] = Lanes(e1);
+        wc[m] = Lanes(w1);
     }
 }
 
 /// `acc ← decay·acc + d xᵀ`, as [`sweep`] without the weights.
 #[inline(always)]
-fn accumulate(acc: &mut [Lanes], d: &[Lanes], x: &[f64], decay: f64) {
+fn accumulate(acc: &mut [Lanes], d: &[Lanes], x: &[f32], decay: f32) {
     let blocks = d.len();
     debug_assert_eq!(acc.len(), blocks * x.len());
     for (ac, &xj) in acc.chunks_exact_mut(blocks).zip(x) {
