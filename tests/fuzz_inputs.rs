@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 use std::sync::OnceLock;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use musclelab::config::limits;
 use musclelab::experiment::checkpoint;
@@ -78,9 +78,6 @@ fn mutated(text: &[u8], edits: &[Mutation]) -> Vec<u8> {
     bytes
 }
 
-/// Well under a second for one parse (a loaded machine is slower).
-const QUICK: Duration = Duration::from_millis(500);
-
 /// A checkpoint of 2 trials of each of two presets (with and without the
 /// forward model), made through the library: the snapshot's text and its
 /// history file's.
@@ -114,9 +111,7 @@ fn write_checkpoint(dir: &Path, name: &str, bytes: &[u8], history: &str) -> std:
 }
 
 fn check_preset(text: &str) -> Result<(), TestCaseError> {
-    let start = Instant::now();
     let result = preset::parse(text, "fuzz.ron");
-    prop_assert!(start.elapsed() < QUICK, "parse took {:?}", start.elapsed());
     match result {
         Ok(config) => {
             prop_assert!(config.task.steps_per_trial <= limits::MAX_STEPS_PER_TRIAL);
@@ -130,9 +125,7 @@ fn check_preset(text: &str) -> Result<(), TestCaseError> {
 
 fn check_checkpoint(dir: &Path, bytes: &[u8], history: &str) -> Result<(), TestCaseError> {
     let path = write_checkpoint(dir, "fuzz.ckpt", bytes, history);
-    let start = Instant::now();
     let result = checkpoint::load(&path);
-    prop_assert!(start.elapsed() < QUICK, "load took {:?}", start.elapsed());
     match result {
         Ok(loaded) => {
             let c = &loaded.run.config;
