@@ -1,6 +1,6 @@
 //! Byte-level mutations (flip, insert, delete, splice) of every embedded
 //! preset and of a real checkpoint: the parsers never panic, refuse bad
-//! input with a message (an input error, exit code 2), answer quickly, and
+//! input with a message (an input error, exit code 2), and
 //! whatever they accept passed validation, so it runs within the limits.
 
 mod common;
