@@ -110,6 +110,10 @@ pub fn run_one(
     if run_dir.join(run_files::DONE).exists() {
         return Ok(Outcome::AlreadyDone);
     }
+    if stop.load(Ordering::SeqCst) {
+        // Stopped before this run began: leave it untouched.
+        return Ok(Outcome::Interrupted);
+    }
     let Some(_lock) = KernelLock::try_acquire(&layout.lock(&spec.id))? else {
         return Ok(Outcome::Busy);
     };
