@@ -106,7 +106,7 @@ fn a_history_without_the_shape_metrics_is_refused_with_a_clear_message() {
     let history = common::read_text(dir.path().join("run.ckpt.history"));
     let header = history.lines().next().unwrap();
     assert!(header.ends_with(
-        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n"
+        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial"
     ));
     let old: String = history
         .lines()
@@ -120,6 +120,22 @@ fn a_history_without_the_shape_metrics_is_refused_with_a_clear_message() {
         fails_with(
             &args,
             "this history was written by an older musclelab, without the metrics peak_speed_cm_s",
+        );
+    }
+    // One written before the force-field columns (23 columns, without
+    // `lateral_error_cm`, `field_on`, `catch_trial`): refused too.
+    let pre_field: String = history
+        .lines()
+        .map(|l| l.split(',').take(23).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let path = write_with(dir.path(), &good, Some(&pre_field));
+    for args in [
+        vec!["eval", "--checkpoint", &path],
+        vec!["train", "--resume", &path, "--trials", "1"],
+    ] {
+        fails_with(
+            &args,
+            "this history was written by an older musclelab, without the metrics lateral_error_cm",
         );
     }
     // The new history, as written, loads and evaluates.

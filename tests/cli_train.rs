@@ -140,6 +140,9 @@ fn json_summaries_have_the_documented_fields() {
         "straightness_ratio",
         "endpoint_vibration_cm",
         "cocontraction_n",
+        "lateral_error_cm",
+        "abs_lateral_error_cm",
+        "field_on_fraction",
     ] {
         assert!(v[key].is_number(), "eval --json: {key} = {}", v[key]);
     }

@@ -83,6 +83,9 @@ fn synthetic_snapshot() -> Snapshot {
         straightness_ratio: 0.012,
         endpoint_vibration: 0.05,
         cocontraction: 420.0,
+        lateral_error: 0.0,
+        field_on: false,
+        catch_trial: false,
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();

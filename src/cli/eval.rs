@@ -82,6 +82,9 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         "straightness_ratio": s.straightness_ratio,
         "endpoint_vibration_cm": s.endpoint_vibration,
         "cocontraction_n": s.cocontraction,
+        "lateral_error_cm": s.lateral_error,
+        "abs_lateral_error_cm": s.abs_lateral_error,
+        "field_on_fraction": s.field_on_rate,
     });
     if args.json {
         out!("{summary}");
@@ -111,6 +114,9 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             "straightness_ratio",
             "endpoint_vibration_cm",
             "cocontraction_n",
+            "lateral_error_cm",
+            "abs_lateral_error_cm",
+            "field_on_fraction",
         ] {
             let v = &obj[key];
             let text = v

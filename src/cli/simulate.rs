@@ -20,7 +20,8 @@ pub struct SimulateArgs {
     /// Simulated time, s (rows every control step from 0 to this, inclusive).
     #[arg(long, default_value_t = 1.0, value_parser = parse_duration, allow_hyphen_values = true)]
     duration: f64,
-    /// Preset name or path to a .ron file (the arm and muscles come from it).
+    /// Preset name or path to a .ron file (the arm, the muscles and the
+    /// force field, on throughout whatever its schedule, come from it).
     #[arg(long, default_value = preset::DEFAULT_PRESET)]
     preset: String,
 }
@@ -59,7 +60,7 @@ fn parse_duration(text: &str) -> std::result::Result<f64, String> {
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = preset::load(&args.preset)?;
-    let plant = config.plant;
+    let plant = config.plant.with_field(config.task.force_field);
     let steps = (args.duration / plant.dt + 1e-9).floor() as usize;
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());

@@ -15,6 +15,9 @@ pub const MAX_SUBSTEP_PIECES: u32 = 1000;
 /// Most RK4 pieces of one trial in the worst case (steps per trial ×
 /// substeps × kink refinement).
 pub const MAX_RK4_PIECES_PER_TRIAL: u64 = 1_000_000;
+/// Largest coefficient of `task.force_field`, N s/m (experiments use
+/// 10-20; an arm reaching at 1 m/s against 100 N s/m meets 100 N).
+pub const MAX_FIELD: f64 = 100.0;
 /// Most hidden units of any network (actor, critic, forward model).
 pub const MAX_HIDDEN: usize = 256;
 /// Most receptive fields in one row.

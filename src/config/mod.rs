@@ -12,7 +12,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use crate::learn::{ForwardModelParams, GaussianFeatures, LearnerParams};
-use crate::sim::Plant;
+use crate::sim::{ForceField, Plant};
 
 /// Trials over which a run's moving success rate and its summaries are
 /// taken (the criterion's switch-on rule, `train`'s summary, the reports).
@@ -63,9 +63,48 @@ pub struct Task {
     /// Control steps per trial.
     pub steps_per_trial: usize,
     pub working_area: WorkingArea,
+    /// The force field at the hand (MODEL.md section 7).
+    pub force_field: ForceField,
+    /// When the field acts (`None`: on every trial, unless it is `Off`).
+    pub force_field_schedule: Option<FieldSchedule>,
+}
+
+/// When a force field acts over training: on zero-based trials
+/// `on <= trial < off`, except catch trials (field off, unannounced), each
+/// trial of that range one with probability `catch`, drawn from a random
+/// stream of its own (`experiment::rngs`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldSchedule {
+    /// First trial with the field (zero-based).
+    pub on: u64,
+    /// First trial after the field (zero-based; the washout starts here).
+    pub off: u64,
+    /// Probability of a catch trial between `on` and `off`, in `[0, 1]`.
+    #[serde(default)]
+    pub catch: f64,
 }
 
 impl Task {
+    /// Whether zero-based training trial `trial` falls where the field acts
+    /// (before any catch trial is drawn): the field is not `Off` and the
+    /// schedule, if any, has it on.
+    pub fn field_scheduled(&self, trial: u64) -> bool {
+        !self.force_field.is_off()
+            && self
+                .force_field_schedule
+                .is_none_or(|s| (s.on..s.off).contains(&trial))
+    }
+
+    /// The catch probability at trial `trial` (0 outside the schedule's
+    /// field phase or without a schedule).
+    pub fn catch_probability(&self, trial: u64) -> f64 {
+        match self.force_field_schedule {
+            Some(s) if self.field_scheduled(trial) => s.catch,
+            _ => 0.0,
+        }
+    }
+
     /// `true` when `hand` is in the goal circle.
     pub fn in_goal(&self, hand: &Vector2<f64>) -> bool {
         (hand - self.goal).norm() <= self.goal_radius

@@ -36,7 +36,7 @@ pub(crate) fn check(file: &CheckpointFile, history: &[TrialMetrics]) -> Result<(
     let config = preset::validate(file.preset.clone()).map_err(|e| format!("preset: {e}"))?;
     check_networks(file, &config)?;
     check_knob_changes(&file.knob_changes, file.trials_done, config.plant.dt)?;
-    check_rngs(file, config.seed)?;
+    check_rngs(file, &config)?;
     check_history(history, config.task.steps_per_trial)?;
     check_steps_done(history, file.steps_done)
 }
@@ -174,7 +174,8 @@ pub fn knob_value(knob: &str, value: &str, dt: f64) -> Result<(), String> {
 /// steps could have reached. (`rand_chacha` keeps 68 bits of a word
 /// position and drops the rest when it reads one, so a larger position in
 /// the file cannot be seen here.)
-fn check_rngs(file: &CheckpointFile, seed: u64) -> Result<(), String> {
+fn check_rngs(file: &CheckpointFile, config: &Config) -> Result<(), String> {
+    let seed = config.seed;
     let fresh = Rngs::new(seed);
     let most = MAX_WORDS_PER_STEP * u128::from(file.steps_done.saturating_add(file.trials_done));
     for (field, got, want) in [
@@ -186,6 +187,24 @@ fn check_rngs(file: &CheckpointFile, seed: u64) -> Result<(), String> {
         ("rngs.motor", &file.rngs.motor, &fresh.motor),
     ] {
         check_stream(field, got, want, seed, most)?;
+    }
+    let scheduled = config.task.force_field_schedule.is_some();
+    match &file.rngs.catch {
+        Some(got) => {
+            require(
+                scheduled,
+                "rngs.catch",
+                "must be absent without `task.force_field_schedule`",
+                "a stream",
+            )?;
+            check_stream("rngs.catch", got, &Rngs::fresh_catch(seed), seed, most)?;
+        }
+        None => require(
+            !scheduled,
+            "rngs.catch",
+            "must be present with `task.force_field_schedule`",
+            "none",
+        )?,
     }
     Ok(())
 }

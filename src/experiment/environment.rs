@@ -57,20 +57,22 @@ pub(super) struct Now<'a> {
     pub estimate: &'a ArmState,
 }
 
-/// One control step of `config`'s world from `now`: the plant under what
+/// One control step of `config`'s world from `now`: `plant` (the
+/// configured one, with the trial's force field if any) under what
 /// was `sent`, what `observer` sees of it (and, when `learning`, the
 /// forward model's training on the transition that has just become
 /// observable), the working area and the reward with criterion weight
 /// `criterion`.
 pub(super) fn environment_step(
     config: &Config,
+    plant: &Plant,
     observer: &mut Observer,
     now: Now<'_>,
     sent: &Sent,
     criterion: f64,
     learning: bool,
 ) -> EnvStep {
-    let plant = config.plant;
+    let plant = *plant;
     let task = config.task;
     let (next, tension) = plant.step_with_tension(now.q, &sent.activation);
     if !next.is_finite() {

@@ -9,7 +9,7 @@
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::metrics::{Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER};
+use super::metrics::{Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER, PRE_FIELD_CSV_HEADER};
 use crate::files;
 
 /// The longest row read (a row is about 250 bytes).
@@ -101,6 +101,13 @@ pub fn read(
              musclelab that wrote it, or train it again with this one"
         ));
     }
+    if complete && line == format!("{PRE_FIELD_CSV_HEADER}\n").as_bytes() {
+        return Err(format!(
+            "{label}: this history was written by an older musclelab, without the metrics \
+             lateral_error_cm, field_on and catch_trial, which cannot be recomputed from it: \
+             continue that run with the musclelab that wrote it, or train it again with this one"
+        ));
+    }
     if !complete || line != format!("{CSV_HEADER}\n").as_bytes() {
         return Err(format!(
             "{label}: not a musclelab history (its first line is not the metrics header)"
@@ -134,7 +141,7 @@ pub fn read(
 /// Parses a row written by [`TrialMetrics::csv_row`].
 pub fn parse_row(row: &str) -> Option<TrialMetrics> {
     let cells: Vec<&str> = row.split(',').collect();
-    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction] =
+    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction, lateral_error, field_on, catch_trial] =
         cells[..]
     else {
         return None;
@@ -181,5 +188,8 @@ pub fn parse_row(row: &str) -> Option<TrialMetrics> {
         straightness_ratio: f(straightness_ratio)?,
         endpoint_vibration: f(endpoint_vibration)?,
         cocontraction: f(cocontraction)?,
+        lateral_error: f(lateral_error)?,
+        field_on: flag(field_on)?,
+        catch_trial: flag(catch_trial)?,
     })
 }

@@ -8,8 +8,8 @@ mod summary;
 
 pub use min_jerk::min_jerk_fit;
 pub use shape::{
-    cocontraction, endpoint_vibration, peak_speed, peak_to_mean_speed, MOVING_FRACTION, STILL_PEAK,
-    VIBRATION_AVERAGE, VIBRATION_WINDOW,
+    cocontraction, endpoint_vibration, lateral_error, peak_speed, peak_to_mean_speed,
+    MOVING_FRACTION, STILL_PEAK, VIBRATION_AVERAGE, VIBRATION_WINDOW,
 };
 pub use summary::{first_window, last_window, mean, Summary, SUMMARY_COLUMNS};
 
@@ -85,10 +85,23 @@ pub struct TrialMetrics {
     /// Mean over the control steps of the summed smaller tension of each
     /// antagonist pair ([`cocontraction`]).
     pub cocontraction: f64,
+    /// Signed distance of the hand from the start-goal line at the step of
+    /// peak tangential speed, positive to the left of the start-to-goal
+    /// direction ([`lateral_error`]).
+    pub lateral_error: f64,
+    /// The force field acted in this trial.
+    pub field_on: bool,
+    /// A catch trial: in the schedule's field phase, with the field off.
+    pub catch_trial: bool,
 }
 
 /// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
-pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n";
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial";
+
+/// The header of histories written before the force-field columns
+/// (`lateral_error_cm`, `field_on`, `catch_trial`) were added: refused with
+/// a message saying so.
+pub const PRE_FIELD_CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n";
 
 /// The header of histories written before the shape metrics (`peak_speed_cm_s`
 /// to `cocontraction_n`) were added: refused with a message saying so.
@@ -102,7 +115,7 @@ impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
             self.steps,
             self.outcome,
@@ -126,6 +139,9 @@ impl TrialMetrics {
             self.straightness_ratio,
             self.endpoint_vibration,
             self.cocontraction,
+            self.lateral_error,
+            u8::from(self.field_on),
+            u8::from(self.catch_trial),
         )
     }
 }
@@ -302,6 +318,14 @@ impl Recorder {
             straightness_ratio: self.max_off_line / distance,
             endpoint_vibration: vibration * CM,
             cocontraction: self.cocontraction_sum / n,
+            lateral_error: lateral_error(
+                &self.task.start,
+                &self.task.goal,
+                &self.hand,
+                &self.speed,
+            ) * CM,
+            field_on: false,
+            catch_trial: false,
         }
     }
 }
@@ -416,7 +440,7 @@ mod tests {
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0"),
+            still.csv_row().ends_with(",0,,0,0,0,0,0,0"),
             "{}",
             still.csv_row()
         );

@@ -29,6 +29,6 @@ pub use environment::step_reward;
 pub use metrics::{Outcome, TrialMetrics};
 pub use noise::apply_motor_noise;
 pub use rngs::Rngs;
-pub use run::{Mode, Run};
+pub use run::{FieldState, Mode, Run};
 pub use td::UpdateRecord;
 pub use trace::{TraceCsv, TraceRow, TRACE_HEADER};

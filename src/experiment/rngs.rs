@@ -10,6 +10,11 @@ use serde::{Deserialize, Serialize};
 pub struct Rngs {
     pub exploration: ChaCha8Rng,
     pub motor: ChaCha8Rng,
+    /// The catch trials of a force-field schedule: one draw per training
+    /// trial of the field phase. Only runs with a schedule have it (and
+    /// write it), so the checkpoints of every other run are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub catch: Option<ChaCha8Rng>,
 }
 
 /// Stream numbers of the master seed.
@@ -19,6 +24,7 @@ const STREAM_MOTOR: u64 = 2;
 pub(super) const STREAM_GREEDY: u64 = 3;
 pub(super) const STREAM_MODEL: u64 = 4;
 pub(super) const STREAM_TEST_SET: u64 = 5;
+const STREAM_CATCH: u64 = 6;
 
 /// Stream `stream` of the master seed `seed`.
 pub(super) fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
@@ -33,7 +39,22 @@ impl Rngs {
         Self {
             exploration: stream(seed, STREAM_EXPLORATION),
             motor: stream(seed, STREAM_MOTOR),
+            catch: None,
         }
+    }
+
+    /// [`Rngs::new`], with the catch stream when `scheduled` (a run with a
+    /// force-field schedule).
+    pub fn for_run(seed: u64, scheduled: bool) -> Self {
+        Self {
+            catch: scheduled.then(|| Self::fresh_catch(seed)),
+            ..Self::new(seed)
+        }
+    }
+
+    /// The catch stream of a fresh run.
+    pub fn fresh_catch(seed: u64) -> ChaCha8Rng {
+        stream(seed, STREAM_CATCH)
     }
 
     /// The streams of greedy trial `index`: its own, so that greedy trials
@@ -44,6 +65,7 @@ impl Rngs {
         Self {
             exploration: greedy.clone(),
             motor: greedy,
+            catch: None,
         }
     }
 }

@@ -17,7 +17,16 @@ use super::trace::TraceRow;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, MotorCommand, Transition};
-use crate::sim::{Activation, ArmState};
+use crate::sim::{Activation, ArmState, Plant};
+use rand::Rng;
+
+/// Whether the force field acts in a trial, and whether the trial is a
+/// catch trial (one of the schedule's field phase with the field off).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FieldState {
+    pub on: bool,
+    pub catch: bool,
+}
 
 /// Training (exploration and learning) or a greedy trial (neither).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,7 +86,7 @@ impl Run {
             l.critic_output_bias,
             &mut init,
         );
-        let rngs = Rngs::new(config.seed);
+        let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule.is_some());
         let model = config.sensing.uses_model().then(|| fresh_model(&config));
         Self::from_parts(config, learner, model, rngs, 0, 0, Vec::new())
     }
@@ -87,11 +96,14 @@ impl Run {
         config: Config,
         learner: ActorCritic,
         model: Option<ForwardModel>,
-        rngs: Rngs,
+        mut rngs: Rngs,
         trials_done: u64,
         steps_done: u64,
         history: Vec<TrialMetrics>,
     ) -> Self {
+        if config.task.force_field_schedule.is_some() && rngs.catch.is_none() {
+            rngs.catch = Some(Rngs::fresh_catch(config.seed));
+        }
         let criterion_on = switch_trial(&config.reward.criterion_weight, &history);
         let model = model.map(|mut m| {
             m.params = config.forward_model.params;
@@ -158,7 +170,19 @@ impl Run {
             self.criterion_on = Some(self.trials_done);
         }
         let mut rngs = self.rngs.clone();
-        let m = self.trial(Mode::Train, &mut rngs, trace);
+        let task = &self.config.task;
+        let scheduled = task.field_scheduled(self.trials_done);
+        let catch = match rngs.catch.as_mut() {
+            Some(rng) if scheduled => {
+                rng.random::<f64>() < task.catch_probability(self.trials_done)
+            }
+            _ => false,
+        };
+        let field = FieldState {
+            on: scheduled && !catch,
+            catch,
+        };
+        let m = self.trial(Mode::Train, &mut rngs, trace, field);
         self.rngs = rngs;
         self.trials_done += 1;
         self.steps_done += u64::from(m.steps);
@@ -168,10 +192,25 @@ impl Run {
 
     /// A greedy trial (no exploration, no learning); the run is unchanged.
     /// Motor noise, if any, comes from a stream of its own, so greedy trials
-    /// never disturb training.
+    /// never disturb training. The force field acts if it would in the next
+    /// training trial (by the schedule; greedy trials are never catch trials).
     pub fn greedy_trial(&mut self, index: u64, trace: Option<&mut Vec<TraceRow>>) -> TrialMetrics {
         let mut rngs = Rngs::greedy(self.config.seed, index);
-        self.trial(Mode::Greedy, &mut rngs, trace)
+        let field = FieldState {
+            on: self.config.task.field_scheduled(self.trials_done),
+            catch: false,
+        };
+        self.trial(Mode::Greedy, &mut rngs, trace, field)
+    }
+
+    /// The plant of a trial: the configured one, with the task's force
+    /// field when `field.on`.
+    fn trial_plant(&self, field: FieldState) -> Plant {
+        if field.on {
+            self.config.plant.with_field(self.config.task.force_field)
+        } else {
+            self.config.plant
+        }
     }
 
     /// Applies a changed configuration at a trial boundary (a knob of the
@@ -212,9 +251,10 @@ impl Run {
         mode: Mode,
         rngs: &mut Rngs,
         mut trace: Option<&mut Vec<TraceRow>>,
+        field: FieldState,
     ) -> TrialMetrics {
         let learning = mode == Mode::Train;
-        let plant = self.config.plant;
+        let plant = self.trial_plant(field);
         let task = self.config.task;
         let exploration = self.config.learner.exploration;
         let motor_noise = self.config.motor_noise;
@@ -265,6 +305,7 @@ impl Run {
             };
             let step = environment_step(
                 &self.config,
+                &plant,
                 &mut self.observer,
                 now,
                 &sent,
@@ -337,6 +378,8 @@ impl Run {
         }
         self.td.recycle(eval);
         let mut metrics = self.recorder.finish(self.trials_done, outcome);
+        metrics.field_on = field.on;
+        metrics.catch_trial = field.catch;
         let tested = !learning
             || self
                 .trials_done

@@ -5,7 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{CriterionSchedule, Estimator, MotorNoise};
+use crate::config::{CriterionSchedule, Estimator, FieldSchedule, MotorNoise};
+use crate::sim::ForceField;
 
 /// The current preset format version.
 pub const PRESET_VERSION: u32 = 1;
@@ -144,6 +145,15 @@ pub struct TaskFile {
     /// this many pieces (1: never).
     pub kink_refinement: u32,
     pub working_area: WorkingAreaFile,
+    /// Force field at the hand: `Off`, `Curl(b)` or `Viscous([[b11, b12],
+    /// [b21, b22]])`, N s/m (written back only when not `Off`).
+    #[serde(skip_serializing_if = "ForceField::is_off")]
+    pub force_field: ForceField,
+    /// `Some((on: N, off: M, catch: p))`: the field acts on zero-based
+    /// trials `N <= trial < M`, each a catch trial (field off) with
+    /// probability `p`; `None`: on every trial (written back only when set).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_field_schedule: Option<FieldSchedule>,
 }
 
 impl Default for TaskFile {
@@ -157,6 +167,8 @@ impl Default for TaskFile {
             substeps: 4,
             kink_refinement: 8,
             working_area: WorkingAreaFile::default(),
+            force_field: ForceField::Off,
+            force_field_schedule: None,
         }
     }
 }

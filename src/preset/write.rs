@@ -86,6 +86,8 @@ impl From<&Config> for PresetFile {
                     y: vec![wa.y.0, wa.y.1],
                     elbow: vec![wa.elbow.0, wa.elbow.1],
                 },
+                force_field: task.force_field,
+                force_field_schedule: task.force_field_schedule,
             },
             sensing: SensingFile {
                 delay: config.sensing.delay,

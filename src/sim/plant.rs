@@ -1,9 +1,10 @@
 //! The plant: arm plus muscles under a zero-order-hold command, integrated
 //! with classic RK4 (MODEL.md section 1).
 
-use nalgebra::Vector2;
+use nalgebra::{Matrix2, Vector2};
 
 use super::arm::{ArmParams, ArmState};
+use super::field::ForceField;
 use super::muscle::{joint_torque, Activation, MuscleJacobian, MuscleParams, Tension};
 
 /// Everything needed to advance the arm by one control step. Plain `Copy`
@@ -21,6 +22,9 @@ pub struct Plant {
     /// A sub-step in which a muscle goes slack or taut (the `max(0, ·)`
     /// kink, where RK4 loses its order) is redone in this many pieces.
     pub kink_refinement: u32,
+    /// The force field `B` at the hand (`None`: no field): its torque
+    /// `J(θ)ᵀ B J(θ) θ̇` is part of every RK4 evaluation (MODEL.md 7).
+    pub field: Option<Matrix2<f64>>,
     jacobian: MuscleJacobian,
 }
 
@@ -56,7 +60,16 @@ impl Plant {
             dt,
             substeps,
             kink_refinement,
+            field: None,
             jacobian: muscles.jacobian(),
+        }
+    }
+
+    /// The plant with the force field `field` at the hand (`Off`: none).
+    pub fn with_field(self, field: ForceField) -> Self {
+        Self {
+            field: field.matrix(),
+            ..self
         }
     }
 
@@ -71,10 +84,17 @@ impl Plant {
         Tension::from(self.pulls(&self.drive(u), state).map(|p| p.max(0.0)))
     }
 
-    /// Joint torques the muscles produce at `state` under `u` (paper eq. 7).
+    /// Joint torques the muscles produce at `state` under `u` (paper eq. 7);
+    /// the force field's, if any, is not included ([`Plant::field_torque`]).
     #[inline]
     pub fn torque(&self, state: &ArmState, u: &Activation) -> Vector2<f64> {
         joint_torque(&self.jacobian, &self.tension(state, u))
+    }
+
+    /// The joint torque of the force field at `state` (zero without one).
+    pub fn field_torque(&self, state: &ArmState) -> Vector2<f64> {
+        self.field
+            .map_or_else(Vector2::zeros, |b| self.arm.field_torque(state, &b))
     }
 
     /// The per-muscle coefficients of eq. 2-4 under the command `u`, which
@@ -104,7 +124,10 @@ impl Plant {
     #[inline]
     fn derivative(&self, state: &ArmState, pulls: &[f64; 6]) -> Derivative {
         let tension = Tension::from(pulls.map(|p| p.max(0.0)));
-        let torque = joint_torque(&self.jacobian, &tension);
+        let mut torque = joint_torque(&self.jacobian, &tension);
+        if let Some(field) = &self.field {
+            torque += self.arm.field_torque(state, field);
+        }
         Derivative {
             angle: state.velocity,
             velocity: self.arm.acceleration(state, &torque),

@@ -58,6 +58,31 @@ pub fn peak_to_mean_speed(speed: &[f64]) -> Option<f64> {
     Some(peak / (area / (last - first) as f64))
 }
 
+/// The signed perpendicular distance of the hand from the line from
+/// `start` to `goal` at the sample of peak tangential speed (the first, if
+/// several share it), in the units of `hand`; positive to the left of the
+/// start-to-goal direction (MODEL.md section 7). `hand[k]` and `speed[k]`
+/// are the same sample; 0 for no samples.
+pub fn lateral_error(
+    start: &Vector2<f64>,
+    goal: &Vector2<f64>,
+    hand: &[Vector2<f64>],
+    speed: &[f64],
+) -> f64 {
+    let mut peak = 0;
+    for (k, &v) in speed.iter().enumerate() {
+        if v > speed[peak] {
+            peak = k;
+        }
+    }
+    let Some(p) = hand.get(peak) else {
+        return 0.0;
+    };
+    let axis = goal - start;
+    let rel = p - start;
+    (axis[0] * rel[1] - axis[1] * rel[0]) / axis.norm()
+}
+
 /// `Σ_pairs min(T_flexor, T_extensor)` over the three antagonist pairs
 /// (shoulder, elbow, bi-articular: `T1/T2`, `T3/T4`, `T5/T6`), N.
 pub fn cocontraction(tension: &Tension) -> f64 {
@@ -300,5 +325,38 @@ mod tests {
             v.is_finite() && v > 0.5 * a / std::f64::consts::SQRT_2 && v < a,
             "{v}"
         );
+    }
+
+    /// Hand-made paths for the default task (start (0, 0.30), goal
+    /// (0.25, 0.30)): a bulge up (y > 0.30, to the left of the rightward
+    /// reach) is positive, a bulge down negative, taken where the speed
+    /// peaks, not where the bulge does.
+    #[test]
+    fn the_lateral_error_is_signed_left_of_the_reach_at_peak_speed() {
+        let (start, goal) = (Vector2::new(0.0, 0.30), Vector2::new(0.25, 0.30));
+        let path = |offsets: &[f64]| -> Vec<Vector2<f64>> {
+            offsets
+                .iter()
+                .enumerate()
+                .map(|(k, dy)| Vector2::new(0.05 * k as f64, 0.30 + dy))
+                .collect()
+        };
+        let speed = [0.0, 0.2, 0.5, 0.3, 0.1, 0.0];
+        let up = path(&[0.0, 0.01, 0.02, 0.03, 0.01, 0.0]);
+        assert!((lateral_error(&start, &goal, &up, &speed) - 0.02).abs() < 1e-12);
+        let down = path(&[0.0, -0.01, -0.015, -0.03, -0.01, 0.0]);
+        assert!((lateral_error(&start, &goal, &down, &speed) + 0.015).abs() < 1e-12);
+        // The same path walked the other way (goal to start): the sides swap.
+        assert!((lateral_error(&goal, &start, &up, &speed) + 0.02).abs() < 1e-12);
+        // A reach straight up (start (0.1, 0.2) to (0.1, 0.4)): left is -x.
+        let (s2, g2) = (Vector2::new(0.1, 0.2), Vector2::new(0.1, 0.4));
+        let left = [s2, Vector2::new(0.07, 0.3), g2];
+        let e = lateral_error(&s2, &g2, &left, &[0.0, 1.0, 0.0]);
+        assert!((e - 0.03).abs() < 1e-12, "{e}");
+        // On the line, at rest, or with no samples: 0.
+        let line = path(&[0.0; 6]);
+        assert_eq!(lateral_error(&start, &goal, &line, &speed), 0.0);
+        assert_eq!(lateral_error(&start, &goal, &up, &[0.0; 6]), 0.0);
+        assert_eq!(lateral_error(&start, &goal, &[], &[]), 0.0);
     }
 }

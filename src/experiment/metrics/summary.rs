@@ -40,10 +40,18 @@ pub struct Summary {
     pub straightness_ratio: f64,
     pub endpoint_vibration: f64,
     pub cocontraction: f64,
+    /// Mean signed lateral error, cm.
+    pub lateral_error: f64,
+    /// Mean of the lateral error's size `|lateral_error_cm|`, cm.
+    pub abs_lateral_error: f64,
+    /// Fraction of trials in which the force field acted.
+    pub field_on_rate: f64,
+    /// Fraction of catch trials.
+    pub catch_rate: f64,
 }
 
 /// Names of the columns of [`Summary::columns`].
-pub const SUMMARY_COLUMNS: [&str; 18] = [
+pub const SUMMARY_COLUMNS: [&str; 22] = [
     "cumulative_reward",
     "success_rate",
     "held_goal_rate",
@@ -62,6 +70,10 @@ pub const SUMMARY_COLUMNS: [&str; 18] = [
     "straightness_ratio",
     "endpoint_vibration_cm",
     "cocontraction_n",
+    "lateral_error_cm",
+    "abs_lateral_error_cm",
+    "field_on",
+    "catch_trial",
 ];
 
 impl Summary {
@@ -93,6 +105,10 @@ impl Summary {
             straightness_ratio: avg(|m| m.straightness_ratio),
             endpoint_vibration: avg(|m| m.endpoint_vibration),
             cocontraction: avg(|m| m.cocontraction),
+            lateral_error: avg(|m| m.lateral_error),
+            abs_lateral_error: avg(|m| m.lateral_error.abs()),
+            field_on_rate: avg(|m| f64::from(u8::from(m.field_on))),
+            catch_rate: avg(|m| f64::from(u8::from(m.catch_trial))),
         }
     }
 
@@ -118,6 +134,10 @@ impl Summary {
             Some(self.straightness_ratio),
             Some(self.endpoint_vibration),
             Some(self.cocontraction),
+            Some(self.lateral_error),
+            Some(self.abs_lateral_error),
+            Some(self.field_on_rate),
+            Some(self.catch_rate),
         ];
         std::array::from_fn(|i| (SUMMARY_COLUMNS[i], values[i]))
     }
@@ -169,6 +189,9 @@ pub(super) mod tests {
             straightness_ratio: 0.08,
             endpoint_vibration: 0.2,
             cocontraction: 400.0,
+            lateral_error: 0.0,
+            field_on: false,
+            catch_trial: false,
         }
     }
 
@@ -186,6 +209,9 @@ pub(super) mod tests {
         a.peak_to_mean_speed = None;
         b.cocontraction = 600.0;
         b.endpoint_vibration = 0.4;
+        a.lateral_error = 1.0;
+        b.lateral_error = -3.0;
+        b.field_on = true;
         let s = Summary::of(&[a, b]);
         assert_eq!(s.trials, 2);
         assert_eq!(s.success_rate, 0.5);
@@ -207,6 +233,10 @@ pub(super) mod tests {
         assert_eq!(cells[6], "", "no modeling error: an empty cell");
         assert_eq!(s.columns()[5], ("total_muscle_force_n", Some(1500.0)));
         assert_eq!(s.columns()[17], ("cocontraction_n", Some(500.0)));
+        assert_eq!(s.lateral_error, -1.0);
+        assert_eq!(s.abs_lateral_error, 2.0);
+        assert_eq!(s.columns()[20], ("field_on", Some(0.5)));
+        assert_eq!(s.columns()[21], ("catch_trial", Some(0.0)));
         assert_eq!(Summary::of(&[]), Summary::default());
     }
 

@@ -7,9 +7,9 @@ use nalgebra::Vector2;
 
 use super::{fixed, interval};
 use crate::config::limits;
-use crate::config::{check, is_multiple, positive, Task, WorkingArea};
+use crate::config::{check, is_multiple, positive, FieldSchedule, Task, WorkingArea};
 use crate::preset::file::TaskFile;
-use crate::sim::ArmParams;
+use crate::sim::{ArmParams, ForceField};
 
 /// `task.control_step`, s.
 pub fn control_step(t: &TaskFile) -> Result<f64, String> {
@@ -151,6 +151,7 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         ),
         &t.start,
     )?;
+    let (force_field, force_field_schedule) = force_field(t)?;
     Ok(Task {
         start,
         goal,
@@ -159,5 +160,43 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         trial_duration: t.trial_duration,
         steps_per_trial,
         working_area,
+        force_field,
+        force_field_schedule,
     })
+}
+
+/// `task.force_field` and `task.force_field_schedule`: every coefficient
+/// finite with `|b| <= MAX_FIELD` N s/m, `on <= off`, `catch` in `[0, 1]`,
+/// and a schedule only for a field that is not `Off`.
+fn force_field(t: &TaskFile) -> Result<(ForceField, Option<FieldSchedule>), String> {
+    let max = limits::MAX_FIELD;
+    for b in t.force_field.coefficients() {
+        check(
+            b.is_finite() && b.abs() <= max,
+            "task.force_field",
+            &format!("coefficients must be finite with |b| <= {max} N s/m"),
+            t.force_field,
+        )?;
+    }
+    if let Some(s) = t.force_field_schedule {
+        check(
+            !t.force_field.is_off(),
+            "task.force_field_schedule",
+            "needs a `task.force_field` (it is `Off`)",
+            s,
+        )?;
+        check(
+            s.on <= s.off && s.off <= 10_000_000,
+            "task.force_field_schedule",
+            "must have on <= off <= 10000000",
+            s,
+        )?;
+        check(
+            s.catch.is_finite() && (0.0..=1.0).contains(&s.catch),
+            "task.force_field_schedule.catch",
+            "must be in [0, 1]",
+            s.catch,
+        )?;
+    }
+    Ok((t.force_field, t.force_field_schedule))
 }
