@@ -135,3 +135,25 @@ fn the_schedule_switches_the_field_and_greedy_trials_follow_it_without_catch() {
     assert!((5..=32).contains(&catches), "{catches} catch trials of 37");
     assert!(!run.greedy_trial(0, None).field_on);
 }
+
+#[test]
+fn the_curl_adaptation_preset_is_fig5_with_a_scheduled_curl_field() {
+    let curl = preset::load("curl-adaptation").expect("embedded preset");
+    assert_eq!(curl.task.force_field, ForceField::Curl(13.0));
+    assert_eq!(
+        curl.task.force_field_schedule,
+        Some(FieldSchedule {
+            on: 15000,
+            off: 25000,
+            catch: 0.1
+        })
+    );
+    assert_eq!(curl.trials, 30000);
+    let mut fig5 = preset::load("fig5-no-delay").expect("embedded preset");
+    fig5.name = curl.name.clone();
+    fig5.description = curl.description.clone();
+    fig5.task.force_field = curl.task.force_field;
+    fig5.task.force_field_schedule = curl.task.force_field_schedule;
+    fig5.trials = curl.trials;
+    assert_eq!(fig5, curl, "fig5-no-delay's settings otherwise");
+}

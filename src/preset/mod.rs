@@ -51,6 +51,10 @@ pub const EMBEDDED: &[(&str, &str)] = &[
         "fig11-constant-noise",
         include_str!("../../presets/fig11-constant-noise.ron"),
     ),
+    (
+        "curl-adaptation",
+        include_str!("../../presets/curl-adaptation.ron"),
+    ),
 ];
 
 /// Where a preset's text came from, for messages.
