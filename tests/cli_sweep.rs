@@ -4,11 +4,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{assert_same_tree, fails_with, musclelab, musclelab_path, read_text, refused, tree};
+use common::sweep::{plan, results};
+use common::{assert_same_tree, fails_with, musclelab, musclelab_path, read_text, refused};
 
 /// A sweep of 2 conditions x 2 seeds x `trials` trials, autosaved every 50.
 fn sweep_text(trials: u64) -> String {
@@ -23,27 +24,6 @@ fn sweep_text(trials: u64) -> String {
 )
 "#
     )
-}
-
-fn plan(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let file = dir.join(format!("{name}.ron"));
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join(name);
-    musclelab()
-        .args(["sweep", "plan"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .success();
-    out
-}
-
-/// What must be identical wherever a sweep ran: the runs and `runs.csv`.
-fn results(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
-    let mut t = tree(&dir.join("runs"), &[]);
-    t.insert("runs.csv".into(), common::read_bytes(dir.join("runs.csv")));
-    t
 }
 
 fn status_json(dir: &Path) -> serde_json::Value {

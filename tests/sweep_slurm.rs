@@ -10,11 +10,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::{assert_same_tree, musclelab, read_bytes, read_text, tree};
+use common::sweep::{plan, results};
+use common::{assert_same_tree, musclelab, read_text};
 
 /// `true` when `sinfo` answers with a node.
 fn slurm_up() -> bool {
@@ -36,20 +37,6 @@ fn have_slurm() -> bool {
     );
     eprintln!("sweep_slurm: no Slurm cluster answers (sinfo); start one with `scripts/slurm-local.sh start` to run this test");
     false
-}
-
-fn plan(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let file = dir.join(format!("{name}.ron"));
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join(name);
-    musclelab()
-        .args(["sweep", "plan"])
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .success();
-    out
 }
 
 /// `sweep slurm --submit`: the array and gather job ids.
@@ -112,12 +99,6 @@ fn wait_done(ids: &[&str], dir: &Path, limit: Duration) {
         }
         std::thread::sleep(Duration::from_millis(200));
     }
-}
-
-fn results(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
-    let mut t = tree(&dir.join("runs"), &[]);
-    t.insert("runs.csv".into(), read_bytes(dir.join("runs.csv")));
-    t
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests (each test file declares
 //! `mod common;` and uses what it needs).
 #![allow(dead_code)]
+pub mod sweep;
 pub mod tui;
 
 /// The real `musclelab` binary, ready for arguments (assert_cmd).
