@@ -14,7 +14,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::sweep::{plan, results};
+use common::sweep::{plan, results, run_and_gather};
 use common::{assert_same_tree, musclelab, read_text};
 
 /// `true` when `sinfo` answers with a node.
@@ -115,16 +115,7 @@ fn a_sweep_on_slurm_gives_the_bytes_of_a_local_run() {
         autosave: 100,
     )"#;
     let local = plan(tmp.path(), "local", text);
-    musclelab()
-        .args(["sweep", "run", "--jobs", "2"])
-        .arg(&local)
-        .assert()
-        .success();
-    musclelab()
-        .args(["sweep", "gather"])
-        .arg(&local)
-        .assert()
-        .success();
+    run_and_gather(&local, &["--jobs", "2"]);
 
     let cluster = plan(tmp.path(), "cluster", text);
     let (array, gather) = submit(&cluster, &["--runs-per-task", "1", "--max-parallel", "2"]);
@@ -163,16 +154,7 @@ fn a_requeued_array_task_resumes_to_the_same_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     let text = r#"(base: "fig5-no-delay", trials: 12000, seeds: [3], autosave: 500)"#;
     let local = plan(tmp.path(), "local", text);
-    musclelab()
-        .args(["sweep", "run"])
-        .arg(&local)
-        .assert()
-        .success();
-    musclelab()
-        .args(["sweep", "gather"])
-        .arg(&local)
-        .assert()
-        .success();
+    run_and_gather(&local, &[]);
 
     let cluster = plan(tmp.path(), "cluster", text);
     let (array, gather) = submit(&cluster, &[]);

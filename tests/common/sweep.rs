@@ -27,3 +27,18 @@ pub fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     t.insert("runs.csv".into(), read_bytes(dir.join("runs.csv")));
     t
 }
+
+/// `sweep run DIR ARGS`, then `sweep gather DIR`, both succeeding.
+pub fn run_and_gather(dir: &Path, args: &[&str]) {
+    musclelab()
+        .args(["sweep", "run"])
+        .args(args)
+        .arg(dir)
+        .assert()
+        .success();
+    musclelab()
+        .args(["sweep", "gather"])
+        .arg(dir)
+        .assert()
+        .success();
+}
