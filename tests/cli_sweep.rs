@@ -504,6 +504,18 @@ fn bad_sweeps_are_refused_naming_the_axis() {
             r#"(base: "fig5-no-delay", seeds: (1, 1001), axes: {"learner.actor_rate": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0], "learner.critic_rate": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]})"#,
             "100 conditions x 1001 seeds, more than 100000 runs",
         ),
+        (
+            r#"(base: "fig5-no-delay", seeds: [1], control: "c0", conditions: [(name: "a")])"#,
+            "control: no condition is named `c0` (the conditions: a)",
+        ),
+        (
+            r#"(base: "fig5-no-delay", seeds: [1], conditions: [(name: "a", control: "a")])"#,
+            "condition `a`: control: a condition cannot be its own control",
+        ),
+        (
+            r#"(base: "fig5-no-delay", seeds: [1], conditions: [(name: "a", control: "b"), (name: "c")])"#,
+            "condition `a`: control: no condition is named `b` (the conditions: a, c)",
+        ),
     ];
     for (i, (text, want)) in cases.iter().enumerate() {
         let file = tmp.path().join(format!("bad{i}.ron"));
@@ -552,6 +564,71 @@ fn bad_sweeps_are_refused_naming_the_axis() {
         musclelab().args(["sweep", "status"]).arg(&dir).assert(),
         "manifest.json:2:",
     );
+}
+
+/// Conditions compared with their control seed by seed: `paired.csv` holds
+/// each condition's value minus its control's on the same seed, and the
+/// report has the table; a condition compared with itself differs by 0.
+#[test]
+fn paired_differences_against_the_controls() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = r#"(
+    base: "fig6-delay50-nomodel",
+    trials: 30,
+    seeds: [1, 2, 3],
+    control: "short",
+    conditions: [
+        (name: "short"),
+        (name: "long", set: {"sensing.delay": 0.1}),
+        (name: "same", set: {"sensing.delay": 0.05}),
+        (name: "free"),
+        (name: "vs-long", set: {"sensing.delay": 0.1}, control: "long"),
+    ],
+)"#;
+    let dir = plan(tmp.path(), "paired", text);
+    let manifest = read_text(dir.join("manifest.json"));
+    assert_eq!(manifest.matches("\"control\"").count(), 4, "{manifest}");
+    common::sweep::run_and_gather(&dir, &["--jobs", "2"]);
+    let runs = read_text(dir.join("runs.csv"));
+    let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|c| *c == "last_cumulative_reward").unwrap();
+    let value = |condition: &str, seed: &str| -> f64 {
+        runs.lines()
+            .find(|l| {
+                let c: Vec<&str> = l.split(',').collect();
+                c[1] == condition && c[2] == seed
+            })
+            .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+            .unwrap()
+    };
+    let diffs: Vec<f64> = ["1", "2", "3"]
+        .iter()
+        .map(|s| value("long", s) - value("short", s))
+        .collect();
+    let mean = diffs.iter().sum::<f64>() / 3.0;
+    let paired = read_text(dir.join("paired.csv"));
+    assert!(paired.starts_with("condition,control,metric,n,mean_diff,sd,ci95_low,ci95_high\n"));
+    let row = |condition: &str, control: &str, metric: &str| -> Vec<String> {
+        paired
+            .lines()
+            .map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>())
+            .find(|c| c[0] == condition && c[1] == control && c[2] == metric)
+            .unwrap_or_else(|| panic!("{condition} vs {control} {metric}: {paired}"))
+    };
+    let long = row("long", "short", "last_cumulative_reward");
+    assert_eq!(long[3], "3");
+    assert!((long[4].parse::<f64>().unwrap() - mean).abs() < 1e-9, "{long:?} {mean}");
+    // `same` is `short` with its own delay set again: the same runs.
+    let same = row("same", "short", "last_cumulative_reward");
+    assert_eq!((same[4].as_str(), same[5].as_str()), ("0", "0"));
+    // `vs-long` has its own control; the control has none.
+    let own = row("vs-long", "long", "last_cumulative_reward");
+    assert_eq!(own[4], "0");
+    assert!(!paired.lines().any(|l| l.starts_with("short,")), "{paired}");
+    let report = read_text(dir.join("REPORT.md"));
+    assert!(report.contains("## Against the controls, seed by seed"), "{report}");
+    assert!(report.contains("| `long` | `short` | 3 |"), "{report}");
+    assert!(report.contains("(paired.csv)"), "{report}");
 }
 
 #[test]

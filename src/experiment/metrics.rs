@@ -194,6 +194,8 @@ pub struct Recorder {
     reward: f64,
     steps: u32,
     first_entry: Option<f64>,
+    /// Index of the speed sample of the first entry into the goal.
+    entry_sample: Option<usize>,
     left_goal_after_entry: bool,
     last_hand: Vector2<f64>,
     last_in_goal: bool,
@@ -221,6 +223,7 @@ impl Recorder {
             reward: 0.0,
             steps: 0,
             first_entry: None,
+            entry_sample: None,
             left_goal_after_entry: false,
             last_hand: task.start,
             last_in_goal: false,
@@ -244,6 +247,7 @@ impl Recorder {
         self.reward = 0.0;
         self.steps = 0;
         self.first_entry = None;
+        self.entry_sample = None;
         self.left_goal_after_entry = false;
         self.last_hand = hand;
         self.last_in_goal = self.task.in_goal(&hand);
@@ -270,6 +274,7 @@ impl Recorder {
         self.max_off_line = self.max_off_line.max(off);
         if self.first_entry.is_none() && sample.in_goal {
             self.first_entry = Some(f64::from(self.steps) * self.dt);
+            self.entry_sample = Some(self.speed.len() - 1);
         }
         if self.first_entry.is_some() && !sample.in_goal {
             self.left_goal_after_entry = true;
@@ -314,7 +319,7 @@ impl Recorder {
             mean_activation: self.activation_sum / n,
             exploration_sd: self.sd_sum / n,
             peak_speed: peak_speed(&self.speed) * CM,
-            peak_to_mean_speed: peak_to_mean_speed(&self.speed),
+            peak_to_mean_speed: peak_to_mean_speed(&self.speed, self.entry_sample),
             straightness_ratio: self.max_off_line / distance,
             endpoint_vibration: vibration * CM,
             cocontraction: self.cocontraction_sum / n,

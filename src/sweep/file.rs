@@ -51,6 +51,10 @@ pub struct NamedCondition {
     pub trials: Option<u64>,
     #[serde(default)]
     pub set: Ordered<Box<RawValue>>,
+    /// The condition this one is compared with, seed by seed (default:
+    /// the sweep's `control`).
+    #[serde(default)]
+    pub control: Option<String>,
 }
 
 /// The sweep file as written.
@@ -72,6 +76,10 @@ pub struct SweepFile {
     pub autosave: u64,
     #[serde(default)]
     pub report: Report,
+    /// The condition every other is compared with, seed by seed (a
+    /// condition's name); the report then has the paired differences.
+    #[serde(default)]
+    pub control: Option<String>,
 }
 
 fn default_autosave() -> u64 {

@@ -78,6 +78,90 @@ impl Gathered {
             .collect()
     }
 
+    /// Condition `name`'s metric minus the control's, seed by seed, over
+    /// the seeds both finished, with `f` applied to each value first.
+    pub fn paired_by(
+        &self,
+        name: &str,
+        control: &str,
+        metric: &str,
+        f: impl Fn(f64) -> f64,
+    ) -> Option<Stat> {
+        let control = self.values(control, metric);
+        let diffs: Vec<f64> = self
+            .values(name, metric)
+            .into_iter()
+            .filter_map(|(seed, v)| {
+                control
+                    .iter()
+                    .find(|(s, _)| *s == seed)
+                    .map(|(_, c)| f(v) - f(*c))
+            })
+            .collect();
+        Stat::of(&diffs)
+    }
+
+    /// As [`paired_by`](Self::paired_by), of the values themselves.
+    pub fn paired(&self, name: &str, control: &str, metric: &str) -> Option<Stat> {
+        self.paired_by(name, control, metric, |v| v)
+    }
+
+    /// The conditions that have a control: `(condition, control)` names.
+    pub fn controlled(&self) -> Vec<(&str, &str)> {
+        self.manifest
+            .conditions
+            .iter()
+            .filter_map(|c| c.control.as_deref().map(|k| (c.name.as_str(), k)))
+            .collect()
+    }
+
+    /// `paired.csv`: per condition that has a control and per metric, the
+    /// condition's value minus the control's on the same seed: n pairs,
+    /// mean, sd and the 95% interval of the mean difference. `None` when
+    /// no condition has a control.
+    pub fn paired_csv(&self) -> Option<String> {
+        let controlled = self.controlled();
+        if controlled.is_empty() {
+            return None;
+        }
+        let mut out =
+            String::from("condition,control,metric,n,mean_diff,sd,ci95_low,ci95_high\n");
+        for (condition, control) in controlled {
+            for m in &self.columns {
+                let (name, ctl) = (result::cell(condition), result::cell(control));
+                match self.paired(condition, control, m) {
+                    Some(s) => out.push_str(&format!(
+                        "{name},{ctl},{m},{},{},{},{},{}\n",
+                        s.n, s.mean, s.sd, s.lo, s.hi
+                    )),
+                    None => out.push_str(&format!("{name},{ctl},{m},0,,,,\n")),
+                }
+            }
+        }
+        Some(out)
+    }
+
+    /// Seeds of condition `name` whose reach held: success over the last
+    /// window at least `threshold`.
+    pub fn held_seeds(&self, name: &str, threshold: f64) -> Vec<u64> {
+        self.values(name, "last_success_rate")
+            .into_iter()
+            .filter(|(_, v)| *v >= threshold)
+            .map(|(s, _)| s)
+            .collect()
+    }
+
+    /// A metric's statistics over the seeds of condition `name` in `seeds`.
+    pub fn stat_over(&self, name: &str, metric: &str, seeds: &[u64]) -> Option<Stat> {
+        let v: Vec<f64> = self
+            .values(name, metric)
+            .into_iter()
+            .filter(|(s, _)| seeds.contains(s))
+            .map(|(_, v)| v)
+            .collect();
+        Stat::of(&v)
+    }
+
     /// `runs.csv`: the header and every finished run's row, in manifest order.
     pub fn runs_csv(&self) -> String {
         let mut out = result::header();

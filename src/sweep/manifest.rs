@@ -26,6 +26,10 @@ pub struct Condition {
     /// `(field path, RON value)`, in the order applied.
     pub overrides: Vec<(String, String)>,
     pub trials: u64,
+    /// The condition this one is compared with, seed by seed (its own
+    /// `control`, else the sweep's; none for the control itself).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<String>,
 }
 
 /// One run: a condition and a seed.

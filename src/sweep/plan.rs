@@ -151,6 +151,7 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                 base,
                 overrides,
                 trials,
+                control: named.control.clone(),
             },
             config,
         });
@@ -210,6 +211,7 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                     base: base.clone(),
                     overrides,
                     trials,
+                    control: None,
                 },
                 config,
             });
@@ -229,6 +231,7 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                 base,
                 overrides: Vec::new(),
                 trials,
+                control: None,
             },
             config,
         });
@@ -242,6 +245,38 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
             "{label}: two conditions are named `{}`",
             dup.condition.name
         )));
+    }
+    if let Some(control) = sweep.control.as_ref().filter(|c| !names.contains(*c)) {
+        let known: Vec<&str> = planned.iter().map(|p| p.condition.name.as_str()).collect();
+        return Err(Error::input(format!(
+            "{label}: control: no condition is named `{control}` (the conditions: {})",
+            known.join(", ")
+        )));
+    }
+    // Controls: a condition's own, else the sweep's; each names another
+    // condition.
+    for p in &mut planned {
+        if p.condition.control.is_none() && sweep.control.as_ref() != Some(&p.condition.name) {
+            p.condition.control.clone_from(&sweep.control);
+        }
+    }
+    for p in &planned {
+        let Some(control) = &p.condition.control else {
+            continue;
+        };
+        if control == &p.condition.name || !names.contains(control) {
+            let known: Vec<&str> = planned.iter().map(|p| p.condition.name.as_str()).collect();
+            return Err(Error::input(format!(
+                "{label}: condition `{}`: control: {} (the conditions: {})",
+                p.condition.name,
+                if control == &p.condition.name {
+                    "a condition cannot be its own control".to_string()
+                } else {
+                    format!("no condition is named `{control}`")
+                },
+                known.join(", ")
+            )));
+        }
     }
     if planned.len().saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
         return Err(Error::input(format!(

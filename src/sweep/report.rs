@@ -233,28 +233,37 @@ pub fn show_pct(s: Option<Stat>, digits: usize) -> String {
     s.map_or_else(|| "n/a".to_string(), |s| s.show_pct(digits))
 }
 
-/// The conditions' table: the main metrics, mean [95% interval].
+/// Success over the last window from which a run's reach counts as held.
+pub const HELD: f64 = 0.9;
+
+/// The conditions' table: the main metrics, mean [95% interval]; a reach
+/// held when its success over the last 1,000 trials is at least [`HELD`].
 pub fn conditions_table(g: &Gathered) -> String {
     let mut out = String::from(
-        "| condition | seeds | success (last 1,000) | reward per trial | total force, first → last 1,000 (N) | force fall | greedy: held goal | straightness (cm) | endpoint RMS speed (cm/s) | endpoint vibration (cm) | peak speed (cm/s) | peak/mean speed | minimum-jerk r |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| condition | seeds | success (last 1,000) | reach held | force fall where held | reward per trial | total force, first → last 1,000 (N) | force fall | greedy: held goal | straightness (cm) | endpoint RMS speed (cm/s) | endpoint vibration (cm) | peak speed (cm/s) | peak/mean speed | minimum-jerk r |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for c in &g.conditions {
         if c.finished == 0 {
             let _ = writeln!(
                 out,
-                "| `{}` | 0/{} | not finished | | | | | | | | |",
+                "| `{}` | 0/{} | not finished |{}",
                 cell(&c.name),
-                c.runs
+                c.runs,
+                " |".repeat(12)
             );
             continue;
         }
+        let held = g.held_seeds(&c.name, HELD);
         let _ = writeln!(
             out,
-            "| `{}` | {}/{} | {} | {} | {} → {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {}/{} | {} | {}/{} | {} | {} | {} → {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             cell(&c.name),
             c.finished,
             c.runs,
             show_pct(c.get("last_success_rate"), 1),
+            held.len(),
+            c.finished,
+            show_pct(g.stat_over(&c.name, "force_fall", &held), 1),
             show(c.get("last_cumulative_reward"), 2),
             show(c.get("first_total_muscle_force_n"), 0),
             show(c.get("last_total_muscle_force_n"), 0),
@@ -268,6 +277,53 @@ pub fn conditions_table(g: &Gathered) -> String {
             show(c.get("greedy_min_jerk_r"), 3),
         );
     }
+    out
+}
+
+/// The metrics of the paired table: `(column, label, digits, percent)`.
+const PAIRED: [(&str, &str, usize, bool); 6] = [
+    ("last_success_rate", "success (last 1,000)", 1, true),
+    ("force_fall", "force fall", 1, true),
+    ("last_total_muscle_force_n", "force, last 1,000 (N)", 0, false),
+    ("greedy_straightness_ratio", "greedy straightness ratio", 3, false),
+    ("greedy_peak_speed_cm_s", "greedy peak speed (cm/s)", 1, false),
+    ("greedy_endpoint_vibration_cm", "greedy endpoint vibration (cm)", 3, false),
+];
+
+/// Peak-to-mean speed of a minimum-jerk reach (Flash & Hogan 1985).
+pub const MIN_JERK_PEAK_TO_MEAN: f64 = 1.875;
+
+/// The paired differences against the conditions' controls (empty when
+/// none has one): each condition minus its control on the same seeds, mean
+/// [95% interval].
+pub fn paired_table(g: &Gathered, links: &str) -> String {
+    let controlled = g.controlled();
+    if controlled.is_empty() {
+        return String::new();
+    }
+    let mut out = format!(
+        "## Against the controls, seed by seed\n\nEach cell is the condition's value minus its control's on the same seed, mean [95% interval] over the seeds both finished; an interval that excludes 0 is a difference the seeds support. |peak/mean - 1.875| is how far the greedy speed profile's peak-to-mean ratio is from a minimum-jerk reach's. Per metric: [`paired.csv`]({links}paired.csv).\n\n| condition | control | pairs |"
+    );
+    for (_, label, _, _) in PAIRED {
+        let _ = write!(out, " {label} |");
+    }
+    out.push_str(" \\|peak/mean - 1.875\\| |\n|---|---|---|");
+    out.push_str(&"---|".repeat(PAIRED.len() + 1));
+    out.push('\n');
+    for (name, control) in controlled {
+        let pairs = g.paired(name, control, "last_success_rate").map_or(0, |s| s.n);
+        let _ = write!(out, "| `{}` | `{}` | {pairs} |", cell(name), cell(control));
+        for (metric, _, digits, pct) in PAIRED {
+            let d = g.paired(name, control, metric);
+            let shown = if pct { show_pct(d, digits) } else { show(d, digits) };
+            let _ = write!(out, " {shown} |");
+        }
+        let d = g.paired_by(name, control, "greedy_peak_to_mean_speed", |v| {
+            (v - MIN_JERK_PEAK_TO_MEAN).abs()
+        });
+        let _ = writeln!(out, " {} |", show(d, 3));
+    }
+    out.push('\n');
     out
 }
 
@@ -316,6 +372,11 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
     out.push_str(sections);
     let _ = writeln!(out, "## Conditions\n");
     out.push_str(&conditions_table(g));
+    let paired = paired_table(g, links);
+    if !paired.is_empty() {
+        out.push('\n');
+        out.push_str(&paired);
+    }
     let _ = writeln!(out, "\n## Figures\n");
     if g.conditions.iter().any(|c| c.finished > 0) {
         let _ = writeln!(
@@ -353,6 +414,9 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
 pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
     files::write_atomically(&dir.join("runs.csv"), g.runs_csv())?;
     files::write_atomically(&dir.join("conditions.csv"), g.conditions_csv())?;
+    if let Some(paired) = g.paired_csv() {
+        files::write_atomically(&dir.join("paired.csv"), paired)?;
+    }
     let figures_dir = dir.join("figures");
     std::fs::create_dir_all(&figures_dir).map_err(|e| {
         crate::Error::failure(format!(

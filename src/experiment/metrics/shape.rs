@@ -25,23 +25,31 @@ pub fn peak_speed(speed: &[f64]) -> f64 {
     speed.iter().copied().fold(0.0, f64::max)
 }
 
-/// Peak over mean tangential speed of a movement sampled at a fixed rate.
+/// Peak over mean tangential speed of a movement sampled at a fixed rate
+/// (MODEL.md section 7).
 ///
-/// The movement runs from the first to the last sample whose speed is at
-/// least [`MOVING_FRACTION`] of the peak, each end then moved outwards
-/// while the speed keeps falling (to the onset and the offset, where the
-/// speed stops falling: the rest before and after a reach, or the end of
-/// the trial); its mean speed is the trapezoidal time average of the speed
-/// between these two samples. A sampled minimum-jerk reach gives 1.875
-/// (Flash & Hogan 1985). `None` when the peak is below [`STILL_PEAK`].
-pub fn peak_to_mean_speed(speed: &[f64]) -> Option<f64> {
+/// The movement starts at the first sample whose speed is at least
+/// [`MOVING_FRACTION`] of the trial's peak, moved back while the speed
+/// keeps falling (to the onset, where the hand was at rest). It ends at
+/// `entry`, the first sample with the hand in the goal, moved on while the
+/// speed keeps falling (the deceleration the hand enters the goal in); a
+/// hand that never enters the goal ends at the last sample at least
+/// [`MOVING_FRACTION`] of the peak, moved on the same way. So vibration in
+/// the goal after the arrival is not part of the movement. The mean is the
+/// trapezoidal time average of the speed over the movement and the peak
+/// its largest sample. A sampled minimum-jerk reach gives 1.875 (Flash &
+/// Hogan 1985). `None` when the peak is below [`STILL_PEAK`].
+pub fn peak_to_mean_speed(speed: &[f64], entry: Option<usize>) -> Option<f64> {
     let peak = peak_speed(speed);
     if peak < STILL_PEAK {
         return None;
     }
     let threshold = MOVING_FRACTION * peak;
     let mut first = speed.iter().position(|&v| v >= threshold)?;
-    let mut last = speed.iter().rposition(|&v| v >= threshold)?;
+    let mut last = match entry {
+        Some(e) if e < speed.len() => e.max(first),
+        _ => speed.iter().rposition(|&v| v >= threshold)?,
+    };
     while first > 0 && speed[first - 1] < speed[first] {
         first -= 1;
     }
@@ -51,11 +59,9 @@ pub fn peak_to_mean_speed(speed: &[f64]) -> Option<f64> {
     if first == last {
         return Some(1.0);
     }
-    let area: f64 = speed[first..=last]
-        .windows(2)
-        .map(|w| 0.5 * (w[0] + w[1]))
-        .sum();
-    Some(peak / (area / (last - first) as f64))
+    let window = &speed[first..=last];
+    let area: f64 = window.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+    Some(peak_speed(window) / (area / (last - first) as f64))
 }
 
 /// The signed perpendicular distance of the hand from the line from
@@ -227,7 +233,7 @@ mod tests {
                     }
                 })
                 .collect();
-            let r = peak_to_mean_speed(&speed).unwrap();
+            let r = peak_to_mean_speed(&speed, None).unwrap();
             assert!((r - 1.875).abs() < 1e-2, "{onset} {duration}: {r}");
             assert!((peak_speed(&speed) - 1.875 * 0.25 / duration).abs() < 0.01);
         }
@@ -235,19 +241,46 @@ mod tests {
 
     #[test]
     fn peak_to_mean_is_one_at_constant_speed_and_none_for_a_still_hand() {
-        assert!((peak_to_mean_speed(&[0.2; 50]).unwrap() - 1.0).abs() < 1e-12);
-        assert_eq!(peak_to_mean_speed(&[0.0; 50]), None);
-        assert_eq!(peak_to_mean_speed(&[0.0, 0.0009, 0.0]), None);
-        assert_eq!(peak_to_mean_speed(&[]), None);
+        assert!((peak_to_mean_speed(&[0.2; 50], None).unwrap() - 1.0).abs() < 1e-12);
+        assert_eq!(peak_to_mean_speed(&[0.0; 50], None), None);
+        assert_eq!(peak_to_mean_speed(&[0.0, 0.0009, 0.0], None), None);
+        assert_eq!(peak_to_mean_speed(&[], None), None);
         // A triangle 0, 1, 2, 1, 0: mean 1, peak 2.
         assert_eq!(
-            peak_to_mean_speed(&[0.0, 0.0, 1.0, 2.0, 1.0, 0.0, 0.0]),
+            peak_to_mean_speed(&[0.0, 0.0, 1.0, 2.0, 1.0, 0.0, 0.0], None),
             Some(2.0)
         );
         // A slow creep below 5% of the peak after the reach, the speed
         // rising again, is not part of the movement.
         let v = [0.0, 1.0, 2.0, 1.0, 0.0, 0.05, 0.05, 0.05];
-        assert_eq!(peak_to_mean_speed(&v), Some(2.0));
+        assert_eq!(peak_to_mean_speed(&v, None), Some(2.0));
+    }
+
+    #[test]
+    fn vibration_in_the_goal_after_the_arrival_is_not_part_of_the_movement() {
+        // A triangle reach 0, 1, 2, 1, 0 entering the goal at the sample
+        // of speed 1 on the way down, then oscillating at 0.5 in the goal.
+        let mut v = vec![0.0, 1.0, 2.0, 1.0, 0.0];
+        v.extend([0.5, 0.0].repeat(20));
+        assert_eq!(peak_to_mean_speed(&v, Some(3)), Some(2.0));
+        // Without the entry the oscillation counts: a lower mean, a larger
+        // ratio.
+        assert!(peak_to_mean_speed(&v, None).unwrap() > 4.0);
+        // A minimum-jerk reach entering a goal before it stops still gives
+        // 1.875: the deceleration it enters the goal in is kept.
+        let speed: Vec<f64> = (0..N)
+            .map(|i| {
+                let tau = (i as f64 * DT - 0.2) / 0.6;
+                if (0.0..=1.0).contains(&tau) {
+                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let entry = (0.2 + 0.8 * 0.6) / DT;
+        let r = peak_to_mean_speed(&speed, Some(entry as usize)).unwrap();
+        assert!((r - 1.875).abs() < 1e-2, "{r}");
     }
 
     #[test]
