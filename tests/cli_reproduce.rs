@@ -60,6 +60,14 @@ fn every_condition_runs_and_every_file_is_written() {
             assert!(report_md.contains(&format!("]({f})")), "{f} not linked");
         }
     }
+    // Fig. 11's force curves are drawn over every seed; Fig. 9's paths and
+    // Fig. 10's forces only over seeds whose reach held (none in 3 trials),
+    // and what is not drawn is not linked.
+    let fig11 = read_text(out.join("figures/fig11-total-force.svg"));
+    assert!(fig11.contains("fig11-constant-noise (1 seed)"), "{fig11}");
+    assert!(report_md.contains("](figures/fig11-total-force.svg)"));
+    assert!(!out.join("figures/fig9-path.svg").exists());
+    assert!(!report_md.contains("figures/fig9-path.svg"));
     let conditions = read_text(out.join("conditions.csv"));
     assert!(conditions.starts_with("condition,metric,n,mean,sd,ci95_low,ci95_high\n"));
     assert!(conditions.contains("\nfig5-no-delay,last_success_rate,1,"));

@@ -591,7 +591,10 @@ fn paired_differences_against_the_controls() {
     common::sweep::run_and_gather(&dir, &["--jobs", "2"]);
     let runs = read_text(dir.join("runs.csv"));
     let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
-    let col = header.iter().position(|c| *c == "last_cumulative_reward").unwrap();
+    let col = header
+        .iter()
+        .position(|c| *c == "last_cumulative_reward")
+        .unwrap();
     let value = |condition: &str, seed: &str| -> f64 {
         runs.lines()
             .find(|l| {
@@ -617,7 +620,10 @@ fn paired_differences_against_the_controls() {
     };
     let long = row("long", "short", "last_cumulative_reward");
     assert_eq!(long[3], "3");
-    assert!((long[4].parse::<f64>().unwrap() - mean).abs() < 1e-9, "{long:?} {mean}");
+    assert!(
+        (long[4].parse::<f64>().unwrap() - mean).abs() < 1e-9,
+        "{long:?} {mean}"
+    );
     // `same` is `short` with its own delay set again: the same runs.
     let same = row("same", "short", "last_cumulative_reward");
     assert_eq!((same[4].as_str(), same[5].as_str()), ("0", "0"));
@@ -626,7 +632,10 @@ fn paired_differences_against_the_controls() {
     assert_eq!(own[4], "0");
     assert!(!paired.lines().any(|l| l.starts_with("short,")), "{paired}");
     let report = read_text(dir.join("REPORT.md"));
-    assert!(report.contains("## Against the controls, seed by seed"), "{report}");
+    assert!(
+        report.contains("## Against the controls, seed by seed"),
+        "{report}"
+    );
     assert!(report.contains("| `long` | `short` | 3 |"), "{report}");
     assert!(report.contains("(paired.csv)"), "{report}");
 }

@@ -307,7 +307,10 @@ pub fn gather_cmd(
 ) -> Result<gather::Gathered> {
     let g = gather::gather(dir, partial)?;
     let text = match g.manifest.report {
-        Report::PaperClaims => reproduce::report::markdown(&g, command, links),
+        Report::PaperClaims => {
+            let drawn = reproduce::figures::write(&g, dir)?;
+            reproduce::report::markdown(&g, command, links, &drawn)
+        }
         Report::Conditions => report::markdown(
             &g,
             "Sweep report",

@@ -24,6 +24,25 @@ pub const LEARNED_SUCCESS: f64 = 0.70;
 pub const NOT_LEARNED_SUCCESS: f64 = 0.50;
 /// Relative fall of the total muscle force the MME criterion must bring (fig9).
 pub const FORCE_FALL: f64 = 0.40;
+/// Success over the last window from which a seed's reach counts as having
+/// survived the MME criterion (fig9).
+pub const HELD_SUCCESS: f64 = crate::sweep::report::HELD;
+/// Fraction of the seeds whose reach must survive the MME criterion (fig9:
+/// 8 of 10).
+pub const SURVIVING_SEEDS: f64 = 0.8;
+/// Peak-to-mean speed of a minimum-jerk reach.
+pub const MIN_JERK_PEAK_TO_MEAN: f64 = crate::sweep::report::MIN_JERK_PEAK_TO_MEAN;
+
+/// The metrics whose per-seed values the claims use (pairs with a control,
+/// seeds whose reach held).
+pub const PER_SEED: [&str; 6] = [
+    "last_success_rate",
+    "force_fall",
+    "greedy_straightness_ratio",
+    "greedy_peak_speed_cm_s",
+    "greedy_peak_to_mean_speed",
+    "greedy_endpoint_vibration_cm",
+];
 
 /// The outcome of checking one claim.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,12 +101,18 @@ pub struct ConditionMeans {
     pub greedy_straightness: Stat,
     /// Greedy minimum-jerk correlation (over the seeds that have one).
     pub greedy_min_jerk_r: Option<Stat>,
+    /// The [`PER_SEED`] metrics' values by seed: `(metric, [(seed, value)])`.
+    pub per_seed: BTreeMap<String, Vec<(u64, f64)>>,
 }
 
 impl ConditionMeans {
     /// The claims' statistics of a gathered condition (`None` when a
-    /// metric every claim needs has no value).
-    pub fn of(c: &ConditionStats) -> Option<ConditionMeans> {
+    /// metric every claim needs has no value), with the per-seed values
+    /// `per_seed`.
+    pub fn of(
+        c: &ConditionStats,
+        per_seed: BTreeMap<String, Vec<(u64, f64)>>,
+    ) -> Option<ConditionMeans> {
         Some(ConditionMeans {
             seeds: c.finished,
             success: c.get("last_success_rate")?,
@@ -100,7 +125,63 @@ impl ConditionMeans {
             greedy_peaks: c.get("greedy_speed_peaks")?,
             greedy_straightness: c.get("greedy_straightness_cm")?,
             greedy_min_jerk_r: c.get("greedy_min_jerk_r"),
+            per_seed,
         })
+    }
+
+    /// A metric's values by seed (none when not recorded).
+    pub fn values(&self, metric: &str) -> &[(u64, f64)] {
+        self.per_seed.get(metric).map_or(&[], Vec::as_slice)
+    }
+
+    /// The seeds whose reach held: success over the last window at least
+    /// [`HELD_SUCCESS`].
+    pub fn held(&self) -> Vec<u64> {
+        self.values("last_success_rate")
+            .iter()
+            .filter(|(_, v)| *v >= HELD_SUCCESS)
+            .map(|(s, _)| *s)
+            .collect()
+    }
+
+    /// A metric's statistics over `seeds`.
+    pub fn over(&self, metric: &str, seeds: &[u64]) -> Option<Stat> {
+        let v: Vec<f64> = self
+            .values(metric)
+            .iter()
+            .filter(|(s, _)| seeds.contains(s))
+            .map(|(_, v)| *v)
+            .collect();
+        Stat::of(&v)
+    }
+
+    /// `f` of this condition's metric minus `f` of `control`'s, on each of
+    /// `seeds` both have.
+    pub fn paired(
+        &self,
+        control: &ConditionMeans,
+        metric: &str,
+        seeds: &[u64],
+        f: impl Fn(f64) -> f64,
+    ) -> Option<Stat> {
+        let theirs = control.values(metric);
+        let d: Vec<f64> = self
+            .values(metric)
+            .iter()
+            .filter(|(s, _)| seeds.contains(s))
+            .filter_map(|(s, v)| {
+                theirs
+                    .iter()
+                    .find(|(t, _)| t == s)
+                    .map(|(_, c)| f(*v) - f(*c))
+            })
+            .collect();
+        Stat::of(&d)
+    }
+
+    /// Every seed this condition has a value of `metric` for.
+    pub fn seeds_of(&self, metric: &str) -> Vec<u64> {
+        self.values(metric).iter().map(|(s, _)| *s).collect()
     }
 }
 
@@ -199,30 +280,32 @@ pub fn fig5(results: &Results) -> ClaimVerdict {
     )
 }
 
-/// Fig. 6: endpoint oscillation grows with the delay; 200 ms fails.
+/// Fig. 6: the endpoint vibration grows with the delay; 200 ms fails.
 pub fn fig6(results: &Results) -> ClaimVerdict {
     decide(
         "fig6",
-        "endpoint oscillation grows with Δ; 200 ms fails to learn the reach",
-        "greedy endpoint RMS speed 50 < 100 < 200 ms, and at 200 ms success < 50% or at most half the success at 50 ms",
+        "\"the longer the delay, the more remarkable the vibration of the end point\"; 200 ms fails to learn the reach",
+        "greedy endpoint vibration larger at 100 than at 50 ms (the seeds' paired difference's 95% interval above 0), and at 200 ms success < 50% or at most half the success at 50 ms",
         results,
         &[FIG6_50, FIG6_100, FIG6_200],
         |m| {
             let (a, b, c) = (m[0], m[1], m[2]);
-            let grows = a.greedy_rms_speed.mean < b.greedy_rms_speed.mean
-                && b.greedy_rms_speed.mean < c.greedy_rms_speed.mean;
+            let metric = "greedy_endpoint_vibration_cm";
+            let grows = b.paired(a, metric, &b.seeds_of(metric), |v| v);
             let fails = c.success.mean < NOT_LEARNED_SUCCESS
                 || (a.success.mean > 0.0 && c.success.mean <= 0.5 * a.success.mean);
+            let ok = grows.is_some_and(|d| d.lo > 0.0) && fails;
             (
-                grows && fails,
+                ok,
                 format!(
-                    "greedy endpoint RMS speed {} / {} / {} cm/s at 50 / 100 / 200 ms (speed peaks {} / {} / {}); success {} / {} / {}",
-                    a.greedy_rms_speed.show(3),
-                    b.greedy_rms_speed.show(3),
-                    c.greedy_rms_speed.show(3),
-                    a.greedy_peaks.show(1),
-                    b.greedy_peaks.show(1),
-                    c.greedy_peaks.show(1),
+                    "greedy endpoint vibration {} / {} / {} cm at 50 / 100 / 200 ms (100 minus 50 ms, seed by seed: {}); greedy endpoint RMS speed {} / {} / {} cm/s; success {} / {} / {}",
+                    opt(a.over(metric, &a.seeds_of(metric)), 3),
+                    opt(b.over(metric, &b.seeds_of(metric)), 3),
+                    opt(c.over(metric, &c.seeds_of(metric)), 3),
+                    opt(grows, 3),
+                    a.greedy_rms_speed.show(2),
+                    b.greedy_rms_speed.show(2),
+                    c.greedy_rms_speed.show(2),
                     pct(&a.success),
                     pct(&b.success),
                     pct(&c.success)
@@ -258,62 +341,88 @@ pub fn fig7(results: &Results) -> ClaimVerdict {
     )
 }
 
-/// Fig. 9-10: the minimum-modeling-error criterion lowers the muscle force
-/// and gives a straighter, more bell-shaped reach than `c = 0`.
+/// The seeds of `mme` whose reach held, how many ran, and the mean force
+/// fall over the held seeds.
+fn held_fall(mme: &ConditionMeans) -> (Vec<u64>, Option<Stat>) {
+    let held = mme.held();
+    let fall = mme.over("force_fall", &held);
+    (held, fall)
+}
+
+/// Fig. 9-10: the minimum-modeling-error criterion keeps the reach, lowers
+/// the muscle force, and gives a straighter reach with a lower, more
+/// bell-shaped speed peak than `c = 0` on the same seeds.
 pub fn fig9(results: &Results) -> ClaimVerdict {
     decide(
         "fig9",
-        "straighter path, bell-shaped tangential velocity with a lower peak; muscle forces fall from ~250 N to 30-100 N",
-        "total muscle force falls >= 40% from the first to the last 1,000 trials (mean of the seeds' falls); greedy straightness smaller and minimum-jerk r larger than the c = 0 control",
+        "straight hand path, bell-shaped tangential velocity with a lower peak than without the criterion; muscle forces fall from ~250 N to 30-100 N",
+        "the reach survives (success over the last 1,000 trials >= 90%) on >= 80% of the seeds, and on those: total muscle force falls >= 40% (first to last 1,000 trials, mean); against the c = 0 control on the same seeds, greedy straightness ratio and peak speed lower (the paired difference's 95% interval below 0) and peak-to-mean speed closer to 1.875 (mean paired difference of |ratio - 1.875| below 0)",
         results,
         &[FIG9, FIG9_C0],
         |m| {
             let (mme, c0) = (m[0], m[1]);
-            let fall = mme.force_fall;
-            let straighter = mme.greedy_straightness.mean < c0.greedy_straightness.mean;
-            let smoother = matches!(
-                (mme.greedy_min_jerk_r, c0.greedy_min_jerk_r),
-                (Some(a), Some(b)) if a.mean > b.mean
-            );
-            let ok = fall.is_some_and(|f| f.mean >= FORCE_FALL) && straighter && smoother;
+            let (held, fall) = held_fall(mme);
+            let seeds = mme.values("last_success_rate").len();
+            let survives = seeds > 0 && held.len() as f64 >= SURVIVING_SEEDS * seeds as f64;
+            let straight = mme.paired(c0, "greedy_straightness_ratio", &held, |v| v);
+            let peak = mme.paired(c0, "greedy_peak_speed_cm_s", &held, |v| v);
+            let bell = mme.paired(c0, "greedy_peak_to_mean_speed", &held, |v| {
+                (v - MIN_JERK_PEAK_TO_MEAN).abs()
+            });
+            let below = |d: Option<Stat>| d.is_some_and(|d| d.n >= 2 && d.hi < 0.0);
+            let ok = survives
+                && fall.is_some_and(|f| f.mean >= FORCE_FALL)
+                && below(straight)
+                && below(peak)
+                && bell.is_some_and(|d| d.mean < 0.0);
             (
                 ok,
                 format!(
-                    "total muscle force {} N -> {} N (fall {}); greedy straightness {} cm (c = 0: {}); minimum-jerk r {} (c = 0: {})",
-                    mme.force_first.show(0),
-                    mme.force_last.show(0),
+                    "reach held on {}/{seeds} seeds; force fall on those {} (all seeds: {}); minus c = 0 on the same seeds: straightness ratio {}, peak speed {} cm/s, |peak/mean - 1.875| {} (greedy straightness ratio {} vs {}; peak speed {} vs {} cm/s; peak/mean {} vs {})",
+                    held.len(),
                     opt_pct(fall),
-                    mme.greedy_straightness.show(2),
-                    c0.greedy_straightness.show(2),
-                    opt(mme.greedy_min_jerk_r, 3),
-                    opt(c0.greedy_min_jerk_r, 3)
+                    opt_pct(mme.force_fall),
+                    opt(straight, 3),
+                    opt(peak, 1),
+                    opt(bell, 2),
+                    opt(mme.over("greedy_straightness_ratio", &held), 3),
+                    opt(c0.over("greedy_straightness_ratio", &held), 3),
+                    opt(mme.over("greedy_peak_speed_cm_s", &held), 0),
+                    opt(c0.over("greedy_peak_speed_cm_s", &held), 0),
+                    opt(mme.over("greedy_peak_to_mean_speed", &held), 2),
+                    opt(c0.over("greedy_peak_to_mean_speed", &held), 2),
                 ),
             )
         },
     )
 }
 
-/// Fig. 11: under constant noise the force does not fall (as it does in fig9).
+/// Fig. 11: under constant noise the force falls less than half as much as
+/// under signal-dependent noise (fig9).
 pub fn fig11(results: &Results) -> ClaimVerdict {
     decide(
         "fig11",
         "total muscle force does not fall (constant noise)",
-        "fig9's force falls, and fig11's relative fall is less than half of fig9's",
+        "fig9's force falls, and fig11's relative fall is less than half of fig9's (each the mean over the seeds whose reach held)",
         results,
         &[FIG11, FIG9],
         |m| {
             let (constant, mme) = (m[0], m[1]);
-            let (f11, f9) = (constant.force_fall, mme.force_fall);
+            let (held11, f11) = held_fall(constant);
+            let (held9, f9) = held_fall(mme);
             let ok =
                 matches!((f11, f9), (Some(a), Some(b)) if b.mean > 0.0 && a.mean < 0.5 * b.mean);
             (
                 ok,
                 format!(
-                    "total muscle force {} N -> {} N (fall {}); fig9: fall {}",
+                    "total muscle force {} N -> {} N; fall {} over the {} seeds whose reach held (all seeds: {}); fig9: fall {} over {} seeds",
                     constant.force_first.show(0),
                     constant.force_last.show(0),
                     opt_pct(f11),
-                    opt_pct(f9)
+                    held11.len(),
+                    opt_pct(constant.force_fall),
+                    opt_pct(f9),
+                    held9.len()
                 ),
             )
         },

@@ -6,6 +6,7 @@
 //! intervals; [`report`] puts them into `REPORT.md`.
 
 pub mod claims;
+pub mod figures;
 pub mod report;
 
 use crate::error::{Error, Result};

@@ -13,7 +13,13 @@ pub fn results(g: &Gathered) -> Results {
     g.conditions
         .iter()
         .filter(|c| c.finished > 0)
-        .filter_map(|c| ConditionMeans::of(c).map(|m| (c.name.clone(), m)))
+        .filter_map(|c| {
+            let per_seed = claims::PER_SEED
+                .iter()
+                .map(|m| (m.to_string(), g.values(&c.name, m)))
+                .collect();
+            ConditionMeans::of(c, per_seed).map(|m| (c.name.clone(), m))
+        })
         .collect()
 }
 
@@ -45,10 +51,17 @@ fn per_seed_table(g: &Gathered) -> String {
         ("last_total_muscle_force_n", "force last (N)", 1.0),
         ("force_fall", "force fall", 100.0),
         ("greedy_held_goal_rate", "greedy held", 1.0),
-        ("greedy_straightness_cm", "straightness (cm)", 1.0),
+        ("greedy_straightness_ratio", "straightness ratio", 1.0),
+        ("greedy_peak_speed_cm_s", "peak speed (cm/s)", 1.0),
+        ("greedy_peak_to_mean_speed", "peak/mean speed", 1.0),
         (
             "greedy_endpoint_rms_speed_cm_s",
             "endpoint RMS speed (cm/s)",
+            1.0,
+        ),
+        (
+            "greedy_endpoint_vibration_cm",
+            "endpoint vibration (cm)",
             1.0,
         ),
         ("greedy_min_jerk_r", "min-jerk r", 1.0),
@@ -83,8 +96,9 @@ pub fn judge(g: &Gathered) -> Vec<ClaimVerdict> {
     claims::judge(&results(g))
 }
 
-/// `REPORT.md` of a gathered reproduction; `command` is how it was made.
-pub fn markdown(g: &Gathered, command: &str, links: &str) -> String {
+/// `REPORT.md` of a gathered reproduction; `command` is how it was made,
+/// `drawn` the reproduction's own figures that were drawn.
+pub fn markdown(g: &Gathered, command: &str, links: &str, drawn: &[String]) -> String {
     let claims = judge(g);
     let mut sections = String::new();
     let _ = writeln!(sections, "## The paper's claims\n");
@@ -94,6 +108,23 @@ pub fn markdown(g: &Gathered, command: &str, links: &str) -> String {
         "\nVerdicts are decided on the means over the seeds (the intervals say how sure they are): `holds` when the criterion is met, `does not hold` when not, `not run` when a condition it needs was not selected (`--only`) or has not finished. `{}` is the control of `fig9-mme-delay100` with the criterion weight c = 0 (an embedded preset).\n",
         claims::FIG9_C0
     );
+    if !drawn.is_empty() {
+        let _ = writeln!(sections, "## The paper's figures\n");
+    }
+    let captions = [
+        "Fig. 9 against the c = 0 control and Fig. 7: greedy hand paths of the seeds whose reach held",
+        "Fig. 9 against the c = 0 control and Fig. 7: greedy tangential speed, mean over the seeds whose reach held (95% band)",
+        "Fig. 10: the six muscle forces of the greedy trial, with and without the criterion",
+        "Fig. 11: total muscle force over the trials, signal-dependent and constant noise, and the c = 0 control",
+    ];
+    for (file, caption) in super::figures::FILES.iter().zip(captions) {
+        if drawn.iter().any(|d| d == file) {
+            let _ = writeln!(
+                sections,
+                "{caption}:\n\n![{caption}]({links}figures/{file})\n"
+            );
+        }
+    }
     let _ = writeln!(sections, "## Per seed\n");
     sections.push_str(&per_seed_table(g));
     sections.push('\n');

@@ -124,8 +124,7 @@ impl Gathered {
         if controlled.is_empty() {
             return None;
         }
-        let mut out =
-            String::from("condition,control,metric,n,mean_diff,sd,ci95_low,ci95_high\n");
+        let mut out = String::from("condition,control,metric,n,mean_diff,sd,ci95_low,ci95_high\n");
         for (condition, control) in controlled {
             for m in &self.columns {
                 let (name, ctl) = (result::cell(condition), result::cell(control));

@@ -63,7 +63,7 @@ pub fn figure_files(g: &Gathered, i: usize) -> [String; 3] {
 }
 
 /// Mean and 95% band over runs of curves sampled at the same points.
-fn banded(label: &str, curves: &[Vec<Vec<f64>>], column: usize, scale: f64) -> Series {
+pub fn banded(label: &str, curves: &[Vec<Vec<f64>>], column: usize, scale: f64) -> Series {
     let len = curves.iter().map(Vec::len).min().unwrap_or(0);
     let mut points = Vec::new();
     let mut band = Vec::new();
@@ -284,10 +284,30 @@ pub fn conditions_table(g: &Gathered) -> String {
 const PAIRED: [(&str, &str, usize, bool); 6] = [
     ("last_success_rate", "success (last 1,000)", 1, true),
     ("force_fall", "force fall", 1, true),
-    ("last_total_muscle_force_n", "force, last 1,000 (N)", 0, false),
-    ("greedy_straightness_ratio", "greedy straightness ratio", 3, false),
-    ("greedy_peak_speed_cm_s", "greedy peak speed (cm/s)", 1, false),
-    ("greedy_endpoint_vibration_cm", "greedy endpoint vibration (cm)", 3, false),
+    (
+        "last_total_muscle_force_n",
+        "force, last 1,000 (N)",
+        0,
+        false,
+    ),
+    (
+        "greedy_straightness_ratio",
+        "greedy straightness ratio",
+        3,
+        false,
+    ),
+    (
+        "greedy_peak_speed_cm_s",
+        "greedy peak speed (cm/s)",
+        1,
+        false,
+    ),
+    (
+        "greedy_endpoint_vibration_cm",
+        "greedy endpoint vibration (cm)",
+        3,
+        false,
+    ),
 ];
 
 /// Peak-to-mean speed of a minimum-jerk reach (Flash & Hogan 1985).
@@ -311,11 +331,17 @@ pub fn paired_table(g: &Gathered, links: &str) -> String {
     out.push_str(&"---|".repeat(PAIRED.len() + 1));
     out.push('\n');
     for (name, control) in controlled {
-        let pairs = g.paired(name, control, "last_success_rate").map_or(0, |s| s.n);
+        let pairs = g
+            .paired(name, control, "last_success_rate")
+            .map_or(0, |s| s.n);
         let _ = write!(out, "| `{}` | `{}` | {pairs} |", cell(name), cell(control));
         for (metric, _, digits, pct) in PAIRED {
             let d = g.paired(name, control, metric);
-            let shown = if pct { show_pct(d, digits) } else { show(d, digits) };
+            let shown = if pct {
+                show_pct(d, digits)
+            } else {
+                show(d, digits)
+            };
             let _ = write!(out, " {shown} |");
         }
         let d = g.paired_by(name, control, "greedy_peak_to_mean_speed", |v| {

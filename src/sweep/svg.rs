@@ -297,18 +297,26 @@ impl Chart {
                 .iter()
                 .map(|m| (format!("× {}", m.label), "black")),
         );
+        // Wide enough for the longest label (about 6.5 px a character at
+        // 12 px), at least the 144 px it always had.
+        let longest = entries
+            .iter()
+            .map(|(l, _)| l.chars().count())
+            .max()
+            .unwrap_or(0);
+        let width = (30.0 + 6.5 * longest as f64).max(144.0);
         if !entries.is_empty() {
             let _ = writeln!(
                 out,
-                r##"<rect x="{:.1}" y="{:.1}" width="144" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ccc"/>"##,
-                left + pw - 156.0,
+                r##"<rect x="{:.1}" y="{:.1}" width="{width:.1}" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ccc"/>"##,
+                left + pw - width - 12.0,
                 top + 3.0,
                 16.0 * entries.len() as f64 + 4.0
             );
         }
         for (k, (label, colour)) in entries.iter().enumerate() {
             let y = top + 14.0 + 16.0 * k as f64;
-            let x = left + pw - 150.0;
+            let x = left + pw - width - 6.0;
             let _ = writeln!(
                 out,
                 r##"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{y:.1}" font-size="12">{}</text>"##,

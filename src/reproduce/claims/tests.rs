@@ -21,9 +21,21 @@ fn means(success: f64, reward: f64, rms: f64) -> ConditionMeans {
         greedy_peaks: p(1.0),
         greedy_straightness: p(2.0),
         greedy_min_jerk_r: Some(p(0.9)),
+        per_seed: BTreeMap::new(),
     };
     force(&mut m, 1800.0, 1750.0);
+    seeds(&mut m, "last_success_rate", &[success; 3]);
     m
+}
+
+/// Sets a metric's per-seed values (seeds 1, 2, ...).
+fn seeds(m: &mut ConditionMeans, metric: &str, values: &[f64]) {
+    let v = values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (i as u64 + 1, *v))
+        .collect();
+    m.per_seed.insert(metric.to_string(), v);
 }
 
 /// Sets the first and last window's force and the seeds' fall.
@@ -31,6 +43,8 @@ fn force(m: &mut ConditionMeans, first: f64, last: f64) {
     m.force_first = p(first);
     m.force_last = p(last);
     m.force_fall = Some(p(1.0 - last / first));
+    let fall = 1.0 - last / first;
+    seeds(m, "force_fall", &[fall - 0.01, fall, fall + 0.01]);
 }
 
 fn results(entries: Vec<(&str, ConditionMeans)>) -> Results {
@@ -64,42 +78,45 @@ fn fig5_needs_success_and_a_held_greedy_reach() {
     assert!(v.measured.contains("1/3"), "{}", v.measured);
 }
 
+/// fig6 conditions with the greedy endpoint vibration per seed at 50 and
+/// 100 ms, and the success at 50 / 200 ms.
+fn fig6_results(vib50: &[f64], vib100: &[f64], s50: f64, s200: f64) -> Results {
+    let mut a = means(s50, 60.0, 1.0);
+    seeds(&mut a, "greedy_endpoint_vibration_cm", vib50);
+    let mut b = means(0.02, 2.0, 2.0);
+    seeds(&mut b, "greedy_endpoint_vibration_cm", vib100);
+    let c = means(s200, 1.0, 3.0);
+    results(vec![(FIG6_50, a), (FIG6_100, b), (FIG6_200, c)])
+}
+
 #[test]
-fn fig6_needs_growing_oscillation_and_a_failure_at_200_ms() {
-    let r = results(vec![
-        (FIG6_50, means(0.43, 60.0, 1.0)),
-        (FIG6_100, means(0.02, 2.0, 2.0)),
-        (FIG6_200, means(0.01, 1.0, 3.0)),
-    ]);
+fn fig6_needs_a_growing_vibration_seed_by_seed_and_a_failure_at_200_ms() {
+    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.3, 0.45, 0.45], 0.43, 0.01);
     let v = fig6(&r);
     assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
+    // Differences 0.2, 0.25, 0.15: mean 0.2.
     assert!(
-        v.measured
-            .contains("1.000 [0.752, 1.248] / 2.000 [1.503, 2.497] / 3.000"),
+        v.measured.contains("seed by seed: 0.200 ["),
         "{}",
         v.measured
     );
-    // Not monotone.
-    let r = results(vec![
-        (FIG6_50, means(0.43, 60.0, 1.0)),
-        (FIG6_100, means(0.02, 2.0, 3.5)),
-        (FIG6_200, means(0.01, 1.0, 3.0)),
-    ]);
+    // Larger on average, but not on every seed: the interval holds 0.
+    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.6, 0.1, 0.2], 0.43, 0.01);
+    assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
+    // Smaller at 100 ms.
+    let r = fig6_results(&[0.3, 0.45, 0.45], &[0.1, 0.2, 0.3], 0.43, 0.01);
     assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
     // 200 ms learned as well as 50 ms.
-    let r = results(vec![
-        (FIG6_50, means(0.9, 60.0, 1.0)),
-        (FIG6_100, means(0.9, 2.0, 2.0)),
-        (FIG6_200, means(0.8, 1.0, 3.0)),
-    ]);
+    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.3, 0.45, 0.45], 0.9, 0.8);
     assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
-    // Learned at 200 ms, but less than half as often as at 50 ms.
-    let r = results(vec![
-        (FIG6_50, means(1.0, 60.0, 1.0)),
-        (FIG6_100, means(0.9, 2.0, 2.0)),
-        (FIG6_200, means(0.5, 1.0, 3.0)),
-    ]);
+    // Learned at 200 ms, but half as often as at 50 ms.
+    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.3, 0.45, 0.45], 1.0, 0.5);
     assert_eq!(fig6(&r).verdict, Verdict::Holds);
+    // No vibration measured at 100 ms.
+    let r = fig6_results(&[0.1, 0.2, 0.3], &[], 0.43, 0.01);
+    let v = fig6(&r);
+    assert_eq!(v.verdict, Verdict::DoesNotHold);
+    assert!(v.measured.contains("n/a"), "{}", v.measured);
 }
 
 #[test]
@@ -126,41 +143,104 @@ fn fig7_compares_with_both_fig6_ends() {
     assert_eq!(fig7(&r).verdict, Verdict::DoesNotHold);
 }
 
-#[test]
-fn fig9_needs_the_force_fall_and_a_better_path_than_c0() {
+/// Ten seeds of fig9 and its control: success and force fall per seed,
+/// and the greedy path metrics (straightness ratio, peak speed,
+/// peak-to-mean speed) of every seed.
+fn fig9_pair(success: &[f64], fall: &[f64], mme_path: [f64; 3], c0_path: [f64; 3]) -> Results {
     let mut mme = means(1.0, 100.0, 0.5);
-    force(&mut mme, 2000.0, 1000.0);
-    mme.greedy_straightness = p(1.0);
-    mme.greedy_min_jerk_r = Some(p(0.95));
-    let c0 = means(1.0, 130.0, 0.5);
-    let r = results(vec![(FIG9, mme.clone()), (FIG9_C0, c0.clone())]);
-    let v = fig9(&r);
-    assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
-    assert!(v.measured.contains("50.0%"), "{}", v.measured);
-    // A 12% fall is not enough.
-    let mut weak = mme.clone();
-    force(&mut weak, 2000.0, 1760.0);
-    let r = results(vec![(FIG9, weak), (FIG9_C0, c0.clone())]);
-    assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
-    // No minimum-jerk fit (a still hand) does not count as smoother.
-    let mut still = mme;
-    still.greedy_min_jerk_r = None;
-    let r = results(vec![(FIG9, still), (FIG9_C0, c0)]);
-    let v = fig9(&r);
-    assert_eq!(v.verdict, Verdict::DoesNotHold);
-    assert!(v.measured.contains("n/a"), "{}", v.measured);
+    seeds(&mut mme, "last_success_rate", success);
+    seeds(&mut mme, "force_fall", fall);
+    let mut c0 = means(1.0, 130.0, 0.5);
+    seeds(&mut c0, "last_success_rate", &[1.0; 10]);
+    seeds(&mut c0, "force_fall", &[0.1; 10]);
+    let metrics = [
+        "greedy_straightness_ratio",
+        "greedy_peak_speed_cm_s",
+        "greedy_peak_to_mean_speed",
+    ];
+    for (k, metric) in metrics.iter().enumerate() {
+        // A little spread between the seeds, so that intervals are finite.
+        let spread =
+            |v: f64| -> Vec<f64> { (0..10).map(|i| v * (1.0 + 0.01 * i as f64)).collect() };
+        seeds(&mut mme, metric, &spread(mme_path[k]));
+        seeds(&mut c0, metric, &spread(c0_path[k]));
+    }
+    results(vec![(FIG9, mme), (FIG9_C0, c0)])
 }
 
 #[test]
-fn fig11_contrasts_with_fig9() {
+fn fig9_needs_survival_a_force_fall_and_a_better_path_than_c0() {
+    let good = [0.95; 10];
+    let r = fig9_pair(&good, &[0.5; 10], [0.05, 150.0, 2.0], [0.15, 280.0, 3.0]);
+    let v = fig9(&r);
+    assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
+    assert!(
+        v.measured.contains("reach held on 10/10 seeds"),
+        "{}",
+        v.measured
+    );
+    assert!(
+        v.measured.contains("force fall on those 50.0%"),
+        "{}",
+        v.measured
+    );
+    // Seven of ten survive: not enough, however good the survivors.
+    let mut seven = good;
+    seven[..3].copy_from_slice(&[0.0, 0.5, 0.89]);
+    let r = fig9_pair(&seven, &[0.5; 10], [0.05, 150.0, 2.0], [0.15, 280.0, 3.0]);
+    let v = fig9(&r);
+    assert_eq!(v.verdict, Verdict::DoesNotHold);
+    assert!(
+        v.measured.contains("reach held on 7/10 seeds"),
+        "{}",
+        v.measured
+    );
+    // Eight survive; the collapsed seeds' force falls do not count.
+    let mut eight = good;
+    eight[..2].copy_from_slice(&[0.0, 0.1]);
+    let mut fall = [0.45; 10];
+    fall[..2].copy_from_slice(&[0.9, 0.9]);
+    let r = fig9_pair(&eight, &fall, [0.05, 150.0, 2.0], [0.15, 280.0, 3.0]);
+    let v = fig9(&r);
+    assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
+    assert!(
+        v.measured.contains("force fall on those 45.0%"),
+        "{}",
+        v.measured
+    );
+    // A 30% fall is not enough.
+    let r = fig9_pair(&good, &[0.3; 10], [0.05, 150.0, 2.0], [0.15, 280.0, 3.0]);
+    assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
+    // A straighter path with the same peak speed is not enough.
+    let r = fig9_pair(&good, &[0.5; 10], [0.05, 280.0, 2.0], [0.15, 280.0, 3.0]);
+    assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
+    // Nor a lower peak on a more curved path.
+    let r = fig9_pair(&good, &[0.5; 10], [0.2, 150.0, 2.0], [0.15, 280.0, 3.0]);
+    assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
+    // A profile further from 1.875 than the control's (1.5 against 2.0).
+    let r = fig9_pair(&good, &[0.5; 10], [0.05, 150.0, 1.5], [0.15, 280.0, 2.0]);
+    assert_eq!(fig9(&r).verdict, Verdict::DoesNotHold);
+}
+
+#[test]
+fn fig11_contrasts_with_fig9_over_the_held_seeds() {
     let mut mme = means(1.0, 100.0, 0.5);
     force(&mut mme, 2000.0, 1000.0);
     let mut constant = means(1.0, 100.0, 0.5);
     force(&mut constant, 2000.0, 1900.0);
     let r = results(vec![(FIG11, constant.clone()), (FIG9, mme.clone())]);
-    assert_eq!(fig11(&r).verdict, Verdict::Holds);
+    let v = fig11(&r);
+    assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
+    assert!(v.measured.contains("over the 3 seeds"), "{}", v.measured);
     force(&mut constant, 2000.0, 1400.0); // 30% against 50%: more than half
     let r = results(vec![(FIG11, constant.clone()), (FIG9, mme.clone())]);
+    assert_eq!(fig11(&r).verdict, Verdict::DoesNotHold);
+    // A collapsed fig9 seed's large fall does not count.
+    let mut collapsed = mme.clone();
+    seeds(&mut collapsed, "last_success_rate", &[0.0, 1.0, 1.0]);
+    seeds(&mut collapsed, "force_fall", &[0.9, 0.1, 0.1]);
+    force(&mut constant, 2000.0, 1900.0); // 5%: less than half of 50%, not of 10%
+    let r = results(vec![(FIG11, constant.clone()), (FIG9, collapsed)]);
     assert_eq!(fig11(&r).verdict, Verdict::DoesNotHold);
     // No contrast when fig9's force does not fall either.
     force(&mut mme, 2000.0, 2100.0);

@@ -1,0 +1,232 @@
+//! The reproduction's own figures, beside each condition's: Fig. 9's
+//! greedy path and speed profile against the `c = 0` control's and Fig. 7's,
+//! Fig. 10's six muscle forces, and Fig. 11's two total-force curves, each
+//! the mean over the seeds with its 95% band.
+
+use std::path::Path;
+
+use super::claims::{FIG11, FIG7, FIG9, FIG9_C0};
+use crate::sweep::gather::{read_numbers, Gathered};
+use crate::sweep::manifest::{run_files, Layout};
+use crate::sweep::report::{banded, HELD};
+use crate::sweep::result::CURVE_WINDOW;
+use crate::sweep::svg::{self, Chart, Circle, Mark, Series};
+
+/// The figures' file names (under `figures/`), in the order drawn.
+pub const FILES: [&str; 4] = [
+    "fig9-path.svg",
+    "fig9-speed.svg",
+    "fig10-muscle-forces.svg",
+    "fig11-total-force.svg",
+];
+
+/// The run directories of condition `name` whose reach held (success over
+/// the last 1,000 trials at least [`HELD`]), or of all its finished runs.
+fn run_dirs(g: &Gathered, layout: &Layout, name: &str, held_only: bool) -> Vec<std::path::PathBuf> {
+    let Some(i) = g.manifest.conditions.iter().position(|c| c.name == name) else {
+        return Vec::new();
+    };
+    let held = g.held_seeds(name, HELD);
+    g.rows_of(i)
+        .filter(|r| !held_only || held.contains(&r.run.seed))
+        .map(|r| layout.run_dir(&r.run.id))
+        .collect()
+}
+
+/// `label` with how many seeds it is the mean of.
+fn of_seeds(label: &str, n: usize, held_only: bool) -> String {
+    let what = if held_only { " whose reach held" } else { "" };
+    format!("{label} ({n} seed{}{what})", if n == 1 { "" } else { "s" })
+}
+
+/// Columns `names` of a CSV with a header, as rows of numbers (empty when
+/// the file or a column is missing).
+fn columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let Some(idx) = names
+        .iter()
+        .map(|n| header.iter().position(|h| h == n))
+        .collect::<Option<Vec<usize>>>()
+    else {
+        return Vec::new();
+    };
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            idx.iter()
+                .map(|&k| {
+                    cells
+                        .get(k)
+                        .and_then(|c| c.parse().ok())
+                        .unwrap_or(f64::NAN)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The reproduction's figures, `(file name, SVG)`; a figure whose
+/// conditions did not run is left out.
+pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
+    let layout = Layout::new(dir);
+    let mut out = Vec::new();
+    // Fig. 9 against the control and Fig. 7: the greedy trials of the
+    // seeds whose reach held.
+    let compared = [FIG7, FIG9_C0, FIG9];
+    let mut paths = Vec::new();
+    let mut speeds = Vec::new();
+    for name in compared {
+        let dirs = run_dirs(g, &layout, name, true);
+        if dirs.is_empty() {
+            continue;
+        }
+        let runs: Vec<Vec<Vec<f64>>> = dirs
+            .iter()
+            .map(|d| read_numbers(&d.join(run_files::PATH)))
+            .filter(|r| !r.is_empty())
+            .collect();
+        let label = of_seeds(name, runs.len(), true);
+        // path.csv: t, hand x, hand y (cm), speed (cm/s).
+        speeds.push(banded(&label, &runs, 3, 1.0));
+        let series = runs
+            .iter()
+            .zip(&dirs)
+            .map(|(r, d)| Series {
+                label: d
+                    .file_name()
+                    .map(|f| {
+                        f.to_string_lossy()
+                            .rsplit('-')
+                            .next()
+                            .unwrap_or("")
+                            .to_string()
+                    })
+                    .unwrap_or_default(),
+                points: r.iter().map(|p| (p[1], p[2])).collect(),
+                ..Series::default()
+            })
+            .collect();
+        let config =
+            crate::preset::load(&dirs[0].join(run_files::PRESET).display().to_string()).ok();
+        let (circles, marks) = config.map_or((Vec::new(), Vec::new()), |c| {
+            (
+                vec![Circle {
+                    centre: (100.0 * c.task.goal[0], 100.0 * c.task.goal[1]),
+                    radius: 100.0 * c.task.goal_radius,
+                    label: "goal".into(),
+                }],
+                vec![Mark {
+                    at: (100.0 * c.task.start[0], 100.0 * c.task.start[1]),
+                    label: "start".into(),
+                }],
+            )
+        });
+        paths.push(Chart {
+            title: format!("{label}: greedy hand paths"),
+            x_label: "x (cm)".into(),
+            y_label: "y (cm)".into(),
+            series,
+            circles,
+            marks,
+            equal_aspect: true,
+            ..Chart::default()
+        });
+    }
+    if !paths.is_empty() {
+        out.push((FILES[0].to_string(), svg::document(&paths)));
+        out.push((
+            FILES[1].to_string(),
+            svg::document(&[Chart {
+                title: "greedy tangential speed: mean over the seeds (95% band)".into(),
+                x_label: "time (s)".into(),
+                y_label: "hand speed (cm/s)".into(),
+                series: speeds,
+                y_from_zero: true,
+                ..Chart::default()
+            }]),
+        ));
+    }
+    // Fig. 10: the six muscle forces of the greedy trial.
+    let muscles = ["T1", "T2", "T3", "T4", "T5", "T6"];
+    let mut charts = Vec::new();
+    for name in [FIG9, FIG9_C0] {
+        let dirs = run_dirs(g, &layout, name, true);
+        let runs: Vec<Vec<Vec<f64>>> = dirs
+            .iter()
+            .map(|d| {
+                let mut names = vec!["t"];
+                names.extend(muscles);
+                columns(&d.join(run_files::GREEDY), &names)
+            })
+            .filter(|r| !r.is_empty())
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let series = (1..=muscles.len())
+            .map(|k| banded(&format!("muscle {k}"), &runs, k, 1.0))
+            .collect();
+        charts.push(Chart {
+            title: format!(
+                "{}: muscle forces of the greedy trial",
+                of_seeds(name, runs.len(), true)
+            ),
+            x_label: "time (s)".into(),
+            y_label: "muscle force (N)".into(),
+            series,
+            y_from_zero: true,
+            ..Chart::default()
+        });
+    }
+    if !charts.is_empty() {
+        out.push((FILES[2].to_string(), svg::document(&charts)));
+    }
+    // Fig. 11: total muscle force over the trials, every seed.
+    let mut series = Vec::new();
+    for name in [FIG9, FIG11, FIG9_C0] {
+        let runs: Vec<Vec<Vec<f64>>> = run_dirs(g, &layout, name, false)
+            .iter()
+            .map(|d| read_numbers(&d.join(run_files::CURVES)))
+            .filter(|r| !r.is_empty())
+            .collect();
+        if !runs.is_empty() {
+            // curves.csv: trial, reward, success rate, total force.
+            series.push(banded(&of_seeds(name, runs.len(), false), &runs, 3, 1.0));
+        }
+    }
+    if !series.is_empty() {
+        out.push((
+            FILES[3].to_string(),
+            svg::document(&[Chart {
+                title: format!(
+                    "total muscle force ({CURVE_WINDOW}-trial mean over the seeds, 95% band)"
+                ),
+                x_label: "trial".into(),
+                y_label: "total muscle force (N)".into(),
+                series,
+                y_from_zero: true,
+                ..Chart::default()
+            }]),
+        ));
+    }
+    out
+}
+
+/// Writes [`figures`] into `dir/figures/`; returns the files written.
+pub fn write(g: &Gathered, dir: &Path) -> crate::error::Result<Vec<String>> {
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir).map_err(|e| {
+        crate::Error::failure(format!(
+            "{}: cannot create the directory: {e}",
+            figures_dir.display()
+        ))
+    })?;
+    let mut written = Vec::new();
+    for (file, svg) in figures(g, dir) {
+        crate::files::write_atomically(&figures_dir.join(&file), svg)?;
+        written.push(file);
+    }
+    Ok(written)
+}
