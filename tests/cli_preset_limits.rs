@@ -221,3 +221,52 @@ fn knob_changes_keep_to_the_same_limits() {
     );
     let _ = musclelab();
 }
+
+/// `learner.exploration.with_criterion`: an sd in [0, 1] or `None`, and used for every trial the criterion
+/// weight is above 0 (here from the first trial on); without it the sd
+/// follows the critic's value.
+#[test]
+fn exploration_with_the_criterion_on() {
+    let with = edited(&[("with_criterion: None,", "with_criterion: Some(0.05),")]);
+    refuses(
+        &with.replace("with_criterion: Some(0.05)", "with_criterion: Some(1.5)"),
+        "learner.exploration.with_criterion",
+    );
+    let config = parses(&with).unwrap();
+    assert_eq!(config.learner.exploration.with_criterion, Some(0.05));
+    assert!(preset::to_ron(&config).contains("with_criterion: Some(0.05),"));
+    assert!(full().contains("with_criterion: None,"));
+    let dir = tempfile::tempdir().unwrap();
+    let sd_column = |text: &str, name: &str| -> Vec<f64> {
+        let path = dir.path().join(format!("{name}.ron"));
+        std::fs::write(&path, text).unwrap();
+        let csv = dir.path().join(format!("{name}.csv"));
+        musclelab()
+            .args(["train", "--trials", "5", "--preset"])
+            .arg(&path)
+            .arg("--metrics")
+            .arg(&csv)
+            .assert()
+            .success();
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let k = header.iter().position(|c| *c == "exploration_sd").unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+            .collect()
+    };
+    let on = "criterion_weight: (\n            initial: 1.0,\n            final: 1.0,";
+    let mme = with.replacen(
+        "criterion_weight: (\n            initial: 0.0,\n            final: 0.0,",
+        on,
+        1,
+    );
+    assert_ne!(mme, with, "the criterion is switched on");
+    let sd = sd_column(&mme, "on");
+    assert_eq!(sd.len(), 5);
+    assert!(sd.iter().all(|v| (v - 0.05).abs() < 1e-12), "{sd:?}");
+    // c = 0: the value-dependent sd, near 0.2 while the value is low.
+    let sd = sd_column(&with, "off");
+    assert!(sd.iter().all(|v| *v > 0.1), "{sd:?}");
+}

@@ -328,6 +328,9 @@ pub struct Exploration {
     pub full_value: f64,
     /// Low-pass time constant `τ_n`, s (paper: 0.1).
     pub time_constant: f64,
+    /// The sd once the MME criterion weight is above 0, instead of
+    /// [`sd`](Self::sd)'s value-dependent one (`None`: that one throughout).
+    pub with_criterion: Option<f64>,
 }
 
 impl Exploration {
@@ -336,6 +339,16 @@ impl Exploration {
     pub fn sd(&self, value: f64) -> f64 {
         let level = (value / self.full_value).clamp(0.0, 1.0);
         self.initial_sd - (self.initial_sd - self.final_sd) * level
+    }
+
+    /// The noise sd at the scaled value `value` under criterion weight
+    /// `criterion`: [`with_criterion`](Self::with_criterion) when set and
+    /// the criterion is on, else [`sd`](Self::sd).
+    pub fn sd_under(&self, value: f64, criterion: f64) -> f64 {
+        match self.with_criterion {
+            Some(sd) if criterion > 0.0 => sd,
+            _ => self.sd(value),
+        }
     }
 
     /// The exploration with another initial sd (in `[0, 1]`).

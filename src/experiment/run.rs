@@ -284,7 +284,11 @@ impl Run {
             self.learner.forward(ev);
             let action = ev.command();
             let value = ev.value();
-            let sd = if learning { exploration.sd(value) } else { 0.0 };
+            let sd = if learning {
+                exploration.sd_under(value, criterion)
+            } else {
+                0.0
+            };
             if learning {
                 noise.advance(sd, &mut rngs.exploration);
             }

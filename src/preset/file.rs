@@ -335,6 +335,9 @@ pub struct ExplorationFile {
     pub full_value: f64,
     /// Low-pass time constant `τ_n`, s (paper: 0.1).
     pub time_constant: f64,
+    /// The sd once the MME criterion weight `c` is above 0, instead of the
+    /// value-dependent one (none: the value-dependent sd throughout).
+    pub with_criterion: Option<f64>,
 }
 
 impl Default for ExplorationFile {
@@ -344,6 +347,7 @@ impl Default for ExplorationFile {
             final_sd: 0.01,
             full_value: 1.0,
             time_constant: 0.1,
+            with_criterion: None,
         }
     }
 }

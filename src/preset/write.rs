@@ -38,6 +38,7 @@ impl From<&Exploration> for ExplorationFile {
             final_sd: e.final_sd,
             full_value: e.full_value,
             time_constant: e.time_constant,
+            with_criterion: e.with_criterion,
         }
     }
 }

@@ -103,6 +103,9 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
     check_sd("learner.exploration.initial_sd", e.initial_sd)?;
     check_sd("learner.exploration.final_sd", e.final_sd)?;
     positive("learner.exploration.full_value", e.full_value)?;
+    if let Some(sd) = e.with_criterion {
+        check_sd("learner.exploration.with_criterion", sd)?;
+    }
     check(
         e.time_constant.is_finite() && e.time_constant >= dt,
         "learner.exploration.time_constant",
@@ -127,6 +130,7 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
             final_sd: e.final_sd,
             full_value: e.full_value,
             time_constant: e.time_constant,
+            with_criterion: e.with_criterion,
         },
     })
 }
