@@ -60,7 +60,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             .filter(|m| m.reached)
             .filter_map(|m| m.time_to_goal),
     );
-    let summary = serde_json::json!({
+    let mut summary = serde_json::json!({
         "checkpoint": args.checkpoint.display().to_string(),
         "preset": run.config.name,
         "trained_trials": run.trials_done,
@@ -86,6 +86,11 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         "abs_lateral_error_cm": s.abs_lateral_error,
         "field_on_fraction": s.field_on_rate,
     });
+    // The learner's delay estimate, when it is not told the delay (the key
+    // is left out otherwise).
+    if let Some(ms) = all.last().and_then(|m| m.estimated_delay_ms) {
+        summary["estimated_delay_ms"] = serde_json::json!(ms);
+    }
     if args.json {
         out!("{summary}");
     } else {
@@ -117,7 +122,11 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             "lateral_error_cm",
             "abs_lateral_error_cm",
             "field_on_fraction",
+            "estimated_delay_ms",
         ] {
+            if obj.get(key).is_none() {
+                continue;
+            }
             let v = &obj[key];
             let text = v
                 .as_f64()

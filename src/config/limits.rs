@@ -38,6 +38,10 @@ pub const MAX_CENTRE: f64 = 1e6;
 /// Largest criterion weight `c`.
 pub const MAX_CRITERION_WEIGHT: f64 = 1000.0;
 
+/// Work of one candidate lag's fit in one step of an online delay estimate,
+/// in weight-steps (two outputs of five features and a 5x5 update).
+pub const DELAY_FIT_WEIGHTS: u64 = 40;
+
 /// The networks' work in one trial of `config`, in weight-steps: per
 /// control step the actor's and critic's weights (twice with a delay, when
 /// the delayed step is evaluated again) and the forward model's (once per
@@ -52,10 +56,19 @@ pub fn weight_steps(config: &Config) -> u64 {
     let delay = config.sensing.delay_steps as u64;
     let learner_passes = if delay > 0 { 2 } else { 1 };
     let model_passes = match config.sensing.estimator {
-        Estimator::ForwardModel(ForwardModelVariant::Anchored) => 1 + delay,
+        Estimator::ForwardModel(ForwardModelVariant::Anchored) => {
+            1 + config.sensing.assumed_delay_bound() as u64
+        }
         _ => 1,
     };
-    config.task.steps_per_trial as u64 * (learner * learner_passes + model * model_passes)
+    // An online delay estimate fits a model of `DELAY_FIT_WEIGHTS` per
+    // candidate lag each step.
+    let estimate = config
+        .sensing
+        .online
+        .map_or(0, |o| (o.max_steps as u64 + 1) * DELAY_FIT_WEIGHTS);
+    config.task.steps_per_trial as u64
+        * (learner * learner_passes + model * model_passes + estimate)
 }
 
 /// Checks that a trial of `config` stays within

@@ -151,6 +151,34 @@ pub enum ForwardModelVariant {
     Anchored,
 }
 
+/// Whether the learner knows the sensory delay (MODEL.md section 7,
+/// docs/UNKNOWN-DELAY.md).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum DelayEstimate {
+    /// The learner is told `Δ` (the paper).
+    #[default]
+    Known,
+    /// The learner estimates `Δ` online among the lags `0..=max` s,
+    /// starting from `prior` s (both multiples of the control step).
+    Online { max: f64, prior: f64 },
+}
+
+impl DelayEstimate {
+    /// `true` for [`DelayEstimate::Known`] (the file leaves it out).
+    pub fn is_known(&self) -> bool {
+        *self == DelayEstimate::Known
+    }
+}
+
+/// An online delay estimate's range and prior, in control steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OnlineDelay {
+    /// The largest candidate lag.
+    pub max_steps: usize,
+    /// The estimate before any data.
+    pub prior_steps: usize,
+}
+
 /// Sensing: the sensory delay and the estimator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensing {
@@ -159,6 +187,10 @@ pub struct Sensing {
     /// `Δ` in control steps.
     pub delay_steps: usize,
     pub estimator: Estimator,
+    /// Whether the learner knows `Δ`, as given.
+    pub delay_estimate: DelayEstimate,
+    /// The online estimate's range and prior (`None`: `Δ` is known).
+    pub online: Option<OnlineDelay>,
 }
 
 impl Sensing {
@@ -197,7 +229,81 @@ impl Sensing {
             delay,
             delay_steps,
             estimator,
+            delay_estimate: DelayEstimate::Known,
+            online: None,
         })
+    }
+
+    /// This sensing with the delay known or estimated as `estimate` says:
+    /// `Online` needs the forward-model estimator and lags that are
+    /// multiples of the control step `dt`, `0 <= prior <= max`, `max > 0`
+    /// and at most [`limits::MAX_DELAY_STEPS`] steps.
+    pub fn with_delay_estimate(self, estimate: DelayEstimate, dt: f64) -> Result<Self, String> {
+        let DelayEstimate::Online { max, prior } = estimate else {
+            return Ok(Self {
+                delay_estimate: estimate,
+                online: None,
+                ..self
+            });
+        };
+        let field = "sensing.delay_estimate";
+        check(
+            self.uses_model(),
+            field,
+            "`Online(..)` estimates the delay with the forward model: it needs `estimator: ForwardModel(..)`",
+            self.estimator,
+        )?;
+        let max_field = format!("{field}.max");
+        check(
+            max.is_finite() && max > 0.0 && max <= 2.0,
+            &max_field,
+            "must be in (0, 2] s",
+            max,
+        )?;
+        check(
+            is_multiple(max, dt),
+            &max_field,
+            &format!("must be a multiple of the control step {dt} s"),
+            max,
+        )?;
+        let max_steps = (max / dt).round() as usize;
+        check(
+            max_steps <= limits::MAX_DELAY_STEPS,
+            &max_field,
+            &format!(
+                "must be at most {} control steps of {dt} s",
+                limits::MAX_DELAY_STEPS
+            ),
+            max,
+        )?;
+        let prior_field = format!("{field}.prior");
+        check(
+            prior.is_finite() && (0.0..=max).contains(&prior),
+            &prior_field,
+            &format!("must be in [0, max] = [0, {max}] s"),
+            prior,
+        )?;
+        check(
+            is_multiple(prior, dt),
+            &prior_field,
+            &format!("must be a multiple of the control step {dt} s"),
+            prior,
+        )?;
+        let prior_steps = ((prior / dt).round() as usize).min(max_steps);
+        Ok(Self {
+            delay_estimate: estimate,
+            online: Some(OnlineDelay {
+                max_steps,
+                prior_steps,
+            }),
+            ..self
+        })
+    }
+
+    /// The most control steps of delay the learner may assume: `Δ` when
+    /// it is known, the online estimate's largest lag otherwise.
+    pub fn assumed_delay_bound(&self) -> usize {
+        self.online.map_or(self.delay_steps, |o| o.max_steps)
     }
 
     /// `true` when the estimate comes from the forward model.

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint_writer::CheckpointWriter;
+use super::delay_estimate::DelayEstimator;
 use super::history::{self, HistoryMark};
 use super::metrics::TrialMetrics;
 use super::rngs::Rngs;
@@ -132,6 +133,10 @@ pub struct CheckpointFile {
     /// FNV-1a hash of the first `trials_done` rows of the history file
     /// beside the checkpoint (`<checkpoint>.history`), the rows it covers.
     pub history_fnv1a: u64,
+    /// The online delay estimate, when the learner is not told the delay
+    /// (written only then).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delay_estimator: Option<DelayEstimator>,
 }
 
 impl CheckpointFile {
@@ -151,6 +156,7 @@ impl CheckpointFile {
             forward_model: run.model().map(|m| NetworkFile::from_network(&m.network)),
             rngs: run.rngs.clone(),
             history_fnv1a,
+            delay_estimator: run.delay_estimator().cloned(),
         }
     }
 
@@ -208,6 +214,11 @@ impl CheckpointFile {
             (None, Some(_)) => return Err("the forward model's weights are missing".to_string()),
             (None, None) => None,
         };
+        match (config.sensing.online, &self.delay_estimator) {
+            (Some(online), Some(e)) => e.check(online)?,
+            (Some(_), None) => return Err("the delay estimate's state is missing".to_string()),
+            (None, _) => {}
+        }
         let learner = ActorCritic::from_networks(
             config.learner.params,
             config.learner.features.clone(),
@@ -218,6 +229,7 @@ impl CheckpointFile {
             config,
             learner,
             model,
+            self.delay_estimator,
             self.rngs,
             self.trials_done,
             self.steps_done,

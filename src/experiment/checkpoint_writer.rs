@@ -87,7 +87,7 @@ impl CheckpointWriter {
         };
         let len = std::fs::metadata(&self.history).map_or(0, |m| m.len());
         let mark = match self.on_disk {
-            Some(mark) if mark.trials <= run.trials_done && len >= mark.bytes => {
+            Some(mark) if !mark.legacy && mark.trials <= run.trials_done && len >= mark.bytes => {
                 if len > mark.bytes {
                     files::truncate(&self.history, mark.bytes)?;
                 }

@@ -88,8 +88,10 @@ pub(super) fn environment_step(
             end: Some(Outcome::Diverged),
         };
     }
-    if let Some(seen) = observer.advance(&plant, &sent.command, next) {
-        if learning {
+    let seen = observer.advance(&plant, &sent.command, next);
+    if learning {
+        observer.estimate_delay(&plant);
+        if let Some(seen) = seen {
             train_model(observer, &plant, &seen);
         }
     }

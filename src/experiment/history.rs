@@ -9,7 +9,9 @@
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::metrics::{Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER, PRE_FIELD_CSV_HEADER};
+use super::metrics::{
+    Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER, PRE_DELAY_CSV_HEADER, PRE_FIELD_CSV_HEADER,
+};
 use crate::files;
 
 /// The longest row read (a row is about 250 bytes).
@@ -35,11 +37,14 @@ pub fn fnv1a(mut hash: u64, bytes: &[u8]) -> u64 {
 
 /// How much of a history file a snapshot covers: `trials` rows, ending at
 /// byte `bytes` (the header included), with FNV-1a `hash` over the rows.
+/// `legacy`: the file has the header of an older musclelab (without
+/// `estimated_delay_ms`), so a save rewrites it whole rather than append.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct HistoryMark {
     pub trials: u64,
     pub bytes: u64,
     pub hash: u64,
+    pub legacy: bool,
 }
 
 impl HistoryMark {
@@ -49,6 +54,7 @@ impl HistoryMark {
             trials: 0,
             bytes: CSV_HEADER.len() as u64 + 1,
             hash: EMPTY_HASH,
+            legacy: false,
         }
     }
 
@@ -58,6 +64,7 @@ impl HistoryMark {
             trials: self.trials + n,
             bytes: self.bytes + rows.len() as u64,
             hash: fnv1a(self.hash, rows.as_bytes()),
+            legacy: self.legacy,
         }
     }
 }
@@ -108,12 +115,17 @@ pub fn read(
              continue that run with the musclelab that wrote it, or train it again with this one"
         ));
     }
-    if !complete || line != format!("{CSV_HEADER}\n").as_bytes() {
+    let legacy = complete && line == format!("{PRE_DELAY_CSV_HEADER}\n").as_bytes();
+    if !legacy && (!complete || line != format!("{CSV_HEADER}\n").as_bytes()) {
         return Err(format!(
             "{label}: not a musclelab history (its first line is not the metrics header)"
         ));
     }
     let mut mark = HistoryMark::empty();
+    if legacy {
+        mark.bytes = PRE_DELAY_CSV_HEADER.len() as u64 + 1;
+        mark.legacy = true;
+    }
     let mut history = Vec::with_capacity(trials.min(10_000_000) as usize);
     while mark.trials < trials {
         if !next(&mut line)? {
@@ -123,8 +135,12 @@ pub fn read(
             ));
         }
         let text = std::str::from_utf8(&line[..line.len() - 1]).unwrap_or("");
-        let m = parse_row(text)
-            .ok_or_else(|| format!("{label}:{}: not a metrics row", mark.trials + 2))?;
+        let parsed = if legacy {
+            parse_row(&format!("{text},"))
+        } else {
+            parse_row(text)
+        };
+        let m = parsed.ok_or_else(|| format!("{label}:{}: not a metrics row", mark.trials + 2))?;
         history.push(m);
         mark.trials += 1;
         mark.bytes += line.len() as u64;
@@ -141,7 +157,7 @@ pub fn read(
 /// Parses a row written by [`TrialMetrics::csv_row`].
 pub fn parse_row(row: &str) -> Option<TrialMetrics> {
     let cells: Vec<&str> = row.split(',').collect();
-    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction, lateral_error, field_on, catch_trial] =
+    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction, lateral_error, field_on, catch_trial, estimated_delay_ms] =
         cells[..]
     else {
         return None;
@@ -191,5 +207,6 @@ pub fn parse_row(row: &str) -> Option<TrialMetrics> {
         lateral_error: f(lateral_error)?,
         field_on: flag(field_on)?,
         catch_trial: flag(catch_trial)?,
+        estimated_delay_ms: opt(estimated_delay_ms)?,
     })
 }

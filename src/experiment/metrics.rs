@@ -93,10 +93,19 @@ pub struct TrialMetrics {
     pub field_on: bool,
     /// A catch trial: in the schedule's field phase, with the field off.
     pub catch_trial: bool,
+    /// The learner's estimate of the sensory delay after the trial, ms,
+    /// when it is not told the delay (MODEL.md section 7).
+    #[serde(default)]
+    pub estimated_delay_ms: Option<f64>,
 }
 
 /// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
-pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial";
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms";
+
+/// The header of histories written before the `estimated_delay_ms` column
+/// was added: read as histories of runs that knew their delay (the column
+/// empty) and rewritten whole at the next save.
+pub const PRE_DELAY_CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial";
 
 /// The header of histories written before the force-field columns
 /// (`lateral_error_cm`, `field_on`, `catch_trial`) were added: refused with
@@ -115,7 +124,7 @@ impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
             self.steps,
             self.outcome,
@@ -142,6 +151,7 @@ impl TrialMetrics {
             self.lateral_error,
             u8::from(self.field_on),
             u8::from(self.catch_trial),
+            opt(self.estimated_delay_ms),
         )
     }
 }
@@ -326,6 +336,7 @@ impl Recorder {
             ) * CM,
             field_on: false,
             catch_trial: false,
+            estimated_delay_ms: None,
         }
     }
 }

@@ -3,7 +3,8 @@
 //! [`Run`] owns a run's state and its trial loop (`run.rs`); the loop's
 //! parts live beside it: one control step of the world (`environment.rs`),
 //! the noises (`noise.rs`), what the learner observes through the delay
-//! (`observer.rs`), the delayed TD queue (`td.rs`), the divergence rollback
+//! (`observer.rs`) and, when it is not told the delay, its online estimate
+//! of it (`delay_estimate.rs`), the delayed TD queue (`td.rs`), the divergence rollback
 //! (`rollback.rs`), the criterion's switch-on rule over a history (`criterion.rs`), the random
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
 //! trace (`trace.rs`), checkpoints (`checkpoint.rs`; their content is
@@ -14,6 +15,7 @@ pub mod checkpoint;
 mod checkpoint_check;
 pub mod checkpoint_writer;
 mod criterion;
+pub mod delay_estimate;
 mod environment;
 pub mod history;
 pub mod metrics;

@@ -6,6 +6,7 @@ use std::collections::VecDeque;
 
 use rand::Rng;
 
+use super::delay_estimate::DelayEstimator;
 use crate::config::{Config, Estimator, ForwardModelVariant};
 use crate::learn::{ForwardModel, Transition};
 use crate::sim::{Activation, ArmState, Plant};
@@ -43,13 +44,36 @@ pub struct Observer {
     /// it). Without one, the plant itself is the internal model: a perfect
     /// model.
     model: Option<ForwardModel>,
+    /// The online estimate of the delay, when the learner is not told it
+    /// (MODEL.md section 7): then `commands` is unused and `sent` holds
+    /// the commands of the trial.
+    delay_estimator: Option<DelayEstimator>,
+    /// Commands `u_0 .. u_t` sent in this trial (with an online estimate).
+    sent: Vec<Activation>,
+    /// The observation before the newest, `y_t` (with an online estimate).
+    previous: ArmState,
 }
 
 impl Observer {
     /// The observer of `config`'s sensing, with `model` as its forward model
-    /// (`None`: the plant itself).
-    pub fn new(config: &Config, model: Option<ForwardModel>) -> Self {
+    /// (`None`: the plant itself) and, when the delay is estimated online,
+    /// `delay_estimator` as its estimate so far (a fresh one at the prior
+    /// when `None` or made for another range).
+    pub fn new(
+        config: &Config,
+        model: Option<ForwardModel>,
+        delay_estimator: Option<DelayEstimator>,
+    ) -> Self {
         let delay = config.sensing.delay_steps;
+        let delay_estimator = config.sensing.online.map(|online| {
+            delay_estimator
+                .filter(|e| e.max_lag() == online.max_steps)
+                .unwrap_or_else(|| DelayEstimator::new(online))
+        });
+        let sent = match delay_estimator {
+            Some(_) => Vec::with_capacity(config.task.steps_per_trial + 1),
+            None => Vec::new(),
+        };
         Self {
             estimator: config.sensing.estimator,
             delay,
@@ -57,7 +81,21 @@ impl Observer {
             commands: VecDeque::with_capacity(delay + 1),
             model_state: ArmState::at_rest(config.task.start_posture),
             model,
+            delay_estimator,
+            sent,
+            previous: ArmState::at_rest(config.task.start_posture),
         }
+    }
+
+    /// The online delay estimate, when the learner is not told the delay.
+    pub fn delay_estimator(&self) -> Option<&DelayEstimator> {
+        self.delay_estimator.as_ref()
+    }
+
+    /// The delay the learner works with, in control steps: `Δ` when it is
+    /// known, the estimate `Δ̂` otherwise.
+    pub fn assumed_delay(&self) -> usize {
+        self.delay_estimator.as_ref().map_or(self.delay, |e| e.lag)
     }
 
     /// The forward model, if there is one.
@@ -70,9 +108,10 @@ impl Observer {
         self.model.as_mut()
     }
 
-    /// Gives the forward model back (to a reconfigured run).
-    pub fn into_model(self) -> Option<ForwardModel> {
-        self.model
+    /// Gives the forward model and the delay estimate back (to a
+    /// reconfigured run).
+    pub fn into_parts(self) -> (Option<ForwardModel>, Option<DelayEstimator>) {
+        (self.model, self.delay_estimator)
     }
 
     /// The internal model's prediction of the state after `u` from `q`.
@@ -88,6 +127,7 @@ impl Observer {
         self.line.clear();
         self.line.push_back(q0);
         self.commands.clear();
+        self.sent.clear();
         self.model_state = q0;
     }
 
@@ -102,6 +142,19 @@ impl Observer {
             Estimator::None => *self.line.back().expect("not empty"),
             Estimator::Delayed => *self.observed(),
             Estimator::ForwardModel(ForwardModelVariant::OpenLoop) => self.model_state,
+            Estimator::ForwardModel(ForwardModelVariant::Anchored)
+                if self.delay_estimator.is_some() =>
+            {
+                let mut q = *self.observed();
+                let first = self.sent.len() - self.assumed_delay().min(self.sent.len());
+                for u in &self.sent[first..] {
+                    q = match self.model.as_mut() {
+                        Some(model) => model.advance(&q, &plant.torque(&q, u)),
+                        None => plant.step(&q, u),
+                    };
+                }
+                q
+            }
             Estimator::ForwardModel(ForwardModelVariant::Anchored) => {
                 let mut q = *self.observed();
                 for k in 0..self.commands.len() {
@@ -110,6 +163,36 @@ impl Observer {
                 }
                 q
             }
+        }
+    }
+
+    /// With an online delay estimate, after [`Observer::advance`] (and
+    /// before the forward model learns): scores the transition observed
+    /// last, `y_t → y_{t+1}`, under every candidate lag (the estimate is
+    /// decided at the end of a trial, [`Observer::decide_delay`]).
+    pub fn estimate_delay(&mut self, plant: &Plant) {
+        let (Some(est), Some(model)) = (self.delay_estimator.as_mut(), self.model.as_ref()) else {
+            return;
+        };
+        let after = self.line.front().expect("reset puts the start state in");
+        let before = &self.previous;
+        let sent = &self.sent;
+        let t = sent.len() - 1;
+        est.observe(before, after, &model.params, |lag| {
+            let u = if lag <= t {
+                sent[t - lag]
+            } else {
+                Activation::zeros()
+            };
+            plant.torque(before, &u)
+        });
+    }
+
+    /// At the end of a training trial: the online estimate moves to the
+    /// best-scoring lag if that is clearly better (no-op when `Δ` is known).
+    pub fn decide_delay(&mut self) {
+        if let Some(est) = self.delay_estimator.as_mut() {
+            est.decide();
         }
     }
 
@@ -127,6 +210,9 @@ impl Observer {
             let q = self.model_state;
             self.model_state = self.predict(plant, &q, command);
         }
+        if self.delay_estimator.is_some() {
+            return self.advance_unknown(command, next);
+        }
         self.line.push_back(next);
         self.commands.push_back(*command);
         if self.line.len() > self.delay + 1 {
@@ -141,6 +227,27 @@ impl Observer {
         } else {
             None
         }
+    }
+
+    /// [`Observer::advance`] when the learner does not know the delay: the
+    /// plant's delay line moves on as ever, and the transition returned for
+    /// the forward model to learn is the newest observed one, paired with
+    /// the command sent `Δ̂` steps before it (none for the first `Δ̂` steps).
+    fn advance_unknown(&mut self, command: &Activation, next: ArmState) -> Option<Observed> {
+        let before = *self.observed();
+        self.previous = before;
+        self.line.push_back(next);
+        if self.line.len() > self.delay + 1 {
+            self.line.pop_front();
+        }
+        self.sent.push(*command);
+        let t = self.sent.len() - 1;
+        let lag = self.assumed_delay();
+        (t >= lag).then(|| Observed {
+            before,
+            command: self.sent[t - lag],
+            after: *self.observed(),
+        })
     }
 }
 

@@ -6,6 +6,7 @@
 //! ([`DelayedTd`]).
 
 use super::criterion::{switch_trial, switches_on_after};
+use super::delay_estimate::DelayEstimator;
 use super::environment::{environment_step, Now, Sent};
 use super::metrics::{cocontraction, Outcome, Recorder, StepSample, TrialMetrics};
 use super::noise::{apply_motor_noise, ExplorationNoise};
@@ -88,14 +89,18 @@ impl Run {
         );
         let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule.is_some());
         let model = config.sensing.uses_model().then(|| fresh_model(&config));
-        Self::from_parts(config, learner, model, rngs, 0, 0, Vec::new())
+        Self::from_parts(config, learner, model, None, rngs, 0, 0, Vec::new())
     }
 
-    /// A run from saved parts (a checkpoint).
+    /// A run from saved parts (a checkpoint). `delay_estimator` is the
+    /// online delay estimate so far (used when `config` estimates the delay
+    /// and it fits its range; otherwise a fresh one starts at the prior).
+    #[allow(clippy::too_many_arguments)]
     pub fn from_parts(
         config: Config,
         learner: ActorCritic,
         model: Option<ForwardModel>,
+        delay_estimator: Option<DelayEstimator>,
         mut rngs: Rngs,
         trials_done: u64,
         steps_done: u64,
@@ -117,9 +122,13 @@ impl Run {
         };
         Self {
             recorder: Recorder::new(config.task, config.plant.dt),
-            td: DelayedTd::new(config.sensing.delay_steps, &learner),
+            td: DelayedTd::new(
+                config.sensing.delay_steps,
+                config.sensing.assumed_delay_bound(),
+                &learner,
+            ),
             scratch: learner.evaluation(),
-            observer: Observer::new(&config, model),
+            observer: Observer::new(&config, model, delay_estimator),
             test_set,
             criterion_on,
             config,
@@ -153,6 +162,20 @@ impl Run {
     /// The forward model, if the run has one.
     pub fn model(&self) -> Option<&ForwardModel> {
         self.observer.model()
+    }
+
+    /// The learner's estimate of the sensory delay, s, when it is not told
+    /// the delay (`sensing.delay_estimate: Online(..)`); `None` when the
+    /// delay is known. It changes at trial boundaries.
+    pub fn estimated_delay(&self) -> Option<f64> {
+        self.observer
+            .delay_estimator()
+            .map(|e| e.lag as f64 * self.config.plant.dt)
+    }
+
+    /// The online delay estimate's state (scores and fits), if any.
+    pub fn delay_estimator(&self) -> Option<&DelayEstimator> {
+        self.observer.delay_estimator()
     }
 
     /// Trains one trial and appends its metrics to the history.
@@ -228,8 +251,9 @@ impl Run {
         let mut learner = self.learner.clone();
         learner.params = config.learner.params;
         let history = std::mem::take(&mut self.history);
-        let observer = std::mem::replace(&mut self.observer, Observer::new(&config, None));
-        let model = match (observer.into_model(), config.sensing.uses_model()) {
+        let observer = std::mem::replace(&mut self.observer, Observer::new(&config, None, None));
+        let (model, delay_estimator) = observer.into_parts();
+        let model = match (model, config.sensing.uses_model()) {
             (Some(m), _) => Some(m),
             (None, true) => Some(fresh_model(&config)),
             (None, false) => None,
@@ -238,6 +262,7 @@ impl Run {
             config,
             learner,
             model,
+            delay_estimator,
             self.rngs.clone(),
             self.trials_done,
             self.steps_done,
@@ -270,6 +295,7 @@ impl Run {
         }
         self.recorder.reset(hand);
         self.observer.reset(q);
+        self.td.set_delay(self.observer.assumed_delay());
         self.td.reset();
         let mut outcome = Outcome::Timeout;
         let mut estimate = self.observer.estimate(&plant);
@@ -378,7 +404,15 @@ impl Run {
             }
         }
         self.td.recycle(eval);
+        if learning {
+            self.observer.decide_delay();
+        }
         let mut metrics = self.recorder.finish(self.trials_done, outcome);
+        let dt_ms = self.config.plant.dt * 1000.0;
+        metrics.estimated_delay_ms = self
+            .observer
+            .delay_estimator()
+            .map(|e| e.lag as f64 * dt_ms);
         metrics.field_on = field.on;
         metrics.catch_trial = field.catch;
         let tested = !learning

@@ -55,9 +55,10 @@ pub struct DelayedTd {
 }
 
 impl DelayedTd {
-    /// A queue for a delay of `delay` control steps.
-    pub fn new(delay: usize, learner: &ActorCritic) -> Self {
-        let capacity = delay + 2;
+    /// A queue for a delay of `delay` control steps, with room for delays
+    /// up to `bound` (at least `delay`) without allocating.
+    pub fn new(delay: usize, bound: usize, learner: &ActorCritic) -> Self {
+        let capacity = delay.max(bound) + 2;
         Self {
             delay,
             pending: VecDeque::with_capacity(capacity),
@@ -67,6 +68,12 @@ impl DelayedTd {
             version: 0,
             log: None,
         }
+    }
+
+    /// The delay the updates wait for from the next trial on (an online
+    /// estimate's, MODEL.md section 7).
+    pub fn set_delay(&mut self, delay: usize) {
+        self.delay = delay;
     }
 
     /// Starts a trial: nothing pending, the log cleared.

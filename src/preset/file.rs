@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{CriterionSchedule, Estimator, FieldSchedule, MotorNoise};
+use crate::config::{CriterionSchedule, DelayEstimate, Estimator, FieldSchedule, MotorNoise};
 use crate::sim::ForceField;
 
 /// The current preset format version.
@@ -202,6 +202,11 @@ pub struct SensingFile {
     /// Sensory delay `Δ`, s; a multiple of the control step.
     pub delay: f64,
     pub estimator: Estimator,
+    /// `Known` (the paper: the learner is told `delay`) or `Online(max: s,
+    /// prior: s)`: the learner estimates the delay (docs/UNKNOWN-DELAY.md;
+    /// written back only when not `Known`).
+    #[serde(skip_serializing_if = "DelayEstimate::is_known")]
+    pub delay_estimate: DelayEstimate,
 }
 
 impl Default for SensingFile {
@@ -209,6 +214,7 @@ impl Default for SensingFile {
         Self {
             delay: 0.0,
             estimator: Estimator::None,
+            delay_estimate: DelayEstimate::Known,
         }
     }
 }

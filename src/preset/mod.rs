@@ -55,6 +55,18 @@ pub const EMBEDDED: &[(&str, &str)] = &[
         "curl-adaptation",
         include_str!("../../presets/curl-adaptation.ron"),
     ),
+    (
+        "unknown-delay50",
+        include_str!("../../presets/unknown-delay50.ron"),
+    ),
+    (
+        "unknown-delay100",
+        include_str!("../../presets/unknown-delay100.ron"),
+    ),
+    (
+        "unknown-delay200",
+        include_str!("../../presets/unknown-delay200.ron"),
+    ),
 ];
 
 /// Where a preset's text came from, for messages.

@@ -92,6 +92,7 @@ impl From<&Config> for PresetFile {
             sensing: SensingFile {
                 delay: config.sensing.delay,
                 estimator: config.sensing.estimator,
+                delay_estimate: config.sensing.delay_estimate,
             },
             motor_noise: config.motor_noise,
             reward: RewardFile {

@@ -3,7 +3,8 @@
 //! [`crate::experiment::Run::reconfigure`]).
 
 use crate::config::{
-    limits, Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise, Sensing,
+    limits, Config, CriterionSchedule, DelayEstimate, Estimator, ForwardModelVariant, MotorNoise,
+    Sensing,
 };
 use crate::experiment::Run;
 
@@ -156,7 +157,14 @@ impl Knobs {
             } else {
                 c.sensing.estimator
             };
-            c.sensing = Sensing::new(delay, estimator, c.plant.dt)?;
+            // An online delay estimate stays on while the forward model
+            // is the estimator (the learner is not told the new delay).
+            let estimate = match estimator {
+                Estimator::ForwardModel(_) => c.sensing.delay_estimate,
+                _ => DelayEstimate::Known,
+            };
+            c.sensing = Sensing::new(delay, estimator, c.plant.dt)?
+                .with_delay_estimate(estimate, c.plant.dt)?;
         }
         if self.noise_kind != from.noise_kind
             || (self.noise_kind != NoiseKind::Off && self.noise_level != from.noise_level)

@@ -192,6 +192,7 @@ pub(super) mod tests {
             lateral_error: 0.0,
             field_on: false,
             catch_trial: false,
+            estimated_delay_ms: None,
         }
     }
 
