@@ -64,7 +64,7 @@ fn per_trial(preset: &str, warm_up: usize, trials: usize) -> Vec<(u32, u64)> {
 
 #[test]
 fn a_trial_allocates_a_small_constant_whatever_its_length() {
-    for preset in ["fig5-no-delay", "fig7-delay200-model"] {
+    for preset in ["fig5-no-delay", "fig7-delay200-model", "unknown-delay100"] {
         let trials = per_trial(preset, 5, 60);
         let steps: u32 = trials.iter().map(|t| t.0).sum();
         let most = trials.iter().map(|t| t.1).max().unwrap();

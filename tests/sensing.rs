@@ -63,7 +63,7 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
             });
             let plant = config.plant;
             // Without a forward model the observer's internal model is the plant.
-            let mut sensing = Observer::new(&config, None);
+            let mut sensing = Observer::new(&config, None, None);
             let mut q = ArmState::at_rest(config.task.start_posture);
             sensing.reset(q);
             let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -85,7 +85,7 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
 fn the_delayed_observation_arrives_exactly_delta_later() {
     let config = config_with("fig6-delay100-nomodel", |_| {});
     let plant = config.plant;
-    let mut sensing = Observer::new(&config, None);
+    let mut sensing = Observer::new(&config, None, None);
     let mut states = vec![ArmState::at_rest(config.task.start_posture)];
     sensing.reset(states[0]);
     for t in 0..60 {

@@ -86,6 +86,7 @@ fn synthetic_snapshot() -> Snapshot {
         lateral_error: 0.0,
         field_on: false,
         catch_trial: false,
+        estimated_delay_ms: None,
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();
