@@ -91,9 +91,9 @@ impl LagModel {
                 *w += k * e;
             }
         }
-        for (i, ki) in k.iter().enumerate() {
-            for (j, pxj) in px.iter().enumerate().skip(i) {
-                let v = (self.p[i][j] - ki * pxj) / lambda;
+        for i in 0..FEATURES {
+            for j in i..FEATURES {
+                let v = (self.p[i][j] - k[i] * px[j]) / lambda;
                 self.p[i][j] = v;
                 self.p[j][i] = v;
             }

@@ -147,11 +147,9 @@ impl Observer {
             {
                 let mut q = *self.observed();
                 let first = self.sent.len() - self.assumed_delay().min(self.sent.len());
-                for u in &self.sent[first..] {
-                    q = match self.model.as_mut() {
-                        Some(model) => model.advance(&q, &plant.torque(&q, u)),
-                        None => plant.step(&q, u),
-                    };
+                for k in first..self.sent.len() {
+                    let u = self.sent[k];
+                    q = self.predict(plant, &q, &u);
                 }
                 q
             }
