@@ -91,6 +91,8 @@ impl LagModel {
                 *w += k * e;
             }
         }
+        // The upper triangle, mirrored: P stays exactly symmetric.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..FEATURES {
             for j in i..FEATURES {
                 let v = (self.p[i][j] - k[i] * px[j]) / lambda;
