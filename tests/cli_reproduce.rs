@@ -64,7 +64,7 @@ fn every_condition_runs_and_every_file_is_written() {
     // Fig. 10's forces only over seeds whose reach held (none in 3 trials),
     // and what is not drawn is not linked.
     let fig11 = read_text(out.join("figures/fig11-total-force.svg"));
-    assert!(fig11.contains("fig11-constant-noise (1 seed)"), "{fig11}");
+    assert!(fig11.contains("fig11-constant-noise, 1 seed"), "{fig11}");
     assert!(report_md.contains("](figures/fig11-total-force.svg)"));
     assert!(!out.join("figures/fig9-path.svg").exists());
     assert!(!report_md.contains("figures/fig9-path.svg"));

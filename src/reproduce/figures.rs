@@ -33,10 +33,11 @@ fn run_dirs(g: &Gathered, layout: &Layout, name: &str, held_only: bool) -> Vec<s
         .collect()
 }
 
-/// `label` with how many seeds it is the mean of.
+/// `label` with how many seeds it is drawn from ("held": the seeds whose
+/// reach held).
 fn of_seeds(label: &str, n: usize, held_only: bool) -> String {
-    let what = if held_only { " whose reach held" } else { "" };
-    format!("{label} ({n} seed{}{what})", if n == 1 { "" } else { "s" })
+    let what = if held_only { " held" } else { "" };
+    format!("{label}, {n}{what} seed{}", if n == 1 { "" } else { "s" })
 }
 
 /// Columns `names` of a CSV with a header, as rows of numbers (empty when
@@ -170,7 +171,7 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             .collect();
         charts.push(Chart {
             title: format!(
-                "{}: muscle forces of the greedy trial",
+                "{}: greedy muscle forces",
                 of_seeds(name, runs.len(), true)
             ),
             x_label: "time (s)".into(),
