@@ -9,18 +9,21 @@ use super::checkpoint::{CheckpointFile, KnobChange, NetworkFile};
 use super::metrics::{Outcome, TrialMetrics};
 use super::rngs::Rngs;
 use crate::config::check as require;
+use crate::config::limits::MAX_FIELD;
 use crate::config::{check_sd, Config, CriterionSchedule, Estimator, MotorNoise, Sensing};
 use crate::learn::Output;
 use crate::preset;
+use crate::sim::ForceField;
 
 /// The knob names a checkpoint's `knob_changes` may hold (the names
 /// `tui::knobs::Knobs::changes_from` writes).
-pub const KNOB_NAMES: [&str; 5] = [
+pub const KNOB_NAMES: [&str; 6] = [
     "delay_ms",
     "estimator",
     "motor_noise",
     "criterion_weight",
     "exploration_sd",
+    "force_field",
 ];
 
 /// Most words a training stream may have drawn per control step and per
@@ -158,6 +161,17 @@ pub fn knob_value(knob: &str, value: &str, dt: f64) -> Result<(), String> {
         "exploration_sd" => {
             let sd: f64 = value.parse().map_err(|_| bad("wants a number"))?;
             check_sd("learner.exploration.initial_sd", sd)?;
+        }
+        "force_field" => {
+            let field = ron::from_str::<ForceField>(value)
+                .map_err(|_| bad("wants Off, Curl(b) or Viscous([[b11, b12], [b21, b22]])"))?;
+            for b in field.coefficients() {
+                if !(b.is_finite() && b.abs() <= MAX_FIELD) {
+                    return Err(bad(&format!(
+                        "wants coefficients of at most {MAX_FIELD} N s/m"
+                    )));
+                }
+            }
         }
         _ => {
             return Err(format!(

@@ -228,6 +228,11 @@ impl Run {
         let mut learner = self.learner.clone();
         learner.params = config.learner.params;
         let history = std::mem::take(&mut self.history);
+        let mut rngs = self.rngs.clone();
+        if config.task.force_field_schedule.is_none() {
+            // No schedule, no catch trials (a knob set the field).
+            rngs.catch = None;
+        }
         let observer = std::mem::replace(&mut self.observer, Observer::new(&config, None));
         let model = match (observer.into_model(), config.sensing.uses_model()) {
             (Some(m), _) => Some(m),
@@ -238,7 +243,7 @@ impl Run {
             config,
             learner,
             model,
-            self.rngs.clone(),
+            rngs,
             self.trials_done,
             self.steps_done,
             history,

@@ -6,6 +6,7 @@ use crate::config::{
     limits, Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise, Sensing,
 };
 use crate::experiment::Run;
+use crate::sim::ForceField;
 
 /// How fast the trainer runs trials.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,6 +72,10 @@ pub struct Knobs {
     pub criterion_ramp: Option<(f64, f64)>,
     /// Initial exploration sd (the exploration level).
     pub exploration: f64,
+    /// The force field at the hand.
+    pub field: ForceField,
+    /// The preset's field schedule is in force (until the knob sets the field).
+    pub field_scheduled: bool,
     /// Training speed (the lab's, not recorded).
     pub speed: Speed,
 }
@@ -104,6 +109,8 @@ impl Knobs {
             criterion,
             criterion_ramp,
             exploration: config.learner.exploration.initial_sd,
+            field: config.task.force_field,
+            field_scheduled: config.task.force_field_schedule.is_some(),
             speed,
         }
     }
@@ -125,6 +132,10 @@ impl Knobs {
                 self.criterion_ramp = None;
             }
             Setting::Exploration(e) => self.exploration = e,
+            Setting::Field(b) => {
+                self.field = curl(b);
+                self.field_scheduled = false;
+            }
             Setting::Speed(s) => self.speed = s,
         }
         self
@@ -170,6 +181,11 @@ impl Knobs {
         if self.exploration != from.exploration {
             c.learner.exploration = c.learner.exploration.with_initial_sd(self.exploration)?;
         }
+        if self.field != from.field || self.field_scheduled != from.field_scheduled {
+            // The knob's field acts on every trial from the next one on.
+            c.task.force_field = self.field;
+            c.task.force_field_schedule = None;
+        }
         limits::check_work(&c)?;
         Ok(c)
     }
@@ -193,6 +209,9 @@ impl Knobs {
         if self.exploration != old.exploration {
             out.push(("exploration_sd", format!("{}", self.exploration)));
         }
+        if self.field != old.field || self.field_scheduled != old.field_scheduled {
+            out.push(("force_field", format!("{:?}", self.field)));
+        }
         out
     }
 }
@@ -212,8 +231,20 @@ pub enum Setting {
     Criterion(f64),
     /// Initial exploration sd.
     Exploration(f64),
+    /// A curl force field of this `b`, N s/m (0: no field).
+    Field(f64),
     /// Training speed.
     Speed(Speed),
+}
+
+/// The force field a [`Setting::Field`] of `b` makes: a curl field, or
+/// none for `b = 0`.
+pub fn curl(b: f64) -> ForceField {
+    if b == 0.0 {
+        ForceField::Off
+    } else {
+        ForceField::Curl(b)
+    }
 }
 
 impl Setting {
@@ -238,6 +269,8 @@ pub enum KnobId {
     Criterion,
     /// Exploration level.
     Exploration,
+    /// Force field at the hand.
+    Field,
     /// Training speed.
     Speed,
     /// Replay speed of the arm view (the lab's own, not the run's).
@@ -245,13 +278,14 @@ pub enum KnobId {
 }
 
 /// Every knob, in panel order.
-pub const KNOB_IDS: [KnobId; 8] = [
+pub const KNOB_IDS: [KnobId; 9] = [
     KnobId::Delay,
     KnobId::Estimator,
     KnobId::NoiseKind,
     KnobId::NoiseLevel,
     KnobId::Criterion,
     KnobId::Exploration,
+    KnobId::Field,
     KnobId::Speed,
     KnobId::Replay,
 ];
@@ -264,6 +298,8 @@ pub const NOISE_LEVELS: [f64; 7] = [0.005, 0.01, 0.014, 0.02, 0.05, 0.1, 0.2];
 pub const CRITERIA: [f64; 8] = [0.0, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0];
 /// Exploration levels (initial sd).
 pub const EXPLORATIONS: [f64; 9] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5];
+/// Curl-field levels `b`, N s/m (0: no field; negative: counter-clockwise).
+pub const FIELD_LEVELS: [f64; 9] = [-20.0, -13.0, -10.0, -5.0, 0.0, 5.0, 10.0, 13.0, 20.0];
 /// Replay speeds (times real time).
 pub const REPLAY_SPEEDS: [f64; 7] = [0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// The estimator modes, in knob order.
@@ -316,6 +352,7 @@ impl KnobId {
             KnobId::NoiseLevel => "noise level",
             KnobId::Criterion => "criterion c",
             KnobId::Exploration => "exploration",
+            KnobId::Field => "force field",
             KnobId::Speed => "training",
             KnobId::Replay => "replay speed",
         }
@@ -345,6 +382,10 @@ impl KnobId {
                 None => format!("{}", k.criterion),
             },
             KnobId::Exploration => format!("sd {}", k.exploration),
+            KnobId::Field => {
+                let sched = if k.field_scheduled { " (schedule)" } else { "" };
+                format!("{}{sched}", field_label(k.field))
+            }
             KnobId::Speed => k.speed.label().to_string(),
             KnobId::Replay => format!("{replay_speed}x"),
         }
@@ -366,6 +407,20 @@ impl KnobId {
             KnobId::Exploration => {
                 step_number(&EXPLORATIONS, k.exploration, dir).map(Setting::Exploration)
             }
+            KnobId::Field => {
+                let b = match k.field {
+                    ForceField::Curl(b) => b,
+                    _ => 0.0,
+                };
+                // From a preset's schedule or viscous field, the first step
+                // lands on the nearest level (or turns the field off).
+                let from_other = k.field_scheduled || matches!(k.field, ForceField::Viscous(_));
+                match step_number(&FIELD_LEVELS, b, dir) {
+                    Some(v) => Some(Setting::Field(v)),
+                    None if from_other => Some(Setting::Field(b)),
+                    None => None,
+                }
+            }
             KnobId::Speed => clamp_step(&SPEEDS, k.speed, dir).map(Setting::Speed),
             KnobId::Replay => None,
         }
@@ -379,5 +434,14 @@ pub fn estimator_label(e: Estimator) -> &'static str {
         Estimator::Delayed => "delayed",
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop) => "model (open loop)",
         Estimator::ForwardModel(ForwardModelVariant::Anchored) => "model (anchored)",
+    }
+}
+
+/// Short description of a force field: `off`, `curl 13 N s/m`, `viscous`.
+pub fn field_label(f: ForceField) -> String {
+    match f {
+        ForceField::Off => "off".to_string(),
+        ForceField::Curl(b) => format!("curl {b} N s/m"),
+        ForceField::Viscous(_) => "viscous".to_string(),
     }
 }
