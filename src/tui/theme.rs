@@ -25,6 +25,32 @@ pub const ASCII_BARS: symbols::bar::Set<'static> = symbols::bar::Set {
     empty: " ",
 };
 
+/// ASCII levels for a baseline's bars, drawn behind the current run's.
+pub const ASCII_BASELINE_BARS: symbols::bar::Set<'static> = symbols::bar::Set {
+    full: ":",
+    seven_eighths: ":",
+    three_quarters: ":",
+    five_eighths: ":",
+    half: ".",
+    three_eighths: ".",
+    one_quarter: ".",
+    one_eighth: ".",
+    empty: " ",
+};
+
+/// Shaded levels for a baseline's bars (distinct without colour too).
+pub const BASELINE_BARS: symbols::bar::Set<'static> = symbols::bar::Set {
+    full: "░",
+    seven_eighths: "░",
+    three_quarters: "░",
+    five_eighths: "░",
+    half: "░",
+    three_eighths: "·",
+    one_quarter: "·",
+    one_eighth: "·",
+    empty: " ",
+};
+
 impl Theme {
     /// The theme for this process: `NO_COLOR` from the environment.
     pub fn from_env(ascii: bool) -> Self {
@@ -124,6 +150,39 @@ impl Theme {
     /// Sparklines and bars.
     pub fn chart(&self) -> Style {
         self.fg(Color::Cyan)
+    }
+
+    /// A baseline's curves, drawn dim behind the current run's.
+    pub fn baseline(&self) -> Style {
+        if self.color {
+            Style::new().fg(Color::DarkGray)
+        } else {
+            Style::new().add_modifier(Modifier::DIM)
+        }
+    }
+
+    /// Bar glyphs of a baseline's curves.
+    pub fn baseline_bars(&self) -> symbols::bar::Set<'static> {
+        if self.ascii {
+            ASCII_BASELINE_BARS
+        } else {
+            BASELINE_BARS
+        }
+    }
+
+    /// A baseline's greedy hand path in the arm view.
+    pub fn baseline_path(&self) -> Color {
+        self.color_or(Color::Magenta)
+    }
+
+    /// The current run's greedy hand path in the arm view.
+    pub fn greedy_path(&self) -> Color {
+        self.color_or(Color::Cyan)
+    }
+
+    /// The force-field arrow.
+    pub fn field(&self) -> Color {
+        self.color_or(Color::Red)
     }
 
     fn color_or(&self, c: Color) -> Color {

@@ -4,7 +4,7 @@
 use nalgebra::Vector2;
 
 use crate::experiment::{Run, TraceRow, TrialMetrics};
-use crate::sim::ArmState;
+use crate::sim::{ArmState, ForceField};
 
 /// What the arm view draws around the arm, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,6 +21,9 @@ pub struct Scene {
     pub area_y: (f64, f64),
     /// Upper arm plus forearm.
     pub reach: f64,
+    /// The task's force field (acting in the trials whose metrics say
+    /// `field_on`).
+    pub field: ForceField,
 }
 
 impl Scene {
@@ -35,6 +38,7 @@ impl Scene {
             area_x: t.working_area.x,
             area_y: t.working_area.y,
             reach: arm.upper_arm.length + arm.forearm.length,
+            field: t.force_field,
         }
     }
 }

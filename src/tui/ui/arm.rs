@@ -1,6 +1,8 @@
-//! The arm view: the stick figure of the replayed trial, the learner's
-//! estimate (the ghost), the goal, the start, the trail and the working
-//! area, on a braille or ASCII canvas at equal scale.
+//! The arm view: the stick figure of the replayed trial (thick segments,
+//! a mark for each of shoulder, elbow and hand), the learner's estimate
+//! (the ghost), the goal, the start, the trail, the greedy hand paths of
+//! the run and of a baseline, and the force field while it acts, on a
+//! braille or ASCII canvas at equal scale, zoomed on the reach.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -12,26 +14,63 @@ use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::block;
 use super::replay_state;
+use crate::sim::ForceField;
 use crate::tui::app::App;
-use crate::tui::trainer::Scene;
+use crate::tui::knobs::field_label;
+use crate::tui::trainer::{Frame, Scene};
 
-/// The arm view: stick figure, ghost, goal, start and trail.
+/// The arm view: stick figure, ghost, goal, start, trail, paths, field.
 pub(super) struct ArmView<'a>(pub(super) &'a App);
 
-/// World bounds `(x, y)` showing the working area at equal scale in a
-/// `cols` x `rows` cell area (a cell is about twice as tall as wide).
-fn world_bounds(scene: &Scene, cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
-    // The working area, the shoulder, and room for an elbow a little below
-    // the shoulder (reaching postures have θ1 down to about -0.2 rad).
-    let elbow_room = 0.2 * scene.reach / 2.0;
-    let (x0, x1) = (
-        scene.area_x.0.min(-0.02) - 0.02,
-        scene.area_x.1.max(scene.reach / 2.0) + 0.02,
+/// The marks of the figure, one glyph each (also in ASCII).
+pub mod marks {
+    /// The shoulder.
+    pub const SHOULDER: &str = "S";
+    /// The elbow.
+    pub const ELBOW: &str = "E";
+    /// The hand.
+    pub const HAND: &str = "@";
+    /// The goal circle, in ASCII.
+    pub const GOAL: char = 'O';
+    /// The start cross, in ASCII.
+    pub const START: char = '+';
+    /// The force-field arrow, in ASCII.
+    pub const FIELD: char = '~';
+}
+
+/// Margin around what is drawn, m.
+const MARGIN: f64 = 0.03;
+
+/// World bounds `(x, y)` at equal scale in a `cols` x `rows` cell area (a
+/// cell is about twice as tall as wide), zoomed on the reach: the
+/// shoulder, the start, the goal and the `points` drawn (arm, paths),
+/// within the working area and a little below the shoulder.
+fn world_bounds(scene: &Scene, points: &[[f64; 2]], cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
+    let r = scene.goal_radius;
+    let mut x = (
+        scene.start[0].min(scene.goal[0] - r).min(0.0),
+        scene.start[0].max(scene.goal[0] + r).max(0.0),
     );
-    let (y0, y1) = (
-        scene.area_y.0.min(0.0) - elbow_room - 0.02,
-        scene.area_y.1 + 0.02,
+    let mut y = (
+        scene.start[1].min(scene.goal[1] - r).min(0.0),
+        scene.start[1].max(scene.goal[1] + r).max(0.0),
     );
+    let elbow_room = 0.1 * scene.reach;
+    let (lx, ly) = (
+        (
+            scene.area_x.0.min(0.0),
+            scene.area_x.1.max(scene.reach / 2.0),
+        ),
+        (scene.area_y.0.min(0.0) - elbow_room, scene.area_y.1),
+    );
+    for p in points {
+        if p[0].is_finite() && p[1].is_finite() {
+            x = (x.0.min(p[0].max(lx.0)), x.1.max(p[0].min(lx.1)));
+            y = (y.0.min(p[1].max(ly.0)), y.1.max(p[1].min(ly.1)));
+        }
+    }
+    let (x0, x1) = (x.0 - MARGIN, x.1 + MARGIN);
+    let (y0, y1) = (y.0 - MARGIN, y.1 + MARGIN);
     let (w, h) = (f64::from(cols.max(1)), 2.0 * f64::from(rows.max(1)));
     let scale = ((x1 - x0) / w).max((y1 - y0) / h);
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
@@ -66,11 +105,67 @@ fn line(ctx: &mut Context, a: [f64; 2], b: [f64; 2], color: Color) {
     });
 }
 
+/// A polyline, solid.
+fn polyline(ctx: &mut Context, points: &[[f64; 2]], color: Color) {
+    for w in points.windows(2) {
+        line(ctx, w[0], w[1], color);
+    }
+}
+
+/// A thick segment: the line and copies shifted by `cell` across it.
+fn thick(ctx: &mut Context, a: [f64; 2], b: [f64; 2], cell: [f64; 2], color: Color) {
+    let (dx, dy) = (
+        (b[0] - a[0]) / cell[0].max(1e-12),
+        (b[1] - a[1]) / cell[1].max(1e-12),
+    );
+    let across = if dx.abs() >= dy.abs() {
+        [0.0, cell[1]]
+    } else {
+        [cell[0], 0.0]
+    };
+    for k in [-1.0, 0.0, 1.0] {
+        let o = [across[0] * k, across[1] * k];
+        line(
+            ctx,
+            [a[0] + o[0], a[1] + o[1]],
+            [b[0] + o[0], b[1] + o[1]],
+            color,
+        );
+    }
+}
+
+/// The force of `field` on the hand of frame `i` (its velocity from the
+/// neighbouring frames), N.
+fn field_force(field: ForceField, frames: &[Frame], i: usize, dt: f64) -> Option<[f64; 2]> {
+    let m = field.matrix()?;
+    let (a, b) = (
+        i.saturating_sub(1),
+        (i + 1).min(frames.len().checked_sub(1)?),
+    );
+    if b <= a {
+        return None;
+    }
+    let span = (b - a) as f64 * dt;
+    let v = nalgebra::Vector2::new(
+        (frames[b].hand[0] - frames[a].hand[0]) / span,
+        (frames[b].hand[1] - frames[a].hand[1]) / span,
+    );
+    let f = m * v;
+    Some([f[0], f[1]])
+}
+
 impl Widget for ArmView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
         let theme = &app.theme;
-        let run = app.snapshot.as_ref().map(|s| &s.run);
+        let snapshot = app.snapshot.as_ref();
+        let run = snapshot.map(|s| &s.run);
+        let baseline_path = snapshot
+            .and_then(|s| s.baseline.as_deref())
+            .map(|b| b.path.as_slice());
+        let greedy_path = snapshot
+            .and_then(|s| s.greedy_path.as_deref())
+            .map(Vec::as_slice);
         let shown = replay_state(app);
         let title = match shown {
             Some((r, _, f)) => format!(
@@ -83,14 +178,55 @@ impl Widget for ArmView<'_> {
             ),
             None => " Arm ".to_string(),
         };
-        let legend = if theme.ascii {
-            " #arm :model *trail ogoal +start "
+        let ascii = theme.ascii;
+        let field_now = run.zip(shown).and_then(|(run, (r, i, _))| {
+            r.metrics
+                .field_on
+                .then(|| field_force(run.scene.field, &r.frames, i, r.dt))
+                .flatten()
+        });
+        let mut legend: Vec<&str> = if ascii {
+            vec![
+                "S E @ shoulder elbow hand",
+                "O goal",
+                "+ start",
+                ": model",
+                "* trail",
+            ]
         } else if theme.color {
-            " grey dots: model, yellow: trail "
+            vec!["S E @ shoulder elbow hand", "grey: model", "yellow: trail"]
         } else {
-            " dotted: model, thin: trail "
+            vec!["S E @ shoulder elbow hand", "dotted: model", "thin: trail"]
         };
-        let b = block(theme, title).title_bottom(Line::styled(legend, theme.dim()));
+        if field_now.is_some() && ascii {
+            legend.push("~ field");
+        }
+        if greedy_path.is_some() {
+            legend.push(if ascii { "= greedy" } else { "cyan: greedy" });
+        }
+        if baseline_path.is_some() {
+            legend.push(if ascii {
+                "% baseline"
+            } else if theme.color {
+                "magenta: baseline"
+            } else {
+                "dotted: baseline"
+            });
+        }
+        let room = usize::from(area.width).saturating_sub(4);
+        let mut text = String::new();
+        for item in legend {
+            let next = if text.is_empty() {
+                item.to_string()
+            } else {
+                format!("{text}, {item}")
+            };
+            if next.chars().count() > room {
+                break;
+            }
+            text = next;
+        }
+        let b = block(theme, title).title_bottom(Line::styled(format!(" {text} "), theme.dim()));
         let inner = b.inner(area);
         b.render(area, buf);
         let Some(run) = run else {
@@ -98,10 +234,18 @@ impl Widget for ArmView<'_> {
             return;
         };
         let scene = run.scene;
-        let (xb, yb) = world_bounds(&scene, inner.width, inner.height);
-        let ascii = theme.ascii;
-        let dot_x = (xb[1] - xb[0]) / (2.0 * f64::from(inner.width.max(1)));
-        let dot_y = (yb[1] - yb[0]) / (4.0 * f64::from(inner.height.max(1)));
+        let mut extent: Vec<[f64; 2]> = Vec::new();
+        if let Some((r, _, _)) = shown {
+            extent.extend(r.frames.iter().flat_map(|f| [f.elbow, f.hand]));
+        }
+        extent.extend(baseline_path.unwrap_or_default());
+        extent.extend(greedy_path.unwrap_or_default());
+        let (xb, yb) = world_bounds(&scene, &extent, inner.width, inner.height);
+        let cell = [
+            (xb[1] - xb[0]) / f64::from(inner.width.max(1)),
+            (yb[1] - yb[0]) / f64::from(inner.height.max(1)),
+        ];
+        let dot = [cell[0] / 2.0, cell[1] / 4.0];
         let marker = |c: char| {
             if ascii {
                 Marker::Custom(c)
@@ -123,20 +267,33 @@ impl Widget for ArmView<'_> {
                     [ax.0, ay.1],
                     [ax.0, ay.0],
                 ];
-                let step = if ascii { dot_x * 2.0 } else { dot_x * 1.5 };
+                let step = if ascii { cell[0] } else { dot[0] * 1.5 };
                 ctx.draw(&Points {
                     coords: &dotted(&corners, step),
                     color: theme.area(),
                 });
                 ctx.layer();
-                if let Some((r, i, _)) = shown {
-                    ctx.marker(marker('*'));
-                    for w in r.frames[..=i].windows(2) {
-                        line(ctx, w[0].hand, w[1].hand, theme.trail());
-                    }
+                if let Some(path) = baseline_path {
+                    ctx.marker(marker('%'));
+                    let step = if ascii { cell[0] / 2.0 } else { dot[0] };
+                    ctx.draw(&Points {
+                        coords: &dotted(path, step),
+                        color: theme.baseline_path(),
+                    });
                     ctx.layer();
                 }
-                ctx.marker(marker('o'));
+                if let Some(path) = greedy_path {
+                    ctx.marker(marker('='));
+                    polyline(ctx, path, theme.greedy_path());
+                    ctx.layer();
+                }
+                if let Some((r, i, _)) = shown {
+                    ctx.marker(marker('*'));
+                    let trail: Vec<[f64; 2]> = r.frames[..=i].iter().map(|f| f.hand).collect();
+                    polyline(ctx, &trail, theme.trail());
+                    ctx.layer();
+                }
+                ctx.marker(marker(marks::GOAL));
                 ctx.draw(&Circle {
                     x: scene.goal[0],
                     y: scene.goal[1],
@@ -144,53 +301,80 @@ impl Widget for ArmView<'_> {
                     color: theme.goal(),
                 });
                 ctx.layer();
-                ctx.marker(marker('+'));
+                ctx.marker(marker(marks::START));
                 let s = scene.start;
                 let d = scene.goal_radius * 0.6;
                 line(ctx, [s[0] - d, s[1]], [s[0] + d, s[1]], theme.goal());
                 line(ctx, [s[0], s[1] - d], [s[0], s[1] + d], theme.goal());
                 ctx.layer();
-                if let Some((_, _, f)) = shown {
-                    let same = (f.ghost_hand[0] - f.hand[0]).abs() < 1e-6
-                        && (f.ghost_hand[1] - f.hand[1]).abs() < 1e-6
-                        && (f.ghost_elbow[0] - f.elbow[0]).abs() < 1e-6
-                        && (f.ghost_elbow[1] - f.elbow[1]).abs() < 1e-6;
+                let Some((_, _, f)) = shown else {
+                    return;
+                };
+                let same = (f.ghost_hand[0] - f.hand[0]).abs() < 1e-6
+                    && (f.ghost_hand[1] - f.hand[1]).abs() < 1e-6
+                    && (f.ghost_elbow[0] - f.elbow[0]).abs() < 1e-6
+                    && (f.ghost_elbow[1] - f.elbow[1]).abs() < 1e-6;
+                if !same {
                     ctx.marker(marker(':'));
-                    let ghost = if same {
-                        Vec::new()
-                    } else {
-                        dotted(
-                            &[[0.0, 0.0], f.ghost_elbow, f.ghost_hand],
-                            if ascii { dot_x } else { dot_x * 1.2 },
-                        )
-                    };
                     ctx.draw(&Points {
-                        coords: &ghost,
+                        coords: &dotted(
+                            &[[0.0, 0.0], f.ghost_elbow, f.ghost_hand],
+                            if ascii { cell[0] / 2.0 } else { dot[0] * 1.2 },
+                        ),
                         color: theme.ghost(),
                     });
                     ctx.layer();
-                    ctx.marker(marker('#'));
-                    let offsets: &[[f64; 2]] = if ascii {
-                        &[[0.0, 0.0]]
-                    } else {
-                        &[[0.0, 0.0], [dot_x, 0.0], [0.0, dot_y]]
-                    };
-                    for o in offsets {
-                        let p = |q: [f64; 2]| [q[0] + o[0], q[1] + o[1]];
-                        line(ctx, p([0.0, 0.0]), p(f.elbow), theme.arm());
-                        line(ctx, p(f.elbow), p(f.hand), theme.arm());
-                    }
-                    let joint = Style::new().add_modifier(Modifier::BOLD);
-                    ctx.print(0.0, 0.0, Span::styled("O", joint));
-                    ctx.print(f.elbow[0], f.elbow[1], Span::styled("o", joint));
-                    ctx.print(f.hand[0], f.hand[1], Span::styled("@", joint));
                 }
+                ctx.marker(marker('#'));
+                let width = if ascii { [cell[0], cell[1] / 2.0] } else { dot };
+                thick(ctx, [0.0, 0.0], f.elbow, width, theme.arm());
+                thick(ctx, f.elbow, f.hand, width, theme.arm());
+                ctx.layer();
+                if let Some(force) = field_now {
+                    // The field's force on the hand: 1 cm per newton,
+                    // an arrow head of two short strokes.
+                    let (fx, fy) = (force[0] * 0.01, force[1] * 0.01);
+                    let len = (fx * fx + fy * fy).sqrt();
+                    if len > 1e-4 {
+                        ctx.marker(marker(marks::FIELD));
+                        let tip = [f.hand[0] + fx, f.hand[1] + fy];
+                        line(ctx, f.hand, tip, theme.field());
+                        let (ux, uy) = (fx / len, fy / len);
+                        let h = (0.3 * len).min(0.02);
+                        for side in [-1.0, 1.0] {
+                            let back = [
+                                tip[0] - h * (ux - side * 0.6 * uy),
+                                tip[1] - h * (uy + side * 0.6 * ux),
+                            ];
+                            line(ctx, tip, back, theme.field());
+                        }
+                        ctx.layer();
+                    }
+                }
+                let joint = Style::new().add_modifier(Modifier::BOLD);
+                ctx.print(0.0, 0.0, Span::styled(marks::SHOULDER, joint));
+                ctx.print(f.elbow[0], f.elbow[1], Span::styled(marks::ELBOW, joint));
+                ctx.print(f.hand[0], f.hand[1], Span::styled(marks::HAND, joint));
             });
         canvas.render(inner, buf);
         if shown.is_none() {
             Paragraph::new("waiting for the first trial...")
                 .style(theme.dim())
                 .render(Rect::new(inner.x, inner.y, inner.width, 1), buf);
+        }
+        // The field's mark, top right: what acts in the trial shown.
+        let field_text = match shown {
+            Some((r, _, _)) if r.metrics.catch_trial => Some("catch trial: field off".to_string()),
+            Some((r, _, _)) if r.metrics.field_on => {
+                Some(format!("field: {}", field_label(scene.field)))
+            }
+            _ => None,
+        };
+        if let Some(t) = field_text {
+            let w = (t.chars().count() as u16).min(inner.width);
+            Paragraph::new(t)
+                .style(theme.warn())
+                .render(Rect::new(inner.x + inner.width - w, inner.y, w, 1), buf);
         }
     }
 }

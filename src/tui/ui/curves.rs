@@ -1,56 +1,120 @@
 //! The curves panel: the run's learning curves (reward, muscle force,
-//! success rate, modeling error) as sparklines, each with its newest value
-//! and its range.
+//! success rate, modeling error) as bar charts, each with its newest value
+//! and a range that holds it; a baseline's curves drawn dim behind them on
+//! the same axes.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::Style;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Sparkline, Widget};
+use ratatui::widgets::Widget;
 
-use super::numbers::{num, range, resample};
+use super::numbers::{num, range};
 use super::panel::block;
 use crate::tui::app::App;
 use crate::tui::theme::Theme;
-use crate::tui::trainer::SUCCESS_WINDOW;
-
-/// A sparkline of `values` scaled to `[lo, hi]`.
-fn spark<'a>(theme: &Theme, values: &[f64], lo: f64, hi: f64, width: u16) -> Sparkline<'a> {
-    let data: Vec<Option<u64>> = resample(values, usize::from(width))
-        .into_iter()
-        .map(|v| {
-            v.is_finite().then(|| {
-                if hi > lo {
-                    1 + ((v - lo) / (hi - lo) * 999.0).round() as u64
-                } else {
-                    125
-                }
-            })
-        })
-        .collect();
-    Sparkline::default()
-        .data(data)
-        .max(1000)
-        .bar_set(theme.bars())
-        .style(theme.chart())
-}
+use crate::tui::trainer::{Curves, SUCCESS_WINDOW};
 
 /// The learning curves.
 pub(super) struct CurvesPanel<'a>(pub(super) &'a App);
+
+/// Which curve of [`Curves`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Which {
+    Reward,
+    Force,
+    Success,
+    ModelError,
+}
+
+impl Which {
+    fn of(self, c: &Curves) -> &[f64] {
+        match self {
+            Which::Reward => &c.reward,
+            Which::Force => &c.force,
+            Which::Success => &c.success,
+            Which::ModelError => &c.model_error,
+        }
+    }
+}
+
+/// A curve's points over the trials they cover.
+#[derive(Clone, Copy)]
+struct Series<'a> {
+    points: &'a [f64],
+    /// Trials per point.
+    bucket: u64,
+    /// Trials the run has done.
+    trials: u64,
+}
+
+impl Series<'_> {
+    /// The mean of the points covering trials `t0..t1` (NaN when none).
+    fn mean(&self, t0: u64, t1: u64) -> f64 {
+        if t0 >= self.trials {
+            return f64::NAN;
+        }
+        let b = self.bucket.max(1);
+        let a = (t0 / b) as usize;
+        let z = (t1.div_ceil(b) as usize).max(a + 1).min(self.points.len());
+        let (sum, n) = self.points[a.min(z)..z]
+            .iter()
+            .filter(|v| v.is_finite())
+            .fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+        if n == 0 {
+            f64::NAN
+        } else {
+            sum / n as f64
+        }
+    }
+
+    /// One value per column of `width` columns spanning `total` trials.
+    fn columns(&self, total: u64, width: usize) -> Vec<f64> {
+        let total = total.max(1);
+        (0..width as u64)
+            .map(|c| {
+                let t0 = c * total / width as u64;
+                let t1 = ((c + 1) * total / width as u64).max(t0 + 1);
+                self.mean(t0, t1)
+            })
+            .collect()
+    }
+}
 
 impl Widget for CurvesPanel<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
         let theme = &app.theme;
-        let run = app.snapshot.as_ref().map(|s| &s.run);
+        let snapshot = app.snapshot.as_ref();
+        let run = snapshot.map(|s| &s.run);
+        let baseline = snapshot.and_then(|s| s.baseline.as_deref());
         let title = match run {
-            Some(r) if r.curves.bucket > 1 => format!(
-                " Curves: {} trials, {} per column ",
-                r.trials_done, r.curves.bucket
-            ),
+            Some(r) if r.curves.bucket > 1 => {
+                let long = format!(
+                    " Curves: {} trials, {} per column ",
+                    r.trials_done, r.curves.bucket
+                );
+                if long.len() + 2 <= usize::from(area.width) {
+                    long
+                } else {
+                    format!(
+                        " Curves: {} trials, {}/col ",
+                        r.trials_done, r.curves.bucket
+                    )
+                }
+            }
             Some(r) => format!(" Curves: {} trials ", r.trials_done),
             None => " Curves ".to_string(),
         };
-        let b = block(theme, title);
+        let mut b = block(theme, title);
+        if let Some(base) = baseline {
+            let text = if theme.ascii {
+                format!(" ':' baseline {} trials ", base.trials_done)
+            } else {
+                format!(" dim: baseline {} trials ", base.trials_done)
+            };
+            b = b.title_bottom(Line::styled(text, theme.dim()));
+        }
         let inner = b.inner(area);
         b.render(area, buf);
         let Some(run) = run else {
@@ -60,110 +124,207 @@ impl Widget for CurvesPanel<'_> {
         let latest = run.latest.as_ref();
         let curves = [
             Curve {
-                label: "reward/trial",
-                values: &run.curves.reward,
-                now: latest.map_or("-".into(), |m| num(m.cumulative_reward)),
-                scale: Scale::Fit,
+                label: ("reward/trial", "reward"),
+                which: Which::Reward,
+                now: latest.map(|m| m.cumulative_reward),
+                percent: false,
                 note: None,
                 no_points: "",
             },
             Curve {
-                label: "muscle force N",
-                values: &run.curves.force,
-                now: latest.map_or("-".into(), |m| num(m.total_muscle_force)),
-                scale: Scale::Fit,
+                label: ("muscle force N", "force N"),
+                which: Which::Force,
+                now: latest.map(|m| m.total_muscle_force),
+                percent: false,
                 note: None,
                 no_points: "",
             },
             Curve {
-                label: "success %",
-                values: &run.curves.success,
-                now: format!("{:.0}", 100.0 * run.success_rate),
-                scale: Scale::Percent,
+                label: ("success %", "success %"),
+                which: Which::Success,
+                now: Some(100.0 * run.success_rate),
+                percent: true,
                 note: Some(format!(" (last {SUCCESS_WINDOW})")),
                 no_points: "",
             },
             Curve {
-                label: "model error cm",
-                values: &run.curves.model_error,
-                now: latest
-                    .and_then(|m| m.modeling_error)
-                    .map_or("n/a".into(), num),
-                scale: Scale::Fit,
+                label: ("model error cm", "model err cm"),
+                which: Which::ModelError,
+                now: latest.and_then(|m| m.modeling_error),
+                percent: false,
                 note: None,
                 no_points: "no internal model",
             },
         ];
+        let total = run.trials_done.max(baseline.map_or(0, |b| b.trials_done));
         for (curve, rect) in curves.iter().zip(rows.iter()) {
-            curve.render(theme, *rect, buf);
+            let current = Series {
+                points: curve.which.of(&run.curves),
+                bucket: run.curves.bucket,
+                trials: run.trials_done,
+            };
+            let base = baseline.map(|b| Series {
+                points: curve.which.of(&b.curves),
+                bucket: b.curves.bucket,
+                trials: b.trials_done,
+            });
+            curve.render(theme, current, base, total, *rect, buf);
         }
     }
 }
 
-/// How a curve's sparkline spans its rows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Scale {
-    /// From the curve's finite minimum to its maximum.
-    Fit,
-    /// A fraction, drawn from 0 to 100 %.
-    Percent,
-}
-
 /// One row of the panel: a learning curve and how it is shown.
-struct Curve<'a> {
-    /// The name at the left of the row's head.
-    label: &'static str,
-    /// The curve's points, as the trainer made them.
-    values: &'a [f64],
-    /// The newest trial's value, formatted.
-    now: String,
-    /// How the sparkline spans its rows.
-    scale: Scale,
+struct Curve {
+    /// The name at the left of the row's head, and a shorter one.
+    label: (&'static str, &'static str),
+    which: Which,
+    /// The newest trial's value.
+    now: Option<f64>,
+    /// A fraction, shown in percent from 0 to 100.
+    percent: bool,
     /// Said after the value when the head has room.
     note: Option<String>,
     /// Said instead of the range while the curve has no finite point.
     no_points: &'static str,
 }
 
-impl Curve<'_> {
-    /// The points as drawn, and the range the sparkline spans (`None` while
-    /// there is no finite point).
-    fn scaled(&self) -> (Vec<f64>, Option<(f64, f64)>) {
-        match self.scale {
-            Scale::Fit => {
-                let points = self.values.to_vec();
-                let span = range(&points);
-                (points, span)
-            }
-            Scale::Percent => {
-                let points: Vec<f64> = self.values.iter().map(|v| v * 100.0).collect();
-                let span = range(&points).map(|_| (0.0, 100.0));
-                (points, span)
-            }
-        }
+/// The range a curve's bars span: its points' (and the baseline's), and
+/// the value printed beside it, so the printed range always holds the
+/// printed value.
+pub fn span(points: &[f64], baseline: &[f64], now: Option<f64>) -> Option<(f64, f64)> {
+    let mut all: Vec<f64> = points.iter().chain(baseline).copied().collect();
+    if range(&all).is_none() {
+        return None;
     }
+    all.extend(now);
+    range(&all)
+}
 
-    /// A head line (label, value, note, range) over the sparkline.
-    fn render(&self, theme: &Theme, area: Rect, buf: &mut Buffer) {
-        let (points, span) = self.scaled();
-        let span_text = match (span, self.scale) {
-            (Some(_), Scale::Percent) => "[0 .. 100]".to_string(),
-            (Some((lo, hi)), Scale::Fit) => format!("[{} .. {}]", num(lo), num(hi)),
-            (None, _) => self.no_points.to_string(),
+impl Curve {
+    /// A head line (label, value, note, range) over the bars.
+    fn render(
+        &self,
+        theme: &Theme,
+        current: Series,
+        base: Option<Series>,
+        total: u64,
+        area: Rect,
+        buf: &mut Buffer,
+    ) {
+        let scale = if self.percent { 100.0 } else { 1.0 };
+        let pts: Vec<f64> = current.points.iter().map(|v| v * scale).collect();
+        let base_pts: Vec<f64> = base
+            .map(|b| b.points.iter().map(|v| v * scale).collect())
+            .unwrap_or_default();
+        let span = if self.percent {
+            range(&pts).map(|_| (0.0, 100.0))
+        } else {
+            span(&pts, &base_pts, self.now)
         };
+        let span_text = match span {
+            Some(_) if self.percent => "[0 .. 100]".to_string(),
+            Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
+            None => self.no_points.to_string(),
+        };
+        let now = self.now.map_or(
+            if self.no_points.is_empty() {
+                "-"
+            } else {
+                "n/a"
+            }
+            .to_string(),
+            |v| {
+                if self.percent {
+                    format!("{v:.0}")
+                } else {
+                    num(v)
+                }
+            },
+        );
+        let width = usize::from(area.width);
         let note = self.note.as_deref().unwrap_or("");
-        let fits = 15 + 7 + note.chars().count() + 2 + span_text.chars().count()
-            <= usize::from(area.width);
-        let note = if fits { note } else { "" };
+        let long = format!("{note}  {span_text}");
+        let short = format!(" {span_text}");
+        // The longest head that fits: full label and note, then shorter.
+        let fits = |label: &str, rest: &str| label.len() + 1 + 6 + rest.len() <= width;
+        let (label, rest) = [
+            (self.label.0, &long),
+            (self.label.0, &short),
+            (self.label.1, &short),
+        ]
+        .into_iter()
+        .find(|(l, r)| fits(l, r))
+        .unwrap_or((self.label.1, &short));
+        let label_w = if 15 + 6 + rest.len() <= width {
+            15
+        } else {
+            label.len() + 1
+        };
         let head = Line::from(vec![
-            Span::styled(format!("{:<15}", self.label), theme.dim()),
-            Span::styled(format!("{:>7}", self.now), theme.value()),
-            Span::styled(format!("{note}  {span_text}"), theme.dim()),
+            Span::styled(format!("{label:<label_w$}"), theme.dim()),
+            Span::styled(format!("{now:>6}"), theme.value()),
+            Span::styled(rest.clone(), theme.dim()),
         ]);
         let [h, s] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
         head.render(h, buf);
-        if let Some((lo, hi)) = span {
-            spark(theme, &points, lo, hi, s.width).render(s, buf);
+        let Some((lo, hi)) = span else {
+            return;
+        };
+        let cols = usize::from(s.width);
+        let level = |v: f64| -> Option<f64> {
+            let v = v * scale;
+            v.is_finite().then(|| {
+                if hi > lo {
+                    ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
+                } else {
+                    0.125
+                }
+            })
+        };
+        if let Some(b) = base {
+            let values: Vec<Option<f64>> = b.columns(total, cols).into_iter().map(level).collect();
+            bars(buf, s, &values, theme.baseline_bars(), theme.baseline());
+        }
+        let values: Vec<Option<f64>> = current
+            .columns(total, cols)
+            .into_iter()
+            .map(level)
+            .collect();
+        bars(buf, s, &values, theme.bars(), theme.chart());
+    }
+}
+
+/// Bars of heights `values` (0..1 of `area`'s height; `None`: no bar),
+/// one a column from the left, drawn over what is there: a baseline drawn
+/// first stays visible above the current run's bars.
+fn bars(
+    buf: &mut Buffer,
+    area: Rect,
+    values: &[Option<f64>],
+    set: ratatui::symbols::bar::Set,
+    style: Style,
+) {
+    let rows = u32::from(area.height);
+    for (i, v) in values.iter().enumerate().take(usize::from(area.width)) {
+        let Some(v) = v else { continue };
+        // Eighths of a row, at least one so a low value still shows.
+        let eighths = ((v * f64::from(rows * 8)).round() as u32).max(1);
+        let x = area.x + i as u16;
+        for r in 0..rows {
+            let filled = eighths.saturating_sub(r * 8).min(8);
+            let glyph = match filled {
+                0 => break,
+                1 => set.one_eighth,
+                2 => set.one_quarter,
+                3 => set.three_eighths,
+                4 => set.half,
+                5 => set.five_eighths,
+                6 => set.three_quarters,
+                7 => set.seven_eighths,
+                _ => set.full,
+            };
+            let y = area.y + area.height - 1 - r as u16;
+            buf[(x, y)].set_symbol(glyph).set_style(style);
         }
     }
 }

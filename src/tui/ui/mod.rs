@@ -4,6 +4,7 @@
 //! or a picker) over them; below 80x24 a notice instead.
 
 mod arm;
+mod baseline;
 mod curves;
 mod footer;
 mod help;
@@ -25,6 +26,7 @@ use super::app::{App, Overlay};
 use super::theme::Theme;
 use super::trainer::{Frame, Replay};
 use arm::ArmView;
+use baseline::BaselineLine;
 use curves::CurvesPanel;
 use footer::Footer;
 use help::HelpView;
@@ -34,7 +36,9 @@ use picker::PickerView;
 use status::StatusLine;
 use trial::TrialPanel;
 
-pub use layout::{areas, Areas};
+pub use arm::marks;
+pub use curves::span;
+pub use layout::{areas, areas_with, Areas};
 
 /// The smallest screen the lab draws on.
 pub const MIN_WIDTH: u16 = 80;
@@ -47,18 +51,21 @@ impl Widget for &App {
             too_small(&self.theme, area, buf);
             return;
         }
-        let a = areas(
+        let has_baseline = self.snapshot.as_ref().is_some_and(|s| s.baseline.is_some());
+        let a = areas_with(
             area,
             if message_width(self) > usize::from(area.width) {
                 2
             } else {
                 1
             },
+            has_baseline,
         );
         ArmView(self).render(a.arm, buf);
         CurvesPanel(self).render(a.curves, buf);
         KnobsPanel(self).render(a.knobs, buf);
         TrialPanel(self).render(a.trial, buf);
+        BaselineLine(self).render(a.baseline, buf);
         StatusLine(self).render(a.status, buf);
         MessageLine(self).render(a.message, buf);
         Footer(self).render(a.footer, buf);

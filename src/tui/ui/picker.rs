@@ -23,6 +23,7 @@ impl Widget for PickerView<'_> {
         let title = match p.kind {
             PickerKind::Preset => " Pick a preset (Enter: fresh run, Esc: cancel) ",
             PickerKind::Checkpoint => " Open a checkpoint (Enter: open, Esc: cancel) ",
+            PickerKind::Baseline => " Compare against (Enter: load as baseline, Esc: cancel) ",
         };
         let rows = (p.items.len() as u16)
             .min(area.height.saturating_sub(6))

@@ -24,17 +24,25 @@ impl Widget for TrialPanel<'_> {
         let theme = &app.theme;
         let shown = replay_state(app);
         let title = match shown {
-            Some((r, _, _)) => format!(
-                " Trial {}{}: reward {}, {} ",
-                r.trial + 1,
-                if r.greedy { " (greedy)" } else { "" },
-                num(r.metrics.cumulative_reward),
-                if r.metrics.reached {
-                    "reached"
+            Some((r, _, _)) => {
+                let m = &r.metrics;
+                // The field tag: a catch trial (field off, unannounced)
+                // in the field phase, or the field on.
+                let field = if m.catch_trial {
+                    " CATCH"
+                } else if m.field_on {
+                    " [field]"
                 } else {
-                    "missed"
-                }
-            ),
+                    ""
+                };
+                format!(
+                    " Trial {}{}{field}: reward {}, {} ",
+                    r.trial + 1,
+                    if r.greedy { " (greedy)" } else { "" },
+                    num(m.cumulative_reward),
+                    if m.reached { "reached" } else { "missed" }
+                )
+            }
             None => " Shown trial ".to_string(),
         };
         let b = block(theme, title);
@@ -43,10 +51,12 @@ impl Widget for TrialPanel<'_> {
         let Some((r, i, f)) = shown else {
             return;
         };
+        // Six rows of muscles when there is room, else three rows of two.
+        let bar_rows = if inner.height >= 8 { 6 } else { 3 };
         let [head, speed, bars] = Layout::vertical([
             Constraint::Length(1),
             Constraint::Fill(1),
-            Constraint::Length(6),
+            Constraint::Length(bar_rows),
         ])
         .areas(inner);
         let speeds: Vec<f64> = r.frames.iter().map(|f| f.speed).collect();
@@ -98,26 +108,52 @@ impl Widget for TrialPanel<'_> {
                     buf,
                 );
         }
-        let name_w = 21usize;
-        let bar_w = usize::from(bars.width).saturating_sub(name_w + 7).min(60);
         let (full, empty) = if theme.ascii {
             ("#", ".")
         } else {
             ("█", "░")
         };
-        let lines: Vec<Line> = MUSCLE_NAMES
-            .iter()
-            .zip(f.tension)
-            .map(|(name, t)| {
-                let n = ((t / scale).clamp(0.0, 1.0) * bar_w as f64).round() as usize;
-                Line::from(vec![
-                    Span::styled(format!("{name:<name_w$}"), theme.dim()),
-                    Span::styled(full.repeat(n), theme.chart()),
-                    Span::styled(empty.repeat(bar_w - n), theme.border()),
-                    Span::styled(format!("{:>5} N", format!("{t:.0}")), theme.value()),
-                ])
-            })
-            .collect();
+        let bar = |name: &str, name_w: usize, bar_w: usize, t: f64| {
+            let n = ((t / scale).clamp(0.0, 1.0) * bar_w as f64).round() as usize;
+            vec![
+                Span::styled(format!("{name:<name_w$}"), theme.dim()),
+                Span::styled(full.repeat(n), theme.chart()),
+                Span::styled(empty.repeat(bar_w - n), theme.border()),
+                Span::styled(format!("{:>5} N", format!("{t:.0}")), theme.value()),
+            ]
+        };
+        let lines: Vec<Line> = if bar_rows == 6 {
+            let name_w = 21usize;
+            let bar_w = usize::from(bars.width).saturating_sub(name_w + 7).min(60);
+            MUSCLE_NAMES
+                .iter()
+                .zip(f.tension)
+                .map(|(name, t)| Line::from(bar(name, name_w, bar_w, t)))
+                .collect()
+        } else {
+            // Two muscles a row (flexor, extensor), short names.
+            let half = usize::from(bars.width) / 2;
+            let name_w = 8usize;
+            let bar_w = half.saturating_sub(name_w + 7 + 1).min(30);
+            (0..3)
+                .map(|row| {
+                    let mut spans = bar(SHORT_NAMES[2 * row], name_w, bar_w, f.tension[2 * row]);
+                    spans.push(Span::raw(" "));
+                    spans.extend(bar(
+                        SHORT_NAMES[2 * row + 1],
+                        name_w,
+                        bar_w,
+                        f.tension[2 * row + 1],
+                    ));
+                    Line::from(spans)
+                })
+                .collect()
+        };
         Paragraph::new(lines).render(bars, buf);
     }
 }
+
+/// The muscles' short names, in the order of [`MUSCLE_NAMES`].
+pub const SHORT_NAMES: [&str; 6] = [
+    "sh flex", "sh ext", "el flex", "el ext", "bi flex", "bi ext",
+];
