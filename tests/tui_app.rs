@@ -424,3 +424,256 @@ fn a_dead_policy_shows_on_the_message_line() {
     assert!(screen.contains("DEAD POLICY"), "{screen}");
     assert!(screen.contains("0.004"), "{screen}");
 }
+
+/// Selects knob `label` by Tab, from the first.
+fn select_knob(a: &mut App, label: &str) {
+    let i = musclelab::tui::knobs::KNOB_IDS
+        .iter()
+        .position(|k| k.label() == label)
+        .unwrap();
+    for _ in 0..i {
+        a.update(key(KeyCode::Tab));
+    }
+    assert_eq!(a.selected_knob().label(), label);
+}
+
+#[test]
+fn the_force_field_knob_applies_a_curl_field_and_is_recorded_and_saved() {
+    use musclelab::sim::ForceField;
+    let dir = tempfile::tempdir().unwrap();
+    let mut trainer = trainer_in(dir.path(), fig5(None));
+    trainer.train_one();
+    let mut a = app();
+    a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    select_knob(&mut a, "force field");
+    a.update(key(KeyCode::Right));
+    assert_eq!(
+        a.outbox,
+        vec![Request::Set {
+            setting: Setting::Field(5.0),
+            seq: 1
+        }]
+    );
+    exchange(&mut a, &mut trainer);
+    assert_eq!(trainer.run().config.task.force_field, ForceField::Curl(5.0));
+    let change = trainer.knob_changes().last().unwrap();
+    assert_eq!(
+        (change.knob.as_str(), change.value.as_str()),
+        ("force_field", "Curl(5.0)")
+    );
+    assert_eq!(change.trial, 1);
+    // The next trial has the field on; turning it off again is recorded too.
+    trainer.train_one();
+    assert!(trainer.run().history.last().unwrap().field_on);
+    a.update(key(KeyCode::Left));
+    exchange(&mut a, &mut trainer);
+    assert_eq!(trainer.run().config.task.force_field, ForceField::Off);
+    assert_eq!(trainer.knob_changes().last().unwrap().value, "Off");
+    trainer.train_one();
+    assert!(!trainer.run().history.last().unwrap().field_on);
+    // The checkpoint holds the changes and loads.
+    trainer.handle(Request::Save);
+    trainer.boundary();
+    let loaded = checkpoint::load(&dir.path().join("fig5-no-delay-seed1.ckpt")).unwrap();
+    let knobs: Vec<&str> = loaded
+        .knob_changes
+        .iter()
+        .map(|c| c.knob.as_str())
+        .collect();
+    assert_eq!(knobs, ["force_field", "force_field"]);
+}
+
+#[test]
+fn the_field_knob_over_a_preset_schedule_replaces_it_and_the_run_still_saves() {
+    use musclelab::sim::ForceField;
+    let dir = tempfile::tempdir().unwrap();
+    let run = musclelab::experiment::Run::new(preset::load("curl-adaptation").unwrap());
+    let mut trainer = trainer_in(dir.path(), run);
+    trainer.train_one();
+    let mut a = app();
+    a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    select_knob(&mut a, "force field");
+    let shown = text(&render(&a, 80, 24));
+    assert!(shown.contains("curl 13 N s/m (schedule)"), "{shown}");
+    a.update(key(KeyCode::Right));
+    exchange(&mut a, &mut trainer);
+    let task = &trainer.run().config.task;
+    assert_eq!(task.force_field, ForceField::Curl(20.0));
+    assert_eq!(task.force_field_schedule, None);
+    assert!(
+        trainer.run().rngs.catch.is_none(),
+        "no schedule, no catch stream"
+    );
+    trainer.train_one();
+    assert!(trainer.run().history.last().unwrap().field_on);
+    trainer.handle(Request::Save);
+    trainer.boundary();
+    let (level, text) = last_notice(&mut trainer);
+    assert_eq!(level, Level::Info, "{text}");
+    let path = dir.path().join("curl-adaptation-seed1.ckpt");
+    assert!(checkpoint::load(&path).is_ok());
+}
+
+#[test]
+fn the_training_clock_counts_only_time_spent_training() {
+    use musclelab::tui::trainer::TrainingClock;
+    use std::time::Instant;
+    let t0 = Instant::now();
+    let s = Duration::from_secs;
+    let mut clock = TrainingClock::default();
+    clock.set(true, t0);
+    clock.set(true, t0 + s(1));
+    clock.set(false, t0 + s(2)); // 2 s trained
+    clock.set(false, t0 + s(5)); // paused 3 s
+    clock.set(true, t0 + s(10));
+    assert_eq!(clock.seconds(t0 + s(11)), 3.0);
+    clock.set(false, t0 + s(12));
+    assert_eq!(clock.seconds(t0 + s(100)), 4.0);
+}
+
+#[test]
+fn a_lab_paused_from_the_start_has_trained_no_time() {
+    use musclelab::tui::trainer::run_loop;
+    use std::sync::mpsc;
+    let trainer = trainer_in(std::path::Path::new(""), fig5(None));
+    let (requests_tx, requests_rx) = mpsc::channel();
+    let (events_tx, events_rx) = mpsc::sync_channel(16);
+    requests_tx
+        .send(Request::Set {
+            setting: Setting::Speed(Speed::Paused),
+            seq: 1,
+        })
+        .unwrap();
+    let thread = std::thread::spawn(move || run_loop(trainer, requests_rx, events_tx));
+    // The first snapshot comes after the pause was applied.
+    let _ = events_rx.recv().unwrap();
+    requests_tx.send(Request::Quit).unwrap();
+    let totals = thread.join().unwrap();
+    assert_eq!(totals.trials, 0);
+    assert_eq!(totals.train_s, 0.0, "{totals:?}");
+    assert!(totals.wall_s > 0.0);
+}
+
+/// A checkpoint of `trials` trials of fig5-no-delay with exploration
+/// `sd`, saved in `dir` as `name`.
+fn checkpoint_of(dir: &std::path::Path, name: &str, trials: usize, sd: f64) -> std::path::PathBuf {
+    let mut t = Trainer::new(
+        fig5(None),
+        Vec::new(),
+        Some(dir.join(name)),
+        dir.to_path_buf(),
+    );
+    t.handle(Request::Set {
+        setting: Setting::Exploration(sd),
+        seq: 1,
+    });
+    t.boundary();
+    for _ in 0..trials {
+        t.train_one();
+    }
+    t.handle(Request::Save);
+    t.boundary();
+    dir.join(name)
+}
+
+#[test]
+fn a_baseline_brings_its_curves_greedy_path_and_config_diff_and_stays_untouched() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = checkpoint_of(dir.path(), "base.ckpt", 6, 0.3);
+    let before = std::fs::read(&path).unwrap();
+    let files_before = std::fs::read_dir(dir.path()).unwrap().count();
+    let mut trainer = trainer_in(dir.path(), fig5(None));
+    trainer.train_one();
+    trainer.handle(Request::Baseline(path.clone()));
+    trainer.boundary();
+    let s = trainer.snapshot();
+    let b = s.baseline.as_deref().expect("a baseline");
+    assert_eq!(b.trials_done, 6);
+    assert_eq!(b.curves.reward.len(), 6);
+    assert!(!b.path.is_empty(), "one greedy trial's hand path");
+    assert!(
+        b.diff.contains("learner.exploration.initial_sd 0.2|0.3"),
+        "{}",
+        b.diff
+    );
+    assert!(
+        s.greedy_path.is_some(),
+        "the run's own greedy path beside it"
+    );
+    // The same greedy path every time: deterministic.
+    let mut again = trainer_in(dir.path(), fig5(None));
+    again.set_baseline(&path).unwrap();
+    assert_eq!(again.baseline().unwrap().path, b.path);
+    // A knob change moves the diff.
+    trainer.handle(Request::Set {
+        setting: Setting::Exploration(0.3),
+        seq: 1,
+    });
+    trainer.boundary();
+    let diff = trainer.snapshot().baseline.unwrap().diff.clone();
+    assert!(!diff.contains("exploration"), "{diff}");
+    // Read only: the file and the directory are as they were.
+    trainer.train_one();
+    assert_eq!(std::fs::read(&path).unwrap(), before);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), files_before);
+}
+
+#[test]
+fn a_bad_baseline_is_a_notice_and_nothing_changes() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.ckpt");
+    std::fs::write(&bad, "(not a checkpoint").unwrap();
+    let mut trainer = trainer_in(dir.path(), fig5(None));
+    trainer.handle(Request::Baseline(bad.clone()));
+    trainer.boundary();
+    let (level, text) = last_notice(&mut trainer);
+    assert_eq!(level, Level::Error);
+    assert!(
+        text.contains("baseline not loaded") && text.contains("bad.ckpt"),
+        "{text}"
+    );
+    assert!(trainer.snapshot().baseline.is_none());
+    assert!(trainer
+        .set_baseline(&dir.path().join("missing.ckpt"))
+        .is_err());
+}
+
+#[test]
+fn b_picks_a_baseline_from_the_checkpoints_of_the_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = checkpoint_of(dir.path(), "base.ckpt", 2, 0.2);
+    let mut a = App::new(
+        musclelab::tui::theme::Theme {
+            color: true,
+            ascii: false,
+        },
+        dir.path().to_path_buf(),
+    );
+    a.update(key(KeyCode::Char('b')));
+    let Overlay::Picker(p) = &a.overlay else {
+        panic!("a picker");
+    };
+    assert_eq!(p.kind, musclelab::tui::app::PickerKind::Baseline);
+    assert_eq!(p.items, vec!["base.ckpt".to_string()]);
+    assert!(text(&render(&a, 80, 24)).contains("Compare against"));
+    a.update(key(KeyCode::Enter));
+    assert_eq!(a.outbox, vec![Request::Baseline(path)]);
+}
+
+#[test]
+fn the_config_diff_names_the_fields_that_differ() {
+    use musclelab::tui::trainer::config_diff;
+    let a = preset::load("fig7-delay200-model").unwrap();
+    let b = preset::load("fig6-delay200-nomodel").unwrap();
+    let diff = config_diff(&a, &b);
+    assert!(
+        diff.contains("sensing.estimator ForwardModel(Anchored)|Delayed")
+            || diff.contains("sensing.estimator"),
+        "{diff}"
+    );
+    assert!(
+        !diff.contains("name") && !diff.contains("description"),
+        "{diff}"
+    );
+    assert_eq!(config_diff(&a, &a), "");
+}

@@ -248,3 +248,72 @@ fn musclelab_alone_opens_the_lab_on_the_default_preset_and_honours_no_color() {
     }
     lab.quit();
 }
+
+#[test]
+fn a_baseline_checkpoint_made_by_train_is_compared_in_a_real_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(musclelab())
+        .args([
+            "train",
+            "--preset",
+            "fig5-no-delay",
+            "--trials",
+            "20",
+            "--save",
+            "base.ckpt",
+        ])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let base = dir.path().join("base.ckpt");
+    let before = std::fs::read(&base).unwrap();
+
+    // A bad baseline: exit code 2, the path and the reason, before the
+    // terminal is touched.
+    let out = std::process::Command::new(musclelab())
+        .args(["tui", "--baseline", "missing.ckpt"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("missing.ckpt"), "{err}");
+
+    let mut lab = Lab::spawn(
+        dir.path(),
+        &[
+            "tui",
+            "--preset",
+            "fig5-no-delay",
+            "--baseline",
+            "base.ckpt",
+            "--ascii",
+        ],
+        &[],
+    );
+    // The baseline's line, its curves behind the run's, both greedy paths.
+    let s = lab.screen.wait_for("the baseline", |s| {
+        s.contains("vs base.ckpt (fig5-no-delay, 20 trials") && s.contains("baseline 20 trials")
+    });
+    assert!(s.is_ascii(), "{s}");
+    // `b` lists the directory's checkpoints; Enter loads one as the baseline.
+    lab.send(b"b");
+    lab.screen
+        .wait_for("the baseline picker", |s| s.contains("Compare against"));
+    lab.send(b"\r");
+    lab.screen.wait_for("the baseline loaded again", |s| {
+        s.contains("baseline base.ckpt (fig5-no-delay, 20 trials)")
+    });
+    // The help lists the baseline key.
+    lab.send(b"?");
+    lab.screen
+        .wait_for("the help", |s| s.contains("compare against a checkpoint"));
+    lab.send(b"\x1b");
+    lab.quit();
+    assert_eq!(std::fs::read(&base).unwrap(), before, "read only");
+}

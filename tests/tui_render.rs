@@ -106,6 +106,7 @@ fn synthetic_snapshot() -> Snapshot {
         area_x: task.working_area.x,
         area_y: task.working_area.y,
         reach: arm.upper_arm.length + arm.forearm.length,
+        field: config.task.force_field,
     };
     Snapshot {
         run: RunView {
@@ -138,6 +139,8 @@ fn synthetic_snapshot() -> Snapshot {
             metrics,
         })),
         knob_changes: 1,
+        baseline: None,
+        greedy_path: None,
     }
 }
 
@@ -184,22 +187,25 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         let arm = text_in(&buf, a.arm);
         assert!(arm.contains("Arm: trial 12000"), "{arm}");
         assert!(
-            arm.contains('@') && arm.contains('O'),
-            "hand and shoulder: {arm}"
+            arm.contains('@') && arm.contains('S') && arm.contains('E'),
+            "hand, shoulder and elbow: {arm}"
         );
         let curves = text_in(&buf, a.curves);
-        for label in [
-            "reward/trial",
-            "muscle force N",
-            "success %",
-            "model error cm",
-        ] {
+        // Full labels where there is room, short ones on a narrow panel.
+        let labels = if w >= 120 {
+            [
+                "reward/trial",
+                "muscle force N",
+                "success %",
+                "model error cm",
+            ]
+        } else {
+            ["reward", "force N", "success %", "model err cm"]
+        };
+        for label in labels {
             assert!(curves.contains(label), "{label} in {curves}");
         }
-        assert!(
-            curves.contains("Curves: 12000 trials, 64 per column"),
-            "{curves}"
-        );
+        assert!(curves.contains("Curves: 12000 trials, 64"), "{curves}");
         let knobs = text_in(&buf, a.knobs);
         for label in [
             "delay",
@@ -215,7 +221,15 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         }
         assert!(knobs.contains("> delay"), "the first knob is selected");
         let trial = text_in(&buf, a.trial);
-        for name in musclelab::sim::MUSCLE_NAMES {
+        // Full muscle names on a tall screen, short ones two to a row.
+        let names = if h >= 40 {
+            musclelab::sim::MUSCLE_NAMES
+        } else {
+            [
+                "sh flex", "sh ext", "el flex", "el ext", "bi flex", "bi ext",
+            ]
+        };
+        for name in names {
             assert!(trial.contains(name), "{name} in {trial}");
         }
         assert!(trial.contains("cm/s") && trial.contains(" N"), "{trial}");
@@ -344,4 +358,227 @@ fn no_color_means_no_colour_anywhere() {
     // And colour is used otherwise.
     let buf = render(&lab(true, false), 120, 40);
     assert!(buf.content().iter().any(|c| c.fg != Color::Reset));
+}
+
+#[test]
+fn the_arm_view_is_the_largest_panel_and_a_third_of_80x24() {
+    for (w, h) in SIZES {
+        let a = areas(ratatui::layout::Rect::new(0, 0, w, h), 1);
+        let screen = u32::from(w) * u32::from(h);
+        let arm = u32::from(a.arm.area());
+        assert!(
+            3 * arm >= screen,
+            "{w}x{h}: arm {:?} of {screen} cells",
+            a.arm
+        );
+        for other in [a.curves, a.knobs, a.trial] {
+            assert!(
+                arm > u32::from(other.area()),
+                "{w}x{h}: {:?} vs {other:?}",
+                a.arm
+            );
+        }
+        // The curves' bars stay short: at most six rows each.
+        assert!(a.curves.height <= 4 * 7 + 2, "{w}x{h}: {:?}", a.curves);
+    }
+}
+
+#[test]
+fn the_ascii_figure_has_a_distinct_mark_for_each_part() {
+    use musclelab::tui::ui::marks;
+    let marks_all = [
+        marks::SHOULDER.chars().next().unwrap(),
+        marks::ELBOW.chars().next().unwrap(),
+        marks::HAND.chars().next().unwrap(),
+        marks::GOAL,
+        marks::START,
+    ];
+    let mut distinct = marks_all.to_vec();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct.len(), marks_all.len(), "{marks_all:?}");
+    let app = lab(true, true);
+    let buf = render(&app, 80, 24);
+    let arm = text_in(&buf, areas(buf.area, 1).arm);
+    for m in marks_all {
+        assert!(arm.contains(m), "{m:?} in\n{arm}");
+    }
+    // Thick segments: the arm is more than a one-cell line.
+    assert!(arm.matches('#').count() >= 30, "{arm}");
+}
+
+/// The head line of curve `label` in the curves panel.
+fn curve_head(buf: &ratatui::buffer::Buffer, label: &str) -> String {
+    let curves = text_in(buf, areas(buf.area, 1).curves);
+    curves
+        .lines()
+        .find(|l| l.contains(label))
+        .unwrap_or_else(|| panic!("{label} in {curves}"))
+        .to_string()
+}
+
+/// The value and the range printed on a curve's head line.
+fn value_and_range(head: &str) -> (f64, f64, f64) {
+    let open = head.find('[').unwrap();
+    let close = head.find(']').unwrap();
+    let value: f64 = head[..open]
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .last()
+        .unwrap();
+    let mut bounds = head[open + 1..close]
+        .split("..")
+        .map(|v| v.trim().parse::<f64>().unwrap());
+    (value, bounds.next().unwrap(), bounds.next().unwrap())
+}
+
+#[test]
+fn a_curves_printed_range_holds_its_printed_value() {
+    // The newest trial's modeling error above every point of the curve
+    // (points are bucket means), the reward below them.
+    let mut snapshot = synthetic_snapshot();
+    let m = snapshot.run.latest.as_mut().unwrap();
+    m.modeling_error = Some(8.03);
+    m.cumulative_reward = -3.5;
+    let mut app = app_with(Theme {
+        color: true,
+        ascii: false,
+    });
+    app.update(Msg::Snapshot(Box::new(snapshot)));
+    for (w, h) in SIZES {
+        let buf = render(&app, w, h);
+        for label in ["model err", "reward", "force N"] {
+            let head = curve_head(&buf, label);
+            let (v, lo, hi) = value_and_range(&head);
+            assert!(lo <= v && v <= hi, "{w}x{h}: {head}");
+        }
+    }
+    assert_eq!(
+        musclelab::tui::ui::span(&[1.0, 2.0], &[], Some(5.0)),
+        Some((1.0, 5.0))
+    );
+    assert_eq!(musclelab::tui::ui::span(&[], &[], Some(5.0)), None);
+}
+
+/// [`synthetic_snapshot`] with a baseline of 6,000 trials whose curves
+/// are lower, and both greedy paths.
+fn baseline_snapshot() -> Snapshot {
+    let mut s = synthetic_snapshot();
+    let c = &s.run.curves;
+    let low = |v: &Vec<f64>, f: f64| v.iter().take(94).map(|x| x * f).collect::<Vec<f64>>();
+    let curves = Curves {
+        bucket: 64,
+        reward: low(&c.reward, 0.5),
+        force: low(&c.force, 1.05),
+        success: low(&c.success, 0.5),
+        model_error: c.model_error.iter().take(94).map(|_| f64::NAN).collect(),
+    };
+    let frames = &s.replay.as_ref().unwrap().frames;
+    let path: Vec<[f64; 2]> = frames.iter().map(|f| f.hand).collect();
+    let bent: Vec<[f64; 2]> = path
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            [
+                p[0],
+                p[1] + 0.04 * (i as f64 / 150.0 * std::f64::consts::PI).sin(),
+            ]
+        })
+        .collect();
+    s.baseline = Some(Arc::new(musclelab::tui::trainer::Baseline {
+        label: "nomodel.ckpt".into(),
+        preset: "fig6-delay200-nomodel".into(),
+        trials_done: 6000,
+        curves,
+        success_rate: 0.4,
+        path: bent,
+        diff: "sensing.delay 0.0|0.2, sensing.estimator None|Delayed".into(),
+    }));
+    s.greedy_path = Some(Arc::new(path));
+    s
+}
+
+fn baseline_lab(color: bool, ascii: bool) -> App {
+    let mut app = app_with(Theme { color, ascii });
+    app.update(Msg::Snapshot(Box::new(baseline_snapshot())));
+    app.update(Msg::Tick(Duration::from_millis(500)));
+    app
+}
+
+#[test]
+fn a_baseline_is_drawn_dim_behind_the_curves_with_its_path_and_diff() {
+    let app = baseline_lab(true, false);
+    for (w, h) in SIZES {
+        let buf = render(&app, w, h);
+        let screen = text(&buf);
+        assert!(
+            screen.contains("vs nomodel.ckpt (fig6-delay200-nomodel, 6000 trials"),
+            "{screen}"
+        );
+        assert!(screen.contains("sensing.delay 0.0|0.2"), "{screen}");
+        let a = musclelab::tui::ui::areas_with(buf.area, 1, true);
+        let curves = text_in(&buf, a.curves);
+        assert!(curves.contains('░'), "baseline bars: {curves}");
+        assert!(curves.contains("baseline 6000 trials"), "{curves}");
+        // The baseline's bars are dim.
+        let dim = buf
+            .content()
+            .iter()
+            .any(|c| c.symbol() == "░" && c.fg == Color::DarkGray);
+        assert!(dim);
+        if w >= 120 {
+            assert!(text_in(&buf, a.arm).contains("baseline"), "the legend");
+        }
+        insta::assert_snapshot!(format!("baseline_{w}x{h}"), screen);
+    }
+    // ASCII: only ASCII, the baseline's bars and path in their own glyphs.
+    let buf = render(&baseline_lab(true, true), 120, 40);
+    let screen = text(&buf);
+    assert!(screen.is_ascii(), "{screen}");
+    let a = musclelab::tui::ui::areas_with(buf.area, 1, true);
+    assert!(text_in(&buf, a.curves).contains(':'));
+    let arm = text_in(&buf, a.arm);
+    assert!(arm.contains('%') && arm.contains('='), "both paths: {arm}");
+    insta::assert_snapshot!("baseline_ascii_120x40", screen);
+    // NO_COLOR: no colour anywhere, the baseline still there.
+    let buf = render(&baseline_lab(false, false), 120, 40);
+    assert!(text(&buf).contains('░'));
+    for cell in buf.content() {
+        assert_eq!(cell.fg, Color::Reset, "fg of {:?}", cell.symbol());
+        assert_eq!(cell.bg, Color::Reset, "bg of {:?}", cell.symbol());
+    }
+}
+
+#[test]
+fn the_force_field_and_catch_trials_are_marked() {
+    use musclelab::sim::ForceField;
+    let field_lab = |on: bool, catch: bool, ascii: bool| {
+        let mut s = synthetic_snapshot();
+        s.run.scene.field = ForceField::Curl(13.0);
+        let mut r = Replay::clone(s.replay.as_ref().unwrap());
+        r.metrics.field_on = on;
+        r.metrics.catch_trial = catch;
+        s.replay = Some(Arc::new(r));
+        let mut app = app_with(Theme { color: true, ascii });
+        app.update(Msg::Snapshot(Box::new(s)));
+        app.update(Msg::Tick(Duration::from_millis(300)));
+        app
+    };
+    for (w, h) in SIZES {
+        let buf = render(&field_lab(true, false, false), w, h);
+        let a = areas(buf.area, 1);
+        let arm = text_in(&buf, a.arm);
+        assert!(arm.contains("field: curl 13 N s/m"), "{arm}");
+        assert!(text_in(&buf, a.trial).contains("Trial 12000 [field]"));
+        let buf = render(&field_lab(false, true, false), w, h);
+        assert!(text_in(&buf, a.arm).contains("catch trial: field off"));
+        assert!(text_in(&buf, a.trial).contains("Trial 12000 CATCH"));
+    }
+    // The arrow of the field's force at the hand, in ASCII too.
+    let buf = render(&field_lab(true, false, true), 80, 24);
+    let arm = text_in(&buf, areas(buf.area, 1).arm);
+    assert!(arm.contains('~'), "{arm}");
+    insta::assert_snapshot!("field_ascii_80x24", text(&buf));
+    let buf = render(&field_lab(false, false, false), 80, 24);
+    assert!(!text(&buf).contains("field:"));
 }

@@ -19,6 +19,10 @@ pub struct TuiArgs {
     /// Draw with plain ASCII (no braille, no box drawing).
     #[arg(long)]
     ascii: bool,
+    /// Compare against the run saved in this checkpoint (read only): its
+    /// curves dim behind the run's, its greedy hand path in the arm view.
+    #[arg(long, value_name = "CKPT")]
+    baseline: Option<PathBuf>,
 }
 
 pub fn run(args: &TuiArgs) -> Result<()> {
@@ -30,13 +34,18 @@ pub fn run(args: &TuiArgs) -> Result<()> {
     let summary = tui::run(&Options {
         start,
         ascii: args.ascii,
+        baseline: args.baseline.clone(),
     })?;
+    // Rates over the time spent training: a paused lab does not lower them.
+    let train_s = summary.train_s.max(1e-9);
     eprintln!(
-        "musclelab: trained {} trials, {} steps in {:.1} s ({:.0} steps/s)",
+        "musclelab: trained {} trials, {} steps in {:.1} s of training ({:.0} trials/s, {:.0} steps/s; the lab was open {:.1} s)",
         summary.trials,
         summary.steps,
+        summary.train_s,
+        summary.trials as f64 / train_s,
+        summary.steps as f64 / train_s,
         summary.wall_s,
-        summary.steps as f64 / summary.wall_s.max(1e-9)
     );
     Ok(())
 }

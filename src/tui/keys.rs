@@ -27,6 +27,8 @@ pub enum Action {
     Greedy,
     /// Switch braille / ASCII.
     Ascii,
+    /// Pick a checkpoint to compare against.
+    Baseline,
     /// Replay faster.
     ReplayFaster,
     /// Replay slower.
@@ -188,6 +190,13 @@ pub const KEYS: &[Binding] = &[
         label: Label::plain("a"),
         help: "switch the arm view between braille and plain ASCII",
         hint: Some(Hint::new(Label::plain("a"), "ascii")),
+    },
+    Binding {
+        action: Action::Baseline,
+        keys: &[Code(Char('b'))],
+        label: Label::plain("b"),
+        help: "compare against a checkpoint: its curves dim, its greedy path (read only)",
+        hint: Some(Hint::new(Label::plain("b"), "baseline")),
     },
     Binding {
         action: Action::ReplayFaster,

@@ -57,12 +57,15 @@ pub struct Options {
     pub start: Start,
     /// Start in plain ASCII.
     pub ascii: bool,
+    /// A checkpoint to compare against (read only).
+    pub baseline: Option<PathBuf>,
 }
 
 /// Events the channel holds before the trainer's snapshots are dropped.
 const EVENT_CAPACITY: usize = 16;
-/// Frame interval: the lab redraws at most this often.
-const FRAME_INTERVAL: Duration = Duration::from_millis(33);
+/// Frame interval: the lab redraws at most this often (20 fps: smooth
+/// enough for the replay, and it leaves the cores to training).
+const FRAME_INTERVAL: Duration = Duration::from_millis(50);
 
 /// The trainer the lab starts with; a preset or checkpoint that cannot be
 /// read is an error here (exit 2), before the terminal is touched.
@@ -107,7 +110,10 @@ fn to_msg(ev: Event) -> Option<Msg> {
 
 /// Runs the lab until `q`; returns the session's training totals.
 pub fn run(options: &Options) -> Result<SessionTotals> {
-    let trainer = start_trainer(&options.start)?;
+    let mut trainer = start_trainer(&options.start)?;
+    if let Some(path) = &options.baseline {
+        trainer.set_baseline(path)?;
+    }
     let theme = Theme::from_env(options.ascii);
     let mut app = App::new(theme, PathBuf::from("."));
 

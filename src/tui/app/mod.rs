@@ -205,6 +205,7 @@ impl App {
             }
             Action::Open => self.open_picker(PickerKind::Checkpoint),
             Action::Preset => self.open_picker(PickerKind::Preset),
+            Action::Baseline => self.open_picker(PickerKind::Baseline),
             Action::Greedy => {
                 self.outbox.push(Request::Greedy);
                 self.say(Level::Info, "running a greedy trial...");

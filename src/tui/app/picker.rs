@@ -26,6 +26,8 @@ pub enum PickerKind {
     Preset,
     /// A checkpoint file.
     Checkpoint,
+    /// A checkpoint file to compare against (read only).
+    Baseline,
 }
 
 impl App {
@@ -57,7 +59,7 @@ impl App {
     pub(super) fn open_picker(&mut self, kind: PickerKind) {
         let items: Vec<String> = match kind {
             PickerKind::Preset => EMBEDDED.iter().map(|(n, _)| n.to_string()).collect(),
-            PickerKind::Checkpoint => self.checkpoints(),
+            PickerKind::Checkpoint | PickerKind::Baseline => self.checkpoints(),
         };
         if items.is_empty() {
             self.say(
@@ -69,6 +71,10 @@ impl App {
         let current = self.snapshot.as_ref().map(|s| match kind {
             PickerKind::Preset => s.run.preset.clone(),
             PickerKind::Checkpoint => s.save_path.clone(),
+            PickerKind::Baseline => s
+                .baseline
+                .as_ref()
+                .map_or_else(String::new, |b| b.label.clone()),
         });
         let selected = current
             .and_then(|c| {
@@ -111,14 +117,19 @@ impl App {
                 self.outbox.push(Request::Preset(item.clone()));
                 self.say(Level::Info, format!("starting a fresh run of `{item}`..."));
             }
-            PickerKind::Checkpoint => {
+            PickerKind::Checkpoint | PickerKind::Baseline => {
                 let path = if self.dir == Path::new(".") {
                     PathBuf::from(&item)
                 } else {
                     self.dir.join(&item)
                 };
-                self.outbox.push(Request::Open(path));
-                self.say(Level::Info, format!("opening {item}..."));
+                if kind == PickerKind::Baseline {
+                    self.outbox.push(Request::Baseline(path));
+                    self.say(Level::Info, format!("loading {item} as the baseline..."));
+                } else {
+                    self.outbox.push(Request::Open(path));
+                    self.say(Level::Info, format!("opening {item}..."));
+                }
             }
         }
     }

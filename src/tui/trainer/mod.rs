@@ -3,6 +3,7 @@
 //! save, open, a fresh preset) and makes the [`Snapshot`]s the lab draws.
 //! [`run_loop`] runs it on a thread of its own.
 
+mod baseline;
 mod curves;
 mod protocol;
 mod rate;
@@ -25,13 +26,19 @@ use curves::CurveBuilder;
 use rate::TrialRate;
 use save_path::{default_save_path, resolve_save_path, stamp, FileStamp};
 
+pub use baseline::config_diff;
 pub use curves::{Curves, CURVE_POINTS, SUCCESS_WINDOW};
-pub use protocol::{Level, Notice, Request, RunView, SessionTotals, Snapshot};
+pub use protocol::{
+    Baseline, Level, Notice, Request, RunView, SessionTotals, Snapshot, TrainingClock,
+};
 pub use scene::{Frame, Replay, Scene};
 pub use thread::run_loop;
 
 /// Notices a snapshot carries (the newest ones).
 const NOTICES_KEPT: usize = 8;
+/// With a baseline, the run's greedy path is made again after this many
+/// trials.
+const GREEDY_PATH_EVERY: u64 = 500;
 
 /// The trainer's state. [`run_loop`] drives it on its own thread; tests
 /// drive it directly.
@@ -46,6 +53,10 @@ pub struct Trainer {
     save_requested: bool,
     open_requested: Option<PathBuf>,
     preset_requested: Option<String>,
+    baseline_requested: Option<PathBuf>,
+    baseline: Option<Arc<Baseline>>,
+    baseline_config: Option<crate::config::Config>,
+    greedy_path: Option<(u64, Arc<Vec<[f64; 2]>>)>,
     replay: Option<Arc<Replay>>,
     replay_id: u64,
     greedy_count: u64,
@@ -88,6 +99,10 @@ impl Trainer {
             save_requested: false,
             open_requested: None,
             preset_requested: None,
+            baseline_requested: None,
+            baseline: None,
+            baseline_config: None,
+            greedy_path: None,
             replay: None,
             replay_id: 0,
             greedy_count: 0,
@@ -138,6 +153,56 @@ impl Trainer {
         self.greedy_count = 0;
         self.rate.clear();
         self.run = run;
+        self.greedy_path = None;
+        self.refresh_diff();
+        self.changed = true;
+    }
+
+    /// Compares against the run of the checkpoint at `path` (read only,
+    /// never written), replacing any baseline before it.
+    pub fn set_baseline(&mut self, path: &Path) -> Result<()> {
+        let (b, config) = baseline::load(path, &self.run.config)?;
+        self.baseline = Some(Arc::new(b));
+        self.baseline_config = Some(config);
+        self.greedy_path = None;
+        self.changed = true;
+        Ok(())
+    }
+
+    /// The baseline, if one is loaded.
+    pub fn baseline(&self) -> Option<&Baseline> {
+        self.baseline.as_deref()
+    }
+
+    /// The baseline's configuration difference, made again after the run
+    /// changed.
+    fn refresh_diff(&mut self) {
+        if let (Some(b), Some(c)) = (&self.baseline, &self.baseline_config) {
+            let diff = config_diff(&self.run.config, c);
+            if diff != b.diff {
+                let mut b = Baseline::clone(b);
+                b.diff = diff;
+                self.baseline = Some(Arc::new(b));
+            }
+        }
+    }
+
+    /// With a baseline, the run's own greedy path, made again when it is
+    /// [`GREEDY_PATH_EVERY`] trials old.
+    fn refresh_greedy_path(&mut self) {
+        if self.baseline.is_none() {
+            return;
+        }
+        let now = self.run.trials_done;
+        if self
+            .greedy_path
+            .as_ref()
+            .is_some_and(|(at, _)| now < at + GREEDY_PATH_EVERY)
+        {
+            return;
+        }
+        let path = baseline::greedy_path(&mut self.run);
+        self.greedy_path = Some((now, Arc::new(path)));
         self.changed = true;
     }
 
@@ -178,6 +243,7 @@ impl Trainer {
             Request::Save => self.save_requested = true,
             Request::Open(path) => self.open_requested = Some(path),
             Request::Preset(name) => self.preset_requested = Some(name),
+            Request::Baseline(path) => self.baseline_requested = Some(path),
             Request::Quit => return false,
         }
         self.changed = true;
@@ -217,10 +283,35 @@ impl Trainer {
                 Err(e) => self.say(Level::Error, format!("cannot open: {e}")),
             }
         }
+        if let Some(path) = self.baseline_requested.take() {
+            match self.set_baseline(&path) {
+                Ok(()) => {
+                    let b = self.baseline.as_deref().expect("just set");
+                    let text = format!(
+                        "baseline {} ({}, {} trials): {}",
+                        b.label,
+                        b.preset,
+                        b.trials_done,
+                        if b.diff.is_empty() {
+                            "the same configuration".to_string()
+                        } else {
+                            "dim curves, its greedy path in the arm view".to_string()
+                        }
+                    );
+                    self.say(Level::Info, text);
+                }
+                Err(e) => self.say(Level::Error, format!("baseline not loaded: {e}")),
+            }
+        }
         let pending = std::mem::take(&mut self.pending);
+        let changes = !pending.is_empty();
         for setting in pending {
             self.apply(setting);
         }
+        if changes {
+            self.refresh_diff();
+        }
+        self.refresh_greedy_path();
         if std::mem::take(&mut self.greedy_requested) {
             self.greedy();
         }
@@ -295,6 +386,10 @@ impl Trainer {
             }
         );
         let replay = Replay::from_trace(self.replay_id, run, true, &rows, m);
+        if self.baseline.is_some() {
+            let path = replay.frames.iter().map(|f| f.hand).collect();
+            self.greedy_path = Some((run.trials_done, Arc::new(path)));
+        }
         self.replay = Some(Arc::new(replay));
         self.say(Level::Info, text);
     }
@@ -402,6 +497,8 @@ impl Trainer {
             trials_per_sec,
             replay: self.replay.clone(),
             knob_changes: self.knob_changes.len(),
+            baseline: self.baseline.clone(),
+            greedy_path: self.greedy_path.as_ref().map(|(_, p)| Arc::clone(p)),
         }
     }
 }

@@ -30,6 +30,8 @@ pub enum Request {
     Open(PathBuf),
     /// Start a fresh run of a preset (embedded name or path).
     Preset(String),
+    /// Compare against the run of a checkpoint (read, never written).
+    Baseline(PathBuf),
     /// Stop the thread.
     Quit,
 }
@@ -101,6 +103,33 @@ pub struct Snapshot {
     pub replay: Option<Arc<Replay>>,
     /// Knob changes recorded for the checkpoint.
     pub knob_changes: usize,
+    /// The run compared against, if one is loaded.
+    pub baseline: Option<Arc<Baseline>>,
+    /// The current run's greedy hand path (made while a baseline is
+    /// loaded, to draw beside the baseline's), m.
+    pub greedy_path: Option<Arc<Vec<[f64; 2]>>>,
+}
+
+/// A run to compare against, loaded read-only from a checkpoint (never
+/// written): its curves, its greedy hand path and how its configuration
+/// differs from the current run's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Baseline {
+    /// The checkpoint's path as given.
+    pub label: String,
+    /// Its preset's name.
+    pub preset: String,
+    /// Trials it had trained.
+    pub trials_done: u64,
+    /// Its learning curves.
+    pub curves: Curves,
+    /// Its success rate over its last trials, 0..1.
+    pub success_rate: f64,
+    /// The hand path of one greedy trial of it, m.
+    pub path: Vec<[f64; 2]>,
+    /// How its configuration differs from the current run's, one line
+    /// (`field now|baseline, ...`; empty when they are the same).
+    pub diff: String,
 }
 
 /// Totals of a lab session, printed when it ends.
@@ -112,4 +141,36 @@ pub struct SessionTotals {
     pub steps: u64,
     /// Wall time of the session, s.
     pub wall_s: f64,
+    /// Time spent training (not paused), s.
+    pub train_s: f64,
+}
+
+/// Time spent training: started and stopped as training runs and pauses,
+/// so a paused lab does not lower the session's trials per second.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TrainingClock {
+    since: Option<std::time::Instant>,
+    total: std::time::Duration,
+}
+
+impl TrainingClock {
+    /// Training runs (`on`) or not from `now` on.
+    pub fn set(&mut self, on: bool, now: std::time::Instant) {
+        match (on, self.since) {
+            (true, None) => self.since = Some(now),
+            (false, Some(t)) => {
+                self.total += now.saturating_duration_since(t);
+                self.since = None;
+            }
+            _ => {}
+        }
+    }
+
+    /// Training time up to `now`, s.
+    pub fn seconds(&self, now: std::time::Instant) -> f64 {
+        let running = self.since.map_or(std::time::Duration::ZERO, |t| {
+            now.saturating_duration_since(t)
+        });
+        (self.total + running).as_secs_f64()
+    }
 }

@@ -6,12 +6,13 @@
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError};
 use std::time::{Duration, Instant};
 
-use super::{Request, SessionTotals, Trainer};
+use super::{Request, SessionTotals, Trainer, TrainingClock};
 use crate::tui::knobs::{Speed, THROTTLED_TRIALS_PER_SEC};
 use crate::tui::Event;
 
-/// Snapshots published at most this often.
-const PUBLISH_INTERVAL: Duration = Duration::from_millis(33);
+/// Snapshots published at most this often (the lab draws at most every
+/// 50 ms, and the replay moves on its own clock between snapshots).
+const PUBLISH_INTERVAL: Duration = Duration::from_millis(100);
 
 /// The trainer thread's loop: requests in, snapshots out, until
 /// [`Request::Quit`] or the lab hangs up. Returns the session's totals.
@@ -21,6 +22,7 @@ pub fn run_loop(
     events: SyncSender<Event>,
 ) -> SessionTotals {
     let started = Instant::now();
+    let mut clock = TrainingClock::default();
     let mut last_publish: Option<Instant> = None;
     let throttle = Duration::from_secs_f64(1.0 / THROTTLED_TRIALS_PER_SEC);
     'outer: loop {
@@ -36,19 +38,23 @@ pub fn run_loop(
             }
         }
         trainer.boundary();
+        let training = trainer.training();
+        // One clock reading a trial: it times the throttle, the training
+        // clock and the publishing.
         let trial_start = Instant::now();
-        if trainer.training() {
+        clock.set(training, trial_start);
+        if training {
             trainer.train_one();
         }
-        if trainer.changed && last_publish.is_none_or(|t| t.elapsed() >= PUBLISH_INTERVAL) {
-            last_publish = Some(Instant::now());
+        if trainer.changed && last_publish.is_none_or(|t| trial_start >= t + PUBLISH_INTERVAL) {
+            last_publish = Some(trial_start);
             match events.try_send(Event::Snapshot(Box::new(trainer.snapshot()))) {
                 Ok(()) | Err(TrySendError::Full(_)) => {}
                 Err(TrySendError::Disconnected(_)) => break,
             }
         }
         let wait = match trainer.knobs.speed {
-            _ if !trainer.training() => Some(PUBLISH_INTERVAL),
+            _ if !training => Some(PUBLISH_INTERVAL),
             Speed::Throttled => Some(throttle.saturating_sub(trial_start.elapsed())),
             _ => None,
         };
@@ -65,7 +71,8 @@ pub fn run_loop(
                         if !trainer.handle(request) {
                             break 'outer;
                         }
-                        if !trainer.training() {
+                        // Paused: apply it at once (a boundary).
+                        if !training || !trainer.training() {
                             break;
                         }
                     }
@@ -75,7 +82,9 @@ pub fn run_loop(
             }
         }
     }
+    let now = Instant::now();
     let mut totals = trainer.totals;
-    totals.wall_s = started.elapsed().as_secs_f64();
+    totals.wall_s = now.duration_since(started).as_secs_f64();
+    totals.train_s = clock.seconds(now);
     totals
 }
