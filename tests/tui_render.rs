@@ -365,18 +365,14 @@ fn the_arm_view_is_the_largest_panel_and_a_third_of_80x24() {
     for (w, h) in SIZES {
         let a = areas(ratatui::layout::Rect::new(0, 0, w, h), 1);
         let screen = u32::from(w) * u32::from(h);
-        let arm = u32::from(a.arm.area());
+        let arm = a.arm.area();
         assert!(
             3 * arm >= screen,
             "{w}x{h}: arm {:?} of {screen} cells",
             a.arm
         );
         for other in [a.curves, a.knobs, a.trial] {
-            assert!(
-                arm > u32::from(other.area()),
-                "{w}x{h}: {:?} vs {other:?}",
-                a.arm
-            );
+            assert!(arm > other.area(), "{w}x{h}: {:?} vs {other:?}", a.arm);
         }
         // The curves' bars stay short: at most six rows each.
         assert!(a.curves.height <= 4 * 7 + 2, "{w}x{h}: {:?}", a.curves);
@@ -424,7 +420,7 @@ fn value_and_range(head: &str) -> (f64, f64, f64) {
     let value: f64 = head[..open]
         .split_whitespace()
         .filter_map(|w| w.parse().ok())
-        .last()
+        .next_back()
         .unwrap();
     let mut bounds = head[open + 1..close]
         .split("..")

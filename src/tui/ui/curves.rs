@@ -193,9 +193,7 @@ struct Curve {
 /// printed value.
 pub fn span(points: &[f64], baseline: &[f64], now: Option<f64>) -> Option<(f64, f64)> {
     let mut all: Vec<f64> = points.iter().chain(baseline).copied().collect();
-    if range(&all).is_none() {
-        return None;
-    }
+    range(&all)?;
     all.extend(now);
     range(&all)
 }
