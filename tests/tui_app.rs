@@ -494,7 +494,7 @@ fn the_field_knob_over_a_preset_schedule_replaces_it_and_the_run_still_saves() {
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     select_knob(&mut a, "force field");
     let shown = text(&render(&a, 80, 24));
-    assert!(shown.contains("curl 13 N s/m (schedule)"), "{shown}");
+    assert!(shown.contains("curl 13 (sched)"), "{shown}");
     a.update(key(KeyCode::Right));
     exchange(&mut a, &mut trainer);
     let task = &trainer.run().config.task;

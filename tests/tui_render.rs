@@ -514,16 +514,19 @@ fn a_baseline_is_drawn_dim_behind_the_curves_with_its_path_and_diff() {
         assert!(screen.contains("sensing.delay 0.0|0.2"), "{screen}");
         let a = musclelab::tui::ui::areas_with(buf.area, 1, true);
         let curves = text_in(&buf, a.curves);
-        assert!(curves.contains('░'), "baseline bars: {curves}");
         assert!(curves.contains("baseline 6000 trials"), "{curves}");
-        // The baseline's bars are dim.
-        let dim = buf
-            .content()
-            .iter()
-            .any(|c| c.symbol() == "░" && c.fg == Color::DarkGray);
-        assert!(dim);
         if w >= 120 {
             assert!(text_in(&buf, a.arm).contains("baseline"), "the legend");
+        }
+        if h >= 40 {
+            // Where the bars have rows, the baseline's show above the
+            // run's, dim (at 80x24 a curve has one row of bars).
+            assert!(curves.contains('░'), "baseline bars: {curves}");
+            let dim = buf
+                .content()
+                .iter()
+                .any(|c| c.symbol() == "░" && c.fg == Color::DarkGray);
+            assert!(dim);
         }
         insta::assert_snapshot!(format!("baseline_{w}x{h}"), screen);
     }

@@ -195,7 +195,7 @@ pub const KEYS: &[Binding] = &[
         action: Action::Baseline,
         keys: &[Code(Char('b'))],
         label: Label::plain("b"),
-        help: "compare against a checkpoint: its curves dim, its greedy path (read only)",
+        help: "compare against a checkpoint (read only)",
         hint: Some(Hint::new(Label::plain("b"), "baseline")),
     },
     Binding {

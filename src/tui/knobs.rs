@@ -383,8 +383,12 @@ impl KnobId {
             },
             KnobId::Exploration => format!("sd {}", k.exploration),
             KnobId::Field => {
-                let sched = if k.field_scheduled { " (schedule)" } else { "" };
-                format!("{}{sched}", field_label(k.field))
+                match (k.field, k.field_scheduled) {
+                    // A preset's schedule: short, the panel is narrow.
+                    (ForceField::Curl(b), true) => format!("curl {b} (sched)"),
+                    (f, true) => format!("{} (sched)", field_label(f)),
+                    (f, false) => field_label(f),
+                }
             }
             KnobId::Speed => k.speed.label().to_string(),
             KnobId::Replay => format!("{replay_speed}x"),

@@ -185,22 +185,8 @@ impl Widget for ArmView<'_> {
                 .then(|| field_force(run.scene.field, &r.frames, i, r.dt))
                 .flatten()
         });
-        let mut legend: Vec<&str> = if ascii {
-            vec![
-                "S E @ shoulder elbow hand",
-                "O goal",
-                "+ start",
-                ": model",
-                "* trail",
-            ]
-        } else if theme.color {
-            vec!["S E @ shoulder elbow hand", "grey: model", "yellow: trail"]
-        } else {
-            vec!["S E @ shoulder elbow hand", "dotted: model", "thin: trail"]
-        };
-        if field_now.is_some() && ascii {
-            legend.push("~ field");
-        }
+        // The marks first, then the paths, then the rest, while they fit.
+        let mut legend: Vec<&str> = vec!["S E @ shoulder elbow hand"];
         if greedy_path.is_some() {
             legend.push(if ascii { "= greedy" } else { "cyan: greedy" });
         }
@@ -213,6 +199,16 @@ impl Widget for ArmView<'_> {
                 "dotted: baseline"
             });
         }
+        if field_now.is_some() && ascii {
+            legend.push("~ field");
+        }
+        legend.extend(if ascii {
+            ["O goal", "+ start", ": model", "* trail"].as_slice()
+        } else if theme.color {
+            ["grey: model", "yellow: trail"].as_slice()
+        } else {
+            ["dotted: model", "thin: trail"].as_slice()
+        });
         let room = usize::from(area.width).saturating_sub(4);
         let mut text = String::new();
         for item in legend {

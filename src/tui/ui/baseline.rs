@@ -21,20 +21,15 @@ impl Widget for BaselineLine<'_> {
         let diff = if b.diff.is_empty() {
             "the same configuration".to_string()
         } else {
-            format!("differs (now|baseline): {}", b.diff)
+            b.diff.clone()
         };
         Line::from(vec![
             Span::styled(" vs ", theme.dim()),
             Span::styled(b.label.clone(), theme.value()),
             Span::styled(
-                format!(" ({}, {} trials, ", b.preset, b.trials_done),
+                format!(" ({}, {} trials): ", b.preset, b.trials_done),
                 theme.dim(),
             ),
-            Span::styled(
-                format!("success {:.0}%", 100.0 * b.success_rate),
-                theme.dim(),
-            ),
-            Span::styled("): ", theme.dim()),
             Span::styled(diff, theme.warn()),
         ])
         .render(area, buf);

@@ -222,7 +222,7 @@ impl Curve {
         let span_text = match span {
             Some(_) if self.percent => "[0 .. 100]".to_string(),
             Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
-            None => self.no_points.to_string(),
+            None => String::new(),
         };
         let now = self.now.map_or(
             if self.no_points.is_empty() {
@@ -240,6 +240,21 @@ impl Curve {
             },
         );
         let width = usize::from(area.width);
+        let [h, s] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
+        let Some((lo, hi)) = span else {
+            // No point yet: the label and why.
+            let label = if self.label.0.len() + 2 + self.no_points.len() <= width {
+                self.label.0
+            } else {
+                self.label.1
+            };
+            Line::from(vec![
+                Span::styled(format!("{label:<15}"), theme.dim()),
+                Span::styled(format!(" {}", self.no_points), theme.dim()),
+            ])
+            .render(h, buf);
+            return;
+        };
         let note = self.note.as_deref().unwrap_or("");
         let long = format!("{note}  {span_text}");
         let short = format!(" {span_text}");
@@ -263,11 +278,7 @@ impl Curve {
             Span::styled(format!("{now:>6}"), theme.value()),
             Span::styled(rest.clone(), theme.dim()),
         ]);
-        let [h, s] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
         head.render(h, buf);
-        let Some((lo, hi)) = span else {
-            return;
-        };
         let cols = usize::from(s.width);
         let level = |v: f64| -> Option<f64> {
             let v = v * scale;
