@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{CriterionSchedule, Estimator, FieldSchedule, MotorNoise};
+use crate::config::{CriterionSchedule, DelayEstimate, Estimator, FieldSchedule, MotorNoise};
 use crate::sim::ForceField;
 
 /// The current preset format version.
@@ -202,6 +202,11 @@ pub struct SensingFile {
     /// Sensory delay `Δ`, s; a multiple of the control step.
     pub delay: f64,
     pub estimator: Estimator,
+    /// `Known` (the paper: the learner is told `delay`) or `Online(max: s,
+    /// prior: s)`: the learner estimates the delay (docs/UNKNOWN-DELAY.md;
+    /// written back only when not `Known`).
+    #[serde(skip_serializing_if = "DelayEstimate::is_known")]
+    pub delay_estimate: DelayEstimate,
 }
 
 impl Default for SensingFile {
@@ -209,6 +214,7 @@ impl Default for SensingFile {
         Self {
             delay: 0.0,
             estimator: Estimator::None,
+            delay_estimate: DelayEstimate::Known,
         }
     }
 }
@@ -335,6 +341,9 @@ pub struct ExplorationFile {
     pub full_value: f64,
     /// Low-pass time constant `τ_n`, s (paper: 0.1).
     pub time_constant: f64,
+    /// The sd once the MME criterion weight `c` is above 0, instead of the
+    /// value-dependent one (none: the value-dependent sd throughout).
+    pub with_criterion: Option<f64>,
 }
 
 impl Default for ExplorationFile {
@@ -344,6 +353,7 @@ impl Default for ExplorationFile {
             final_sd: 0.01,
             full_value: 1.0,
             time_constant: 0.1,
+            with_criterion: None,
         }
     }
 }

@@ -38,6 +38,7 @@ impl From<&Exploration> for ExplorationFile {
             final_sd: e.final_sd,
             full_value: e.full_value,
             time_constant: e.time_constant,
+            with_criterion: e.with_criterion,
         }
     }
 }
@@ -92,6 +93,7 @@ impl From<&Config> for PresetFile {
             sensing: SensingFile {
                 delay: config.sensing.delay,
                 estimator: config.sensing.estimator,
+                delay_estimate: config.sensing.delay_estimate,
             },
             motor_noise: config.motor_noise,
             reward: RewardFile {
