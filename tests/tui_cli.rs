@@ -58,3 +58,42 @@ fn the_help_names_the_lab_and_its_flags() {
         .stdout(predicate::str::contains("--resume"))
         .stdout(predicate::str::contains("--ascii"));
 }
+
+#[test]
+fn a_directory_that_is_not_a_sweep_is_bad_input_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let not_sweep = dir.path().join("not-a-sweep");
+    std::fs::create_dir(&not_sweep).unwrap();
+    for path in [&not_sweep, &dir.path().join("missing")] {
+        musclelab()
+            .args(["tui", "--sweep"])
+            .arg(path)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(path.display().to_string()))
+            .stderr(predicate::str::contains("not a sweep directory"))
+            .stderr(predicate::str::contains("panicked").not());
+    }
+    std::fs::write(not_sweep.join("manifest.json"), "{\"version\": 1,").unwrap();
+    musclelab()
+        .args(["tui", "--sweep"])
+        .arg(&not_sweep)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("manifest.json"));
+    // Nothing was written there.
+    let names: Vec<_> = std::fs::read_dir(&not_sweep).unwrap().collect();
+    assert_eq!(names.len(), 1);
+}
+
+#[test]
+fn sweep_goes_with_ascii_but_not_with_preset_or_resume() {
+    musclelab()
+        .args(["tui", "--sweep", "dn", "--preset", "fig5-no-delay"])
+        .assert()
+        .code(2);
+    musclelab()
+        .args(["tui", "--sweep", "dn", "--resume", "x.ckpt"])
+        .assert()
+        .code(2);
+}

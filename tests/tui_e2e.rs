@@ -248,3 +248,75 @@ fn musclelab_alone_opens_the_lab_on_the_default_preset_and_honours_no_color() {
     }
     lab.quit();
 }
+
+/// Four tiny runs (two conditions x seeds 1, 2; 20 trials each), planned
+/// and run by the binary in `dir`.
+fn tiny_sweep(dir: &Path) -> std::path::PathBuf {
+    let text = r#"(
+    base: "fig6-delay50-nomodel",
+    trials: 20,
+    seeds: (1, 2),
+    axes: { "sensing.delay": [0.05, 0.1] },
+)"#;
+    let out = common::sweep::plan(dir, "tiny", text);
+    common::musclelab()
+        .args(["sweep", "run"])
+        .arg(&out)
+        .assert()
+        .success();
+    out
+}
+
+#[test]
+fn watch_a_sweep_filter_open_a_run_go_back_and_quit_without_writing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = tiny_sweep(tmp.path());
+    let before = common::tree(&sweep, &[]);
+    let mut lab = Lab::spawn(
+        tmp.path(),
+        &["tui", "--sweep", sweep.to_str().unwrap()],
+        &[],
+    );
+
+    // Every run is done, with its trials and its numbers.
+    let s = lab.screen.wait_for("the table of done runs", |s| {
+        s.contains("4 runs: 4 done") && s.matches("20/20").count() == 4
+    });
+    assert!(s.contains("delay=0.05") && s.contains("delay=0.1"), "{s}");
+    assert!(s.contains('%'), "{s}");
+
+    // `/` filters by condition text; Enter keeps the filter.
+    lab.send(b"/delay=0.1");
+    lab.screen
+        .wait_for("the filter", |s| s.contains("2 of 4 runs"));
+    lab.send(b"\r");
+    let s = lab.screen.wait_for("the filter kept", |s| {
+        s.contains("filter: delay=0.1 ") && s.contains("(Esc clears)")
+    });
+    assert!(!s.contains("delay=0.05"), "{s}");
+
+    // Enter opens the selected run: the lab's panels on its checkpoint,
+    // replaying a greedy trial; Esc goes back to the filtered table.
+    lab.send(b"\r");
+    let s = lab.screen.wait_for("the run opened", |s| {
+        s.contains("read-only; its checkpoint at trial 20") && s.contains("Arm:")
+    });
+    assert!(s.contains("Curves"), "{s}");
+    lab.send(b"\x1b");
+    lab.screen.wait_for("the table again", |s| {
+        s.contains("2 of 4 runs") && !s.contains("Arm:")
+    });
+
+    // The help lists the monitor's keys.
+    lab.send(b"?");
+    lab.screen.wait_for("the help", |s| {
+        s.contains("Help: every key") && s.contains("filter by condition")
+    });
+    lab.send(b"?");
+    lab.screen
+        .wait_for("the help closed", |s| !s.contains("Help: every key"));
+
+    lab.quit();
+    let after = common::tree(&sweep, &[]);
+    common::assert_same_tree(&before, &after, "the sweep after watching it");
+}

@@ -19,9 +19,15 @@ pub struct TuiArgs {
     /// Draw with plain ASCII (no braille, no box drawing).
     #[arg(long)]
     ascii: bool,
+    /// Watch the sweep planned in DIR (read-only) instead of training.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["preset", "resume"])]
+    sweep: Option<PathBuf>,
 }
 
 pub fn run(args: &TuiArgs) -> Result<()> {
+    if let Some(dir) = &args.sweep {
+        return tui::monitor::run(dir, args.ascii);
+    }
     let start = match (&args.resume, &args.preset) {
         (Some(path), _) => Start::Resume(path.clone()),
         (None, Some(spec)) => Start::Preset(spec.clone()),

@@ -60,6 +60,13 @@ fn history_rows(path: &Path) -> u64 {
 
 /// The state of one run.
 pub fn of(dir: &Path, run: &RunSpec) -> RunStatus {
+    of_with(dir, run, history_rows)
+}
+
+/// The state of one run, its trials counted by `trials_saved` from its
+/// history file (a watcher that keeps what it read counts without
+/// re-reading); not called for a done run.
+pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u64) -> RunStatus {
     let layout = Layout::new(dir);
     let run_dir = layout.run_dir(&run.id);
     let lock = layout.lock(&run.id);
@@ -72,7 +79,7 @@ pub fn of(dir: &Path, run: &RunSpec) -> RunStatus {
             error: None,
         };
     }
-    let trials_done = history_rows(&history_path(&ckpt)).min(run.trials);
+    let trials_done = trials_saved(&history_path(&ckpt)).min(run.trials);
     if KernelLock::is_held(&lock) {
         return RunStatus {
             state: State::Running,

@@ -61,7 +61,7 @@ pub struct Label {
 
 impl Label {
     /// Text that is plain ASCII already.
-    const fn plain(text: &'static str) -> Self {
+    pub const fn plain(text: &'static str) -> Self {
         Self {
             unicode: text,
             ascii: text,
@@ -69,7 +69,7 @@ impl Label {
     }
 
     /// Text with arrows, and its ASCII spelling.
-    const fn arrows(unicode: &'static str, ascii: &'static str) -> Self {
+    pub const fn arrows(unicode: &'static str, ascii: &'static str) -> Self {
         Self { unicode, ascii }
     }
 
@@ -94,16 +94,17 @@ pub struct Hint {
 
 impl Hint {
     /// The hint `keys text`.
-    const fn new(keys: Label, text: &'static str) -> Self {
+    pub const fn new(keys: Label, text: &'static str) -> Self {
         Self { keys, text }
     }
 }
 
-/// One row of the table.
+/// One row of a key table (the lab's [`KEYS`], or another view's table of
+/// its own actions `A`).
 #[derive(Clone, Copy, Debug)]
-pub struct Binding {
+pub struct Binding<A: 'static = Action> {
     /// What the keys do.
-    pub action: Action,
+    pub action: A,
     /// The keys that do it.
     pub keys: &'static [Key],
     /// The keys as the help shows them.
@@ -250,10 +251,16 @@ fn matches(key: &Key, event: &KeyEvent) -> bool {
 
 /// The action of a key press, if the table has one.
 pub fn action_for(event: &KeyEvent) -> Option<Action> {
+    action_in(KEYS, event)
+}
+
+/// The action of a key press in `table`, if it has one.
+pub fn action_in<A: Copy>(table: &[Binding<A>], event: &KeyEvent) -> Option<A> {
     if event.kind == KeyEventKind::Release {
         return None;
     }
-    KEYS.iter()
+    table
+        .iter()
         .find(|b| b.keys.iter().any(|k| matches(k, event)))
         .map(|b| b.action)
 }
@@ -261,7 +268,16 @@ pub fn action_for(event: &KeyEvent) -> Option<Action> {
 /// The footer hints `(keys, what they do)`, in table order, in plain ASCII
 /// when `ascii`.
 pub fn hints(ascii: bool) -> impl Iterator<Item = (&'static str, &'static str)> {
-    KEYS.iter()
+    hints_in(KEYS, ascii)
+}
+
+/// The footer hints of `table` (see [`hints`]).
+pub fn hints_in<A>(
+    table: &'static [Binding<A>],
+    ascii: bool,
+) -> impl Iterator<Item = (&'static str, &'static str)> {
+    table
+        .iter()
         .filter_map(|b| b.hint)
         .map(move |h| (h.keys.get(ascii), h.text))
 }

@@ -12,6 +12,7 @@
 pub mod app;
 pub mod keys;
 pub mod knobs;
+pub mod monitor;
 pub mod theme;
 pub mod trainer;
 pub mod ui;

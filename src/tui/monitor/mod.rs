@@ -1,0 +1,178 @@
+//! Watching a sweep (`musclelab tui --sweep DIR`): a table of its runs
+//! (condition, seed, status, trials done of total, and the latest success
+//! rate, reward and force), refreshed from the run folders every second,
+//! sorted by any column and filtered by condition; Enter opens a run (its
+//! checkpoint read-only, its curves, a greedy trial replayed by the lab's
+//! panels). It only reads: nothing is written into the sweep, and a run's
+//! lock is only probed (shared, released at once; never waited for).
+//!
+//! The same shape as the lab: a watcher thread ([`watch`]) and an input
+//! thread feed one bounded channel; [`app::Monitor::update`] changes the
+//! state; [`ui`] draws `&Monitor`; [`keys`] is the one key table.
+
+pub mod app;
+pub mod detail;
+pub mod keys;
+pub mod table;
+pub mod ui;
+pub mod watch;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::Arc;
+use std::thread;
+use std::time::{Duration, Instant};
+
+use ratatui::crossterm::event::{self, Event as TermEvent};
+use ratatui::layout::Size;
+
+use crate::error::{Error, Result};
+use crate::sweep::manifest::Manifest;
+use crate::tui::theme::Theme;
+use app::{Monitor, Msg};
+use watch::{RunRow, Watcher};
+
+/// How often the watcher looks at the run folders.
+pub const POLL_INTERVAL: Duration = Duration::from_secs(1);
+/// Frame interval: the monitor redraws at most this often.
+const FRAME_INTERVAL: Duration = Duration::from_millis(33);
+/// Events the channel holds.
+const EVENT_CAPACITY: usize = 16;
+
+fn input_loop(events: SyncSender<Msg>, stop: Arc<AtomicBool>) {
+    while !stop.load(Ordering::SeqCst) {
+        match event::poll(Duration::from_millis(100)) {
+            Ok(true) => {
+                let msg = match event::read() {
+                    Ok(TermEvent::Key(k)) => Msg::Key(k),
+                    Ok(TermEvent::Resize(w, h)) => Msg::Resize(w, h),
+                    Ok(_) => continue,
+                    Err(_) => return,
+                };
+                if events.send(msg).is_err() {
+                    return;
+                }
+            }
+            Ok(false) => {}
+            Err(_) => return,
+        }
+    }
+}
+
+/// Looks at the runs every [`POLL_INTERVAL`]; sends the table when it
+/// changed (kept for the next look when the channel is full).
+fn watch_loop(mut watcher: Watcher, events: SyncSender<Msg>, stop: Arc<AtomicBool>) {
+    let mut sent: Option<Vec<RunRow>> = None;
+    while !stop.load(Ordering::SeqCst) {
+        let rows = watcher.poll();
+        if sent.as_deref() != Some(rows) {
+            match events.try_send(Msg::Table(rows.to_vec())) {
+                Ok(()) => sent = Some(rows.to_vec()),
+                Err(TrySendError::Full(_)) => {}
+                Err(TrySendError::Disconnected(_)) => return,
+            }
+        }
+        let start = Instant::now();
+        while start.elapsed() < POLL_INTERVAL && !stop.load(Ordering::SeqCst) {
+            thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+fn spawn<F: FnOnce() + Send + 'static>(name: &str, f: F) -> Result<thread::JoinHandle<()>> {
+    thread::Builder::new()
+        .name(name.into())
+        .spawn(f)
+        .map_err(|e| Error::failure(format!("cannot start the monitor's threads: {e}")))
+}
+
+/// Watches the sweep in `dir` until `q`. A directory that is not a sweep
+/// is an error (exit 2) before the terminal is touched.
+pub fn run(dir: &Path, ascii: bool) -> Result<()> {
+    let manifest = Manifest::load(dir)?;
+    let theme = Theme::from_env(ascii);
+    let rows = RunRow::planned(&manifest);
+    let watcher = Watcher::new(dir, manifest);
+
+    let mut terminal = ratatui::try_init().map_err(|e| {
+        ratatui::restore();
+        Error::failure(format!("cannot open the terminal: {e}"))
+    })?;
+    let size = terminal.size().unwrap_or(Size::new(80, 24));
+    let mut monitor = Monitor::new(
+        theme,
+        dir.display().to_string(),
+        rows,
+        (size.width, size.height),
+    );
+    let (events_tx, events_rx) = mpsc::sync_channel::<Msg>(EVENT_CAPACITY);
+    let stop = Arc::new(AtomicBool::new(false));
+    let threads = (|| {
+        let (tx, st) = (events_tx.clone(), Arc::clone(&stop));
+        let w = spawn("musclelab-watch", move || watch_loop(watcher, tx, st))?;
+        let (tx, st) = (events_tx.clone(), Arc::clone(&stop));
+        let i = spawn("musclelab-input", move || input_loop(tx, st))?;
+        Ok::<_, Error>((w, i))
+    })();
+    let (watch_thread, input_thread) = match threads {
+        Ok(t) => t,
+        Err(e) => {
+            ratatui::restore();
+            stop.store(true, Ordering::SeqCst);
+            return Err(e);
+        }
+    };
+
+    let mut result = Ok(());
+    let mut last_tick = Instant::now();
+    let mut last_draw: Option<Instant> = None;
+    loop {
+        let since_draw = last_draw.map_or(FRAME_INTERVAL, |t| t.elapsed());
+        let timeout = if monitor.needs_redraw() {
+            FRAME_INTERVAL.saturating_sub(since_draw)
+        } else if monitor.animating() {
+            FRAME_INTERVAL
+        } else {
+            Duration::from_millis(250)
+        };
+        match events_rx.recv_timeout(timeout) {
+            Ok(m) => {
+                monitor.update(m);
+                while let Ok(m) = events_rx.try_recv() {
+                    monitor.update(m);
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => break,
+        }
+        let now = Instant::now();
+        monitor.update(Msg::Tick(now - last_tick));
+        last_tick = now;
+        for id in monitor.outbox.drain(..) {
+            let (tx, dir): (SyncSender<Msg>, PathBuf) = (events_tx.clone(), dir.to_path_buf());
+            // A loader per opened run: the table stays live while it reads.
+            let _ = spawn("musclelab-open", move || {
+                let opened = detail::load(&dir, &id).map(Box::new);
+                let _ = tx.send(Msg::Opened(id, opened));
+            });
+        }
+        if monitor.quit {
+            break;
+        }
+        if monitor.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
+            if let Err(e) = terminal.draw(|f| f.render_widget(&monitor, f.area())) {
+                result = Err(Error::failure(format!("cannot draw: {e}")));
+                break;
+            }
+            monitor.drawn();
+            last_draw = Some(Instant::now());
+        }
+    }
+    ratatui::restore();
+    stop.store(true, Ordering::SeqCst);
+    drop(events_rx);
+    let _ = watch_thread.join();
+    let _ = input_thread.join();
+    result
+}

@@ -1,0 +1,379 @@
+//! Reading a sweep's runs for the monitor, without writing anything and
+//! without re-reading what has not changed: per run, the state of
+//! [`status::of_with`] (done marker, a shared-lock probe that is released
+//! at once, the failure file, the checkpoint), its trials from the
+//! append-only history (only the bytes appended since the last look are
+//! read, and only when its size or time stamp moved), and its latest
+//! success rate, reward and force (the last [`WINDOW_TRIALS`] trials; a
+//! done run's `result.csv`, read once).
+
+use std::collections::VecDeque;
+use std::fs::{self, File};
+use std::io::{Read, Seek, SeekFrom};
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use crate::experiment::history::parse_row;
+use crate::experiment::metrics::WINDOW_TRIALS;
+use crate::sweep::manifest::{run_files, Layout, Manifest};
+use crate::sweep::result::split_line;
+use crate::sweep::status::{self, State};
+
+/// A run's latest means (over its last [`WINDOW_TRIALS`] trials).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Latest {
+    /// Fraction of trials that reached the goal, 0..1.
+    pub success: Option<f64>,
+    /// Mean cumulative reward.
+    pub reward: Option<f64>,
+    /// Mean total muscle force, N.
+    pub force: Option<f64>,
+}
+
+/// One row of the monitor's table: a run and what its files say now.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRow {
+    /// Index in the manifest's runs.
+    pub index: usize,
+    /// The run's id (its directory under `runs/`).
+    pub id: String,
+    /// Index in the manifest's conditions.
+    pub condition_index: usize,
+    /// The condition's name.
+    pub condition: String,
+    /// The run's seed.
+    pub seed: u64,
+    /// Trials the run trains.
+    pub trials: u64,
+    /// Its state.
+    pub state: State,
+    /// Trials saved so far.
+    pub trials_done: u64,
+    /// Its latest means.
+    pub latest: Latest,
+    /// Who holds its lock, or why it failed.
+    pub note: Option<String>,
+}
+
+impl RunRow {
+    /// The rows of `manifest` before anything was read: not started.
+    pub fn planned(manifest: &Manifest) -> Vec<RunRow> {
+        manifest
+            .runs
+            .iter()
+            .enumerate()
+            .map(|(index, r)| RunRow {
+                index,
+                id: r.id.clone(),
+                condition_index: r.condition,
+                condition: manifest.conditions[r.condition].name.clone(),
+                seed: r.seed,
+                trials: r.trials,
+                state: State::NotStarted,
+                trials_done: 0,
+                latest: Latest::default(),
+                note: None,
+            })
+            .collect()
+    }
+}
+
+/// A file's size and time stamp: when both are unchanged it is not read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Stamp {
+    len: u64,
+    modified: Option<SystemTime>,
+}
+
+fn stamp(path: &Path) -> Option<Stamp> {
+    let m = fs::metadata(path).ok()?;
+    m.is_file().then(|| Stamp {
+        len: m.len(),
+        modified: m.modified().ok(),
+    })
+}
+
+/// What has been read of an append-only history file: complete rows up to
+/// `offset`, counted, the last [`WINDOW_TRIALS`] kept for the means. A row
+/// being written (no line break yet) is read again next time.
+#[derive(Clone, Debug, Default)]
+pub struct HistoryTail {
+    stamp: Option<Stamp>,
+    offset: u64,
+    /// Complete rows after the header.
+    pub rows: u64,
+    window: VecDeque<(bool, f64, f64)>,
+    sums: (u64, f64, f64),
+}
+
+/// The most read from a history at one look (more is read at the next).
+const READ_CHUNK: u64 = 64 << 20;
+
+impl HistoryTail {
+    /// Reads what was appended to `path` since the last call (nothing when
+    /// its size and time stamp are unchanged; from the start when it
+    /// shrank). Errors leave what was read.
+    pub fn refresh(&mut self, path: &Path) {
+        let now = stamp(path);
+        if now == self.stamp {
+            return;
+        }
+        let Some(s) = now else {
+            *self = Self::default();
+            return;
+        };
+        if s.len < self.offset {
+            *self = Self::default();
+        }
+        let Ok(mut file) = File::open(path) else {
+            return;
+        };
+        if file.seek(SeekFrom::Start(self.offset)).is_err() {
+            return;
+        }
+        let mut bytes = Vec::new();
+        if file.take(READ_CHUNK).read_to_end(&mut bytes).is_err() {
+            return;
+        }
+        let Some(end) = bytes.iter().rposition(|&b| b == b'\n') else {
+            // Not one complete line yet: look again when it changes.
+            self.stamp = (bytes.len() as u64 == s.len - self.offset).then_some(s);
+            return;
+        };
+        for line in bytes[..end].split(|&b| b == b'\n') {
+            if self.offset == 0 && self.rows == 0 && line.starts_with(b"trial,") {
+                continue;
+            }
+            self.rows += 1;
+            if let Some(m) = std::str::from_utf8(line).ok().and_then(parse_row) {
+                self.push((m.reached, m.cumulative_reward, m.total_muscle_force));
+            }
+        }
+        self.offset += end as u64 + 1;
+        // Everything up to the file's end was looked at: until it changes,
+        // there is nothing new.
+        self.stamp = (self.offset + (bytes.len() - end - 1) as u64 == s.len).then_some(s);
+    }
+
+    fn push(&mut self, v: (bool, f64, f64)) {
+        self.window.push_back(v);
+        self.sums.0 += u64::from(v.0);
+        self.sums.1 += v.1;
+        self.sums.2 += v.2;
+        if self.window.len() > WINDOW_TRIALS {
+            if let Some(old) = self.window.pop_front() {
+                self.sums.0 -= u64::from(old.0);
+                self.sums.1 -= old.1;
+                self.sums.2 -= old.2;
+            }
+        }
+    }
+
+    /// The means of the last [`WINDOW_TRIALS`] rows read.
+    pub fn latest(&self) -> Latest {
+        let n = self.window.len();
+        if n == 0 {
+            return Latest::default();
+        }
+        let n = n as f64;
+        Latest {
+            success: Some(self.sums.0 as f64 / n),
+            reward: Some(self.sums.1 / n),
+            force: Some(self.sums.2 / n),
+        }
+    }
+}
+
+/// The latest means of a finished run's `result.csv` (its `last_*`
+/// columns); `None` when it cannot be read.
+pub fn result_latest(path: &Path) -> Option<Latest> {
+    let mut text = String::new();
+    File::open(path)
+        .ok()?
+        .take(1 << 20)
+        .read_to_string(&mut text)
+        .ok()?;
+    let mut lines = text.lines();
+    let header = split_line(lines.next()?);
+    let row = split_line(lines.next()?);
+    let get = |name: &str| {
+        let i = header.iter().position(|h| h == name)?;
+        row.get(i)?.parse::<f64>().ok()
+    };
+    Some(Latest {
+        success: get("last_success_rate"),
+        reward: get("last_cumulative_reward"),
+        force: get("last_total_muscle_force_n"),
+    })
+}
+
+#[derive(Clone, Debug, Default)]
+struct RunCache {
+    history: HistoryTail,
+    /// A done run's means, read once.
+    result: Option<Latest>,
+}
+
+/// Watches the runs of one sweep directory.
+pub struct Watcher {
+    dir: PathBuf,
+    manifest: Manifest,
+    cache: Vec<RunCache>,
+    rows: Vec<RunRow>,
+}
+
+impl Watcher {
+    /// A watcher of `dir`, planned as `manifest`.
+    pub fn new(dir: &Path, manifest: Manifest) -> Self {
+        Self {
+            dir: dir.to_path_buf(),
+            cache: vec![RunCache::default(); manifest.runs.len()],
+            rows: RunRow::planned(&manifest),
+            manifest,
+        }
+    }
+
+    /// Looks at every run again; returns the table.
+    pub fn poll(&mut self) -> &[RunRow] {
+        let layout = Layout::new(&self.dir);
+        for ((spec, cache), row) in self
+            .manifest
+            .runs
+            .iter()
+            .zip(&mut self.cache)
+            .zip(&mut self.rows)
+        {
+            if row.state == State::Done {
+                continue;
+            }
+            let history = &mut cache.history;
+            let s = status::of_with(&self.dir, spec, |path| {
+                history.refresh(path);
+                history.rows
+            });
+            row.state = s.state;
+            row.trials_done = s.trials_done;
+            row.note = s.error.or(s.holder);
+            row.latest = if s.state == State::Done {
+                let result = layout.run_dir(&spec.id).join(run_files::RESULT);
+                match result_latest(&result) {
+                    Some(l) => *cache.result.insert(l),
+                    None => {
+                        cache.history.refresh(&history_of(&layout, &spec.id));
+                        cache.history.latest()
+                    }
+                }
+            } else {
+                cache.history.latest()
+            };
+        }
+        &self.rows
+    }
+}
+
+fn history_of(layout: &Layout, id: &str) -> PathBuf {
+    crate::experiment::history::history_path(&layout.run_dir(id).join(run_files::CHECKPOINT))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::metrics::CSV_HEADER;
+    use crate::experiment::{Outcome, TrialMetrics};
+    use std::io::Write;
+
+    fn row(trial: u64, reached: bool, reward: f64, force: f64) -> String {
+        let m = TrialMetrics {
+            trial,
+            steps: 10,
+            outcome: Outcome::Timeout,
+            cumulative_reward: reward,
+            reached,
+            time_to_goal: None,
+            held_goal: false,
+            final_distance: 1.0,
+            total_muscle_force: force,
+            modeling_error: None,
+            max_modeling_error: None,
+            model_test_error: None,
+            straightness: 0.0,
+            endpoint_rms_speed: 0.0,
+            speed_peaks: 0,
+            min_jerk_r: None,
+            mean_activation: 0.5,
+            exploration_sd: 0.1,
+            peak_speed: 0.0,
+            peak_to_mean_speed: None,
+            straightness_ratio: 0.0,
+            endpoint_vibration: 0.0,
+            cocontraction: 0.0,
+            lateral_error: 0.0,
+            field_on: false,
+            catch_trial: false,
+        };
+        format!("{}\n", m.csv_row())
+    }
+
+    #[test]
+    fn a_history_is_read_as_it_grows_and_a_half_written_row_waits() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("h");
+        let mut tail = HistoryTail::default();
+        tail.refresh(&path);
+        assert_eq!(tail.rows, 0);
+        assert_eq!(tail.latest(), Latest::default());
+
+        let first = row(0, true, 10.0, 100.0);
+        let second = row(1, false, 20.0, 300.0);
+        let mut f = File::create(&path).unwrap();
+        write!(f, "{CSV_HEADER}\n{first}{}", &second[..20]).unwrap();
+        f.flush().unwrap();
+        tail.refresh(&path);
+        assert_eq!(tail.rows, 1);
+        assert_eq!(tail.latest().success, Some(1.0));
+
+        write!(f, "{}", &second[20..]).unwrap();
+        f.flush().unwrap();
+        tail.refresh(&path);
+        assert_eq!(tail.rows, 2);
+        let l = tail.latest();
+        assert_eq!(l.success, Some(0.5));
+        assert_eq!(l.reward, Some(15.0));
+        assert_eq!(l.force, Some(200.0));
+
+        // Rewritten shorter (a fresh start): read again from the start.
+        std::fs::write(&path, format!("{CSV_HEADER}\n")).unwrap();
+        tail.refresh(&path);
+        assert_eq!(tail.rows, 0);
+    }
+
+    #[test]
+    fn garbage_and_truncated_files_are_read_without_panicking() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("h");
+        for bytes in [
+            &b""[..],
+            b"\n\n\n",
+            b"trial,steps\n1,2,3\n\xff\xfe\n",
+            b"no line break",
+        ] {
+            std::fs::write(&path, bytes).unwrap();
+            let mut tail = HistoryTail::default();
+            tail.refresh(&path);
+            let _ = tail.latest();
+        }
+        std::fs::write(&path, "id,last_success_rate\nx,").unwrap();
+        assert_eq!(result_latest(&path).unwrap().success, None);
+        std::fs::write(&path, "").unwrap();
+        assert_eq!(result_latest(&path), None);
+    }
+
+    #[test]
+    fn the_window_keeps_the_last_trials_only() {
+        let mut tail = HistoryTail::default();
+        for i in 0..(WINDOW_TRIALS + 10) {
+            tail.push((i >= 10, 1.0, 2.0));
+        }
+        assert_eq!(tail.latest().success, Some(1.0));
+    }
+}
