@@ -87,7 +87,7 @@ fn widths(width: usize, rows: &[RunRow]) -> [usize; 8] {
         .max(6);
     let fixed = 2 + 6 + 11 + trials + 7 + 9 + 8 + 7;
     let rest = width.saturating_sub(fixed).max(9);
-    let (condition, note) = if rest >= 60 {
+    let (condition, note) = if rest >= 45 {
         (rest * 3 / 5, rest - rest * 3 / 5 - 1)
     } else {
         (rest, 0)
@@ -204,15 +204,6 @@ fn summary(m: &Monitor) -> Line<'static> {
             state_style(theme, *s),
         ));
     }
-    let (done, total) = m
-        .table
-        .rows
-        .iter()
-        .fold((0u64, 0u64), |(d, t), r| (d + r.trials_done, t + r.trials));
-    spans.push(Span::styled(
-        format!("; trials {done}/{total}"),
-        theme.dim(),
-    ));
     Line::from(spans)
 }
 
@@ -228,15 +219,18 @@ fn table(m: &Monitor, area: Rect, buf: &mut Buffer) {
         format!("runs {}-{} of {}", first + 1, last, t.len())
     };
     let title = format!(" Sweep {} ", m.dir);
-    let b = block(
-        theme,
-        fit(
-            &title,
-            usize::from(area.width).saturating_sub(4),
-            theme.ascii,
-        ),
-    )
-    .title_bottom(Line::styled(format!(" {position} "), theme.dim()).right_aligned());
+    let width = usize::from(area.width).saturating_sub(4);
+    let title = fit(&title, width, theme.ascii).trim_end().to_string() + " ";
+    let (done, total) = t
+        .rows
+        .iter()
+        .fold((0u64, 0u64), |(d, n), r| (d + r.trials_done, n + r.trials));
+    let b = block(theme, title)
+        .title_bottom(Line::styled(
+            format!(" trials {done}/{total} "),
+            theme.dim(),
+        ))
+        .title_bottom(Line::styled(format!(" {position} "), theme.dim()).right_aligned());
     let inner = b.inner(area);
     b.render(area, buf);
     let w = widths(usize::from(inner.width), &t.rows);
@@ -355,7 +349,7 @@ fn help(theme: &Theme, area: Rect, buf: &mut Buffer) {
         .collect();
     lines.push(Line::raw(""));
     lines.push(Line::styled(
-        " The monitor only reads the sweep: it never writes there or takes a run's lock.",
+        " Read-only: it never writes into the sweep, never takes a run's lock.",
         theme.dim(),
     ));
     let rect = centered(area, 78, lines.len() as u16 + 2);
