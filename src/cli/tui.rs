@@ -23,9 +23,15 @@ pub struct TuiArgs {
     /// curves dim behind the run's, its greedy hand path in the arm view.
     #[arg(long, value_name = "CKPT")]
     baseline: Option<PathBuf>,
+    /// Watch the sweep planned in DIR (read-only) instead of training.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["preset", "resume", "baseline"])]
+    sweep: Option<PathBuf>,
 }
 
 pub fn run(args: &TuiArgs) -> Result<()> {
+    if let Some(dir) = &args.sweep {
+        return tui::monitor::run(dir, args.ascii);
+    }
     let start = match (&args.resume, &args.preset) {
         (Some(path), _) => Start::Resume(path.clone()),
         (None, Some(spec)) => Start::Preset(spec.clone()),
