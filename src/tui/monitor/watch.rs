@@ -310,6 +310,7 @@ mod tests {
             lateral_error: 0.0,
             field_on: false,
             catch_trial: false,
+            estimated_delay_ms: None,
         };
         format!("{}\n", m.csv_row())
     }
