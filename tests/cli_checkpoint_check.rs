@@ -52,7 +52,7 @@ fn inconsistent_or_impossible_content_is_refused_with_the_field() {
     let cases = [
         ("steps_done: 300", "steps_done: 299", "`steps_done` must be the sum of the history's steps (300), got 299"),
         ("steps_done: 300", "steps_done: 18446744073709551615", "`steps_done` must be the sum of the history's steps (300), got 18446744073709551615"),
-        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"volume\", value: \"11\")]", "`knob_changes[0]`: unknown knob \"volume\" (knobs: delay_ms, estimator, motor_noise, criterion_weight, exploration_sd)"),
+        ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"volume\", value: \"11\")]", "`knob_changes[0]`: unknown knob \"volume\" (knobs: delay_ms, estimator, motor_noise, criterion_weight, exploration_sd, force_field)"),
         ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"delay_ms\", value: \"lots\")]", "`knob_changes[0]`: knob `delay_ms` wants whole milliseconds, got \"lots\""),
         ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"delay_ms\", value: \"15\")]", "`knob_changes[0]`: `sensing.delay` must be a multiple of the control step 0.01 s, got 0.015"),
         ("knob_changes: []", "knob_changes: [(trial: 1, knob: \"estimator\", value: \"Psychic\")]", "knob `estimator` wants None, Delayed,"),

@@ -264,10 +264,11 @@ fn the_criterion_weight_follows_its_schedule() {
     let config = config_with("fig9-mme-delay100", |f| {
         f.reward.criterion_weight.after_success = 0.0
     });
+    // (fig9's c rises from 0 to 3 over 20,000 trials.)
     let mut run = Run::new(config);
-    assert_eq!(run.criterion_weight(), 3.0);
+    assert_eq!(run.criterion_weight(), 0.0);
     run.train_trial();
-    assert_eq!(run.criterion_weight(), 3.0);
+    assert!((run.criterion_weight() - 3.0 / 20_000.0).abs() < 1e-12);
     // A run without the criterion never switches it on.
     let mut run = Run::new(preset::load("fig7-delay200-model").unwrap());
     run.train_trial();

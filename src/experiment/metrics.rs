@@ -456,7 +456,7 @@ mod tests {
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0"),
+            still.csv_row().ends_with(",0,,0,0,0,0,0,0,"),
             "{}",
             still.csv_row()
         );

@@ -248,8 +248,13 @@ impl Curve {
             } else {
                 self.label.1
             };
+            let label_w = if 15 + 1 + self.no_points.len() <= width {
+                15
+            } else {
+                label.len()
+            };
             Line::from(vec![
-                Span::styled(format!("{label:<15}"), theme.dim()),
+                Span::styled(format!("{label:<label_w$}"), theme.dim()),
                 Span::styled(format!(" {}", self.no_points), theme.dim()),
             ])
             .render(h, buf);
@@ -259,6 +264,7 @@ impl Curve {
         let long = format!("{note}  {span_text}");
         let short = format!(" {span_text}");
         // The longest head that fits: full label and note, then shorter.
+        // Without a label last: the value and its whole range always show.
         let fits = |label: &str, rest: &str| label.len() + 1 + 6 + rest.len() <= width;
         let (label, rest) = [
             (self.label.0, &long),
@@ -267,8 +273,10 @@ impl Curve {
         ]
         .into_iter()
         .find(|(l, r)| fits(l, r))
-        .unwrap_or((self.label.1, &short));
-        let label_w = if 15 + 6 + rest.len() <= width {
+        .unwrap_or(("", &short));
+        let label_w = if label.is_empty() {
+            0
+        } else if 15 + 6 + rest.len() <= width {
             15
         } else {
             label.len() + 1
