@@ -264,26 +264,31 @@ impl Curve {
         let long = format!("{note}  {span_text}");
         let short = format!(" {span_text}");
         // The longest head that fits: full label and note, then shorter.
-        // Without a label last: the value and its whole range always show.
-        let fits = |label: &str, rest: &str| label.len() + 1 + 6 + rest.len() <= width;
-        let (label, rest) = [
-            (self.label.0, &long),
-            (self.label.0, &short),
-            (self.label.1, &short),
+        // The longest head that fits: the full label and note, then shorter,
+        // the value's column narrowed last; the value and its whole range
+        // always show.
+        // (The value's column holds a space before it.)
+        let tight = now.len() + 1;
+        let wide = tight.max(7);
+        let (label, now_w, rest) = [
+            (self.label.0, wide, &long),
+            (self.label.0, wide, &short),
+            (self.label.1, wide, &short),
+            (self.label.1, tight, &short),
         ]
         .into_iter()
-        .find(|(l, r)| fits(l, r))
-        .unwrap_or(("", &short));
+        .find(|(l, n, r)| l.len() + n + r.len() <= width)
+        .unwrap_or(("", tight, &short));
         let label_w = if label.is_empty() {
             0
-        } else if 15 + 6 + rest.len() <= width {
+        } else if 15 + now_w + rest.len() <= width {
             15
         } else {
-            label.len() + 1
+            label.len()
         };
         let head = Line::from(vec![
             Span::styled(format!("{label:<label_w$}"), theme.dim()),
-            Span::styled(format!("{now:>6}"), theme.value()),
+            Span::styled(format!("{now:>now_w$}"), theme.value()),
             Span::styled(rest.clone(), theme.dim()),
         ]);
         head.render(h, buf);
