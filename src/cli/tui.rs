@@ -19,9 +19,19 @@ pub struct TuiArgs {
     /// Draw with plain ASCII (no braille, no box drawing).
     #[arg(long)]
     ascii: bool,
+    /// Compare against the run saved in this checkpoint (read only): its
+    /// curves dim behind the run's, its greedy hand path in the arm view.
+    #[arg(long, value_name = "CKPT")]
+    baseline: Option<PathBuf>,
+    /// Watch the sweep planned in DIR (read-only) instead of training.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["preset", "resume", "baseline"])]
+    sweep: Option<PathBuf>,
 }
 
 pub fn run(args: &TuiArgs) -> Result<()> {
+    if let Some(dir) = &args.sweep {
+        return tui::monitor::run(dir, args.ascii);
+    }
     let start = match (&args.resume, &args.preset) {
         (Some(path), _) => Start::Resume(path.clone()),
         (None, Some(spec)) => Start::Preset(spec.clone()),
@@ -30,13 +40,18 @@ pub fn run(args: &TuiArgs) -> Result<()> {
     let summary = tui::run(&Options {
         start,
         ascii: args.ascii,
+        baseline: args.baseline.clone(),
     })?;
+    // Rates over the time spent training: a paused lab does not lower them.
+    let train_s = summary.train_s.max(1e-9);
     eprintln!(
-        "musclelab: trained {} trials, {} steps in {:.1} s ({:.0} steps/s)",
+        "musclelab: trained {} trials, {} steps in {:.1} s of training ({:.0} trials/s, {:.0} steps/s; the lab was open {:.1} s)",
         summary.trials,
         summary.steps,
+        summary.train_s,
+        summary.trials as f64 / train_s,
+        summary.steps as f64 / train_s,
         summary.wall_s,
-        summary.steps as f64 / summary.wall_s.max(1e-9)
     );
     Ok(())
 }

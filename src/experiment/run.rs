@@ -251,6 +251,11 @@ impl Run {
         let mut learner = self.learner.clone();
         learner.params = config.learner.params;
         let history = std::mem::take(&mut self.history);
+        let mut rngs = self.rngs.clone();
+        if config.task.force_field_schedule.is_none() {
+            // No schedule, no catch trials (a knob set the field).
+            rngs.catch = None;
+        }
         let observer = std::mem::replace(&mut self.observer, Observer::new(&config, None, None));
         let (model, delay_estimator) = observer.into_parts();
         let model = match (model, config.sensing.uses_model()) {
@@ -263,7 +268,7 @@ impl Run {
             learner,
             model,
             delay_estimator,
-            self.rngs.clone(),
+            rngs,
             self.trials_done,
             self.steps_done,
             history,
