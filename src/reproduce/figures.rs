@@ -170,10 +170,7 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             .map(|k| banded(&format!("muscle {k}"), &runs, k, 1.0))
             .collect();
         charts.push(Chart {
-            title: format!(
-                "{}: greedy muscle forces",
-                of_seeds(name, runs.len(), true)
-            ),
+            title: format!("{}: greedy muscle forces", of_seeds(name, runs.len(), true)),
             x_label: "time (s)".into(),
             y_label: "muscle force (N)".into(),
             series,
