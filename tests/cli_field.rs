@@ -98,7 +98,6 @@ fn flags(csv: &str) -> Vec<(bool, bool)> {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
     let (on, catch) = (at("field_on"), at("catch_trial"));
-    assert_eq!(header.last(), Some(&"estimated_delay_ms"));
     lines
         .map(|l| {
             let cells: Vec<&str> = l.split(',').collect();

@@ -40,7 +40,7 @@ fn every_condition_runs_and_every_file_is_written() {
         reproduce::conditions(),
         "one row per condition, in order"
     );
-    assert_eq!(names.len(), 8);
+    assert_eq!(names.len(), 15, "8 of the paper's, 7 beyond it");
     assert!(names.contains(&"fig9-mme-delay100-c0".to_string()));
     let report_md = read_text(out.join("REPORT.md"));
     for name in &names {
@@ -100,6 +100,17 @@ fn every_condition_runs_and_every_file_is_written() {
                 .any(|v| printed[6..].trim_start().starts_with(v)),
             "{printed}"
         );
+    }
+    // The claims beyond the paper, in their own table, each decided (too
+    // few trials for a field or a change: every such claim fails).
+    assert!(report_md.contains("## Beyond the paper"));
+    for claim in musclelab::reproduce::claims::beyond::judge(&Default::default()) {
+        let line = report_md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} |", claim.figure)))
+            .unwrap_or_else(|| panic!("no claim line for {}", claim.figure));
+        assert!(line.ends_with("**does not hold** |"), "{line}");
+        assert!(stdout.lines().any(|l| l.starts_with(claim.figure)));
     }
     // No temporary files left behind.
     for (name, _) in tree(&out, &[]) {

@@ -2,7 +2,7 @@
 //! library: the plant's accuracy with a field on, the curl field's
 //! sign and its doing no work over a simulated trial, and the schedule.
 
-use musclelab::config::{Config, FieldSchedule};
+use musclelab::config::{Config, Estimator, FieldSchedule, ForwardModelVariant};
 use musclelab::experiment::Run;
 use musclelab::preset;
 use musclelab::sim::{Activation, ArmState, ForceField, Plant};
@@ -155,5 +155,12 @@ fn the_curl_adaptation_preset_is_fig5_with_a_scheduled_curl_field() {
     fig5.task.force_field = curl.task.force_field;
     fig5.task.force_field_schedule = curl.task.force_field_schedule;
     fig5.trials = curl.trials;
+    // A forward model beside the reach, which with no delay does not steer
+    // it (the Smith predictor rolls it forward zero steps).
+    assert_eq!(
+        curl.sensing.estimator,
+        Estimator::ForwardModel(ForwardModelVariant::Anchored)
+    );
+    fig5.sensing.estimator = curl.sensing.estimator;
     assert_eq!(fig5, curl, "fig5-no-delay's settings otherwise");
 }

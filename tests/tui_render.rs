@@ -87,6 +87,7 @@ fn synthetic_snapshot() -> Snapshot {
         field_on: false,
         catch_trial: false,
         estimated_delay_ms: None,
+        model_step_error: None,
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();
@@ -581,4 +582,23 @@ fn the_force_field_and_catch_trials_are_marked() {
     insta::assert_snapshot!("field_ascii_80x24", text(&buf));
     let buf = render(&field_lab(false, false, false), 80, 24);
     assert!(!text(&buf).contains("field:"));
+}
+
+#[test]
+fn the_delay_estimate_is_shown_beside_the_delay_knob_when_not_told() {
+    let with_estimate = |estimate: Option<f64>| {
+        let mut s = synthetic_snapshot();
+        s.run.latest.as_mut().unwrap().estimated_delay_ms = estimate;
+        let mut app = app();
+        app.update(Msg::Snapshot(Box::new(s)));
+        app
+    };
+    for (w, h) in SIZES {
+        let buf = render(&with_estimate(Some(190.0)), w, h);
+        let knobs = text_in(&buf, areas(buf.area, 1).knobs);
+        let line = knobs.lines().find(|l| l.contains(" ms")).unwrap();
+        assert!(line.contains("ms (est 190)"), "{w}x{h}: {line}");
+        let buf = render(&with_estimate(None), w, h);
+        assert!(!text(&buf).contains("(est "), "{w}x{h}");
+    }
 }

@@ -12,9 +12,12 @@ use musclelab::preset;
 fn estimates(csv: &str) -> Vec<String> {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header.last(), Some(&"estimated_delay_ms"));
+    let at = header
+        .iter()
+        .position(|h| *h == "estimated_delay_ms")
+        .unwrap();
     lines
-        .map(|l| l.rsplit(',').next().unwrap().to_string())
+        .map(|l| l.split(',').nth(at).unwrap().to_string())
         .collect()
 }
 
@@ -257,4 +260,93 @@ fn measure_following_a_changed_delay() {
             println!("{l}");
         }
     }
+}
+
+/// `unknown-delay-change` with its change moved to trial `at`.
+fn delay_change_at(at: u64) -> String {
+    preset::embedded("unknown-delay-change")
+        .unwrap()
+        .replace("at: 15000", &format!("at: {at}"))
+}
+
+#[test]
+fn a_scheduled_delay_change_is_followed_and_resumes_exactly_across_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    std::fs::write(p("change.ron"), delay_change_at(40)).unwrap();
+    let train = |args: &[&str]| {
+        musclelab().args(args).assert().success();
+    };
+    let preset = p("change.ron");
+    train(&[
+        "train",
+        "--preset",
+        &preset,
+        "--trials",
+        "100",
+        "--save",
+        &p("a.ckpt"),
+        "--metrics",
+        &p("a.csv"),
+    ]);
+    // Saved before the change, at it, and after it: each resumes exactly.
+    for cut in ["30", "40", "55"] {
+        let b = p(&format!("b{cut}.ckpt"));
+        let csv = p(&format!("b{cut}.csv"));
+        train(&["train", "--preset", &preset, "--trials", cut, "--save", &b]);
+        let rest = (100 - cut.parse::<u32>().unwrap()).to_string();
+        train(&[
+            "train",
+            "--resume",
+            &b,
+            "--trials",
+            &rest,
+            "--save",
+            &b,
+            "--metrics",
+            &csv,
+        ]);
+        assert_eq!(read_bytes(p("a.csv")), read_bytes(&csv), "cut at {cut}");
+        assert_eq!(read_bytes(p("a.ckpt")), read_bytes(&b), "cut at {cut}");
+    }
+    // The estimate found 100 ms before the change and 200 ms after it (the
+    // learner was told neither); the checkpoint holds the new delay.
+    let cells = estimates(&read_text(p("a.csv")));
+    assert_eq!(cells[39], "100", "{cells:?}");
+    assert_eq!(cells[99], "200", "{cells:?}");
+    assert!(read_text(p("a.ckpt")).contains("delay: 0.2"));
+}
+
+#[test]
+fn bad_delay_changes_are_refused_with_the_field_named() {
+    let base = delay_change_at(15000);
+    let with = |change: &str| base.replace("Some((at: 15000, delay: 0.2))", change);
+    for (text, message) in [
+        (
+            with("Some((at: 0, delay: 0.2))"),
+            "`sensing.delay_change.at` must be at least 1",
+        ),
+        (
+            with("Some((at: 10, delay: 0.015))"),
+            "`sensing.delay_change.delay` must be a multiple of the control step",
+        ),
+        (
+            with("Some((at: 10, delay: -1.0))"),
+            "`sensing.delay_change.delay` must be in [0, 2] s",
+        ),
+        (
+            with("Some((at: 10, delay: 0.2))")
+                .replace("estimator: ForwardModel(OpenLoop)", "estimator: None")
+                .replace("delay: 0.1,", "delay: 0.0,")
+                .replace("delay_estimate: Online(max: 0.5, prior: 0.3),", ""),
+            "`sensing.delay_change.delay` needs an estimator",
+        ),
+    ] {
+        let (assert, path) = train_with(&text);
+        refused(assert, message).stderr(predicates::str::contains(path));
+    }
+    let text = with("Some((at: 10, dely: 0.2))");
+    let line = text.lines().position(|l| l.contains("dely")).unwrap() + 1;
+    let (assert, path) = train_with(&text);
+    refused(assert, &format!("{path}:{line}:"));
 }

@@ -108,7 +108,9 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let start = Instant::now();
     super::sweep::run_local(out, &manifest, None, 1, jobs)?;
     let g = super::sweep::gather_cmd(out, false, &command_line(), &args.report_links)?;
-    print!("{}", report::console_table(&report::judge(&g)));
+    let (paper, beyond) = report::judge(&g, out);
+    print!("{}", report::console_table(&paper));
+    print!("{}", report::console_table(&beyond));
     out!(
         "{} runs in {:.1} s; report written to {}",
         manifest.runs.len(),

@@ -309,7 +309,7 @@ pub fn gather_cmd(
     let text = match g.manifest.report {
         Report::PaperClaims => {
             let drawn = reproduce::figures::write(&g, dir)?;
-            reproduce::report::markdown(&g, command, links, &drawn)
+            reproduce::report::markdown(&g, dir, command, links, &drawn)
         }
         Report::Conditions => report::markdown(
             &g,

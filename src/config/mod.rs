@@ -191,34 +191,56 @@ pub struct Sensing {
     pub delay_estimate: DelayEstimate,
     /// The online estimate's range and prior (`None`: `Δ` is known).
     pub online: Option<OnlineDelay>,
+    /// A change of the true delay during training, if any.
+    pub delay_change: Option<DelayChange>,
+}
+
+/// A change of the true sensory delay during training: from zero-based
+/// trial `at` on the delay is `delay` s. The learner is told it when the
+/// delay is known, and must find it when it estimates the delay online.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DelayChange {
+    /// First trial with the new delay (zero-based, at least 1).
+    pub at: u64,
+    /// The new delay, s; a multiple of the control step.
+    pub delay: f64,
+}
+
+/// A delay of `delay` s in control steps of `dt` s: in `[0, 2]` s, a
+/// multiple of `dt` and at most [`limits::MAX_DELAY_STEPS`] steps (the
+/// errors name `field`).
+fn delay_steps(field: &str, delay: f64, dt: f64) -> Result<usize, String> {
+    check(
+        delay.is_finite() && (0.0..=2.0).contains(&delay),
+        field,
+        "must be in [0, 2] s",
+        delay,
+    )?;
+    check(
+        is_multiple(delay, dt),
+        field,
+        &format!("must be a multiple of the control step {dt} s"),
+        delay,
+    )?;
+    let steps = (delay / dt).round() as usize;
+    check(
+        steps <= limits::MAX_DELAY_STEPS,
+        field,
+        &format!(
+            "must be at most {} control steps of {dt} s",
+            limits::MAX_DELAY_STEPS
+        ),
+        delay,
+    )?;
+    Ok(steps)
 }
 
 impl Sensing {
     /// A delay of `delay` s (a multiple of the control step `dt`, at most
     /// 2 s) with `estimator` (`None` only without a delay).
     pub fn new(delay: f64, estimator: Estimator, dt: f64) -> Result<Self, String> {
-        check(
-            delay.is_finite() && (0.0..=2.0).contains(&delay),
-            "sensing.delay",
-            "must be in [0, 2] s",
-            delay,
-        )?;
-        check(
-            is_multiple(delay, dt),
-            "sensing.delay",
-            &format!("must be a multiple of the control step {dt} s"),
-            delay,
-        )?;
-        let delay_steps = (delay / dt).round() as usize;
-        check(
-            delay_steps <= limits::MAX_DELAY_STEPS,
-            "sensing.delay",
-            &format!(
-                "must be at most {} control steps of {dt} s",
-                limits::MAX_DELAY_STEPS
-            ),
-            delay,
-        )?;
+        let delay_steps = delay_steps("sensing.delay", delay, dt)?;
         check(
             !(delay_steps > 0 && estimator == Estimator::None),
             "sensing.estimator",
@@ -231,6 +253,46 @@ impl Sensing {
             estimator,
             delay_estimate: DelayEstimate::Known,
             online: None,
+            delay_change: None,
+        })
+    }
+
+    /// This sensing with the true delay changing as `change` says: from
+    /// trial `at >= 1` on, a delay with this sensing's estimator.
+    pub fn with_delay_change(self, change: Option<DelayChange>, dt: f64) -> Result<Self, String> {
+        let Some(c) = change else {
+            return Ok(Self {
+                delay_change: None,
+                ..self
+            });
+        };
+        check(
+            c.at >= 1,
+            "sensing.delay_change.at",
+            "must be at least 1",
+            c.at,
+        )?;
+        let steps = delay_steps("sensing.delay_change.delay", c.delay, dt)?;
+        check(
+            !(steps > 0 && self.estimator == Estimator::None),
+            "sensing.delay_change.delay",
+            "needs an estimator: with `estimator: None` the delay stays 0",
+            c.delay,
+        )?;
+        Ok(Self {
+            delay_change: change,
+            ..self
+        })
+    }
+
+    /// This sensing with the true delay `delay` s from now on (a
+    /// [`DelayChange`] that has come): the estimator, the delay estimate
+    /// and the change itself are kept.
+    pub fn delay_changed(self, delay: f64, dt: f64) -> Result<Self, String> {
+        Ok(Self {
+            delay,
+            delay_steps: delay_steps("sensing.delay", delay, dt)?,
+            ..self
         })
     }
 

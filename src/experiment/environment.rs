@@ -32,6 +32,9 @@ pub(super) struct EnvStep {
     pub estimate: ArmState,
     /// `|x - x^M|`, m, with a forward-model estimator.
     pub model_error: Option<f64>,
+    /// The forward model's squared one-step error before it learned from
+    /// the transition observed in this step, if it learned.
+    pub model_step_error: Option<f64>,
     /// `r_{t+1}` (paper eq. 14).
     pub reward: f64,
     /// How the trial ends here; `None`: it goes on.
@@ -84,15 +87,17 @@ pub(super) fn environment_step(
             speed: 0.0,
             estimate: *now.estimate,
             model_error: None,
+            model_step_error: None,
             reward: -1.0,
             end: Some(Outcome::Diverged),
         };
     }
     let seen = observer.advance(&plant, &sent.command, next);
+    let mut model_step_error = None;
     if learning {
         observer.estimate_delay(&plant);
         if let Some(seen) = seen {
-            train_model(observer, &plant, &seen);
+            model_step_error = train_model(observer, &plant, &seen);
         }
     }
     let estimate = observer.estimate(&plant);
@@ -119,16 +124,17 @@ pub(super) fn environment_step(
         speed: plant.arm.hand_velocity(&next).norm(),
         estimate,
         model_error,
+        model_step_error,
         reward,
         end,
     }
 }
 
 /// One step of the forward model on an observed transition: from
-/// `(q_{t-Δ}, τ^M(q_{t-Δ}, u_{t-Δ}))` to `q_{t+1-Δ} - q_{t-Δ}`.
-fn train_model(observer: &mut Observer, plant: &Plant, seen: &Observed) {
-    if let Some(model) = observer.model_mut() {
-        let torque = plant.torque(&seen.before, &seen.command);
-        model.train(&seen.before, &torque, &seen.change());
-    }
+/// `(q_{t-Δ}, τ^M(q_{t-Δ}, u_{t-Δ}))` to `q_{t+1-Δ} - q_{t-Δ}`; its
+/// squared error before the update.
+fn train_model(observer: &mut Observer, plant: &Plant, seen: &Observed) -> Option<f64> {
+    let model = observer.model_mut()?;
+    let torque = plant.torque(&seen.before, &seen.command);
+    Some(model.train(&seen.before, &torque, &seen.change()))
 }

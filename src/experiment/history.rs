@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use super::metrics::{
     Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER, PRE_DELAY_CSV_HEADER, PRE_FIELD_CSV_HEADER,
+    PRE_STEP_ERROR_CSV_HEADER,
 };
 use crate::files;
 
@@ -38,7 +39,8 @@ pub fn fnv1a(mut hash: u64, bytes: &[u8]) -> u64 {
 /// How much of a history file a snapshot covers: `trials` rows, ending at
 /// byte `bytes` (the header included), with FNV-1a `hash` over the rows.
 /// `legacy`: the file has the header of an older musclelab (without
-/// `estimated_delay_ms`), so a save rewrites it whole rather than append.
+/// `estimated_delay_ms` or `model_step_error`), so a save rewrites it whole
+/// rather than append.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct HistoryMark {
     pub trials: u64,
@@ -115,17 +117,23 @@ pub fn read(
              continue that run with the musclelab that wrote it, or train it again with this one"
         ));
     }
-    let legacy = complete && line == format!("{PRE_DELAY_CSV_HEADER}\n").as_bytes();
-    if !legacy && (!complete || line != format!("{CSV_HEADER}\n").as_bytes()) {
+    // Older headers that lack only trailing optional columns: their rows
+    // are read with those cells empty.
+    let legacy = [(PRE_STEP_ERROR_CSV_HEADER, 1), (PRE_DELAY_CSV_HEADER, 2)]
+        .into_iter()
+        .find(|(h, _)| complete && line == format!("{h}\n").as_bytes());
+    if legacy.is_none() && (!complete || line != format!("{CSV_HEADER}\n").as_bytes()) {
         return Err(format!(
             "{label}: not a musclelab history (its first line is not the metrics header)"
         ));
     }
     let mut mark = HistoryMark::empty();
-    if legacy {
-        mark.bytes = PRE_DELAY_CSV_HEADER.len() as u64 + 1;
+    let missing = legacy.map_or(0, |(h, n)| {
+        mark.bytes = h.len() as u64 + 1;
         mark.legacy = true;
-    }
+        n
+    });
+    let pad = ",".repeat(missing);
     let mut history = Vec::with_capacity(trials.min(10_000_000) as usize);
     while mark.trials < trials {
         if !next(&mut line)? {
@@ -135,8 +143,8 @@ pub fn read(
             ));
         }
         let text = std::str::from_utf8(&line[..line.len() - 1]).unwrap_or("");
-        let parsed = if legacy {
-            parse_row(&format!("{text},"))
+        let parsed = if missing > 0 {
+            parse_row(&format!("{text}{pad}"))
         } else {
             parse_row(text)
         };
@@ -157,7 +165,7 @@ pub fn read(
 /// Parses a row written by [`TrialMetrics::csv_row`].
 pub fn parse_row(row: &str) -> Option<TrialMetrics> {
     let cells: Vec<&str> = row.split(',').collect();
-    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction, lateral_error, field_on, catch_trial, estimated_delay_ms] =
+    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction, lateral_error, field_on, catch_trial, estimated_delay_ms, model_step_error] =
         cells[..]
     else {
         return None;
@@ -208,5 +216,50 @@ pub fn parse_row(row: &str) -> Option<TrialMetrics> {
         field_on: flag(field_on)?,
         catch_trial: flag(catch_trial)?,
         estimated_delay_ms: opt(estimated_delay_ms)?,
+        model_step_error: opt(model_step_error)?,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::metrics::summary::tests::trial;
+
+    /// A history with an older header that lacks only trailing optional
+    /// columns reads back with those cells empty, and is marked for a
+    /// rewrite; its rows' hash is the one of the bytes as they are.
+    #[test]
+    fn older_headers_without_trailing_optional_columns_read_with_them_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        for (header, keep) in [(PRE_STEP_ERROR_CSV_HEADER, 27), (PRE_DELAY_CSV_HEADER, 26)] {
+            let mut history: Vec<TrialMetrics> = (0..3).map(trial).collect();
+            for m in &mut history {
+                m.model_step_error = Some(0.5);
+                if keep == 26 {
+                    m.estimated_delay_ms = Some(100.0);
+                }
+            }
+            let rows: String = history
+                .iter()
+                .map(|m| {
+                    let row = m.csv_row();
+                    row.split(',').take(keep).collect::<Vec<_>>().join(",") + "\n"
+                })
+                .collect();
+            let path = dir.path().join(format!("h{keep}"));
+            std::fs::write(&path, format!("{header}\n{rows}")).unwrap();
+            let hash = fnv1a(EMPTY_HASH, rows.as_bytes());
+            let (read, mark) = read(&path, 3, hash).unwrap();
+            assert!(mark.legacy);
+            assert_eq!(mark.bytes, (header.len() + 1 + rows.len()) as u64);
+            for (r, m) in read.iter().zip(&history) {
+                assert_eq!(r.model_step_error, None);
+                assert_eq!(
+                    r.estimated_delay_ms,
+                    m.estimated_delay_ms.filter(|_| keep > 26)
+                );
+                assert_eq!(r.lateral_error, m.lateral_error);
+            }
+        }
+    }
 }

@@ -4,7 +4,7 @@
 
 mod min_jerk;
 mod shape;
-mod summary;
+pub(crate) mod summary;
 
 pub use min_jerk::min_jerk_fit;
 pub use shape::{
@@ -97,14 +97,25 @@ pub struct TrialMetrics {
     /// when it is not told the delay (MODEL.md section 7).
     #[serde(default)]
     pub estimated_delay_ms: Option<f64>,
+    /// The forward model's mean squared one-step error (normalised units)
+    /// on the transitions it learned from in this trial, each before its
+    /// update: its prediction error on the plant the arm met (training
+    /// trials with a forward model only).
+    #[serde(default)]
+    pub model_step_error: Option<f64>,
 }
 
 /// Column names of the metrics CSV, in the order of [`TrialMetrics::csv_row`].
-pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms";
+pub const CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms,model_step_error";
+
+/// The header of histories written before the `model_step_error` column
+/// was added: read with that column empty and rewritten whole at the next
+/// save.
+pub const PRE_STEP_ERROR_CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms";
 
 /// The header of histories written before the `estimated_delay_ms` column
-/// was added: read as histories of runs that knew their delay (the column
-/// empty) and rewritten whole at the next save.
+/// was added: read as histories of runs that knew their delay (that column
+/// and `model_step_error` empty) and rewritten whole at the next save.
 pub const PRE_DELAY_CSV_HEADER: &str = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial";
 
 /// The header of histories written before the force-field columns
@@ -124,7 +135,7 @@ impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
         format!(
-            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
             self.steps,
             self.outcome,
@@ -152,6 +163,7 @@ impl TrialMetrics {
             u8::from(self.field_on),
             u8::from(self.catch_trial),
             opt(self.estimated_delay_ms),
+            opt(self.model_step_error),
         )
     }
 }
@@ -182,6 +194,9 @@ pub struct StepSample {
     pub hand_speed: f64,
     pub reward: f64,
     pub model_error: Option<f64>,
+    /// The forward model's squared one-step error before its update on the
+    /// transition it learned from in this step, if it learned.
+    pub model_step_error: Option<f64>,
 }
 
 /// Collects one trial's samples (allocated once, reused every trial).
@@ -199,6 +214,8 @@ pub struct Recorder {
     model_error_sum: f64,
     model_error_n: u32,
     model_error_max: f64,
+    step_error_sum: f64,
+    step_error_n: u32,
     activation_sum: f64,
     sd_sum: f64,
     reward: f64,
@@ -228,6 +245,8 @@ impl Recorder {
             model_error_sum: 0.0,
             model_error_n: 0,
             model_error_max: 0.0,
+            step_error_sum: 0.0,
+            step_error_n: 0,
             activation_sum: 0.0,
             sd_sum: 0.0,
             reward: 0.0,
@@ -252,6 +271,8 @@ impl Recorder {
         self.model_error_sum = 0.0;
         self.model_error_n = 0;
         self.model_error_max = 0.0;
+        self.step_error_sum = 0.0;
+        self.step_error_n = 0;
         self.activation_sum = 0.0;
         self.sd_sum = 0.0;
         self.reward = 0.0;
@@ -275,6 +296,10 @@ impl Recorder {
             self.model_error_sum += e;
             self.model_error_n += 1;
             self.model_error_max = self.model_error_max.max(e);
+        }
+        if let Some(e) = sample.model_step_error {
+            self.step_error_sum += e;
+            self.step_error_n += 1;
         }
         self.speed.push(sample.hand_speed);
         self.hand.push(sample.hand);
@@ -342,6 +367,8 @@ impl Recorder {
             field_on: false,
             catch_trial: false,
             estimated_delay_ms: None,
+            model_step_error: (self.step_error_n > 0)
+                .then(|| self.step_error_sum / f64::from(self.step_error_n)),
         }
     }
 }
@@ -421,6 +448,7 @@ mod tests {
                 hand_speed: speed,
                 reward: 0.0,
                 model_error: None,
+                model_step_error: None,
             });
         }
         let m = r.finish(0, Outcome::Timeout);
@@ -451,12 +479,13 @@ mod tests {
             hand_speed: 0.0,
             reward: 0.0,
             model_error: None,
+            model_step_error: None,
         });
         let still = r.finish(1, Outcome::Timeout);
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0,"),
+            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,"),
             "{}",
             still.csv_row()
         );

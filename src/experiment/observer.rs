@@ -9,7 +9,7 @@ use rand::Rng;
 use super::delay_estimate::DelayEstimator;
 use crate::config::{Config, Estimator, ForwardModelVariant};
 use crate::learn::{ForwardModel, Transition};
-use crate::sim::{Activation, ArmState, Plant};
+use crate::sim::{Activation, ArmState, ForceField, Plant};
 
 /// A transition that has just become observable: `before` under `command`
 /// led to `after` (both observed states).
@@ -251,10 +251,19 @@ impl Observer {
 
 /// Held-out plant transitions for measuring the forward model's one-step
 /// error: exploratory trials (co-contraction plus low-pass noise of sd 0.2)
-/// from the start posture, never trained on.
-pub fn test_transitions(config: &Config, count: usize, rng: &mut impl Rng) -> Vec<Transition> {
+/// from the start posture, never trained on. The states follow the plant
+/// without a field; each transition's change is the one `field` gives from
+/// that state (the same states and commands for every field, so the error
+/// under a field is the model's error on the plant as the field makes it).
+pub fn test_transitions(
+    config: &Config,
+    count: usize,
+    field: ForceField,
+    rng: &mut impl Rng,
+) -> Vec<Transition> {
     use rand_distr::{Distribution, StandardNormal};
     let plant = &config.plant;
+    let changed = plant.with_field(field);
     let start = ArmState::at_rest(config.task.start_posture);
     let filter = (-plant.dt / 0.1f64).exp();
     let kick = (1.0 - filter * filter).sqrt();
@@ -279,7 +288,12 @@ pub fn test_transitions(config: &Config, count: usize, rng: &mut impl Rng) -> Ve
             step = 0;
             continue;
         }
-        let (a, b) = (q.to_array(), next.to_array());
+        let after = if field.is_off() {
+            next
+        } else {
+            changed.step(&q, &u)
+        };
+        let (a, b) = (q.to_array(), after.to_array());
         out.push(Transition {
             state: q,
             torque: plant.torque(&q, &u),

@@ -18,7 +18,7 @@ use super::trace::TraceRow;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, MotorCommand, Transition};
-use crate::sim::{Activation, ArmState, Plant};
+use crate::sim::{Activation, ArmState, ForceField, Plant};
 use rand::Rng;
 
 /// Whether the force field acts in a trial, and whether the trial is a
@@ -53,6 +53,10 @@ pub struct Run {
     observer: Observer,
     /// Held-out plant transitions for the forward model's one-step error.
     test_set: Vec<Transition>,
+    /// The same transitions under the task's force field, for the trials
+    /// the field acts in (made when such a trial first needs them, again
+    /// when a knob changes the field).
+    field_test_set: Option<(ForceField, Vec<Transition>)>,
     /// The trial at which the MME criterion switched on (derived from the
     /// history, so it needs no saving).
     criterion_on: Option<u64>,
@@ -116,7 +120,12 @@ impl Run {
         });
         let test_set = if model.is_some() {
             let mut rng = stream(config.seed, STREAM_TEST_SET);
-            test_transitions(&config, config.forward_model.test_transitions, &mut rng)
+            test_transitions(
+                &config,
+                config.forward_model.test_transitions,
+                ForceField::Off,
+                &mut rng,
+            )
         } else {
             Vec::new()
         };
@@ -130,6 +139,7 @@ impl Run {
             scratch: learner.evaluation(),
             observer: Observer::new(&config, model, delay_estimator),
             test_set,
+            field_test_set: None,
             criterion_on,
             config,
             learner,
@@ -187,6 +197,7 @@ impl Run {
     /// errors of a training trace are NaN: they are computed when each
     /// step's reward is observed, possibly after the step).
     pub fn train_trial_traced(&mut self, trace: Option<&mut Vec<TraceRow>>) -> &TrialMetrics {
+        self.change_delay_if_due();
         if self.criterion_on.is_none()
             && switches_on_after(&self.config.reward.criterion_weight, &self.history)
         {
@@ -224,6 +235,25 @@ impl Run {
             catch: false,
         };
         self.trial(Mode::Greedy, &mut rngs, trace, field)
+    }
+
+    /// Applies `sensing.delay_change` at its trial, as the lab's delay
+    /// knob would (a checkpoint saved before that trial applies it when
+    /// resumed, one saved after it holds the new delay already).
+    fn change_delay_if_due(&mut self) {
+        let sensing = self.config.sensing;
+        let Some(change) = sensing.delay_change else {
+            return;
+        };
+        if change.at != self.trials_done || change.delay == sensing.delay {
+            return;
+        }
+        let mut config = self.config.clone();
+        config.sensing = sensing
+            .delay_changed(change.delay, config.plant.dt)
+            .expect("validated with the preset");
+        self.reconfigure(config)
+            .expect("a delay change keeps the learner's shape");
     }
 
     /// The plant of a trial: the configured one, with the task's force
@@ -358,6 +388,7 @@ impl Run {
                 hand_speed: step.speed,
                 reward: step.reward,
                 model_error: step.model_error,
+                model_step_error: step.model_step_error,
             });
             if let Some(rows) = trace.as_deref_mut() {
                 rows.push(TraceRow {
@@ -428,10 +459,34 @@ impl Run {
             || self
                 .trials_done
                 .is_multiple_of(self.config.forward_model.test_every);
-        if let (true, Some(model)) = (tested, self.observer.model_mut()) {
-            metrics.model_test_error = Some(model.test_error(&self.test_set));
+        if tested && self.observer.model_mut().is_some() {
+            if field.on {
+                self.make_field_test_set();
+            }
+            let set = match (&self.field_test_set, field.on) {
+                (Some((_, set)), true) => set,
+                _ => &self.test_set,
+            };
+            let model = self.observer.model_mut().expect("checked");
+            metrics.model_test_error = Some(model.test_error(set));
         }
         metrics
+    }
+
+    /// The held-out transitions under the task's force field (the same
+    /// states and commands as the null-field ones, from the same stream).
+    fn make_field_test_set(&mut self) {
+        let field = self.config.task.force_field;
+        if self
+            .field_test_set
+            .as_ref()
+            .is_none_or(|(f, _)| *f != field)
+        {
+            let mut rng = stream(self.config.seed, STREAM_TEST_SET);
+            let count = self.config.forward_model.test_transitions;
+            let set = test_transitions(&self.config, count, field, &mut rng);
+            self.field_test_set = Some((field, set));
+        }
     }
 
     /// The TD error of a greedy step that led to state `s` (for its trace).

@@ -5,7 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{CriterionSchedule, DelayEstimate, Estimator, FieldSchedule, MotorNoise};
+use crate::config::{
+    CriterionSchedule, DelayChange, DelayEstimate, Estimator, FieldSchedule, MotorNoise,
+};
 use crate::sim::ForceField;
 
 /// The current preset format version.
@@ -207,6 +209,10 @@ pub struct SensingFile {
     /// written back only when not `Known`).
     #[serde(skip_serializing_if = "DelayEstimate::is_known")]
     pub delay_estimate: DelayEstimate,
+    /// `Some((at: trial, delay: s))`: the true delay changes to `delay`
+    /// from zero-based trial `at` on (written back only when present).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub delay_change: Option<DelayChange>,
 }
 
 impl Default for SensingFile {
@@ -215,6 +221,7 @@ impl Default for SensingFile {
             delay: 0.0,
             estimator: Estimator::None,
             delay_estimate: DelayEstimate::Known,
+            delay_change: None,
         }
     }
 }

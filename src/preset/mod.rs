@@ -67,6 +67,10 @@ pub const EMBEDDED: &[(&str, &str)] = &[
         "unknown-delay200",
         include_str!("../../presets/unknown-delay200.ron"),
     ),
+    (
+        "unknown-delay-change",
+        include_str!("../../presets/unknown-delay-change.ron"),
+    ),
 ];
 
 /// Where a preset's text came from, for messages.

@@ -94,6 +94,7 @@ impl From<&Config> for PresetFile {
                 delay: config.sensing.delay,
                 estimator: config.sensing.estimator,
                 delay_estimate: config.sensing.delay_estimate,
+                delay_change: config.sensing.delay_change,
             },
             motor_noise: config.motor_noise,
             reward: RewardFile {

@@ -440,5 +440,7 @@ pub fn judge(results: &Results) -> Vec<ClaimVerdict> {
     ]
 }
 
+pub mod beyond;
+
 #[cfg(test)]
 mod tests;

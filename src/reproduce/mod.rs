@@ -5,6 +5,7 @@
 //! paper's claims on the means over the seeds and shows their 95%
 //! intervals; [`report`] puts them into `REPORT.md`.
 
+pub mod beyond;
 pub mod claims;
 pub mod figures;
 pub mod report;

@@ -3,21 +3,25 @@
 //! conditions table and figures; and the claims' table for the terminal.
 
 use std::fmt::Write;
+use std::path::Path;
 
 use super::claims::{self, ClaimVerdict, ConditionMeans, Results};
 use crate::sweep::gather::Gathered;
 use crate::sweep::report::{self as sweep_report, cell};
 
-/// Each finished condition's statistics, by name.
-pub fn results(g: &Gathered) -> Results {
+/// Each finished condition's statistics, by name, with the per-run numbers
+/// beyond the paper read from the run directories under `dir`.
+pub fn results(g: &Gathered, dir: &Path) -> Results {
+    let mut beyond = super::beyond::per_seed(g, dir);
     g.conditions
         .iter()
         .filter(|c| c.finished > 0)
         .filter_map(|c| {
-            let per_seed = claims::PER_SEED
+            let mut per_seed: std::collections::BTreeMap<_, _> = claims::PER_SEED
                 .iter()
                 .map(|m| (m.to_string(), g.values(&c.name, m)))
                 .collect();
+            per_seed.extend(beyond.remove(&c.name).unwrap_or_default());
             ConditionMeans::of(c, per_seed).map(|m| (c.name.clone(), m))
         })
         .collect()
@@ -91,15 +95,17 @@ fn per_seed_table(g: &Gathered) -> String {
     out
 }
 
-/// The claims of a gathered reproduction.
-pub fn judge(g: &Gathered) -> Vec<ClaimVerdict> {
-    claims::judge(&results(g))
+/// The claims of a gathered reproduction in `dir`: the paper's, then those
+/// beyond it.
+pub fn judge(g: &Gathered, dir: &Path) -> (Vec<ClaimVerdict>, Vec<ClaimVerdict>) {
+    let results = results(g, dir);
+    (claims::judge(&results), claims::beyond::judge(&results))
 }
 
-/// `REPORT.md` of a gathered reproduction; `command` is how it was made,
-/// `drawn` the reproduction's own figures that were drawn.
-pub fn markdown(g: &Gathered, command: &str, links: &str, drawn: &[String]) -> String {
-    let claims = judge(g);
+/// `REPORT.md` of the reproduction gathered from `dir`; `command` is how it
+/// was made, `drawn` the reproduction's own figures that were drawn.
+pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[String]) -> String {
+    let (claims, beyond) = judge(g, dir);
     let mut sections = String::new();
     let _ = writeln!(sections, "## The paper's claims\n");
     sections.push_str(&claims_table(&claims));
@@ -125,6 +131,20 @@ pub fn markdown(g: &Gathered, command: &str, links: &str, drawn: &[String]) -> S
             );
         }
     }
+    let _ = writeln!(sections, "## Beyond the paper\n");
+    let _ = writeln!(
+        sections,
+        "Two experiments the paper does not run (MODEL.md section 7): adaptation to a curl force field with catch trials and washout (`{}`), and a sensory delay the learner is not told (`unknown-delay*`, against the same learner told the delay; `{}` changes the delay during training). Decided as above, on the means over the seeds of numbers computed from each run's metrics CSV.\n",
+        claims::beyond::CURL,
+        claims::beyond::DELAY_CHANGE
+    );
+    sections.push_str(
+        &claims_table(&beyond).replace("| figure | the paper |", "| claim | beyond the paper |"),
+    );
+    let _ = writeln!(
+        sections,
+        "\nThe lateral error is measured at peak speed from the start-goal line (MODEL.md section 7). The learned null-field reach does not run along that line, so each curl claim is also decided from the arm's own null-field path (its mean lateral error over the last 1,000 trials before the field).\n"
+    );
     let _ = writeln!(sections, "## Per seed\n");
     sections.push_str(&per_seed_table(g));
     sections.push('\n');
@@ -152,11 +172,17 @@ pub fn markdown(g: &Gathered, command: &str, links: &str, drawn: &[String]) -> S
 /// The claims and verdicts as a plain-text table for the terminal.
 pub fn console_table(claims: &[ClaimVerdict]) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{:<6} {:<14} measured", "claim", "verdict");
+    let w = claims
+        .iter()
+        .map(|v| v.figure.len())
+        .max()
+        .unwrap_or(0)
+        .max(6);
+    let _ = writeln!(out, "{:<w$} {:<14} measured", "claim", "verdict");
     for v in claims {
         let _ = writeln!(
             out,
-            "{:<6} {:<14} {}",
+            "{:<w$} {:<14} {}",
             v.figure,
             v.verdict.to_string(),
             v.measured

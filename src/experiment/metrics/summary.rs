@@ -159,7 +159,7 @@ pub fn first_window(history: &[TrialMetrics], n: usize) -> Summary {
 }
 
 #[cfg(test)]
-pub(super) mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::experiment::Outcome;
 
@@ -193,6 +193,7 @@ pub(super) mod tests {
             field_on: false,
             catch_trial: false,
             estimated_delay_ms: None,
+            model_step_error: None,
         }
     }
 

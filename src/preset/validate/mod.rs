@@ -57,7 +57,8 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     let task = task::task(&file.task, &arm, dt)?;
     let reference_posture = plant::reference_posture(&file.muscles)?;
     let sensing = Sensing::new(file.sensing.delay, file.sensing.estimator, dt)?
-        .with_delay_estimate(file.sensing.delay_estimate, dt)?;
+        .with_delay_estimate(file.sensing.delay_estimate, dt)?
+        .with_delay_change(file.sensing.delay_change, dt)?;
     let motor_noise = file.motor_noise.validated()?;
     let reward = reward(&file.reward)?;
     let learner = learner::learner(&file.learner, dt)?;

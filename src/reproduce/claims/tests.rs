@@ -262,3 +262,106 @@ fn a_claim_whose_condition_was_not_selected_is_not_run() {
     assert_eq!(all.len(), 5);
     assert!(all.iter().all(|v| v.verdict == Verdict::NotRun));
 }
+
+/// The curl condition with the per-seed numbers of `reproduce::beyond`
+/// (three seeds each at `v`).
+fn curl(values: &[(&str, f64)]) -> Results {
+    let mut m = means(1.0, 100.0, 1.0);
+    for (k, v) in values {
+        seeds(&mut m, k, &[*v; 3]);
+    }
+    results(vec![(beyond::CURL, m)])
+}
+
+#[test]
+fn the_curl_claims_follow_their_thresholds() {
+    // A path 5 cm off the line, pushed to 1 cm: 4 cm from the path (3x its
+    // 0.2 cm spread and more), but not 3x the 5 cm from the line.
+    let r = curl(&[
+        ("curl_null_abs", 5.0),
+        ("curl_early_abs", 1.0),
+        ("curl_late_abs", 4.5),
+        ("curl_null_dev", 0.2),
+        ("curl_early_dev", 4.0),
+        ("curl_late_dev", 2.0),
+        ("curl_early_lat", 1.0),
+        ("curl_catch_lat", 7.0),
+        ("curl_washout_lat", 8.0),
+        ("curl_washout_late_lat", 5.5),
+        ("curl_early_shift", -4.0),
+        ("curl_catch_shift", 2.0),
+        ("curl_washout_shift", 3.0),
+        ("curl_washout_late_shift", 0.5),
+        ("curl_model_null", 1e-5),
+        ("curl_model_early", 1e-2),
+        ("curl_model_late", 1e-3),
+    ]);
+    let v = beyond::judge(&r);
+    let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
+    assert_eq!(verdict("curl 1"), Verdict::DoesNotHold);
+    assert_eq!(verdict("curl 1, from the null-field path"), Verdict::Holds);
+    assert_eq!(verdict("curl 2"), Verdict::DoesNotHold);
+    // 2.0 left of 4.0: exactly half remains, which is allowed.
+    assert_eq!(verdict("curl 2, from the null-field path"), Verdict::Holds);
+    // From the line everything is on the left: no opposite side.
+    assert_eq!(verdict("curl 3"), Verdict::DoesNotHold);
+    assert_eq!(verdict("curl 3, from the null-field path"), Verdict::Holds);
+    assert_eq!(verdict("curl 4"), Verdict::Holds);
+    // The model's error that stays up fails claim 4; a washout that does
+    // not decay fails claim 3.
+    let r = curl(&[
+        ("curl_model_null", 1e-5),
+        ("curl_model_early", 1e-2),
+        ("curl_model_late", 0.8e-2),
+        ("curl_early_shift", -4.0),
+        ("curl_catch_shift", 2.0),
+        ("curl_washout_shift", 3.0),
+        ("curl_washout_late_shift", 3.5),
+    ]);
+    let v = beyond::judge(&r);
+    let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
+    assert_eq!(verdict("curl 4"), Verdict::DoesNotHold);
+    assert_eq!(
+        verdict("curl 3, from the null-field path"),
+        Verdict::DoesNotHold
+    );
+    // Missing numbers (a run too short for the field) never hold.
+    assert_eq!(verdict("curl 1"), Verdict::DoesNotHold);
+}
+
+#[test]
+fn the_delay_claims_need_every_seed() {
+    let mut r = Results::new();
+    for (unknown, known, _) in beyond::UNKNOWN {
+        let mut u = means(0.95, 100.0, 1.0);
+        seeds(&mut u, "delay_settled_error_ms", &[0.0, 10.0, 0.0]);
+        r.insert(unknown.to_string(), u);
+        r.insert(known.to_string(), means(1.0, 100.0, 1.0));
+    }
+    let mut change = means(1.0, 100.0, 1.0);
+    seeds(&mut change, "delay_follow_trials", &[23.0, 1000.0, 40.0]);
+    r.insert(beyond::DELAY_CHANGE.to_string(), change.clone());
+    let v = beyond::judge(&r);
+    let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
+    assert_eq!(verdict("delay 1"), Verdict::Holds);
+    assert_eq!(verdict("delay 2"), Verdict::Holds);
+    assert_eq!(verdict("delay 3"), Verdict::Holds);
+    // One seed 11 ms off, success below 90% of the known, one seed that
+    // never followed: each fails.
+    let mut u = means(0.85, 100.0, 1.0);
+    seeds(&mut u, "delay_settled_error_ms", &[0.0, 11.0, 0.0]);
+    r.insert(beyond::UNKNOWN[1].0.to_string(), u);
+    seeds(&mut change, "delay_follow_trials", &[23.0, 40.0]);
+    r.insert(beyond::DELAY_CHANGE.to_string(), change);
+    let v = beyond::judge(&r);
+    let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
+    assert_eq!(verdict("delay 1"), Verdict::DoesNotHold);
+    assert_eq!(verdict("delay 2"), Verdict::DoesNotHold);
+    assert_eq!(verdict("delay 3"), Verdict::DoesNotHold);
+    // Nothing learned either way is no evidence.
+    for (unknown, known, _) in beyond::UNKNOWN {
+        r.insert(unknown.to_string(), means(0.0, 0.0, 1.0));
+        r.insert(known.to_string(), means(0.0, 0.0, 1.0));
+    }
+    assert_eq!(beyond::delay_reach(&r).verdict, Verdict::DoesNotHold);
+}

@@ -311,6 +311,7 @@ mod tests {
             field_on: false,
             catch_trial: false,
             estimated_delay_ms: None,
+            model_step_error: None,
         };
         format!("{}\n", m.csv_row())
     }

@@ -8,7 +8,7 @@ use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::block;
 use crate::tui::app::App;
-use crate::tui::knobs::KNOB_IDS;
+use crate::tui::knobs::{KnobId, KNOB_IDS};
 
 /// The knobs.
 pub(super) struct KnobsPanel<'a>(pub(super) &'a App);
@@ -41,15 +41,26 @@ impl Widget for KnobsPanel<'_> {
         let Some(knobs) = app.knobs else {
             return;
         };
+        // The learner's estimate of a delay it is not told, beside the
+        // plant's delay.
+        let estimate = app
+            .snapshot
+            .as_ref()
+            .and_then(|s| s.run.latest.as_ref())
+            .and_then(|m| m.estimated_delay_ms);
         let lines: Vec<Line> = KNOB_IDS
             .iter()
             .enumerate()
             .map(|(i, k)| {
+                let mut value = k.value(&knobs, app.replay_speed);
+                if let (KnobId::Delay, Some(ms)) = (k, estimate) {
+                    value.push_str(&format!(" (est {ms:.0})"));
+                }
                 let text = format!(
                     "{} {:<13}{}",
                     if i == app.selected { ">" } else { " " },
                     k.label(),
-                    k.value(&knobs, app.replay_speed)
+                    value
                 );
                 if i == app.selected {
                     Line::styled(

@@ -1,0 +1,241 @@
+//! The per-run numbers of the experiments beyond the paper (MODEL.md
+//! section 7), computed from a finished run's history and configuration:
+//! the phases of force-field adaptation, and how the online delay estimate
+//! tracks the plant's delay. [`per_seed`] reads them from a sweep's run
+//! directories for the claims of [`super::claims::beyond`].
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::config::{Config, FieldSchedule};
+use crate::experiment::history::parse_row;
+use crate::experiment::metrics::mean;
+use crate::experiment::TrialMetrics;
+use crate::sweep::gather::Gathered;
+use crate::sweep::manifest::{run_files, Layout};
+
+/// The null-field window before the field, and the late field window, in
+/// trials (the "last 1,000").
+pub const LONG_WINDOW: u64 = 1000;
+/// The early field window, in trials (the "first 100").
+pub const EARLY_WINDOW: u64 = 100;
+/// The first trials after the field is switched off (the after-effect).
+pub const WASHOUT_EARLY: u64 = 20;
+/// Trials after which the delay estimate must have settled.
+pub const SETTLE_TRIALS: u64 = 2000;
+
+/// The mean of `f` over the trials of `h` whose zero-based number is in
+/// `range` and that `keep` accepts (`None` for no such trial).
+fn over(
+    h: &[TrialMetrics],
+    range: std::ops::Range<u64>,
+    keep: impl Fn(&TrialMetrics) -> bool,
+    f: impl Fn(&TrialMetrics) -> Option<f64>,
+) -> Option<f64> {
+    mean(
+        h.iter()
+            .filter(|m| range.contains(&m.trial) && keep(m))
+            .filter_map(f),
+    )
+}
+
+/// The first `n` trials of `h` from trial `from` on that `keep` accepts,
+/// as a range of trial numbers (empty when there are none).
+fn first_n(
+    h: &[TrialMetrics],
+    from: u64,
+    n: u64,
+    keep: impl Fn(&TrialMetrics) -> bool,
+) -> std::ops::Range<u64> {
+    let picked: Vec<u64> = h
+        .iter()
+        .filter(|m| m.trial >= from && keep(m))
+        .take(n as usize)
+        .map(|m| m.trial)
+        .collect();
+    match (picked.first(), picked.last()) {
+        (Some(a), Some(b)) => *a..*b + 1,
+        _ => 0..0,
+    }
+}
+
+/// The last `n` trials of `h` before trial `until` that `keep` accepts, as
+/// a range of trial numbers.
+fn last_n(
+    h: &[TrialMetrics],
+    until: u64,
+    n: u64,
+    keep: impl Fn(&TrialMetrics) -> bool,
+) -> std::ops::Range<u64> {
+    let picked: Vec<u64> = h
+        .iter()
+        .rev()
+        .filter(|m| m.trial < until && keep(m))
+        .take(n as usize)
+        .map(|m| m.trial)
+        .collect();
+    match (picked.last(), picked.first()) {
+        (Some(a), Some(b)) => *a..*b + 1,
+        _ => 0..0,
+    }
+}
+
+/// The force-field adaptation of a run with field schedule `s`, by name
+/// (a name is left out when its window has no trial). Lateral errors in cm:
+/// `*_abs` the mean |lateral error| (from the start-goal line), `*_lat` the
+/// mean signed one, and, from the arm's own null-field path (the mean
+/// signed lateral error `null_lat` of the last 1,000 trials before the
+/// field), `*_dev` the mean |lateral error - null_lat| and `*_shift` the
+/// mean signed lateral error - null_lat. Windows: `null` the last 1,000
+/// trials before the field, `early` the first 100 field trials, `late` the
+/// last 1,000 field trials, `catch` the catch trials of the field phase's
+/// second half, `washout` the first 20 trials after the field,
+/// `washout_late` the last 1,000 trials of the run after those. `model_*`
+/// is the forward model's on-trial one-step error (`model_step_error`) over
+/// the null, early and late windows.
+pub fn field_phases(h: &[TrialMetrics], s: FieldSchedule) -> Vec<(&'static str, f64)> {
+    let null = last_n(h, s.on, LONG_WINDOW, |m| !m.field_on && !m.catch_trial);
+    let early = first_n(h, s.on, EARLY_WINDOW, |m| m.field_on);
+    let late = last_n(h, s.off, LONG_WINDOW, |m| m.field_on);
+    let catch = (s.on + (s.off - s.on) / 2)..s.off;
+    let washout = s.off..s.off + WASHOUT_EARLY;
+    let end = h.last().map_or(0, |m| m.trial + 1);
+    let washout_late = last_n(h, end, LONG_WINDOW, |m| m.trial >= s.off + WASHOUT_EARLY);
+    let all = |_: &TrialMetrics| true;
+    let on = |m: &TrialMetrics| m.field_on;
+    let is_catch = |m: &TrialMetrics| m.catch_trial;
+    let lat = |m: &TrialMetrics| Some(m.lateral_error);
+    let abs = |m: &TrialMetrics| Some(m.lateral_error.abs());
+    let step = |m: &TrialMetrics| m.model_step_error;
+    let mut out: Vec<(&'static str, Option<f64>)> = vec![
+        ("curl_null_abs", over(h, null.clone(), all, abs)),
+        ("curl_early_abs", over(h, early.clone(), on, abs)),
+        ("curl_late_abs", over(h, late.clone(), on, abs)),
+        ("curl_null_lat", over(h, null.clone(), all, lat)),
+        ("curl_early_lat", over(h, early.clone(), on, lat)),
+        ("curl_catch_lat", over(h, catch.clone(), is_catch, lat)),
+        ("curl_washout_lat", over(h, washout.clone(), all, lat)),
+        (
+            "curl_washout_late_lat",
+            over(h, washout_late.clone(), all, lat),
+        ),
+        ("curl_model_null", over(h, null.clone(), all, step)),
+        ("curl_model_early", over(h, early.clone(), on, step)),
+        ("curl_model_late", over(h, late.clone(), on, step)),
+    ];
+    if let Some(reference) = over(h, null.clone(), all, lat) {
+        let dev = |m: &TrialMetrics| Some((m.lateral_error - reference).abs());
+        let shift = |m: &TrialMetrics| Some(m.lateral_error - reference);
+        out.extend([
+            ("curl_null_dev", over(h, null, all, dev)),
+            ("curl_early_dev", over(h, early.clone(), on, dev)),
+            ("curl_late_dev", over(h, late, on, dev)),
+            ("curl_early_shift", over(h, early, on, shift)),
+            ("curl_catch_shift", over(h, catch, is_catch, shift)),
+            ("curl_washout_shift", over(h, washout, all, shift)),
+            ("curl_washout_late_shift", over(h, washout_late, all, shift)),
+        ]);
+    }
+    out.into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect()
+}
+
+/// How the online delay estimate of a run that started as `config` (its
+/// preset, before any delay change) tracked
+/// the plant's delay, by name: `delay_settled_error_ms`, the largest
+/// |estimate - delay| from trial 2,000 to the delay change (or the end);
+/// with a change at trial `at`, `delay_follow_trials`, the trials after
+/// `at` until the estimate is within 10 ms of the new delay for good (left
+/// out when it never is); `delay_final_error_ms`, |estimate - delay| after
+/// the last trial. Empty without an online estimate.
+pub fn delay_tracking(h: &[TrialMetrics], config: &Config) -> Vec<(&'static str, f64)> {
+    let sensing = config.sensing;
+    if sensing.online.is_none() {
+        return Vec::new();
+    }
+    let change = sensing.delay_change;
+    let truth = |t: u64| match change {
+        Some(c) if t >= c.at => c.delay,
+        _ => sensing.delay,
+    } * 1000.0;
+    let error = |m: &TrialMetrics| m.estimated_delay_ms.map(|e| (e - truth(m.trial)).abs());
+    let until = change.map_or(u64::MAX, |c| c.at);
+    let mut out = Vec::new();
+    let settled = h
+        .iter()
+        .filter(|m| m.trial + 1 >= SETTLE_TRIALS && m.trial < until)
+        .filter_map(error)
+        .fold(None, |acc: Option<f64>, e| {
+            Some(acc.map_or(e, |a| a.max(e)))
+        });
+    if let Some(e) = settled {
+        out.push(("delay_settled_error_ms", e));
+    }
+    if let Some(c) = change {
+        let after: Vec<&TrialMetrics> = h.iter().filter(|m| m.trial >= c.at).collect();
+        // The last trial outside 10 ms; the estimate follows from the next.
+        let last_off = after
+            .iter()
+            .rposition(|m| error(m).is_none_or(|e| e > 10.0 + 1e-9));
+        let follow = match last_off {
+            None if !after.is_empty() => Some(1),
+            Some(k) if k + 1 < after.len() => Some(k as u64 + 2),
+            _ => None,
+        };
+        if let Some(n) = follow {
+            out.push(("delay_follow_trials", n as f64));
+        }
+    }
+    if let Some(e) = h.last().and_then(error) {
+        out.push(("delay_final_error_ms", e));
+    }
+    out
+}
+
+/// The per-seed values of [`field_phases`] and [`delay_tracking`] of every
+/// finished run of the sweep in `dir` that has a field schedule or an
+/// online delay estimate: `condition -> metric -> [(seed, value)]`. A run
+/// whose files cannot be read is left out (its claims show fewer seeds).
+pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, Vec<(u64, f64)>>> {
+    let layout = Layout::new(dir);
+    let mut out: BTreeMap<String, BTreeMap<String, Vec<(u64, f64)>>> = BTreeMap::new();
+    for row in &g.rows {
+        let name = &g.manifest.conditions[row.run.condition].name;
+        let run_dir = layout.run_dir(&row.run.id);
+        let Ok(text) = std::fs::read_to_string(run_dir.join(run_files::PRESET)) else {
+            continue;
+        };
+        let Ok(config) = crate::preset::parse(&text, "preset.ron") else {
+            continue;
+        };
+        let schedule = config.task.force_field_schedule;
+        if schedule.is_none() && config.sensing.online.is_none() {
+            continue;
+        }
+        let Some(history) = read_history(&run_dir.join(run_files::METRICS)) else {
+            continue;
+        };
+        let mut values = delay_tracking(&history, &config);
+        if let Some(s) = schedule {
+            values.extend(field_phases(&history, s));
+        }
+        let metrics = out.entry(name.clone()).or_default();
+        for (k, v) in values {
+            metrics
+                .entry(k.to_string())
+                .or_default()
+                .push((row.run.seed, v));
+        }
+    }
+    out
+}
+
+/// The rows of a run's metrics CSV (`None` if it cannot be read whole).
+fn read_history(path: &Path) -> Option<Vec<TrialMetrics>> {
+    let text = std::fs::read_to_string(path).ok()?;
+    text.lines().skip(1).map(parse_row).collect()
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,352 @@
+//! The claims beyond the paper (issue "Beyond the paper", MODEL.md section
+//! 7): force-field adaptation with catch trials and washout, and the delay
+//! the learner does not know. Decided, like the paper's, on the means over
+//! the seeds of per-run numbers ([`crate::reproduce::beyond`]).
+
+use super::{decide, opt, pct, ClaimVerdict, ConditionMeans, Results};
+use crate::sweep::stats::Stat;
+
+/// The curl-field adaptation preset.
+pub const CURL: &str = "curl-adaptation";
+/// The unknown delays, each with the same learner told the delay:
+/// `(unknown, known, delay in ms)`.
+pub const UNKNOWN: [(&str, &str, u32); 3] = [
+    ("unknown-delay50", "fig7-model-delay50", 50),
+    ("unknown-delay100", "fig7-model-delay100", 100),
+    ("unknown-delay200", super::FIG7, 200),
+];
+/// The unknown delay that changes during training.
+pub const DELAY_CHANGE: &str = "unknown-delay-change";
+
+/// How much larger the early field trials' deviation must be (claim 1).
+pub const ONSET_FACTOR: f64 = 3.0;
+/// At most this fraction of the early deviation may remain (claim 2), and
+/// of the model's error jump (claim 4).
+pub const REMAINING: f64 = 0.5;
+/// How much the model's error must jump at field onset (claim 4).
+pub const MODEL_JUMP: f64 = 2.0;
+/// The estimate's allowed error, ms.
+pub const DELAY_TOLERANCE_MS: f64 = 10.0;
+/// Success with the delay unknown, as a fraction of success with it known.
+pub const UNKNOWN_SUCCESS: f64 = 0.9;
+/// Trials within which the estimate must follow a changed delay.
+pub const FOLLOW_TRIALS: f64 = 1000.0;
+
+/// A metric's statistics over every seed that has it.
+fn all(m: &ConditionMeans, metric: &str) -> Option<Stat> {
+    m.over(metric, &m.seeds_of(metric))
+}
+
+fn cm(s: Option<Stat>) -> String {
+    opt(s, 2)
+}
+
+/// The mean of a statistic (NaN without one, which fails every check).
+fn mean(s: Option<Stat>) -> f64 {
+    s.map_or(f64::NAN, |s| s.mean)
+}
+
+/// `a` and `b` are of opposite signs (neither zero nor NaN).
+fn opposite(a: f64, b: f64) -> bool {
+    a * b < 0.0
+}
+
+/// Claim 1 (as stated): the first field trials deviate from the start-goal
+/// line at least 3x as much as the last null-field trials.
+pub fn curl_onset(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 1",
+        "the first 100 field trials deviate at least 3x the last 1,000 null-field trials (mean |lateral error| from the start-goal line)",
+        "mean |lateral error| of the first 100 field trials >= 3 x that of the last 1,000 trials before the field",
+        results,
+        &[CURL],
+        |m| {
+            let m = m[0];
+            let (early, null) = (all(m, "curl_early_abs"), all(m, "curl_null_abs"));
+            let ok = mean(early) >= ONSET_FACTOR * mean(null);
+            (
+                ok,
+                format!(
+                    "first 100 field trials {} cm, last 1,000 null-field trials {} cm (the learned null-field path itself passes {} cm from the line, signed)",
+                    cm(early),
+                    cm(null),
+                    cm(all(m, "curl_null_lat")),
+                ),
+            )
+        },
+    )
+}
+
+/// Claim 1, from the arm's own null-field path.
+pub fn curl_onset_from_path(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 1, from the null-field path",
+        "as curl 1, with the deviation measured from the arm's own learned path (its mean lateral error over the last 1,000 null-field trials) instead of the straight line",
+        "mean |lateral error - null-field mean| of the first 100 field trials >= 3 x that of the last 1,000 null-field trials",
+        results,
+        &[CURL],
+        |m| {
+            let m = m[0];
+            let (early, null) = (all(m, "curl_early_dev"), all(m, "curl_null_dev"));
+            let ok = mean(early) >= ONSET_FACTOR * mean(null);
+            (
+                ok,
+                format!(
+                    "first 100 field trials {} cm, last 1,000 null-field trials {} cm (their trial-to-trial spread); signed shift of the first 100 field trials {} cm",
+                    cm(early),
+                    cm(null),
+                    cm(all(m, "curl_early_shift"))
+                ),
+            )
+        },
+    )
+}
+
+/// Claim 2 (as stated): adaptation halves the early deviation.
+pub fn curl_adapts(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 2",
+        "adaptation: mean |lateral error| of the last 1,000 field trials at most half that of the first 100",
+        "mean |lateral error| (from the start-goal line) of the last 1,000 field trials <= 0.5 x that of the first 100",
+        results,
+        &[CURL],
+        |m| {
+            let m = m[0];
+            let (late, early) = (all(m, "curl_late_abs"), all(m, "curl_early_abs"));
+            let ok = mean(late) <= REMAINING * mean(early);
+            (
+                ok,
+                format!(
+                    "last 1,000 field trials {} cm, first 100 {} cm",
+                    cm(late),
+                    cm(early)
+                ),
+            )
+        },
+    )
+}
+
+/// Claim 2, from the arm's own null-field path.
+pub fn curl_adapts_from_path(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 2, from the null-field path",
+        "as curl 2, measured from the arm's own null-field path",
+        "mean |lateral error - null-field mean| of the last 1,000 field trials <= 0.5 x that of the first 100",
+        results,
+        &[CURL],
+        |m| {
+            let m = m[0];
+            let (late, early) = (all(m, "curl_late_dev"), all(m, "curl_early_dev"));
+            let ok = mean(late) <= REMAINING * mean(early);
+            (
+                ok,
+                format!(
+                    "last 1,000 field trials {} cm, first 100 {} cm",
+                    cm(late),
+                    cm(early)
+                ),
+            )
+        },
+    )
+}
+
+/// Claim 3 on the metrics named by `suffix` (`lat`: from the line, `shift`:
+/// from the null-field path).
+fn after_effects(m: &ConditionMeans, suffix: &str) -> (bool, String) {
+    let get = |w: &str| all(m, &format!("curl_{w}_{suffix}"));
+    let (early, catch, washout, late) = (
+        get("early"),
+        get("catch"),
+        get("washout"),
+        get("washout_late"),
+    );
+    let ok = opposite(mean(catch), mean(early))
+        && opposite(mean(washout), mean(early))
+        && mean(late).abs() < mean(washout).abs();
+    (
+        ok,
+        format!(
+            "signed: first 100 field trials {} cm; late catch trials {} cm; first 20 washout trials {} cm; last 1,000 washout trials {} cm",
+            cm(early),
+            cm(catch),
+            cm(washout),
+            cm(late)
+        ),
+    )
+}
+
+/// Claim 3 (as stated): after-effects to the opposite side, and washout.
+pub fn curl_after_effects(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 3",
+        "after-effects: late catch trials and the first trials after the field deviate to the opposite side of the early field trials, and washout decays",
+        "signed lateral error (from the start-goal line) of the catch trials in the field phase's second half and of the first 20 washout trials opposite in sign to the first 100 field trials', and |last 1,000 washout trials| < |first 20|",
+        results,
+        &[CURL],
+        |m| after_effects(m[0], "lat"),
+    )
+}
+
+/// Claim 3, from the arm's own null-field path.
+pub fn curl_after_effects_from_path(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 3, from the null-field path",
+        "as curl 3, measured from the arm's own null-field path",
+        "as curl 3, on the lateral error minus its null-field mean",
+        results,
+        &[CURL],
+        |m| after_effects(m[0], "shift"),
+    )
+}
+
+/// Claim 4: the forward model's prediction error jumps at field onset and
+/// comes back towards its null-field level.
+pub fn curl_model(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl 4",
+        "the internal model adapts: its prediction error jumps at field onset and returns towards its pre-field level during adaptation",
+        "forward model's on-trial one-step error (model_step_error): first 100 field trials > 2 x the last 1,000 null-field trials, and at most half of that jump left over the last 1,000 field trials",
+        results,
+        &[CURL],
+        |m| {
+            let m = m[0];
+            let (null, early, late) = (
+                all(m, "curl_model_null"),
+                all(m, "curl_model_early"),
+                all(m, "curl_model_late"),
+            );
+            let (n, e, l) = (mean(null), mean(early), mean(late));
+            let ok = e > MODEL_JUMP * n && l - n <= REMAINING * (e - n);
+            let show = |s: Option<Stat>| opt(s.map(|s| scaled(s, 1e4)), 2);
+            (
+                ok,
+                format!(
+                    "x 1e-4 (normalised units): last 1,000 null-field trials {}, first 100 field trials {}, last 1,000 field trials {}",
+                    show(null),
+                    show(early),
+                    show(late)
+                ),
+            )
+        },
+    )
+}
+
+/// `s` times `k`.
+fn scaled(s: Stat, k: f64) -> Stat {
+    Stat {
+        mean: k * s.mean,
+        sd: k * s.sd,
+        lo: k * s.lo,
+        hi: k * s.hi,
+        ..s
+    }
+}
+
+/// The unknown delays' estimate: within 10 ms from trial 2,000 on.
+pub fn delay_estimate(results: &Results) -> ClaimVerdict {
+    let names: Vec<&str> = UNKNOWN.iter().map(|u| u.0).collect();
+    decide(
+        "delay 1",
+        "the estimate of an unknown delay (50, 100, 200 ms, from a wrong prior) is within 10 ms of the truth by trial 2,000 and stays there",
+        "on every seed of each unknown delay, the largest |estimate - delay| from trial 2,000 to the end <= 10 ms",
+        results,
+        &names,
+        |m| {
+            let mut ok = true;
+            let mut parts = Vec::new();
+            for (c, (_, _, ms)) in m.iter().zip(UNKNOWN) {
+                let errors = c.values("delay_settled_error_ms");
+                let worst = errors.iter().map(|(_, e)| *e).fold(f64::NAN, f64::max);
+                ok &= errors.len() == c.seeds
+                    && c.seeds > 0
+                    && errors.iter().all(|(_, e)| *e <= DELAY_TOLERANCE_MS);
+                parts.push(format!(
+                    "{ms} ms: largest error {worst:.0} ms over {} of {} seeds",
+                    errors.len(),
+                    c.seeds
+                ));
+            }
+            (ok, parts.join("; "))
+        },
+    )
+}
+
+/// The reach is learned about as well with the delay unknown.
+pub fn delay_reach(results: &Results) -> ClaimVerdict {
+    let names: Vec<&str> = UNKNOWN.iter().flat_map(|u| [u.0, u.1]).collect();
+    decide(
+        "delay 2",
+        "the reach is learned as well as with the delay known",
+        "success over the last 1,000 trials with the delay unknown >= 90% of the same learner's told the delay (which must have learned the reach: >= 70%), at each of 50, 100 and 200 ms (means over the seeds)",
+        results,
+        &names,
+        |m| {
+            let mut ok = true;
+            let mut parts = Vec::new();
+            for (pair, (_, _, ms)) in m.chunks(2).zip(UNKNOWN) {
+                let (unknown, known) = (pair[0], pair[1]);
+                ok &= known.success.mean >= super::LEARNED_SUCCESS
+                    && unknown.success.mean >= UNKNOWN_SUCCESS * known.success.mean;
+                parts.push(format!(
+                    "{ms} ms: {} unknown vs {} known",
+                    pct(&unknown.success),
+                    pct(&known.success)
+                ));
+            }
+            (ok, parts.join("; "))
+        },
+    )
+}
+
+/// The estimate follows a delay that changes during training.
+pub fn delay_follows(results: &Results) -> ClaimVerdict {
+    decide(
+        "delay 3",
+        "when the delay changes mid-run, the estimate follows within 1,000 trials",
+        "on every seed of unknown-delay-change (100 ms, then 200 ms from trial 15,000), the estimate within 10 ms of the new delay, for good, within 1,000 trials of the change",
+        results,
+        &[DELAY_CHANGE],
+        |m| {
+            let m = m[0];
+            let follow = m.values("delay_follow_trials");
+            let ok = m.seeds > 0
+                && follow.len() == m.seeds
+                && follow.iter().all(|(_, n)| *n <= FOLLOW_TRIALS);
+            let per_seed: Vec<String> = follow
+                .iter()
+                .map(|(s, n)| format!("seed {s}: {n:.0}"))
+                .collect();
+            (
+                ok,
+                format!(
+                    "trials to follow: {} ({} of {} seeds followed); largest error before the change {} ms; success over the last 1,000 trials {}",
+                    if per_seed.is_empty() {
+                        "none".to_string()
+                    } else {
+                        per_seed.join(", ")
+                    },
+                    follow.len(),
+                    m.seeds,
+                    opt(all(m, "delay_settled_error_ms"), 0),
+                    pct(&m.success)
+                ),
+            )
+        },
+    )
+}
+
+/// Every claim beyond the paper, in the order of the issue.
+pub fn judge(results: &Results) -> Vec<ClaimVerdict> {
+    vec![
+        curl_onset(results),
+        curl_onset_from_path(results),
+        curl_adapts(results),
+        curl_adapts_from_path(results),
+        curl_after_effects(results),
+        curl_after_effects_from_path(results),
+        curl_model(results),
+        delay_estimate(results),
+        delay_reach(results),
+        delay_follows(results),
+    ]
+}
