@@ -39,24 +39,27 @@ fn over(
     )
 }
 
+/// The trial numbers from the first to the last of `picked`, as a range
+/// (empty when there are none).
+fn spanning(picked: impl Iterator<Item = u64>) -> std::ops::Range<u64> {
+    let (lo, hi) = picked.fold((u64::MAX, 0), |(lo, hi), t| (lo.min(t), hi.max(t + 1)));
+    if lo == u64::MAX {
+        0..0
+    } else {
+        lo..hi
+    }
+}
+
 /// The first `n` trials of `h` from trial `from` on that `keep` accepts,
-/// as a range of trial numbers (empty when there are none).
+/// as a range of trial numbers.
 fn first_n(
     h: &[TrialMetrics],
     from: u64,
     n: u64,
     keep: impl Fn(&TrialMetrics) -> bool,
 ) -> std::ops::Range<u64> {
-    let picked: Vec<u64> = h
-        .iter()
-        .filter(|m| m.trial >= from && keep(m))
-        .take(n as usize)
-        .map(|m| m.trial)
-        .collect();
-    match (picked.first(), picked.last()) {
-        (Some(a), Some(b)) => *a..*b + 1,
-        _ => 0..0,
-    }
+    let picked = h.iter().filter(|m| m.trial >= from && keep(m));
+    spanning(picked.take(n as usize).map(|m| m.trial))
 }
 
 /// The last `n` trials of `h` before trial `until` that `keep` accepts, as
@@ -67,17 +70,8 @@ fn last_n(
     n: u64,
     keep: impl Fn(&TrialMetrics) -> bool,
 ) -> std::ops::Range<u64> {
-    let picked: Vec<u64> = h
-        .iter()
-        .rev()
-        .filter(|m| m.trial < until && keep(m))
-        .take(n as usize)
-        .map(|m| m.trial)
-        .collect();
-    match (picked.last(), picked.first()) {
-        (Some(a), Some(b)) => *a..*b + 1,
-        _ => 0..0,
-    }
+    let picked = h.iter().rev().filter(|m| m.trial < until && keep(m));
+    spanning(picked.take(n as usize).map(|m| m.trial))
 }
 
 /// The force-field adaptation of a run with field schedule `s`, by name

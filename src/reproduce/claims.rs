@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use crate::sweep::gather::ConditionStats;
-use crate::sweep::stats::Stat;
+use crate::sweep::stats::{self, Stat};
 
 /// The condition names the claims are decided on.
 pub const FIG5: &str = "fig5-no-delay";
@@ -137,22 +137,12 @@ impl ConditionMeans {
     /// The seeds whose reach held: success over the last window at least
     /// [`HELD_SUCCESS`].
     pub fn held(&self) -> Vec<u64> {
-        self.values("last_success_rate")
-            .iter()
-            .filter(|(_, v)| *v >= HELD_SUCCESS)
-            .map(|(s, _)| *s)
-            .collect()
+        stats::seeds_at_least(self.values("last_success_rate"), HELD_SUCCESS)
     }
 
     /// A metric's statistics over `seeds`.
     pub fn over(&self, metric: &str, seeds: &[u64]) -> Option<Stat> {
-        let v: Vec<f64> = self
-            .values(metric)
-            .iter()
-            .filter(|(s, _)| seeds.contains(s))
-            .map(|(_, v)| *v)
-            .collect();
-        Stat::of(&v)
+        stats::over_seeds(self.values(metric), seeds)
     }
 
     /// `f` of this condition's metric minus `f` of `control`'s, on each of
@@ -164,19 +154,7 @@ impl ConditionMeans {
         seeds: &[u64],
         f: impl Fn(f64) -> f64,
     ) -> Option<Stat> {
-        let theirs = control.values(metric);
-        let d: Vec<f64> = self
-            .values(metric)
-            .iter()
-            .filter(|(s, _)| seeds.contains(s))
-            .filter_map(|(s, v)| {
-                theirs
-                    .iter()
-                    .find(|(t, _)| t == s)
-                    .map(|(_, c)| f(*v) - f(*c))
-            })
-            .collect();
-        Stat::of(&d)
+        stats::paired_by_seed(self.values(metric), control.values(metric), Some(seeds), f)
     }
 
     /// Every seed this condition has a value of `metric` for.

@@ -8,9 +8,9 @@ use std::path::Path;
 use super::claims::{FIG11, FIG7, FIG9, FIG9_C0};
 use crate::sweep::gather::{read_numbers, Gathered};
 use crate::sweep::manifest::{run_files, Layout};
-use crate::sweep::report::{banded, HELD};
+use crate::sweep::report::{banded, goal_and_start, HELD};
 use crate::sweep::result::CURVE_WINDOW;
-use crate::sweep::svg::{self, Chart, Circle, Mark, Series};
+use crate::sweep::svg::{self, Chart, Series};
 
 /// The figures' file names (under `figures/`), in the order drawn.
 pub const FILES: [&str; 4] = [
@@ -18,6 +18,14 @@ pub const FILES: [&str; 4] = [
     "fig9-speed.svg",
     "fig10-muscle-forces.svg",
     "fig11-total-force.svg",
+];
+
+/// The figures' captions in the report, in the order of [`FILES`].
+pub const CAPTIONS: [&str; 4] = [
+    "Fig. 9 against the c = 0 control and Fig. 7: greedy hand paths of the seeds whose reach held",
+    "Fig. 9 against the c = 0 control and Fig. 7: greedy tangential speed, mean over the seeds whose reach held (95% band)",
+    "Fig. 10: the six muscle forces of the greedy trial, with and without the criterion",
+    "Fig. 11: total muscle force over the trials, signal-dependent and constant noise, and the c = 0 control",
 ];
 
 /// The run directories of condition `name` whose reach held (success over
@@ -111,19 +119,7 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             .collect();
         let config =
             crate::preset::load(&dirs[0].join(run_files::PRESET).display().to_string()).ok();
-        let (circles, marks) = config.map_or((Vec::new(), Vec::new()), |c| {
-            (
-                vec![Circle {
-                    centre: (100.0 * c.task.goal[0], 100.0 * c.task.goal[1]),
-                    radius: 100.0 * c.task.goal_radius,
-                    label: "goal".into(),
-                }],
-                vec![Mark {
-                    at: (100.0 * c.task.start[0], 100.0 * c.task.start[1]),
-                    label: "start".into(),
-                }],
-            )
-        });
+        let (circles, marks) = goal_and_start(config.as_ref());
         paths.push(Chart {
             title: format!("{label}: greedy hand paths"),
             x_label: "x (cm)".into(),

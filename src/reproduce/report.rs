@@ -117,13 +117,7 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
     if !drawn.is_empty() {
         let _ = writeln!(sections, "## The paper's figures\n");
     }
-    let captions = [
-        "Fig. 9 against the c = 0 control and Fig. 7: greedy hand paths of the seeds whose reach held",
-        "Fig. 9 against the c = 0 control and Fig. 7: greedy tangential speed, mean over the seeds whose reach held (95% band)",
-        "Fig. 10: the six muscle forces of the greedy trial, with and without the criterion",
-        "Fig. 11: total muscle force over the trials, signal-dependent and constant noise, and the c = 0 control",
-    ];
-    for (file, caption) in super::figures::FILES.iter().zip(captions) {
+    for (file, caption) in super::figures::FILES.iter().zip(super::figures::CAPTIONS) {
         if drawn.iter().any(|d| d == file) {
             let _ = writeln!(
                 sections,

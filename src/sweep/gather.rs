@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
 use super::result::{self, split_line};
-use super::stats::Stat;
+use super::stats::{self, Stat};
 use super::status::{self, State};
 use crate::error::{Error, Result};
 use crate::files;
@@ -87,18 +87,12 @@ impl Gathered {
         metric: &str,
         f: impl Fn(f64) -> f64,
     ) -> Option<Stat> {
-        let control = self.values(control, metric);
-        let diffs: Vec<f64> = self
-            .values(name, metric)
-            .into_iter()
-            .filter_map(|(seed, v)| {
-                control
-                    .iter()
-                    .find(|(s, _)| *s == seed)
-                    .map(|(_, c)| f(v) - f(*c))
-            })
-            .collect();
-        Stat::of(&diffs)
+        stats::paired_by_seed(
+            &self.values(name, metric),
+            &self.values(control, metric),
+            None,
+            f,
+        )
     }
 
     /// As [`paired_by`](Self::paired_by), of the values themselves.
@@ -143,22 +137,12 @@ impl Gathered {
     /// Seeds of condition `name` whose reach held: success over the last
     /// window at least `threshold`.
     pub fn held_seeds(&self, name: &str, threshold: f64) -> Vec<u64> {
-        self.values(name, "last_success_rate")
-            .into_iter()
-            .filter(|(_, v)| *v >= threshold)
-            .map(|(s, _)| s)
-            .collect()
+        stats::seeds_at_least(&self.values(name, "last_success_rate"), threshold)
     }
 
     /// A metric's statistics over the seeds of condition `name` in `seeds`.
     pub fn stat_over(&self, name: &str, metric: &str, seeds: &[u64]) -> Option<Stat> {
-        let v: Vec<f64> = self
-            .values(name, metric)
-            .into_iter()
-            .filter(|(s, _)| seeds.contains(s))
-            .map(|(_, v)| v)
-            .collect();
-        Stat::of(&v)
+        stats::over_seeds(&self.values(name, metric), seeds)
     }
 
     /// `runs.csv`: the header and every finished run's row, in manifest order.

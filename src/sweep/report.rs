@@ -96,6 +96,25 @@ fn curves_of(g: &Gathered, layout: &Layout, i: usize) -> Vec<Vec<Vec<f64>>> {
         .collect()
 }
 
+/// The goal circle and the start mark of a run's task, in cm, for a hand
+/// path chart (none without a configuration).
+pub fn goal_and_start(config: Option<&crate::config::Config>) -> (Vec<Circle>, Vec<Mark>) {
+    let Some(c) = config else {
+        return (Vec::new(), Vec::new());
+    };
+    (
+        vec![Circle {
+            centre: (100.0 * c.task.goal[0], 100.0 * c.task.goal[1]),
+            radius: 100.0 * c.task.goal_radius,
+            label: "goal".into(),
+        }],
+        vec![Mark {
+            at: (100.0 * c.task.start[0], 100.0 * c.task.start[1]),
+            label: "start".into(),
+        }],
+    )
+}
+
 /// Every figure, `(file name, SVG)`.
 pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
     let layout = Layout::new(dir);
@@ -154,20 +173,7 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
                 ..Series::default()
             });
         }
-        let (circles, marks) = match &config {
-            Some(cfg) => (
-                vec![Circle {
-                    centre: (100.0 * cfg.task.goal[0], 100.0 * cfg.task.goal[1]),
-                    radius: 100.0 * cfg.task.goal_radius,
-                    label: "goal".into(),
-                }],
-                vec![Mark {
-                    at: (100.0 * cfg.task.start[0], 100.0 * cfg.task.start[1]),
-                    label: "start".into(),
-                }],
-            ),
-            None => (Vec::new(), Vec::new()),
-        };
+        let (circles, marks) = goal_and_start(config.as_ref());
         out.push((
             path_file,
             svg::document(&[Chart {

@@ -14,6 +14,44 @@ pub struct Stat {
     pub hi: f64,
 }
 
+/// Per-seed values of one metric: `(seed, value)`.
+pub type BySeed = [(u64, f64)];
+
+/// The statistics of `values` over the seeds in `seeds`.
+pub fn over_seeds(values: &BySeed, seeds: &[u64]) -> Option<Stat> {
+    let v: Vec<f64> = values
+        .iter()
+        .filter(|(s, _)| seeds.contains(s))
+        .map(|(_, v)| *v)
+        .collect();
+    Stat::of(&v)
+}
+
+/// `f(a) - f(b)` seed by seed, over the seeds both have (and, if given,
+/// only those of `seeds`), in `a`'s order.
+pub fn paired_by_seed(
+    a: &BySeed,
+    b: &BySeed,
+    seeds: Option<&[u64]>,
+    f: impl Fn(f64) -> f64,
+) -> Option<Stat> {
+    let d: Vec<f64> = a
+        .iter()
+        .filter(|(s, _)| seeds.is_none_or(|k| k.contains(s)))
+        .filter_map(|(s, v)| b.iter().find(|(t, _)| t == s).map(|(_, c)| f(*v) - f(*c)))
+        .collect();
+    Stat::of(&d)
+}
+
+/// The seeds whose value is at least `threshold`.
+pub fn seeds_at_least(values: &BySeed, threshold: f64) -> Vec<u64> {
+    values
+        .iter()
+        .filter(|(_, v)| *v >= threshold)
+        .map(|(s, _)| *s)
+        .collect()
+}
+
 impl Stat {
     /// The statistics of `values` (`None` when there are none). Values are
     /// summed in the order given, so the result does not depend on where

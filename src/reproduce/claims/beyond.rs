@@ -51,27 +51,57 @@ fn opposite(a: f64, b: f64) -> bool {
     a * b < 0.0
 }
 
+/// A curl claim comparing two windows' mean lateral deviation: `a` (the
+/// later or larger one) against `b`, each `(metric, what it is)`, holding
+/// when `pass(a, b)`; `extra` adds to the measured text.
+#[allow(clippy::too_many_arguments)]
+fn windows(
+    figure: &'static str,
+    claim: &'static str,
+    criterion: &'static str,
+    results: &Results,
+    a: (&str, &str),
+    b: (&str, &str),
+    pass: fn(f64, f64) -> bool,
+    extra: impl Fn(&ConditionMeans) -> String,
+) -> ClaimVerdict {
+    decide(figure, claim, criterion, results, &[CURL], |m| {
+        let m = m[0];
+        let (x, y) = (all(m, a.0), all(m, b.0));
+        (
+            pass(mean(x), mean(y)),
+            format!("{} {} cm, {} {} cm{}", a.1, cm(x), b.1, cm(y), extra(m)),
+        )
+    })
+}
+
+const FIRST_FIELD: &str = "first 100 field trials";
+const LAST_NULL: &str = "last 1,000 null-field trials";
+const LAST_FIELD: &str = "last 1,000 field trials";
+
+fn onset(early: f64, null: f64) -> bool {
+    early >= ONSET_FACTOR * null
+}
+
+fn adapted(late: f64, early: f64) -> bool {
+    late <= REMAINING * early
+}
+
 /// Claim 1 (as stated): the first field trials deviate from the start-goal
 /// line at least 3x as much as the last null-field trials.
 pub fn curl_onset(results: &Results) -> ClaimVerdict {
-    decide(
+    windows(
         "curl 1",
         "the first 100 field trials deviate at least 3x the last 1,000 null-field trials (mean |lateral error| from the start-goal line)",
         "mean |lateral error| of the first 100 field trials >= 3 x that of the last 1,000 trials before the field",
         results,
-        &[CURL],
+        ("curl_early_abs", FIRST_FIELD),
+        ("curl_null_abs", LAST_NULL),
+        onset,
         |m| {
-            let m = m[0];
-            let (early, null) = (all(m, "curl_early_abs"), all(m, "curl_null_abs"));
-            let ok = mean(early) >= ONSET_FACTOR * mean(null);
-            (
-                ok,
-                format!(
-                    "first 100 field trials {} cm, last 1,000 null-field trials {} cm (the learned null-field path itself passes {} cm from the line, signed)",
-                    cm(early),
-                    cm(null),
-                    cm(all(m, "curl_null_lat")),
-                ),
+            format!(
+                " (the learned null-field path itself passes {} cm from the line, signed)",
+                cm(all(m, "curl_null_lat"))
             )
         },
     )
@@ -79,24 +109,18 @@ pub fn curl_onset(results: &Results) -> ClaimVerdict {
 
 /// Claim 1, from the arm's own null-field path.
 pub fn curl_onset_from_path(results: &Results) -> ClaimVerdict {
-    decide(
+    windows(
         "curl 1, from the null-field path",
         "as curl 1, with the deviation measured from the arm's own learned path (its mean lateral error over the last 1,000 null-field trials) instead of the straight line",
         "mean |lateral error - null-field mean| of the first 100 field trials >= 3 x that of the last 1,000 null-field trials",
         results,
-        &[CURL],
+        ("curl_early_dev", FIRST_FIELD),
+        ("curl_null_dev", LAST_NULL),
+        onset,
         |m| {
-            let m = m[0];
-            let (early, null) = (all(m, "curl_early_dev"), all(m, "curl_null_dev"));
-            let ok = mean(early) >= ONSET_FACTOR * mean(null);
-            (
-                ok,
-                format!(
-                    "first 100 field trials {} cm, last 1,000 null-field trials {} cm (their trial-to-trial spread); signed shift of the first 100 field trials {} cm",
-                    cm(early),
-                    cm(null),
-                    cm(all(m, "curl_early_shift"))
-                ),
+            format!(
+                " (their trial-to-trial spread); signed shift of the first 100 field trials {} cm",
+                cm(all(m, "curl_early_shift"))
             )
         },
     )
@@ -104,49 +128,29 @@ pub fn curl_onset_from_path(results: &Results) -> ClaimVerdict {
 
 /// Claim 2 (as stated): adaptation halves the early deviation.
 pub fn curl_adapts(results: &Results) -> ClaimVerdict {
-    decide(
+    windows(
         "curl 2",
         "adaptation: mean |lateral error| of the last 1,000 field trials at most half that of the first 100",
         "mean |lateral error| (from the start-goal line) of the last 1,000 field trials <= 0.5 x that of the first 100",
         results,
-        &[CURL],
-        |m| {
-            let m = m[0];
-            let (late, early) = (all(m, "curl_late_abs"), all(m, "curl_early_abs"));
-            let ok = mean(late) <= REMAINING * mean(early);
-            (
-                ok,
-                format!(
-                    "last 1,000 field trials {} cm, first 100 {} cm",
-                    cm(late),
-                    cm(early)
-                ),
-            )
-        },
+        ("curl_late_abs", LAST_FIELD),
+        ("curl_early_abs", FIRST_FIELD),
+        adapted,
+        |_| String::new(),
     )
 }
 
 /// Claim 2, from the arm's own null-field path.
 pub fn curl_adapts_from_path(results: &Results) -> ClaimVerdict {
-    decide(
+    windows(
         "curl 2, from the null-field path",
         "as curl 2, measured from the arm's own null-field path",
         "mean |lateral error - null-field mean| of the last 1,000 field trials <= 0.5 x that of the first 100",
         results,
-        &[CURL],
-        |m| {
-            let m = m[0];
-            let (late, early) = (all(m, "curl_late_dev"), all(m, "curl_early_dev"));
-            let ok = mean(late) <= REMAINING * mean(early);
-            (
-                ok,
-                format!(
-                    "last 1,000 field trials {} cm, first 100 {} cm",
-                    cm(late),
-                    cm(early)
-                ),
-            )
-        },
+        ("curl_late_dev", LAST_FIELD),
+        ("curl_early_dev", FIRST_FIELD),
+        adapted,
+        |_| String::new(),
     )
 }
 

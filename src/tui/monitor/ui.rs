@@ -7,49 +7,27 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
-use ratatui::symbols;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget, Wrap};
+use ratatui::widgets::{Clear, Paragraph, Widget};
 
 use super::app::{Monitor, Screen};
 use super::keys::KEYS;
 use super::table::Column;
 use super::watch::RunRow;
 use crate::sweep::status::State;
-use crate::tui::keys::hints_in;
 use crate::tui::theme::Theme;
 use crate::tui::trainer::Level;
-use crate::tui::ui::{MIN_HEIGHT, MIN_WIDTH};
+use crate::tui::ui::footer::Footer;
+use crate::tui::ui::help::HelpView;
+use crate::tui::ui::layout::centered;
+use crate::tui::ui::panel::block;
+use crate::tui::ui::{too_small, MIN_HEIGHT, MIN_WIDTH};
 
 /// Rows of runs the table shows on a screen `height` rows high: all but
 /// the borders, the summary, the headings, the message line and the
 /// footer.
 pub fn table_rows(height: u16) -> u16 {
     height.max(MIN_HEIGHT).saturating_sub(6)
-}
-
-/// ASCII borders for `--ascii`.
-const ASCII_BORDER: symbols::border::Set<'static> = symbols::border::Set {
-    top_left: "+",
-    top_right: "+",
-    bottom_left: "+",
-    bottom_right: "+",
-    vertical_left: "|",
-    vertical_right: "|",
-    horizontal_top: "-",
-    horizontal_bottom: "-",
-};
-
-fn block<'a>(theme: &Theme, title: impl Into<Line<'a>>) -> Block<'a> {
-    let b = Block::default()
-        .borders(Borders::ALL)
-        .border_style(theme.border())
-        .title(title.into().style(theme.title()));
-    if theme.ascii {
-        b.border_set(ASCII_BORDER)
-    } else {
-        b
-    }
 }
 
 /// `text` cut to `width` characters, the cut marked.
@@ -291,94 +269,11 @@ fn message(m: &Monitor, area: Rect, buf: &mut Buffer) {
     Line::from(spans).render(area, buf);
 }
 
-/// The footer: the key table's hints, help and quit always, the others
-/// while they fit.
-fn footer(theme: &Theme, area: Rect, buf: &mut Buffer) {
-    let items: Vec<(&str, &str)> = hints_in(KEYS, theme.ascii).collect();
-    let width = usize::from(area.width);
-    let len = |(k, h): &(&str, &str)| k.chars().count() + h.chars().count() + 3;
-    let (rest, tail) = items.split_at(items.len().saturating_sub(2));
-    let mut used: usize = 1 + tail.iter().map(len).sum::<usize>();
-    let mut shown: Vec<&(&str, &str)> = Vec::new();
-    for item in rest {
-        if used + len(item) > width {
-            break;
-        }
-        used += len(item);
-        shown.push(item);
-    }
-    shown.extend(tail.iter());
-    let mut spans = vec![Span::raw(" ")];
-    for (k, h) in shown {
-        spans.push(Span::styled(*k, theme.key()));
-        spans.push(Span::styled(format!(" {h}  "), theme.dim()));
-    }
-    Clear.render(area, buf);
-    Line::from(spans).render(area, buf);
-}
-
-fn centered(area: Rect, width: u16, height: u16) -> Rect {
-    let w = width.min(area.width);
-    let h = height.min(area.height);
-    Rect::new(
-        area.x + (area.width - w) / 2,
-        area.y + (area.height - h) / 2,
-        w,
-        h,
-    )
-}
-
-fn help(theme: &Theme, area: Rect, buf: &mut Buffer) {
-    let width = KEYS
-        .iter()
-        .map(|b| b.label.get(theme.ascii).chars().count())
-        .max()
-        .unwrap_or(0)
-        + 1;
-    let mut lines: Vec<Line> = KEYS
-        .iter()
-        .map(|b| {
-            Line::from(vec![
-                Span::styled(
-                    format!(" {:<width$}", b.label.get(theme.ascii)),
-                    theme.key(),
-                ),
-                Span::raw(b.help),
-            ])
-        })
-        .collect();
-    lines.push(Line::raw(""));
-    lines.push(Line::styled(
-        " Read-only: it never writes into the sweep, never takes a run's lock.",
-        theme.dim(),
-    ));
-    let rect = centered(area, 78, lines.len() as u16 + 2);
-    Clear.render(rect, buf);
-    Paragraph::new(lines)
-        .block(block(theme, " Help: every key (Esc or ? closes) "))
-        .render(rect, buf);
-}
-
-fn too_small(theme: &Theme, area: Rect, buf: &mut Buffer) {
-    let lines = vec![
-        Line::styled("terminal too small", theme.warn()),
-        Line::raw(format!("{}x{} here", area.width, area.height)),
-        Line::raw(format!("the monitor needs {MIN_WIDTH}x{MIN_HEIGHT}")),
-        Line::raw("resize, or press q to quit"),
-    ];
-    let height = (lines.len() as u16).min(area.height);
-    let top = area.y + area.height.saturating_sub(height) / 2;
-    Paragraph::new(lines)
-        .centered()
-        .wrap(Wrap { trim: true })
-        .render(Rect::new(area.x, top, area.width, height), buf);
-}
-
 impl Widget for &Monitor {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = &self.theme;
         if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-            too_small(theme, area, buf);
+            too_small(theme, "the monitor", area, buf);
             return;
         }
         let [main, msg, foot] = Layout::vertical([
@@ -404,9 +299,15 @@ impl Widget for &Monitor {
                 .block(block(theme, " Run "))
                 .render(rect, buf);
         }
-        footer(theme, foot, buf);
+        Clear.render(foot, buf);
+        Footer { theme, keys: KEYS }.render(foot, buf);
         if self.help {
-            help(theme, area, buf);
+            HelpView {
+                theme,
+                keys: KEYS,
+                note: "Read-only: it never writes into the sweep, never takes a run's lock.",
+            }
+            .render(area, buf);
         }
     }
 }

@@ -1,4 +1,4 @@
-//! The footer: key hints from the key table, the help and quit hints
+//! The footer: key hints from a key table, the help and quit hints
 //! always, the others while they fit.
 
 use ratatui::buffer::Buffer;
@@ -6,16 +6,20 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::tui::app::App;
-use crate::tui::keys::hints;
+use crate::tui::keys::{hints_in, Binding};
+use crate::tui::theme::Theme;
 
-/// Key hints from the key table.
-pub(super) struct Footer<'a>(pub(super) &'a App);
+/// The footer hints of the key table `keys`, the last two (help, quit)
+/// always shown.
+pub(crate) struct Footer<'a, A: 'static> {
+    pub(crate) theme: &'a Theme,
+    pub(crate) keys: &'static [Binding<A>],
+}
 
-impl Widget for Footer<'_> {
+impl<A> Widget for Footer<'_, A> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let theme = &self.0.theme;
-        let items: Vec<(&str, &str)> = hints(theme.ascii).collect();
+        let theme = self.theme;
+        let items: Vec<(&str, &str)> = hints_in(self.keys, theme.ascii).collect();
         let width = usize::from(area.width);
         let text_len: usize = items
             .iter()

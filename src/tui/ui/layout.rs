@@ -94,7 +94,7 @@ pub fn areas_with(area: Rect, message_rows: u16, baseline: bool) -> Areas {
 }
 
 /// A rectangle of `width` x `height` centred in `area`.
-pub(super) fn centered(area: Rect, width: u16, height: u16) -> Rect {
+pub(crate) fn centered(area: Rect, width: u16, height: u16) -> Rect {
     let w = width.min(area.width);
     let h = height.min(area.height);
     Rect::new(

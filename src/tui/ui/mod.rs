@@ -6,13 +6,13 @@
 mod arm;
 mod baseline;
 mod curves;
-mod footer;
-mod help;
+pub(crate) mod footer;
+pub(crate) mod help;
 mod knobs;
-mod layout;
+pub(crate) mod layout;
 mod message;
 mod numbers;
-mod panel;
+pub(crate) mod panel;
 mod picker;
 mod status;
 mod trial;
@@ -23,6 +23,7 @@ use ratatui::text::Line;
 use ratatui::widgets::{Paragraph, Widget, Wrap};
 
 use super::app::{App, Overlay};
+use super::keys::KEYS;
 use super::theme::Theme;
 use super::trainer::{Frame, Replay};
 use arm::ArmView;
@@ -48,7 +49,7 @@ pub const MIN_HEIGHT: u16 = 24;
 impl Widget for &App {
     fn render(self, area: Rect, buf: &mut Buffer) {
         if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-            too_small(&self.theme, area, buf);
+            too_small(&self.theme, "the lab", area, buf);
             return;
         }
         let has_baseline = self.snapshot.as_ref().is_some_and(|s| s.baseline.is_some());
@@ -68,20 +69,31 @@ impl Widget for &App {
         BaselineLine(self).render(a.baseline, buf);
         StatusLine(self).render(a.status, buf);
         MessageLine(self).render(a.message, buf);
-        Footer(self).render(a.footer, buf);
+        Footer {
+            theme: &self.theme,
+            keys: KEYS,
+        }
+        .render(a.footer, buf);
         match &self.overlay {
             Overlay::None => {}
-            Overlay::Help => HelpView(&self.theme).render(area, buf),
+            Overlay::Help => HelpView {
+                theme: &self.theme,
+                keys: KEYS,
+                note: "Knob changes apply at the next trial and are recorded in the checkpoint.",
+            }
+            .render(area, buf),
             Overlay::Picker(_) => PickerView(self).render(area, buf),
         }
     }
 }
 
-fn too_small(theme: &Theme, area: Rect, buf: &mut Buffer) {
+/// The notice drawn instead of `what` (`the lab`, `the monitor`) on a
+/// screen smaller than [`MIN_WIDTH`]x[`MIN_HEIGHT`].
+pub(crate) fn too_small(theme: &Theme, what: &str, area: Rect, buf: &mut Buffer) {
     let lines = vec![
         Line::styled("terminal too small", theme.warn()),
         Line::raw(format!("{}x{} here", area.width, area.height)),
-        Line::raw(format!("the lab needs {MIN_WIDTH}x{MIN_HEIGHT}")),
+        Line::raw(format!("{what} needs {MIN_WIDTH}x{MIN_HEIGHT}")),
         Line::raw("resize, or press q to quit"),
     ];
     let height = (lines.len() as u16).min(area.height);

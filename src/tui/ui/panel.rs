@@ -20,7 +20,7 @@ const ASCII_BORDER: symbols::border::Set<'static> = symbols::border::Set {
 };
 
 /// A panel's frame titled `title`.
-pub(super) fn block<'a>(theme: &Theme, title: impl Into<Line<'a>>) -> Block<'a> {
+pub(crate) fn block<'a>(theme: &Theme, title: impl Into<Line<'a>>) -> Block<'a> {
     let b = Block::default()
         .borders(Borders::ALL)
         .border_style(theme.border())
