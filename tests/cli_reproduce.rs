@@ -67,6 +67,8 @@ fn every_condition_runs_and_every_file_is_written() {
     assert!(fig11.contains("fig11-constant-noise, 1 seed"), "{fig11}");
     assert!(report_md.contains("](figures/fig11-total-force.svg)"));
     assert!(!out.join("figures/fig9-path.svg").exists());
+    // The curl figure starts 5,000 trials before the field: nothing in 3.
+    assert!(!out.join("figures/curl-adaptation.svg").exists());
     assert!(!report_md.contains("figures/fig9-path.svg"));
     let conditions = read_text(out.join("conditions.csv"));
     assert!(conditions.starts_with("condition,metric,n,mean,sd,ci95_low,ci95_high\n"));

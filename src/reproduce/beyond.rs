@@ -226,7 +226,7 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
 }
 
 /// The rows of a run's metrics CSV (`None` if it cannot be read whole).
-fn read_history(path: &Path) -> Option<Vec<TrialMetrics>> {
+pub(crate) fn read_history(path: &Path) -> Option<Vec<TrialMetrics>> {
     let text = std::fs::read_to_string(path).ok()?;
     text.lines().skip(1).map(parse_row).collect()
 }

@@ -5,6 +5,8 @@
 
 use std::path::Path;
 
+use super::beyond;
+use super::claims::beyond::CURL;
 use super::claims::{FIG11, FIG7, FIG9, FIG9_C0};
 use crate::sweep::gather::{read_numbers, Gathered};
 use crate::sweep::manifest::{run_files, Layout};
@@ -19,6 +21,14 @@ pub const FILES: [&str; 4] = [
     "fig10-muscle-forces.svg",
     "fig11-total-force.svg",
 ];
+
+/// The figure beyond the paper (under `figures/`): curl-field adaptation.
+pub const CURL_FILE: &str = "curl-adaptation.svg";
+/// Its caption.
+pub const CURL_CAPTION: &str = "Curl-field adaptation: lateral error at peak speed from each seed's null-field path, and the forward model's on-trial error, per 100 trials (mean over the seeds, 95% band), from trial 10,000 on; the field acts from trial 15,000 to 24,999";
+
+/// Trials per point of the curl figure.
+const CURL_BIN: u64 = 100;
 
 /// The figures' captions in the report, in the order of [`FILES`].
 pub const CAPTIONS: [&str; 4] = [
@@ -190,6 +200,9 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             series.push(banded(&of_seeds(name, runs.len(), false), &runs, 3, 1.0));
         }
     }
+    if let Some(svg) = curl_figure(g, dir) {
+        out.push((CURL_FILE.to_string(), svg));
+    }
     if !series.is_empty() {
         out.push((
             FILES[3].to_string(),
@@ -206,6 +219,93 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
         ));
     }
     out
+}
+
+/// The curl-adaptation figure: per seed and bin of [`CURL_BIN`] trials,
+/// the mean lateral error minus the seed's null-field mean (reaches, and
+/// catch trials apart) and the mean `model_step_error` of the reaches.
+fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
+    use crate::experiment::metrics::mean;
+    let layout = Layout::new(dir);
+    let mut runs = Vec::new();
+    for d in run_dirs(g, &layout, CURL, false) {
+        let text = std::fs::read_to_string(d.join(run_files::PRESET)).ok()?;
+        let schedule = crate::preset::parse(&text, "preset.ron")
+            .ok()?
+            .task
+            .force_field_schedule?;
+        let Some(h) = beyond::read_history(&d.join(run_files::METRICS)) else {
+            continue;
+        };
+        let Some(&(_, reference)) = beyond::field_phases(&h, schedule)
+            .iter()
+            .find(|(k, _)| *k == "curl_null_lat")
+        else {
+            continue;
+        };
+        // From a third of the null-field phase before the field on, so the
+        // model's first learning does not set the scale.
+        let from = (schedule.on - schedule.on / 3) as usize;
+        let rows: Vec<Vec<f64>> = h
+            .get(from..)
+            .unwrap_or_default()
+            .chunks(CURL_BIN as usize)
+            .map(|bin| {
+                let shift = |catch: bool| {
+                    mean(
+                        bin.iter()
+                            .filter(|m| m.catch_trial == catch)
+                            .map(|m| m.lateral_error - reference),
+                    )
+                    .unwrap_or(f64::NAN)
+                };
+                let model = mean(
+                    bin.iter()
+                        .filter(|m| !m.catch_trial)
+                        .filter_map(|m| m.model_step_error),
+                );
+                let x = bin[0].trial as f64 + CURL_BIN as f64 / 2.0;
+                vec![
+                    x,
+                    shift(false),
+                    shift(true),
+                    1e4 * model.unwrap_or(f64::NAN),
+                ]
+            })
+            .collect();
+        if !rows.is_empty() {
+            runs.push(rows);
+        }
+    }
+    if runs.is_empty() {
+        return None;
+    }
+    let n = runs.len();
+    let lateral = Chart {
+        title: format!(
+            "{}: lateral error from the null-field path",
+            of_seeds(CURL, n, false)
+        ),
+        x_label: "trial".into(),
+        y_label: "lateral error - null-field mean (cm)".into(),
+        series: vec![
+            banded("reaches (field on its phase)", &runs, 1, 1.0),
+            banded("catch trials (field off)", &runs, 2, 1.0),
+        ],
+        ..Chart::default()
+    };
+    let model = Chart {
+        title: format!(
+            "{}: forward model's on-trial error",
+            of_seeds(CURL, n, false)
+        ),
+        x_label: "trial".into(),
+        y_label: "model_step_error x 1e4".into(),
+        series: vec![banded("reaches", &runs, 3, 1.0)],
+        y_from_zero: true,
+        ..Chart::default()
+    };
+    Some(svg::document(&[lateral, model]))
 }
 
 /// Writes [`figures`] into `dir/figures/`; returns the files written.

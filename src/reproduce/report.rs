@@ -135,6 +135,14 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
     sections.push_str(
         &claims_table(&beyond).replace("| figure | the paper |", "| claim | beyond the paper |"),
     );
+    if drawn.iter().any(|d| d == super::figures::CURL_FILE) {
+        let caption = super::figures::CURL_CAPTION;
+        let file = super::figures::CURL_FILE;
+        let _ = writeln!(
+            sections,
+            "\n{caption}:\n\n![{caption}]({links}figures/{file})"
+        );
+    }
     let _ = writeln!(
         sections,
         "\nThe lateral error is measured at peak speed from the start-goal line (MODEL.md section 7). The learned null-field reach does not run along that line, so each curl claim is also decided from the arm's own null-field path (its mean lateral error over the last 1,000 trials before the field).\n"
