@@ -598,6 +598,10 @@ fn the_delay_estimate_is_shown_beside_the_delay_knob_when_not_told() {
         let knobs = text_in(&buf, areas(buf.area, 1).knobs);
         let line = knobs.lines().find(|l| l.contains(" ms")).unwrap();
         assert!(line.contains("ms (est 190)"), "{w}x{h}: {line}");
+        if w >= 120 {
+            let status = text_in(&buf, areas(buf.area, 1).status);
+            assert!(status.contains("delay est 190 ms"), "{w}x{h}: {status}");
+        }
         let buf = render(&with_estimate(None), w, h);
         assert!(!text(&buf).contains("(est "), "{w}x{h}");
     }

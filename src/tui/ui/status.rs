@@ -9,9 +9,11 @@ use ratatui::widgets::Widget;
 use crate::tui::app::App;
 use crate::tui::knobs::Speed;
 
-/// The status line: preset, seed, trial, trials/s, where `s` saves, the
-/// last checkpoint. Preset and seed (also in the knobs title and the save
-/// name) and the success rate give way first on a narrow screen.
+/// The status line: preset, seed, trial, trials/s, the success rate, the
+/// learner's delay estimate (when it is not told the delay), where `s`
+/// saves, the last checkpoint. Preset and seed (also in the knobs title and
+/// the save name), then the success rate and the estimate (also beside the
+/// delay knob) give way first on a narrow screen.
 pub(super) struct StatusLine<'a>(pub(super) &'a App);
 
 impl Widget for StatusLine<'_> {
@@ -40,10 +42,15 @@ impl Widget for StatusLine<'_> {
                 ));
             }
         }
-        let success = vec![
+        let mut success = vec![
             Span::styled("  success ", theme.dim()),
             Span::styled(format!("{:.0}%", 100.0 * run.success_rate), theme.value()),
         ];
+        // The learner's estimate of a delay it is not told.
+        if let Some(ms) = run.latest.as_ref().and_then(|m| m.estimated_delay_ms) {
+            success.push(Span::styled("  delay est ", theme.dim()));
+            success.push(Span::styled(format!("{ms:.0} ms"), theme.value()));
+        }
         let mut save = vec![
             Span::styled("  save: ", theme.dim()),
             Span::styled(s.save_path.clone(), theme.value()),
