@@ -690,3 +690,53 @@ fn the_example_plans() {
         "--time",
     );
 }
+
+/// Fields a written preset leaves out at their defaults (a force field, its
+/// schedule, an online delay estimate, a delay change) can be swept from a
+/// base that does not have them.
+#[test]
+fn fields_left_out_at_their_defaults_can_be_swept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = r#"(
+        base: "fig7-delay200-model",
+        trials: 2,
+        seeds: [1],
+        axes: {
+            "task.force_field": [Off, Curl(13.0)],
+            "sensing.delay_estimate": [Known, Online(max: 0.3, prior: 0.1)],
+        },
+        conditions: [
+            (name: "change", set: {"sensing.delay_change": Some((at: 1, delay: 0.1)), "task.force_field": Curl(5.0), "task.force_field_schedule": Some((on: 1, off: 2))}),
+        ],
+    )"#;
+    let dir = plan(tmp.path(), "optional", text);
+    assert_eq!(status_json(&dir)["runs_total"], 5);
+    let presets: Vec<String> = std::fs::read_dir(dir.join("runs"))
+        .unwrap()
+        .map(|e| read_text(e.unwrap().path().join("preset.ron")))
+        .collect();
+    assert_eq!(
+        presets.iter().filter(|p| p.contains("Curl(13.0)")).count(),
+        2
+    );
+    assert_eq!(presets.iter().filter(|p| p.contains("Online(")).count(), 2);
+    assert!(presets
+        .iter()
+        .any(|p| p.contains("delay_change: Some(") && p.contains("force_field_schedule: Some(")));
+    // A misspelt one is still refused, with the left-out fields listed.
+    let file = tmp.path().join("typo.ron");
+    std::fs::write(
+        &file,
+        r#"(base: "fig7-delay200-model", seeds: [1], axes: {"sensing.delay_chnage": [None]})"#,
+    )
+    .unwrap();
+    refused(
+        musclelab()
+            .args(["sweep", "plan"])
+            .arg(&file)
+            .arg("--out")
+            .arg(tmp.path().join("typo"))
+            .assert(),
+        "its fields: delay, estimator, delay_estimate, delay_change",
+    );
+}

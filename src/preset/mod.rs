@@ -184,6 +184,16 @@ fn whole_number_hint(text: &str, i: usize) -> Option<String> {
     })
 }
 
+/// The fields [`to_ron`] leaves out when they hold their defaults (the
+/// `skip_serializing_if` fields of [`file`]), by path; a sweep may set them
+/// all the same.
+pub const OPTIONAL_FIELDS: [&str; 4] = [
+    "task.force_field",
+    "task.force_field_schedule",
+    "sensing.delay_estimate",
+    "sensing.delay_change",
+];
+
 /// Renders a configuration as a preset file, every field written out.
 pub fn to_ron(config: &Config) -> String {
     let pretty = ron::ser::PrettyConfig::new()

@@ -71,7 +71,7 @@ fn configure(
                 }
             )));
         }
-        ron_text = splice::set(&ron_text, path, value)
+        ron_text = splice::set(&ron_text, path, value, &preset::OPTIONAL_FIELDS)
             .map_err(|e| Error::input(format!("{}: {what}: {e}", file::at(label, text, path))))?;
     }
     let parsed =

@@ -7,10 +7,11 @@
 type Span = (usize, usize);
 
 /// Replaces the value of the field at `path` (`a.b.c`) in the preset text
-/// `text` (as `preset::to_ron` writes it: every field present) with
-/// `value`. The error says which part of the path is not a field, and
-/// which fields there are.
-pub fn set(text: &str, path: &str, value: &str) -> Result<String, String> {
+/// `text` (as `preset::to_ron` writes it) with `value`. A field of
+/// `optional` (paths of fields the text may leave out at their defaults)
+/// that is absent is added with `value`. The error says which part of the
+/// path is not a field, and which fields there are.
+pub fn set(text: &str, path: &str, value: &str, optional: &[&str]) -> Result<String, String> {
     let parts: Vec<&str> = path.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
         return Err(format!("`{path}` is not a field path (section.field)"));
@@ -20,7 +21,23 @@ pub fn set(text: &str, path: &str, value: &str) -> Result<String, String> {
     for (depth, part) in parts.iter().enumerate() {
         let fields = fields(text, span);
         let Some((_, value_span)) = fields.iter().find(|(name, _)| name == part) else {
-            let names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
+            if depth + 1 == parts.len() && optional.contains(&path) {
+                let at = span.0;
+                return Ok(format!(
+                    "{}\n{part}: {},{}",
+                    &text[..at],
+                    value.trim(),
+                    &text[at..]
+                ));
+            }
+            let parent_path = parts[..depth].join(".");
+            let mut names: Vec<&str> = fields.iter().map(|(n, _)| n.as_str()).collect();
+            for o in optional {
+                let (p, name) = o.rsplit_once('.').unwrap_or(("", o));
+                if p == parent_path && !names.contains(&name) {
+                    names.push(name);
+                }
+            }
             let parent = if depth == 0 {
                 "the preset".to_string()
             } else {
@@ -173,31 +190,58 @@ mod tests {
 
     #[test]
     fn fields_are_set_at_any_depth() {
-        let t = set(PRESET, "sensing.delay", "0.2").unwrap();
+        let t = set(PRESET, "sensing.delay", "0.2", &[]).unwrap();
         assert!(t.contains("delay: 0.2,"));
         assert!(t.contains("estimator: ForwardModel(Anchored)"));
-        let t = set(PRESET, "motor_noise", "Constant(0.014)").unwrap();
+        let t = set(PRESET, "motor_noise", "Constant(0.014)", &[]).unwrap();
         assert!(t.contains("motor_noise: Constant(0.014),"));
-        let t = set(PRESET, "sensing.estimator", "None").unwrap();
+        let t = set(PRESET, "sensing.estimator", "None", &[]).unwrap();
         assert!(t.contains("estimator: None,\n"));
-        let t = set(PRESET, "goal", "[0.2, 0.35]").unwrap();
+        let t = set(PRESET, "goal", "[0.2, 0.35]", &[]).unwrap();
         assert!(t.contains("goal: [0.2, 0.35], // a comment"));
-        let t = set(PRESET, "reward.w.final", "10.0").unwrap();
+        let t = set(PRESET, "reward.w.final", "10.0", &[]).unwrap();
         assert!(t.contains("(initial: 3.0, final: 10.0)"));
-        let t = set(PRESET, "name", "\"x\"").unwrap();
+        let t = set(PRESET, "name", "\"x\"", &[]).unwrap();
         assert!(t.contains("name: \"x\",\n"));
     }
 
     #[test]
     fn unknown_paths_name_the_missing_part_and_the_fields() {
-        let e = set(PRESET, "sensing.dleay", "1").unwrap_err();
+        let e = set(PRESET, "sensing.dleay", "1", &[]).unwrap_err();
         assert!(e.contains("`sensing` has no field `dleay`"), "{e}");
         assert!(e.contains("its fields: delay, estimator"), "{e}");
-        let e = set(PRESET, "colour", "1").unwrap_err();
+        let e = set(PRESET, "colour", "1", &[]).unwrap_err();
         assert!(e.contains("the preset has no field `colour`"), "{e}");
-        let e = set(PRESET, "motor_noise.sd", "1").unwrap_err();
+        let e = set(PRESET, "motor_noise.sd", "1", &[]).unwrap_err();
         assert!(e.contains("`motor_noise` is a value"), "{e}");
-        let e = set(PRESET, "sensing..delay", "1").unwrap_err();
+        let e = set(PRESET, "sensing..delay", "1", &[]).unwrap_err();
         assert!(e.contains("not a field path"), "{e}");
+    }
+
+    #[test]
+    fn an_optional_field_left_out_is_added_and_named() {
+        let optional = ["sensing.delay_change", "task.force_field"];
+        let t = set(
+            PRESET,
+            "sensing.delay_change",
+            "Some((at: 5, delay: 0.2))",
+            &optional,
+        )
+        .unwrap();
+        assert!(
+            t.contains("sensing: (\ndelay_change: Some((at: 5, delay: 0.2)),"),
+            "{t}"
+        );
+        assert!(t.contains("delay: 0.1,"));
+        // Present, it is replaced as any field is.
+        let again = set(&t, "sensing.delay_change", "None", &optional).unwrap();
+        assert!(again.contains("delay_change: None,"), "{again}");
+        // Not a section the text has: still an error.
+        assert!(set(PRESET, "task.force_field", "Off", &optional).is_err());
+        let e = set(PRESET, "sensing.dleay", "1", &optional).unwrap_err();
+        assert!(
+            e.contains("its fields: delay, estimator, delay_change"),
+            "{e}"
+        );
     }
 }
