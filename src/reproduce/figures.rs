@@ -310,17 +310,5 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
 
 /// Writes [`figures`] into `dir/figures/`; returns the files written.
 pub fn write(g: &Gathered, dir: &Path) -> crate::error::Result<Vec<String>> {
-    let figures_dir = dir.join("figures");
-    std::fs::create_dir_all(&figures_dir).map_err(|e| {
-        crate::Error::failure(format!(
-            "{}: cannot create the directory: {e}",
-            figures_dir.display()
-        ))
-    })?;
-    let mut written = Vec::new();
-    for (file, svg) in figures(g, dir) {
-        crate::files::write_atomically(&figures_dir.join(&file), svg)?;
-        written.push(file);
-    }
-    Ok(written)
+    crate::sweep::report::write_figures(dir, figures(g, dir))
 }

@@ -449,6 +449,13 @@ pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
     if let Some(paired) = g.paired_csv() {
         files::write_atomically(&dir.join("paired.csv"), paired)?;
     }
+    write_figures(dir, figures(g, dir))?;
+    files::write_atomically(&dir.join("REPORT.md"), report)
+}
+
+/// Writes `(file name, SVG)` figures into `dir/figures/` (made if need
+/// be); returns the file names written.
+pub fn write_figures(dir: &Path, figures: Vec<(String, String)>) -> Result<Vec<String>> {
     let figures_dir = dir.join("figures");
     std::fs::create_dir_all(&figures_dir).map_err(|e| {
         crate::Error::failure(format!(
@@ -456,10 +463,12 @@ pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
             figures_dir.display()
         ))
     })?;
-    for (file, svg) in figures(g, dir) {
-        files::write_atomically(&dir.join("figures").join(file), svg)?;
+    let mut written = Vec::new();
+    for (file, svg) in figures {
+        files::write_atomically(&figures_dir.join(&file), svg)?;
+        written.push(file);
     }
-    files::write_atomically(&dir.join("REPORT.md"), report)
+    Ok(written)
 }
 
 #[cfg(test)]

@@ -68,6 +68,25 @@ const EVENT_CAPACITY: usize = 16;
 /// enough for the replay, and it leaves the cores to training).
 const FRAME_INTERVAL: Duration = Duration::from_millis(50);
 
+/// How long an event loop drawing at most every `interval` may wait for
+/// the next event: until the next frame is due when a redraw is pending,
+/// one frame while animating, a quarter second otherwise.
+pub(crate) fn event_timeout(
+    interval: Duration,
+    needs_redraw: bool,
+    animating: bool,
+    last_draw: Option<Instant>,
+) -> Duration {
+    let since_draw = last_draw.map_or(interval, |t| t.elapsed());
+    if needs_redraw {
+        interval.saturating_sub(since_draw)
+    } else if animating {
+        interval
+    } else {
+        Duration::from_millis(250)
+    }
+}
+
 /// The trainer the lab starts with; a preset or checkpoint that cannot be
 /// read is an error here (exit 2), before the terminal is touched.
 fn start_trainer(start: &Start) -> Result<Trainer> {
@@ -145,14 +164,12 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
     let mut last_tick = Instant::now();
     let mut last_draw: Option<Instant> = None;
     loop {
-        let since_draw = last_draw.map_or(FRAME_INTERVAL, |t| t.elapsed());
-        let timeout = if app.needs_redraw() {
-            FRAME_INTERVAL.saturating_sub(since_draw)
-        } else if app.animating() {
-            FRAME_INTERVAL
-        } else {
-            Duration::from_millis(250)
-        };
+        let timeout = event_timeout(
+            FRAME_INTERVAL,
+            app.needs_redraw(),
+            app.animating(),
+            last_draw,
+        );
         match events_rx.recv_timeout(timeout) {
             Ok(ev) => {
                 if let Some(m) = to_msg(ev) {

@@ -128,14 +128,12 @@ pub fn run(dir: &Path, ascii: bool) -> Result<()> {
     let mut last_tick = Instant::now();
     let mut last_draw: Option<Instant> = None;
     loop {
-        let since_draw = last_draw.map_or(FRAME_INTERVAL, |t| t.elapsed());
-        let timeout = if monitor.needs_redraw() {
-            FRAME_INTERVAL.saturating_sub(since_draw)
-        } else if monitor.animating() {
-            FRAME_INTERVAL
-        } else {
-            Duration::from_millis(250)
-        };
+        let timeout = crate::tui::event_timeout(
+            FRAME_INTERVAL,
+            monitor.needs_redraw(),
+            monitor.animating(),
+            last_draw,
+        );
         match events_rx.recv_timeout(timeout) {
             Ok(m) => {
                 monitor.update(m);
