@@ -339,10 +339,9 @@ impl Run {
         for t in 0..task.steps_per_trial {
             self.learner.set_state(&s, self.td.slot_mut(eval));
             if learning {
-                self.td.learn(&mut self.learner, Some(t), Some(eval));
+                self.td.learn(&mut self.learner, Some(t), Some(eval), true);
             }
-            let ev = self.td.slot_mut(eval);
-            self.learner.forward(ev);
+            let ev = self.td.forwarded(&self.learner, eval);
             let action = ev.command();
             let value = ev.value();
             let sd = if learning {
@@ -438,7 +437,7 @@ impl Run {
             } else {
                 None
             };
-            self.td.learn(&mut self.learner, None, current);
+            self.td.learn(&mut self.learner, None, current, false);
             if rollback.restore_if_diverged(&mut self.learner, self.observer.model_mut()) {
                 outcome = Outcome::Diverged;
             }

@@ -23,8 +23,6 @@ pub struct UpdateRecord {
 struct Pending {
     /// The slot of its evaluation.
     slot: Slot,
-    /// Weight version the evaluation was computed with.
-    version: u64,
     /// `(u - A(s))/σ`.
     explore: MotorCommand,
     reward: f64,
@@ -45,6 +43,9 @@ pub struct DelayedTd {
     /// Step index of the front of `pending`.
     first_pending: usize,
     slots: Vec<Evaluation>,
+    /// For each slot, the weight version its forward passes were computed
+    /// with (`None`: not since its receptive fields were last written).
+    forwarded_at: Vec<Option<u64>>,
     /// The slots in use by no pending step.
     free: Vec<Slot>,
     /// Weight updates so far (a cache key: an evaluation made at another
@@ -64,6 +65,7 @@ impl DelayedTd {
             pending: VecDeque::with_capacity(capacity),
             first_pending: 0,
             slots: (0..capacity).map(|_| learner.evaluation()).collect(),
+            forwarded_at: vec![None; capacity],
             free: (0..capacity).rev().map(Slot).collect(),
             version: 0,
             log: None,
@@ -82,6 +84,7 @@ impl DelayedTd {
             self.free.push(rec.slot);
         }
         self.first_pending = 0;
+        self.forwarded_at.fill(None);
         if let Some(log) = self.log.as_mut() {
             log.clear();
         }
@@ -91,13 +94,31 @@ impl DelayedTd {
     pub fn evaluation(&mut self, learner: &ActorCritic) -> Slot {
         self.free.pop().unwrap_or_else(|| {
             self.slots.push(learner.evaluation());
+            self.forwarded_at.push(None);
             Slot(self.slots.len() - 1)
         })
     }
 
-    /// The evaluation in `slot`, to write.
+    /// The evaluation in `slot`, to write (its receptive fields: its
+    /// forward passes count as not made until [`DelayedTd::forwarded`]).
     pub fn slot_mut(&mut self, slot: Slot) -> &mut Evaluation {
+        self.forwarded_at[slot.0] = None;
         &mut self.slots[slot.0]
+    }
+
+    /// The evaluation in `slot` with both networks' passes made with the
+    /// current weights (made now unless an update already made them).
+    pub fn forwarded(&mut self, learner: &ActorCritic, slot: Slot) -> &Evaluation {
+        if !self.is_current(slot) {
+            learner.forward(&mut self.slots[slot.0]);
+            self.forwarded_at[slot.0] = Some(self.version);
+        }
+        &self.slots[slot.0]
+    }
+
+    /// `true` when the passes in `slot` were made with the current weights.
+    fn is_current(&self, slot: Slot) -> bool {
+        self.forwarded_at[slot.0] == Some(self.version)
     }
 
     /// Gives a slot back.
@@ -108,9 +129,9 @@ impl DelayedTd {
     /// Queues the step just taken (the evaluation in `slot` at its state,
     /// with the current weights).
     pub fn push(&mut self, slot: Slot, explore: MotorCommand, reward: f64, terminal: bool) {
+        debug_assert!(self.is_current(slot), "a step is queued as evaluated");
         self.pending.push_back(Pending {
             slot,
-            version: self.version,
             explore,
             reward,
             terminal,
@@ -132,12 +153,21 @@ impl DelayedTd {
     /// `t` (all of them when `t` is `None`, at the end of a trial).
     /// `current` is the slot of the receptive fields of the learner's state
     /// at `t` (the successor of the newest pending step); `None` after a
-    /// terminal step.
-    pub fn learn(&mut self, learner: &mut ActorCritic, t: Option<usize>, current: Option<Slot>) {
-        while !self.pending.is_empty() {
-            if t.is_some_and(|t| self.first_pending + 1 + self.delay > t) {
-                break;
-            }
+    /// terminal step. Each update also makes the forward passes, with the
+    /// new weights, of the step to be learned next (which would otherwise be
+    /// made again before its own update) and, with `forward_current`, after
+    /// the last update, of `current` ([`DelayedTd::forwarded`] then has
+    /// nothing left to do).
+    pub fn learn(
+        &mut self,
+        learner: &mut ActorCritic,
+        t: Option<usize>,
+        current: Option<Slot>,
+        forward_current: bool,
+    ) {
+        let due =
+            |first_pending: usize, delay: usize| t.is_none_or(|t| first_pending + 1 + delay <= t);
+        while !self.pending.is_empty() && due(self.first_pending, self.delay) {
             let rec = self.pending.pop_front().expect("not empty");
             if let Some(log) = self.log.as_mut() {
                 log.push(UpdateRecord {
@@ -147,20 +177,43 @@ impl DelayedTd {
                 });
             }
             self.first_pending += 1;
-            if rec.version != self.version {
+            if !self.is_current(rec.slot) {
                 learner.forward(&mut self.slots[rec.slot.0]);
             }
-            let next_value = if rec.terminal {
-                None
-            } else if let Some(succ) = self.pending.front() {
-                Some(learner.forward_value(&mut self.slots[succ.slot.0]))
-            } else {
-                current.map(|c| learner.forward_value(&mut self.slots[c.0]))
+            let succ = self.pending.front().map(|p| p.slot).or(current);
+            let next_value = match succ {
+                _ if rec.terminal => None,
+                None => None,
+                Some(s) if self.is_current(s) => Some(self.slots[s.0].value()),
+                Some(s) => Some(learner.forward_value(&mut self.slots[s.0])),
             };
-            let ev = &mut self.slots[rec.slot.0];
-            let delta = learner.td_error(ev.value(), rec.reward, next_value);
-            learner.update(ev, &rec.explore, delta);
+            let delta = learner.td_error(self.slots[rec.slot.0].value(), rec.reward, next_value);
+            let next = self.pending.front().map(|p| p.slot);
+            let last = next.is_none() || !due(self.first_pending, self.delay);
+            let along = current.filter(|_| last && forward_current);
+            match (next, along) {
+                (Some(a), Some(b)) => {
+                    let [ev, a, b] = self
+                        .slots
+                        .get_disjoint_mut([rec.slot.0, a.0, b.0])
+                        .expect("distinct slots");
+                    learner.update_forward(ev, &rec.explore, delta, &mut [a, b]);
+                }
+                (Some(a), None) | (None, Some(a)) => {
+                    let [ev, a] = self
+                        .slots
+                        .get_disjoint_mut([rec.slot.0, a.0])
+                        .expect("distinct slots");
+                    learner.update_forward(ev, &rec.explore, delta, &mut [a]);
+                }
+                (None, None) => {
+                    learner.update(&mut self.slots[rec.slot.0], &rec.explore, delta);
+                }
+            }
             self.version += 1;
+            for s in next.into_iter().chain(along) {
+                self.forwarded_at[s.0] = Some(self.version);
+            }
             self.free.push(rec.slot);
         }
     }

@@ -186,6 +186,69 @@ impl ActorCritic {
         );
     }
 
+    /// [`ActorCritic::update`], then both networks on each of `fwd` (their
+    /// receptive fields written) with the new weights: the same bytes as
+    /// the update followed by [`ActorCritic::forward`]s, each network's
+    /// products taken in its update's sweep. At most two evaluations ride
+    /// along; more are evaluated after the update.
+    pub fn update_forward(
+        &mut self,
+        ev: &mut Evaluation,
+        explore: &MotorCommand,
+        td_error: f64,
+        fwd: &mut [&mut Evaluation],
+    ) {
+        let decay = self.params.discount * self.params.trace_decay;
+        let (critic_step, actor_step) = (
+            self.params.critic_rate * td_error,
+            self.params.actor_rate * td_error,
+        );
+        match fwd {
+            [a] => {
+                self.critic.trace_update_forward(
+                    &mut ev.critic,
+                    &[1.0],
+                    decay,
+                    &mut self.critic_trace,
+                    critic_step,
+                    &mut [&mut a.critic],
+                );
+                self.actor.trace_update_forward(
+                    &mut ev.actor,
+                    explore.as_slice(),
+                    decay,
+                    &mut self.actor_trace,
+                    actor_step,
+                    &mut [&mut a.actor],
+                );
+            }
+            [a, b] => {
+                self.critic.trace_update_forward(
+                    &mut ev.critic,
+                    &[1.0],
+                    decay,
+                    &mut self.critic_trace,
+                    critic_step,
+                    &mut [&mut a.critic, &mut b.critic],
+                );
+                self.actor.trace_update_forward(
+                    &mut ev.actor,
+                    explore.as_slice(),
+                    decay,
+                    &mut self.actor_trace,
+                    actor_step,
+                    &mut [&mut a.actor, &mut b.actor],
+                );
+            }
+            _ => {
+                self.update(ev, explore, td_error);
+                for other in fwd {
+                    self.forward(other);
+                }
+            }
+        }
+    }
+
     /// `true` when every weight of both networks is finite.
     pub fn is_finite(&self) -> bool {
         self.actor.weights.is_finite() && self.critic.weights.is_finite()

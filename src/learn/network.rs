@@ -175,4 +175,28 @@ impl Network {
             step,
         );
     }
+
+    /// [`Network::trace_update`], then a forward pass of each of `fwd`
+    /// (their inputs written) with the new weights: the same bytes as the
+    /// update followed by [`Network::forward`]s, in one sweep.
+    pub fn trace_update_forward(
+        &mut self,
+        pass: &mut Pass,
+        g: &[f64],
+        decay: f64,
+        trace: &mut Weights,
+        step: f64,
+        fwd: &mut [&mut Pass],
+    ) {
+        kernels::trace_update_forward(
+            &mut self.weights,
+            trace,
+            pass,
+            self.output_kind == Output::Sigmoid,
+            g,
+            decay,
+            step,
+            fwd,
+        );
+    }
 }

@@ -228,3 +228,114 @@ fn a_pair_of_forward_passes_gives_the_bytes_of_two() {
         }
     }
 }
+
+/// Every byte of a network's weights, traces and passes.
+fn state_bits(w: &Weights, e: &Weights, passes: &[&Pass]) -> Vec<u32> {
+    let mut out = Vec::new();
+    for m in [&w.hidden, &w.output, &e.hidden, &e.output] {
+        out.extend(m.blocks().iter().flat_map(|b| b.0.map(f32::to_bits)));
+    }
+    for p in passes {
+        for v in [&p.input, &p.hidden, &p.output] {
+            out.extend(bits(v.as_slice()));
+        }
+        for g in [&p.hidden_grad, &p.output_grad] {
+            out.extend(g.iter().flat_map(|b| b.0.map(f32::to_bits)));
+        }
+    }
+    out
+}
+
+#[test]
+fn an_update_with_passes_along_gives_the_bytes_of_the_update_then_the_passes() {
+    // the paper's actor, critic and forward model, more than three blocks
+    // a column (two block groups), an even column count (no odd tail), a
+    // single unit, and more than two passes (taken after the update)
+    for (i, h, o, kind, passes) in [
+        (86, 18, 6, Output::Sigmoid, 1),
+        (86, 18, 6, Output::Sigmoid, 2),
+        (86, 12, 1, Output::Linear, 2),
+        (6, 12, 4, Output::Linear, 1),
+        (5, 37, 9, Output::Sigmoid, 2),
+        (4, 61, 3, Output::Linear, 1),
+        (1, 1, 1, Output::Sigmoid, 2),
+        (3, 5, 2, Output::Linear, 3),
+    ] {
+        let sigmoid = kind == Output::Sigmoid;
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let net = Network::new(i, h, o, kind, 0.5, 0.7, &mut rng);
+        let trace = Weights::zeros(i, h, o);
+        let learned = net.pass();
+        let along: Vec<Pass> = (0..passes).map(|_| net.pass()).collect();
+        let expected = {
+            let (mut w, mut e) = (net.weights.clone(), trace.clone());
+            let (mut l, mut a) = (learned.clone(), along.clone());
+            let mut rng = rng.clone();
+            let mut out = Vec::new();
+            for _ in 0..12 {
+                for x in l
+                    .input_mut()
+                    .iter_mut()
+                    .chain(a.iter_mut().flat_map(|p| p.input_mut()))
+                {
+                    *x = rng.random_range(-1.0..1.0);
+                }
+                forward_on(Path::Portable, &w, sigmoid, &mut l);
+                let g: Vec<f64> = (0..o).map(|_| rng.random_range(-1.0..1.0)).collect();
+                trace_update_on(
+                    Path::Portable,
+                    &mut w,
+                    &mut e,
+                    &mut l,
+                    sigmoid,
+                    &g,
+                    0.63,
+                    0.2,
+                );
+                for p in &mut a {
+                    forward_on(Path::Portable, &w, sigmoid, p);
+                }
+                out.extend(state_bits(
+                    &w,
+                    &e,
+                    &[&l].into_iter().chain(&a).collect::<Vec<_>>(),
+                ));
+            }
+            out
+        };
+        for path in [Path::Portable, Path::Avx2] {
+            if !path.available() {
+                continue;
+            }
+            let (mut w, mut e) = (net.weights.clone(), trace.clone());
+            let (mut l, mut a) = (learned.clone(), along.clone());
+            let mut rng = rng.clone();
+            let mut out = Vec::new();
+            for _ in 0..12 {
+                for x in l
+                    .input_mut()
+                    .iter_mut()
+                    .chain(a.iter_mut().flat_map(|p| p.input_mut()))
+                {
+                    *x = rng.random_range(-1.0..1.0);
+                }
+                forward_on(Path::Portable, &w, sigmoid, &mut l);
+                let g: Vec<f64> = (0..o).map(|_| rng.random_range(-1.0..1.0)).collect();
+                let mut fwd: Vec<&mut Pass> = a.iter_mut().collect();
+                trace_update_forward_on(
+                    path, &mut w, &mut e, &mut l, sigmoid, &g, 0.63, 0.2, &mut fwd,
+                );
+                out.extend(state_bits(
+                    &w,
+                    &e,
+                    &[&l].into_iter().chain(&a).collect::<Vec<_>>(),
+                ));
+            }
+            assert!(
+                out == expected,
+                "{}: {i}-{h}-{o} with {passes} passes",
+                path.name()
+            );
+        }
+    }
+}
