@@ -80,6 +80,7 @@ pub fn path() -> Path {
 macro_rules! kernel {
     ($(#[$doc:meta])* fn $name:ident / $on:ident => $body:ident ($($arg:ident: $ty:ty),* $(,)?)) => {
         $(#[$doc])*
+        #[allow(clippy::too_many_arguments)]
         pub(super) fn $name($($arg: $ty),*) {
             $on(path(), $($arg),*)
         }
