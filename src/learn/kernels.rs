@@ -369,11 +369,21 @@ fn trace_update_forward_n<const F: usize>(
     let blocks = w.hidden.blocks_per_column();
     let (wh, eh) = (w.hidden.blocks_mut(), e.hidden.blocks_mut());
     let (d, x) = (&pass.hidden_grad, pass.input.as_slice());
-    by_blocks_of!(
-        3,
-        blocks,
-        sweep_forward_block[F](wh, eh, d, x, decay, step, true, &mut io)
-    );
+    // At most 3 blocks a column with one pass along, 2 with two (their
+    // sums and the deltas then stay in the 16 AVX2 registers).
+    if F == 1 {
+        by_blocks_of!(
+            3,
+            blocks,
+            sweep_forward_block[F](wh, eh, d, x, decay, step, true, &mut io)
+        );
+    } else {
+        by_blocks_of!(
+            2,
+            blocks,
+            sweep_forward_block[F](wh, eh, d, x, decay, step, true, &mut io)
+        );
+    }
     let mut passes = fwd.iter_mut();
     let mut io: [(&[f32], &mut [f32]); F] = std::array::from_fn(|_| {
         let Pass { hidden, output, .. } = &mut **passes.next().expect("F passes");
@@ -382,11 +392,21 @@ fn trace_update_forward_n<const F: usize>(
     let blocks = w.output.blocks_per_column();
     let (wo, eo) = (w.output.blocks_mut(), e.output.blocks_mut());
     let (d, x) = (&pass.output_grad, pass.hidden.as_slice());
-    by_blocks_of!(
-        3,
-        blocks,
-        sweep_forward_block[F](wo, eo, d, x, decay, step, sigmoid_output, &mut io)
-    );
+    // At most 3 blocks a column with one pass along, 2 with two (their
+    // sums and the deltas then stay in the 16 AVX2 registers).
+    if F == 1 {
+        by_blocks_of!(
+            3,
+            blocks,
+            sweep_forward_block[F](wo, eo, d, x, decay, step, sigmoid_output, &mut io)
+        );
+    } else {
+        by_blocks_of!(
+            2,
+            blocks,
+            sweep_forward_block[F](wo, eo, d, x, decay, step, sigmoid_output, &mut io)
+        );
+    }
 }
 
 #[inline(always)]
