@@ -121,7 +121,7 @@ impl Plant {
     }
 
     /// `(θ̇, θ̈)` at `state`, from its pulls.
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, state: &ArmState, pulls: &[f64; 6]) -> Derivative {
         let tension = Tension::from(pulls.map(|p| p.max(0.0)));
         let mut torque = joint_torque(&self.jacobian, &tension);
@@ -141,7 +141,7 @@ impl Plant {
     }
 
     /// [`Plant::rk4`] from the pulls at `s` (the first stage's).
-    #[inline]
+    #[inline(always)]
     fn rk4_from(&self, d: &Drive, s: &ArmState, pulls: &[f64; 6], h: f64) -> ArmState {
         let advance = |k: &Derivative, f: f64| ArmState {
             angle: s.angle + k.angle * (h * f),
