@@ -152,7 +152,17 @@ impl ArmParams {
     /// Joint accelerations under joint torques `τ`: solves eq. 11 for `θ̈`.
     #[inline]
     pub fn acceleration(&self, state: &ArmState, torque: &Vector2<f64>) -> Vector2<f64> {
-        let (sin2, cos2) = sin_cos(state.angle[1]);
+        self.acceleration_at(state, torque, sin_cos(state.angle[1]))
+    }
+
+    /// [`ArmParams::acceleration`] from `(sin θ2, cos θ2)`.
+    #[inline]
+    pub fn acceleration_at(
+        &self,
+        state: &ArmState,
+        torque: &Vector2<f64>,
+        (sin2, cos2): (f64, f64),
+    ) -> Vector2<f64> {
         let m = self.mass_matrix_at(cos2);
         let rhs = torque - self.velocity_torques_at(state, sin2);
         // M is symmetric positive definite: solve the 2x2 system directly.

@@ -6,6 +6,7 @@ use nalgebra::{Matrix2, Vector2};
 use super::arm::{ArmParams, ArmState};
 use super::field::ForceField;
 use super::muscle::{joint_torque, Activation, MuscleJacobian, MuscleParams, Tension};
+use super::trig::{sin_cos, sin_cos_step};
 
 /// Everything needed to advance the arm by one control step. Plain `Copy`
 /// data; the Jacobian is derived once from the muscle parameters.
@@ -122,7 +123,7 @@ impl Plant {
 
     /// `(θ̇, θ̈)` at `state`, from its pulls.
     #[inline(always)]
-    fn derivative(&self, state: &ArmState, pulls: &[f64; 6]) -> Derivative {
+    fn derivative(&self, state: &ArmState, pulls: &[f64; 6], elbow: (f64, f64)) -> Derivative {
         let tension = Tension::from(pulls.map(|p| p.max(0.0)));
         let mut torque = joint_torque(&self.jacobian, &tension);
         if let Some(field) = &self.field {
@@ -130,34 +131,61 @@ impl Plant {
         }
         Derivative {
             angle: state.velocity,
-            velocity: self.arm.acceleration(state, &torque),
+            velocity: self.arm.acceleration_at(state, &torque, elbow),
         }
     }
 
     /// One classic RK4 step of length `h` under a constant command.
     pub fn rk4(&self, s: &ArmState, u: &Activation, h: f64) -> ArmState {
         let d = self.drive(u);
-        self.rk4_from(&d, s, &self.pulls(&d, s), h)
+        self.rk4_from(&d, s, &self.pulls(&d, s), h, sin_cos(s.angle[1]))
+            .0
     }
 
-    /// [`Plant::rk4`] from the pulls at `s` (the first stage's).
+    /// [`Plant::rk4`] from the pulls at `s` (the first stage's) and `elbow`,
+    /// the sine and cosine of its elbow angle; also gives the end state's.
+    /// Each stage's are the angle-sum formulas from `elbow`
+    /// ([`sin_cos_step`]), so a sub-step takes no `sin_cos` of its own.
     #[inline(always)]
-    fn rk4_from(&self, d: &Drive, s: &ArmState, pulls: &[f64; 6], h: f64) -> ArmState {
-        let advance = |k: &Derivative, f: f64| ArmState {
-            angle: s.angle + k.angle * (h * f),
-            velocity: s.velocity + k.velocity * (h * f),
-        };
-        let stage = |q: ArmState| self.derivative(&q, &self.pulls(d, &q));
-        let k1 = self.derivative(s, pulls);
-        let k2 = stage(advance(&k1, 0.5));
-        let k3 = stage(advance(&k2, 0.5));
-        let k4 = stage(advance(&k3, 1.0));
+    fn rk4_from(
+        &self,
+        d: &Drive,
+        s: &ArmState,
+        pulls: &[f64; 6],
+        h: f64,
+        elbow: (f64, f64),
+    ) -> (ArmState, (f64, f64)) {
+        let k1 = self.derivative(s, pulls, elbow);
+        let k2 = self.stage(d, s, &k1, h * 0.5, elbow);
+        let k3 = self.stage(d, s, &k2, h * 0.5, elbow);
+        let k4 = self.stage(d, s, &k3, h, elbow);
         let sixth = h / 6.0;
-        ArmState {
-            angle: s.angle + (k1.angle + (k2.angle + k3.angle) * 2.0 + k4.angle) * sixth,
+        let turn = (k1.angle + (k2.angle + k3.angle) * 2.0 + k4.angle) * sixth;
+        let end = ArmState {
+            angle: s.angle + turn,
             velocity: s.velocity
                 + (k1.velocity + (k2.velocity + k3.velocity) * 2.0 + k4.velocity) * sixth,
-        }
+        };
+        (end, sin_cos_step(elbow, s.angle[1], turn[1]))
+    }
+
+    /// The derivative at `s + hf·k` (an RK4 stage), from `elbow`, the
+    /// sine and cosine of `s`'s elbow angle.
+    #[inline(always)]
+    fn stage(
+        &self,
+        d: &Drive,
+        s: &ArmState,
+        k: &Derivative,
+        hf: f64,
+        elbow: (f64, f64),
+    ) -> Derivative {
+        let q = ArmState {
+            angle: s.angle + k.angle * hf,
+            velocity: s.velocity + k.velocity * hf,
+        };
+        let trig = sin_cos_step(elbow, s.angle[1], k.angle[1] * hf);
+        self.derivative(&q, &self.pulls(d, &q), trig)
     }
 
     /// Which muscles are slack (their unclamped tension is negative), as bits.
@@ -184,17 +212,19 @@ impl Plant {
         let mut pulls = self.pulls(&d, &s);
         let tension = Tension::from(pulls.map(|p| p.max(0.0)));
         let mut pattern = Self::slack_pattern(&pulls);
+        // Once a control step, then carried from sub-step to sub-step.
+        let mut elbow = sin_cos(s.angle[1]);
         for _ in 0..self.substeps {
-            let next = self.rk4_from(&d, &s, &pulls, h);
+            let (next, next_elbow) = self.rk4_from(&d, &s, &pulls, h, elbow);
             let next_pulls = self.pulls(&d, &next);
             let next_pattern = Self::slack_pattern(&next_pulls);
             if next_pattern == pattern || self.kink_refinement <= 1 {
-                s = next;
+                (s, elbow) = (next, next_elbow);
                 pulls = next_pulls;
             } else {
                 let hr = h / f64::from(self.kink_refinement);
                 for _ in 0..self.kink_refinement {
-                    s = self.rk4_from(&d, &s, &self.pulls(&d, &s), hr);
+                    (s, elbow) = self.rk4_from(&d, &s, &self.pulls(&d, &s), hr, elbow);
                 }
                 pulls = self.pulls(&d, &s);
             }
