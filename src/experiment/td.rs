@@ -218,3 +218,161 @@ impl DelayedTd {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::{FieldRow, GaussianFeatures, LearnerParams, LearnerState};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn bits(ev: &Evaluation) -> Vec<u32> {
+        [&ev.actor, &ev.critic]
+            .iter()
+            .flat_map(|p| p.hidden.iter().chain(p.output.iter()))
+            .map(|x| x.to_bits())
+            .collect()
+    }
+
+    /// Every pass the queue hands out or learns from is what a fresh
+    /// forward with the current weights gives, at every delay, whether the
+    /// update made it or not.
+    #[test]
+    fn the_passes_made_along_an_update_are_those_of_the_current_weights() {
+        let rows = (0..10)
+            .map(|_| FieldRow {
+                count: 5,
+                lo: -1.0,
+                hi: 1.0,
+                width: 1.0,
+            })
+            .collect();
+        let params = LearnerParams {
+            discount: 0.9,
+            trace_decay: 0.7,
+            actor_rate: 0.5,
+            critic_rate: 0.5,
+        };
+        for delay in [0, 1, 3] {
+            let mut rng = ChaCha8Rng::seed_from_u64(delay as u64);
+            let features = GaussianFeatures::new(Vec::clone(&rows));
+            let mut learner = ActorCritic::new(params, features, 7, 5, 0.5, 0.5, 0.0, &mut rng);
+            let mut td = DelayedTd::new(delay, 4, &learner);
+            for trial in 0..3 {
+                td.reset();
+                learner.reset_traces();
+                let mut eval = td.evaluation(&learner);
+                for t in 0..12 {
+                    let s = LearnerState::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                    learner.set_state(&s, td.slot_mut(eval));
+                    td.learn(&mut learner, Some(t), Some(eval), true);
+                    let mut fresh = td.slots[eval.0].clone();
+                    learner.forward(&mut fresh);
+                    let ev = td.forwarded(&learner, eval);
+                    assert_eq!(
+                        bits(ev),
+                        bits(&fresh),
+                        "delay {delay}, trial {trial}, step {t}"
+                    );
+                    for p in &td.pending {
+                        if td.is_current(p.slot) {
+                            let mut fresh = td.slots[p.slot.0].clone();
+                            learner.forward(&mut fresh);
+                            assert_eq!(bits(&td.slots[p.slot.0]), bits(&fresh));
+                        }
+                    }
+                    let explore = MotorCommand::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                    td.push(eval, explore, rng.random_range(0.0..1.0), t == 11);
+                    eval = td.evaluation(&learner);
+                }
+                td.learn(&mut learner, None, None, false);
+                td.recycle(eval);
+            }
+            assert!(learner.is_finite());
+        }
+    }
+
+    /// The queue learns what the plain algorithm learns, bit for bit: every
+    /// step to learn evaluated again with the current weights, its
+    /// successor's value, the update, then the current state's passes.
+    #[test]
+    fn the_queue_learns_the_bytes_of_the_plain_algorithm() {
+        let rows = (0..10)
+            .map(|_| FieldRow {
+                count: 4,
+                lo: -1.0,
+                hi: 1.0,
+                width: 0.8,
+            })
+            .collect::<Vec<_>>();
+        let params = LearnerParams {
+            discount: 0.95,
+            trace_decay: 0.6,
+            actor_rate: 0.4,
+            critic_rate: 0.7,
+        };
+        for delay in [0, 1, 2, 5] {
+            let mut rng = ChaCha8Rng::seed_from_u64(10 + delay as u64);
+            let features = GaussianFeatures::new(rows.clone());
+            let mut learner = ActorCritic::new(params, features, 9, 6, 0.5, 0.5, 0.0, &mut rng);
+            let mut plain = learner.clone();
+            let mut td = DelayedTd::new(delay, 6, &learner);
+            for _ in 0..4 {
+                td.reset();
+                learner.reset_traces();
+                plain.reset_traces();
+                let mut queue: Vec<(Evaluation, MotorCommand, f64, bool)> = Vec::new();
+                let mut eval = td.evaluation(&learner);
+                let steps = 15;
+                for t in 0..steps {
+                    let s = LearnerState::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                    learner.set_state(&s, td.slot_mut(eval));
+                    td.learn(&mut learner, Some(t), Some(eval), true);
+                    let mut current = plain.evaluation();
+                    plain.set_state(&s, &mut current);
+                    // the front, step t - len, is learned at t once len > delay
+                    while queue.len() > delay {
+                        let (mut ev, explore, reward, terminal) = queue.remove(0);
+                        plain.forward(&mut ev);
+                        let next = if terminal {
+                            None
+                        } else if let Some(succ) = queue.first_mut() {
+                            Some(plain.forward_value(&mut succ.0))
+                        } else {
+                            Some(plain.forward_value(&mut current))
+                        };
+                        let delta = plain.td_error(ev.value(), reward, next);
+                        plain.update(&mut ev, &explore, delta);
+                    }
+                    plain.forward(&mut current);
+                    assert_eq!(bits(td.forwarded(&learner, eval)), bits(&current));
+                    let explore = MotorCommand::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                    let (reward, terminal) = (rng.random_range(0.0..1.0), t == steps - 1);
+                    td.push(eval, explore, reward, terminal);
+                    queue.push((current, explore, reward, terminal));
+                    eval = td.evaluation(&learner);
+                }
+                td.learn(&mut learner, None, None, false);
+                td.recycle(eval);
+                while !queue.is_empty() {
+                    let (mut ev, explore, reward, terminal) = queue.remove(0);
+                    plain.forward(&mut ev);
+                    let next = match (terminal, queue.first_mut()) {
+                        (true, _) | (false, None) => None,
+                        (false, Some(succ)) => Some(plain.forward_value(&mut succ.0)),
+                    };
+                    let delta = plain.td_error(ev.value(), reward, next);
+                    plain.update(&mut ev, &explore, delta);
+                }
+                let weights = |l: &ActorCritic| -> Vec<u32> {
+                    [&l.actor.weights, &l.critic.weights]
+                        .iter()
+                        .flat_map(|w| w.hidden.iter().chain(w.output.iter()))
+                        .map(|x| x.to_bits())
+                        .collect()
+                };
+                assert_eq!(weights(&learner), weights(&plain), "delay {delay}");
+            }
+        }
+    }
+}
