@@ -69,7 +69,14 @@ pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
                 let smm: f64 = (0..9).map(|s| squared[s] * sums[s]).sum();
                 let cov = svm - sm * mean;
                 let m_var = smm - sm * sm / n as f64;
-                if m_var > 1e-12 {
+                // A window whose correlation is below the best so far by
+                // far more than its rounding (a relative 1e-9) cannot
+                // change the maximum: its square root and division are
+                // skipped (the result is the same to the bit).
+                let beaten = best.is_some_and(|b| {
+                    b > 0.0 && (cov <= 0.0 || cov * cov < b * b * (var * m_var) * (1.0 - 1e-9))
+                });
+                if m_var > 1e-12 && !beaten {
                     let r = cov / (var * m_var).sqrt();
                     best = Some(best.map_or(r, |b: f64| b.max(r)));
                 }
