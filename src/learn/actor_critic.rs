@@ -203,43 +203,30 @@ impl ActorCritic {
             self.params.critic_rate * td_error,
             self.params.actor_rate * td_error,
         );
+        let mut both = |critic: &mut [&mut Pass], actor: &mut [&mut Pass]| {
+            self.critic.trace_update_forward(
+                &mut ev.critic,
+                &[1.0],
+                decay,
+                &mut self.critic_trace,
+                critic_step,
+                critic,
+            );
+            self.actor.trace_update_forward(
+                &mut ev.actor,
+                explore.as_slice(),
+                decay,
+                &mut self.actor_trace,
+                actor_step,
+                actor,
+            );
+        };
         match fwd {
-            [a] => {
-                self.critic.trace_update_forward(
-                    &mut ev.critic,
-                    &[1.0],
-                    decay,
-                    &mut self.critic_trace,
-                    critic_step,
-                    &mut [&mut a.critic],
-                );
-                self.actor.trace_update_forward(
-                    &mut ev.actor,
-                    explore.as_slice(),
-                    decay,
-                    &mut self.actor_trace,
-                    actor_step,
-                    &mut [&mut a.actor],
-                );
-            }
-            [a, b] => {
-                self.critic.trace_update_forward(
-                    &mut ev.critic,
-                    &[1.0],
-                    decay,
-                    &mut self.critic_trace,
-                    critic_step,
-                    &mut [&mut a.critic, &mut b.critic],
-                );
-                self.actor.trace_update_forward(
-                    &mut ev.actor,
-                    explore.as_slice(),
-                    decay,
-                    &mut self.actor_trace,
-                    actor_step,
-                    &mut [&mut a.actor, &mut b.actor],
-                );
-            }
+            [a] => both(&mut [&mut a.critic], &mut [&mut a.actor]),
+            [a, b] => both(
+                &mut [&mut a.critic, &mut b.critic],
+                &mut [&mut a.actor, &mut b.actor],
+            ),
             _ => {
                 self.update(ev, explore, td_error);
                 for other in fwd {

@@ -26,7 +26,7 @@
 
 use std::sync::OnceLock;
 
-use super::network::{Pass, Weights};
+use super::network::{Matrix, Pass, Weights};
 
 /// A way of running the kernels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -366,47 +366,30 @@ fn trace_update_forward_n<const F: usize>(
         let Pass { input, hidden, .. } = &mut **passes.next().expect("F passes");
         (input.as_slice(), &mut hidden.as_mut_slice()[..n_hidden])
     });
-    let blocks = w.hidden.blocks_per_column();
-    let (wh, eh) = (w.hidden.blocks_mut(), e.hidden.blocks_mut());
-    let (d, x) = (&pass.hidden_grad, pass.input.as_slice());
-    // At most 3 blocks a column with one pass along, 2 with two (their
-    // sums and the deltas then stay in the 16 AVX2 registers).
-    if F == 1 {
-        by_blocks_of!(
-            3,
-            blocks,
-            sweep_forward_block[F](wh, eh, d, x, decay, step, true, &mut io)
-        );
-    } else {
-        by_blocks_of!(
-            2,
-            blocks,
-            sweep_forward_block[F](wh, eh, d, x, decay, step, true, &mut io)
-        );
-    }
+    sweep_forward_layer(
+        &mut w.hidden,
+        &mut e.hidden,
+        &pass.hidden_grad,
+        pass.input.as_slice(),
+        (decay, step),
+        true,
+        &mut io,
+    );
     let mut passes = fwd.iter_mut();
     let mut io: [(&[f32], &mut [f32]); F] = std::array::from_fn(|_| {
         let Pass { hidden, output, .. } = &mut **passes.next().expect("F passes");
         (hidden.as_slice(), output.as_mut_slice())
     });
-    let blocks = w.output.blocks_per_column();
-    let (wo, eo) = (w.output.blocks_mut(), e.output.blocks_mut());
     let (d, x) = (&pass.output_grad, pass.hidden.as_slice());
-    // At most 3 blocks a column with one pass along, 2 with two (their
-    // sums and the deltas then stay in the 16 AVX2 registers).
-    if F == 1 {
-        by_blocks_of!(
-            3,
-            blocks,
-            sweep_forward_block[F](wo, eo, d, x, decay, step, sigmoid_output, &mut io)
-        );
-    } else {
-        by_blocks_of!(
-            2,
-            blocks,
-            sweep_forward_block[F](wo, eo, d, x, decay, step, sigmoid_output, &mut io)
-        );
-    }
+    sweep_forward_layer(
+        &mut w.output,
+        &mut e.output,
+        d,
+        x,
+        (decay, step),
+        sigmoid_output,
+        &mut io,
+    );
 }
 
 #[inline(always)]
@@ -820,6 +803,36 @@ fn sweep_column<const M: usize>(
         }
         ec[m] = Lanes(e1);
         wc[m] = Lanes(w1);
+    }
+}
+
+/// One layer of [`trace_update_forward_n`]: [`sweep_forward_block`] over
+/// its blocks, at most 3 a column at a time with one pass along, 2 with two
+/// (their sums and the deltas then stay in the 16 AVX2 registers).
+#[inline(always)]
+fn sweep_forward_layer<const F: usize>(
+    w: &mut Matrix,
+    e: &mut Matrix,
+    d: &[Lanes],
+    x: &[f32],
+    (decay, step): (f32, f32),
+    sigmoid: bool,
+    io: &mut [(&[f32], &mut [f32]); F],
+) {
+    let blocks = w.blocks_per_column();
+    let (w, e) = (w.blocks_mut(), e.blocks_mut());
+    if F == 1 {
+        by_blocks_of!(
+            3,
+            blocks,
+            sweep_forward_block[F](w, e, d, x, decay, step, sigmoid, io)
+        );
+    } else {
+        by_blocks_of!(
+            2,
+            blocks,
+            sweep_forward_block[F](w, e, d, x, decay, step, sigmoid, io)
+        );
     }
 }
 

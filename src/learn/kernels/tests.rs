@@ -267,7 +267,9 @@ fn an_update_with_passes_along_gives_the_bytes_of_the_update_then_the_passes() {
         let trace = Weights::zeros(i, h, o);
         let learned = net.pass();
         let along: Vec<Pass> = (0..passes).map(|_| net.pass()).collect();
-        let expected = {
+        // 12 updates on `path` (`None`: the update, then each pass alone),
+        // every byte after each
+        let run = |path: Option<Path>| {
             let (mut w, mut e) = (net.weights.clone(), trace.clone());
             let (mut l, mut a) = (learned.clone(), along.clone());
             let mut rng = rng.clone();
@@ -282,59 +284,35 @@ fn an_update_with_passes_along_gives_the_bytes_of_the_update_then_the_passes() {
                 }
                 forward_on(Path::Portable, &w, sigmoid, &mut l);
                 let g: Vec<f64> = (0..o).map(|_| rng.random_range(-1.0..1.0)).collect();
-                trace_update_on(
-                    Path::Portable,
-                    &mut w,
-                    &mut e,
-                    &mut l,
-                    sigmoid,
-                    &g,
-                    0.63,
-                    0.2,
-                );
-                for p in &mut a {
-                    forward_on(Path::Portable, &w, sigmoid, p);
+                let (decay, step) = (0.63, 0.2);
+                match path {
+                    None => {
+                        let p = Path::Portable;
+                        trace_update_on(p, &mut w, &mut e, &mut l, sigmoid, &g, decay, step);
+                        for p in &mut a {
+                            forward_on(Path::Portable, &w, sigmoid, p);
+                        }
+                    }
+                    Some(p) => {
+                        let mut fwd: Vec<&mut Pass> = a.iter_mut().collect();
+                        let (w, e, l) = (&mut w, &mut e, &mut l);
+                        trace_update_forward_on(p, w, e, l, sigmoid, &g, decay, step, &mut fwd);
+                    }
                 }
-                out.extend(state_bits(
-                    &w,
-                    &e,
-                    &[&l].into_iter().chain(&a).collect::<Vec<_>>(),
-                ));
+                let passes: Vec<&Pass> = [&l].into_iter().chain(&a).collect();
+                out.extend(state_bits(&w, &e, &passes));
             }
             out
         };
+        let expected = run(None);
         for path in [Path::Portable, Path::Avx2] {
             if !path.available() {
                 continue;
             }
-            let (mut w, mut e) = (net.weights.clone(), trace.clone());
-            let (mut l, mut a) = (learned.clone(), along.clone());
-            let mut rng = rng.clone();
-            let mut out = Vec::new();
-            for _ in 0..12 {
-                for x in l
-                    .input_mut()
-                    .iter_mut()
-                    .chain(a.iter_mut().flat_map(|p| p.input_mut()))
-                {
-                    *x = rng.random_range(-1.0..1.0);
-                }
-                forward_on(Path::Portable, &w, sigmoid, &mut l);
-                let g: Vec<f64> = (0..o).map(|_| rng.random_range(-1.0..1.0)).collect();
-                let mut fwd: Vec<&mut Pass> = a.iter_mut().collect();
-                trace_update_forward_on(
-                    path, &mut w, &mut e, &mut l, sigmoid, &g, 0.63, 0.2, &mut fwd,
-                );
-                out.extend(state_bits(
-                    &w,
-                    &e,
-                    &[&l].into_iter().chain(&a).collect::<Vec<_>>(),
-                ));
-            }
+            let name = path.name();
             assert!(
-                out == expected,
-                "{}: {i}-{h}-{o} with {passes} passes",
-                path.name()
+                run(Some(path)) == expected,
+                "{name}: {i}-{h}-{o} with {passes} passes"
             );
         }
     }
