@@ -180,15 +180,14 @@ impl DelayedTd {
             if !self.is_current(rec.slot) {
                 learner.forward(&mut self.slots[rec.slot.0]);
             }
-            let succ = self.pending.front().map(|p| p.slot).or(current);
-            let next_value = match succ {
+            let next = self.pending.front().map(|p| p.slot);
+            let next_value = match next.or(current) {
                 _ if rec.terminal => None,
                 None => None,
                 Some(s) if self.is_current(s) => Some(self.slots[s.0].value()),
                 Some(s) => Some(learner.forward_value(&mut self.slots[s.0])),
             };
             let delta = learner.td_error(self.slots[rec.slot.0].value(), rec.reward, next_value);
-            let next = self.pending.front().map(|p| p.slot);
             let last = next.is_none() || !due(self.first_pending, self.delay);
             let along = current.filter(|_| last && forward_current);
             match (next, along) {

@@ -169,21 +169,7 @@ impl ActorCritic {
     /// `e_a ← γλ e_a + ∇ Σ_i explore_i·A_i` (for λ = 0, the paper's "train
     /// toward `V̂ + δ`" and "toward `A + δ n`").
     pub fn update(&mut self, ev: &mut Evaluation, explore: &MotorCommand, td_error: f64) {
-        let decay = self.params.discount * self.params.trace_decay;
-        self.critic.trace_update(
-            &mut ev.critic,
-            &[1.0],
-            decay,
-            &mut self.critic_trace,
-            self.params.critic_rate * td_error,
-        );
-        self.actor.trace_update(
-            &mut ev.actor,
-            explore.as_slice(),
-            decay,
-            &mut self.actor_trace,
-            self.params.actor_rate * td_error,
-        );
+        self.update_forward(ev, explore, td_error, &mut []);
     }
 
     /// [`ActorCritic::update`], then both networks on each of `fwd` (their
@@ -228,7 +214,7 @@ impl ActorCritic {
                 &mut [&mut a.actor, &mut b.actor],
             ),
             _ => {
-                self.update(ev, explore, td_error);
+                both(&mut [], &mut []);
                 for other in fwd {
                     self.forward(other);
                 }

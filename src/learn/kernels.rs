@@ -160,21 +160,9 @@ kernel! {
 
 kernel! {
     /// Back-propagation of `Σ_i g_i·out_i` at the point of `pass`, then
-    /// `e ← decay·e + ∇_w Σ_i g_i·out_i; w += step·e`, layer by layer.
-    fn trace_update / trace_update_on => trace_update_body(
-        w: &mut Weights,
-        e: &mut Weights,
-        pass: &mut Pass,
-        sigmoid_output: bool,
-        g: &[f64],
-        decay: f64,
-        step: f64,
-    )
-}
-
-kernel! {
-    /// [`trace_update`], then a [`forward`] of each pass of `fwd` (their
-    /// inputs written) with the updated weights, each product taken as its
+    /// `e ← decay·e + ∇_w Σ_i g_i·out_i; w += step·e`, layer by layer; then a
+    /// [`forward`] of each pass of `fwd` (their inputs written; none for the
+    /// plain update) with the updated weights, each product taken as its
     /// weights are written: the same operations in the same order as the
     /// update followed by the passes, so the same bytes, in one sweep over
     /// each layer instead of one plus one per pass.
@@ -898,7 +886,10 @@ fn sweep_forward_block<const M: usize, const F: usize>(
 }
 
 /// One column's blocks `b0..b0 + M` of [`sweep_forward_block`]: the sweep
-/// with `x_j` and `(d, decay, step)`, then `acc[f] += w_new·y[f]`.
+/// with `x_j` and `(d, decay, step)`, then `acc[f] += w_new·y[f]`. The
+/// sweep is [`sweep_column`]'s, written again so that each new block is
+/// multiplied while in a register (calling it and reading the blocks back
+/// costs 80 instructions a fig5 step).
 #[inline(always)]
 fn sweep_forward_column<const M: usize, const F: usize>(
     wc: &mut [Lanes],

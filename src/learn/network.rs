@@ -165,15 +165,7 @@ impl Network {
         trace: &mut Weights,
         step: f64,
     ) {
-        kernels::trace_update(
-            &mut self.weights,
-            trace,
-            pass,
-            self.output_kind == Output::Sigmoid,
-            g,
-            decay,
-            step,
-        );
+        self.trace_update_forward(pass, g, decay, trace, step, &mut []);
     }
 
     /// [`Network::trace_update`], then a forward pass of each of `fwd`

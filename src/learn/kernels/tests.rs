@@ -26,7 +26,7 @@ fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -
         out.extend(bits(pass.hidden.as_slice()));
         out.extend(bits(pass.output.as_slice()));
         let g: Vec<f64> = (0..outputs).map(|_| rng.random_range(-1.0..1.0)).collect();
-        trace_update_on(
+        trace_update_forward_on(
             path,
             &mut net.weights,
             &mut trace,
@@ -35,6 +35,7 @@ fn run(path: Path, inputs: usize, hidden: usize, outputs: usize, kind: Output) -
             &g,
             0.693,
             0.1,
+            &mut [],
         );
         for w in [&net.weights, &trace] {
             let all: Vec<f32> = w.hidden.iter().chain(w.output.iter()).copied().collect();
@@ -288,7 +289,17 @@ fn an_update_with_passes_along_gives_the_bytes_of_the_update_then_the_passes() {
                 match path {
                     None => {
                         let p = Path::Portable;
-                        trace_update_on(p, &mut w, &mut e, &mut l, sigmoid, &g, decay, step);
+                        trace_update_forward_on(
+                            p,
+                            &mut w,
+                            &mut e,
+                            &mut l,
+                            sigmoid,
+                            &g,
+                            decay,
+                            step,
+                            &mut [],
+                        );
                         for p in &mut a {
                             forward_on(Path::Portable, &w, sigmoid, p);
                         }
