@@ -1,6 +1,11 @@
 //! The minimum-jerk fit of a tangential speed profile (MODEL.md section 5):
 //! how bell-shaped a reach is, in O(1) per candidate profile.
 
+// A batch's lanes are read back by index (`for k in 0..batch.len`).
+#![allow(clippy::needless_range_loop)]
+
+use crate::learn::kernels::{self, Path};
+
 /// Pearson correlation of `speed` (sampled every `dt` from 0) with the
 /// best-fitting minimum-jerk profile `30 τ² (1-τ)²`, `τ = (t - t0)/T` in
 /// `[0, 1]` (0 outside), over onsets `t0` 0-0.5 s and durations `T` from
@@ -10,7 +15,58 @@
 /// the profile is a polynomial of degree 4 in `u`, so its sums against the
 /// speeds and against itself come from running sums `Σ v u^q` (one pass
 /// over the samples per onset) and the power sums `Σ u^s` (closed form).
+/// The candidates of an onset are evaluated four at a time, side by side
+/// (one AVX2 register on the AVX2 path), and offered to the maximum in
+/// order.
 pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
+    min_jerk_fit_on(kernels::path(), speed, dt)
+}
+
+/// [`min_jerk_fit`] on a given path (which must be available). Every path
+/// gives the same bytes: the candidates' lanes do the same IEEE operations
+/// in the same order, unfused.
+pub fn min_jerk_fit_on(path: Path, speed: &[f64], dt: f64) -> Option<f64> {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn avx2(speed: &[f64], dt: f64) -> Option<f64> {
+        fit::<lanes::Avx>(speed, dt)
+    }
+    match path {
+        #[cfg(target_arch = "x86_64")]
+        Path::Avx2 => {
+            assert!(Path::Avx2.available(), "this CPU has no AVX2");
+            // SAFETY: the CPU has AVX2 (checked just above).
+            unsafe { avx2(speed, dt) }
+        }
+        _ => fit::<Lanes>(speed, dt),
+    }
+}
+
+/// Candidates evaluated side by side (one AVX2 register of f64).
+const LANES: usize = 4;
+
+/// Up to [`LANES`] candidates of one onset, waiting to be evaluated, one
+/// row each (a row is read back value by value: loading a register's
+/// worth of values stored one by one just before would stall the CPU).
+struct Batch {
+    len: usize,
+    duration: Lanes,
+    /// Candidate `k`'s window's power sums are `kept[rows[k]].1`.
+    rows: [usize; LANES],
+    /// `moments[k][q] = Σ v u^q` over candidate `k`'s window.
+    moments: [[f64; 5]; LANES],
+}
+
+/// What every candidate of a profile shares.
+struct Profile {
+    dt: f64,
+    n: f64,
+    mean: f64,
+    var: f64,
+}
+
+#[inline(always)]
+fn fit<V: Quad>(speed: &[f64], dt: f64) -> Option<f64> {
     let n = speed.len();
     if n < 4 {
         return None;
@@ -21,106 +77,300 @@ pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
     if var <= 1e-12 {
         return None;
     }
+    let profile = Profile {
+        dt,
+        n: n as f64,
+        mean,
+        var,
+    };
     // The power sums of the window of each duration, kept from one onset to
     // the next (the windows of a duration have the same length but for
     // rounding; checked).
+    // The rows past `KEPT` hold the power sums of longer durations, one per
+    // lane of a batch.
     const KEPT: usize = 64;
-    let mut kept = [(usize::MAX, [0.0; 9]); KEPT];
+    let mut kept = [(usize::MAX, [0.0; 9]); KEPT + LANES];
+    let mut batch = Batch {
+        len: 0,
+        duration: [1.0; LANES],
+        rows: [0; LANES],
+        moments: [[0.0; 5]; LANES],
+    };
     let mut best: Option<f64> = None;
     let mut onset = 0.0;
     while onset <= 0.5 + 1e-9 && onset < length {
         // The shape is zero outside [onset, onset + duration]: sum there.
         let first = (onset / dt).ceil() as usize;
+        // τ = a u + b on a window's samples, b = offset / duration.
+        let offset = first as f64 * dt - onset;
         // `moments[q] = Σ_{u < next_u} v_{first+u} u^q`, grown with the duration.
         let mut moments = [0.0; 5];
         let mut next_u = 0;
-        let mut u = 0.0;
         let mut duration = 0.2;
         let mut index = 0;
         while onset + duration <= length + 1e-9 {
-            let last = (((onset + duration) / dt).floor() as usize).min(n - 1);
+            // `as usize` floors a non-negative quotient, and saturates
+            // (to 0) what `floor` would have made negative.
+            let last = (((onset + duration) / dt) as usize).min(n - 1);
             if last >= first {
                 let window = last - first;
-                while next_u <= window {
-                    let v = speed[first + next_u];
-                    let u2 = u * u;
-                    let powers = [u, u2, u2 * u, u2 * u2];
-                    moments[0] += v;
-                    for q in 0..4 {
-                        moments[q + 1] += v * powers[q];
+                if next_u <= window {
+                    let samples = &speed[first + next_u..=first + window];
+                    for (u, &v) in (next_u..).zip(samples) {
+                        let powers = powers(u);
+                        moments[0] += v;
+                        for q in 0..4 {
+                            moments[q + 1] += v * powers[q];
+                        }
                     }
-                    next_u += 1;
-                    u += 1.0;
+                    next_u = window + 1;
                 }
-                let sums = match kept.get_mut(index) {
-                    Some(slot) => {
-                        move_power_sums(slot, window);
-                        slot.1
-                    }
-                    None => power_sums(window),
+                let k = batch.len;
+                let row = if index < KEPT {
+                    move_power_sums(&mut kept[index], window);
+                    index
+                } else {
+                    kept[KEPT + k] = (window, power_sums(window));
+                    KEPT + k
                 };
-                // τ = a u + b on the window's samples.
-                let a = dt / duration;
-                let b = (first as f64 * dt - onset) / duration;
-                let shape = min_jerk_polynomial(a, b);
-                let squared = square(&shape);
-                let sm: f64 = (0..5).map(|q| shape[q] * sums[q]).sum();
-                let svm: f64 = (0..5).map(|q| shape[q] * moments[q]).sum();
-                let smm: f64 = (0..9).map(|s| squared[s] * sums[s]).sum();
-                let cov = svm - sm * mean;
-                let m_var = smm - sm * sm / n as f64;
-                // A window whose correlation is below the best so far by
-                // far more than its rounding (a relative 1e-9) cannot
-                // change the maximum: its square root and division are
-                // skipped (the result is the same to the bit).
-                let beaten = best.is_some_and(|b| {
-                    b > 0.0 && (cov <= 0.0 || cov * cov < b * b * (var * m_var) * (1.0 - 1e-9))
-                });
-                if m_var > 1e-12 && !beaten {
-                    let r = cov / (var * m_var).sqrt();
-                    best = Some(best.map_or(r, |b: f64| b.max(r)));
+                batch.duration[k] = duration;
+                batch.rows[k] = row;
+                batch.moments[k] = moments;
+                batch.len += 1;
+                if batch.len == LANES {
+                    settle::<V>(&mut batch, &kept, offset, &profile, &mut best);
                 }
             }
             duration += 0.05;
             index += 1;
         }
+        settle::<V>(&mut batch, &kept, offset, &profile, &mut best);
         onset += 0.05;
     }
     best
 }
 
+/// `[u, u², u³, u⁴]`, from a table made at compile time by the same
+/// operations for the first samples of a window.
+#[inline(always)]
+fn powers(u: usize) -> [f64; 4] {
+    const fn row(u: usize) -> [f64; 4] {
+        let u = u as f64;
+        let u2 = u * u;
+        [u, u2, u2 * u, u2 * u2]
+    }
+    const ROWS: usize = 512;
+    static TABLE: [[f64; 4]; ROWS] = {
+        let mut table = [[0.0; 4]; ROWS];
+        let mut u = 0;
+        while u < ROWS {
+            table[u] = row(u);
+            u += 1;
+        }
+        table
+    };
+    match TABLE.get(u) {
+        Some(row) => *row,
+        None => row(u),
+    }
+}
+
+/// Evaluates the batch's candidates side by side, then offers their
+/// correlations to `best` in the order they were found; empties the batch.
+#[inline(always)]
+fn settle<V: Quad>(
+    batch: &mut Batch,
+    kept: &[(usize, [f64; 9])],
+    offset: f64,
+    profile: &Profile,
+    best: &mut Option<f64>,
+) {
+    if batch.len == 0 {
+        return;
+    }
+    let duration = V::load(batch.duration);
+    let a = V::splat(profile.dt).div(duration);
+    let b = V::splat(offset).div(duration);
+    let shape = min_jerk_polynomial(a, b);
+    let squared = square(&shape);
+    // The sums run in index order from -0.0, as `Iterator::sum` does.
+    let dot = |c: &[V], x: &dyn Fn(usize) -> V| {
+        let mut sum = V::splat(-0.0);
+        for (q, c) in c.iter().enumerate() {
+            sum = sum.add(c.mul(x(q)));
+        }
+        sum
+    };
+    let sums = |s: usize| V::load(std::array::from_fn(|k| kept[batch.rows[k]].1[s]));
+    let moments = |q: usize| V::load(std::array::from_fn(|k| batch.moments[k][q]));
+    let sm = dot(&shape, &sums);
+    let svm = dot(&shape, &moments);
+    let smm = dot(&squared, &sums);
+    let cov = svm.sub(sm.mul(V::splat(profile.mean))).store();
+    let m_var = smm.sub(sm.mul(sm).div(V::splat(profile.n))).store();
+    let var = profile.var;
+    for k in 0..batch.len {
+        let (cov, m_var) = (cov[k], m_var[k]);
+        // A candidate whose correlation is below the best so far by far
+        // more than its rounding (a relative 1e-9) cannot change the
+        // maximum: its square root and division are skipped (the result is
+        // the same to the bit).
+        let beaten = best.is_some_and(|b| {
+            b > 0.0 && (cov <= 0.0 || cov * cov < b * b * (var * m_var) * (1.0 - 1e-9))
+        });
+        if m_var > 1e-12 && !beaten {
+            let r = cov / (var * m_var).sqrt();
+            *best = Some(best.map_or(r, |b: f64| b.max(r)));
+        }
+    }
+    batch.len = 0;
+}
+
+/// One value per candidate of a batch.
+type Lanes = [f64; LANES];
+
+/// Four f64 lanes and the IEEE operations on them, lane by lane, unfused:
+/// every implementation gives the same bytes.
+trait Quad: Copy {
+    fn splat(x: f64) -> Self;
+    fn load(x: Lanes) -> Self;
+    fn store(self) -> Lanes;
+    fn add(self, y: Self) -> Self;
+    fn sub(self, y: Self) -> Self;
+    fn mul(self, y: Self) -> Self;
+    fn div(self, y: Self) -> Self;
+    fn neg(self) -> Self;
+}
+
+/// The portable lanes: plain arrays.
+impl Quad for Lanes {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        [x; LANES]
+    }
+    #[inline(always)]
+    fn load(x: Lanes) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn store(self) -> Lanes {
+        self
+    }
+    #[inline(always)]
+    fn add(self, y: Self) -> Self {
+        std::array::from_fn(|k| self[k] + y[k])
+    }
+    #[inline(always)]
+    fn sub(self, y: Self) -> Self {
+        std::array::from_fn(|k| self[k] - y[k])
+    }
+    #[inline(always)]
+    fn mul(self, y: Self) -> Self {
+        std::array::from_fn(|k| self[k] * y[k])
+    }
+    #[inline(always)]
+    fn div(self, y: Self) -> Self {
+        std::array::from_fn(|k| self[k] / y[k])
+    }
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self.map(|x| -x)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod lanes {
+    use std::arch::x86_64::*;
+
+    use super::{Lanes, Quad};
+
+    /// The AVX lanes of one 256-bit register. Used only inside the AVX2
+    /// path, where the CPU has the instructions (checked by
+    /// [`super::min_jerk_fit_on`]).
+    #[derive(Clone, Copy)]
+    pub struct Avx(__m256d);
+
+    // SAFETY (every method): the intrinsics need AVX, which the only
+    // caller's path has checked; loads and stores go through `[f64; 4]`.
+    impl Quad for Avx {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Avx(unsafe { _mm256_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn load(x: Lanes) -> Self {
+            Avx(unsafe { _mm256_set_pd(x[3], x[2], x[1], x[0]) })
+        }
+        #[inline(always)]
+        fn store(self) -> Lanes {
+            let mut out = [0.0; 4];
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+            out
+        }
+        #[inline(always)]
+        fn add(self, y: Self) -> Self {
+            Avx(unsafe { _mm256_add_pd(self.0, y.0) })
+        }
+        #[inline(always)]
+        fn sub(self, y: Self) -> Self {
+            Avx(unsafe { _mm256_sub_pd(self.0, y.0) })
+        }
+        #[inline(always)]
+        fn mul(self, y: Self) -> Self {
+            Avx(unsafe { _mm256_mul_pd(self.0, y.0) })
+        }
+        #[inline(always)]
+        fn div(self, y: Self) -> Self {
+            Avx(unsafe { _mm256_div_pd(self.0, y.0) })
+        }
+        #[inline(always)]
+        fn neg(self) -> Self {
+            Avx(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
+        }
+    }
+}
+
 /// Coefficients in `u` of `30 τ² (1-τ)²` with `τ = a u + b`.
-fn min_jerk_polynomial(a: f64, b: f64) -> [f64; 5] {
+#[inline(always)]
+fn min_jerk_polynomial<V: Quad>(a: V, b: V) -> [V; 5] {
+    let (one, two, thirty) = (V::splat(1.0), V::splat(2.0), V::splat(30.0));
     // τ (1-τ) = b(1-b) + a(1-2b) u - a² u²
-    let p = [b * (1.0 - b), a * (1.0 - 2.0 * b), -a * a];
-    let sq = [
-        p[0] * p[0],
-        2.0 * p[0] * p[1],
-        p[1] * p[1] + 2.0 * p[0] * p[2],
-        2.0 * p[1] * p[2],
-        p[2] * p[2],
-    ];
-    sq.map(|c| 30.0 * c)
+    let p0 = b.mul(one.sub(b));
+    let p1 = a.mul(one.sub(two.mul(b)));
+    let p2 = a.neg().mul(a);
+    [
+        p0.mul(p0),
+        two.mul(p0).mul(p1),
+        p1.mul(p1).add(two.mul(p0).mul(p2)),
+        two.mul(p1).mul(p2),
+        p2.mul(p2),
+    ]
+    .map(|c| thirty.mul(c))
 }
 
 /// Coefficients of the square of a polynomial of degree 4.
-fn square(c: &[f64; 5]) -> [f64; 9] {
-    let t = c.map(|x| 2.0 * x);
+#[inline(always)]
+fn square<V: Quad>(c: &[V; 5]) -> [V; 9] {
+    let t = c.map(|x| V::splat(2.0).mul(x));
     [
-        c[0] * c[0],
-        t[0] * c[1],
-        t[0] * c[2] + c[1] * c[1],
-        t[0] * c[3] + t[1] * c[2],
-        t[0] * c[4] + t[1] * c[3] + c[2] * c[2],
-        t[1] * c[4] + t[2] * c[3],
-        t[2] * c[4] + c[3] * c[3],
-        t[3] * c[4],
-        c[4] * c[4],
+        c[0].mul(c[0]),
+        t[0].mul(c[1]),
+        t[0].mul(c[2]).add(c[1].mul(c[1])),
+        t[0].mul(c[3]).add(t[1].mul(c[2])),
+        t[0].mul(c[4]).add(t[1].mul(c[3])).add(c[2].mul(c[2])),
+        t[1].mul(c[4]).add(t[2].mul(c[3])),
+        t[2].mul(c[4]).add(c[3].mul(c[3])),
+        t[3].mul(c[4]),
+        c[4].mul(c[4]),
     ]
 }
 
 /// Moves `(L, power_sums(L))` to `l`, term by term when `l` is near.
+#[inline(always)]
 fn move_power_sums(kept: &mut (usize, [f64; 9]), l: usize) {
+    if kept.0 == l {
+        return;
+    }
     if kept.0 == usize::MAX || kept.0.abs_diff(l) > 4 {
         *kept = (l, power_sums(l));
         return;
@@ -219,6 +469,117 @@ mod tests {
         best
     }
 
+    /// The candidates one at a time (the implementation before the lanes):
+    /// [`min_jerk_fit`] must give its bytes.
+    fn min_jerk_fit_scalar(speed: &[f64], dt: f64) -> Option<f64> {
+        let n = speed.len();
+        if n < 4 {
+            return None;
+        }
+        let length = (n - 1) as f64 * dt;
+        let mean = speed.iter().sum::<f64>() / n as f64;
+        let var: f64 = speed.iter().map(|v| (v - mean) * (v - mean)).sum();
+        if var <= 1e-12 {
+            return None;
+        }
+        // The power sums of the window of each duration, kept from one onset to
+        // the next (the windows of a duration have the same length but for
+        // rounding; checked).
+        const KEPT: usize = 64;
+        let mut kept = [(usize::MAX, [0.0; 9]); KEPT];
+        let mut best: Option<f64> = None;
+        let mut onset = 0.0;
+        while onset <= 0.5 + 1e-9 && onset < length {
+            // The shape is zero outside [onset, onset + duration]: sum there.
+            let first = (onset / dt).ceil() as usize;
+            // `moments[q] = Σ_{u < next_u} v_{first+u} u^q`, grown with the duration.
+            let mut moments = [0.0; 5];
+            let mut next_u = 0;
+            let mut u = 0.0;
+            let mut duration = 0.2;
+            let mut index = 0;
+            while onset + duration <= length + 1e-9 {
+                let last = (((onset + duration) / dt).floor() as usize).min(n - 1);
+                if last >= first {
+                    let window = last - first;
+                    while next_u <= window {
+                        let v = speed[first + next_u];
+                        let u2 = u * u;
+                        let powers = [u, u2, u2 * u, u2 * u2];
+                        moments[0] += v;
+                        for q in 0..4 {
+                            moments[q + 1] += v * powers[q];
+                        }
+                        next_u += 1;
+                        u += 1.0;
+                    }
+                    let sums = match kept.get_mut(index) {
+                        Some(slot) => {
+                            move_power_sums(slot, window);
+                            slot.1
+                        }
+                        None => power_sums(window),
+                    };
+                    // τ = a u + b on the window's samples.
+                    let a = dt / duration;
+                    let b = (first as f64 * dt - onset) / duration;
+                    let shape = min_jerk_polynomial_scalar(a, b);
+                    let squared = square_scalar(&shape);
+                    let sm: f64 = (0..5).map(|q| shape[q] * sums[q]).sum();
+                    let svm: f64 = (0..5).map(|q| shape[q] * moments[q]).sum();
+                    let smm: f64 = (0..9).map(|s| squared[s] * sums[s]).sum();
+                    let cov = svm - sm * mean;
+                    let m_var = smm - sm * sm / n as f64;
+                    // A window whose correlation is below the best so far by
+                    // far more than its rounding (a relative 1e-9) cannot
+                    // change the maximum: its square root and division are
+                    // skipped (the result is the same to the bit).
+                    let beaten = best.is_some_and(|b| {
+                        b > 0.0 && (cov <= 0.0 || cov * cov < b * b * (var * m_var) * (1.0 - 1e-9))
+                    });
+                    if m_var > 1e-12 && !beaten {
+                        let r = cov / (var * m_var).sqrt();
+                        best = Some(best.map_or(r, |b: f64| b.max(r)));
+                    }
+                }
+                duration += 0.05;
+                index += 1;
+            }
+            onset += 0.05;
+        }
+        best
+    }
+
+    /// Coefficients in `u` of `30 τ² (1-τ)²` with `τ = a u + b`.
+    fn min_jerk_polynomial_scalar(a: f64, b: f64) -> [f64; 5] {
+        // τ (1-τ) = b(1-b) + a(1-2b) u - a² u²
+        let p = [b * (1.0 - b), a * (1.0 - 2.0 * b), -a * a];
+        let sq = [
+            p[0] * p[0],
+            2.0 * p[0] * p[1],
+            p[1] * p[1] + 2.0 * p[0] * p[2],
+            2.0 * p[1] * p[2],
+            p[2] * p[2],
+        ];
+        sq.map(|c| 30.0 * c)
+    }
+
+    /// Coefficients of the square of a polynomial of degree 4.
+    fn square_scalar(c: &[f64; 5]) -> [f64; 9] {
+        let t = c.map(|x| 2.0 * x);
+        [
+            c[0] * c[0],
+            t[0] * c[1],
+            t[0] * c[2] + c[1] * c[1],
+            t[0] * c[3] + t[1] * c[2],
+            t[0] * c[4] + t[1] * c[3] + c[2] * c[2],
+            t[1] * c[4] + t[2] * c[3],
+            t[2] * c[4] + c[3] * c[3],
+            t[3] * c[4],
+            c[4] * c[4],
+        ]
+    }
+
     /// A pseudo-random profile: a bump plus wiggles, `n` samples.
     fn profile(n: usize, seed: u64) -> Vec<f64> {
         let mut x = seed
@@ -238,6 +599,37 @@ mod tests {
                 (bump + 0.2 * wiggle * (37.0 * t).sin() + 0.05 * next()).max(0.0)
             })
             .collect()
+    }
+
+    #[test]
+    fn the_lanes_give_the_bytes_of_one_candidate_at_a_time_on_every_path() {
+        let paths = [Path::Portable, Path::Avx2];
+        // The last two are longer than the kept durations (past 3.35 s).
+        let cases = [
+            (151, 0.01),
+            (120, 0.01),
+            (45, 0.01),
+            (300, 0.005),
+            (200, 0.007),
+            (800, 0.005),
+            (500, 0.01),
+        ];
+        for (n, dt) in cases {
+            for seed in 0..40 {
+                let v = profile(n, seed);
+                let want = min_jerk_fit_scalar(&v, dt).map(f64::to_bits);
+                for path in paths.into_iter().filter(|p| p.available()) {
+                    let got = min_jerk_fit_on(path, &v, dt).map(f64::to_bits);
+                    assert_eq!(got, want, "n={n} dt={dt} seed={seed} {path:?}");
+                }
+            }
+        }
+        // A sinusoid, whose many near-equal candidates exercise the skip.
+        let v: Vec<f64> = (0..151).map(|k| (k as f64 * 0.05).sin().abs()).collect();
+        let want = min_jerk_fit_scalar(&v, 0.01).map(f64::to_bits);
+        for path in paths.into_iter().filter(|p| p.available()) {
+            assert_eq!(min_jerk_fit_on(path, &v, 0.01).map(f64::to_bits), want);
+        }
     }
 
     #[test]
