@@ -420,17 +420,43 @@ fn backprop(w: &Weights, pass: &mut Pass, sigmoid_output: bool, g: &[f64]) {
             gi
         };
     }
-    // Each hidden delta sums over every lane of the output blocks in order
-    // (the padding adds 0·0).
+    // Each hidden delta sums over the real outputs in order, from +0. (The
+    // padding rows' deltas are +0, so their terms would add ±0, which
+    // leaves a sum that starts at +0 unchanged: skipping them keeps the
+    // bytes.)
+    match n_out % LANES {
+        0 => hidden_deltas::<0>(w, pass),
+        1 => hidden_deltas::<1>(w, pass),
+        2 => hidden_deltas::<2>(w, pass),
+        3 => hidden_deltas::<3>(w, pass),
+        4 => hidden_deltas::<4>(w, pass),
+        5 => hidden_deltas::<5>(w, pass),
+        6 => hidden_deltas::<6>(w, pass),
+        _ => hidden_deltas::<7>(w, pass),
+    }
+}
+
+/// `d_hidden` of [`backprop`] for `TAIL` real rows in the last output
+/// block (0: every block is full).
+#[inline(always)]
+fn hidden_deltas<const TAIL: usize>(w: &Weights, pass: &mut Pass) {
     let blocks = w.output.blocks_per_column();
+    let full = w.output.nrows() / LANES;
     let w_out = w.output.blocks().chunks_exact(blocks);
     let hidden = &pass.hidden.as_slice()[..w.hidden.nrows()];
     let hidden_grad = pass.hidden_grad.iter_mut().flat_map(|b| &mut b.0);
+    let (d_full, d_tail) = pass.output_grad.split_at(full);
     for ((dh, col), &h) in hidden_grad.zip(w_out).zip(hidden) {
         let mut s = 0.0;
-        for (wb, db) in col.iter().zip(&pass.output_grad) {
+        for (wb, db) in col.iter().zip(d_full) {
             for k in 0..LANES {
                 s += wb.0[k] * db.0[k];
+            }
+        }
+        if TAIL > 0 {
+            let (wb, db) = (&col[full].0, &d_tail[0].0);
+            for k in 0..TAIL {
+                s += wb[k] * db[k];
             }
         }
         *dh = s * (h * (1.0 - h));

@@ -328,3 +328,39 @@ fn an_update_with_passes_along_gives_the_bytes_of_the_update_then_the_passes() {
         }
     }
 }
+
+#[test]
+fn the_hidden_deltas_are_the_sums_over_every_lane_of_the_output_blocks() {
+    // The definition: each hidden delta sums every lane of its column's
+    // output blocks, padding included, in order from +0.
+    for outputs in 1..=17 {
+        for kind in [Output::Sigmoid, Output::Linear] {
+            let mut rng = ChaCha8Rng::seed_from_u64(outputs as u64);
+            let net = Network::new(5, 13, outputs, kind, 0.5, 0.7, &mut rng);
+            let mut pass = net.pass();
+            for x in pass.input_mut() {
+                *x = rng.random_range(-1.0..1.0);
+            }
+            let sigmoid = kind == Output::Sigmoid;
+            forward_on(Path::Portable, &net.weights, sigmoid, &mut pass);
+            let g: Vec<f64> = (0..outputs).map(|_| rng.random_range(-1.0..1.0)).collect();
+            backprop(&net.weights, &mut pass, sigmoid, &g);
+            let w = &net.weights.output;
+            let hidden = pass.hidden.as_slice();
+            for (j, col) in w.blocks().chunks_exact(w.blocks_per_column()).enumerate() {
+                if j >= net.weights.hidden.nrows() {
+                    break;
+                }
+                let mut s = 0.0f32;
+                for (wb, db) in col.iter().zip(&pass.output_grad) {
+                    for k in 0..LANES {
+                        s += wb.0[k] * db.0[k];
+                    }
+                }
+                let want = s * (hidden[j] * (1.0 - hidden[j]));
+                let got = pass.hidden_grad[j / LANES].0[j % LANES];
+                assert_eq!(got.to_bits(), want.to_bits(), "{outputs} outputs, unit {j}");
+            }
+        }
+    }
+}
