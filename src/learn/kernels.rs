@@ -821,8 +821,8 @@ fn sweep_column<const M: usize>(
 }
 
 /// One layer of [`trace_update_forward_n`]: [`sweep_forward_block`] over
-/// its blocks, at most 3 a column at a time with one pass along, 2 with two
-/// (their sums and the deltas then stay in the 16 AVX2 registers).
+/// its blocks, at most 3 a column at a time (with one or two passes along,
+/// one chain's sums and the deltas then stay in the 16 AVX2 registers).
 #[inline(always)]
 fn sweep_forward_layer<const F: usize>(
     w: &mut Matrix,
@@ -835,19 +835,11 @@ fn sweep_forward_layer<const F: usize>(
 ) {
     let blocks = w.blocks_per_column();
     let (w, e) = (w.blocks_mut(), e.blocks_mut());
-    if F == 1 {
-        by_blocks_of!(
-            3,
-            blocks,
-            sweep_forward_block[F](w, e, d, x, decay, step, sigmoid, io)
-        );
-    } else {
-        by_blocks_of!(
-            2,
-            blocks,
-            sweep_forward_block[F](w, e, d, x, decay, step, sigmoid, io)
-        );
-    }
+    by_blocks_of!(
+        3,
+        blocks,
+        sweep_forward_block[F](w, e, d, x, decay, step, sigmoid, io)
+    );
 }
 
 /// Blocks `b0..b0 + M` of [`sweep`] over a layer, and of the product of
@@ -879,15 +871,23 @@ fn sweep_forward_block<const M: usize, const F: usize>(
     let mut even = [[[0.0f32; LANES]; M]; F];
     let mut odd = [[[0.0f32; LANES]; M]; F];
     let c = (&d, decay, step);
+    // The even columns, then the odd ones: only one chain's sums are live
+    // in each loop, so three blocks of two passes' sums fit the registers
+    // (each weight is still swept once).
     let pairs = w
         .chunks_exact_mut(2 * blocks)
         .zip(e.chunks_exact_mut(2 * blocks));
     for (p, (wp, ep)) in pairs.enumerate() {
-        let (w0, w1) = wp.split_at_mut(blocks);
-        let (e0, e1) = ep.split_at_mut(blocks);
         let j = 2 * p;
-        sweep_forward_column(w0, e0, b0, x[j], c, xs.map(|x| x[j]), &mut even);
-        sweep_forward_column(w1, e1, b0, x[j + 1], c, xs.map(|x| x[j + 1]), &mut odd);
+        sweep_forward_column(wp, ep, b0, x[j], c, xs.map(|x| x[j]), &mut even);
+    }
+    let pairs = w
+        .chunks_exact_mut(2 * blocks)
+        .zip(e.chunks_exact_mut(2 * blocks));
+    for (p, (wp, ep)) in pairs.enumerate() {
+        let j = 2 * p + 1;
+        let (w1, e1) = (&mut wp[blocks..], &mut ep[blocks..]);
+        sweep_forward_column(w1, e1, b0, x[j], c, xs.map(|x| x[j]), &mut odd);
     }
     if cols % 2 == 1 {
         let (j, last) = (cols - 1, (cols - 1) * blocks);
