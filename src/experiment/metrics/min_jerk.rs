@@ -242,6 +242,27 @@ trait Quad: Copy {
     fn neg(self) -> Self;
 }
 
+/// The binary operations of a [`Quad`] implementation, lane by lane: on
+/// arrays by an operator, on AVX registers by an intrinsic.
+macro_rules! binary {
+    (array: $($name:ident => $op:tt),*) => {
+        $(
+            #[inline(always)]
+            fn $name(self, y: Self) -> Self {
+                std::array::from_fn(|k| self[k] $op y[k])
+            }
+        )*
+    };
+    (avx: $($name:ident => $op:ident),*) => {
+        $(
+            #[inline(always)]
+            fn $name(self, y: Self) -> Self {
+                Avx(unsafe { $op(self.0, y.0) })
+            }
+        )*
+    };
+}
+
 /// The portable lanes: plain arrays.
 impl Quad for Lanes {
     #[inline(always)]
@@ -256,22 +277,7 @@ impl Quad for Lanes {
     fn store(self) -> Lanes {
         self
     }
-    #[inline(always)]
-    fn add(self, y: Self) -> Self {
-        std::array::from_fn(|k| self[k] + y[k])
-    }
-    #[inline(always)]
-    fn sub(self, y: Self) -> Self {
-        std::array::from_fn(|k| self[k] - y[k])
-    }
-    #[inline(always)]
-    fn mul(self, y: Self) -> Self {
-        std::array::from_fn(|k| self[k] * y[k])
-    }
-    #[inline(always)]
-    fn div(self, y: Self) -> Self {
-        std::array::from_fn(|k| self[k] / y[k])
-    }
+    binary!(array: add => +, sub => -, mul => *, div => /);
     #[inline(always)]
     fn neg(self) -> Self {
         self.map(|x| -x)
@@ -307,22 +313,7 @@ mod lanes {
             unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
             out
         }
-        #[inline(always)]
-        fn add(self, y: Self) -> Self {
-            Avx(unsafe { _mm256_add_pd(self.0, y.0) })
-        }
-        #[inline(always)]
-        fn sub(self, y: Self) -> Self {
-            Avx(unsafe { _mm256_sub_pd(self.0, y.0) })
-        }
-        #[inline(always)]
-        fn mul(self, y: Self) -> Self {
-            Avx(unsafe { _mm256_mul_pd(self.0, y.0) })
-        }
-        #[inline(always)]
-        fn div(self, y: Self) -> Self {
-            Avx(unsafe { _mm256_div_pd(self.0, y.0) })
-        }
+        binary!(avx: add => _mm256_add_pd, sub => _mm256_sub_pd, mul => _mm256_mul_pd, div => _mm256_div_pd);
         #[inline(always)]
         fn neg(self) -> Self {
             Avx(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
