@@ -604,6 +604,8 @@ mod tests {
             (200, 0.007),
             (800, 0.005),
             (500, 0.01),
+            (90, 0.02),
+            (30, 0.05),
         ];
         for (n, dt) in cases {
             for seed in 0..40 {
@@ -615,11 +617,22 @@ mod tests {
                 }
             }
         }
-        // A sinusoid, whose many near-equal candidates exercise the skip.
-        let v: Vec<f64> = (0..151).map(|k| (k as f64 * 0.05).sin().abs()).collect();
-        let want = min_jerk_fit_scalar(&v, 0.01).map(f64::to_bits);
-        for path in paths.into_iter().filter(|p| p.available()) {
-            assert_eq!(min_jerk_fit_on(path, &v, 0.01).map(f64::to_bits), want);
+        // A sinusoid, whose many near-equal candidates exercise the skip,
+        // and profiles with a NaN or an infinite speed.
+        let sine: Vec<f64> = (0..151).map(|k| (k as f64 * 0.05).sin().abs()).collect();
+        let mut odd = Vec::new();
+        for bad in [f64::NAN, f64::INFINITY] {
+            for at in [0, 40, 150] {
+                let mut v = profile(151, at as u64);
+                v[at] = bad;
+                odd.push(v);
+            }
+        }
+        for v in std::iter::once(&sine).chain(&odd) {
+            let want = min_jerk_fit_scalar(v, 0.01).map(f64::to_bits);
+            for path in paths.into_iter().filter(|p| p.available()) {
+                assert_eq!(min_jerk_fit_on(path, v, 0.01).map(f64::to_bits), want);
+            }
         }
     }
 
