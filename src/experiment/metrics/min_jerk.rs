@@ -65,24 +65,34 @@ struct Profile {
     var: f64,
 }
 
+impl Profile {
+    /// `speed`'s mean and sum of squared deviations; `None` for fewer than
+    /// 4 samples or a still hand.
+    fn of(speed: &[f64], dt: f64) -> Option<Self> {
+        let n = speed.len();
+        if n < 4 {
+            return None;
+        }
+        let mean = speed.iter().sum::<f64>() / n as f64;
+        let var: f64 = speed.iter().map(|v| (v - mean) * (v - mean)).sum();
+        // (A NaN sum goes on, as it always has: its fit is `None` below.)
+        if var <= 1e-12 {
+            return None;
+        }
+        Some(Self {
+            dt,
+            n: n as f64,
+            mean,
+            var,
+        })
+    }
+}
+
 #[inline(always)]
 fn fit<V: Quad>(speed: &[f64], dt: f64) -> Option<f64> {
+    let profile = Profile::of(speed, dt)?;
     let n = speed.len();
-    if n < 4 {
-        return None;
-    }
     let length = (n - 1) as f64 * dt;
-    let mean = speed.iter().sum::<f64>() / n as f64;
-    let var: f64 = speed.iter().map(|v| (v - mean) * (v - mean)).sum();
-    if var <= 1e-12 {
-        return None;
-    }
-    let profile = Profile {
-        dt,
-        n: n as f64,
-        mean,
-        var,
-    };
     // The power sums of the window of each duration, kept from one onset to
     // the next (the windows of a duration have the same length but for
     // rounding; checked).
@@ -463,16 +473,9 @@ mod tests {
     /// The candidates one at a time (the implementation before the lanes):
     /// [`min_jerk_fit`] must give its bytes.
     fn min_jerk_fit_scalar(speed: &[f64], dt: f64) -> Option<f64> {
+        let Profile { mean, var, .. } = Profile::of(speed, dt)?;
         let n = speed.len();
-        if n < 4 {
-            return None;
-        }
         let length = (n - 1) as f64 * dt;
-        let mean = speed.iter().sum::<f64>() / n as f64;
-        let var: f64 = speed.iter().map(|v| (v - mean) * (v - mean)).sum();
-        if var <= 1e-12 {
-            return None;
-        }
         // The power sums of the window of each duration, kept from one onset to
         // the next (the windows of a duration have the same length but for
         // rounding; checked).
