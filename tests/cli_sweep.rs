@@ -502,7 +502,7 @@ fn bad_sweeps_are_refused_naming_the_axis() {
         ),
         (
             r#"(base: "fig5-no-delay", seeds: (1, 1001), axes: {"learner.actor_rate": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0], "learner.critic_rate": [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]})"#,
-            "100 conditions x 1001 seeds, more than 100000 runs",
+            "100 conditions x 1001 seeds), more than the 100000",
         ),
         (
             r#"(base: "fig5-no-delay", seeds: [1], control: "c0", conditions: [(name: "a")])"#,

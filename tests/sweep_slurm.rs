@@ -2,7 +2,9 @@
 //! same sweep run locally and through `sweep slurm --submit` (an array job
 //! and its gather job) gives the same bytes, and an array task requeued
 //! mid-run (SIGTERM, then a restart) resumes to the bytes of an
-//! uninterrupted run.
+//! uninterrupted run. The cluster's sweep directory has a hostile name
+//! (spaces, quotes, `$(...)`, `%j`, `#`, `;`), which must reach Slurm as
+//! one path.
 //!
 //! Without a cluster the test says so and passes, except where
 //! `MUSCLELAB_REQUIRE_SLURM=1` (`.ci/run` sets it after starting the
@@ -117,9 +119,14 @@ fn a_sweep_on_slurm_gives_the_bytes_of_a_local_run() {
     let local = plan(tmp.path(), "local", text);
     run_and_gather(&local, &["--jobs", "2"]);
 
-    let cluster = plan(tmp.path(), "cluster", text);
+    // A directory name a shell, an #SBATCH line or Slurm's `%` patterns
+    // would take apart if the scripts did not quote it.
+    let cluster = plan(tmp.path(), "cluster $(touch PWNED) 'q' %j #x;y", text);
     let (array, gather) = submit(&cluster, &["--runs-per-task", "1", "--max-parallel", "2"]);
     wait_done(&[&array, &gather], &cluster, Duration::from_secs(300));
+    for place in [tmp.path(), cluster.as_path(), Path::new(".")] {
+        assert!(!place.join("PWNED").exists(), "{}", place.display());
+    }
     // The gather job ran after the array (afterok) and wrote the tables.
     assert!(
         cluster.join("REPORT.md").exists(),

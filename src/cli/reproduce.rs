@@ -51,9 +51,13 @@ pub struct ReproduceArgs {
     max_parallel: Option<u64>,
 }
 
-/// The command line as typed, for the report.
+/// The command line as typed, each word shell-quoted, for the report (a
+/// word that is not UTF-8 is shown lossily).
 fn command_line() -> String {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<String> = std::env::args_os()
+        .skip(1)
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
     std::iter::once("musclelab".to_string())
         .chain(args.iter().map(|a| slurm::shell_quote(a)))
         .collect::<Vec<_>>()
@@ -101,7 +105,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         out!(
             "the gather job writes {}; follow with `musclelab sweep status {}`",
             dir.join("REPORT.md").display(),
-            dir.display()
+            slurm::quote_path(&dir)
         );
         return Ok(());
     }

@@ -112,7 +112,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             let g = gather_cmd(
                 dir,
                 *partial,
-                &format!("musclelab sweep gather {}", dir.display()),
+                &format!("musclelab sweep gather {}", slurm::quote_path(dir)),
                 "",
             )?;
             out!(
@@ -290,8 +290,9 @@ fn slurm_cmd(a: &SlurmArgs) -> Result<()> {
         out!("gather_job={gather}");
     } else {
         out!(
-            "submit with: id=$(sbatch --parsable {0}/sweep.sbatch) && sbatch --dependency=afterok:$id {0}/gather.sbatch",
-            dir.display()
+            "submit with: id=$(sbatch --parsable {}) && sbatch --dependency=afterok:$id {}",
+            slurm::quote_path(&dir.join("sweep.sbatch")),
+            slurm::quote_path(&dir.join("gather.sbatch"))
         );
     }
     Ok(())
@@ -314,7 +315,7 @@ pub fn gather_cmd(
         Report::Conditions => report::markdown(
             &g,
             "Sweep report",
-            &format!("Produced with\n\n```sh\n{command}\n```"),
+            &format!("Produced with\n\n{}", report::shell_block(command)),
             "",
             links,
         ),

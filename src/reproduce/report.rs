@@ -157,8 +157,13 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
     };
     let seeds: std::collections::BTreeSet<u64> = g.manifest.runs.iter().map(|r| r.seed).collect();
     let intro = format!(
-        "Produced with\n\n```sh\n{command}\n```\n\n- seeds: {} ({} per condition)\n- trials per run: {}",
-        seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
+        "Produced with\n\n{}\n\n- seeds: {} ({} per condition)\n- trials per run: {}",
+        sweep_report::shell_block(command),
+        seeds
+            .iter()
+            .map(u64::to_string)
+            .collect::<Vec<_>>()
+            .join(", "),
         seeds.len(),
         trials.join(" / ")
     );

@@ -156,6 +156,42 @@ impl<'de, V: Deserialize<'de>> Deserialize<'de> for Ordered<V> {
 /// The largest number of runs a sweep may plan.
 pub const MAX_RUNS: usize = 100_000;
 
+/// The longest condition name, in characters.
+pub const MAX_NAME: usize = 200;
+
+/// Checks a condition's name: 1 to [`MAX_NAME`] printable ASCII characters
+/// (letters, digits, spaces, punctuation), not starting or ending with a
+/// space. Every output carries such a name as it is: CSV cells (quoted when
+/// they hold a comma or a quote), SVG text, Markdown tables, a terminal.
+/// `Err` says what is wrong, for a message that names the condition.
+pub fn check_name(name: &str) -> std::result::Result<(), String> {
+    if name.is_empty() {
+        return Err("a condition's name cannot be empty".into());
+    }
+    if let Some(c) = name.chars().find(|c| !(' '..='~').contains(c)) {
+        return Err(format!(
+            "a condition's name may hold only printable ASCII characters (letters, digits, spaces, punctuation), not {c:?}"
+        ));
+    }
+    if name.starts_with(' ') || name.ends_with(' ') {
+        return Err("a condition's name cannot start or end with a space".into());
+    }
+    if name.len() > MAX_NAME {
+        return Err(format!(
+            "a condition's name may have at most {MAX_NAME} characters, not {}",
+            name.len()
+        ));
+    }
+    Ok(())
+}
+
+/// A name shown in a message: quoted, with anything unprintable escaped.
+pub fn shown(name: &str) -> String {
+    let short: String = name.chars().take(MAX_NAME).collect();
+    let more = if short.len() < name.len() { "..." } else { "" };
+    format!("{short:?}{more}")
+}
+
 impl SweepFile {
     /// Parses sweep text; `label` names its source in messages
     /// (`label:line:col: message` for RON errors).
@@ -194,6 +230,27 @@ impl SweepFile {
                 )));
             }
         }
+        for c in &file.conditions {
+            check_name(&c.name).map_err(|e| {
+                Error::input(format!(
+                    "{}: condition {}: {e}",
+                    at(label, text, &c.name),
+                    shown(&c.name)
+                ))
+            })?;
+        }
+        if let Some(control) = &file.control {
+            check_name(control)
+                .map_err(|e| Error::input(format!("{label}: control {}: {e}", shown(control))))?;
+        }
+        let planned = runs_planned(&file);
+        if planned > MAX_RUNS as u128 {
+            return Err(Error::input(format!(
+                "{label}: {planned} runs ({} conditions x {} seeds), more than the {MAX_RUNS} a sweep may plan",
+                planned / file.seeds.0.len().max(1) as u128,
+                file.seeds.0.len()
+            )));
+        }
         if file.base.is_none() {
             if let Some(c) = file.conditions.iter().find(|c| c.base.is_none()) {
                 return Err(Error::input(format!(
@@ -214,6 +271,22 @@ impl SweepFile {
         }
         Ok(file)
     }
+}
+
+/// The runs a parsed sweep file plans: (the grid's conditions, or one when
+/// it has no axes and no named conditions, plus the named ones) x seeds;
+/// counted before any value is checked, without overflow.
+fn runs_planned(file: &SweepFile) -> u128 {
+    let grid = if file.axes.0.is_empty() {
+        0
+    } else {
+        file.axes
+            .0
+            .iter()
+            .fold(1u128, |acc, (_, v)| acc.saturating_mul(v.len() as u128))
+    };
+    let conditions = (grid + file.conditions.len() as u128).max(1);
+    conditions.saturating_mul(file.seeds.0.len() as u128)
 }
 
 /// `label:line:col` of the first mention of `"key"` in `text` (just

@@ -79,7 +79,7 @@ impl Manifest {
             return Err(Error::input(format!(
                 "{}: not a sweep directory (no {MANIFEST}; plan one with `musclelab sweep plan SWEEP.ron --out {}`)",
                 dir.display(),
-                dir.display()
+                super::slurm::quote_path(dir)
             )));
         }
         let text = files::read_bounded(&path, 64 << 20, "sweep manifest")?;

@@ -202,6 +202,12 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                 .map(|((_, v), l)| format!("{l}={}", file::compact(v)))
                 .collect::<Vec<_>>()
                 .join(",");
+            file::check_name(&name).map_err(|e| {
+                Error::input(format!(
+                    "{label}: the grid's condition {}: {e}; sweep such values as named conditions",
+                    file::shown(&name)
+                ))
+            })?;
             let what = format!("condition `{name}`");
             let config = configure(&base, &overrides, &what, label, text)?;
             let trials = check_trials(sweep.trials.unwrap_or(base_config.trials), &what, label)?;
@@ -220,6 +226,12 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
     if planned.is_empty() {
         let base = sweep.base.clone().expect("checked by SweepFile::parse");
         let config = configure(&base, &[], "the base preset", label, text)?;
+        file::check_name(&config.name).map_err(|e| {
+            Error::input(format!(
+                "{label}: the base preset's name {} names the condition: {e}",
+                file::shown(&config.name)
+            ))
+        })?;
         let trials = check_trials(
             sweep.trials.unwrap_or(config.trials),
             "the base preset",
@@ -346,16 +358,109 @@ pub enum Written {
     AlreadyPlanned,
 }
 
+/// The marker a plan keeps in the directory while it writes (removed when
+/// the manifest is written): the planner's `pid host`, then the entries
+/// it created, one a line, so an interrupted plan is cleaned up by the next.
+pub const PLANNING: &str = ".musclelab-planning";
+
+/// What a sweep directory's commands write besides `runs/` and the
+/// manifest: a directory that holds one of these already (a file of the
+/// user's) is refused by `plan`, so nothing of the user's is overwritten.
+pub const OUTPUTS: [&str; 10] = [
+    "locks",
+    "logs",
+    "runs.csv",
+    "conditions.csv",
+    "paired.csv",
+    "figures",
+    "REPORT.md",
+    "sweep.sbatch",
+    "gather.sbatch",
+    "slurm",
+];
+
+/// The entries a plan may create and so remove (the marker lists them).
+const CREATED: [&str; 4] = ["runs", "locks", "logs", "sweep.ron"];
+
+fn exists(p: &Path) -> bool {
+    std::fs::symlink_metadata(p).is_ok()
+}
+
+/// Refuses a directory path that holds a control character (exit code 2):
+/// it would reach messages, scripts and reports.
+fn check_dir_name(dir: &Path) -> Result<()> {
+    let s = dir.to_string_lossy();
+    if let Some(c) = s.chars().find(|c| c.is_control()) {
+        return Err(Error::input(format!(
+            "--out {s:?}: holds the control character {c:?}; choose a directory name without one"
+        )));
+    }
+    Ok(())
+}
+
+/// `true` while the planner named in the marker `marker` runs on this host.
+fn planner_alive(marker: &Path) -> bool {
+    let text = files::read_bounded(marker, 64 << 10, "plan marker").unwrap_or_default();
+    let mut holder = text.lines().next().unwrap_or("").split_whitespace();
+    let pid = holder.next().and_then(|p| p.parse::<u32>().ok());
+    let host = holder.next().unwrap_or("");
+    pid.is_some_and(|pid| host == files::host() && files::pid_alive(pid))
+}
+
+/// Cleans up after an interrupted plan (its marker left in `dir`): removes
+/// what the marker says that plan created, then the marker. A marker of a
+/// planner still alive on this host is refused (exit code 2).
+fn clean_interrupted(dir: &Path) -> Result<bool> {
+    let marker = dir.join(PLANNING);
+    if !exists(&marker) {
+        return Ok(false);
+    }
+    let text = files::read_bounded(&marker, 64 << 10, "plan marker")?;
+    if planner_alive(&marker) {
+        return Err(Error::input(format!(
+            "{}: being planned by another musclelab ({}, marker {}); wait for it to finish",
+            dir.display(),
+            text.lines().next().unwrap_or("").trim(),
+            marker.display()
+        )));
+    }
+    for entry in text.lines().skip(1).filter(|l| CREATED.contains(l)) {
+        let p = dir.join(entry);
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.is_dir() => std::fs::remove_dir_all(&p),
+            Ok(_) => std::fs::remove_file(&p),
+            Err(_) => Ok(()),
+        }
+        .map_err(|e| {
+            Error::failure(format!(
+                "{}: cannot remove what an interrupted plan left: {e}",
+                p.display()
+            ))
+        })?;
+    }
+    std::fs::remove_file(&marker)
+        .map_err(|e| Error::failure(format!("{}: cannot remove: {e}", marker.display())))?;
+    Ok(true)
+}
+
 /// Writes a plan into `dir`: every run's `preset.ron`, the sweep file's
 /// text as `sweep.ron`, and the manifest last. A directory that holds
-/// another sweep, or files that are not a sweep's, is refused (exit code
-/// 2); one that holds this same sweep is left as it is.
+/// another sweep, or files a sweep would write, is refused (exit code 2);
+/// one that holds this same sweep is left as it is. Only what this call
+/// creates is ever removed (on a failure); a `sweep.ron` already there is
+/// kept when it is this sweep's text and refused otherwise. A plan that was
+/// interrupted (killed) is cleaned up and made again by the same command.
 pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
+    check_dir_name(dir)?;
     let layout = Layout::new(dir);
     let manifest_path = dir.join(MANIFEST);
-    if manifest_path.exists() {
+    if exists(&manifest_path) {
         let old = Manifest::load(dir)?;
         if old.same_sweep(&plan.manifest) {
+            // A plan killed between its manifest and its marker's removal.
+            if exists(&dir.join(PLANNING)) && !planner_alive(&dir.join(PLANNING)) {
+                let _ = std::fs::remove_file(dir.join(PLANNING));
+            }
             return Ok(Written::AlreadyPlanned);
         }
         return Err(Error::input(format!(
@@ -366,38 +471,80 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             old.planned_by
         )));
     }
-    if dir.join("runs").exists() {
+    if clean_interrupted(dir)? {
+        eprintln!(
+            "musclelab: {}: an interrupted plan was cleaned up; planning again",
+            dir.display()
+        );
+    }
+    if exists(&dir.join("runs")) {
         return Err(Error::input(format!(
             "{}: has a runs/ directory but no {MANIFEST}: not a sweep this musclelab planned; plan into a new directory",
             dir.display()
         )));
     }
+    if let Some(name) = OUTPUTS.iter().find(|n| exists(&dir.join(n))) {
+        return Err(Error::input(format!(
+            "{}: holds {name}, which a sweep writes; plan into a new or empty directory",
+            dir.display()
+        )));
+    }
+    let sweep_file = dir.join("sweep.ron");
+    let write_sweep_file = if exists(&sweep_file) {
+        let same = files::read_bounded(&sweep_file, files::PRESET_LIMIT, "sweep file")
+            .is_ok_and(|t| t == sweep_text);
+        if !same {
+            return Err(Error::input(format!(
+                "{}: exists and is not this sweep file; plan into a new or empty directory",
+                sweep_file.display()
+            )));
+        }
+        false
+    } else {
+        true
+    };
     std::fs::create_dir_all(dir).map_err(|e| {
         Error::input(format!(
             "{}: cannot create the directory: {e}",
             dir.display()
         ))
     })?;
-    files::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot write in the directory ({e})",
-            dir.display()
-        ))
-    })?;
-    let made: Vec<std::path::PathBuf> = ["runs", "locks", "logs"]
-        .iter()
-        .map(|s| dir.join(s))
-        .filter(|d| !d.exists())
-        .collect();
+    let mut created: Vec<&str> = vec!["runs", "locks", "logs"];
+    if write_sweep_file {
+        created.push("sweep.ron");
+    }
+    let marker = dir.join(PLANNING);
+    let mut marker_text = format!("{} {}\n", std::process::id(), files::host());
+    for c in &created {
+        marker_text.push_str(c);
+        marker_text.push('\n');
+    }
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&marker)
+        .and_then(|mut f| {
+            use std::io::Write;
+            f.write_all(marker_text.as_bytes())?;
+            f.sync_all()
+        })
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&marker);
+            Error::input(format!(
+                "{}: cannot write in the directory ({e})",
+                dir.display()
+            ))
+        })?;
     let result = (|| -> Result<()> {
-        for d in &made {
-            std::fs::create_dir_all(d).map_err(|e| {
+        for d in ["runs", "locks", "logs"] {
+            let d = dir.join(d);
+            std::fs::create_dir(&d).map_err(|e| {
                 Error::failure(format!("{}: cannot create the directory: {e}", d.display()))
             })?;
         }
         for run in &plan.manifest.runs {
             let run_dir = layout.run_dir(&run.id);
-            std::fs::create_dir_all(&run_dir).map_err(|e| {
+            std::fs::create_dir(&run_dir).map_err(|e| {
                 Error::failure(format!(
                     "{}: cannot create the directory: {e}",
                     run_dir.display()
@@ -406,16 +553,26 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             let config = run_config(plan, run);
             files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
         }
-        files::write_atomically(&dir.join("sweep.ron"), sweep_text)?;
-        files::write_atomically(&manifest_path, plan.manifest.to_json())
+        if write_sweep_file {
+            files::write_atomically(&sweep_file, sweep_text)?;
+        }
+        files::write_atomically(&manifest_path, plan.manifest.to_json())?;
+        std::fs::remove_file(&marker)
+            .map_err(|e| Error::failure(format!("{}: cannot remove: {e}", marker.display())))
     })();
     if let Err(e) = result {
         // Leave no half-planned sweep behind (a full disk): what this plan
-        // made goes, so the same plan can be tried again.
-        for d in &made {
-            let _ = std::fs::remove_dir_all(d);
+        // created goes (and only that), so the same plan can be tried again.
+        let _ = std::fs::remove_file(&manifest_path);
+        for c in &created {
+            let p = dir.join(c);
+            let _ = if *c == "sweep.ron" {
+                std::fs::remove_file(&p)
+            } else {
+                std::fs::remove_dir_all(&p)
+            };
         }
-        let _ = std::fs::remove_file(dir.join("sweep.ron"));
+        let _ = std::fs::remove_file(&marker);
         return Err(e);
     }
     Ok(Written::New)

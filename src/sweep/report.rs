@@ -39,6 +39,14 @@ pub fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
+/// A Markdown code block of shell commands: fenced with more backticks than
+/// any run of them in `text`, so no path can end it early.
+pub fn shell_block(text: &str) -> String {
+    let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
+    let fence = "`".repeat(longest.max(2) + 1);
+    format!("{fence}sh\n{text}\n{fence}")
+}
+
 /// The stem of condition `i`'s figure files: its runs' id without the seed.
 pub fn figure_stem(g: &Gathered, i: usize) -> String {
     g.manifest
@@ -474,6 +482,15 @@ pub fn write_figures(dir: &Path, figures: Vec<(String, String)>) -> Result<Vec<S
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_shell_block_outlasts_the_backticks_inside() {
+        assert_eq!(shell_block("musclelab x"), "```sh\nmusclelab x\n```");
+        assert_eq!(
+            shell_block("musclelab '````'"),
+            "`````sh\nmusclelab '````'\n`````"
+        );
+    }
 
     #[test]
     fn utc_dates_are_right() {

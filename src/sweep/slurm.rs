@@ -21,7 +21,9 @@ pub struct SlurmOptions {
     pub runs_per_task: usize,
 }
 
-/// Quotes a word for a POSIX shell.
+/// Quotes a word for a POSIX shell: as it is when it holds only characters
+/// no shell treats specially, else in single quotes (a `'` inside written
+/// `'\''`), so a pasted command line sees exactly one word.
 pub fn shell_quote(s: &str) -> String {
     if !s.is_empty()
         && s.chars()
@@ -33,17 +35,71 @@ pub fn shell_quote(s: &str) -> String {
     }
 }
 
-/// Refuses a value that would break a `#SBATCH` line.
-fn plain(flag: &str, v: &str) -> Result<()> {
-    if v.is_empty()
-        || v.chars()
-            .any(|c| c.is_whitespace() || c.is_control() || c == '\'' || c == '"')
-    {
+/// [`shell_quote`] of a path shown lossily: for command lines printed to
+/// people (a path that is not UTF-8 is shown with U+FFFD; scripts refuse it).
+pub fn quote_path(path: &Path) -> String {
+    shell_quote(&path.to_string_lossy())
+}
+
+/// A path that goes into a generated script: UTF-8, and no control
+/// character (a line break would end a `#SBATCH` line and start a shell
+/// command); `what` names it in the message (exit code 2).
+pub fn script_path(what: &str, path: &Path) -> Result<String> {
+    let Some(s) = path.to_str() else {
         return Err(Error::input(format!(
-            "{flag} {v:?}: give one word without spaces or quotes"
+            "{what} {}: not valid UTF-8; a Slurm script cannot name it safely (rename or move it)",
+            path.to_string_lossy()
+        )));
+    };
+    if let Some(c) = s.chars().find(|c| c.is_control()) {
+        return Err(Error::input(format!(
+            "{what} {s:?}: holds the control character {c:?}; a Slurm script cannot name it \
+             safely (rename or move it)"
         )));
     }
+    Ok(s.to_string())
+}
+
+/// The sweep directory as the value of a `#SBATCH --output=` line: in
+/// double quotes (sbatch's own parser: spaces, `#`, `$`, `'` and `;` are
+/// plain there), `%` doubled (Slurm's file-name patterns); a `"` or `\`
+/// cannot be written there and is refused (exit code 2).
+fn directive_dir(dir: &str) -> Result<String> {
+    if let Some(c) = dir.chars().find(|c| matches!(c, '"' | '\\')) {
+        return Err(Error::input(format!(
+            "sweep directory {dir:?}: holds {c:?}, which a #SBATCH line cannot carry (rename or move it)"
+        )));
+    }
+    Ok(dir.replace('%', "%%"))
+}
+
+/// Refuses an option value that is not one plain word of `allowed`
+/// characters (it goes into a `#SBATCH` line as it is).
+fn plain(flag: &str, v: &str, allowed: impl Fn(char) -> bool, what: &str) -> Result<()> {
+    if v.is_empty() || !v.chars().all(allowed) {
+        return Err(Error::input(format!("{flag} {v:?}: give {what}")));
+    }
     Ok(())
+}
+
+/// A partition list: names of letters, digits, `.`, `_`, `-`, separated by `,`.
+fn check_partition(v: &str) -> Result<()> {
+    plain(
+        "--partition",
+        v,
+        |c| c.is_ascii_alphanumeric() || "._-,".contains(c),
+        "partition names of letters, digits, '.', '_' and '-', separated by ','",
+    )
+}
+
+/// A Slurm time limit: `minutes`, `[days-]hours:minutes[:seconds]`, `UNLIMITED`, ...
+fn check_time(v: &str) -> Result<()> {
+    plain(
+        "--time",
+        v,
+        |c| c.is_ascii_alphanumeric() || ":-".contains(c),
+        "a Slurm time limit such as 90, 01:00:00 or 2-00:00:00",
+    )
 }
 
 /// Array tasks for `runs` runs at `per_task` runs each.
@@ -60,14 +116,15 @@ pub fn scripts(
     o: &SlurmOptions,
 ) -> Result<(String, String)> {
     if let Some(p) = &o.partition {
-        plain("--partition", p)?;
+        check_partition(p)?;
     }
     if let Some(t) = &o.time {
-        plain("--time", t)?;
+        check_time(t)?;
     }
     let n = tasks(manifest.runs.len(), o.runs_per_task);
-    let dir_s = dir.display().to_string();
-    let exe_s = exe.display().to_string();
+    let dir_s = script_path("sweep directory", dir)?;
+    let exe_s = script_path("the musclelab binary", exe)?;
+    let out_dir = directive_dir(&dir_s)?;
     let opt_line = |name: &str, v: &Option<String>, example: &str| match v {
         Some(v) => format!("#SBATCH --{name}={v}\n"),
         None => format!("##SBATCH --{name}={example}    # remove one '#' to set it\n"),
@@ -92,10 +149,7 @@ pub fn scripts(
     sweep.push_str("#SBATCH --mem-per-cpu=1G\n");
     sweep.push_str("#SBATCH --requeue\n");
     sweep.push_str("#SBATCH --open-mode=append\n");
-    sweep.push_str(&format!(
-        "#SBATCH --output={}/slurm/%A_%a.out\n",
-        shell_quote(&dir_s)
-    ));
+    sweep.push_str(&format!("#SBATCH --output=\"{out_dir}/slurm/%A_%a.out\"\n"));
     sweep.push_str("set -eu\n");
     sweep.push_str(&format!("MUSCLELAB={}\n", shell_quote(&exe_s)));
     sweep.push_str(&format!("SWEEP={}\n", shell_quote(&dir_s)));
@@ -113,8 +167,7 @@ pub fn scripts(
     gather.push_str("#SBATCH --ntasks=1\n");
     gather.push_str("#SBATCH --cpus-per-task=1\n");
     gather.push_str(&format!(
-        "#SBATCH --output={}/slurm/gather_%j.out\n",
-        shell_quote(&dir_s)
+        "#SBATCH --output=\"{out_dir}/slurm/gather_%j.out\"\n"
     ));
     gather.push_str("set -eu\n");
     gather.push_str(&format!("MUSCLELAB={}\n", shell_quote(&exe_s)));
@@ -187,7 +240,17 @@ mod tests {
         assert_eq!(shell_quote("it's"), "'it'\\''s'");
         assert_eq!(tasks(10, 3), 4);
         assert_eq!(tasks(9, 3), 3);
-        assert!(plain("--time", "1:00:00").is_ok());
-        assert!(plain("--partition", "a b").is_err());
+        assert!(check_time("1:00:00").is_ok());
+        assert!(check_time("2-00:00:00").is_ok());
+        assert!(check_time("1:00 #").is_err());
+        assert!(check_partition("short,long").is_ok());
+        assert!(check_partition("a b").is_err());
+        assert!(check_partition("a#b").is_err());
+        assert_eq!(shell_quote("$(touch x)"), "'$(touch x)'");
+        assert_eq!(shell_quote(""), "''");
+        assert!(script_path("d", Path::new("/a\nb")).is_err());
+        assert!(script_path("d", Path::new("/a\u{1b}b")).is_err());
+        assert_eq!(directive_dir("/a b%c").unwrap(), "/a b%%c");
+        assert!(directive_dir("/a\"b").is_err());
     }
 }
