@@ -22,6 +22,17 @@ pub fn host() -> String {
         .unwrap_or_default()
 }
 
+/// `true` when the text of a lock file (`pid host`) names a process of
+/// this host that is dead: only then may the lock be removed. An unreadable
+/// text, another host or a live process is never stale.
+pub fn holder_is_dead(text: &str) -> bool {
+    let mut words = text.split_whitespace();
+    match words.next().and_then(|p| p.parse::<u32>().ok()) {
+        Some(pid) => words.next().unwrap_or("") == host() && !pid_alive(pid),
+        None => false,
+    }
+}
+
 impl Lock {
     /// Takes the lock of `target` (its real path): creates `<target>.lock`
     /// with `create_new`. A lock held by a live process, or by any process
@@ -51,10 +62,7 @@ impl Lock {
                     let mut words = text.split_whitespace();
                     let pid = words.next().and_then(|p| p.parse::<u32>().ok());
                     let holder_host = words.next().unwrap_or("").to_string();
-                    let stale = match pid {
-                        Some(pid) => holder_host == host() && !pid_alive(pid),
-                        None => false,
-                    };
+                    let stale = holder_is_dead(&text);
                     if !stale {
                         return Err(Error::input(format!(
                             "{}: in use by another musclelab (process {} on host {}, lock file {}); \
@@ -103,15 +111,21 @@ impl KernelLock {
     /// `Ok(None)` while another process holds it. The holder's PID and host
     /// are written into the file, for messages.
     pub fn try_acquire(path: &Path) -> Result<Option<KernelLock>> {
-        let cannot =
-            |e: std::io::Error| Error::failure(format!("{}: cannot lock: {e}", path.display()));
-        let mut file = OpenOptions::new()
+        let file = OpenOptions::new()
             .create(true)
             .truncate(false)
             .read(true)
             .write(true)
             .open(path)
-            .map_err(cannot)?;
+            .map_err(|e| Error::failure(format!("{}: cannot lock: {e}", path.display())))?;
+        Self::try_acquire_file(file, path)
+    }
+
+    /// As [`try_acquire`](Self::try_acquire), of a lock file opened already
+    /// (read and write); `path` names it in messages.
+    pub fn try_acquire_file(mut file: fs::File, path: &Path) -> Result<Option<KernelLock>> {
+        let cannot =
+            |e: std::io::Error| Error::failure(format!("{}: cannot lock: {e}", path.display()));
         match file.try_lock() {
             Ok(()) => {}
             Err(fs::TryLockError::WouldBlock) => return Ok(None),
@@ -127,9 +141,11 @@ impl KernelLock {
     /// `true` while some process holds the lock of `path` (read-only: the
     /// file is opened for reading and nothing is written).
     pub fn is_held(path: &Path) -> bool {
-        let Ok(file) = fs::File::open(path) else {
-            return false;
-        };
+        fs::File::open(path).is_ok_and(|f| Self::is_held_file(&f))
+    }
+
+    /// `true` while some process holds the lock of the opened `file`.
+    pub fn is_held_file(file: &fs::File) -> bool {
         match file.try_lock_shared() {
             Ok(()) => {
                 let _ = file.unlock();

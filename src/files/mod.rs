@@ -1,15 +1,18 @@
 //! Every file musclelab reads or writes goes through here: writes that never
 //! replace a device, FIFO or symlink (and never leave a half-written file),
 //! bounded reads of regular files only, lock files, and the temp files of
-//! dead processes cleaned up. docs/REFERENCE.md "Files" states the rules.
+//! dead processes cleaned up; [`Confined`] for the files of a sweep
+//! directory, where nothing is followed. docs/REFERENCE.md "Files" states the rules.
 
+mod confined;
 mod lock;
 mod read;
 mod target;
 mod temp;
 mod write;
 
-pub use lock::{host, KernelLock, Lock};
+pub use confined::{read_no_follow, Confined};
+pub use lock::{holder_is_dead, host, KernelLock, Lock};
 pub use read::{open_regular, read_bounded, CHECKPOINT_LIMIT, PRESET_LIMIT};
 pub use target::{real_path, same_file, Target};
 pub use temp::remove_stale_temps;
