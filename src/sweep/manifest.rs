@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::file::Report;
+use super::file::{Report, MAX_RUNS};
 use crate::error::{Error, Result};
-use crate::files;
+use crate::experiment::history::{fnv1a, EMPTY_HASH};
+use crate::files::{Confined, PRESET_LIMIT};
 
 /// The manifest's format version.
 pub const MANIFEST_VERSION: u32 = 1;
@@ -41,7 +42,20 @@ pub struct RunSpec {
     pub condition: usize,
     pub seed: u64,
     pub trials: u64,
+    /// The FNV-1a hash (16 hex digits) of the run's `preset.ron` as planned:
+    /// a preset edited after the plan is refused. `None` in manifests of
+    /// musclelabs that did not record it (their presets are not checked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset_fnv: Option<String>,
 }
+
+/// The hash [`RunSpec::preset_fnv`] records of a preset's text.
+pub fn preset_hash(text: &str) -> String {
+    format!("{:016x}", fnv1a(EMPTY_HASH, text.as_bytes()))
+}
+
+/// The most trials a run may have (as a preset).
+pub const MAX_TRIALS: u64 = 10_000_000;
 
 /// A planned sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,7 +76,18 @@ impl Manifest {
         self.autosave == other.autosave
             && self.report == other.report
             && self.conditions == other.conditions
-            && self.runs == other.runs
+            && self.runs.len() == other.runs.len()
+            && self.runs.iter().zip(&other.runs).all(|(a, b)| {
+                let hashes_agree = match (&a.preset_fnv, &b.preset_fnv) {
+                    (Some(x), Some(y)) => x == y,
+                    _ => true,
+                };
+                a.id == b.id
+                    && a.condition == b.condition
+                    && a.seed == b.seed
+                    && a.trials == b.trials
+                    && hashes_agree
+            })
     }
 
     pub fn to_json(&self) -> String {
@@ -71,18 +96,24 @@ impl Manifest {
         text
     }
 
-    /// Loads `dir`'s manifest (exit code 2 when there is none or it is
-    /// not one).
+    /// Loads `dir`'s manifest (exit code 2 when there is none, it is not
+    /// one, or it is not a valid one: [`check`](Self::check)).
     pub fn load(dir: &Path) -> Result<Manifest> {
-        let path = dir.join(MANIFEST);
-        if !path.exists() {
+        let root = Confined::new(dir).map_err(|e| {
+            Error::input(format!(
+                "{e} (not a sweep directory; plan one with `musclelab sweep plan SWEEP.ron --out {}`)",
+                dir.display()
+            ))
+        })?;
+        let rel = Path::new(MANIFEST);
+        let path = root.shown(rel);
+        let Some(text) = root.read_opt(rel, 64 << 20, "sweep manifest")? else {
             return Err(Error::input(format!(
                 "{}: not a sweep directory (no {MANIFEST}; plan one with `musclelab sweep plan SWEEP.ron --out {}`)",
                 dir.display(),
                 dir.display()
             )));
-        }
-        let text = files::read_bounded(&path, 64 << 20, "sweep manifest")?;
+        };
         let manifest: Manifest = serde_json::from_str(&text).map_err(|e| {
             Error::input(format!(
                 "{}:{}:{}: not a sweep manifest: {e}",
@@ -98,18 +129,110 @@ impl Manifest {
                 manifest.version
             )));
         }
-        if let Some(r) = manifest
-            .runs
-            .iter()
-            .find(|r| r.condition >= manifest.conditions.len() || !is_safe_id(&r.id))
-        {
-            return Err(Error::input(format!(
-                "{}: run `{}` is not a valid run of this manifest",
-                path.display(),
-                r.id
-            )));
-        }
+        manifest.check().map_err(|why| {
+            Error::input(format!("{}: {why}; plan the sweep again", path.display()))
+        })?;
         Ok(manifest)
+    }
+
+    /// Checks what `sweep plan` guarantees of a manifest, as a preset is
+    /// checked: autosave at least 1, trials in 1..=[`MAX_TRIALS`], at most
+    /// [`MAX_RUNS`] runs, run ids unique and plain path components, each
+    /// run's condition in range, condition names unique and every control
+    /// an existing condition. The error says which field of which run.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        if self.autosave == 0 {
+            return Err("`autosave` is 0; it must be at least 1 trial".into());
+        }
+        if self.runs.len() > MAX_RUNS {
+            return Err(format!(
+                "{} runs, more than the {MAX_RUNS} a sweep may have",
+                self.runs.len()
+            ));
+        }
+        let mut names = std::collections::HashSet::new();
+        for (i, c) in self.conditions.iter().enumerate() {
+            if !names.insert(c.name.as_str()) {
+                return Err(format!(
+                    "condition {i}: the name `{}` is used twice",
+                    c.name
+                ));
+            }
+            if !(1..=MAX_TRIALS).contains(&c.trials) {
+                return Err(format!(
+                    "condition `{}`: `trials` is {}; it must be in 1..={MAX_TRIALS}",
+                    c.name, c.trials
+                ));
+            }
+        }
+        for c in &self.conditions {
+            if let Some(k) = &c.control {
+                if !names.contains(k.as_str()) {
+                    return Err(format!(
+                        "condition `{}`: its `control` `{k}` is not a condition of this sweep",
+                        c.name
+                    ));
+                }
+            }
+        }
+        let mut ids = std::collections::HashSet::new();
+        for (i, r) in self.runs.iter().enumerate() {
+            if !is_safe_id(&r.id) {
+                return Err(format!(
+                    "run {i}: the id {:?} is not a plain name (letters, digits, `.`, `-`, `_`)",
+                    r.id
+                ));
+            }
+            if !ids.insert(r.id.as_str()) {
+                return Err(format!("run {i}: the id `{}` is used twice", r.id));
+            }
+            if r.condition >= self.conditions.len() {
+                return Err(format!(
+                    "run `{}`: `condition` is {}, but there are {} conditions",
+                    r.id,
+                    r.condition,
+                    self.conditions.len()
+                ));
+            }
+            if !(1..=MAX_TRIALS).contains(&r.trials) {
+                return Err(format!(
+                    "run `{}`: `trials` is {}; it must be in 1..={MAX_TRIALS}",
+                    r.id, r.trials
+                ));
+            }
+            if let Some(h) = &r.preset_fnv {
+                if h.len() != 16 || !h.chars().all(|c| c.is_ascii_hexdigit()) {
+                    return Err(format!(
+                        "run `{}`: `preset_fnv` {h:?} is not 16 hex digits",
+                        r.id
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks run `spec`'s preset text against the hash the plan recorded
+    /// (exit code 2 naming the file when it was edited since); a manifest
+    /// without hashes checks nothing.
+    pub fn check_preset(root: &Confined, spec: &RunSpec, text: &str) -> Result<()> {
+        match &spec.preset_fnv {
+            Some(planned) if *planned != preset_hash(text) => Err(Error::input(format!(
+                "{}: edited after `sweep plan` (its hash is not the one {MANIFEST} recorded): \
+                 the run would not be the planned condition and seed; restore it, or plan a new sweep",
+                root.shown(&Layout::run_file(&spec.id, run_files::PRESET)).display()
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    /// Reads run `spec`'s preset (a regular file, never followed) and
+    /// checks it against the plan ([`check_preset`](Self::check_preset)).
+    pub fn read_preset(root: &Confined, spec: &RunSpec) -> Result<String> {
+        let rel = Layout::run_file(&spec.id, run_files::PRESET);
+        let text = root.read(&rel, PRESET_LIMIT, "preset")?;
+        Self::check_preset(root, spec, &text)?;
+        Ok(text)
     }
 }
 
@@ -143,6 +266,22 @@ impl Layout {
     }
     pub fn log(&self, id: &str) -> PathBuf {
         self.dir.join("logs").join(format!("{id}.log"))
+    }
+    /// `runs/<id>/<name>`, relative to the sweep directory.
+    pub fn run_file(id: &str, name: &str) -> PathBuf {
+        Path::new("runs").join(id).join(name)
+    }
+    /// `runs/<id>`, relative to the sweep directory.
+    pub fn run_rel(id: &str) -> PathBuf {
+        Path::new("runs").join(id)
+    }
+    /// `locks/<id>.lock`, relative to the sweep directory.
+    pub fn lock_rel(id: &str) -> PathBuf {
+        Path::new("locks").join(format!("{id}.lock"))
+    }
+    /// `logs/<id>.log`, relative to the sweep directory.
+    pub fn log_rel(id: &str) -> PathBuf {
+        Path::new("logs").join(format!("{id}.log"))
     }
 }
 

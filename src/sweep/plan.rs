@@ -7,12 +7,13 @@ use std::path::Path;
 
 use super::file::{self, SweepFile};
 use super::manifest::{
-    run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION,
+    preset_hash, run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION,
 };
 use super::splice;
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::{files, preset};
+use crate::files::Confined;
+use crate::preset;
 
 /// `musclelab <version> (<git commit>[-dirty])`, fixed at build time.
 pub const VERSION: &str = env!("MUSCLELAB_VERSION");
@@ -304,11 +305,12 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                 condition: i,
                 seed,
                 trials: p.condition.trials,
+                preset_fnv: None,
             });
         }
     }
     let configs = planned.iter().map(|p| p.config.clone()).collect();
-    Ok(Plan {
+    let mut plan = Plan {
         manifest: Manifest {
             version: MANIFEST_VERSION,
             planned_by: VERSION.to_string(),
@@ -318,7 +320,17 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
             runs,
         },
         configs,
-    })
+    };
+    let hashes: Vec<String> = plan
+        .manifest
+        .runs
+        .iter()
+        .map(|r| preset_hash(&preset::to_ron(&run_config(&plan, r))))
+        .collect();
+    for (r, h) in plan.manifest.runs.iter_mut().zip(hashes) {
+        r.preset_fnv = Some(h);
+    }
+    Ok(plan)
 }
 
 /// A run's effective preset: its condition's configuration with the
@@ -351,9 +363,16 @@ pub enum Written {
 /// another sweep, or files that are not a sweep's, is refused (exit code
 /// 2); one that holds this same sweep is left as it is.
 pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
-    let layout = Layout::new(dir);
-    let manifest_path = dir.join(MANIFEST);
-    if manifest_path.exists() {
+    if std::fs::symlink_metadata(dir).is_err() {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Error::input(format!(
+                "{}: cannot create the directory: {e}",
+                dir.display()
+            ))
+        })?;
+    }
+    let root = Confined::new(dir)?;
+    if root.exists(Path::new(MANIFEST))? {
         let old = Manifest::load(dir)?;
         if old.same_sweep(&plan.manifest) {
             return Ok(Written::AlreadyPlanned);
@@ -366,56 +385,48 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             old.planned_by
         )));
     }
-    if dir.join("runs").exists() {
+    if std::fs::symlink_metadata(root.real(Path::new("runs"))).is_ok() {
         return Err(Error::input(format!(
             "{}: has a runs/ directory but no {MANIFEST}: not a sweep this musclelab planned; plan into a new directory",
             dir.display()
         )));
     }
-    std::fs::create_dir_all(dir).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot create the directory: {e}",
-            dir.display()
-        ))
-    })?;
-    files::check_writable(&dir.join(".musclelab-write-test")).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot write in the directory ({e})",
-            dir.display()
-        ))
-    })?;
-    let made: Vec<std::path::PathBuf> = ["runs", "locks", "logs"]
+    let probe = Path::new(".musclelab-write-test");
+    root.write(probe, "")
+        .and_then(|()| root.remove(probe).map(drop))
+        .map_err(|e| {
+            Error::input(format!(
+                "{}: cannot write in the directory ({e})",
+                dir.display()
+            ))
+        })?;
+    let made: Vec<&Path> = ["runs", "locks", "logs"]
         .iter()
-        .map(|s| dir.join(s))
-        .filter(|d| !d.exists())
+        .map(Path::new)
+        .filter(|d| std::fs::symlink_metadata(root.real(d)).is_err())
         .collect();
     let result = (|| -> Result<()> {
         for d in &made {
-            std::fs::create_dir_all(d).map_err(|e| {
-                Error::failure(format!("{}: cannot create the directory: {e}", d.display()))
-            })?;
+            root.create_dir_all(d)?;
         }
         for run in &plan.manifest.runs {
-            let run_dir = layout.run_dir(&run.id);
-            std::fs::create_dir_all(&run_dir).map_err(|e| {
-                Error::failure(format!(
-                    "{}: cannot create the directory: {e}",
-                    run_dir.display()
-                ))
-            })?;
+            root.create_dir_all(&Layout::run_rel(&run.id))?;
             let config = run_config(plan, run);
-            files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
+            root.write(
+                &Layout::run_file(&run.id, run_files::PRESET),
+                preset::to_ron(&config),
+            )?;
         }
-        files::write_atomically(&dir.join("sweep.ron"), sweep_text)?;
-        files::write_atomically(&manifest_path, plan.manifest.to_json())
+        root.write(Path::new("sweep.ron"), sweep_text)?;
+        root.write(Path::new(MANIFEST), plan.manifest.to_json())
     })();
     if let Err(e) = result {
         // Leave no half-planned sweep behind (a full disk): what this plan
         // made goes, so the same plan can be tried again.
         for d in &made {
-            let _ = std::fs::remove_dir_all(d);
+            let _ = std::fs::remove_dir_all(root.real(d));
         }
-        let _ = std::fs::remove_file(dir.join("sweep.ron"));
+        let _ = root.remove(Path::new("sweep.ron"));
         return Err(e);
     }
     Ok(Written::New)
