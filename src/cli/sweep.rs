@@ -100,7 +100,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         Action::Slurm(a) => slurm_cmd(a),
         Action::Status { dir, json } => {
             let manifest = Manifest::load(dir)?;
-            let states = status::all(dir, &manifest);
+            let states = status::all(dir, &manifest)?;
             if *json {
                 out!("{}", status::json(&manifest, &states));
             } else {
@@ -177,13 +177,16 @@ pub fn run_local(
             plan::VERSION
         );
     }
-    let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(dir, r)).collect();
-    let left: u64 = runs
+    execute::check_runs(dir, &runs)?;
+    let root = files::Confined::new(dir)?;
+    let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(&root, r)).collect();
+    let left = runs
         .iter()
         .zip(&states)
         .filter(|(_, s)| s.state != status::State::Done)
-        .map(|(r, s)| r.trials - s.trials_done)
-        .sum();
+        .fold(0u64, |n, (r, s)| {
+            n.saturating_add(r.trials.saturating_sub(s.trials_done))
+        });
     let bar = ProgressBar::new(left);
     if !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
@@ -210,10 +213,15 @@ pub fn run_local(
                 bar.suspend(|| eprintln!("musclelab: run {} failed: {e}", r.id));
             }
         },
-    );
+    )?;
     bar.finish_and_clear();
+    let not_started = if tally.not_started > 0 {
+        format!(", {} not started", tally.not_started)
+    } else {
+        String::new()
+    };
     eprintln!(
-        "musclelab: {} finished, {} done before, {} running elsewhere, {} interrupted, {} failed",
+        "musclelab: {} finished, {} done before, {} running elsewhere, {} interrupted, {} failed{not_started}",
         tally.finished,
         tally.already_done,
         tally.busy.len(),
@@ -221,15 +229,27 @@ pub fn run_local(
         tally.failed.len()
     );
     if tally.interrupted > 0 || stop.load(Ordering::SeqCst) {
-        eprintln!("musclelab: stopped; every run saved its checkpoint and resumes from it when started again");
+        eprintln!("musclelab: stopped; every run that began saved its checkpoint and resumes from it when started again");
         std::process::exit(130);
     }
     if !tally.failed.is_empty() {
         let ids: Vec<&str> = tally.failed.iter().map(|(id, _)| id.as_str()).collect();
+        let marked = tally.failed.len() - tally.unmarked.len();
+        let mut wheres = Vec::new();
+        if marked > 0 {
+            wheres.push("in runs/<id>/failed".to_string());
+        }
+        if !tally.unmarked.is_empty() {
+            wheres.push(format!(
+                "for {} in logs/<id>.log only (their failed marker could not be written)",
+                tally.unmarked.join(", ")
+            ));
+        }
         return Err(Error::failure(format!(
-            "{} run(s) failed: {} (their messages are in runs/<id>/failed; `sweep run` tries them again)",
+            "{} run(s) failed: {} (their messages are above and {}; `sweep run` tries them again)",
             ids.len(),
-            ids.join(", ")
+            ids.join(", "),
+            wheres.join(", ")
         )));
     }
     Ok(tally)

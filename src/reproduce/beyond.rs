@@ -197,7 +197,10 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
     for row in &g.rows {
         let name = &g.manifest.conditions[row.run.condition].name;
         let run_dir = layout.run_dir(&row.run.id);
-        let Ok(text) = std::fs::read_to_string(run_dir.join(run_files::PRESET)) else {
+        let Some(text) = crate::files::read_no_follow(
+            &run_dir.join(run_files::PRESET),
+            crate::files::PRESET_LIMIT,
+        ) else {
             continue;
         };
         let Ok(config) = crate::preset::parse(&text, "preset.ron") else {
@@ -227,7 +230,7 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
 
 /// The rows of a run's metrics CSV (`None` if it cannot be read whole).
 pub(crate) fn read_history(path: &Path) -> Option<Vec<TrialMetrics>> {
-    let text = std::fs::read_to_string(path).ok()?;
+    let text = crate::files::read_no_follow(path, 1 << 40)?;
     text.lines().skip(1).map(parse_row).collect()
 }
 

@@ -61,7 +61,7 @@ fn of_seeds(label: &str, n: usize, held_only: bool) -> String {
 /// Columns `names` of a CSV with a header, as rows of numbers (empty when
 /// the file or a column is missing).
 fn columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let text = crate::files::read_no_follow(path, 1 << 40).unwrap_or_default();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let Some(idx) = names
@@ -229,7 +229,8 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
     let layout = Layout::new(dir);
     let mut runs = Vec::new();
     for d in run_dirs(g, &layout, CURL, false) {
-        let text = std::fs::read_to_string(d.join(run_files::PRESET)).ok()?;
+        let text =
+            crate::files::read_no_follow(&d.join(run_files::PRESET), crate::files::PRESET_LIMIT)?;
         let schedule = crate::preset::parse(&text, "preset.ron")
             .ok()?
             .task

@@ -1,22 +1,24 @@
 //! `musclelab sweep run`: the unfinished runs of a sweep on a pool of
 //! threads, each under a kernel lock, resumed from its last autosave, and
-//! finished with its outputs and, last, its completion marker.
+//! finished with its outputs and, last, its completion marker. Every file
+//! of the sweep directory is read and written through [`Confined`]: no
+//! link is followed, nothing that is not a regular file is opened.
 
-use std::fs;
-use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
 use super::pool;
 use super::result;
+use super::status;
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
 use crate::experiment::checkpoint_writer::CheckpointWriter;
+use crate::experiment::history::history_path;
 use crate::experiment::metrics::history_csv;
 use crate::experiment::{Run, TraceCsv};
-use crate::files::{self, KernelLock};
+use crate::files::{self, Confined, KernelLock};
 use crate::preset;
 use crate::sim::ArmState;
 
@@ -25,12 +27,14 @@ use crate::sim::ArmState;
 pub enum Outcome {
     /// Trained (or finished from its autosave) now.
     Finished,
-    /// Its completion marker was there already.
+    /// Its completion marker was there already (with its results).
     AlreadyDone,
     /// Another worker holds its lock.
     Busy,
     /// Stopped (SIGTERM, Ctrl-C) after saving its checkpoint.
     Interrupted,
+    /// Stopped (SIGTERM, Ctrl-C) before it began: left untouched.
+    NotStarted,
     Failed(String),
 }
 
@@ -54,10 +58,12 @@ pub fn select(manifest: &Manifest, task: Option<usize>, per_task: usize) -> Resu
 }
 
 /// Relative cost of a run, for handing out the longest first.
-fn cost(run: &RunSpec, dir: &Path) -> u64 {
-    let preset = Layout::new(dir).run_dir(&run.id).join(run_files::PRESET);
-    let model = fs::read_to_string(preset).is_ok_and(|t| t.contains("ForwardModel("));
-    run.trials * if model { 3 } else { 2 }
+fn cost(run: &RunSpec, root: &Confined) -> u64 {
+    let preset = Layout::run_file(&run.id, run_files::PRESET);
+    let model = root
+        .read_opt(&preset, files::PRESET_LIMIT, "preset")
+        .is_ok_and(|t| t.is_some_and(|t| t.contains("ForwardModel(")));
+    run.trials.saturating_mul(if model { 3 } else { 2 })
 }
 
 fn now() -> u64 {
@@ -67,101 +73,190 @@ fn now() -> u64 {
 }
 
 /// Appends a line to the run's log (`logs/<id>.log`: where and when it
-/// ran, for people; not a result). Errors are ignored.
-fn log(layout: &Layout, id: &str, line: &str) {
-    let path = layout.log(id);
-    if let Ok(mut f) = fs::OpenOptions::new().create(true).append(true).open(path) {
-        let _ = writeln!(
-            f,
-            "{} host={} pid={} {line}",
-            super::report::utc(now()),
-            files::host(),
-            std::process::id()
-        );
+/// ran, for people; not a result). Errors are ignored; a log that is not a
+/// regular file is never opened for writing.
+fn log(root: &Confined, id: &str, line: &str) {
+    let text = format!(
+        "{} host={} pid={} {line}\n",
+        super::report::utc(now()),
+        files::host(),
+        std::process::id(),
+        line = line.replace(['\n', '\r'], " / ")
+    );
+    let _ = root.append(&Layout::log_rel(id), text.as_bytes());
+}
+
+/// The files of a run directory, other than its temp files.
+fn run_file_names() -> Vec<String> {
+    let ckpt = run_files::CHECKPOINT;
+    let history = history_path(Path::new(ckpt)).display().to_string();
+    let mut names: Vec<String> = [
+        run_files::PRESET,
+        ckpt,
+        run_files::METRICS,
+        run_files::GREEDY,
+        run_files::PATH,
+        run_files::CURVES,
+        run_files::RESULT,
+        run_files::FAILED,
+        run_files::DONE,
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    names.push(format!("{ckpt}.lock"));
+    names.push(format!("{history}.lock"));
+    names.push(history);
+    names
+}
+
+/// Checks, before a run is touched, everything of run `id` that `sweep
+/// run` reads or writes (exit code 2 naming the first bad one): `runs/`,
+/// `locks/`, `logs/` and `runs/<id>/` real directories (not symlinks), and
+/// every entry of the run's directory, its lock and its log regular files
+/// or absent. So no link is followed, and no FIFO waited on, later.
+pub fn check_run(root: &Confined, id: &str) -> Result<()> {
+    for d in ["runs", "locks", "logs"] {
+        root.is_dir(Path::new(d))?;
     }
+    let run_dir = Layout::run_rel(id);
+    for (name, _) in root.entries(&run_dir)? {
+        root.exists(&run_dir.join(name))?;
+    }
+    for name in run_file_names() {
+        root.exists(&run_dir.join(name))?;
+    }
+    root.exists(&Layout::lock_rel(id))?;
+    root.exists(&Layout::log_rel(id))?;
+    Ok(())
+}
+
+/// [`check_run`] of every run in `runs`, before any is started.
+pub fn check_runs(dir: &Path, runs: &[&RunSpec]) -> Result<()> {
+    let root = Confined::new(dir)?;
+    runs.iter().try_for_each(|r| check_run(&root, &r.id))
+}
+
+/// The pid of a temp file of an atomic write, `.<name>.tmp-<pid>`.
+fn temp_pid(name: &str) -> Option<u32> {
+    let (_, pid) = name.strip_prefix('.')?.rsplit_once(".tmp-")?;
+    pid.parse().ok()
 }
 
 /// Removes what a killed worker can leave in a run directory: temp files
-/// of atomic writes and the checkpoint's lock file. Only called while the
-/// run's kernel lock is held, so nobody else is writing there.
-fn tidy(run_dir: &Path) {
-    let Ok(entries) = fs::read_dir(run_dir) else {
+/// of atomic writes and the checkpoint's lock file, each only when the
+/// process it names is dead on this host (a live `train` keeps its files;
+/// the run then fails naming it). Only regular files are removed. Called
+/// while the run's kernel lock is held, so no `sweep run` writes there.
+fn tidy(root: &Confined, id: &str) {
+    let run_dir = Layout::run_rel(id);
+    let Ok(entries) = root.entries(&run_dir) else {
         return;
     };
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let temp = name.starts_with('.') && name.contains(".tmp-");
-        if temp || name == format!("{}.lock", run_files::CHECKPOINT) {
-            let _ = fs::remove_file(e.path());
+    let lock = format!("{}.lock", run_files::CHECKPOINT);
+    for (name, kind) in entries {
+        if !kind.is_file() {
+            continue;
+        }
+        let rel = run_dir.join(&name);
+        let dead = if name == lock {
+            root.read_opt(&rel, 4096, "lock file")
+                .ok()
+                .flatten()
+                .is_some_and(|t| files::holder_is_dead(&t))
+        } else {
+            temp_pid(&name).is_some_and(|pid| !files::pid_alive(pid))
+        };
+        if dead {
+            let _ = root.remove(&rel);
         }
     }
 }
 
 /// Runs one run to its end (or until `stop`), under its lock.
 pub fn run_one(
-    dir: &Path,
+    root: &Confined,
     manifest: &Manifest,
     spec: &RunSpec,
     stop: &AtomicBool,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Outcome> {
-    let layout = Layout::new(dir);
-    let run_dir = layout.run_dir(&spec.id);
-    if run_dir.join(run_files::DONE).exists() {
+    if status::done(root, spec).unwrap_or(false) {
         return Ok(Outcome::AlreadyDone);
     }
     if stop.load(Ordering::SeqCst) {
         // Stopped before this run began: leave it untouched.
-        return Ok(Outcome::Interrupted);
+        return Ok(Outcome::NotStarted);
     }
-    let Some(_lock) = KernelLock::try_acquire(&layout.lock(&spec.id))? else {
+    check_run(root, &spec.id)?;
+    let lock_rel = Layout::lock_rel(&spec.id);
+    let lock_file = root.open_lock(&lock_rel)?;
+    let Some(_lock) = KernelLock::try_acquire_file(lock_file, &root.shown(&lock_rel))? else {
         return Ok(Outcome::Busy);
     };
-    if run_dir.join(run_files::DONE).exists() {
-        return Ok(Outcome::AlreadyDone);
+    if stop.load(Ordering::SeqCst) {
+        return Ok(Outcome::NotStarted);
     }
-    let _ = fs::remove_file(run_dir.join(run_files::FAILED));
-    tidy(&run_dir);
     let start = Instant::now();
-    let outcome = train(&layout, manifest, spec, stop, tick);
+    let outcome = begin(root, spec).and_then(|o| match o {
+        Some(o) => Ok(o),
+        None => train(root, manifest, spec, stop, tick),
+    });
+    let wall = start.elapsed().as_secs_f64();
     match &outcome {
-        Ok(Outcome::Finished) => log(
-            &layout,
-            &spec.id,
-            &format!("finished wall_s={:.3}", start.elapsed().as_secs_f64()),
-        ),
-        Ok(Outcome::Interrupted) => log(
-            &layout,
-            &spec.id,
-            &format!("interrupted wall_s={:.3}", start.elapsed().as_secs_f64()),
-        ),
+        Ok(Outcome::Finished) => log(root, &spec.id, &format!("finished wall_s={wall:.3}")),
+        Ok(Outcome::Interrupted) => log(root, &spec.id, &format!("interrupted wall_s={wall:.3}")),
         Ok(_) => {}
         Err(e) => {
-            log(&layout, &spec.id, &format!("failed: {e}"));
-            let _ = files::write_atomically(&run_dir.join(run_files::FAILED), format!("{e}\n"));
+            log(root, &spec.id, &format!("failed: {e}"));
+            let failed = Layout::run_file(&spec.id, run_files::FAILED);
+            let _ = root.write(&failed, format!("{e}\n"));
         }
     }
     outcome
 }
 
+/// What is done under the run's lock before it trains: `Some` when it
+/// needs no training (done meanwhile); else a done marker without its
+/// results is removed (its preset must be the planned one), the last
+/// failure's marker removed, the directory checked again and tidied.
+fn begin(root: &Confined, spec: &RunSpec) -> Result<Option<Outcome>> {
+    match status::done(root, spec) {
+        Ok(true) => return Ok(Some(Outcome::AlreadyDone)),
+        Ok(false) => {}
+        Err(e) => {
+            Manifest::read_preset(root, spec)?;
+            root.remove(&Layout::run_file(&spec.id, run_files::DONE))?;
+            log(root, &spec.id, &format!("removed the done marker: {e}"));
+        }
+    }
+    root.remove(&Layout::run_file(&spec.id, run_files::FAILED))?;
+    check_run(root, &spec.id)?;
+    tidy(root, &spec.id);
+    Ok(None)
+}
+
 fn train(
-    layout: &Layout,
+    root: &Confined,
     manifest: &Manifest,
     spec: &RunSpec,
     stop: &AtomicBool,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Outcome> {
-    let run_dir = layout.run_dir(&spec.id);
-    let preset_path = run_dir.join(run_files::PRESET);
-    let config = preset::load(&preset_path.display().to_string())?;
-    let ckpt = run_dir.join(run_files::CHECKPOINT);
-    let (mut run, origin) = if ckpt.exists() {
+    let file = |name: &str| Layout::run_file(&spec.id, name);
+    let preset_rel = file(run_files::PRESET);
+    let text = root.read(&preset_rel, files::PRESET_LIMIT, "preset")?;
+    let config = preset::parse(&text, &root.shown(&preset_rel).display().to_string())?;
+    Manifest::check_preset(root, spec, &text)?;
+    let ckpt_rel = file(run_files::CHECKPOINT);
+    let ckpt: PathBuf = root.real(&ckpt_rel);
+    let (mut run, origin) = if root.exists(&ckpt_rel)? {
         let loaded = checkpoint::load(&ckpt)?;
         if preset::to_ron(&loaded.run.config) != preset::to_ron(&config) {
             return Err(Error::input(format!(
                 "{}: holds another run than {}",
-                ckpt.display(),
-                preset_path.display()
+                root.shown(&ckpt_rel).display(),
+                root.shown(&preset_rel).display()
             )));
         }
         (loaded.run, Some(loaded.origin))
@@ -171,13 +266,13 @@ fn train(
     if run.trials_done > spec.trials {
         return Err(Error::input(format!(
             "{}: has {} trials, more than the run's {}",
-            ckpt.display(),
+            root.shown(&ckpt_rel).display(),
             run.trials_done,
             spec.trials
         )));
     }
     log(
-        layout,
+        root,
         &spec.id,
         &format!("start at trial {}", run.trials_done),
     );
@@ -207,10 +302,10 @@ fn train(
     drop(writer);
     let mut trace = Vec::new();
     let greedy = run.greedy_trial(0, Some(&mut trace));
-    files::write_atomically(&run_dir.join(run_files::METRICS), history_csv(&run.history))?;
+    root.write(&file(run_files::METRICS), history_csv(&run.history))?;
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
-    files::write_atomically(&run_dir.join(run_files::GREEDY), csv.as_str())?;
+    root.write(&file(run_files::GREEDY), csv.as_str())?;
     let arm = &run.config.plant.arm;
     let mut path = format!("{}\n", result::PATH_HEADER);
     for r in &trace {
@@ -223,19 +318,16 @@ fn train(
             100.0 * v
         ));
     }
-    files::write_atomically(&run_dir.join(run_files::PATH), path)?;
-    files::write_atomically(
-        &run_dir.join(run_files::CURVES),
-        result::curves_csv(&run.history),
-    )?;
+    root.write(&file(run_files::PATH), path)?;
+    root.write(&file(run_files::CURVES), result::curves_csv(&run.history))?;
     let condition = &manifest.conditions[spec.condition].name;
     let row = format!(
         "{}\n{}\n",
         result::header(),
         result::row(&spec.id, condition, &run, &greedy)
     );
-    files::write_atomically(&run_dir.join(run_files::RESULT), row)?;
-    files::write_atomically(&run_dir.join(run_files::DONE), format!("{}\n", spec.id))?;
+    root.write(&file(run_files::RESULT), row)?;
+    root.write(&file(run_files::DONE), format!("{}\n", spec.id))?;
     Ok(Outcome::Finished)
 }
 
@@ -246,7 +338,12 @@ pub struct Tally {
     pub already_done: usize,
     pub busy: Vec<String>,
     pub interrupted: usize,
+    /// Stopped before they began (left untouched).
+    pub not_started: usize,
     pub failed: Vec<(String, String)>,
+    /// The failed runs whose `failed` marker could not be written (their
+    /// message is in their log, `logs/<id>.log`, if anywhere).
+    pub unmarked: Vec<String>,
 }
 
 /// Runs `runs` on `threads` workers, longest first; `progress` is told of
@@ -260,16 +357,17 @@ pub fn run_many(
     stop: &AtomicBool,
     tick: &(dyn Fn(u64) + Sync),
     progress: &(dyn Fn(&RunSpec, &Outcome) + Sync),
-) -> Tally {
+) -> Result<Tally> {
+    let root = Confined::new(dir)?;
     let mut order: Vec<&RunSpec> = runs.to_vec();
-    order.sort_by_key(|r| std::cmp::Reverse(cost(r, dir)));
+    order.sort_by_key(|r| std::cmp::Reverse(cost(r, &root)));
     let outcomes = pool::run_all(
         "sweep",
         threads,
         &order,
         |r| r.id.clone(),
         |r| {
-            let o = run_one(dir, manifest, r, stop, tick)
+            let o = run_one(&root, manifest, r, stop, tick)
                 .unwrap_or_else(|e| Outcome::Failed(e.to_string()));
             progress(r, &o);
             Ok(o)
@@ -282,17 +380,19 @@ pub fn run_many(
             Ok(Outcome::AlreadyDone) => tally.already_done += 1,
             Ok(Outcome::Busy) => tally.busy.push(r.id.clone()),
             Ok(Outcome::Interrupted) => tally.interrupted += 1,
+            Ok(Outcome::NotStarted) => tally.not_started += 1,
             Ok(Outcome::Failed(e))
             | Err(crate::Error::Failure(e))
             | Err(crate::Error::Input(e)) => {
-                let run_dir = Layout::new(dir).run_dir(&r.id);
-                if !run_dir.join(run_files::FAILED).exists() {
-                    let _ =
-                        files::write_atomically(&run_dir.join(run_files::FAILED), format!("{e}\n"));
+                let failed = Layout::run_file(&r.id, run_files::FAILED);
+                let marked = root.exists(&failed).unwrap_or(false)
+                    || root.write(&failed, format!("{e}\n")).is_ok();
+                if !marked {
+                    tally.unmarked.push(r.id.clone());
                 }
                 tally.failed.push((r.id.clone(), e));
             }
         }
     }
-    tally
+    Ok(tally)
 }

@@ -2,15 +2,14 @@
 //! per-condition statistics over seeds into `conditions.csv`, and the
 //! learning curves and greedy paths the figures are drawn from.
 
-use std::fs;
 use std::path::Path;
 
-use super::manifest::{run_files, Layout, Manifest, RunSpec};
+use super::manifest::{Manifest, RunSpec};
 use super::result::{self, split_line};
 use super::stats::{self, Stat};
 use super::status::{self, State};
 use crate::error::{Error, Result};
-use crate::files;
+use crate::files::{self, Confined};
 
 /// A finished run's row.
 #[derive(Clone, Debug)]
@@ -180,11 +179,15 @@ impl Gathered {
     }
 }
 
-/// Reads the finished runs of the sweep in `dir`. Unfinished or failed runs
-/// are refused (exit code 2, naming them) unless `partial`.
+/// Reads the finished runs of the sweep in `dir` (done: a `done` marker,
+/// a `result.csv` naming the run, its preset as planned; nothing followed).
+/// Unfinished or failed runs are refused (exit code 2, naming them, their
+/// failures and what to do) unless `partial`.
 pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
     let manifest = Manifest::load(dir)?;
-    let states = status::all(dir, &manifest);
+    let root = Confined::new(dir)?;
+    let states: Vec<status::RunStatus> =
+        manifest.runs.iter().map(|r| status::of(&root, r)).collect();
     let unfinished: Vec<(String, State)> = manifest
         .runs
         .iter()
@@ -215,40 +218,31 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
                 ));
             }
         }
+        let failures: String = manifest
+            .runs
+            .iter()
+            .zip(&states)
+            .filter_map(|(r, s)| s.error.as_ref().map(|e| format!("\n  {}: {e}", r.id)))
+            .take(5)
+            .collect();
         return Err(Error::input(format!(
-            "{}: {} of {} runs are not finished: {}; `--partial` gathers the finished ones",
+            "{}: {} of {} runs are not finished: {}; `musclelab sweep run {}` runs them (again), \
+             `--partial` gathers the finished ones{failures}",
             dir.display(),
             unfinished.len(),
             manifest.runs.len(),
-            by_state.join("; ")
+            by_state.join("; "),
+            dir.display()
         )));
     }
-    let layout = Layout::new(dir);
-    let header = result::header();
     let columns = result::metric_columns();
     let mut rows = Vec::new();
     for (run, st) in manifest.runs.iter().zip(&states) {
         if st.state != State::Done {
             continue;
         }
-        let path = layout.run_dir(&run.id).join(run_files::RESULT);
-        let text = files::read_bounded(&path, 1 << 20, "run result")?;
-        let mut lines = text.lines();
-        if lines.next() != Some(header.as_str()) {
-            return Err(Error::input(format!(
-                "{}: its columns are not this musclelab's (written by another version?)",
-                path.display()
-            )));
-        }
-        let line = lines.next().unwrap_or_default().to_string();
+        let line = result::read_row(&root, &run.id)?;
         let cells = split_line(&line);
-        if cells.len() != result::KEY_COLUMNS.len() + columns.len() || cells[0] != run.id {
-            return Err(Error::input(format!(
-                "{}: not the result of run `{}`",
-                path.display(),
-                run.id
-            )));
-        }
         let values = cells[result::KEY_COLUMNS.len()..]
             .iter()
             .map(|c| c.parse::<f64>().ok().filter(|v| v.is_finite()))
@@ -290,9 +284,10 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
     })
 }
 
-/// Reads a small numeric CSV (header skipped): its rows of numbers.
+/// Reads a small numeric CSV (header skipped): its rows of numbers (none
+/// when it is absent or not a regular file: never followed, never waited on).
 pub fn read_numbers(path: &Path) -> Vec<Vec<f64>> {
-    fs::read_to_string(path)
+    files::read_no_follow(path, 1 << 30)
         .unwrap_or_default()
         .lines()
         .skip(1)

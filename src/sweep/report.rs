@@ -11,7 +11,8 @@ use super::result::CURVE_WINDOW;
 use super::stats::Stat;
 use super::svg::{self, Chart, Circle, Mark, Series};
 use crate::error::Result;
-use crate::{files, preset};
+use crate::files::Confined;
+use crate::preset;
 
 /// `YYYY-MM-DD HH:MM UTC` for a Unix time (days-to-civil, proleptic
 /// Gregorian).
@@ -442,30 +443,34 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
 }
 
 /// Writes `runs.csv`, `conditions.csv`, the figures and `REPORT.md` into
-/// the sweep directory.
+/// the sweep directory, each atomically; a symlink or anything but a
+/// regular file at one of them is refused (exit code 2) and left alone.
 pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
-    files::write_atomically(&dir.join("runs.csv"), g.runs_csv())?;
-    files::write_atomically(&dir.join("conditions.csv"), g.conditions_csv())?;
+    let root = Confined::new(dir)?;
+    // Refused before anything is written: no half-gathered directory.
+    for name in ["runs.csv", "conditions.csv", "paired.csv", "REPORT.md"] {
+        root.exists(Path::new(name))?;
+    }
+    root.is_dir(Path::new("figures"))?;
+    root.write(Path::new("runs.csv"), g.runs_csv())?;
+    root.write(Path::new("conditions.csv"), g.conditions_csv())?;
     if let Some(paired) = g.paired_csv() {
-        files::write_atomically(&dir.join("paired.csv"), paired)?;
+        root.write(Path::new("paired.csv"), paired)?;
     }
     write_figures(dir, figures(g, dir))?;
-    files::write_atomically(&dir.join("REPORT.md"), report)
+    root.write(Path::new("REPORT.md"), report)
 }
 
 /// Writes `(file name, SVG)` figures into `dir/figures/` (made if need
-/// be); returns the file names written.
+/// be, a real directory); returns the file names written. A symlink or
+/// anything but a regular file in their way is refused (exit code 2).
 pub fn write_figures(dir: &Path, figures: Vec<(String, String)>) -> Result<Vec<String>> {
-    let figures_dir = dir.join("figures");
-    std::fs::create_dir_all(&figures_dir).map_err(|e| {
-        crate::Error::failure(format!(
-            "{}: cannot create the directory: {e}",
-            figures_dir.display()
-        ))
-    })?;
+    let root = Confined::new(dir)?;
+    let figures_dir = Path::new("figures");
+    root.create_dir_all(figures_dir)?;
     let mut written = Vec::new();
     for (file, svg) in figures {
-        files::write_atomically(&figures_dir.join(&file), svg)?;
+        root.write(&figures_dir.join(&file), svg)?;
         written.push(file);
     }
     Ok(written)

@@ -1,10 +1,14 @@
 //! A finished run's row of `runs.csv` (`runs/<id>/result.csv`: the header
 //! and this one row), its learning curves, and CSV cells.
 
+use crate::error::{Error, Result};
 use crate::experiment::metrics::{
     first_window, last_window, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS,
 };
 use crate::experiment::{Run, TrialMetrics};
+use crate::files::Confined;
+
+use super::manifest::{run_files, Layout};
 
 /// The columns that say which run a row is.
 pub const KEY_COLUMNS: [&str; 4] = ["id", "condition", "seed", "trials"];
@@ -91,6 +95,32 @@ pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> Strin
     cells.push(u8::from(dead).to_string());
     cells.extend(Summary::of(std::slice::from_ref(greedy)).cells());
     cells.join(",")
+}
+
+/// The row run `id` wrote in its `result.csv` (no line break), checked: a
+/// regular file (never followed) with this musclelab's header and a row of
+/// as many cells that names run `id`. Else an error (exit code 2) naming
+/// the file.
+pub fn read_row(root: &Confined, id: &str) -> Result<String> {
+    let rel = Layout::run_file(id, run_files::RESULT);
+    let path = root.shown(&rel);
+    let text = root.read(&rel, 1 << 20, "run result")?;
+    let mut lines = text.lines();
+    if lines.next() != Some(header().as_str()) {
+        return Err(Error::input(format!(
+            "{}: its columns are not this musclelab's (written by another version?)",
+            path.display()
+        )));
+    }
+    let line = lines.next().unwrap_or_default().to_string();
+    let cells = split_line(&line);
+    if cells.len() != KEY_COLUMNS.len() + metric_columns().len() || cells[0] != id {
+        return Err(Error::input(format!(
+            "{}: not the result of run `{id}`",
+            path.display()
+        )));
+    }
+    Ok(line)
 }
 
 /// Moving averages over `window` values, sampled at up to

@@ -125,15 +125,10 @@ pub fn scripts(
 
 /// Writes the scripts into `dir` (and the `slurm/` directory of their logs).
 pub fn write(dir: &Path, sweep: &str, gather: &str) -> Result<()> {
-    let logs = dir.join("slurm");
-    std::fs::create_dir_all(&logs).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot create the directory: {e}",
-            logs.display()
-        ))
-    })?;
-    files::write_atomically(&dir.join("sweep.sbatch"), sweep)?;
-    files::write_atomically(&dir.join("gather.sbatch"), gather)
+    let root = files::Confined::new(dir)?;
+    root.create_dir_all(Path::new("slurm"))?;
+    root.write(Path::new("sweep.sbatch"), sweep)?;
+    root.write(Path::new("gather.sbatch"), gather)
 }
 
 /// `sbatch --parsable ARGS SCRIPT`: the job id.

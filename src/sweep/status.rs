@@ -1,12 +1,14 @@
 //! `musclelab sweep status`: what each run of a sweep is doing, read from
 //! its files without writing anything (a lock is only tested).
 
-use std::fs;
+use std::io::Read;
 use std::path::Path;
 
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
+use super::result;
+use crate::error::{Error, Result};
 use crate::experiment::history::history_path;
-use crate::files::KernelLock;
+use crate::files::{Confined, KernelLock};
 
 /// A run's state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -51,55 +53,133 @@ pub struct RunStatus {
     pub error: Option<String>,
 }
 
-/// Trials in a history file: its rows after the header.
-fn history_rows(path: &Path) -> u64 {
-    fs::read(path)
-        .map(|b| b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1) as u64)
-        .unwrap_or(0)
-}
-
-/// The state of one run.
-pub fn of(dir: &Path, run: &RunSpec) -> RunStatus {
-    of_with(dir, run, history_rows)
-}
-
-/// The state of one run, its trials counted by `trials_saved` from its
-/// history file (a watcher that keeps what it read counts without
-/// re-reading); not called for a done run.
-pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u64) -> RunStatus {
-    let layout = Layout::new(dir);
-    let run_dir = layout.run_dir(&run.id);
-    let lock = layout.lock(&run.id);
-    let ckpt = run_dir.join(run_files::CHECKPOINT);
-    if run_dir.join(run_files::DONE).exists() {
-        return RunStatus {
-            state: State::Done,
-            trials_done: run.trials,
-            holder: None,
-            error: None,
-        };
-    }
-    let trials_done = trials_saved(&history_path(&ckpt)).min(run.trials);
-    if KernelLock::is_held(&lock) {
-        return RunStatus {
-            state: State::Running,
-            trials_done,
-            holder: KernelLock::holder(&lock),
-            error: None,
-        };
-    }
-    if let Ok(e) = fs::read_to_string(run_dir.join(run_files::FAILED)) {
-        return RunStatus {
+impl RunStatus {
+    fn failed(trials_done: u64, error: String) -> Self {
+        RunStatus {
             state: State::Failed,
             trials_done,
             holder: None,
-            error: Some(e.trim().to_string()),
-        };
+            error: Some(error),
+        }
     }
-    let state = if ckpt.exists() {
-        State::Interrupted
-    } else {
-        State::NotStarted
+}
+
+/// Trials in a history file: its rows after the header (0 when it is
+/// absent or not a regular file).
+fn history_rows(root: &Confined, rel: &Path) -> u64 {
+    let Ok(Some(mut file)) = root.open_read(rel) else {
+        return 0;
+    };
+    let mut lines = 0u64;
+    let mut buf = vec![0u8; 1 << 16];
+    while let Ok(n) = file.read(&mut buf) {
+        if n == 0 {
+            break;
+        }
+        lines += buf[..n].iter().filter(|&&c| c == b'\n').count() as u64;
+    }
+    lines.saturating_sub(1)
+}
+
+/// Whether run `run` is done: `Ok(true)` when its `done` marker is there
+/// with a `result.csv` whose row names it and a preset as planned;
+/// `Ok(false)` without a marker; an error (exit code 2) that says what to
+/// do for a marker that cannot be trusted.
+pub fn done(root: &Confined, run: &RunSpec) -> Result<bool> {
+    let marker = Layout::run_file(&run.id, run_files::DONE);
+    if !root.exists(&marker)? {
+        return Ok(false);
+    }
+    Manifest::read_preset(root, run)?;
+    result::read_row(root, &run.id).map_err(|e| {
+        Error::input(format!(
+            "{}: a done marker without its results ({e}); `musclelab sweep run {}` runs it again",
+            root.shown(&marker).display(),
+            root.dir().display()
+        ))
+    })?;
+    Ok(true)
+}
+
+/// The failure the run's log tells of last, when its last line is one
+/// (a run whose `failed` marker could not be written).
+fn failure_in_log(root: &Confined, id: &str) -> Option<String> {
+    let rel = Layout::log_rel(id);
+    let text = root.read_opt(&rel, 4 << 20, "run log").ok()??;
+    let last = text.lines().rev().find(|l| !l.trim().is_empty())?;
+    let (_, why) = last.split_once(" failed: ")?;
+    Some(format!(
+        "{why} (told by {}; its failed marker could not be written)",
+        root.shown(&rel).display()
+    ))
+}
+
+/// The state of one run.
+pub fn of(root: &Confined, run: &RunSpec) -> RunStatus {
+    of_with(root, run, history_rows)
+}
+
+/// The state of one run, its trials counted by `trials_saved` from its
+/// history file (`(root, relative path)`; a watcher that keeps what it
+/// read counts without re-reading); not called for a done run. Nothing is
+/// written, no link is followed and nothing waits: what is not a regular
+/// file where a run's file should be makes the run failed, the message
+/// naming it.
+pub fn of_with(
+    root: &Confined,
+    run: &RunSpec,
+    trials_saved: impl FnOnce(&Confined, &Path) -> u64,
+) -> RunStatus {
+    let lock = Layout::lock_rel(&run.id);
+    let ckpt = Layout::run_file(&run.id, run_files::CHECKPOINT);
+    if let Err(e) = super::execute::check_run(root, &run.id) {
+        return RunStatus::failed(0, e.to_string());
+    }
+    match done(root, run) {
+        Ok(true) => {
+            return RunStatus {
+                state: State::Done,
+                trials_done: run.trials,
+                holder: None,
+                error: None,
+            }
+        }
+        Ok(false) => {}
+        Err(e) => return RunStatus::failed(0, e.to_string()),
+    }
+    let history = history_path(&ckpt);
+    if let Err(e) = root.exists(&history) {
+        return RunStatus::failed(0, e.to_string());
+    }
+    let trials_done = trials_saved(root, &history).min(run.trials);
+    match root.open_read(&lock) {
+        Ok(Some(mut file)) if KernelLock::is_held_file(&file) => {
+            let mut text = String::new();
+            let _ = (&mut file).take(4096).read_to_string(&mut text);
+            let holder = Some(text.trim().to_string()).filter(|t| !t.is_empty());
+            return RunStatus {
+                state: State::Running,
+                trials_done,
+                holder,
+                error: None,
+            };
+        }
+        Ok(_) => {}
+        Err(e) => return RunStatus::failed(trials_done, e.to_string()),
+    }
+    let failed = Layout::run_file(&run.id, run_files::FAILED);
+    match root.read_opt(&failed, 1 << 20, "failure message") {
+        Ok(Some(e)) => return RunStatus::failed(trials_done, e.trim().to_string()),
+        Ok(None) => {}
+        Err(e) => return RunStatus::failed(trials_done, e.to_string()),
+    }
+    if let Some(e) = failure_in_log(root, &run.id) {
+        return RunStatus::failed(trials_done, e);
+    }
+    let state = match root.exists(&ckpt) {
+        Ok(true) => State::Interrupted,
+        Ok(false) => State::NotStarted,
+        Err(e) => return RunStatus::failed(trials_done, e.to_string()),
     };
     RunStatus {
         state,
@@ -109,9 +189,11 @@ pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u6
     }
 }
 
-/// Every run's state, in manifest order.
-pub fn all(dir: &Path, manifest: &Manifest) -> Vec<RunStatus> {
-    manifest.runs.iter().map(|r| of(dir, r)).collect()
+/// Every run's state, in manifest order (exit code 2 when `dir` is not a
+/// directory).
+pub fn all(dir: &Path, manifest: &Manifest) -> Result<Vec<RunStatus>> {
+    let root = Confined::new(dir)?;
+    Ok(manifest.runs.iter().map(|r| of(&root, r)).collect())
 }
 
 /// Counts of each state.
@@ -196,13 +278,14 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
             .collect();
         let owned: Vec<RunStatus> = mine.iter().map(|s| (*s).clone()).collect();
         let k = counts(&owned);
-        let done: u64 = mine.iter().map(|s| s.trials_done).sum();
-        let total: u64 = manifest
+        let done = mine
+            .iter()
+            .fold(0u64, |n, s| n.saturating_add(s.trials_done));
+        let total = manifest
             .runs
             .iter()
             .filter(|r| r.condition == i)
-            .map(|r| r.trials)
-            .sum();
+            .fold(0u64, |n, r| n.saturating_add(r.trials));
         let _ = writeln!(
             out,
             "{:<width$}  {:>4} {:>7} {:>6} {:>11} {:>11}  {done}/{total}",
