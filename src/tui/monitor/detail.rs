@@ -7,6 +7,8 @@
 use std::path::Path;
 
 use crate::experiment::checkpoint;
+use crate::experiment::history::history_path;
+use crate::files::Confined;
 use crate::sweep::manifest::{run_files, Layout};
 use crate::tui::knobs::{Setting, Speed};
 use crate::tui::trainer::{Request, Snapshot, Trainer};
@@ -15,12 +17,17 @@ use crate::tui::trainer::{Request, Snapshot, Trainer};
 /// checkpoint (at its last autosave while it runs), paused, with a greedy
 /// trial to replay. The message says why there is none.
 pub fn load(dir: &Path, id: &str) -> Result<Snapshot, String> {
-    let ckpt = Layout::new(dir).run_dir(id).join(run_files::CHECKPOINT);
-    if !ckpt.exists() {
+    let root = Confined::new(dir).map_err(|e| e.to_string())?;
+    let rel = Layout::run_file(id, run_files::CHECKPOINT);
+    // Neither the snapshot nor its history may be a link or a FIFO.
+    root.exists(&history_path(&rel))
+        .map_err(|e| e.to_string())?;
+    if !root.exists(&rel).map_err(|e| e.to_string())? {
         return Err(format!(
             "{id}: no checkpoint yet (the run has not saved its first autosave)"
         ));
     }
+    let ckpt = root.real(&rel);
     // A writer on another node may replace the snapshot between our reads
     // of it and of its history: one more try then sees a consistent pair.
     let loaded = checkpoint::load(&ckpt)

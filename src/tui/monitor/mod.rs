@@ -93,7 +93,7 @@ pub fn run(dir: &Path, ascii: bool) -> Result<()> {
     let manifest = Manifest::load(dir)?;
     let theme = Theme::from_env(ascii);
     let rows = RunRow::planned(&manifest);
-    let watcher = Watcher::new(dir, manifest);
+    let watcher = Watcher::new(dir, manifest)?;
 
     let mut terminal = ratatui::try_init().map_err(|e| {
         ratatui::restore();
@@ -170,7 +170,15 @@ pub fn run(dir: &Path, ascii: bool) -> Result<()> {
     ratatui::restore();
     stop.store(true, Ordering::SeqCst);
     drop(events_rx);
-    let _ = watch_thread.join();
     let _ = input_thread.join();
+    // The watcher stops at its next look; one held up by a slow file
+    // system is left behind (it writes nothing), so `q` quits at once.
+    let deadline = Instant::now() + Duration::from_millis(300);
+    while !watch_thread.is_finished() && Instant::now() < deadline {
+        thread::sleep(Duration::from_millis(10));
+    }
+    if watch_thread.is_finished() {
+        let _ = watch_thread.join();
+    }
     result
 }

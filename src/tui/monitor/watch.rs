@@ -5,16 +5,19 @@
 //! append-only history (only the bytes appended since the last look are
 //! read, and only when its size or time stamp moved), and its latest
 //! success rate, reward and force (the last [`WINDOW_TRIALS`] trials; a
-//! done run's `result.csv`, read once).
+//! done run's `result.csv`, read once). Every file is read through
+//! [`Confined`]: no link is followed, and what is not a regular file (a
+//! FIFO) is never opened for long, so a look never waits.
 
 use std::collections::VecDeque;
-use std::fs::{self, File};
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
+use crate::error::Result;
 use crate::experiment::history::parse_row;
 use crate::experiment::metrics::WINDOW_TRIALS;
+use crate::files::Confined;
 use crate::sweep::manifest::{run_files, Layout, Manifest};
 use crate::sweep::result::split_line;
 use crate::sweep::status::{self, State};
@@ -85,8 +88,8 @@ struct Stamp {
     modified: Option<SystemTime>,
 }
 
-fn stamp(path: &Path) -> Option<Stamp> {
-    let m = fs::metadata(path).ok()?;
+fn stamp(root: &Confined, rel: &Path) -> Option<Stamp> {
+    let m = root.metadata(rel)?;
     m.is_file().then(|| Stamp {
         len: m.len(),
         modified: m.modified().ok(),
@@ -110,11 +113,12 @@ pub struct HistoryTail {
 const READ_CHUNK: u64 = 64 << 20;
 
 impl HistoryTail {
-    /// Reads what was appended to `path` since the last call (nothing when
-    /// its size and time stamp are unchanged; from the start when it
-    /// shrank). Errors leave what was read.
-    pub fn refresh(&mut self, path: &Path) {
-        let now = stamp(path);
+    /// Reads what was appended to `rel` (below `root`) since the last call
+    /// (nothing when its size and time stamp are unchanged; from the start
+    /// when it shrank). Errors leave what was read; what is not a regular
+    /// file reads as no file.
+    pub fn refresh(&mut self, root: &Confined, rel: &Path) {
+        let now = stamp(root, rel);
         if now == self.stamp {
             return;
         }
@@ -125,7 +129,7 @@ impl HistoryTail {
         if s.len < self.offset {
             *self = Self::default();
         }
-        let Ok(mut file) = File::open(path) else {
+        let Ok(Some(mut file)) = root.open_read(rel) else {
             return;
         };
         if file.seek(SeekFrom::Start(self.offset)).is_err() {
@@ -184,15 +188,10 @@ impl HistoryTail {
     }
 }
 
-/// The latest means of a finished run's `result.csv` (its `last_*`
-/// columns); `None` when it cannot be read.
-pub fn result_latest(path: &Path) -> Option<Latest> {
-    let mut text = String::new();
-    File::open(path)
-        .ok()?
-        .take(1 << 20)
-        .read_to_string(&mut text)
-        .ok()?;
+/// The latest means of a finished run's `result.csv` (`rel` below
+/// `root`; its `last_*` columns); `None` when it cannot be read.
+pub fn result_latest(root: &Confined, rel: &Path) -> Option<Latest> {
+    let text = root.read_opt(rel, 1 << 20, "run result").ok()??;
     let mut lines = text.lines();
     let header = split_line(lines.next()?);
     let row = split_line(lines.next()?);
@@ -216,26 +215,27 @@ struct RunCache {
 
 /// Watches the runs of one sweep directory.
 pub struct Watcher {
-    dir: PathBuf,
+    root: Confined,
     manifest: Manifest,
     cache: Vec<RunCache>,
     rows: Vec<RunRow>,
 }
 
 impl Watcher {
-    /// A watcher of `dir`, planned as `manifest`.
-    pub fn new(dir: &Path, manifest: Manifest) -> Self {
-        Self {
-            dir: dir.to_path_buf(),
+    /// A watcher of `dir`, planned as `manifest` (exit code 2 when `dir`
+    /// is not a directory).
+    pub fn new(dir: &Path, manifest: Manifest) -> Result<Self> {
+        Ok(Self {
+            root: Confined::new(dir)?,
             cache: vec![RunCache::default(); manifest.runs.len()],
             rows: RunRow::planned(&manifest),
             manifest,
-        }
+        })
     }
 
     /// Looks at every run again; returns the table.
     pub fn poll(&mut self) -> &[RunRow] {
-        let layout = Layout::new(&self.dir);
+        let root = &self.root;
         for ((spec, cache), row) in self
             .manifest
             .runs
@@ -247,19 +247,19 @@ impl Watcher {
                 continue;
             }
             let history = &mut cache.history;
-            let s = status::of_with(&self.dir, spec, |path| {
-                history.refresh(path);
+            let s = status::of_with(root, spec, |root, rel| {
+                history.refresh(root, rel);
                 history.rows
             });
             row.state = s.state;
             row.trials_done = s.trials_done;
             row.note = s.error.or(s.holder);
             row.latest = if s.state == State::Done {
-                let result = layout.run_dir(&spec.id).join(run_files::RESULT);
-                match result_latest(&result) {
+                let result = Layout::run_file(&spec.id, run_files::RESULT);
+                match result_latest(root, &result) {
                     Some(l) => *cache.result.insert(l),
                     None => {
-                        cache.history.refresh(&history_of(&layout, &spec.id));
+                        cache.history.refresh(root, &history_of(&spec.id));
                         cache.history.latest()
                     }
                 }
@@ -271,8 +271,8 @@ impl Watcher {
     }
 }
 
-fn history_of(layout: &Layout, id: &str) -> PathBuf {
-    crate::experiment::history::history_path(&layout.run_dir(id).join(run_files::CHECKPOINT))
+fn history_of(id: &str) -> PathBuf {
+    crate::experiment::history::history_path(&Layout::run_file(id, run_files::CHECKPOINT))
 }
 
 #[cfg(test)]
@@ -280,6 +280,7 @@ mod tests {
     use super::*;
     use crate::experiment::metrics::CSV_HEADER;
     use crate::experiment::{Outcome, TrialMetrics};
+    use std::fs::File;
     use std::io::Write;
 
     fn row(trial: u64, reached: bool, reward: f64, force: f64) -> String {
@@ -320,8 +321,10 @@ mod tests {
     fn a_history_is_read_as_it_grows_and_a_half_written_row_waits() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("h");
+        let root = Confined::new(dir.path()).unwrap();
+        let h = Path::new("h");
         let mut tail = HistoryTail::default();
-        tail.refresh(&path);
+        tail.refresh(&root, h);
         assert_eq!(tail.rows, 0);
         assert_eq!(tail.latest(), Latest::default());
 
@@ -330,13 +333,13 @@ mod tests {
         let mut f = File::create(&path).unwrap();
         write!(f, "{CSV_HEADER}\n{first}{}", &second[..20]).unwrap();
         f.flush().unwrap();
-        tail.refresh(&path);
+        tail.refresh(&root, h);
         assert_eq!(tail.rows, 1);
         assert_eq!(tail.latest().success, Some(1.0));
 
         write!(f, "{}", &second[20..]).unwrap();
         f.flush().unwrap();
-        tail.refresh(&path);
+        tail.refresh(&root, h);
         assert_eq!(tail.rows, 2);
         let l = tail.latest();
         assert_eq!(l.success, Some(0.5));
@@ -345,7 +348,7 @@ mod tests {
 
         // Rewritten shorter (a fresh start): read again from the start.
         std::fs::write(&path, format!("{CSV_HEADER}\n")).unwrap();
-        tail.refresh(&path);
+        tail.refresh(&root, h);
         assert_eq!(tail.rows, 0);
     }
 
@@ -353,6 +356,8 @@ mod tests {
     fn garbage_and_truncated_files_are_read_without_panicking() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("h");
+        let root = Confined::new(dir.path()).unwrap();
+        let h = Path::new("h");
         for bytes in [
             &b""[..],
             b"\n\n\n",
@@ -361,13 +366,13 @@ mod tests {
         ] {
             std::fs::write(&path, bytes).unwrap();
             let mut tail = HistoryTail::default();
-            tail.refresh(&path);
+            tail.refresh(&root, h);
             let _ = tail.latest();
         }
         std::fs::write(&path, "id,last_success_rate\nx,").unwrap();
-        assert_eq!(result_latest(&path).unwrap().success, None);
+        assert_eq!(result_latest(&root, h).unwrap().success, None);
         std::fs::write(&path, "").unwrap();
-        assert_eq!(result_latest(&path), None);
+        assert_eq!(result_latest(&root, h), None);
     }
 
     #[test]
