@@ -573,6 +573,27 @@ fn the_monitor_reads_a_sweep_with_fifos_and_quits_on_q() {
 }
 
 #[test]
+fn plan_and_slurm_refuse_links_in_the_sweep_directory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (victim, bytes) = victim(tmp.path());
+    let file = tmp.path().join("s.ron");
+    std::fs::write(&file, two_runs(20)).unwrap();
+    for name in ["sweep.ron", "manifest.json", "locks"] {
+        let dir = tmp.path().join(format!("into-{name}"));
+        std::fs::create_dir(&dir).unwrap();
+        symlink(&victim, dir.join(name)).unwrap();
+        let o = bounded(&["sweep", "plan", file.to_str().unwrap(), "--out"], &dir);
+        assert_refused(&o, &[name, "symbolic link"]);
+        assert_eq!(read_bytes(&victim), bytes, "{name}");
+    }
+    let dir = plan(tmp.path(), "s", &two_runs(20));
+    symlink(&victim, dir.join("sweep.sbatch")).unwrap();
+    let o = bounded(&["sweep", "slurm"], &dir);
+    assert_refused(&o, &["sweep.sbatch", "symbolic link"]);
+    assert_eq!(read_bytes(&victim), bytes);
+}
+
+#[test]
 fn a_symlinked_sweep_root_is_fine() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = plan(tmp.path(), "s", &two_runs(20));

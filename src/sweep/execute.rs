@@ -396,3 +396,59 @@ pub fn run_many(
     }
     Ok(tally)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temp_files_name_their_writer() {
+        assert_eq!(temp_pid(".checkpoint.ckpt.tmp-123"), Some(123));
+        assert_eq!(temp_pid(".a.tmp-b.tmp-7"), Some(7));
+        assert_eq!(temp_pid("checkpoint.ckpt.tmp-123"), None);
+        assert_eq!(temp_pid(".checkpoint.ckpt.tmp-"), None);
+        assert_eq!(temp_pid(".x.tmp-12x"), None);
+    }
+
+    #[test]
+    fn tidy_removes_only_what_the_dead_left() {
+        let tmp = tempfile::tempdir().unwrap();
+        let root = Confined::new(tmp.path()).unwrap();
+        root.create_dir_all(Path::new("runs/r")).unwrap();
+        let me = std::process::id();
+        let dead = u32::MAX - 1;
+        let file = |name: &str| Layout::run_file("r", name);
+        root.write(&file(&format!(".checkpoint.ckpt.tmp-{me}")), "live")
+            .unwrap();
+        root.write(&file(&format!(".checkpoint.ckpt.tmp-{dead}")), "dead")
+            .unwrap();
+        root.write(
+            &file("checkpoint.ckpt.lock"),
+            format!("{me} {}\n", files::host()),
+        )
+        .unwrap();
+        tidy(&root, "r");
+        assert!(root
+            .exists(&file(&format!(".checkpoint.ckpt.tmp-{me}")))
+            .unwrap());
+        assert!(!root
+            .exists(&file(&format!(".checkpoint.ckpt.tmp-{dead}")))
+            .unwrap());
+        assert!(root.exists(&file("checkpoint.ckpt.lock")).unwrap());
+        root.write(
+            &file("checkpoint.ckpt.lock"),
+            format!("{dead} {}\n", files::host()),
+        )
+        .unwrap();
+        tidy(&root, "r");
+        assert!(!root.exists(&file("checkpoint.ckpt.lock")).unwrap());
+        // Another host's lock is never taken for dead.
+        root.write(
+            &file("checkpoint.ckpt.lock"),
+            format!("{dead} elsewhere-host\n"),
+        )
+        .unwrap();
+        tidy(&root, "r");
+        assert!(root.exists(&file("checkpoint.ckpt.lock")).unwrap());
+    }
+}

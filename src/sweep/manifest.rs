@@ -298,3 +298,74 @@ pub mod run_files {
     /// The completion marker, written last.
     pub const DONE: &str = "done";
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn manifest() -> Manifest {
+        let run = |id: &str, seed| RunSpec {
+            id: id.into(),
+            condition: 0,
+            seed,
+            trials: 20,
+            preset_fnv: Some(preset_hash("(version: 1)")),
+        };
+        Manifest {
+            version: MANIFEST_VERSION,
+            planned_by: "test".into(),
+            autosave: 10,
+            report: Report::Conditions,
+            conditions: vec![Condition {
+                name: "c".into(),
+                base: "fig5-no-delay".into(),
+                overrides: Vec::new(),
+                trials: 20,
+                control: None,
+            }],
+            runs: vec![run("a", 1), run("b", 2)],
+        }
+    }
+
+    /// An edit of a manifest.
+    type Forgery = fn(&mut Manifest);
+
+    #[test]
+    fn a_planned_manifest_passes_and_each_forgery_is_named() {
+        assert_eq!(manifest().check(), Ok(()));
+        let cases: [(Forgery, &str); 7] = [
+            (|m| m.autosave = 0, "`autosave` is 0"),
+            (|m| m.runs[0].trials = u64::MAX, "run `a`: `trials`"),
+            (|m| m.runs[1].id = "a".into(), "`a` is used twice"),
+            (|m| m.runs[1].condition = 3, "run `b`: `condition` is 3"),
+            (|m| m.runs[1].id = "..".into(), "not a plain name"),
+            (
+                |m| m.conditions[0].control = Some("x".into()),
+                "`control` `x`",
+            ),
+            (|m| m.runs[0].preset_fnv = Some("zz".into()), "`preset_fnv`"),
+        ];
+        for (forge, says) in cases {
+            let mut m = manifest();
+            forge(&mut m);
+            let e = m.check().unwrap_err();
+            assert!(e.contains(says), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_manifest_without_hashes_is_the_same_sweep_and_serialises_without_them() {
+        let new = manifest();
+        let mut old = manifest();
+        for r in &mut old.runs {
+            r.preset_fnv = None;
+        }
+        assert!(old.same_sweep(&new) && new.same_sweep(&old));
+        assert!(!old.to_json().contains("preset_fnv"));
+        let back: Manifest = serde_json::from_str(&old.to_json()).unwrap();
+        assert_eq!(back, old);
+        let mut other = manifest();
+        other.runs[0].preset_fnv = Some(preset_hash("(version: 1, seed: 2)"));
+        assert!(!other.same_sweep(&new));
+    }
+}

@@ -400,11 +400,12 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
                 dir.display()
             ))
         })?;
-    let made: Vec<&Path> = ["runs", "locks", "logs"]
-        .iter()
-        .map(Path::new)
-        .filter(|d| std::fs::symlink_metadata(root.real(d)).is_err())
-        .collect();
+    let mut made: Vec<&Path> = Vec::new();
+    for d in ["runs", "locks", "logs"].map(Path::new) {
+        if !root.is_dir(d)? {
+            made.push(d);
+        }
+    }
     let result = (|| -> Result<()> {
         for d in &made {
             root.create_dir_all(d)?;
