@@ -494,11 +494,13 @@ fn an_interrupted_plan_is_cleaned_up_by_the_same_command() {
         return;
     }
     assert!(dir.join(".musclelab-planning").exists());
-    // `sweep run` and `status` refuse the half-made plan, saying so.
-    refused(
-        musclelab().args(["sweep", "status"]).arg(&dir).assert(),
-        "not a sweep directory",
-    );
+    // `sweep run` and `status` refuse the half-made plan, saying what it is.
+    for cmd in ["status", "run"] {
+        refused(
+            musclelab().args(["sweep", cmd]).arg(&dir).assert(),
+            "a plan that was interrupted before it wrote manifest.json: run the same",
+        );
+    }
     // The same plan again: it cleans up what the killed one made, plans.
     let out = musclelab()
         .args(["sweep", "plan", s(&file), "--out", s(&dir)])
@@ -569,6 +571,18 @@ fn condition_names_are_what_every_output_can_carry() {
         )
         .stderr(predicates::str::contains("\u{1b}").not());
         assert!(!dir.exists(), "{ron_name}");
+    }
+    // A forged manifest's name is refused the same way, never printed raw.
+    let forged = common::sweep::plan(&lab.work(), "forged", &named("\"x\""));
+    let manifest = read_text(forged.join("manifest.json"))
+        .replace("\"name\": \"x\"", "\"name\": \"x\\u001b[2J\"");
+    std::fs::write(forged.join("manifest.json"), manifest).unwrap();
+    for cmd in ["status", "run", "gather"] {
+        refused(
+            musclelab().args(["sweep", cmd]).arg(&forged).assert(),
+            "manifest.json: condition 0: \"x\\u{1b}[2J\": a condition's name may hold only printable ASCII",
+        )
+        .stderr(predicates::str::contains("\u{1b}").not());
     }
     // Commas, quotes, pipes and markup are carried through every output.
     let text = r#"(base: "fig5-no-delay", trials: 20, seeds: [1, 2], control: "c0", conditions: [

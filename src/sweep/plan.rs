@@ -7,11 +7,12 @@ use std::path::Path;
 
 use super::file::{self, SweepFile};
 use super::manifest::{
-    run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION,
+    preset_hash, run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION,
 };
 use super::splice;
 use crate::config::Config;
 use crate::error::{Error, Result};
+use crate::files::Confined;
 use crate::{files, preset};
 
 /// `musclelab <version> (<git commit>[-dirty])`, fixed at build time.
@@ -316,11 +317,12 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
                 condition: i,
                 seed,
                 trials: p.condition.trials,
+                preset_fnv: None,
             });
         }
     }
     let configs = planned.iter().map(|p| p.config.clone()).collect();
-    Ok(Plan {
+    let mut plan = Plan {
         manifest: Manifest {
             version: MANIFEST_VERSION,
             planned_by: VERSION.to_string(),
@@ -330,7 +332,17 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
             runs,
         },
         configs,
-    })
+    };
+    let hashes: Vec<String> = plan
+        .manifest
+        .runs
+        .iter()
+        .map(|r| preset_hash(&preset::to_ron(&run_config(&plan, r))))
+        .collect();
+    for (r, h) in plan.manifest.runs.iter_mut().zip(hashes) {
+        r.preset_fnv = Some(h);
+    }
+    Ok(plan)
 }
 
 /// A run's effective preset: its condition's configuration with the
@@ -382,10 +394,6 @@ pub const OUTPUTS: [&str; 10] = [
 /// The entries a plan may create and so remove (the marker lists them).
 const CREATED: [&str; 4] = ["runs", "locks", "logs", "sweep.ron"];
 
-fn exists(p: &Path) -> bool {
-    std::fs::symlink_metadata(p).is_ok()
-}
-
 /// Refuses a directory path that holds a control character (exit code 2):
 /// it would reach messages, scripts and reports.
 fn check_dir_name(dir: &Path) -> Result<()> {
@@ -398,68 +406,80 @@ fn check_dir_name(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-/// `true` while the planner named in the marker `marker` runs on this host.
-fn planner_alive(marker: &Path) -> bool {
-    let text = files::read_bounded(marker, 64 << 10, "plan marker").unwrap_or_default();
-    let mut holder = text.lines().next().unwrap_or("").split_whitespace();
+/// `true` while the planner named in the marker runs on this host.
+fn planner_alive(marker_text: &str) -> bool {
+    let mut holder = marker_text.lines().next().unwrap_or("").split_whitespace();
     let pid = holder.next().and_then(|p| p.parse::<u32>().ok());
     let host = holder.next().unwrap_or("");
     pid.is_some_and(|pid| host == files::host() && files::pid_alive(pid))
 }
 
-/// Cleans up after an interrupted plan (its marker left in `dir`): removes
-/// what the marker says that plan created, then the marker. A marker of a
-/// planner still alive on this host is refused (exit code 2).
-fn clean_interrupted(dir: &Path) -> Result<bool> {
-    let marker = dir.join(PLANNING);
-    if !exists(&marker) {
-        return Ok(false);
+/// Removes `rel` (a directory with what it holds, or a file) if present.
+fn remove_entry(root: &Confined, rel: &Path) -> Result<()> {
+    match root.metadata(rel) {
+        Some(m) if m.is_dir() => std::fs::remove_dir_all(root.real(rel)),
+        Some(_) => std::fs::remove_file(root.real(rel)),
+        None => Ok(()),
     }
-    let text = files::read_bounded(&marker, 64 << 10, "plan marker")?;
-    if planner_alive(&marker) {
+    .map_err(|e| {
+        Error::failure(format!(
+            "{}: cannot remove what an interrupted plan left: {e}",
+            root.shown(rel).display()
+        ))
+    })
+}
+
+/// Cleans up after an interrupted plan (its marker left in the directory):
+/// removes what the marker says that plan created, then the marker. The
+/// marker of a planner still alive on this host is refused (exit code 2).
+fn clean_interrupted(root: &Confined) -> Result<bool> {
+    let marker = Path::new(PLANNING);
+    let Some(text) = root.read_opt(marker, 64 << 10, "plan marker")? else {
+        return Ok(false);
+    };
+    if planner_alive(&text) {
         return Err(Error::input(format!(
             "{}: being planned by another musclelab ({}, marker {}); wait for it to finish",
-            dir.display(),
+            root.dir().display(),
             text.lines().next().unwrap_or("").trim(),
-            marker.display()
+            root.shown(marker).display()
         )));
     }
     for entry in text.lines().skip(1).filter(|l| CREATED.contains(l)) {
-        let p = dir.join(entry);
-        match std::fs::symlink_metadata(&p) {
-            Ok(m) if m.is_dir() => std::fs::remove_dir_all(&p),
-            Ok(_) => std::fs::remove_file(&p),
-            Err(_) => Ok(()),
-        }
-        .map_err(|e| {
-            Error::failure(format!(
-                "{}: cannot remove what an interrupted plan left: {e}",
-                p.display()
-            ))
-        })?;
+        remove_entry(root, Path::new(entry))?;
     }
-    std::fs::remove_file(&marker)
-        .map_err(|e| Error::failure(format!("{}: cannot remove: {e}", marker.display())))?;
+    root.remove(marker)?;
     Ok(true)
 }
 
 /// Writes a plan into `dir`: every run's `preset.ron`, the sweep file's
-/// text as `sweep.ron`, and the manifest last. A directory that holds
-/// another sweep, or files a sweep would write, is refused (exit code 2);
-/// one that holds this same sweep is left as it is. Only what this call
-/// creates is ever removed (on a failure); a `sweep.ron` already there is
-/// kept when it is this sweep's text and refused otherwise. A plan that was
-/// interrupted (killed) is cleaned up and made again by the same command.
+/// text as `sweep.ron`, and the manifest last, through [`Confined`] (no link
+/// followed). A directory that holds another sweep, or files a sweep would
+/// write, is refused (exit code 2); one that holds this same sweep is left
+/// as it is. Only what this call creates is ever removed (on a failure); a
+/// `sweep.ron` already there is kept when it is this sweep's text and
+/// refused otherwise. A plan that was interrupted (killed) is cleaned up and
+/// made again by the same command.
 pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
     check_dir_name(dir)?;
-    let layout = Layout::new(dir);
-    let manifest_path = dir.join(MANIFEST);
-    if exists(&manifest_path) {
+    if std::fs::symlink_metadata(dir).is_err() {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            Error::input(format!(
+                "{}: cannot create the directory: {e}",
+                dir.display()
+            ))
+        })?;
+    }
+    let root = Confined::new(dir)?;
+    let marker = Path::new(PLANNING);
+    if root.exists(Path::new(MANIFEST))? {
         let old = Manifest::load(dir)?;
         if old.same_sweep(&plan.manifest) {
             // A plan killed between its manifest and its marker's removal.
-            if exists(&dir.join(PLANNING)) && !planner_alive(&dir.join(PLANNING)) {
-                let _ = std::fs::remove_file(dir.join(PLANNING));
+            if let Some(text) = root.read_opt(marker, 64 << 10, "plan marker")? {
+                if !planner_alive(&text) {
+                    root.remove(marker)?;
+                }
             }
             return Ok(Written::AlreadyPlanned);
         }
@@ -471,108 +491,83 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             old.planned_by
         )));
     }
-    if clean_interrupted(dir)? {
+    if clean_interrupted(&root)? {
         eprintln!(
             "musclelab: {}: an interrupted plan was cleaned up; planning again",
             dir.display()
         );
     }
-    if exists(&dir.join("runs")) {
+    if root.metadata(Path::new("runs")).is_some() {
         return Err(Error::input(format!(
             "{}: has a runs/ directory but no {MANIFEST}: not a sweep this musclelab planned; plan into a new directory",
             dir.display()
         )));
     }
-    if let Some(name) = OUTPUTS.iter().find(|n| exists(&dir.join(n))) {
-        return Err(Error::input(format!(
-            "{}: holds {name}, which a sweep writes; plan into a new or empty directory",
-            dir.display()
-        )));
-    }
-    let sweep_file = dir.join("sweep.ron");
-    let write_sweep_file = if exists(&sweep_file) {
-        let same = files::read_bounded(&sweep_file, files::PRESET_LIMIT, "sweep file")
-            .is_ok_and(|t| t == sweep_text);
-        if !same {
+    for name in OUTPUTS {
+        if let Some(m) = root.metadata(Path::new(name)) {
+            let link = if m.file_type().is_symlink() {
+                " (a symbolic link)"
+            } else {
+                ""
+            };
             return Err(Error::input(format!(
-                "{}: exists and is not this sweep file; plan into a new or empty directory",
-                sweep_file.display()
+                "{}: holds {name}{link}, which a sweep writes; plan into a new or empty directory",
+                dir.display()
             )));
         }
-        false
-    } else {
-        true
+    }
+    let sweep_file = Path::new("sweep.ron");
+    let write_sweep_file = match root.read_opt(sweep_file, files::PRESET_LIMIT, "sweep file")? {
+        Some(t) if t == sweep_text => false,
+        Some(_) => {
+            return Err(Error::input(format!(
+                "{}: exists and is not this sweep file; plan into a new or empty directory",
+                root.shown(sweep_file).display()
+            )))
+        }
+        None => true,
     };
-    std::fs::create_dir_all(dir).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot create the directory: {e}",
-            dir.display()
-        ))
-    })?;
     let mut created: Vec<&str> = vec!["runs", "locks", "logs"];
     if write_sweep_file {
         created.push("sweep.ron");
     }
-    let marker = dir.join(PLANNING);
     let mut marker_text = format!("{} {}\n", std::process::id(), files::host());
     for c in &created {
         marker_text.push_str(c);
         marker_text.push('\n');
     }
-    std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&marker)
-        .and_then(|mut f| {
-            use std::io::Write;
-            f.write_all(marker_text.as_bytes())?;
-            f.sync_all()
-        })
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&marker);
-            Error::input(format!(
-                "{}: cannot write in the directory ({e})",
-                dir.display()
-            ))
-        })?;
+    root.write(marker, &marker_text).map_err(|e| {
+        Error::input(format!(
+            "{}: cannot write in the directory ({e})",
+            dir.display()
+        ))
+    })?;
     let result = (|| -> Result<()> {
         for d in ["runs", "locks", "logs"] {
-            let d = dir.join(d);
-            std::fs::create_dir(&d).map_err(|e| {
-                Error::failure(format!("{}: cannot create the directory: {e}", d.display()))
-            })?;
+            root.create_dir_all(Path::new(d))?;
         }
         for run in &plan.manifest.runs {
-            let run_dir = layout.run_dir(&run.id);
-            std::fs::create_dir(&run_dir).map_err(|e| {
-                Error::failure(format!(
-                    "{}: cannot create the directory: {e}",
-                    run_dir.display()
-                ))
-            })?;
+            root.create_dir_all(&Layout::run_rel(&run.id))?;
             let config = run_config(plan, run);
-            files::write_atomically(&run_dir.join(run_files::PRESET), preset::to_ron(&config))?;
+            root.write(
+                &Layout::run_file(&run.id, run_files::PRESET),
+                preset::to_ron(&config),
+            )?;
         }
         if write_sweep_file {
-            files::write_atomically(&sweep_file, sweep_text)?;
+            root.write(sweep_file, sweep_text)?;
         }
-        files::write_atomically(&manifest_path, plan.manifest.to_json())?;
-        std::fs::remove_file(&marker)
-            .map_err(|e| Error::failure(format!("{}: cannot remove: {e}", marker.display())))
+        root.write(Path::new(MANIFEST), plan.manifest.to_json())?;
+        root.remove(marker).map(drop)
     })();
     if let Err(e) = result {
         // Leave no half-planned sweep behind (a full disk): what this plan
         // created goes (and only that), so the same plan can be tried again.
-        let _ = std::fs::remove_file(&manifest_path);
+        let _ = root.remove(Path::new(MANIFEST));
         for c in &created {
-            let p = dir.join(c);
-            let _ = if *c == "sweep.ron" {
-                std::fs::remove_file(&p)
-            } else {
-                std::fs::remove_dir_all(&p)
-            };
+            let _ = remove_entry(&root, Path::new(c));
         }
-        let _ = std::fs::remove_file(&marker);
+        let _ = root.remove(marker);
         return Err(e);
     }
     Ok(Written::New)
