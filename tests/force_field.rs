@@ -107,7 +107,7 @@ fn a_viscous_field_of_the_curl_matrix_is_the_curl_field() {
         assert_eq!(states(&a), states(&c));
         assert_ne!(states(&a), states(&o));
     }
-    assert_eq!(curl.history, viscous.history);
+    assert_eq!(curl.history.to_vec(), viscous.history.to_vec());
 }
 
 #[test]
@@ -131,7 +131,12 @@ fn the_schedule_switches_the_field_and_greedy_trials_follow_it_without_catch() {
         assert_eq!(m.field_on, inside && !m.catch_trial, "trial {trial}");
         assert!(inside || !m.catch_trial, "trial {trial}");
     }
-    let catches = run.history.iter().filter(|m| m.catch_trial).count();
+    let catches = run
+        .history
+        .to_vec()
+        .iter()
+        .filter(|m| m.catch_trial)
+        .count();
     assert!((5..=32).contains(&catches), "{catches} catch trials of 37");
     assert!(!run.greedy_trial(0, None).field_on);
 }

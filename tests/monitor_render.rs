@@ -60,6 +60,7 @@ fn rows() -> Vec<RunRow> {
                 force: Some(f),
             }),
             note: note.map(str::to_string),
+            trials_unknown: false,
         })
         .collect()
 }

@@ -14,7 +14,7 @@ fn fig5_no_delay_learns_the_reach_within_30000_trials() {
     for _ in 0..30_000 {
         run.train_trial();
     }
-    let last = last_window(&run.history, 1000);
+    let last = last_window(run.history.last_window(), 1000);
     assert!(last.success_rate >= 0.7, "success {:.3}", last.success_rate);
     let greedy = run.greedy_trial(0, None);
     assert!(greedy.reached && greedy.held_goal, "{greedy:?}");

@@ -230,6 +230,7 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
     assert!(every > 1);
     assert!(run
         .history
+        .to_vec()
         .iter()
         .all(|m| m.modeling_error.is_some()
             && m.model_test_error.is_some() == (m.trial % every == 0)));

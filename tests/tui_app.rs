@@ -341,10 +341,10 @@ fn a_greedy_trial_is_replayed_and_leaves_the_run_unchanged() {
     }
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
-    let before = trainer.run().history.clone();
+    let before = trainer.run().history.to_vec();
     a.update(key(KeyCode::Char('g')));
     exchange(&mut a, &mut trainer);
-    assert_eq!(trainer.run().history, before);
+    assert_eq!(trainer.run().history.to_vec(), before);
     let replay = a.replay.clone().unwrap();
     assert!(replay.greedy);
     assert!(!replay.frames.is_empty());

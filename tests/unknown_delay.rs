@@ -247,7 +247,9 @@ fn measure_following_a_changed_delay() {
                     run.train_trial();
                 }
             }
-            let success = run.history[run.history.len() - 1000..]
+            let success = run
+                .history
+                .last_window()
                 .iter()
                 .filter(|m| m.reached)
                 .count();

@@ -1,5 +1,7 @@
 //! `musclelab train`: headless training with a progress bar.
 
+use std::fs::OpenOptions;
+use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -10,9 +12,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use musclelab::experiment::checkpoint::{self, KnobChange};
 use musclelab::experiment::checkpoint_writer::CheckpointWriter;
+use musclelab::experiment::history::fnv1a;
 use musclelab::experiment::history::history_path;
-use musclelab::experiment::metrics::{first_window, history_csv, last_window, WINDOW_TRIALS};
-use musclelab::experiment::Run;
+use musclelab::experiment::metrics::{
+    first_window, last_window, write_history_csv, CSV_HEADER, WINDOW_TRIALS,
+};
+use musclelab::experiment::{Journal, Run};
 use musclelab::{files, preset, Error, Result};
 
 #[derive(Args, Debug)]
@@ -46,18 +51,131 @@ pub struct TrainArgs {
     force: bool,
 }
 
+/// The `--metrics` CSV, kept equal to the run's history as a CSV (the
+/// header, a row per trial) by appending the rows since the last write,
+/// synced: a write costs the trials since the last one, not the run.
+struct MetricsCsv {
+    path: PathBuf,
+    /// The journal's bytes the file holds (`None`: not known, so the next
+    /// write replaces it whole, atomically).
+    written: Option<u64>,
+}
+
+/// The bytes of the CSV's header line.
+fn header_len() -> u64 {
+    CSV_HEADER.len() as u64 + 1
+}
+
+impl MetricsCsv {
+    fn new(path: &Path) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            written: None,
+        }
+    }
+
+    /// Brings the file up to `history`: appends the new rows, or, the first
+    /// time, keeps a file that already holds the header and every row (a
+    /// resumed run's CSV), cut after them (rows a crash left beyond the
+    /// checkpoint), or else replaces it whole.
+    fn write(&mut self, history: &Journal) -> Result<()> {
+        let device = matches!(files::Target::of(&self.path)?, files::Target::Device(_));
+        let on_file = if device {
+            self.written
+        } else {
+            self.written
+                .filter(|&at| self.len() == Some(header_len() + at))
+                .or_else(|| self.resumable(history))
+        };
+        match on_file {
+            Some(at) => self.append(history, at, device)?,
+            None => files::write_atomically_with(&self.path, |w| write_history_csv(history, w))?,
+        }
+        self.written = Some(history.bytes());
+        Ok(())
+    }
+
+    fn len(&self) -> Option<u64> {
+        std::fs::metadata(&self.path)
+            .ok()
+            .filter(|m| m.is_file())
+            .map(|m| m.len())
+    }
+
+    /// Whether the file begins with the header and every row of `history`
+    /// (checked by their hash, streamed); if so it is cut after them and
+    /// their length is returned.
+    fn resumable(&self, history: &Journal) -> Option<u64> {
+        let rows = history.bytes();
+        if self.len()? < header_len() + rows {
+            return None;
+        }
+        let file = files::open_regular(&self.path, u64::MAX, "metrics CSV").ok()?;
+        let mut reader = BufReader::new(file);
+        let mut header = Vec::new();
+        (&mut reader)
+            .take(header_len())
+            .read_to_end(&mut header)
+            .ok()?;
+        if header != format!("{CSV_HEADER}\n").as_bytes() {
+            return None;
+        }
+        let mut reader = reader.take(rows);
+        let mut hash = musclelab::experiment::history::EMPTY_HASH;
+        loop {
+            let chunk = reader.fill_buf().ok()?;
+            if chunk.is_empty() {
+                break;
+            }
+            hash = fnv1a(hash, chunk);
+            let n = chunk.len();
+            reader.consume(n);
+        }
+        if hash != history.hash() {
+            return None;
+        }
+        files::truncate(&self.path, header_len() + rows).ok()?;
+        Some(rows)
+    }
+
+    /// Appends the rows of `history` from byte `at` on, synced (written
+    /// into a device).
+    fn append(&self, history: &Journal, at: u64, device: bool) -> Result<()> {
+        if history.bytes() == at && !device {
+            return Ok(());
+        }
+        let cannot = |e: std::io::Error| {
+            Error::failure(format!("{}: cannot append: {e}", self.path.display()))
+        };
+        let mut file = OpenOptions::new()
+            .append(!device)
+            .write(true)
+            .open(&self.path)
+            .map_err(cannot)?;
+        if !device && !file.metadata().map_err(cannot)?.is_file() {
+            return Err(cannot(std::io::Error::other("not a regular file")));
+        }
+        history.copy_rows(at, &mut file).map_err(cannot)?;
+        file.flush().map_err(cannot)?;
+        if !device {
+            file.sync_data().map_err(cannot)?;
+        }
+        Ok(())
+    }
+}
+
 /// Writes the checkpoint (through its writer) and the metrics.
 fn write_outputs(
-    args: &TrainArgs,
     writer: Option<&mut CheckpointWriter>,
+    metrics: Option<&mut MetricsCsv>,
     run: &Run,
     knobs: &[KnobChange],
 ) -> Result<()> {
     if let Some(writer) = writer {
         writer.save(run, knobs)?;
     }
-    if let Some(path) = &args.metrics {
-        files::write_atomically(path, history_csv(&run.history))?;
+    if let Some(metrics) = metrics {
+        metrics.write(&run.history)?;
     }
     Ok(())
 }
@@ -66,8 +184,16 @@ fn write_outputs(
 /// before any work; `--save` may be the `--resume` checkpoint.
 fn refuse_clashes(args: &TrainArgs) -> Result<()> {
     let history = |p: &PathBuf| history_path(&files::real_path(p));
+    let lock = |p: &PathBuf| {
+        let real = files::real_path(p);
+        let mut name = real.file_name().unwrap_or_default().to_os_string();
+        name.push(".lock");
+        real.with_file_name(name)
+    };
     let save_history = args.save.as_ref().map(history);
     let resume_history = args.resume.as_ref().map(history);
+    let save_lock = args.save.as_ref().map(lock);
+    let resume_lock = args.resume.as_ref().map(lock);
     let preset_file = args
         .preset
         .as_deref()
@@ -82,6 +208,8 @@ fn refuse_clashes(args: &TrainArgs) -> Result<()> {
         ("--resume", args.resume.as_deref()),
         ("--resume's history", resume_history.as_deref()),
         ("--preset", preset_file),
+        ("--save's lock file", save_lock.as_deref()),
+        ("--resume's lock file", resume_lock.as_deref()),
     ];
     let mut pairs = Vec::new();
     for (i, (out, o)) in outputs.iter().enumerate() {
@@ -127,9 +255,10 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         )?),
         None => None,
     };
+    let mut metrics = args.metrics.as_deref().map(MetricsCsv::new);
     // The first save before the first trial: a full disk or a device that
     // refuses writes is found now, not after the run.
-    write_outputs(args, writer.as_mut(), &run, &knobs)?;
+    write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs)?;
 
     let interrupted = Arc::new(AtomicBool::new(false));
     {
@@ -152,7 +281,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         }
         run.train_trial();
         if i % 50 == 0 || i == args.trials {
-            let w = last_window(&run.history, WINDOW_TRIALS);
+            let w = last_window(run.history.last_window(), WINDOW_TRIALS);
             bar.set_position(i);
             bar.set_message(format!(
                 "success {:.0}% reward {:.1}",
@@ -162,7 +291,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         }
         if let Some(k) = args.autosave {
             if i % k == 0 && i != args.trials {
-                if let Err(e) = write_outputs(args, writer.as_mut(), &run, &knobs) {
+                if let Err(e) = write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs) {
                     bar.suspend(|| {
                         eprintln!(
                             "musclelab: autosave at trial {} failed: {e}; training goes on and the next autosave tries again (the last good checkpoint is kept)",
@@ -175,11 +304,11 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     }
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    write_outputs(args, writer.as_mut(), &run, &knobs)?;
+    write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs)?;
 
     let steps = run.steps_done - steps_before;
-    let last = last_window(&run.history, WINDOW_TRIALS);
-    let first = first_window(&run.history, WINDOW_TRIALS);
+    let last = last_window(run.history.last_window(), WINDOW_TRIALS);
+    let first = first_window(run.history.first_window(), WINDOW_TRIALS);
     let dead = run.history.last().is_some_and(|m| m.is_dead_policy());
     let trained = run.trials_done - first_trial;
     if args.json {

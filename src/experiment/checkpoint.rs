@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::checkpoint_check::RowChecks;
 use super::checkpoint_writer::CheckpointWriter;
 use super::delay_estimate::DelayEstimator;
 use super::history::{self, HistoryMark};
-use super::metrics::TrialMetrics;
+use super::journal::Journal;
 use super::rngs::Rngs;
 use super::run::Run;
 use crate::error::{Error, Result};
@@ -168,9 +169,10 @@ impl CheckpointFile {
         ron::ser::to_string_pretty(self, config).expect("checkpoint types always serialise")
     }
 
-    /// Rebuilds the run with its `history` (read from the history file);
-    /// the message says what is wrong with the file.
-    pub fn into_run(self, history: Vec<TrialMetrics>) -> Result<Run, String> {
+    /// Rebuilds the run with its `history` (read from the history file,
+    /// its rows checked as they were read); the message says what is wrong
+    /// with the file.
+    pub(crate) fn into_run(self, history: Journal, rows: &RowChecks) -> Result<Run, String> {
         if self.format != FORMAT {
             return Err(format!(
                 "not a musclelab checkpoint (format {:?})",
@@ -190,7 +192,7 @@ impl CheckpointFile {
                 self.trials_done
             ));
         }
-        super::checkpoint_check::check(&self, &history)?;
+        super::checkpoint_check::check(&self, rows)?;
         let config = preset::validate(self.preset).map_err(|e| format!("preset: {e}"))?;
         let fresh = Run::new(config.clone());
         let actor = self.actor.to_network("actor", &fresh.learner.actor)?;
@@ -289,15 +291,24 @@ pub fn load(path: &Path) -> Result<Loaded> {
     let label = path.display();
     let file = read_file(path)?;
     let snapshot = files::real_path(path);
-    let (rows, mark) = history::read(
+    let mut journal = Journal::new();
+    let mut rows = RowChecks::default();
+    let steps = preset::validate(file.preset.clone())
+        .ok()
+        .map(|c| c.task.steps_per_trial);
+    let mark = history::read(
         &history::history_path(&snapshot),
         file.trials_done,
         file.history_fnv1a,
+        |m| {
+            rows.add(&m, steps);
+            journal.push(m);
+        },
     )
     .map_err(|e| Error::input(format!("{label}: {e}")))?;
     let knob_changes = file.knob_changes.clone();
     let run = file
-        .into_run(rows)
+        .into_run(journal, &rows)
         .map_err(|e| Error::input(format!("{label}: {e}")))?;
     Ok(Loaded {
         run,

@@ -35,13 +35,37 @@ const MAX_WORDS_PER_STEP: u128 = 1024;
 /// file) but the format and version (checked first by
 /// `CheckpointFile::into_run`), the history's length against `trials_done`
 /// and the weights' values (checked there).
-pub(crate) fn check(file: &CheckpointFile, history: &[TrialMetrics]) -> Result<(), String> {
+pub(crate) fn check(file: &CheckpointFile, history: &RowChecks) -> Result<(), String> {
     let config = preset::validate(file.preset.clone()).map_err(|e| format!("preset: {e}"))?;
     check_networks(file, &config)?;
     check_knob_changes(&file.knob_changes, file.trials_done, config.plant.dt)?;
     check_rngs(file, &config)?;
-    check_history(history, config.task.steps_per_trial)?;
-    check_steps_done(history, file.steps_done)
+    if let Some(e) = &history.first_error {
+        return Err(e.clone());
+    }
+    check_steps_sum(history.steps, file.steps_done)
+}
+
+/// What the history's rows say, checked one at a time as they are read
+/// (nothing kept per row): the first row a trial cannot have, and the sum
+/// of the rows' steps.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RowChecks {
+    pub first_error: Option<String>,
+    pub steps: u64,
+    rows: u64,
+}
+
+impl RowChecks {
+    /// Checks the next row against `steps_per_trial` (`None`: the preset is
+    /// invalid, which [`check`] reports first).
+    pub fn add(&mut self, m: &TrialMetrics, steps_per_trial: Option<usize>) {
+        if let (None, Some(n)) = (&self.first_error, steps_per_trial) {
+            self.first_error = check_trial(self.rows, m, n).err();
+        }
+        self.steps += u64::from(m.steps);
+        self.rows += 1;
+    }
 }
 
 /// The shape `(inputs, hidden, outputs, output kind)` of a network.
@@ -250,14 +274,14 @@ fn check_stream(
     )
 }
 
-/// The per-trial history: trials numbered 0, 1, 2, ... in order, each of
+/// Trial `i` of the per-trial history: trials numbered 0, 1, 2, ... in order, each of
 /// at most `steps_per_trial` steps, with metrics a trial can have (finite;
 /// a diverged trial's modelling errors may be NaN).
-pub fn check_history(history: &[TrialMetrics], steps_per_trial: usize) -> Result<(), String> {
-    for (i, m) in history.iter().enumerate() {
+fn check_trial(i: u64, m: &TrialMetrics, steps_per_trial: usize) -> Result<(), String> {
+    {
         let field = |name: &str| format!("history[{i}].{name}");
         require(
-            m.trial == i as u64,
+            m.trial == i,
             &field("trial"),
             &format!("must be {i}"),
             m.trial,
@@ -345,9 +369,8 @@ pub fn check_history(history: &[TrialMetrics], steps_per_trial: usize) -> Result
     Ok(())
 }
 
-/// `steps_done` is the sum of the history's steps.
-pub fn check_steps_done(history: &[TrialMetrics], steps_done: u64) -> Result<(), String> {
-    let sum: u64 = history.iter().map(|m| u64::from(m.steps)).sum();
+/// `steps_done` is `sum`, the history's steps.
+fn check_steps_sum(sum: u64, steps_done: u64) -> Result<(), String> {
     require(
         steps_done == sum,
         "steps_done",

@@ -3,7 +3,15 @@
 //! append the trials since the last save to the history (synced) before
 //! the snapshot is replaced atomically. A crash between the two leaves rows
 //! beyond the snapshot, which loading ignores and the next save cuts.
+//!
+//! A history belongs to exactly one checkpoint: one that is a symlink or
+//! has another hard link is refused before anything is written, and the
+//! writer holds a kernel lock (`flock`) on the open history file itself,
+//! so two runs that reach one file by any names cannot both write it.
 
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::Write;
+use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 
 use super::checkpoint::{self, CheckpointFile, KnobChange, Origin};
@@ -23,7 +31,62 @@ pub struct CheckpointWriter {
     /// What the history file holds that the current snapshot covers (`None`:
     /// unknown, so the next save rewrites the history whole).
     on_disk: Option<HistoryMark>,
+    /// Where in the run's journal the rows `on_disk` covers end, once known
+    /// to be the same bytes (checked at the first save that appends).
+    journal_at: Option<u64>,
+    /// The history file, open, under this writer's kernel lock.
+    held: Option<File>,
     _lock: Option<Lock>,
+}
+
+/// The bytes of the history's header line.
+fn header_len() -> u64 {
+    CSV_HEADER.len() as u64 + 1
+}
+
+/// Refuses (exit code 2) a history at `history` that is not the
+/// checkpoint `checkpoint`'s alone: a symlink, something other than a
+/// regular file, or a file with more than one hard link.
+fn refuse_shared_history(checkpoint: &Path, history: &Path) -> Result<()> {
+    let Ok(meta) = std::fs::symlink_metadata(history) else {
+        return Ok(());
+    };
+    let why = if meta.file_type().is_symlink() {
+        let to = std::fs::read_link(history).unwrap_or_default();
+        format!("is a symbolic link (to {})", to.display())
+    } else if !meta.is_file() {
+        "is not a regular file".to_string()
+    } else if meta.nlink() > 1 {
+        format!(
+            "has {} hard links (another name is another checkpoint's history)",
+            meta.nlink()
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::input(format!(
+        "{}: the history of checkpoint {} {why}: a history belongs to exactly one checkpoint, \
+         so nothing is written; give the checkpoint a history of its own (copy the file, do not link it)",
+        history.display(),
+        checkpoint.display()
+    )))
+}
+
+/// Takes the kernel lock of the open history `file` (at `path`), without
+/// waiting: another process holding it is an error (exit code 2).
+fn lock_history(file: &File, path: &Path) -> Result<()> {
+    match file.try_lock() {
+        Ok(()) => Ok(()),
+        Err(TryLockError::WouldBlock) => Err(Error::input(format!(
+            "{}: this history is being written by another musclelab process (under this or \
+             another name); not written",
+            path.display()
+        ))),
+        Err(TryLockError::Error(e)) => Err(Error::failure(format!(
+            "{}: cannot lock the history: {e}",
+            path.display()
+        ))),
+    }
 }
 
 impl CheckpointWriter {
@@ -41,6 +104,8 @@ impl CheckpointWriter {
             target: target.clone(),
             history: PathBuf::new(),
             on_disk: None,
+            journal_at: None,
+            held: None,
             _lock: None,
         };
         let Target::File(end) = target else {
@@ -49,6 +114,8 @@ impl CheckpointWriter {
         let real = files::real_path(&end);
         writer._lock = Some(Lock::acquire(&real)?);
         writer.history = history::history_path(&real);
+        refuse_shared_history(&real, &writer.history)?;
+        writer.hold_history()?;
         files::remove_stale_temps(&real);
         files::remove_stale_temps(&writer.history);
         writer.on_disk = origin.filter(|o| o.snapshot == real).map(|o| o.history);
@@ -67,6 +134,34 @@ impl CheckpointWriter {
         Ok(writer)
     }
 
+    /// Opens the existing history file and takes its kernel lock (checking
+    /// again, on the open file, that it has one name).
+    fn hold_history(&mut self) -> Result<()> {
+        let file = match OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(&self.history)
+        {
+            Ok(f) => f,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+            Err(e) => {
+                return Err(Error::failure(format!(
+                    "{}: cannot open the history: {e}",
+                    self.history.display()
+                )))
+            }
+        };
+        let meta = file
+            .metadata()
+            .map_err(|e| Error::failure(format!("{}: cannot read: {e}", self.history.display())))?;
+        if !meta.is_file() || meta.nlink() > 1 {
+            refuse_shared_history(&self.path, &self.history)?;
+        }
+        lock_history(&file, &self.history)?;
+        self.held = Some(file);
+        Ok(())
+    }
+
     /// The path this writer saves to, as given.
     pub fn path(&self) -> &Path {
         &self.path
@@ -78,36 +173,107 @@ impl CheckpointWriter {
     pub fn save(&mut self, run: &Run, knob_changes: &[KnobChange]) -> Result<()> {
         let end = match &self.target {
             Target::Device(_) => {
-                let hash =
-                    history::fnv1a(history::EMPTY_HASH, history::rows(&run.history).as_bytes());
-                let text = CheckpointFile::from_run(run, knob_changes, hash).to_ron();
+                let text = CheckpointFile::from_run(run, knob_changes, run.history.hash()).to_ron();
                 return files::write_atomically(&self.path, text);
             }
             Target::File(end) => end.clone(),
         };
-        let len = std::fs::metadata(&self.history).map_or(0, |m| m.len());
-        let mark = match self.on_disk {
-            Some(mark) if !mark.legacy && mark.trials <= run.trials_done && len >= mark.bytes => {
-                if len > mark.bytes {
-                    files::truncate(&self.history, mark.bytes)?;
-                }
-                let rows = history::rows(&run.history[mark.trials as usize..]);
-                if !rows.is_empty() {
-                    files::append_synced(&self.history, rows.as_bytes())?;
-                }
-                mark.extended(&rows, run.trials_done - mark.trials)
-            }
-            _ => {
-                let rows = history::rows(&run.history);
-                let text = format!("{CSV_HEADER}\n{rows}");
-                files::write_atomically(&self.history, &text)?;
-                HistoryMark::empty().extended(&rows, run.trials_done)
-            }
+        let mark = match self.appendable(run) {
+            Some((mark, at)) => self.append(run, mark, at)?,
+            None => self.rewrite(run)?,
         };
         let text = CheckpointFile::from_run(run, knob_changes, mark.hash).to_ron();
         files::write_atomically(&end, text)?;
         self.on_disk = Some(mark);
+        self.journal_at = Some(run.history.bytes());
         Ok(())
+    }
+
+    /// The mark to append after and where its rows end in `run`'s journal,
+    /// when the history file can be appended to: it holds at least the rows
+    /// the last snapshot covers, in the current format, and they are the
+    /// journal's first bytes (checked once, streamed, when not known).
+    fn appendable(&mut self, run: &Run) -> Option<(HistoryMark, u64)> {
+        let mark = self
+            .on_disk
+            .filter(|m| !m.legacy && m.trials <= run.trials_done)?;
+        let len = self.held.as_ref()?.metadata().ok()?.len();
+        if len < mark.bytes {
+            return None;
+        }
+        let at = match self.journal_at {
+            Some(at) => at,
+            None => {
+                let at = mark.bytes.checked_sub(header_len())?;
+                (at <= run.history.bytes() && run.history.prefix_hash(at).ok()? == mark.hash)
+                    .then_some(at)?
+            }
+        };
+        Some((mark, at))
+    }
+
+    /// Cuts the history file to `mark` and appends the journal's rows from
+    /// byte `at` on, synced, through the locked file.
+    fn append(&self, run: &Run, mark: HistoryMark, at: u64) -> Result<HistoryMark> {
+        let cannot = |e: std::io::Error| {
+            Error::failure(format!("{}: cannot append: {e}", self.history.display()))
+        };
+        let mut file = self.held.as_ref().expect("appendable");
+        let len = file.metadata().map_err(cannot)?.len();
+        if len > mark.bytes {
+            file.set_len(mark.bytes)
+                .and_then(|()| file.sync_data())
+                .map_err(|e| {
+                    Error::failure(format!("{}: cannot truncate: {e}", self.history.display()))
+                })?;
+        }
+        let mut hash = mark.hash;
+        let mut bytes = 0;
+        if run.history.bytes() > at {
+            use std::io::{BufRead, Seek};
+            file.seek(std::io::SeekFrom::Start(mark.bytes))
+                .map_err(cannot)?;
+            let mut reader = run.history.reader(at);
+            loop {
+                let chunk = reader.fill_buf().map_err(cannot)?;
+                if chunk.is_empty() {
+                    break;
+                }
+                file.write_all(chunk).map_err(cannot)?;
+                hash = history::fnv1a(hash, chunk);
+                bytes += chunk.len() as u64;
+                let n = chunk.len();
+                reader.consume(n);
+            }
+            file.sync_data().map_err(cannot)?;
+        }
+        Ok(HistoryMark {
+            trials: run.trials_done,
+            bytes: mark.bytes + bytes,
+            hash,
+            legacy: false,
+        })
+    }
+
+    /// Replaces the history file with the header and every row of the
+    /// journal (streamed), and holds the new file's lock.
+    fn rewrite(&mut self, run: &Run) -> Result<HistoryMark> {
+        let file = files::replace_with(&self.history, |f| {
+            if let Err(TryLockError::Error(e)) = f.try_lock() {
+                return Err(e);
+            }
+            f.write_all(CSV_HEADER.as_bytes())?;
+            f.write_all(b"\n")?;
+            run.history.copy_rows(0, f)?;
+            Ok(())
+        })?;
+        self.held = Some(file);
+        Ok(HistoryMark {
+            trials: run.trials_done,
+            bytes: header_len() + run.history.bytes(),
+            hash: run.history.hash(),
+            legacy: false,
+        })
     }
 }
 
@@ -129,15 +295,20 @@ pub fn earlier_state(path: &Path, run: &Run) -> std::result::Result<HistoryMark,
         ));
     }
     let real = files::real_path(path);
-    let (rows, mark) = history::read(
+    let mut ours = run.history.reader(0);
+    let mut row = String::new();
+    let mut same = true;
+    let mark = history::read(
         &history::history_path(&real),
         file.trials_done,
         file.history_fnv1a,
+        |m| {
+            row.clear();
+            same = same
+                && std::io::BufRead::read_line(&mut ours, &mut row).is_ok()
+                && row.trim_end_matches('\n') == m.csv_row();
+        },
     )?;
-    let same = rows
-        .iter()
-        .zip(&run.history)
-        .all(|(a, b)| a.csv_row() == b.csv_row());
     if !same {
         return Err(format!(
             "its {} trials are not this run's first {}",

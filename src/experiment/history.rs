@@ -81,24 +81,33 @@ pub fn rows(history: &[TrialMetrics]) -> String {
     text
 }
 
-/// Reads the first `trials` rows of the history file `path` and checks
-/// their hash against `hash`; later rows are not read. The message says
-/// what is wrong.
+/// Reads the first `trials` rows of the history file `path`, one at a time
+/// (memory does not grow with them, whatever `trials` says), handing each
+/// to `visit`, and checks their hash against `hash`; later rows are not
+/// read. The message says what is wrong (with the line, for a bad row).
 pub fn read(
     path: &Path,
     trials: u64,
     hash: u64,
-) -> Result<(Vec<TrialMetrics>, HistoryMark), String> {
+    mut visit: impl FnMut(TrialMetrics),
+) -> Result<HistoryMark, String> {
     let label = path.display();
     let file = files::open_regular(path, u64::MAX, "history").map_err(|e| e.to_string())?;
     let mut reader = BufReader::new(file);
     let mut line = Vec::new();
+    let mut lines = 0u64;
     let mut next = |line: &mut Vec<u8>| -> Result<bool, String> {
         line.clear();
         let n = (&mut reader)
             .take(MAX_ROW)
             .read_until(b'\n', line)
             .map_err(|e| format!("{label}: cannot read the history: {e}"))?;
+        lines += 1;
+        if n as u64 == MAX_ROW && !line.ends_with(b"\n") {
+            return Err(format!(
+                "{label}:{lines}: a line longer than {MAX_ROW} bytes: not a musclelab history row"
+            ));
+        }
         Ok(n > 0 && line.ends_with(b"\n"))
     };
     let complete = next(&mut line)?;
@@ -134,7 +143,6 @@ pub fn read(
         n
     });
     let pad = ",".repeat(missing);
-    let mut history = Vec::with_capacity(trials.min(10_000_000) as usize);
     while mark.trials < trials {
         if !next(&mut line)? {
             return Err(format!(
@@ -149,7 +157,7 @@ pub fn read(
             parse_row(text)
         };
         let m = parsed.ok_or_else(|| format!("{label}:{}: not a metrics row", mark.trials + 2))?;
-        history.push(m);
+        visit(m);
         mark.trials += 1;
         mark.bytes += line.len() as u64;
         mark.hash = fnv1a(mark.hash, &line);
@@ -159,7 +167,7 @@ pub fn read(
             "{label}: the history does not belong to this checkpoint (its first {trials} rows differ from the ones the checkpoint was saved with)"
         ));
     }
-    Ok((history, mark))
+    Ok(mark)
 }
 
 /// Parses a row written by [`TrialMetrics::csv_row`].
@@ -249,7 +257,9 @@ mod tests {
             let path = dir.path().join(format!("h{keep}"));
             std::fs::write(&path, format!("{header}\n{rows}")).unwrap();
             let hash = fnv1a(EMPTY_HASH, rows.as_bytes());
-            let (read, mark) = read(&path, 3, hash).unwrap();
+            let mut read_back = Vec::new();
+            let mark = read(&path, 3, hash, |m| read_back.push(m)).unwrap();
+            let read = read_back;
             assert!(mark.legacy);
             assert_eq!(mark.bytes, (header.len() + 1 + rows.len()) as u64);
             for (r, m) in read.iter().zip(&history) {

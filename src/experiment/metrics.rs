@@ -134,6 +134,73 @@ fn opt(v: Option<f64>) -> String {
 impl TrialMetrics {
     /// One CSV row (empty cells for metrics that do not apply).
     pub fn csv_row(&self) -> String {
+        let mut row = String::with_capacity(320);
+        self.write_csv_row(&mut row);
+        row
+    }
+
+    /// Appends [`TrialMetrics::csv_row`] to `out` (no allocation when it
+    /// has room: the run's journal reuses one buffer).
+    pub fn write_csv_row(&self, out: &mut String) {
+        use std::fmt::Write;
+        let cell = |out: &mut String, v: Option<f64>| {
+            if let Some(v) = v {
+                let _ = write!(out, "{v}");
+            }
+        };
+        let _ = write!(
+            out,
+            "{},{},{:?},{},{},",
+            self.trial,
+            self.steps,
+            self.outcome,
+            self.cumulative_reward,
+            u8::from(self.reached)
+        );
+        cell(out, self.time_to_goal);
+        let _ = write!(
+            out,
+            ",{},{},{},",
+            u8::from(self.held_goal),
+            self.final_distance,
+            self.total_muscle_force
+        );
+        cell(out, self.modeling_error);
+        out.push(',');
+        cell(out, self.max_modeling_error);
+        out.push(',');
+        cell(out, self.model_test_error);
+        let _ = write!(
+            out,
+            ",{},{},{},",
+            self.straightness, self.endpoint_rms_speed, self.speed_peaks
+        );
+        cell(out, self.min_jerk_r);
+        let _ = write!(
+            out,
+            ",{},{},{},",
+            self.mean_activation, self.exploration_sd, self.peak_speed
+        );
+        cell(out, self.peak_to_mean_speed);
+        let _ = write!(
+            out,
+            ",{},{},{},{},{},{},",
+            self.straightness_ratio,
+            self.endpoint_vibration,
+            self.cocontraction,
+            self.lateral_error,
+            u8::from(self.field_on),
+            u8::from(self.catch_trial)
+        );
+        cell(out, self.estimated_delay_ms);
+        out.push(',');
+        cell(out, self.model_step_error);
+    }
+
+    /// The row as the format this crate wrote before
+    /// [`TrialMetrics::write_csv_row`] (a test reference).
+    #[cfg(test)]
+    fn csv_row_reference(&self) -> String {
         format!(
             "{},{},{:?},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.trial,
@@ -178,6 +245,16 @@ pub fn history_csv(history: &[TrialMetrics]) -> String {
         csv.push('\n');
     }
     csv
+}
+
+/// [`history_csv`] of a run's journal, streamed into `out` (the same bytes).
+pub fn write_history_csv(
+    history: &super::Journal,
+    out: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
+    out.write_all(CSV_HEADER.as_bytes())?;
+    out.write_all(b"\n")?;
+    history.copy_rows(0, out).map(drop)
 }
 
 /// What one control step contributes to the metrics: the command sent and
@@ -489,6 +566,23 @@ mod tests {
             "{}",
             still.csv_row()
         );
+    }
+
+    /// The row written into a buffer is the row `format!` made, optional
+    /// cells present or not.
+    #[test]
+    fn rows_written_into_a_buffer_are_the_formatted_rows() {
+        let mut m = summary::tests::trial(3);
+        for k in 0..4 {
+            m.modeling_error = (k % 2 == 0).then_some(0.25 * k as f64);
+            m.model_test_error = (k > 1).then_some(1e-7);
+            m.estimated_delay_ms = (k == 3).then_some(120.0);
+            m.model_step_error = (k == 1).then_some(f64::NAN);
+            m.peak_to_mean_speed = (k != 2).then_some(1.0 / 3.0);
+            m.min_jerk_r = (k == 0).then_some(-0.5);
+            m.time_to_goal = (k == 3).then_some(0.31);
+            assert_eq!(m.csv_row(), m.csv_row_reference());
+        }
     }
 
     #[test]

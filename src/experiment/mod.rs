@@ -9,7 +9,8 @@
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
 //! trace (`trace.rs`), checkpoints (`checkpoint.rs`; their content is
 //! checked in `checkpoint_check.rs`), their saving (`checkpoint_writer.rs`)
-//! and their append-only per-trial history (`history.rs`).
+//! and their append-only per-trial history (`history.rs`); a run keeps its
+//! own history in bounded memory, its rows in a spool file (`journal.rs`).
 
 pub mod checkpoint;
 mod checkpoint_check;
@@ -18,6 +19,7 @@ mod criterion;
 pub mod delay_estimate;
 mod environment;
 pub mod history;
+pub mod journal;
 pub mod metrics;
 mod noise;
 pub mod observer;
@@ -28,6 +30,7 @@ mod td;
 mod trace;
 
 pub use environment::step_reward;
+pub use journal::Journal;
 pub use metrics::{Outcome, TrialMetrics};
 pub use noise::apply_motor_noise;
 pub use rngs::Rngs;

@@ -5,9 +5,10 @@
 //! just become observable, the metrics and trace, and the delayed TD update
 //! ([`DelayedTd`]).
 
-use super::criterion::{switch_trial, switches_on_after};
+use super::criterion::{switch_trial_of, switches_on_after};
 use super::delay_estimate::DelayEstimator;
 use super::environment::{environment_step, Now, Sent};
+use super::journal::Journal;
 use super::metrics::{cocontraction, Outcome, Recorder, StepSample, TrialMetrics};
 use super::noise::{apply_motor_noise, ExplorationNoise};
 use super::observer::{test_transitions, Observer};
@@ -36,7 +37,8 @@ pub enum Mode {
     Greedy,
 }
 
-/// A run: configuration, learner, random streams and history.
+/// A run: configuration, learner, random streams and history (in bounded
+/// memory: see [`Journal`]).
 #[derive(Clone, Debug)]
 pub struct Run {
     pub config: Config,
@@ -46,7 +48,7 @@ pub struct Run {
     pub trials_done: u64,
     /// Control steps of training completed.
     pub steps_done: u64,
-    pub history: Vec<TrialMetrics>,
+    pub history: Journal,
     td: DelayedTd,
     /// Scratch evaluation for the TD errors of a greedy trace.
     scratch: Evaluation,
@@ -93,7 +95,7 @@ impl Run {
         );
         let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule.is_some());
         let model = config.sensing.uses_model().then(|| fresh_model(&config));
-        Self::from_parts(config, learner, model, None, rngs, 0, 0, Vec::new())
+        Self::from_parts(config, learner, model, None, rngs, 0, 0, Journal::new())
     }
 
     /// A run from saved parts (a checkpoint). `delay_estimator` is the
@@ -105,15 +107,39 @@ impl Run {
         learner: ActorCritic,
         model: Option<ForwardModel>,
         delay_estimator: Option<DelayEstimator>,
-        mut rngs: Rngs,
+        rngs: Rngs,
         trials_done: u64,
         steps_done: u64,
-        history: Vec<TrialMetrics>,
+        history: Journal,
+    ) -> Self {
+        let criterion_on = switch_trial_of(&config.reward.criterion_weight, &history);
+        Self::assemble(
+            config,
+            learner,
+            model,
+            delay_estimator,
+            rngs,
+            (trials_done, steps_done),
+            history,
+            criterion_on,
+        )
+    }
+
+    /// [`Run::from_parts`] with the criterion's switch-on trial known.
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        config: Config,
+        learner: ActorCritic,
+        model: Option<ForwardModel>,
+        delay_estimator: Option<DelayEstimator>,
+        mut rngs: Rngs,
+        (trials_done, steps_done): (u64, u64),
+        history: Journal,
+        criterion_on: Option<u64>,
     ) -> Self {
         if config.task.force_field_schedule.is_some() && rngs.catch.is_none() {
             rngs.catch = Some(Rngs::fresh_catch(config.seed));
         }
-        let criterion_on = switch_trial(&config.reward.criterion_weight, &history);
         let model = model.map(|mut m| {
             m.params = config.forward_model.params;
             m
@@ -293,15 +319,26 @@ impl Run {
             (None, true) => Some(fresh_model(&config)),
             (None, false) => None,
         };
-        *self = Self::from_parts(
+        // The switch-on trial depends on the schedule's start and
+        // threshold only: replayed over the history when they change.
+        let (old, new) = (
+            self.config.reward.criterion_weight,
+            config.reward.criterion_weight,
+        );
+        let criterion_on = if (old.start, old.after_success) == (new.start, new.after_success) {
+            self.criterion_on
+        } else {
+            switch_trial_of(&new, &history)
+        };
+        *self = Self::assemble(
             config,
             learner,
             model,
             delay_estimator,
             rngs,
-            self.trials_done,
-            self.steps_done,
+            (self.trials_done, self.steps_done),
             history,
+            criterion_on,
         );
         Ok(())
     }

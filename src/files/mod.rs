@@ -13,7 +13,9 @@ pub use lock::{host, KernelLock, Lock};
 pub use read::{open_regular, read_bounded, CHECKPOINT_LIMIT, PRESET_LIMIT};
 pub use target::{real_path, same_file, Target};
 pub use temp::remove_stale_temps;
-pub use write::{append_synced, check_writable, truncate, write_atomically};
+pub use write::{
+    append_synced, check_writable, replace_with, truncate, write_atomically, write_atomically_with,
+};
 
 use std::path::Path;
 

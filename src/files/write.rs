@@ -108,3 +108,68 @@ pub fn truncate(path: &Path, len: u64) -> Result<()> {
     });
     result.map_err(|e| Error::failure(format!("{}: cannot truncate: {e}", path.display())))
 }
+
+/// [`write_atomically`] for a regular file (or no file yet), of what `fill`
+/// writes into the temp file (streamed: nothing need be held in memory):
+/// synced, renamed over `path`, the directory synced; on error the old file
+/// is untouched and the temp file removed. Returns the new file, open for
+/// reading and writing, so a lock `fill` took on it is held past the rename.
+/// A symlink, device or FIFO at `path` is refused (exit code 2).
+pub fn replace_with(
+    path: &Path,
+    fill: impl FnOnce(&mut File) -> std::io::Result<()>,
+) -> Result<File> {
+    if fs::symlink_metadata(path).is_ok_and(|m| !m.is_file()) {
+        return Err(Error::input(format!(
+            "{}: not a regular file; not replaced",
+            path.display()
+        )));
+    }
+    let tmp = temp_path(path);
+    let result = (|| {
+        let mut f = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .open(&tmp)?;
+        if let Ok(old) = fs::metadata(path) {
+            f.set_permissions(old.permissions())?;
+        }
+        fill(&mut f)?;
+        f.flush()?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)?;
+        sync_dir(path);
+        Ok(f)
+    })();
+    result.map_err(|e: std::io::Error| {
+        let _ = fs::remove_file(&tmp);
+        Error::failure(format!("{}: cannot write: {e}", path.display()))
+    })
+}
+
+/// [`write_atomically`] of what `fill` writes (streamed: nothing need be
+/// held in memory), with the same guarantees: a regular file (or none yet)
+/// replaced atomically, a symlink's target replaced, a character device
+/// written into, anything else refused.
+pub fn write_atomically_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let cannot =
+        |e: std::io::Error| Error::failure(format!("{}: cannot write: {e}", path.display()));
+    match Target::of(path)? {
+        Target::Device(dev) => {
+            let f = OpenOptions::new().write(true).open(&dev).map_err(cannot)?;
+            let mut w = std::io::BufWriter::new(f);
+            fill(&mut w).and_then(|()| w.flush()).map_err(cannot)
+        }
+        Target::File(end) => replace_with(&end, |f| {
+            let mut w = std::io::BufWriter::new(f);
+            fill(&mut w)?;
+            w.flush()
+        })
+        .map(drop),
+    }
+}

@@ -14,7 +14,7 @@ use super::result;
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
 use crate::experiment::checkpoint_writer::CheckpointWriter;
-use crate::experiment::metrics::history_csv;
+use crate::experiment::metrics::write_history_csv;
 use crate::experiment::{Run, TraceCsv};
 use crate::files::{self, KernelLock};
 use crate::preset;
@@ -207,7 +207,8 @@ fn train(
     drop(writer);
     let mut trace = Vec::new();
     let greedy = run.greedy_trial(0, Some(&mut trace));
-    files::write_atomically(&run_dir.join(run_files::METRICS), history_csv(&run.history))?;
+    let metrics = run_dir.join(run_files::METRICS);
+    files::write_atomically_with(&metrics, |w| write_history_csv(&run.history, w))?;
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
     files::write_atomically(&run_dir.join(run_files::GREEDY), csv.as_str())?;
@@ -224,10 +225,14 @@ fn train(
         ));
     }
     files::write_atomically(&run_dir.join(run_files::PATH), path)?;
-    files::write_atomically(
-        &run_dir.join(run_files::CURVES),
-        result::curves_csv(&run.history),
-    )?;
+    let curves = run_dir.join(run_files::CURVES);
+    let text = result::curves_csv(&run.history).map_err(|e| {
+        Error::failure(format!(
+            "{}: cannot read the run's history back: {e}",
+            curves.display()
+        ))
+    })?;
+    files::write_atomically(&curves, text)?;
     let condition = &manifest.conditions[spec.condition].name;
     let row = format!(
         "{}\n{}\n",

@@ -4,7 +4,9 @@
 use crate::experiment::metrics::{
     first_window, last_window, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS,
 };
-use crate::experiment::{Run, TrialMetrics};
+use std::collections::VecDeque;
+
+use crate::experiment::{Journal, Run, TrialMetrics};
 
 /// The columns that say which run a row is.
 pub const KEY_COLUMNS: [&str; 4] = ["id", "condition", "seed", "trials"];
@@ -74,8 +76,8 @@ fn opt(v: Option<f64>) -> String {
 /// The row of a finished run (no line break).
 pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> String {
     let history = &run.history;
-    let last = last_window(history, WINDOW_TRIALS);
-    let first = first_window(history, WINDOW_TRIALS);
+    let last = last_window(history.last_window(), WINDOW_TRIALS);
+    let first = first_window(history.first_window(), WINDOW_TRIALS);
     let fall = (first.total_muscle_force > 0.0)
         .then(|| 1.0 - last.total_muscle_force / first.total_muscle_force);
     let dead = history.last().is_some_and(|m| m.is_dead_policy());
@@ -96,45 +98,77 @@ pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> Strin
 /// Moving averages over `window` values, sampled at up to
 /// [`CURVE_POINTS`] points: `(1-based index, mean)`.
 pub fn moving_average(values: &[f64], window: usize) -> Vec<(u64, f64)> {
-    let window = window.clamp(1, values.len().max(1));
-    let stride = values.len().div_ceil(CURVE_POINTS).max(1);
-    let mut sum = 0.0;
-    let mut out = Vec::new();
-    for (i, v) in values.iter().enumerate() {
-        sum += v;
-        if i >= window {
-            sum -= values[i - window];
-        }
-        let n = (i + 1).min(window);
-        if (i + 1) % stride == 0 || i + 1 == values.len() {
-            out.push(((i + 1) as u64, sum / n as f64));
+    let mut average = MovingAverage::new(values.len(), window);
+    values.iter().filter_map(|&v| average.push(v)).collect()
+}
+
+/// [`moving_average`] of a series of known length fed one value at a time,
+/// in memory bounded by the window (a ring of its values); the same float
+/// operations in the same order, so the same bits.
+#[derive(Clone, Debug)]
+pub struct MovingAverage {
+    len: usize,
+    window: usize,
+    stride: usize,
+    ring: VecDeque<f64>,
+    sum: f64,
+    i: usize,
+}
+
+impl MovingAverage {
+    /// The average of a series of `len` values over `window` of them.
+    pub fn new(len: usize, window: usize) -> Self {
+        let window = window.clamp(1, len.max(1));
+        Self {
+            len,
+            window,
+            stride: len.div_ceil(CURVE_POINTS).max(1),
+            ring: VecDeque::with_capacity(window + 1),
+            sum: 0.0,
+            i: 0,
         }
     }
-    out
+
+    /// Adds the next value; the point `(1-based index, mean)` when it is
+    /// one of the sampled ones.
+    pub fn push(&mut self, v: f64) -> Option<(u64, f64)> {
+        let i = self.i;
+        self.i += 1;
+        self.sum += v;
+        self.ring.push_back(v);
+        if i >= self.window {
+            let old = self.ring.pop_front().expect("the window is full");
+            self.sum -= old;
+        }
+        let n = (i + 1).min(self.window);
+        ((i + 1).is_multiple_of(self.stride) || i + 1 == self.len)
+            .then(|| ((i + 1) as u64, self.sum / n as f64))
+    }
 }
 
 /// The header of `curves.csv`.
 pub const CURVES_HEADER: &str = "trial,reward,success_rate,total_muscle_force_n";
 
 /// `curves.csv`: [`CURVE_WINDOW`]-trial moving averages of the reward, the
-/// success rate and the total muscle force.
-pub fn curves_csv(history: &[TrialMetrics]) -> String {
-    let reward: Vec<f64> = history.iter().map(|m| m.cumulative_reward).collect();
-    let success: Vec<f64> = history
-        .iter()
-        .map(|m| f64::from(u8::from(m.reached)))
-        .collect();
-    let force: Vec<f64> = history.iter().map(|m| m.total_muscle_force).collect();
-    let (r, s, f) = (
-        moving_average(&reward, CURVE_WINDOW),
-        moving_average(&success, CURVE_WINDOW),
-        moving_average(&force, CURVE_WINDOW),
-    );
+/// success rate and the total muscle force, in one pass over the history
+/// streamed from the run's journal.
+pub fn curves_csv(history: &Journal) -> std::io::Result<String> {
+    let len = history.len();
+    let mut series: [MovingAverage; 3] =
+        std::array::from_fn(|_| MovingAverage::new(len, CURVE_WINDOW));
     let mut out = format!("{CURVES_HEADER}\n");
-    for ((a, b), c) in r.iter().zip(&s).zip(&f) {
-        out.push_str(&format!("{},{},{},{}\n", a.0, a.1, b.1, c.1));
-    }
-    out
+    history.for_each(|m| {
+        let values = [
+            m.cumulative_reward,
+            f64::from(u8::from(m.reached)),
+            m.total_muscle_force,
+        ];
+        let [r, s, f] = std::array::from_fn(|k| series[k].push(values[k]));
+        if let (Some(a), Some(b), Some(c)) = (r, s, f) {
+            out.push_str(&format!("{},{},{},{}\n", a.0, a.1, b.1, c.1));
+        }
+    })?;
+    Ok(out)
 }
 
 /// The header of `path.csv`.
@@ -164,6 +198,36 @@ mod tests {
         assert!(m.len() <= CURVE_POINTS + 1);
         assert_eq!(m.last().unwrap().0, 30_000);
         assert!(moving_average(&[], 100).is_empty());
+    }
+
+    /// The streamed curves are the bytes of the moving averages over the
+    /// whole series, as they were computed from it in memory.
+    #[test]
+    fn streamed_curves_match_the_whole_series() {
+        use crate::experiment::metrics::summary::tests::trial;
+        let mut journal = Journal::new();
+        let mut all = Vec::new();
+        for i in 0..1777u64 {
+            let mut m = trial(i);
+            m.cumulative_reward = (i as f64 * 0.37).sin() * 3.1;
+            m.reached = i % 7 < 3;
+            m.total_muscle_force = 1e3 / (1.0 + i as f64);
+            all.push(m.clone());
+            journal.push(m);
+        }
+        let series = |f: fn(&TrialMetrics) -> f64| {
+            moving_average(&all.iter().map(f).collect::<Vec<_>>(), CURVE_WINDOW)
+        };
+        let (r, s, f) = (
+            series(|m| m.cumulative_reward),
+            series(|m| f64::from(u8::from(m.reached))),
+            series(|m| m.total_muscle_force),
+        );
+        let mut want = format!("{CURVES_HEADER}\n");
+        for ((a, b), c) in r.iter().zip(&s).zip(&f) {
+            want.push_str(&format!("{},{},{},{}\n", a.0, a.1, b.1, c.1));
+        }
+        assert_eq!(curves_csv(&journal).unwrap(), want);
     }
 
     #[test]

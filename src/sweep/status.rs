@@ -2,6 +2,7 @@
 //! its files without writing anything (a lock is only tested).
 
 use std::fs;
+use std::io::Read;
 use std::path::Path;
 
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
@@ -49,13 +50,31 @@ pub struct RunStatus {
     pub holder: Option<String>,
     /// The failure's message.
     pub error: Option<String>,
+    /// Why the trials saved could not be counted (the history cannot be
+    /// read): `trials_done` is then unknown, not a count.
+    pub count_error: Option<String>,
 }
 
-/// Trials in a history file: its rows after the header.
-fn history_rows(path: &Path) -> u64 {
-    fs::read(path)
-        .map(|b| b.iter().filter(|&&c| c == b'\n').count().saturating_sub(1) as u64)
-        .unwrap_or(0)
+/// Trials in a history file: its rows after the header, counted through a
+/// fixed buffer (memory does not grow with the file, and a row of any
+/// length is one row). No file yet is no trials; a file that cannot be
+/// read (or is not a regular file) is an error, never a smaller count.
+pub fn history_rows(path: &Path) -> Result<u64, String> {
+    if fs::symlink_metadata(path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound) {
+        return Ok(0);
+    }
+    let mut file =
+        crate::files::open_regular(path, u64::MAX, "history").map_err(|e| e.to_string())?;
+    let mut buf = vec![0u8; 64 << 10];
+    let mut lines = 0u64;
+    loop {
+        match file.read(&mut buf) {
+            Ok(0) => return Ok(lines.saturating_sub(1)),
+            Ok(n) => lines += buf[..n].iter().filter(|&&c| c == b'\n').count() as u64,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(format!("{}: cannot read the history: {e}", path.display())),
+        }
+    }
 }
 
 /// The state of one run.
@@ -66,7 +85,11 @@ pub fn of(dir: &Path, run: &RunSpec) -> RunStatus {
 /// The state of one run, its trials counted by `trials_saved` from its
 /// history file (a watcher that keeps what it read counts without
 /// re-reading); not called for a done run.
-pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u64) -> RunStatus {
+pub fn of_with(
+    dir: &Path,
+    run: &RunSpec,
+    trials_saved: impl FnOnce(&Path) -> Result<u64, String>,
+) -> RunStatus {
     let layout = Layout::new(dir);
     let run_dir = layout.run_dir(&run.id);
     let lock = layout.lock(&run.id);
@@ -77,15 +100,20 @@ pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u6
             trials_done: run.trials,
             holder: None,
             error: None,
+            count_error: None,
         };
     }
-    let trials_done = trials_saved(&history_path(&ckpt)).min(run.trials);
+    let (trials_done, count_error) = match trials_saved(&history_path(&ckpt)) {
+        Ok(n) => (n.min(run.trials), None),
+        Err(e) => (0, Some(e)),
+    };
     if KernelLock::is_held(&lock) {
         return RunStatus {
             state: State::Running,
             trials_done,
             holder: KernelLock::holder(&lock),
             error: None,
+            count_error,
         };
     }
     if let Ok(e) = fs::read_to_string(run_dir.join(run_files::FAILED)) {
@@ -94,6 +122,7 @@ pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u6
             trials_done,
             holder: None,
             error: Some(e.trim().to_string()),
+            count_error,
         };
     }
     let state = if ckpt.exists() {
@@ -106,6 +135,7 @@ pub fn of_with(dir: &Path, run: &RunSpec, trials_saved: impl FnOnce(&Path) -> u6
         trials_done,
         holder: None,
         error: None,
+        count_error,
     }
 }
 
@@ -151,8 +181,9 @@ pub fn json(manifest: &Manifest, states: &[RunStatus]) -> serde_json::Value {
         .map(|(r, s)| {
             serde_json::json!({
                 "id": r.id, "condition": manifest.conditions[r.condition].name, "seed": r.seed,
-                "state": s.state.name(), "trials_done": s.trials_done, "trials": r.trials,
-                "holder": s.holder, "error": s.error,
+                "state": s.state.name(),
+                "trials_done": if s.count_error.is_some() { serde_json::Value::Null } else { s.trials_done.into() },
+                "trials": r.trials, "holder": s.holder, "error": s.error, "count_error": s.count_error,
             })
         })
         .collect();
@@ -197,6 +228,12 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
         let owned: Vec<RunStatus> = mine.iter().map(|s| (*s).clone()).collect();
         let k = counts(&owned);
         let done: u64 = mine.iter().map(|s| s.trials_done).sum();
+        let unknown = mine.iter().any(|s| s.count_error.is_some());
+        let done = if unknown {
+            "?".to_string()
+        } else {
+            done.to_string()
+        };
         let total: u64 = manifest
             .runs
             .iter()
@@ -212,6 +249,9 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
     for (r, s) in manifest.runs.iter().zip(states) {
         if let Some(e) = &s.error {
             let _ = writeln!(out, "failed: {}: {e}", r.id);
+        }
+        if let Some(e) = &s.count_error {
+            let _ = writeln!(out, "trials unknown: {}: {e}", r.id);
         }
     }
     out

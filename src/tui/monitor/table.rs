@@ -270,6 +270,7 @@ mod tests {
                 force: success.map(|s| 1000.0 - s),
             },
             note: None,
+            trials_unknown: false,
         }
     }
 

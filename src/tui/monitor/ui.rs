@@ -115,7 +115,11 @@ fn run_line(theme: &Theme, r: &RunRow, w: &[usize; 8], selected: bool) -> Line<'
         fit(r.state.name(), w[2], theme.ascii),
         format!(
             "{:>width$}",
-            format!("{}/{}", r.trials_done, r.trials),
+            if r.trials_unknown {
+                format!("?/{}", r.trials)
+            } else {
+                format!("{}/{}", r.trials_done, r.trials)
+            },
             width = w[3]
         ),
         format!(

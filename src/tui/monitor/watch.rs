@@ -51,8 +51,11 @@ pub struct RunRow {
     pub trials_done: u64,
     /// Its latest means.
     pub latest: Latest,
-    /// Who holds its lock, or why it failed.
+    /// Who holds its lock, or why it failed (or why its trials are
+    /// unknown).
     pub note: Option<String>,
+    /// Its history could not be read: `trials_done` is not a count.
+    pub trials_unknown: bool,
 }
 
 impl RunRow {
@@ -73,6 +76,7 @@ impl RunRow {
                 trials_done: 0,
                 latest: Latest::default(),
                 note: None,
+                trials_unknown: false,
             })
             .collect()
     }
@@ -85,74 +89,136 @@ struct Stamp {
     modified: Option<SystemTime>,
 }
 
-fn stamp(path: &Path) -> Option<Stamp> {
-    let m = fs::metadata(path).ok()?;
-    m.is_file().then(|| Stamp {
-        len: m.len(),
-        modified: m.modified().ok(),
-    })
-}
-
-/// What has been read of an append-only history file: complete rows up to
-/// `offset`, counted, the last [`WINDOW_TRIALS`] kept for the means. A row
-/// being written (no line break yet) is read again next time.
+/// What has been read of an append-only history file: every byte up to
+/// `scanned`, its complete rows counted, the last [`WINDOW_TRIALS`] kept
+/// for the means, and the row being written (no line break yet) kept until
+/// its end arrives. Read through a fixed buffer: a row of any length is one
+/// row, and memory does not grow with the file.
 #[derive(Clone, Debug, Default)]
 pub struct HistoryTail {
     stamp: Option<Stamp>,
-    offset: u64,
+    scanned: u64,
+    /// Where the row being read began.
+    line_start: u64,
+    /// Its first [`MAX_LINE`] bytes, and its length so far.
+    partial: Vec<u8>,
+    partial_len: u64,
     /// Complete rows after the header.
     pub rows: u64,
     window: VecDeque<(bool, f64, f64)>,
     sums: (u64, f64, f64),
+    /// Why the file could not be read at the last look (`rows` then is
+    /// what was read before, not the file's count).
+    pub error: Option<String>,
 }
 
 /// The most read from a history at one look (more is read at the next).
 const READ_CHUNK: u64 = 64 << 20;
+/// The buffer a history is read through.
+const BUFFER: usize = 64 << 10;
+/// The longest row parsed for the means (a row is about 250 bytes; a
+/// longer one is counted, not parsed).
+const MAX_LINE: usize = 4096;
 
 impl HistoryTail {
     /// Reads what was appended to `path` since the last call (nothing when
     /// its size and time stamp are unchanged; from the start when it
-    /// shrank). Errors leave what was read.
+    /// shrank). No file is no rows; a file that cannot be read (or is not
+    /// a regular file) sets [`HistoryTail::error`].
     pub fn refresh(&mut self, path: &Path) {
-        let now = stamp(path);
-        if now == self.stamp {
-            return;
-        }
-        let Some(s) = now else {
-            *self = Self::default();
-            return;
-        };
-        if s.len < self.offset {
-            *self = Self::default();
-        }
-        let Ok(mut file) = File::open(path) else {
-            return;
-        };
-        if file.seek(SeekFrom::Start(self.offset)).is_err() {
-            return;
-        }
-        let mut bytes = Vec::new();
-        if file.take(READ_CHUNK).read_to_end(&mut bytes).is_err() {
-            return;
-        }
-        let Some(end) = bytes.iter().rposition(|&b| b == b'\n') else {
-            // Not one complete line yet: look again when it changes.
-            self.stamp = (bytes.len() as u64 == s.len - self.offset).then_some(s);
-            return;
-        };
-        for line in bytes[..end].split(|&b| b == b'\n') {
-            if self.offset == 0 && self.rows == 0 && line.starts_with(b"trial,") {
-                continue;
+        let meta = match fs::metadata(path) {
+            Ok(m) => m,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                *self = Self::default();
+                return;
             }
-            self.rows += 1;
-            if let Some(m) = std::str::from_utf8(line).ok().and_then(parse_row) {
+            Err(e) => {
+                self.error = Some(format!("{}: cannot read the history: {e}", path.display()));
+                return;
+            }
+        };
+        if !meta.is_file() {
+            self.error = Some(format!(
+                "{}: the history is not a regular file",
+                path.display()
+            ));
+            self.stamp = None;
+            return;
+        }
+        let now = Stamp {
+            len: meta.len(),
+            modified: meta.modified().ok(),
+        };
+        if Some(now) == self.stamp && self.error.is_none() {
+            return;
+        }
+        if now.len < self.scanned {
+            *self = Self::default();
+        }
+        match self.read_from(path) {
+            Ok(()) => {
+                self.error = None;
+                // Everything up to the file's end was looked at: until it
+                // changes, there is nothing new.
+                self.stamp = (self.scanned == now.len).then_some(now);
+            }
+            Err(e) => {
+                self.error = Some(format!("{}: cannot read the history: {e}", path.display()));
+                self.stamp = None;
+            }
+        }
+    }
+
+    /// Reads at most [`READ_CHUNK`] bytes from `scanned` on.
+    fn read_from(&mut self, path: &Path) -> std::io::Result<()> {
+        let mut file = crate::files::open_regular(path, u64::MAX, "history")
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        file.seek(SeekFrom::Start(self.scanned))?;
+        let mut file = file.take(READ_CHUNK);
+        let mut buf = vec![0u8; BUFFER];
+        loop {
+            let n = match file.read(&mut buf) {
+                Ok(0) => return Ok(()),
+                Ok(n) => n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(e),
+            };
+            let mut rest = &buf[..n];
+            while !rest.is_empty() {
+                let end = rest.iter().position(|&b| b == b'\n');
+                let piece = &rest[..end.unwrap_or(rest.len())];
+                let room = MAX_LINE.saturating_sub(self.partial.len()).min(piece.len());
+                self.partial.extend_from_slice(&piece[..room]);
+                self.partial_len += piece.len() as u64;
+                self.scanned += piece.len() as u64;
+                match end {
+                    Some(e) => {
+                        self.scanned += 1;
+                        self.line_done();
+                        rest = &rest[e + 1..];
+                    }
+                    None => rest = &[],
+                }
+            }
+        }
+    }
+
+    /// A complete line was read: the header, or a row.
+    fn line_done(&mut self) {
+        let line = std::mem::take(&mut self.partial);
+        let len = std::mem::take(&mut self.partial_len);
+        let start = std::mem::replace(&mut self.line_start, self.scanned);
+        if start == 0 && line.starts_with(b"trial,") {
+            return;
+        }
+        self.rows += 1;
+        if len as usize <= MAX_LINE {
+            if let Some(m) = std::str::from_utf8(&line).ok().and_then(parse_row) {
                 self.push((m.reached, m.cumulative_reward, m.total_muscle_force));
             }
         }
-        self.offset += end as u64 + 1;
-        // Everything up to the file's end was looked at: until it changes,
-        // there is nothing new.
-        self.stamp = (self.offset + (bytes.len() - end - 1) as u64 == s.len).then_some(s);
+        self.partial = line;
+        self.partial.clear();
     }
 
     fn push(&mut self, v: (bool, f64, f64)) {
@@ -249,11 +315,15 @@ impl Watcher {
             let history = &mut cache.history;
             let s = status::of_with(&self.dir, spec, |path| {
                 history.refresh(path);
-                history.rows
+                match &history.error {
+                    Some(e) => Err(e.clone()),
+                    None => Ok(history.rows),
+                }
             });
             row.state = s.state;
             row.trials_done = s.trials_done;
-            row.note = s.error.or(s.holder);
+            row.trials_unknown = s.count_error.is_some();
+            row.note = s.error.or(s.count_error).or(s.holder);
             row.latest = if s.state == State::Done {
                 let result = layout.run_dir(&spec.id).join(run_files::RESULT);
                 match result_latest(&result) {
@@ -368,6 +438,41 @@ mod tests {
         assert_eq!(result_latest(&path).unwrap().success, None);
         std::fs::write(&path, "").unwrap();
         assert_eq!(result_latest(&path), None);
+    }
+
+    /// A row longer than every buffer is one row; a history that is a
+    /// directory is an error, not a count.
+    #[test]
+    fn a_long_row_is_one_row_and_an_unreadable_history_is_an_error() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("h");
+        let long = format!("{}\n", "9".repeat(3 * BUFFER + 11));
+        let text = format!(
+            "{CSV_HEADER}\n{}{long}{}",
+            row(0, true, 1.0, 2.0),
+            row(2, true, 1.0, 2.0)
+        );
+        std::fs::write(&path, &text).unwrap();
+        let mut tail = HistoryTail::default();
+        tail.refresh(&path);
+        assert_eq!((tail.rows, tail.error.clone()), (3, None));
+        assert_eq!(tail.latest().success, Some(1.0));
+        let not_a_file = dir.path().join("d");
+        std::fs::create_dir(&not_a_file).unwrap();
+        let mut tail = HistoryTail::default();
+        tail.refresh(&not_a_file);
+        assert!(tail
+            .error
+            .as_deref()
+            .unwrap()
+            .contains("not a regular file"));
+        assert_eq!(
+            status::history_rows(&path),
+            Ok(3),
+            "status counts the same rows"
+        );
+        assert!(status::history_rows(&not_a_file).is_err());
+        assert_eq!(status::history_rows(&dir.path().join("none")), Ok(0));
     }
 
     #[test]

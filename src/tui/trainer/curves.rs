@@ -3,7 +3,7 @@
 
 use std::collections::VecDeque;
 
-use crate::experiment::TrialMetrics;
+use crate::experiment::{Journal, TrialMetrics};
 
 /// Trials of the moving success-rate window.
 pub const SUCCESS_WINDOW: usize = 100;
@@ -53,12 +53,11 @@ impl CurveBuilder {
         }
     }
 
-    /// The curves of a run's history so far.
-    pub(super) fn from_history(history: &[TrialMetrics]) -> Self {
+    /// The curves of a run's history so far, streamed from its journal
+    /// (the curves of the trials read, if it cannot be read back).
+    pub(super) fn from_history(history: &Journal) -> Self {
         let mut b = Self::new();
-        for m in history {
-            b.push(m);
-        }
+        let _ = history.for_each(|m| b.push(&m));
         b
     }
 
