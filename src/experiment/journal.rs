@@ -174,8 +174,15 @@ impl Journal {
         }
     }
 
-    /// Appends the newest trial.
+    /// Appends the newest trial. After the first, a trial allocates
+    /// nothing here (the buffers are made to their full size then).
     pub fn push(&mut self, m: TrialMetrics) {
+        if self.recent.capacity() == 0 {
+            self.first.reserve_exact(WINDOW_TRIALS);
+            self.recent.reserve_exact(2 * WINDOW_TRIALS);
+            self.row.reserve(1024);
+            self.spool.buf.reserve_exact(FLUSH_AT + 1024);
+        }
         self.row.clear();
         m.write_csv_row(&mut self.row);
         self.row.push('\n');
