@@ -197,8 +197,11 @@ impl CheckpointWriter {
         let mark = self
             .on_disk
             .filter(|m| !m.legacy && m.trials <= run.trials_done)?;
-        let len = self.held.as_ref()?.metadata().ok()?.len();
-        if len < mark.bytes {
+        let held = self.held.as_ref()?.metadata().ok()?;
+        // The file at the history's path must still be the one held (not
+        // replaced since, by a rename over it).
+        let named = std::fs::symlink_metadata(&self.history).ok()?;
+        if (held.dev(), held.ino()) != (named.dev(), named.ino()) || held.len() < mark.bytes {
             return None;
         }
         let at = match self.journal_at {
