@@ -238,6 +238,16 @@ impl Confined {
     /// refused (exit code 2); I/O errors are exit code 1 and leave the old
     /// file as it was.
     pub fn write(&self, rel: &Path, bytes: impl AsRef<[u8]>) -> Result<()> {
+        self.write_with(rel, |w| w.write_all(bytes.as_ref()))
+    }
+
+    /// [`write`](Self::write) of what `fill` writes, streamed through a
+    /// buffer (nothing need be held in memory), with the same guarantees.
+    pub fn write_with(
+        &self,
+        rel: &Path,
+        fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<()> {
         let old = self.exists(rel)?;
         let path = self.real(rel);
         let name = path.file_name().unwrap_or_default().to_string_lossy();
@@ -260,7 +270,10 @@ impl Confined {
                     f.set_permissions(m.permissions())?;
                 }
             }
-            f.write_all(bytes.as_ref())?;
+            let mut w = std::io::BufWriter::new(&mut f);
+            fill(&mut w)?;
+            w.flush()?;
+            drop(w);
             f.sync_all()?;
             fs::rename(&tmp, &path)?;
             if let Some(dir) = path.parent() {

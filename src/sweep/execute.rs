@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
 use crate::experiment::checkpoint_writer::CheckpointWriter;
 use crate::experiment::history::history_path;
-use crate::experiment::metrics::history_csv;
+use crate::experiment::metrics::write_history_csv;
 use crate::experiment::{Run, TraceCsv};
 use crate::files::{self, Confined, KernelLock};
 use crate::preset;
@@ -302,7 +302,9 @@ fn train(
     drop(writer);
     let mut trace = Vec::new();
     let greedy = run.greedy_trial(0, Some(&mut trace));
-    root.write(&file(run_files::METRICS), history_csv(&run.history))?;
+    root.write_with(&file(run_files::METRICS), |w| {
+        write_history_csv(&run.history, w)
+    })?;
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
     root.write(&file(run_files::GREEDY), csv.as_str())?;
@@ -319,7 +321,14 @@ fn train(
         ));
     }
     root.write(&file(run_files::PATH), path)?;
-    root.write(&file(run_files::CURVES), result::curves_csv(&run.history))?;
+    let curves = file(run_files::CURVES);
+    let text = result::curves_csv(&run.history).map_err(|e| {
+        Error::failure(format!(
+            "{}: cannot read the run's history back: {e}",
+            root.shown(&curves).display()
+        ))
+    })?;
+    root.write(&curves, text)?;
     let condition = &manifest.conditions[spec.condition].name;
     let row = format!(
         "{}\n{}\n",

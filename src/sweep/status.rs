@@ -51,6 +51,9 @@ pub struct RunStatus {
     pub holder: Option<String>,
     /// The failure's message.
     pub error: Option<String>,
+    /// Why the trials saved could not be counted (the history cannot be
+    /// read): `trials_done` is then unknown, not a count.
+    pub count_error: Option<String>,
 }
 
 impl RunStatus {
@@ -60,25 +63,36 @@ impl RunStatus {
             trials_done,
             holder: None,
             error: Some(error),
+            count_error: None,
         }
     }
 }
 
-/// Trials in a history file: its rows after the header (0 when it is
-/// absent or not a regular file).
-fn history_rows(root: &Confined, rel: &Path) -> u64 {
-    let Ok(Some(mut file)) = root.open_read(rel) else {
-        return 0;
+/// Trials in a history file: its rows after the header, counted through a
+/// fixed buffer (memory does not grow with the file, and a row of any
+/// length is one row). No file yet is no trials; a file that cannot be
+/// read is an error, never a smaller count.
+pub fn history_rows(root: &Confined, rel: &Path) -> std::result::Result<u64, String> {
+    let mut file = match root.open_read(rel) {
+        Ok(Some(f)) => f,
+        Ok(None) => return Ok(0),
+        Err(e) => return Err(e.to_string()),
     };
     let mut lines = 0u64;
     let mut buf = vec![0u8; 1 << 16];
-    while let Ok(n) = file.read(&mut buf) {
-        if n == 0 {
-            break;
+    loop {
+        match file.read(&mut buf) {
+            Ok(0) => return Ok(lines.saturating_sub(1)),
+            Ok(n) => lines += buf[..n].iter().filter(|&&c| c == b'\n').count() as u64,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => {
+                return Err(format!(
+                    "{}: cannot read the history: {e}",
+                    root.shown(rel).display()
+                ))
+            }
         }
-        lines += buf[..n].iter().filter(|&&c| c == b'\n').count() as u64;
     }
-    lines.saturating_sub(1)
 }
 
 /// Whether run `run` is done: `Ok(true)` when its `done` marker is there
@@ -128,12 +142,15 @@ pub fn of(root: &Confined, run: &RunSpec) -> RunStatus {
 pub fn of_with(
     root: &Confined,
     run: &RunSpec,
-    trials_saved: impl FnOnce(&Confined, &Path) -> u64,
+    trials_saved: impl FnOnce(&Confined, &Path) -> std::result::Result<u64, String>,
 ) -> RunStatus {
     let lock = Layout::lock_rel(&run.id);
     let ckpt = Layout::run_file(&run.id, run_files::CHECKPOINT);
     if let Err(e) = super::execute::check_run(root, &run.id) {
-        return RunStatus::failed(0, e.to_string());
+        return RunStatus {
+            count_error: Some(format!("not counted: {e}")),
+            ..RunStatus::failed(0, e.to_string())
+        };
     }
     match done(root, run) {
         Ok(true) => {
@@ -142,6 +159,7 @@ pub fn of_with(
                 trials_done: run.trials,
                 holder: None,
                 error: None,
+                count_error: None,
             }
         }
         Ok(false) => {}
@@ -149,9 +167,20 @@ pub fn of_with(
     }
     let history = history_path(&ckpt);
     if let Err(e) = root.exists(&history) {
-        return RunStatus::failed(0, e.to_string());
+        // Not counted: the trials are unknown, not 0.
+        return RunStatus {
+            count_error: Some(e.to_string()),
+            ..RunStatus::failed(0, e.to_string())
+        };
     }
-    let trials_done = trials_saved(root, &history).min(run.trials);
+    let (trials_done, count_error) = match trials_saved(root, &history) {
+        Ok(n) => (n.min(run.trials), None),
+        Err(e) => (0, Some(e)),
+    };
+    let failed_with = |e: String| RunStatus {
+        count_error: count_error.clone(),
+        ..RunStatus::failed(trials_done, e)
+    };
     match root.open_read(&lock) {
         Ok(Some(mut file)) if KernelLock::is_held_file(&file) => {
             let mut text = String::new();
@@ -162,30 +191,32 @@ pub fn of_with(
                 trials_done,
                 holder,
                 error: None,
+                count_error: count_error.clone(),
             };
         }
         Ok(_) => {}
-        Err(e) => return RunStatus::failed(trials_done, e.to_string()),
+        Err(e) => return failed_with(e.to_string()),
     }
     let failed = Layout::run_file(&run.id, run_files::FAILED);
     match root.read_opt(&failed, 1 << 20, "failure message") {
-        Ok(Some(e)) => return RunStatus::failed(trials_done, e.trim().to_string()),
+        Ok(Some(e)) => return failed_with(e.trim().to_string()),
         Ok(None) => {}
-        Err(e) => return RunStatus::failed(trials_done, e.to_string()),
+        Err(e) => return failed_with(e.to_string()),
     }
     if let Some(e) = failure_in_log(root, &run.id) {
-        return RunStatus::failed(trials_done, e);
+        return failed_with(e);
     }
     let state = match root.exists(&ckpt) {
         Ok(true) => State::Interrupted,
         Ok(false) => State::NotStarted,
-        Err(e) => return RunStatus::failed(trials_done, e.to_string()),
+        Err(e) => return failed_with(e.to_string()),
     };
     RunStatus {
         state,
         trials_done,
         holder: None,
         error: None,
+        count_error: count_error.clone(),
     }
 }
 
@@ -233,8 +264,9 @@ pub fn json(manifest: &Manifest, states: &[RunStatus]) -> serde_json::Value {
         .map(|(r, s)| {
             serde_json::json!({
                 "id": r.id, "condition": manifest.conditions[r.condition].name, "seed": r.seed,
-                "state": s.state.name(), "trials_done": s.trials_done, "trials": r.trials,
-                "holder": s.holder, "error": s.error,
+                "state": s.state.name(),
+                "trials_done": if s.count_error.is_some() { serde_json::Value::Null } else { s.trials_done.into() },
+                "trials": r.trials, "holder": s.holder, "error": s.error, "count_error": s.count_error,
             })
         })
         .collect();
@@ -281,6 +313,12 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
         let done = mine
             .iter()
             .fold(0u64, |n, s| n.saturating_add(s.trials_done));
+        let unknown = mine.iter().any(|s| s.count_error.is_some());
+        let done = if unknown {
+            "?".to_string()
+        } else {
+            done.to_string()
+        };
         let total = manifest
             .runs
             .iter()
@@ -295,6 +333,9 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
     for (r, s) in manifest.runs.iter().zip(states) {
         if let Some(e) = &s.error {
             let _ = writeln!(out, "failed: {}: {e}", r.id);
+        }
+        if let Some(e) = &s.count_error {
+            let _ = writeln!(out, "trials unknown: {}: {e}", r.id);
         }
     }
     out
