@@ -1,11 +1,12 @@
 //! `musclelab tui` (and `musclelab` alone): the terminal lab.
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
 
 use musclelab::preset::DEFAULT_PRESET;
-use musclelab::tui::{self, Options, Start};
+use musclelab::tui::{self, terminal, Options, Start};
 use musclelab::Result;
 
 #[derive(Args, Debug, Default)]
@@ -28,23 +29,31 @@ pub struct TuiArgs {
     sweep: Option<PathBuf>,
 }
 
+/// Runs the lab (or the monitor); after an ending signal the process exits
+/// with 128 + its number, once the terminal is restored.
 pub fn run(args: &TuiArgs) -> Result<()> {
     if let Some(dir) = &args.sweep {
-        return tui::monitor::run(dir, args.ascii);
+        let signal = tui::monitor::run(dir, args.ascii)?;
+        exit_on_signal(signal);
+        return Ok(());
     }
     let start = match (&args.resume, &args.preset) {
         (Some(path), _) => Start::Resume(path.clone()),
         (None, Some(spec)) => Start::Preset(spec.clone()),
         (None, None) => Start::Preset(DEFAULT_PRESET.to_string()),
     };
-    let summary = tui::run(&Options {
+    let ended = tui::run(&Options {
         start,
         ascii: args.ascii,
         baseline: args.baseline.clone(),
     })?;
+    let summary = ended.totals;
     // Rates over the time spent training: a paused lab does not lower them.
     let train_s = summary.train_s.max(1e-9);
-    eprintln!(
+    // Not `eprintln!`: after a hang-up stderr may be gone, and a failed
+    // write must not turn the signal's exit into a panic.
+    let _ = writeln!(
+        std::io::stderr(),
         "musclelab: trained {} trials, {} steps in {:.1} s of training ({:.0} trials/s, {:.0} steps/s; the lab was open {:.1} s)",
         summary.trials,
         summary.steps,
@@ -53,5 +62,25 @@ pub fn run(args: &TuiArgs) -> Result<()> {
         summary.steps as f64 / train_s,
         summary.wall_s,
     );
+    exit_on_signal(ended.signal);
     Ok(())
+}
+
+/// Ends the process with 128 + `signal` when a signal ended the session,
+/// saying so on stderr.
+fn exit_on_signal(signal: Option<i32>) {
+    if let Some(s) = signal {
+        let _ = writeln!(
+            std::io::stderr(),
+            "musclelab: stopped by {}",
+            signal_name(s)
+        );
+        std::process::exit(terminal::exit_code(s));
+    }
+}
+
+/// `SIGTERM` for 15, and so on (`signal N` for one the lab does not handle).
+fn signal_name(signal: i32) -> String {
+    signal_hook::low_level::signal_name(signal)
+        .map_or_else(|| format!("signal {signal}"), String::from)
 }

@@ -13,6 +13,7 @@ pub mod app;
 pub mod keys;
 pub mod knobs;
 pub mod monitor;
+pub mod terminal;
 pub mod theme;
 pub mod trainer;
 pub mod ui;
@@ -30,6 +31,7 @@ use crate::error::{Error, Result};
 use crate::experiment::Run;
 use crate::preset;
 use app::{App, Msg};
+use terminal::{Signal, Tty};
 use theme::Theme;
 use trainer::{Request, SessionTotals, Trainer};
 
@@ -128,8 +130,21 @@ fn to_msg(ev: Event) -> Option<Msg> {
     }
 }
 
-/// Runs the lab until `q`; returns the session's training totals.
-pub fn run(options: &Options) -> Result<SessionTotals> {
+/// How a session of the lab ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Ended {
+    /// The session's training totals.
+    pub totals: SessionTotals,
+    /// The signal that ended it (`None`: `q`); the process should exit
+    /// with [`terminal::exit_code`] of it.
+    pub signal: Option<i32>,
+}
+
+/// Runs the lab until `q` or an ending signal (the terminal is restored
+/// either way, and on a panic); returns the session's training totals and
+/// the signal, if any. Without a terminal it is an error (exit code 2)
+/// before anything is written.
+pub fn run(options: &Options) -> Result<Ended> {
     let mut trainer = start_trainer(&options.start)?;
     if let Some(path) = &options.baseline {
         trainer.set_baseline(path)?;
@@ -139,10 +154,7 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
 
     let (events_tx, events_rx) = mpsc::sync_channel::<Event>(EVENT_CAPACITY);
     let (requests_tx, requests_rx) = mpsc::channel::<Request>();
-    let mut terminal = ratatui::try_init().map_err(|e| {
-        ratatui::restore();
-        Error::failure(format!("cannot open the terminal: {e}"))
-    })?;
+    let mut terminal = Tty::open()?;
     let trainer_events = events_tx.clone();
     let trainer_thread = thread::Builder::new()
         .name("musclelab-trainer".into())
@@ -154,13 +166,11 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
         .spawn(move || input_loop(events_tx, input_stop));
     let (trainer_thread, input_thread) = match (trainer_thread, input_thread) {
         (Ok(t), Ok(i)) => (t, i),
-        _ => {
-            ratatui::restore();
-            return Err(Error::failure("cannot start the lab's threads"));
-        }
+        _ => return Err(Error::failure("cannot start the lab's threads")),
     };
 
     let mut result = Ok(());
+    let mut signal = None;
     let mut last_tick = Instant::now();
     let mut last_draw: Option<Instant> = None;
     loop {
@@ -184,6 +194,14 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
         }
+        match terminal.signal() {
+            Signal::None => {}
+            Signal::Redraw => app.update(Msg::Resize),
+            Signal::End(s) => {
+                signal = Some(s);
+                break;
+            }
+        }
         let now = Instant::now();
         app.update(Msg::Tick(now - last_tick));
         last_tick = now;
@@ -206,11 +224,14 @@ pub fn run(options: &Options) -> Result<SessionTotals> {
             last_draw = Some(Instant::now());
         }
     }
-    ratatui::restore();
+    let ending = terminal.ending();
+    drop(terminal);
     stop.store(true, Ordering::SeqCst);
     let _ = requests_tx.send(Request::Quit);
     drop(events_rx);
     let totals = trainer_thread.join().unwrap_or_default();
     let _ = input_thread.join();
-    result.map(|()| totals)
+    // A signal that came while the threads stopped counts too.
+    let signal = signal.or_else(|| ending.signal());
+    result.map(|()| Ended { totals, signal })
 }

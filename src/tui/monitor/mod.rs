@@ -29,6 +29,7 @@ use ratatui::layout::Size;
 
 use crate::error::{Error, Result};
 use crate::sweep::manifest::Manifest;
+use crate::tui::terminal::{Signal, Tty};
 use crate::tui::theme::Theme;
 use app::{Monitor, Msg};
 use watch::{RunRow, Watcher};
@@ -87,18 +88,17 @@ fn spawn<F: FnOnce() + Send + 'static>(name: &str, f: F) -> Result<thread::JoinH
         .map_err(|e| Error::failure(format!("cannot start the monitor's threads: {e}")))
 }
 
-/// Watches the sweep in `dir` until `q`. A directory that is not a sweep
-/// is an error (exit 2) before the terminal is touched.
-pub fn run(dir: &Path, ascii: bool) -> Result<()> {
+/// Watches the sweep in `dir` until `q` or an ending signal (the terminal
+/// is restored either way, and on a panic); returns the signal, if any. A
+/// directory that is not a sweep, or no terminal, is an error (exit 2)
+/// before the terminal is touched.
+pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
     let manifest = Manifest::load(dir)?;
     let theme = Theme::from_env(ascii);
     let rows = RunRow::planned(&manifest);
     let watcher = Watcher::new(dir, manifest);
 
-    let mut terminal = ratatui::try_init().map_err(|e| {
-        ratatui::restore();
-        Error::failure(format!("cannot open the terminal: {e}"))
-    })?;
+    let mut terminal = Tty::open()?;
     let size = terminal.size().unwrap_or(Size::new(80, 24));
     let mut monitor = Monitor::new(
         theme,
@@ -118,13 +118,13 @@ pub fn run(dir: &Path, ascii: bool) -> Result<()> {
     let (watch_thread, input_thread) = match threads {
         Ok(t) => t,
         Err(e) => {
-            ratatui::restore();
             stop.store(true, Ordering::SeqCst);
             return Err(e);
         }
     };
 
     let mut result = Ok(());
+    let mut signal = None;
     let mut last_tick = Instant::now();
     let mut last_draw: Option<Instant> = None;
     loop {
@@ -143,6 +143,17 @@ pub fn run(dir: &Path, ascii: bool) -> Result<()> {
             }
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => break,
+        }
+        match terminal.signal() {
+            Signal::None => {}
+            Signal::Redraw => {
+                let size = terminal.size().unwrap_or(Size::new(80, 24));
+                monitor.update(Msg::Resize(size.width, size.height));
+            }
+            Signal::End(s) => {
+                signal = Some(s);
+                break;
+            }
         }
         let now = Instant::now();
         monitor.update(Msg::Tick(now - last_tick));
@@ -167,10 +178,11 @@ pub fn run(dir: &Path, ascii: bool) -> Result<()> {
             last_draw = Some(Instant::now());
         }
     }
-    ratatui::restore();
+    let ending = terminal.ending();
+    drop(terminal);
     stop.store(true, Ordering::SeqCst);
     drop(events_rx);
     let _ = watch_thread.join();
     let _ = input_thread.join();
-    result
+    result.map(|()| signal.or_else(|| ending.signal()))
 }
