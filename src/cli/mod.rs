@@ -31,6 +31,15 @@ pub fn print_line(args: std::fmt::Arguments<'_>) {
     }
 }
 
+/// Writes `text` as it is (several lines, or none) to stdout, like
+/// [`print_line`]: a closed pipe ends the process quietly.
+pub fn print_text(text: &str) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        exit_on_write_error(&e);
+    }
+}
+
 /// Ends the process after a failed write to stdout: quietly (exit code 0)
 /// when the reader has gone, with a message (exit code 1) otherwise.
 pub fn exit_on_write_error(e: &std::io::Error) -> ! {

@@ -109,8 +109,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     super::sweep::run_local(out, &manifest, None, 1, jobs)?;
     let g = super::sweep::gather_cmd(out, false, &command_line(), &args.report_links)?;
     let (paper, beyond) = report::judge(&g, out);
-    print!("{}", report::console_table(&paper));
-    print!("{}", report::console_table(&beyond));
+    super::print_text(&report::console_table(&paper));
+    super::print_text(&report::console_table(&beyond));
     out!(
         "{} runs in {:.1} s; report written to {}",
         manifest.runs.len(),

@@ -92,7 +92,7 @@ pub struct SlurmArgs {
 pub fn run(args: &SweepArgs) -> Result<()> {
     match &args.action {
         Action::Example => {
-            print!("{}", musclelab::sweep::EXAMPLE);
+            super::print_text(musclelab::sweep::EXAMPLE);
             Ok(())
         }
         Action::Plan { sweep, out } => plan_cmd(sweep, out),
@@ -104,7 +104,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             if *json {
                 out!("{}", status::json(&manifest, &states));
             } else {
-                print!("{}", status::table(&manifest, &states));
+                super::print_text(&status::table(&manifest, &states));
             }
             Ok(())
         }
