@@ -69,6 +69,7 @@ pub fn count(lo: u64, hi: u64) -> impl Fn(&str) -> std::result::Result<u64, Stri
     }
 }
 
+use musclelab::learn::kernels;
 use musclelab::Result;
 
 #[derive(Parser, Debug)]
@@ -106,8 +107,18 @@ pub enum Verb {
     Tui(tui::TuiArgs),
 }
 
-/// Runs the parsed command line.
+/// Runs the parsed command line. The commands that train (or run greedy
+/// trials) first check `MUSCLELAB_SIMD` ([`kernels::check_env`]; `sweep run`
+/// checks it itself).
 pub fn run(cli: Cli) -> Result<()> {
+    if matches!(
+        cli.verb,
+        None | Some(
+            Verb::Train(_) | Verb::Eval(_) | Verb::Bench(_) | Verb::Reproduce(_) | Verb::Tui(_)
+        )
+    ) {
+        kernels::check_env()?;
+    }
     match cli.verb {
         Some(Verb::Simulate(args)) => simulate::run(&args),
         Some(Verb::Presets(args)) => presets::run(&args),

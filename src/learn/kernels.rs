@@ -6,7 +6,9 @@
 //! path: SSE2 on any x86-64, or whatever the target has), and inside a
 //! `#[target_feature(enable = "avx2")]` wrapper, where the same operations
 //! become 4-lane instructions. The path is chosen once per process
-//! ([`path`]): AVX2 when the CPU has it, unless `MUSCLELAB_SIMD=off`.
+//! ([`path`]): AVX2 when the CPU has it, unless `MUSCLELAB_SIMD=off`
+//! (values: [`SIMD_VALUES`], any case; the commands that train refuse any
+//! other value, [`check_env`]).
 //!
 //! The networks compute in single precision (f32: 8 lanes per AVX2
 //! register); the receptive fields, the plant and everything outside the
@@ -58,21 +60,83 @@ impl Path {
     }
 }
 
-/// The environment variable that forces the portable path (`off`).
+/// The environment variable that chooses the path: `auto` (or unset, or
+/// empty) for the fastest one the CPU has, `off` (or `portable`) for the
+/// portable path, `avx2` for AVX2; any case.
 pub const SIMD_VARIABLE: &str = "MUSCLELAB_SIMD";
 
-/// The path this process uses, chosen on first use: the fastest one the CPU
-/// has, or [`Path::Portable`] when `MUSCLELAB_SIMD=off`.
+/// The values [`SIMD_VARIABLE`] accepts, as the messages list them.
+pub const SIMD_VALUES: &str = "auto, off (or portable), avx2";
+
+/// What [`SIMD_VARIABLE`] asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Choice {
+    /// The fastest path the CPU has.
+    Auto,
+    /// This path.
+    Only(Path),
+}
+
+/// Reads a value of [`SIMD_VARIABLE`] (any case, spaces around ignored;
+/// empty is `auto`); anything else is an error naming the variable, the
+/// value and the accepted values.
+pub fn parse_choice(value: &str) -> Result<Choice, String> {
+    match value.trim().to_ascii_lowercase().as_str() {
+        "" | "auto" => Ok(Choice::Auto),
+        "off" | "portable" => Ok(Choice::Only(Path::Portable)),
+        "avx2" => Ok(Choice::Only(Path::Avx2)),
+        _ => Err(format!(
+            "{SIMD_VARIABLE}={value:?} is not a kernel path: use one of {SIMD_VALUES}, or leave it unset"
+        )),
+    }
+}
+
+/// The choice the environment makes (unset: `auto`); see [`parse_choice`].
+pub fn choice_from_env() -> Result<Choice, String> {
+    match std::env::var_os(SIMD_VARIABLE) {
+        None => Ok(Choice::Auto),
+        Some(v) => match v.to_str() {
+            Some(text) => parse_choice(text),
+            None => Err(format!(
+                "{SIMD_VARIABLE}={v:?} is not a kernel path: use one of {SIMD_VALUES}, or leave it unset"
+            )),
+        },
+    }
+}
+
+/// The path a choice gives on this CPU: `auto` the fastest available, a
+/// named path itself when available, the portable path otherwise.
+pub fn resolve(choice: Choice) -> Path {
+    match choice {
+        Choice::Only(p) if p.available() => p,
+        Choice::Only(_) => Path::Portable,
+        Choice::Auto if Path::Avx2.available() => Path::Avx2,
+        Choice::Auto => Path::Portable,
+    }
+}
+
+/// Checks [`SIMD_VARIABLE`] before a command trains: a value it does not
+/// accept, or a path this CPU cannot run, is bad input (exit code 2) naming
+/// the variable. Returns the path the process will use.
+pub fn check_env() -> crate::Result<Path> {
+    let choice = choice_from_env().map_err(crate::Error::input)?;
+    if let Choice::Only(p) = choice {
+        if !p.available() {
+            return Err(crate::Error::input(format!(
+                "{SIMD_VARIABLE}={}: this CPU cannot run that path; use auto or off",
+                p.name()
+            )));
+        }
+    }
+    Ok(resolve(choice))
+}
+
+/// The path this process uses, chosen on first use from [`SIMD_VARIABLE`]
+/// (see [`resolve`]; a value it does not accept counts as `auto` here: the
+/// commands refuse it before they train, with [`check_env`]).
 pub fn path() -> Path {
     static PATH: OnceLock<Path> = OnceLock::new();
-    *PATH.get_or_init(|| {
-        let off = std::env::var_os(SIMD_VARIABLE).is_some_and(|v| v == "off");
-        if !off && Path::Avx2.available() {
-            Path::Avx2
-        } else {
-            Path::Portable
-        }
-    })
+    *PATH.get_or_init(|| resolve(choice_from_env().unwrap_or(Choice::Auto)))
 }
 
 /// Defines `pub(super) fn $name(args)` on the process's path and
