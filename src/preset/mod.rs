@@ -134,7 +134,29 @@ pub fn ron_error(label: &str, text: &str, e: &ron::error::SpannedError) -> Strin
     let hint = offset(text, at.line, at.col)
         .and_then(|i| whole_number_hint(text, i))
         .unwrap_or_default();
-    format!("{label}:{}:{}: {}{hint}", at.line, at.col, e.code)
+    format!(
+        "{label}:{}:{}: {}{hint}",
+        at.line,
+        at.col,
+        ron_message(&e.code)
+    )
+}
+
+/// ron's message for `code`, except where it speaks of ron's own API (the
+/// recursion limit, `RawValue`): there, what was wrong in the file.
+fn ron_message(code: &ron::Error) -> String {
+    match code {
+        ron::Error::ExceededRecursionLimit => {
+            let limit = ron::Options::default().recursion_limit.unwrap_or(128);
+            format!("nested too deeply (more than {limit} levels of brackets)")
+        }
+        ron::Error::UnclosedLineComment => {
+            "a value ends inside a `//` comment: end the comment with a newline, or use `/* */`"
+                .into()
+        }
+        ron::Error::ExpectedRawValue => "expected a value".into(),
+        other => other.to_string(),
+    }
 }
 
 /// The byte offset of 1-based `line` and `col` (in characters).
@@ -201,4 +223,23 @@ pub fn to_ron(config: &Config) -> String {
         .compact_arrays(true);
     ron::ser::to_string_pretty(&PresetFile::from(config), pretty)
         .expect("preset types always serialise")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ron_errors_say_what_was_wrong_in_the_file_not_in_rons_api() {
+        let deep = format!("{}0.1{}", "[".repeat(300), "]".repeat(300));
+        let e = ron::from_str::<ron::Value>(&deep).unwrap_err();
+        let m = ron_error("deep.ron", &deep, &e);
+        assert!(m.starts_with("deep.ron:1:"), "{m}");
+        assert!(m.contains("nested too deeply (more than 128 levels"), "{m}");
+        assert!(!m.contains("serde_stacker") && !m.contains("ron::"), "{m}");
+        let comment = "[0.1 // the end";
+        let e = ron::from_str::<&ron::value::RawValue>(comment).unwrap_err();
+        let m = ron_error("c.ron", comment, &e);
+        assert!(m.starts_with("c.ron:1:") && !m.contains("ron::"), "{m}");
+    }
 }
