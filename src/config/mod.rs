@@ -6,7 +6,7 @@
 mod check;
 pub mod limits;
 
-pub use check::{check, in_range, is_multiple, non_negative, positive};
+pub use check::{check, in_range, is_multiple, non_negative, positive, Shown};
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -208,8 +208,8 @@ pub struct DelayChange {
 }
 
 /// A delay of `delay` s in control steps of `dt` s: in `[0, 2]` s, a
-/// multiple of `dt` and at most [`limits::MAX_DELAY_STEPS`] steps (the
-/// errors name `field`).
+/// multiple of `dt` (0 exactly, or at least one step) and at most
+/// [`limits::MAX_DELAY_STEPS`] steps (the errors name `field`).
 fn delay_steps(field: &str, delay: f64, dt: f64) -> Result<usize, String> {
     check(
         delay.is_finite() && (0.0..=2.0).contains(&delay),
@@ -224,6 +224,12 @@ fn delay_steps(field: &str, delay: f64, dt: f64) -> Result<usize, String> {
         delay,
     )?;
     let steps = (delay / dt).round() as usize;
+    check(
+        steps > 0 || delay == 0.0,
+        field,
+        &format!("must be 0 or at least one control step of {dt} s"),
+        delay,
+    )?;
     check(
         steps <= limits::MAX_DELAY_STEPS,
         field,
@@ -298,8 +304,11 @@ impl Sensing {
 
     /// This sensing with the delay known or estimated as `estimate` says:
     /// `Online` needs the forward-model estimator and lags that are
-    /// multiples of the control step `dt`, `0 <= prior <= max`, `max > 0`
-    /// and at most [`limits::MAX_DELAY_STEPS`] steps.
+    /// multiples of the control step `dt`, `0 <= prior <= max`, `max` at
+    /// least one control step and at most 2 s and
+    /// [`limits::MAX_DELAY_STEPS`] steps, `prior` 0 or at least one step
+    /// (a value that rounds to 0 steps but is not 0, such as `1e-300`, is
+    /// refused: it is no multiple of the step).
     pub fn with_delay_estimate(self, estimate: DelayEstimate, dt: f64) -> Result<Self, String> {
         let DelayEstimate::Online { max, prior } = estimate else {
             return Ok(Self {
@@ -330,6 +339,12 @@ impl Sensing {
         )?;
         let max_steps = (max / dt).round() as usize;
         check(
+            max_steps >= 1,
+            &max_field,
+            &format!("must be at least one control step of {dt} s"),
+            max,
+        )?;
+        check(
             max_steps <= limits::MAX_DELAY_STEPS,
             &max_field,
             &format!(
@@ -352,6 +367,12 @@ impl Sensing {
             prior,
         )?;
         let prior_steps = ((prior / dt).round() as usize).min(max_steps);
+        check(
+            prior_steps > 0 || prior == 0.0,
+            &prior_field,
+            &format!("must be 0 or at least one control step of {dt} s"),
+            prior,
+        )?;
         Ok(Self {
             delay_estimate: estimate,
             online: Some(OnlineDelay {
@@ -562,4 +583,57 @@ pub struct ForwardModelConfig {
     pub test_transitions: usize,
     /// Training trials between two measurements of that error.
     pub test_every: u64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn online(max: f64, prior: f64) -> Result<Sensing, String> {
+        let estimator = Estimator::ForwardModel(ForwardModelVariant::OpenLoop);
+        Sensing::new(0.1, estimator, 0.01)?
+            .with_delay_estimate(DelayEstimate::Online { max, prior }, 0.01)
+    }
+
+    #[test]
+    fn an_online_estimate_spans_at_least_one_control_step() {
+        let field = "`sensing.delay_estimate.max`";
+        for max in [1e-300, 1e-12, 0.004] {
+            let e = online(max, 0.0).unwrap_err();
+            assert!(e.starts_with(field), "{max}: {e}");
+        }
+        for max in [0.0, -0.01, f64::NAN, f64::INFINITY, 2.01] {
+            let e = online(max, 0.0).unwrap_err();
+            assert!(e.starts_with(field) && e.contains("(0, 2]"), "{max}: {e}");
+        }
+        let e = online(1e-300, 0.0).unwrap_err();
+        assert!(
+            e.contains("at least one control step of 0.01 s, got 1e-300"),
+            "{e}"
+        );
+        let o = online(0.01, 0.0).unwrap().online.unwrap();
+        assert_eq!((o.max_steps, o.prior_steps), (1, 0));
+        let o = online(2.0, 0.3).unwrap().online.unwrap();
+        assert_eq!((o.max_steps, o.prior_steps), (200, 30));
+    }
+
+    #[test]
+    fn a_prior_or_a_delay_below_one_step_must_be_zero() {
+        let e = online(0.5, 1e-300).unwrap_err();
+        assert!(
+            e.starts_with("`sensing.delay_estimate.prior` must be 0 or at least one control step"),
+            "{e}"
+        );
+        let e = Sensing::new(1e-300, Estimator::Delayed, 0.01).unwrap_err();
+        assert!(
+            e.starts_with("`sensing.delay` must be 0 or at least one"),
+            "{e}"
+        );
+        assert_eq!(
+            Sensing::new(0.0, Estimator::None, 0.01)
+                .unwrap()
+                .delay_steps,
+            0
+        );
+    }
 }
