@@ -231,7 +231,16 @@ pub fn run(options: &Options) -> Result<Ended> {
     drop(events_rx);
     let totals = trainer_thread.join().unwrap_or_default();
     let _ = input_thread.join();
-    // A signal that came while the threads stopped counts too.
-    let signal = signal.or_else(|| ending.signal());
-    result.map(|()| Ended { totals, signal })
+    // A signal that came while the threads stopped counts too, and wins
+    // over a failed draw (a hung-up terminal fails both ways).
+    match signal.or_else(|| ending.signal()) {
+        Some(s) => Ok(Ended {
+            totals,
+            signal: Some(s),
+        }),
+        None => result.map(|()| Ended {
+            totals,
+            signal: None,
+        }),
+    }
 }

@@ -184,5 +184,10 @@ pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
     drop(events_rx);
     let _ = watch_thread.join();
     let _ = input_thread.join();
-    result.map(|()| signal.or_else(|| ending.signal()))
+    // A signal that came while the threads stopped counts too, and wins
+    // over a failed draw (a hung-up terminal fails both ways).
+    match signal.or_else(|| ending.signal()) {
+        Some(s) => Ok(Some(s)),
+        None => result.map(|()| None),
+    }
 }
