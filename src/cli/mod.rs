@@ -31,6 +31,15 @@ pub fn print_line(args: std::fmt::Arguments<'_>) {
     }
 }
 
+/// Writes `text` as it is (several lines, or none) to stdout, like
+/// [`print_line`]: a closed pipe ends the process quietly.
+pub fn print_text(text: &str) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        exit_on_write_error(&e);
+    }
+}
+
 /// Ends the process after a failed write to stdout: quietly (exit code 0)
 /// when the reader has gone, with a message (exit code 1) otherwise.
 pub fn exit_on_write_error(e: &std::io::Error) -> ! {
@@ -60,6 +69,7 @@ pub fn count(lo: u64, hi: u64) -> impl Fn(&str) -> std::result::Result<u64, Stri
     }
 }
 
+use musclelab::learn::kernels;
 use musclelab::Result;
 
 #[derive(Parser, Debug)]
@@ -97,8 +107,18 @@ pub enum Verb {
     Tui(tui::TuiArgs),
 }
 
-/// Runs the parsed command line.
+/// Runs the parsed command line. The commands that train (or run greedy
+/// trials) first check `MUSCLELAB_SIMD` ([`kernels::check_env`]; `sweep run`
+/// checks it itself).
 pub fn run(cli: Cli) -> Result<()> {
+    if matches!(
+        cli.verb,
+        None | Some(
+            Verb::Train(_) | Verb::Eval(_) | Verb::Bench(_) | Verb::Reproduce(_) | Verb::Tui(_)
+        )
+    ) {
+        kernels::check_env()?;
+    }
     match cli.verb {
         Some(Verb::Simulate(args)) => simulate::run(&args),
         Some(Verb::Presets(args)) => presets::run(&args),
