@@ -626,3 +626,35 @@ fn sizes_are_counted_before_values_are_checked() {
     );
     assert!(!lab.work().join("b").exists());
 }
+
+#[test]
+fn text_read_from_a_sweep_directory_never_reaches_the_terminal_raw() {
+    let lab = Lab::new();
+    let dir = lab.work().join("d");
+    plan_into(&lab, &dir);
+    // A forged failure message and lock holder: shown escaped.
+    let run = dir.join("runs/fig5-no-delay-seed1");
+    std::fs::write(run.join("failed"), "boom \u{1b}]0;owned\u{7} \u{1b}[2J\n").unwrap();
+    let out = musclelab()
+        .args(["sweep", "status"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        !stdout.contains('\u{1b}') && !stdout.contains('\u{7}'),
+        "{stdout:?}"
+    );
+    assert!(stdout.contains(r"boom \u{1b}]0;owned\u{7}"), "{stdout}");
+    // A manifest whose other texts carry escape sequences is refused.
+    let manifest = read_text(dir.join("manifest.json"));
+    let forged = manifest.replacen("\"planned_by\": \"", "\"planned_by\": \"\\u001b[2J", 1);
+    assert_ne!(forged, manifest);
+    std::fs::write(dir.join("manifest.json"), forged).unwrap();
+    refused(
+        musclelab().args(["sweep", "run"]).arg(&dir).assert(),
+        "`planned_by` \"\\u{1b}[2J",
+    )
+    .stderr(predicates::str::contains("\u{1b}").not());
+}

@@ -149,6 +149,32 @@ impl Manifest {
     /// run's condition in range, condition names unique and every control
     /// an existing condition. The error says which field of which run.
     pub fn check(&self) -> std::result::Result<(), String> {
+        let plain = |what: &str, text: &str| {
+            if text.chars().any(char::is_control) {
+                Err(format!(
+                    "{what} {}: holds a control character",
+                    super::file::shown(text)
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        plain("`planned_by`", &self.planned_by)?;
+        for (i, c) in self.conditions.iter().enumerate() {
+            plain(&format!("condition {i}: `base`"), &c.base)?;
+            for (path, value) in &c.overrides {
+                plain(&format!("condition {i}: an override"), path)?;
+                // A RON value may span lines; nothing else unprintable.
+                let escapes = value
+                    .chars()
+                    .any(|ch| ch.is_control() && !matches!(ch, '\n' | '\r' | '\t'));
+                if escapes {
+                    return Err(format!(
+                        "condition {i}: the override of `{path}` holds a control character"
+                    ));
+                }
+            }
+        }
         if self.autosave == 0 {
             return Err("`autosave` is 0; it must be at least 1 trial".into());
         }

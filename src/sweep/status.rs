@@ -62,10 +62,26 @@ impl RunStatus {
             state: State::Failed,
             trials_done,
             holder: None,
-            error: Some(error),
+            error: Some(printable(&error)),
             count_error: None,
         }
     }
+}
+
+/// Text read from a sweep directory's files (a failure message, a log
+/// line, a lock's holder), safe to show on a terminal: every control
+/// character written as an escape (`\u{1b}`), so a forged file cannot send
+/// escape sequences.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// Trials in a history file: its rows after the header, counted through a
@@ -185,7 +201,7 @@ pub fn of_with(
         Ok(Some(mut file)) if KernelLock::is_held_file(&file) => {
             let mut text = String::new();
             let _ = (&mut file).take(4096).read_to_string(&mut text);
-            let holder = Some(text.trim().to_string()).filter(|t| !t.is_empty());
+            let holder = Some(printable(text.trim())).filter(|t| !t.is_empty());
             return RunStatus {
                 state: State::Running,
                 trials_done,
