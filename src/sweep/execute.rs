@@ -146,9 +146,13 @@ fn temp_pid(name: &str) -> Option<u32> {
 /// Removes what a killed worker can leave in a run directory: temp files
 /// of atomic writes and the checkpoint's lock file, each only when the
 /// process it names is dead on this host (a live `train` keeps its files;
-/// the run then fails naming it). Only regular files are removed. Called
-/// while the run's kernel lock is held, so no `sweep run` writes there.
-fn tidy(root: &Confined, id: &str) {
+/// the run then fails naming it), or, for the lock, when it names
+/// `previous`: the worker that held the run's kernel lock before this one
+/// (on any host: a node that died with the run, then requeued elsewhere;
+/// the kernel lock now held says that worker no longer runs it). Only
+/// regular files are removed. Called while the run's kernel lock is held,
+/// so no `sweep run` writes there.
+fn tidy(root: &Confined, id: &str, previous: Option<&str>) {
     let run_dir = Layout::run_rel(id);
     let Ok(entries) = root.entries(&run_dir) else {
         return;
@@ -163,7 +167,9 @@ fn tidy(root: &Confined, id: &str) {
             root.read_opt(&rel, 4096, "lock file")
                 .ok()
                 .flatten()
-                .is_some_and(|t| files::holder_is_dead(&t))
+                .is_some_and(|t| {
+                    files::holder_is_dead(&t) || previous.is_some_and(|p| p.trim() == t.trim())
+                })
         } else {
             temp_pid(&name).is_some_and(|pid| !files::pid_alive(pid))
         };
@@ -190,6 +196,12 @@ pub fn run_one(
     }
     check_run(root, &spec.id)?;
     let lock_rel = Layout::lock_rel(&spec.id);
+    // Who held the run last (`pid host`), before taking it over.
+    let previous = root
+        .read_opt(&lock_rel, 4096, "lock file")
+        .ok()
+        .flatten()
+        .filter(|t| !t.trim().is_empty());
     let lock_file = root.open_lock(&lock_rel)?;
     let Some(_lock) = KernelLock::try_acquire_file(lock_file, &root.shown(&lock_rel))? else {
         return Ok(Outcome::Busy);
@@ -198,7 +210,7 @@ pub fn run_one(
         return Ok(Outcome::NotStarted);
     }
     let start = Instant::now();
-    let outcome = begin(root, spec).and_then(|o| match o {
+    let outcome = begin(root, spec, previous.as_deref()).and_then(|o| match o {
         Some(o) => Ok(o),
         None => train(root, manifest, spec, stop, tick),
     });
@@ -220,7 +232,7 @@ pub fn run_one(
 /// needs no training (done meanwhile); else a done marker without its
 /// results is removed (its preset must be the planned one), the last
 /// failure's marker removed, the directory checked again and tidied.
-fn begin(root: &Confined, spec: &RunSpec) -> Result<Option<Outcome>> {
+fn begin(root: &Confined, spec: &RunSpec, previous: Option<&str>) -> Result<Option<Outcome>> {
     match status::done(root, spec) {
         Ok(true) => return Ok(Some(Outcome::AlreadyDone)),
         Ok(false) => {}
@@ -232,7 +244,7 @@ fn begin(root: &Confined, spec: &RunSpec) -> Result<Option<Outcome>> {
     }
     root.remove(&Layout::run_file(&spec.id, run_files::FAILED))?;
     check_run(root, &spec.id)?;
-    tidy(root, &spec.id);
+    tidy(root, &spec.id, previous);
     Ok(None)
 }
 
@@ -436,7 +448,7 @@ mod tests {
             format!("{me} {}\n", files::host()),
         )
         .unwrap();
-        tidy(&root, "r");
+        tidy(&root, "r", None);
         assert!(root
             .exists(&file(&format!(".checkpoint.ckpt.tmp-{me}")))
             .unwrap());
@@ -449,7 +461,7 @@ mod tests {
             format!("{dead} {}\n", files::host()),
         )
         .unwrap();
-        tidy(&root, "r");
+        tidy(&root, "r", None);
         assert!(!root.exists(&file("checkpoint.ckpt.lock")).unwrap());
         // Another host's lock is never taken for dead.
         root.write(
@@ -457,7 +469,13 @@ mod tests {
             format!("{dead} elsewhere-host\n"),
         )
         .unwrap();
-        tidy(&root, "r");
+        tidy(&root, "r", None);
         assert!(root.exists(&file("checkpoint.ckpt.lock")).unwrap());
+        // Unless it is the worker that held the run before (a node lost
+        // with the run, requeued on another).
+        tidy(&root, "r", Some("77 other-host\n"));
+        assert!(root.exists(&file("checkpoint.ckpt.lock")).unwrap());
+        tidy(&root, "r", Some(&format!("{dead} elsewhere-host\n")));
+        assert!(!root.exists(&file("checkpoint.ckpt.lock")).unwrap());
     }
 }
