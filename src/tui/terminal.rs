@@ -10,8 +10,9 @@
 //! Signals only set flags (nothing else runs in a signal handler); the
 //! event loop reads them with [`Tty::signal`] once per poll:
 //! - SIGINT, SIGTERM, SIGHUP, SIGQUIT end the loop ([`Signal::End`]); the
-//!   process then exits with 128 + the signal's number. A second one while
-//!   the lab shuts down ends the process at once, with the same code.
+//!   process then exits with 128 + the signal's number. Once the terminal is
+//!   restored, another one (while the lab shuts down) ends the process at
+//!   once, with its code; one that comes before is the same ending.
 //! - SIGTSTP (`kill -TSTP`, a job-control stop; Ctrl-Z in raw mode is a
 //!   key) restores the terminal and stops the process; on SIGCONT it
 //!   returns to raw mode and the alternate screen and asks for a full
@@ -78,7 +79,10 @@ impl Ending {
 struct Flags {
     /// The number of the last ending signal (0: none yet).
     ended: Arc<AtomicUsize>,
-    /// Set with `ended`: arms the immediate exit on a second signal.
+    /// Set once the terminal is restored (the [`Tty`] dropped): arms the
+    /// immediate exit on a signal that comes while the lab shuts down. Not
+    /// set by the handlers, so two quick signals before the event loop has
+    /// looked cannot end the process with the terminal still raw.
     ending: Arc<AtomicBool>,
     /// SIGTSTP came.
     suspend: Arc<AtomicBool>,
@@ -107,7 +111,6 @@ impl Flags {
                 Arc::clone(&flags.ending),
             )?;
             flag::register_usize(signal, Arc::clone(&flags.ended), signal as usize)?;
-            flag::register(signal, Arc::clone(&flags.ending))?;
         }
         flag::register(SIGTSTP, Arc::clone(&flags.suspend))?;
         flag::register(SIGCONT, Arc::clone(&flags.resumed))?;
@@ -247,6 +250,7 @@ impl DerefMut for Tty {
 impl Drop for Tty {
     fn drop(&mut self) {
         restore();
+        self.flags.ending.store(true, Ordering::SeqCst);
     }
 }
 
