@@ -8,6 +8,8 @@
 //! - [`sim`]: the plant, arm and muscles (MODEL.md section 1).
 //! - [`learn`]: Gauss-Sigmoid networks, the actor-critic and the neural
 //!   forward model (MODEL.md sections 2-3).
+//! - [`simd`]: the CPU paths (portable, AVX2) and the lane types the
+//!   kernels of [`learn`] and the minimum-jerk fit share.
 //! - [`config`]: the validated configuration of a run.
 //! - [`preset`]: the RON preset files, embedded and on disk, and their
 //!   validation into a [`config::Config`].
@@ -26,6 +28,7 @@ pub mod learn;
 pub mod preset;
 pub mod reproduce;
 pub mod sim;
+pub mod simd;
 pub mod sweep;
 pub mod tui;
 

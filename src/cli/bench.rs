@@ -5,7 +5,7 @@ use std::time::Instant;
 use clap::Args;
 
 use musclelab::experiment::Run;
-use musclelab::learn::kernels;
+use musclelab::simd;
 use musclelab::{preset, Result};
 
 #[derive(Args, Debug)]
@@ -27,7 +27,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     }
     let wall = start.elapsed().as_secs_f64();
     out!("preset={}", run.config.name);
-    out!("simd={}", kernels::path().name());
+    out!("simd={}", simd::path().name());
     out!("trials={}", run.trials_done);
     out!("steps={}", run.steps_done);
     out!("wall_s={wall:.3}");

@@ -69,7 +69,7 @@ pub fn count(lo: u64, hi: u64) -> impl Fn(&str) -> std::result::Result<u64, Stri
     }
 }
 
-use musclelab::learn::kernels;
+use musclelab::simd;
 use musclelab::Result;
 
 #[derive(Parser, Debug)]
@@ -108,7 +108,7 @@ pub enum Verb {
 }
 
 /// Runs the parsed command line. The commands that train (or run greedy
-/// trials) first check `MUSCLELAB_SIMD` ([`kernels::check_env`]; `sweep run`
+/// trials) first check `MUSCLELAB_SIMD` ([`simd::check_env`]; `sweep run`
 /// checks it itself).
 pub fn run(cli: Cli) -> Result<()> {
     if matches!(
@@ -117,7 +117,7 @@ pub fn run(cli: Cli) -> Result<()> {
             Verb::Train(_) | Verb::Eval(_) | Verb::Bench(_) | Verb::Reproduce(_) | Verb::Tui(_)
         )
     ) {
-        kernels::check_env()?;
+        simd::check_env().map_err(musclelab::Error::input)?;
     }
     match cli.verb {
         Some(Verb::Simulate(args)) => simulate::run(&args),

@@ -263,7 +263,7 @@ fn jobs_or_cores(jobs: Option<u64>) -> usize {
 }
 
 fn run_cmd(a: &RunArgs) -> Result<()> {
-    musclelab::learn::kernels::check_env()?;
+    musclelab::simd::check_env().map_err(musclelab::Error::input)?;
     let manifest = Manifest::load(&a.dir)?;
     let task = match a.task {
         Some(t) => Some(t as usize),

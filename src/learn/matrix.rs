@@ -7,7 +7,7 @@
 
 use std::ops::{Index, IndexMut};
 
-use super::kernels::{Lanes, LANES};
+use crate::simd::{Lanes, LANES};
 
 /// A `rows x cols` matrix, column-major, columns padded to blocks of
 /// [`LANES`].

@@ -7,6 +7,7 @@ mod forward_model;
 pub mod kernels;
 mod matrix;
 mod network;
+mod weights;
 
 pub use actor_critic::{ActorCritic, Evaluation, LearnerParams, LearnerState, MotorCommand};
 pub use features::{FieldRow, GaussianFeatures};

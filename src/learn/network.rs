@@ -1,14 +1,17 @@
 //! A one-hidden-layer sigmoid network, trained by plain back-propagation.
 //! It is the sigmoid half of the Gauss-Sigmoid networks of the actor and the
 //! critic, and the neural forward model. Weights, traces and the values of
-//! a pass are f32 (see `kernels`).
+//! a pass are f32 (see `kernels`); they live in `weights.rs`, which the
+//! kernels read and write.
 
 use nalgebra::DVector;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::kernels::{self, Lanes};
+use super::kernels;
 pub use super::matrix::Matrix;
+pub use super::weights::{Pass, Weights};
+use crate::simd::Lanes;
 
 /// The output units: linear (critic, forward model) or sigmoid (actor).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -18,61 +21,6 @@ pub enum Output {
 }
 
 pub use super::kernels::sigmoid;
-
-/// Weights of the network. The last column of each matrix multiplies a
-/// constant 1 (the bias unit).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Weights {
-    /// hidden x (inputs + 1)
-    pub hidden: Matrix,
-    /// outputs x (hidden + 1)
-    pub output: Matrix,
-}
-
-impl Weights {
-    pub fn zeros(inputs: usize, hidden: usize, outputs: usize) -> Self {
-        Self {
-            hidden: Matrix::zeros(hidden, inputs + 1),
-            output: Matrix::zeros(outputs, hidden + 1),
-        }
-    }
-
-    /// Sets every weight to zero.
-    pub fn clear(&mut self) {
-        self.hidden.blocks_mut().fill(Lanes::default());
-        self.output.blocks_mut().fill(Lanes::default());
-    }
-
-    /// `true` when every weight is finite.
-    pub fn is_finite(&self) -> bool {
-        self.hidden
-            .blocks()
-            .iter()
-            .chain(self.output.blocks())
-            .all(|b| b.0.iter().all(|w| w.is_finite()))
-    }
-}
-
-/// The values a forward pass leaves behind, kept for back-propagation.
-/// The input and hidden vectors end with the bias unit's constant 1.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Pass {
-    pub input: DVector<f32>,
-    pub hidden: DVector<f32>,
-    pub output: DVector<f32>,
-    /// The deltas of back-propagation, padded like the weights' columns
-    /// (the padding stays 0).
-    pub(super) hidden_grad: Vec<Lanes>,
-    pub(super) output_grad: Vec<Lanes>,
-}
-
-impl Pass {
-    /// The inputs, without the bias unit: write them before [`Network::forward`].
-    pub fn input_mut(&mut self) -> &mut [f32] {
-        let n = self.input.len() - 1;
-        &mut self.input.as_mut_slice()[..n]
-    }
-}
 
 /// A fully connected network: inputs → sigmoid hidden layer → outputs.
 #[derive(Clone, Debug, PartialEq)]

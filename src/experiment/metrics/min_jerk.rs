@@ -4,7 +4,7 @@
 // A batch's lanes are read back by index (`for k in 0..batch.len`).
 #![allow(clippy::needless_range_loop)]
 
-use crate::learn::kernels::{self, Path};
+use crate::simd::{self, F64x4, Path, Quad, QUAD};
 
 /// Pearson correlation of `speed` (sampled every `dt` from 0) with the
 /// best-fitting minimum-jerk profile `30 τ² (1-τ)²`, `τ = (t - t0)/T` in
@@ -19,7 +19,7 @@ use crate::learn::kernels::{self, Path};
 /// (one AVX2 register on the AVX2 path), and offered to the maximum in
 /// order.
 pub fn min_jerk_fit(speed: &[f64], dt: f64) -> Option<f64> {
-    min_jerk_fit_on(kernels::path(), speed, dt)
+    min_jerk_fit_on(simd::path(), speed, dt)
 }
 
 /// [`min_jerk_fit`] on a given path (which must be available). Every path
@@ -29,7 +29,7 @@ pub fn min_jerk_fit_on(path: Path, speed: &[f64], dt: f64) -> Option<f64> {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn avx2(speed: &[f64], dt: f64) -> Option<f64> {
-        fit::<lanes::Avx>(speed, dt)
+        fit::<simd::Avx>(speed, dt)
     }
     match path {
         #[cfg(target_arch = "x86_64")]
@@ -38,23 +38,20 @@ pub fn min_jerk_fit_on(path: Path, speed: &[f64], dt: f64) -> Option<f64> {
             // SAFETY: the CPU has AVX2 (checked just above).
             unsafe { avx2(speed, dt) }
         }
-        _ => fit::<Lanes>(speed, dt),
+        _ => fit::<F64x4>(speed, dt),
     }
 }
 
-/// Candidates evaluated side by side (one AVX2 register of f64).
-const LANES: usize = 4;
-
-/// Up to [`LANES`] candidates of one onset, waiting to be evaluated, one
+/// Up to [`QUAD`] candidates of one onset, waiting to be evaluated, one
 /// row each (a row is read back value by value: loading a register's
 /// worth of values stored one by one just before would stall the CPU).
 struct Batch {
     len: usize,
-    duration: Lanes,
+    duration: F64x4,
     /// Candidate `k`'s window's power sums are `kept[rows[k]].1`.
-    rows: [usize; LANES],
+    rows: [usize; QUAD],
     /// `moments[k][q] = Σ v u^q` over candidate `k`'s window.
-    moments: [[f64; 5]; LANES],
+    moments: [[f64; 5]; QUAD],
 }
 
 /// What every candidate of a profile shares.
@@ -99,12 +96,12 @@ fn fit<V: Quad>(speed: &[f64], dt: f64) -> Option<f64> {
     // The rows past `KEPT` hold the power sums of longer durations, one per
     // lane of a batch.
     const KEPT: usize = 64;
-    let mut kept = [(usize::MAX, [0.0; 9]); KEPT + LANES];
+    let mut kept = [(usize::MAX, [0.0; 9]); KEPT + QUAD];
     let mut batch = Batch {
         len: 0,
-        duration: [1.0; LANES],
-        rows: [0; LANES],
-        moments: [[0.0; 5]; LANES],
+        duration: [1.0; QUAD],
+        rows: [0; QUAD],
+        moments: [[0.0; 5]; QUAD],
     };
     let mut best: Option<f64> = None;
     let mut onset = 0.0;
@@ -147,7 +144,7 @@ fn fit<V: Quad>(speed: &[f64], dt: f64) -> Option<f64> {
                 batch.rows[k] = row;
                 batch.moments[k] = moments;
                 batch.len += 1;
-                if batch.len == LANES {
+                if batch.len == QUAD {
                     settle::<V>(&mut batch, &kept, offset, &profile, &mut best);
                 }
             }
@@ -234,101 +231,6 @@ fn settle<V: Quad>(
         }
     }
     batch.len = 0;
-}
-
-/// One value per candidate of a batch.
-type Lanes = [f64; LANES];
-
-/// Four f64 lanes and the IEEE operations on them, lane by lane, unfused:
-/// every implementation gives the same bytes.
-trait Quad: Copy {
-    fn splat(x: f64) -> Self;
-    fn load(x: Lanes) -> Self;
-    fn store(self) -> Lanes;
-    fn add(self, y: Self) -> Self;
-    fn sub(self, y: Self) -> Self;
-    fn mul(self, y: Self) -> Self;
-    fn div(self, y: Self) -> Self;
-    fn neg(self) -> Self;
-}
-
-/// The binary operations of a [`Quad`] implementation, lane by lane: on
-/// arrays by an operator, on AVX registers by an intrinsic.
-macro_rules! binary {
-    (array: $($name:ident => $op:tt),*) => {
-        $(
-            #[inline(always)]
-            fn $name(self, y: Self) -> Self {
-                std::array::from_fn(|k| self[k] $op y[k])
-            }
-        )*
-    };
-    (avx: $($name:ident => $op:ident),*) => {
-        $(
-            #[inline(always)]
-            fn $name(self, y: Self) -> Self {
-                Avx(unsafe { $op(self.0, y.0) })
-            }
-        )*
-    };
-}
-
-/// The portable lanes: plain arrays.
-impl Quad for Lanes {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        [x; LANES]
-    }
-    #[inline(always)]
-    fn load(x: Lanes) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn store(self) -> Lanes {
-        self
-    }
-    binary!(array: add => +, sub => -, mul => *, div => /);
-    #[inline(always)]
-    fn neg(self) -> Self {
-        self.map(|x| -x)
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-mod lanes {
-    use std::arch::x86_64::*;
-
-    use super::{Lanes, Quad};
-
-    /// The AVX lanes of one 256-bit register. Used only inside the AVX2
-    /// path, where the CPU has the instructions (checked by
-    /// [`super::min_jerk_fit_on`]).
-    #[derive(Clone, Copy)]
-    pub struct Avx(__m256d);
-
-    // SAFETY (every method): the intrinsics need AVX, which the only
-    // caller's path has checked; loads and stores go through `[f64; 4]`.
-    impl Quad for Avx {
-        #[inline(always)]
-        fn splat(x: f64) -> Self {
-            Avx(unsafe { _mm256_set1_pd(x) })
-        }
-        #[inline(always)]
-        fn load(x: Lanes) -> Self {
-            Avx(unsafe { _mm256_set_pd(x[3], x[2], x[1], x[0]) })
-        }
-        #[inline(always)]
-        fn store(self) -> Lanes {
-            let mut out = [0.0; 4];
-            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
-            out
-        }
-        binary!(avx: add => _mm256_add_pd, sub => _mm256_sub_pd, mul => _mm256_mul_pd, div => _mm256_div_pd);
-        #[inline(always)]
-        fn neg(self) -> Self {
-            Avx(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
-        }
-    }
 }
 
 /// Coefficients in `u` of `30 τ² (1-τ)²` with `τ = a u + b`.

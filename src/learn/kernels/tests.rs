@@ -1,8 +1,11 @@
 //! The kernels' tests: every available path gives the portable path's bytes,
 //! the own `exp` against libm and at its edges, and the sum order.
 
+use super::backprop::backprop;
+use super::gemv::gemv;
 use super::*;
 use crate::learn::{Matrix, Network, Output};
+use crate::simd::LANES;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -362,33 +365,5 @@ fn the_hidden_deltas_are_the_sums_over_every_lane_of_the_output_blocks() {
                 assert_eq!(got.to_bits(), want.to_bits(), "{outputs} outputs, unit {j}");
             }
         }
-    }
-}
-
-#[test]
-fn the_simd_variable_takes_its_values_in_any_case_and_nothing_else() {
-    for v in ["", "auto", "AUTO", " Auto "] {
-        assert_eq!(parse_choice(v), Ok(Choice::Auto), "{v:?}");
-    }
-    for v in ["off", "OFF", "Off", "portable", "PORTABLE"] {
-        assert_eq!(parse_choice(v), Ok(Choice::Only(Path::Portable)), "{v:?}");
-    }
-    for v in ["avx2", "AVX2"] {
-        assert_eq!(parse_choice(v), Ok(Choice::Only(Path::Avx2)), "{v:?}");
-    }
-    for v in ["0", "no", "false", "1", "on", "sse2", "avx512", "of f"] {
-        let e = parse_choice(v).unwrap_err();
-        assert!(e.contains(SIMD_VARIABLE) && e.contains(SIMD_VALUES), "{e}");
-        assert!(e.contains(&format!("{v:?}")), "{e}");
-    }
-}
-
-#[test]
-fn a_choice_resolves_to_a_path_this_cpu_runs() {
-    assert_eq!(resolve(Choice::Only(Path::Portable)), Path::Portable);
-    assert!(resolve(Choice::Auto).available());
-    assert!(resolve(Choice::Only(Path::Avx2)).available());
-    if Path::Avx2.available() {
-        assert_eq!(resolve(Choice::Auto), Path::Avx2);
     }
 }
