@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 use std::time::Duration;
 
 use musclelab::config::limits;
-use musclelab::experiment::checkpoint;
+use musclelab::experiment::{checkpoint, checkpoint_writer};
 use musclelab::{preset, Error};
 use proptest::prelude::*;
 
@@ -90,7 +90,7 @@ fn checkpoints() -> &'static [(String, String); 2] {
             run.train_trial();
             let dir = tempfile::tempdir().unwrap();
             let path = dir.path().join("c.ckpt");
-            checkpoint::save(&path, &run, &[]).unwrap();
+            checkpoint_writer::save(&path, &run, &[]).unwrap();
             let history = musclelab::experiment::history::history_path(&path);
             (
                 std::fs::read_to_string(&path).unwrap(),

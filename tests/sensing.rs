@@ -215,7 +215,7 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
     }
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("fm.ckpt");
-    musclelab::experiment::checkpoint::save(&path, &run, &[]).unwrap();
+    musclelab::experiment::checkpoint_writer::save(&path, &run, &[]).unwrap();
     let mut resumed = musclelab::experiment::checkpoint::load(&path).unwrap().run;
     assert_eq!(
         resumed.model().map(|m| &m.network),

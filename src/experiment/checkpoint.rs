@@ -1,14 +1,14 @@
 //! Checkpoints (docs/REFERENCE.md "Files"): a RON snapshot, versioned, the
 //! size of the model, and the per-trial history in an append-only file
 //! beside it (`history.rs`); together everything a run needs to resume
-//! exactly. Saving is `checkpoint_writer.rs`; all I/O goes through `files`.
+//! exactly. Saving is `checkpoint_writer.rs`, which uses this file (never the
+//! other way round); all I/O goes through `files`.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint_check::RowChecks;
-use super::checkpoint_writer::CheckpointWriter;
 use super::delay_estimate::DelayEstimator;
 use super::history::{self, HistoryMark};
 use super::journal::Journal;
@@ -318,11 +318,4 @@ pub fn load(path: &Path) -> Result<Loaded> {
             history: mark,
         },
     })
-}
-
-/// Saves `run` to `path` once (its history rewritten beside it), whoever's
-/// file was there: front ends use a [`CheckpointWriter`], which appends and
-/// protects other runs' files.
-pub fn save(path: &Path, run: &Run, knob_changes: &[KnobChange]) -> Result<()> {
-    CheckpointWriter::open(path, run, None, true)?.save(run, knob_changes)
 }

@@ -280,6 +280,13 @@ impl CheckpointWriter {
     }
 }
 
+/// Saves `run` to `path` once (its history rewritten beside it), whoever's
+/// file was there: front ends use a [`CheckpointWriter`], which appends and
+/// protects other runs' files.
+pub fn save(path: &Path, run: &Run, knob_changes: &[KnobChange]) -> Result<()> {
+    CheckpointWriter::open(path, run, None, true)?.save(run, knob_changes)
+}
+
 /// The history mark of the checkpoint at `path` when it is an earlier state
 /// of `run` (same preset and seed, its history a prefix of `run`'s); else
 /// what differs.
