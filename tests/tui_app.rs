@@ -427,7 +427,7 @@ fn a_dead_policy_shows_on_the_message_line() {
 
 /// Selects knob `label` by Tab, from the first.
 fn select_knob(a: &mut App, label: &str) {
-    let i = musclelab::tui::knobs::KNOB_IDS
+    let i = musclelab::tui::knobs::PANEL_KNOBS
         .iter()
         .position(|k| k.label() == label)
         .unwrap();

@@ -6,25 +6,13 @@
 use rand_chacha::ChaCha8Rng;
 
 use super::checkpoint::{CheckpointFile, KnobChange, NetworkFile};
+use super::knob::KnobId;
 use super::metrics::{Outcome, TrialMetrics};
 use super::rngs::Rngs;
 use crate::config::check as require;
-use crate::config::limits::MAX_FIELD;
-use crate::config::{check_sd, Config, CriterionSchedule, Estimator, MotorNoise, Sensing};
+use crate::config::Config;
 use crate::learn::Output;
 use crate::preset;
-use crate::sim::ForceField;
-
-/// The knob names a checkpoint's `knob_changes` may hold (the names
-/// `tui::knobs::Knobs::changes_from` writes).
-pub const KNOB_NAMES: [&str; 6] = [
-    "delay_ms",
-    "estimator",
-    "motor_noise",
-    "criterion_weight",
-    "exploration_sd",
-    "force_field",
-];
 
 /// Most words a training stream may have drawn per control step and per
 /// trial: far above what the exploration and motor noises use (6 Gaussian
@@ -161,50 +149,8 @@ pub(crate) fn check_knob_changes(
 
 /// Checks that `value` is a value of knob `knob` (as the lab writes it),
 /// with the rules of the `config` constructor the knob goes through.
-pub fn knob_value(knob: &str, value: &str, dt: f64) -> Result<(), String> {
-    let bad = |what: &str| format!("knob `{knob}` {what}, got {value:?}");
-    match knob {
-        "delay_ms" => {
-            let ms: u32 = value.parse().map_err(|_| bad("wants whole milliseconds"))?;
-            Sensing::new(f64::from(ms) / 1000.0, Estimator::Delayed, dt)?;
-        }
-        "estimator" => {
-            ron::from_str::<Estimator>(value).map_err(|_| {
-                bad("wants None, Delayed, ForwardModel(OpenLoop) or ForwardModel(Anchored)")
-            })?;
-        }
-        "motor_noise" => {
-            ron::from_str::<MotorNoise>(value)
-                .map_err(|_| bad("wants Off, SignalDependent(level) or Constant(level)"))?
-                .validated()?;
-        }
-        "criterion_weight" => {
-            let c: f64 = value.parse().map_err(|_| bad("wants a number"))?;
-            CriterionSchedule::constant(c)?;
-        }
-        "exploration_sd" => {
-            let sd: f64 = value.parse().map_err(|_| bad("wants a number"))?;
-            check_sd("learner.exploration.initial_sd", sd)?;
-        }
-        "force_field" => {
-            let field = ron::from_str::<ForceField>(value)
-                .map_err(|_| bad("wants Off, Curl(b) or Viscous([[b11, b12], [b21, b22]])"))?;
-            for b in field.coefficients() {
-                if !(b.is_finite() && b.abs() <= MAX_FIELD) {
-                    return Err(bad(&format!(
-                        "wants coefficients of at most {MAX_FIELD} N s/m"
-                    )));
-                }
-            }
-        }
-        _ => {
-            return Err(format!(
-                "unknown knob {knob:?} (knobs: {})",
-                KNOB_NAMES.join(", ")
-            ))
-        }
-    }
-    Ok(())
+fn knob_value(knob: &str, value: &str, dt: f64) -> Result<(), String> {
+    KnobId::named(knob)?.parse(value, dt).map(|_| ())
 }
 
 /// The training streams are the run's: the seed derived from the preset's

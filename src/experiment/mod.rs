@@ -20,6 +20,7 @@ pub mod delay_estimate;
 mod environment;
 pub mod history;
 pub mod journal;
+pub mod knob;
 pub mod metrics;
 mod noise;
 pub mod observer;

@@ -1,13 +1,16 @@
 //! The knobs of the lab: their values, how `←/→` steps them, and how a
 //! change maps onto the run's configuration (applied by
-//! [`crate::experiment::Run::reconfigure`]).
+//! [`crate::experiment::Run::reconfigure`]). The run's knobs, their
+//! recorded names, levels and checks are [`crate::experiment::knob`]'s;
+//! this module adds the panel's rows and the lab's own knobs (training and
+//! replay speed).
 
-use crate::config::{
-    limits, Config, CriterionSchedule, DelayEstimate, Estimator, ForwardModelVariant, MotorNoise,
-    Sensing,
-};
+use crate::config::{limits, Config, Estimator, ForwardModelVariant, MotorNoise};
+use crate::experiment::knob::{self, KnobId, KnobValue, ESTIMATORS, KNOBS};
 use crate::experiment::Run;
 use crate::sim::ForceField;
+
+pub use crate::experiment::knob::step_number;
 
 /// How fast the trainer runs trials.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -151,76 +154,57 @@ impl Knobs {
         }
     }
 
+    /// The value of the run's knob `knob` these knobs set.
+    pub fn value_of(&self, knob: KnobId) -> KnobValue {
+        match knob {
+            KnobId::Delay => KnobValue::Delay(self.delay_ms),
+            KnobId::Estimator => KnobValue::Estimator(self.estimator),
+            KnobId::MotorNoise => KnobValue::MotorNoise(self.motor_noise()),
+            KnobId::Criterion => KnobValue::Criterion(self.criterion),
+            KnobId::Exploration => KnobValue::Exploration(self.exploration),
+            KnobId::Field => KnobValue::Field(self.field),
+        }
+    }
+
+    /// `true` when the run's knob `knob` moved from `from`: its value, or
+    /// the preset's schedule of it was replaced (a ramp of `c`, a field
+    /// schedule).
+    pub fn moved(&self, from: &Knobs, knob: KnobId) -> bool {
+        self.value_of(knob) != from.value_of(knob)
+            || match knob {
+                KnobId::Criterion => self.criterion_ramp != from.criterion_ramp,
+                KnobId::Field => self.field_scheduled != from.field_scheduled,
+                _ => false,
+            }
+    }
+
+    /// The values of the run's knobs that moved from `from`, in [`KNOBS`]
+    /// order.
+    fn moved_values(&self, from: &Knobs) -> Vec<KnobValue> {
+        KNOBS
+            .into_iter()
+            .filter(|k| self.moved(from, *k))
+            .map(|k| self.value_of(k))
+            .collect()
+    }
+
     /// `config` with these knobs' run settings (everything but the speed),
     /// checked as a preset's would be. Settings whose knob did not move
     /// from `from` are left as they are, so a ramp of `c` survives a change
     /// of another knob.
     pub fn apply(&self, from: &Knobs, config: &Config) -> Result<Config, String> {
-        let mut c = config.clone();
-        if self.delay_ms != from.delay_ms || self.estimator != from.estimator {
-            let delay = if self.delay_ms != from.delay_ms {
-                f64::from(self.delay_ms) / 1000.0
-            } else {
-                c.sensing.delay
-            };
-            let estimator = if self.estimator != from.estimator {
-                self.estimator
-            } else {
-                c.sensing.estimator
-            };
-            // An online delay estimate stays on while the forward model
-            // is the estimator (the learner is not told the new delay).
-            let estimate = match estimator {
-                Estimator::ForwardModel(_) => c.sensing.delay_estimate,
-                _ => DelayEstimate::Known,
-            };
-            c.sensing = Sensing::new(delay, estimator, c.plant.dt)?
-                .with_delay_estimate(estimate, c.plant.dt)?;
-        }
-        if self.noise_kind != from.noise_kind
-            || (self.noise_kind != NoiseKind::Off && self.noise_level != from.noise_level)
-        {
-            c.motor_noise = self.motor_noise().validated()?;
-        }
-        if self.criterion != from.criterion || self.criterion_ramp != from.criterion_ramp {
-            // A constant c, from the next trial on.
-            c.reward.criterion_weight = CriterionSchedule::constant(self.criterion)?;
-        }
-        if self.exploration != from.exploration {
-            c.learner.exploration = c.learner.exploration.with_initial_sd(self.exploration)?;
-        }
-        if self.field != from.field || self.field_scheduled != from.field_scheduled {
-            // The knob's field acts on every trial from the next one on.
-            c.task.force_field = self.field;
-            c.task.force_field_schedule = None;
-        }
+        let c = knob::apply(config, &self.moved_values(from))?;
         limits::check_work(&c)?;
         Ok(c)
     }
 
     /// The recorded changes from `old` to `self`: `(knob, value)` pairs, in
-    /// the names a checkpoint's `knob_changes` uses.
+    /// the names and text a checkpoint's `knob_changes` uses.
     pub fn changes_from(&self, old: &Knobs) -> Vec<(&'static str, String)> {
-        let mut out = Vec::new();
-        if self.delay_ms != old.delay_ms {
-            out.push(("delay_ms", self.delay_ms.to_string()));
-        }
-        if self.estimator != old.estimator {
-            out.push(("estimator", format!("{:?}", self.estimator)));
-        }
-        if self.motor_noise() != old.motor_noise() {
-            out.push(("motor_noise", format!("{:?}", self.motor_noise())));
-        }
-        if self.criterion != old.criterion || self.criterion_ramp != old.criterion_ramp {
-            out.push(("criterion_weight", format!("{}", self.criterion)));
-        }
-        if self.exploration != old.exploration {
-            out.push(("exploration_sd", format!("{}", self.exploration)));
-        }
-        if self.field != old.field || self.field_scheduled != old.field_scheduled {
-            out.push(("force_field", format!("{:?}", self.field)));
-        }
-        out
+        self.moved_values(old)
+            .iter()
+            .map(|v| (v.knob().name(), v.to_text()))
+            .collect()
     }
 }
 
@@ -262,9 +246,10 @@ impl Setting {
     }
 }
 
-/// The knobs in the order the panel lists them.
+/// The rows of the knobs panel: the run's knobs (the motor noise as two,
+/// its kind and its level) and the lab's own.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum KnobId {
+pub enum PanelKnob {
     /// Sensory delay.
     Delay,
     /// Estimator mode.
@@ -285,55 +270,27 @@ pub enum KnobId {
     Replay,
 }
 
-/// Every knob, in panel order.
-pub const KNOB_IDS: [KnobId; 9] = [
-    KnobId::Delay,
-    KnobId::Estimator,
-    KnobId::NoiseKind,
-    KnobId::NoiseLevel,
-    KnobId::Criterion,
-    KnobId::Exploration,
-    KnobId::Field,
-    KnobId::Speed,
-    KnobId::Replay,
+/// Every row of the knobs panel, in panel order.
+pub const PANEL_KNOBS: [PanelKnob; 9] = [
+    PanelKnob::Delay,
+    PanelKnob::Estimator,
+    PanelKnob::NoiseKind,
+    PanelKnob::NoiseLevel,
+    PanelKnob::Criterion,
+    PanelKnob::Exploration,
+    PanelKnob::Field,
+    PanelKnob::Speed,
+    PanelKnob::Replay,
 ];
 
-/// Delay steps, ms.
-pub const DELAYS_MS: [u32; 9] = [0, 10, 20, 50, 100, 150, 200, 300, 500];
-/// Motor-noise levels.
-pub const NOISE_LEVELS: [f64; 7] = [0.005, 0.01, 0.014, 0.02, 0.05, 0.1, 0.2];
-/// Criterion weights `c`.
-pub const CRITERIA: [f64; 8] = [0.0, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0];
-/// Exploration levels (initial sd).
-pub const EXPLORATIONS: [f64; 9] = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5];
-/// Curl-field levels `b`, N s/m (0: no field; negative: counter-clockwise).
-pub const FIELD_LEVELS: [f64; 9] = [-20.0, -13.0, -10.0, -5.0, 0.0, 5.0, 10.0, 13.0, 20.0];
 /// Replay speeds (times real time).
 pub const REPLAY_SPEEDS: [f64; 7] = [0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0];
-/// The estimator modes, in knob order.
-pub const ESTIMATORS: [Estimator; 4] = [
-    Estimator::None,
-    Estimator::Delayed,
-    Estimator::ForwardModel(ForwardModelVariant::OpenLoop),
-    Estimator::ForwardModel(ForwardModelVariant::Anchored),
-];
 const NOISE_KINDS: [NoiseKind; 3] = [
     NoiseKind::Off,
     NoiseKind::SignalDependent,
     NoiseKind::Constant,
 ];
 const SPEEDS: [Speed; 3] = [Speed::Full, Speed::Throttled, Speed::Paused];
-
-/// The next value of `list` after `current` in direction `dir` (+1 / -1),
-/// `None` at the end. `current` need not be in the list.
-pub fn step_number(list: &[f64], current: f64, dir: i32) -> Option<f64> {
-    let eps = 1e-9 * current.abs().max(1e-3);
-    if dir > 0 {
-        list.iter().copied().find(|v| *v > current + eps)
-    } else {
-        list.iter().rev().copied().find(|v| *v < current - eps)
-    }
-}
 
 /// The next item of `list` after `current`, wrapping around.
 fn cycle<T: Copy + PartialEq>(list: &[T], current: T, dir: i32) -> T {
@@ -350,29 +307,42 @@ fn clamp_step<T: Copy + PartialEq>(list: &[T], current: T, dir: i32) -> Option<T
         .then(|| list[i as usize])
 }
 
-impl KnobId {
+impl PanelKnob {
+    /// The run's knob the row sets (`None`: the lab's own).
+    pub fn knob(self) -> Option<KnobId> {
+        match self {
+            PanelKnob::Delay => Some(KnobId::Delay),
+            PanelKnob::Estimator => Some(KnobId::Estimator),
+            PanelKnob::NoiseKind | PanelKnob::NoiseLevel => Some(KnobId::MotorNoise),
+            PanelKnob::Criterion => Some(KnobId::Criterion),
+            PanelKnob::Exploration => Some(KnobId::Exploration),
+            PanelKnob::Field => Some(KnobId::Field),
+            PanelKnob::Speed | PanelKnob::Replay => None,
+        }
+    }
+
     /// The name shown in the panel.
     pub fn label(self) -> &'static str {
         match self {
-            KnobId::Delay => "delay",
-            KnobId::Estimator => "estimator",
-            KnobId::NoiseKind => "motor noise",
-            KnobId::NoiseLevel => "noise level",
-            KnobId::Criterion => "criterion c",
-            KnobId::Exploration => "exploration",
-            KnobId::Field => "force field",
-            KnobId::Speed => "training",
-            KnobId::Replay => "replay speed",
+            PanelKnob::Delay => "delay",
+            PanelKnob::Estimator => "estimator",
+            PanelKnob::NoiseKind => "motor noise",
+            PanelKnob::NoiseLevel => "noise level",
+            PanelKnob::Criterion => "criterion c",
+            PanelKnob::Exploration => "exploration",
+            PanelKnob::Field => "force field",
+            PanelKnob::Speed => "training",
+            PanelKnob::Replay => "replay speed",
         }
     }
 
     /// The knob's value as text.
     pub fn value(self, k: &Knobs, replay_speed: f64) -> String {
         match self {
-            KnobId::Delay => format!("{} ms", k.delay_ms),
-            KnobId::Estimator => estimator_label(k.estimator).to_string(),
-            KnobId::NoiseKind => k.noise_kind.label().to_string(),
-            KnobId::NoiseLevel => {
+            PanelKnob::Delay => format!("{} ms", k.delay_ms),
+            PanelKnob::Estimator => estimator_label(k.estimator).to_string(),
+            PanelKnob::NoiseKind => k.noise_kind.label().to_string(),
+            PanelKnob::NoiseLevel => {
                 let what = match k.noise_kind {
                     NoiseKind::Constant => "sd",
                     _ => "sd/u",
@@ -384,13 +354,13 @@ impl KnobId {
                 };
                 format!("{what} {}{off}", k.noise_level)
             }
-            KnobId::Criterion => match k.criterion_ramp {
+            PanelKnob::Criterion => match k.criterion_ramp {
                 Some((a, b)) if a == b => format!("{} (schedule: {b})", k.criterion),
                 Some((a, b)) => format!("{} (schedule {a}->{b})", k.criterion),
                 None => format!("{}", k.criterion),
             },
-            KnobId::Exploration => format!("sd {}", k.exploration),
-            KnobId::Field => {
+            PanelKnob::Exploration => format!("sd {}", k.exploration),
+            PanelKnob::Field => {
                 match (k.field, k.field_scheduled) {
                     // A preset's schedule: short, the panel is narrow.
                     (ForceField::Curl(b), true) => format!("curl {b} (sched)"),
@@ -398,28 +368,31 @@ impl KnobId {
                     (f, false) => field_label(f),
                 }
             }
-            KnobId::Speed => k.speed.label().to_string(),
-            KnobId::Replay => format!("{replay_speed}x"),
+            PanelKnob::Speed => k.speed.label().to_string(),
+            PanelKnob::Replay => format!("{replay_speed}x"),
         }
     }
 
     /// The setting `←` (`dir = -1`) or `→` (`dir = 1`) makes, if any.
     pub fn step(self, k: &Knobs, dir: i32) -> Option<Setting> {
         match self {
-            KnobId::Delay => {
-                let ms: Vec<f64> = DELAYS_MS.iter().map(|v| f64::from(*v)).collect();
-                step_number(&ms, f64::from(k.delay_ms), dir).map(|v| Setting::Delay(v as u32))
+            PanelKnob::Delay => KnobId::Delay
+                .step(f64::from(k.delay_ms), dir)
+                .map(|v| Setting::Delay(v as u32)),
+            PanelKnob::Estimator => Some(Setting::Estimator(cycle(&ESTIMATORS, k.estimator, dir))),
+            PanelKnob::NoiseKind => {
+                Some(Setting::NoiseKind(cycle(&NOISE_KINDS, k.noise_kind, dir)))
             }
-            KnobId::Estimator => Some(Setting::Estimator(cycle(&ESTIMATORS, k.estimator, dir))),
-            KnobId::NoiseKind => Some(Setting::NoiseKind(cycle(&NOISE_KINDS, k.noise_kind, dir))),
-            KnobId::NoiseLevel => {
-                step_number(&NOISE_LEVELS, k.noise_level, dir).map(Setting::NoiseLevel)
-            }
-            KnobId::Criterion => step_number(&CRITERIA, k.criterion, dir).map(Setting::Criterion),
-            KnobId::Exploration => {
-                step_number(&EXPLORATIONS, k.exploration, dir).map(Setting::Exploration)
-            }
-            KnobId::Field => {
+            PanelKnob::NoiseLevel => KnobId::MotorNoise
+                .step(k.noise_level, dir)
+                .map(Setting::NoiseLevel),
+            PanelKnob::Criterion => KnobId::Criterion
+                .step(k.criterion, dir)
+                .map(Setting::Criterion),
+            PanelKnob::Exploration => KnobId::Exploration
+                .step(k.exploration, dir)
+                .map(Setting::Exploration),
+            PanelKnob::Field => {
                 let b = match k.field {
                     ForceField::Curl(b) => b,
                     _ => 0.0,
@@ -427,14 +400,14 @@ impl KnobId {
                 // From a preset's schedule or viscous field, the first step
                 // lands on the nearest level (or turns the field off).
                 let from_other = k.field_scheduled || matches!(k.field, ForceField::Viscous(_));
-                match step_number(&FIELD_LEVELS, b, dir) {
+                match KnobId::Field.step(b, dir) {
                     Some(v) => Some(Setting::Field(v)),
                     None if from_other => Some(Setting::Field(b)),
                     None => None,
                 }
             }
-            KnobId::Speed => clamp_step(&SPEEDS, k.speed, dir).map(Setting::Speed),
-            KnobId::Replay => None,
+            PanelKnob::Speed => clamp_step(&SPEEDS, k.speed, dir).map(Setting::Speed),
+            PanelKnob::Replay => None,
         }
     }
 }
@@ -455,5 +428,24 @@ pub fn field_label(f: ForceField) -> String {
         ForceField::Off => "off".to_string(),
         ForceField::Curl(b) => format!("curl {b} N s/m"),
         ForceField::Viscous(_) => "viscous".to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_knob_of_the_run_has_a_row_in_the_panel() {
+        for k in KNOBS {
+            assert!(PANEL_KNOBS.iter().any(|p| p.knob() == Some(k)), "{k:?}");
+        }
+    }
+
+    #[test]
+    fn every_row_of_the_panel_is_listed_once() {
+        for (i, p) in PANEL_KNOBS.iter().enumerate() {
+            assert!(!PANEL_KNOBS[..i].contains(p), "{p:?}");
+        }
     }
 }

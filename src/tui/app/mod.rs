@@ -13,7 +13,7 @@ use std::time::Duration;
 use ratatui::crossterm::event::KeyEvent;
 
 use super::keys::{action_for, Action};
-use super::knobs::{KnobId, Knobs, Setting, Speed, KNOB_IDS};
+use super::knobs::{Knobs, PanelKnob, Setting, Speed, PANEL_KNOBS};
 use super::theme::Theme;
 use super::trainer::{Level, Notice, Replay, Request, Snapshot};
 
@@ -52,7 +52,7 @@ pub struct App {
     pub snapshot: Option<Snapshot>,
     /// The knob values shown (ahead of the trainer while requests are in flight).
     pub knobs: Option<Knobs>,
-    /// Index into [`KNOB_IDS`].
+    /// Index into [`PANEL_KNOBS`].
     pub selected: usize,
     /// Replay speed, times real time.
     pub replay_speed: f64,
@@ -124,8 +124,8 @@ impl App {
     }
 
     /// The knob selected now.
-    pub fn selected_knob(&self) -> KnobId {
-        KNOB_IDS[self.selected % KNOB_IDS.len()]
+    pub fn selected_knob(&self) -> PanelKnob {
+        PANEL_KNOBS[self.selected % PANEL_KNOBS.len()]
     }
 
     /// Applies one message.
@@ -193,8 +193,10 @@ impl App {
                 let speed = if paused { Speed::Full } else { Speed::Paused };
                 self.set(Setting::Speed(speed));
             }
-            Action::KnobUp => self.selected = (self.selected + KNOB_IDS.len() - 1) % KNOB_IDS.len(),
-            Action::KnobDown => self.selected = (self.selected + 1) % KNOB_IDS.len(),
+            Action::KnobUp => {
+                self.selected = (self.selected + PANEL_KNOBS.len() - 1) % PANEL_KNOBS.len()
+            }
+            Action::KnobDown => self.selected = (self.selected + 1) % PANEL_KNOBS.len(),
             Action::Decrease => self.adjust(-1),
             Action::Increase => self.adjust(1),
             Action::ReplayFaster => self.replay_step(1),
@@ -222,7 +224,7 @@ impl App {
 
     fn adjust(&mut self, dir: i32) {
         let knob = self.selected_knob();
-        if knob == KnobId::Replay {
+        if knob == PanelKnob::Replay {
             self.replay_step(dir);
             return;
         }

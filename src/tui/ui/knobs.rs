@@ -8,7 +8,7 @@ use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::block;
 use crate::tui::app::App;
-use crate::tui::knobs::{KnobId, KNOB_IDS};
+use crate::tui::knobs::{PanelKnob, PANEL_KNOBS};
 
 /// The knobs.
 pub(super) struct KnobsPanel<'a>(pub(super) &'a App);
@@ -48,12 +48,12 @@ impl Widget for KnobsPanel<'_> {
             .as_ref()
             .and_then(|s| s.run.latest.as_ref())
             .and_then(|m| m.estimated_delay_ms);
-        let lines: Vec<Line> = KNOB_IDS
+        let lines: Vec<Line> = PANEL_KNOBS
             .iter()
             .enumerate()
             .map(|(i, k)| {
                 let mut value = k.value(&knobs, app.replay_speed);
-                if let (KnobId::Delay, Some(ms)) = (k, estimate) {
+                if let (PanelKnob::Delay, Some(ms)) = (k, estimate) {
                     value.push_str(&format!(" (est {ms:.0})"));
                 }
                 let text = format!(

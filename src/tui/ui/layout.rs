@@ -25,7 +25,7 @@ pub struct Areas {
 }
 
 /// Rows of the knobs panel (every knob, and its frame).
-pub const KNOBS_HEIGHT: u16 = crate::tui::knobs::KNOB_IDS.len() as u16 + 2;
+pub const KNOBS_HEIGHT: u16 = crate::tui::knobs::PANEL_KNOBS.len() as u16 + 2;
 /// Rows of the trial panel on a short screen: the speed line, the profile
 /// and the six muscles in three rows of two.
 pub const TRIAL_HEIGHT_COMPACT: u16 = 7;
