@@ -290,3 +290,42 @@ pub fn hints_in<A>(
         .filter_map(|b| b.hint)
         .map(move |h| (h.keys.get(ascii), h.text))
 }
+
+/// The key table `table` as a Markdown table (`| key | does |`, each key
+/// of a row's label in backticks), as docs/REFERENCE.md shows it.
+pub fn markdown_table<A>(table: &[Binding<A>]) -> String {
+    let mut out = String::from("| key | does |\n|---|---|\n");
+    for b in table {
+        let keys: Vec<String> = b
+            .label
+            .unicode
+            .split(" / ")
+            .map(|k| format!("`{k}`"))
+            .collect();
+        out.push_str(&format!("| {} | {} |\n", keys.join(" / "), b.help));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reference_lists_every_key_of_the_lab_as_the_table_has_it() {
+        let reference = include_str!("../../docs/REFERENCE.md");
+        let table = markdown_table(KEYS);
+        assert!(
+            reference.contains(&table),
+            "docs/REFERENCE.md's table of the lab's keys must read:\n{table}"
+        );
+    }
+
+    #[test]
+    fn every_key_of_the_lab_is_a_row_of_its_markdown_table() {
+        let table = markdown_table(KEYS);
+        assert_eq!(table.lines().count(), KEYS.len() + 2);
+        assert!(table.contains("| `b` | compare against a checkpoint (read only) |"));
+        assert!(table.contains("| `q` / `Ctrl-C` | quit"));
+    }
+}
