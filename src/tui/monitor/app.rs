@@ -7,7 +7,7 @@ use std::time::Duration;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 
 use super::keys::{Action, KEYS};
-use super::table::Table;
+use super::table::{table_rows, Table};
 use super::watch::RunRow;
 use crate::tui::app::{App as Lab, Msg as LabMsg};
 use crate::tui::keys::action_in;
@@ -105,7 +105,7 @@ impl Monitor {
 
     /// Rows of runs the table shows at the current size.
     pub fn page(&self) -> usize {
-        usize::from(super::ui::table_rows(self.size.1))
+        usize::from(table_rows(self.size.1))
     }
 
     fn say(&mut self, level: Level, text: impl Into<String>) {

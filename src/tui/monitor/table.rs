@@ -6,6 +6,14 @@ use std::cmp::Ordering;
 
 use super::watch::RunRow;
 use crate::sweep::status::State;
+use crate::tui::ui::MIN_HEIGHT;
+
+/// Rows of runs the table shows on a screen `height` rows high: all but
+/// the borders, the summary, the headings, the message line and the
+/// footer.
+pub fn table_rows(height: u16) -> u16 {
+    height.max(MIN_HEIGHT).saturating_sub(6)
+}
 
 /// A column of the table (what `s` sorts by).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

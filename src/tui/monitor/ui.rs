@@ -12,7 +12,7 @@ use ratatui::widgets::{Clear, Paragraph, Widget};
 
 use super::app::{Monitor, Screen};
 use super::keys::KEYS;
-use super::table::Column;
+use super::table::{table_rows, Column};
 use super::watch::RunRow;
 use crate::sweep::status::State;
 use crate::tui::theme::Theme;
@@ -22,13 +22,6 @@ use crate::tui::ui::help::HelpView;
 use crate::tui::ui::layout::centered;
 use crate::tui::ui::panel::block;
 use crate::tui::ui::{too_small, MIN_HEIGHT, MIN_WIDTH};
-
-/// Rows of runs the table shows on a screen `height` rows high: all but
-/// the borders, the summary, the headings, the message line and the
-/// footer.
-pub fn table_rows(height: u16) -> u16 {
-    height.max(MIN_HEIGHT).saturating_sub(6)
-}
 
 /// `text` cut to `width` characters, the cut marked.
 fn fit(text: &str, width: usize, ascii: bool) -> String {
