@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+mod event_loop;
 pub mod keys;
 pub mod knobs;
 pub mod monitor;
@@ -20,29 +21,22 @@ pub mod ui;
 
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, RecvTimeoutError, SyncSender};
+use std::sync::mpsc;
 use std::sync::Arc;
 use std::thread;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use ratatui::crossterm::event::{self, Event as TermEvent};
+use ratatui::crossterm::event::Event as TermEvent;
+use ratatui::layout::Size;
 
 use crate::error::{Error, Result};
 use crate::experiment::Run;
 use crate::preset;
 use app::{App, Msg};
-use terminal::{Signal, Tty};
+use event_loop::Screen;
+use terminal::Tty;
 use theme::Theme;
-use trainer::{Request, SessionTotals, Trainer};
-
-/// What feeds the lab's one event channel.
-#[derive(Debug)]
-pub enum Event {
-    /// A terminal event from the input thread.
-    Input(TermEvent),
-    /// A snapshot from the trainer.
-    Snapshot(Box<trainer::Snapshot>),
-}
+use trainer::{Event, Request, SessionTotals, Trainer};
 
 /// What the lab starts with.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -70,25 +64,6 @@ const EVENT_CAPACITY: usize = 16;
 /// enough for the replay, and it leaves the cores to training).
 const FRAME_INTERVAL: Duration = Duration::from_millis(50);
 
-/// How long an event loop drawing at most every `interval` may wait for
-/// the next event: until the next frame is due when a redraw is pending,
-/// one frame while animating, a quarter second otherwise.
-pub(crate) fn event_timeout(
-    interval: Duration,
-    needs_redraw: bool,
-    animating: bool,
-    last_draw: Option<Instant>,
-) -> Duration {
-    let since_draw = last_draw.map_or(interval, |t| t.elapsed());
-    if needs_redraw {
-        interval.saturating_sub(since_draw)
-    } else if animating {
-        interval
-    } else {
-        Duration::from_millis(250)
-    }
-}
-
 /// The trainer the lab starts with; a preset or checkpoint that cannot be
 /// read is an error here (exit 2), before the terminal is touched.
 fn start_trainer(start: &Start) -> Result<Trainer> {
@@ -104,29 +79,48 @@ fn start_trainer(start: &Start) -> Result<Trainer> {
     }
 }
 
-fn input_loop(events: SyncSender<Event>, stop: Arc<AtomicBool>) {
-    while !stop.load(Ordering::SeqCst) {
-        match event::poll(Duration::from_millis(100)) {
-            Ok(true) => match event::read() {
-                Ok(ev) => {
-                    if events.send(Event::Input(ev)).is_err() {
-                        return;
-                    }
-                }
-                Err(_) => return,
-            },
-            Ok(false) => {}
-            Err(_) => return,
-        }
-    }
-}
-
+/// The lab's message for an event of its channel (`None`: not one the lab
+/// answers).
 fn to_msg(ev: Event) -> Option<Msg> {
     match ev {
         Event::Input(TermEvent::Key(k)) => Some(Msg::Key(k)),
         Event::Input(TermEvent::Resize(_, _)) => Some(Msg::Resize),
         Event::Input(_) => None,
         Event::Snapshot(s) => Some(Msg::Snapshot(s)),
+    }
+}
+
+impl Screen for App {
+    type Event = Event;
+
+    fn on_event(&mut self, ev: Event) {
+        if let Some(m) = to_msg(ev) {
+            self.update(m);
+        }
+    }
+
+    fn on_continued(&mut self, _size: Size) {
+        self.update(Msg::Resize);
+    }
+
+    fn on_tick(&mut self, dt: Duration) {
+        self.update(Msg::Tick(dt));
+    }
+
+    fn needs_redraw(&self) -> bool {
+        App::needs_redraw(self)
+    }
+
+    fn animating(&self) -> bool {
+        App::animating(self)
+    }
+
+    fn drawn(&mut self) {
+        App::drawn(self);
+    }
+
+    fn done(&self) -> bool {
+        self.quit
     }
 }
 
@@ -163,67 +157,30 @@ pub fn run(options: &Options) -> Result<Ended> {
     let input_stop = Arc::clone(&stop);
     let input_thread = thread::Builder::new()
         .name("musclelab-input".into())
-        .spawn(move || input_loop(events_tx, input_stop));
+        .spawn(move || event_loop::input_loop(events_tx, input_stop, |ev| Some(Event::Input(ev))));
     let (trainer_thread, input_thread) = match (trainer_thread, input_thread) {
         (Ok(t), Ok(i)) => (t, i),
         _ => return Err(Error::failure("cannot start the lab's threads")),
     };
 
-    let mut result = Ok(());
-    let mut signal = None;
-    let mut last_tick = Instant::now();
-    let mut last_draw: Option<Instant> = None;
-    loop {
-        let timeout = event_timeout(
-            FRAME_INTERVAL,
-            app.needs_redraw(),
-            app.animating(),
-            last_draw,
-        );
-        match events_rx.recv_timeout(timeout) {
-            Ok(ev) => {
-                if let Some(m) = to_msg(ev) {
-                    app.update(m);
-                }
-                while let Ok(ev) = events_rx.try_recv() {
-                    if let Some(m) = to_msg(ev) {
-                        app.update(m);
-                    }
-                }
+    let looped = event_loop::run(
+        &mut terminal,
+        &mut app,
+        &events_rx,
+        FRAME_INTERVAL,
+        |app| {
+            for request in app.outbox.drain(..) {
+                let _ = requests_tx.send(request);
             }
-            Err(RecvTimeoutError::Timeout) => {}
-            Err(RecvTimeoutError::Disconnected) => break,
-        }
-        match terminal.signal() {
-            Signal::None => {}
-            Signal::Redraw => app.update(Msg::Resize),
-            Signal::End(s) => {
-                signal = Some(s);
-                break;
+        },
+        || {
+            if trainer_thread.is_finished() {
+                Err(Error::failure("the training thread stopped unexpectedly"))
+            } else {
+                Ok(())
             }
-        }
-        let now = Instant::now();
-        app.update(Msg::Tick(now - last_tick));
-        last_tick = now;
-        for request in app.outbox.drain(..) {
-            let _ = requests_tx.send(request);
-        }
-        if app.quit {
-            break;
-        }
-        if trainer_thread.is_finished() {
-            result = Err(Error::failure("the training thread stopped unexpectedly"));
-            break;
-        }
-        if app.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
-            if let Err(e) = terminal.draw(|f| f.render_widget(&app, f.area())) {
-                result = Err(Error::failure(format!("cannot draw: {e}")));
-                break;
-            }
-            app.drawn();
-            last_draw = Some(Instant::now());
-        }
-    }
+        },
+    );
     let ending = terminal.ending();
     drop(terminal);
     stop.store(true, Ordering::SeqCst);
@@ -231,16 +188,6 @@ pub fn run(options: &Options) -> Result<Ended> {
     drop(events_rx);
     let totals = trainer_thread.join().unwrap_or_default();
     let _ = input_thread.join();
-    // A signal that came while the threads stopped counts too, and wins
-    // over a failed draw (a hung-up terminal fails both ways).
-    match signal.or_else(|| ending.signal()) {
-        Some(s) => Ok(Ended {
-            totals,
-            signal: Some(s),
-        }),
-        None => result.map(|()| Ended {
-            totals,
-            signal: None,
-        }),
-    }
+    // A signal that came while the threads stopped counts too.
+    event_loop::ended(looped, &ending).map(|signal| Ended { totals, signal })
 }

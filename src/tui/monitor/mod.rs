@@ -19,17 +19,18 @@ pub mod watch;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::mpsc::{self, SyncSender, TrySendError};
 use std::sync::Arc;
 use std::thread;
 use std::time::{Duration, Instant};
 
-use ratatui::crossterm::event::{self, Event as TermEvent};
+use ratatui::crossterm::event::Event as TermEvent;
 use ratatui::layout::Size;
 
 use crate::error::{Error, Result};
 use crate::sweep::manifest::Manifest;
-use crate::tui::terminal::{Signal, Tty};
+use crate::tui::event_loop::{self, Screen};
+use crate::tui::terminal::Tty;
 use crate::tui::theme::Theme;
 use app::{Monitor, Msg};
 use watch::{RunRow, Watcher};
@@ -41,23 +42,44 @@ const FRAME_INTERVAL: Duration = Duration::from_millis(33);
 /// Events the channel holds.
 const EVENT_CAPACITY: usize = 16;
 
-fn input_loop(events: SyncSender<Msg>, stop: Arc<AtomicBool>) {
-    while !stop.load(Ordering::SeqCst) {
-        match event::poll(Duration::from_millis(100)) {
-            Ok(true) => {
-                let msg = match event::read() {
-                    Ok(TermEvent::Key(k)) => Msg::Key(k),
-                    Ok(TermEvent::Resize(w, h)) => Msg::Resize(w, h),
-                    Ok(_) => continue,
-                    Err(_) => return,
-                };
-                if events.send(msg).is_err() {
-                    return;
-                }
-            }
-            Ok(false) => {}
-            Err(_) => return,
-        }
+/// The monitor's message for a terminal event (`None`: not one it answers).
+fn input_msg(ev: TermEvent) -> Option<Msg> {
+    match ev {
+        TermEvent::Key(k) => Some(Msg::Key(k)),
+        TermEvent::Resize(w, h) => Some(Msg::Resize(w, h)),
+        _ => None,
+    }
+}
+
+impl Screen for Monitor {
+    type Event = Msg;
+
+    fn on_event(&mut self, msg: Msg) {
+        self.update(msg);
+    }
+
+    fn on_continued(&mut self, size: Size) {
+        self.update(Msg::Resize(size.width, size.height));
+    }
+
+    fn on_tick(&mut self, dt: Duration) {
+        self.update(Msg::Tick(dt));
+    }
+
+    fn needs_redraw(&self) -> bool {
+        Monitor::needs_redraw(self)
+    }
+
+    fn animating(&self) -> bool {
+        Monitor::animating(self)
+    }
+
+    fn drawn(&mut self) {
+        Monitor::drawn(self);
+    }
+
+    fn done(&self) -> bool {
+        self.quit
     }
 }
 
@@ -112,7 +134,9 @@ pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
         let (tx, st) = (events_tx.clone(), Arc::clone(&stop));
         let w = spawn("musclelab-watch", move || watch_loop(watcher, tx, st))?;
         let (tx, st) = (events_tx.clone(), Arc::clone(&stop));
-        let i = spawn("musclelab-input", move || input_loop(tx, st))?;
+        let i = spawn("musclelab-input", move || {
+            event_loop::input_loop(tx, st, input_msg)
+        })?;
         Ok::<_, Error>((w, i))
     })();
     let (watch_thread, input_thread) = match threads {
@@ -123,41 +147,7 @@ pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
         }
     };
 
-    let mut result = Ok(());
-    let mut signal = None;
-    let mut last_tick = Instant::now();
-    let mut last_draw: Option<Instant> = None;
-    loop {
-        let timeout = crate::tui::event_timeout(
-            FRAME_INTERVAL,
-            monitor.needs_redraw(),
-            monitor.animating(),
-            last_draw,
-        );
-        match events_rx.recv_timeout(timeout) {
-            Ok(m) => {
-                monitor.update(m);
-                while let Ok(m) = events_rx.try_recv() {
-                    monitor.update(m);
-                }
-            }
-            Err(RecvTimeoutError::Timeout) => {}
-            Err(RecvTimeoutError::Disconnected) => break,
-        }
-        match terminal.signal() {
-            Signal::None => {}
-            Signal::Redraw => {
-                let size = terminal.size().unwrap_or(Size::new(80, 24));
-                monitor.update(Msg::Resize(size.width, size.height));
-            }
-            Signal::End(s) => {
-                signal = Some(s);
-                break;
-            }
-        }
-        let now = Instant::now();
-        monitor.update(Msg::Tick(now - last_tick));
-        last_tick = now;
+    let open = |monitor: &mut Monitor| {
         for id in monitor.outbox.drain(..) {
             let (tx, dir): (SyncSender<Msg>, PathBuf) = (events_tx.clone(), dir.to_path_buf());
             // A loader per opened run: the table stays live while it reads.
@@ -166,18 +156,15 @@ pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
                 let _ = tx.send(Msg::Opened(id, opened));
             });
         }
-        if monitor.quit {
-            break;
-        }
-        if monitor.needs_redraw() && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
-            if let Err(e) = terminal.draw(|f| f.render_widget(&monitor, f.area())) {
-                result = Err(Error::failure(format!("cannot draw: {e}")));
-                break;
-            }
-            monitor.drawn();
-            last_draw = Some(Instant::now());
-        }
-    }
+    };
+    let looped = event_loop::run(
+        &mut terminal,
+        &mut monitor,
+        &events_rx,
+        FRAME_INTERVAL,
+        open,
+        || Ok(()),
+    );
     let ending = terminal.ending();
     drop(terminal);
     stop.store(true, Ordering::SeqCst);
@@ -192,10 +179,6 @@ pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
     if watch_thread.is_finished() {
         let _ = watch_thread.join();
     }
-    // A signal that came while the threads stopped counts too, and wins
-    // over a failed draw (a hung-up terminal fails both ways).
-    match signal.or_else(|| ending.signal()) {
-        Some(s) => Ok(Some(s)),
-        None => result.map(|()| None),
-    }
+    // A signal that came while the threads stopped counts too.
+    event_loop::ended(looped, &ending)
 }

@@ -29,7 +29,7 @@ use save_path::{default_save_path, resolve_save_path, stamp, FileStamp};
 pub use baseline::config_diff;
 pub use curves::{Curves, CURVE_POINTS, SUCCESS_WINDOW};
 pub use protocol::{
-    Baseline, Level, Notice, Request, RunView, SessionTotals, Snapshot, TrainingClock,
+    Baseline, Event, Level, Notice, Request, RunView, SessionTotals, Snapshot, TrainingClock,
 };
 pub use scene::{Frame, Replay, Scene};
 pub use thread::run_loop;

@@ -1,14 +1,26 @@
 //! What the lab and the trainer say to each other: [`Request`]s in (applied
-//! at the next trial boundary), [`Snapshot`]s out (what the lab draws), and
-//! the [`SessionTotals`] the trainer thread returns when it ends.
+//! at the next trial boundary), [`Snapshot`]s out (what the lab draws, on
+//! the lab's one [`Event`] channel), and the [`SessionTotals`] the trainer
+//! thread returns when it ends.
 
 use std::path::PathBuf;
 use std::sync::Arc;
+
+use ratatui::crossterm::event::Event as TermEvent;
 
 use super::curves::Curves;
 use super::scene::{Replay, Scene};
 use crate::experiment::TrialMetrics;
 use crate::tui::knobs::{Knobs, Setting};
+
+/// What feeds the lab's one event channel.
+#[derive(Debug)]
+pub enum Event {
+    /// A terminal event from the input thread.
+    Input(TermEvent),
+    /// A snapshot from the trainer.
+    Snapshot(Box<Snapshot>),
+}
 
 /// A request from the lab to the trainer, applied at the next trial boundary.
 #[derive(Clone, Debug, PartialEq)]

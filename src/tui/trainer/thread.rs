@@ -6,9 +6,8 @@
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError};
 use std::time::{Duration, Instant};
 
-use super::{Request, SessionTotals, Trainer, TrainingClock};
+use super::{Event, Request, SessionTotals, Trainer, TrainingClock};
 use crate::tui::knobs::{Speed, THROTTLED_TRIALS_PER_SEC};
-use crate::tui::Event;
 
 /// Snapshots published at most this often (the lab draws at most every
 /// 50 ms, and the replay moves on its own clock between snapshots).
