@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{fails_with, musclelab, read_bytes, read_text};
+use common::{fails_with, musclelab, read_bytes, read_text, train_saving};
 use std::path::{Path, PathBuf};
 
 /// A preset file `name.ron` in `dir`: fig5's defaults with the `task`
@@ -21,18 +21,6 @@ fn preset(dir: &Path, name: &str, task: &str) -> PathBuf {
 
 const SCHEDULE: &str =
     "force_field: Curl(13.0), force_field_schedule: Some((on: 50, off: 250, catch: 0.3))";
-
-fn train(args: &[&str], ckpt: &Path, csv: &Path) {
-    musclelab()
-        .arg("train")
-        .args(args)
-        .arg("--save")
-        .arg(ckpt)
-        .arg("--metrics")
-        .arg(csv)
-        .assert()
-        .success();
-}
 
 #[test]
 fn bad_fields_and_schedules_are_refused_naming_the_field() {
@@ -111,12 +99,14 @@ fn a_run_resumed_mid_schedule_is_byte_identical_and_follows_the_schedule() {
     let dir = tempfile::tempdir().unwrap();
     let p = preset(dir.path(), "sched", SCHEDULE);
     let p = p.to_str().unwrap();
-    let (whole, whole_csv) = (dir.path().join("whole.ckpt"), dir.path().join("whole.csv"));
-    let (part, part_csv) = (dir.path().join("part.ckpt"), dir.path().join("part.csv"));
-    train(&["--preset", p, "--trials", "300"], &whole, &whole_csv);
-    train(&["--preset", p, "--trials", "150"], &part, &part_csv);
+    let (whole, whole_csv) = train_saving(dir.path(), "whole", &["--preset", p, "--trials", "300"]);
+    let (part, _) = train_saving(dir.path(), "part", &["--preset", p, "--trials", "150"]);
     let resume = part.to_str().unwrap().to_string();
-    train(&["--resume", &resume, "--trials", "150"], &part, &part_csv);
+    let (part, part_csv) = train_saving(
+        dir.path(),
+        "part",
+        &["--resume", &resume, "--trials", "150"],
+    );
     assert_eq!(read_bytes(&whole), read_bytes(&part));
     let history = |c: &Path| {
         c.with_file_name(format!(
@@ -154,11 +144,10 @@ fn a_run_resumed_mid_schedule_is_byte_identical_and_follows_the_schedule() {
     );
 
     // Without a schedule the checkpoint has no catch stream.
-    let plain = dir.path().join("plain.ckpt");
-    train(
+    let (plain, _) = train_saving(
+        dir.path(),
+        "plain",
         &["--preset", "fig5-no-delay", "--trials", "2"],
-        &plain,
-        &dir.path().join("plain.csv"),
     );
     assert!(!read_text(&plain).contains("catch:"));
 }

@@ -21,12 +21,8 @@ fn s(p: &Path) -> &str {
 
 /// `train --preset P --trials N` with `more` flags, which must succeed.
 fn train(trials: u64, more: &[&str]) {
-    musclelab()
-        .args(["train", "--preset", P, "--trials", &trials.to_string()])
-        .args(more)
-        .timeout(Duration::from_secs(120))
-        .assert()
-        .success();
+    let trials = trials.to_string();
+    common::train(&[&["--preset", P, "--trials", &trials], more].concat());
 }
 
 fn mkfifo(path: &Path) {
@@ -486,12 +482,7 @@ fn a_full_disk_is_found_before_training_and_autosave_failures_are_survived() {
     // A small file system fills up mid-run.
     let mnt = dir.path().join("mnt");
     std::fs::create_dir(&mnt).unwrap();
-    let mounted = Command::new("mount")
-        .args(["-t", "tmpfs", "-o", "size=160k", "tmpfs", s(&mnt)])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|st| st.success());
-    if !mounted {
+    if !common::mount_tmpfs(&mnt, 160) {
         eprintln!("skipped the tmpfs part: mount -t tmpfs is not possible here (not root?)");
         return;
     }

@@ -2,33 +2,17 @@
 
 mod common;
 
-use common::{fails_with, musclelab, read_bytes, read_text};
-use std::path::{Path, PathBuf};
-
-fn train(dir: &Path, name: &str, args: &[&str]) -> (PathBuf, PathBuf) {
-    let ckpt = dir.join(format!("{name}.ckpt"));
-    let csv = dir.join(format!("{name}.csv"));
-    musclelab()
-        .arg("train")
-        .args(args)
-        .arg("--save")
-        .arg(&ckpt)
-        .arg("--metrics")
-        .arg(&csv)
-        .assert()
-        .success();
-    (ckpt, csv)
-}
+use common::{fails_with, musclelab, read_bytes, read_text, train_saving};
 
 #[test]
 fn the_same_preset_and_seed_give_byte_identical_checkpoints_and_metrics() {
     let dir = tempfile::tempdir().unwrap();
     let args = ["--preset", "fig5-no-delay", "--trials", "40", "--seed", "3"];
-    let (a, a_csv) = train(dir.path(), "a", &args);
-    let (b, b_csv) = train(dir.path(), "b", &args);
+    let (a, a_csv) = train_saving(dir.path(), "a", &args);
+    let (b, b_csv) = train_saving(dir.path(), "b", &args);
     assert_eq!(read_bytes(&a), read_bytes(&b));
     assert_eq!(read_bytes(&a_csv), read_bytes(&b_csv));
-    let (c, _) = train(
+    let (c, _) = train_saving(
         dir.path(),
         "c",
         &["--preset", "fig5-no-delay", "--trials", "40", "--seed", "4"],
@@ -52,17 +36,17 @@ fn resuming_is_exact() {
         "fig9-mme-delay100",
         "fig7-delay200-model",
     ] {
-        let (whole, whole_csv) = train(
+        let (whole, whole_csv) = train_saving(
             dir.path(),
             &format!("{preset}-whole"),
             &["--preset", preset, "--trials", "50"],
         );
-        let (part, _) = train(
+        let (part, _) = train_saving(
             dir.path(),
             &format!("{preset}-part"),
             &["--preset", preset, "--trials", "30"],
         );
-        let (rest, rest_csv) = train(
+        let (rest, rest_csv) = train_saving(
             dir.path(),
             &format!("{preset}-rest"),
             &["--resume", part.to_str().unwrap(), "--trials", "20"],
@@ -175,7 +159,7 @@ fn json_summaries_have_the_documented_fields() {
 fn bad_input_to_train_and_eval_exits_with_code_2() {
     let dir = tempfile::tempdir().unwrap();
     let d = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
-    let (good, _) = train(
+    let (good, _) = train_saving(
         dir.path(),
         "good",
         &["--preset", "fig5-no-delay", "--trials", "5"],
@@ -311,7 +295,7 @@ fn bad_input_to_train_and_eval_exits_with_code_2() {
 #[test]
 fn a_failed_run_never_overwrites_an_existing_checkpoint() {
     let dir = tempfile::tempdir().unwrap();
-    let (ckpt, _) = train(
+    let (ckpt, _) = train_saving(
         dir.path(),
         "keep",
         &["--preset", "fig5-no-delay", "--trials", "5"],
@@ -398,7 +382,7 @@ fn ctrl_c_saves_a_final_checkpoint() {
 #[test]
 fn autosave_keeps_a_loadable_checkpoint_during_the_run() {
     let dir = tempfile::tempdir().unwrap();
-    let (ckpt, _) = train(
+    let (ckpt, _) = train_saving(
         dir.path(),
         "auto",
         &[

@@ -13,22 +13,12 @@ use std::os::unix::fs::MetadataExt;
 use std::path::Path;
 use std::time::Duration;
 
-use common::{fails_with, musclelab, read_bytes, read_text, refused};
+use common::{fails_with, musclelab, read_bytes, read_text, refused, train};
 
 const P: &str = "fig5-no-delay";
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// `train` with `args`, succeeding.
-fn train(args: &[&str]) {
-    musclelab()
-        .arg("train")
-        .args(args)
-        .timeout(Duration::from_secs(120))
-        .assert()
-        .success();
 }
 
 /// x trained to 40 trials then 60, y a copy of x at 40: the scenario of a

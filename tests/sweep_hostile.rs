@@ -344,22 +344,6 @@ fn reproduce_on_slurm_quotes_its_directory_too() {
     assert_eq!(done_runs(&lab, &dir), 1);
 }
 
-/// Mounts a tmpfs of `kib` KiB at `dir` (`false` where that is not allowed).
-fn mount_small(dir: &Path, kib: u64) -> bool {
-    Command::new("mount")
-        .args([
-            "-t",
-            "tmpfs",
-            "-o",
-            &format!("size={kib}k"),
-            "tmpfs",
-            s(dir),
-        ])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|st| st.success())
-}
-
 /// Fills the file system of `dir` (a file `dir/filler`, written until the
 /// disk is full).
 fn fill(dir: &Path) {
@@ -412,7 +396,7 @@ fn a_failed_plan_removes_nothing_it_did_not_make_and_overwrites_nothing() {
     // On a full disk the plan fails and the user's sweep.ron stays.
     let mnt = lab.work().join("full");
     std::fs::create_dir(&mnt).unwrap();
-    if !mount_small(&mnt, 64) {
+    if !common::mount_tmpfs(&mnt, 64) {
         eprintln!("skipped the full-disk part: mount -t tmpfs is not possible here");
         return;
     }

@@ -7,16 +7,15 @@
 
 mod common;
 
-use std::io::{Read, Write};
 use std::os::unix::fs::symlink;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::sync::{Arc, Mutex};
+use std::process::{Command, Output, Stdio};
 use std::thread;
 use std::time::{Duration, Instant};
 
 use common::sweep::plan;
-use common::{musclelab, musclelab_path, read_bytes, read_text, refused};
+use common::tui::Pty;
+use common::{musclelab, musclelab_path, read_bytes, read_text, refused, wait_bounded};
 
 /// How long a command may take before it counts as hung.
 const LIMIT: Duration = Duration::from_secs(20);
@@ -59,20 +58,7 @@ fn bounded(args: &[&str], dir: &Path) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    wait_bounded(child, &format!("musclelab {}", args.join(" ")))
-}
-
-fn wait_bounded(mut child: Child, what: &str) -> Output {
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > LIMIT {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("{what} hung (killed after {LIMIT:?})");
-        }
-        thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
+    wait_bounded(child, &format!("musclelab {}", args.join(" ")), LIMIT)
 }
 
 fn stderr(o: &Output) -> String {
@@ -458,7 +444,7 @@ fn runs_a_stopped_sweep_never_began_count_as_not_started() {
         .status()
         .unwrap()
         .success();
-    let out = wait_bounded(child, "sweep run after SIGTERM");
+    let out = wait_bounded(child, "sweep run after SIGTERM", LIMIT);
     assert!(started && ok, "the first run never autosaved");
     let e = stderr(&out);
     assert_eq!(out.status.code(), Some(130), "{e}");
@@ -471,92 +457,6 @@ fn runs_a_stopped_sweep_never_began_count_as_not_started() {
     assert_eq!(s["states"]["not_started"], 1, "{s}");
 }
 
-/// The monitor in a pseudo-terminal (the minimal part of tests/tui_e2e.rs).
-struct Monitor {
-    parser: Arc<Mutex<vt100::Parser>>,
-    child: Box<dyn portable_pty::Child + Send + Sync>,
-    writer: Box<dyn Write + Send>,
-    _master: Box<dyn portable_pty::MasterPty + Send>,
-}
-
-impl Monitor {
-    fn spawn(dir: &Path) -> Self {
-        use portable_pty::{native_pty_system, CommandBuilder, PtySize};
-        let pty = native_pty_system()
-            .openpty(PtySize {
-                rows: 30,
-                cols: 100,
-                pixel_width: 0,
-                pixel_height: 0,
-            })
-            .unwrap();
-        let mut cmd = CommandBuilder::new(musclelab_path());
-        cmd.args(["tui", "--sweep", dir.to_str().unwrap()]);
-        cmd.env("TERM", "xterm-256color");
-        let child = pty.slave.spawn_command(cmd).unwrap();
-        drop(pty.slave);
-        let parser = Arc::new(Mutex::new(vt100::Parser::new(
-            30u16.try_into().unwrap(),
-            100u16.try_into().unwrap(),
-            0,
-        )));
-        let mut reader = pty.master.try_clone_reader().unwrap();
-        let writer = pty.master.take_writer().unwrap();
-        let feed = Arc::clone(&parser);
-        thread::spawn(move || {
-            let mut buf = [0u8; 8192];
-            while let Ok(n) = reader.read(&mut buf) {
-                if n == 0 {
-                    break;
-                }
-                feed.lock().unwrap().process(&buf[..n]);
-            }
-        });
-        Monitor {
-            parser,
-            child,
-            writer,
-            _master: pty.master,
-        }
-    }
-
-    fn screen(&self) -> String {
-        self.parser.lock().unwrap().screen().contents()
-    }
-
-    fn wait_for(&self, what: &str, pred: impl Fn(&str) -> bool) -> String {
-        let start = Instant::now();
-        loop {
-            let s = self.screen();
-            if pred(&s) {
-                return s;
-            }
-            if start.elapsed() > Duration::from_secs(60) {
-                panic!("timed out waiting for {what}; the screen:\n{s}");
-            }
-            thread::sleep(Duration::from_millis(100));
-        }
-    }
-
-    /// Sends `q`: the monitor must exit within [`LIMIT`].
-    fn quit(mut self) {
-        self.writer.write_all(b"q").unwrap();
-        self.writer.flush().unwrap();
-        let start = Instant::now();
-        let status = loop {
-            if let Some(s) = self.child.try_wait().unwrap() {
-                break s;
-            }
-            if start.elapsed() > LIMIT {
-                let _ = self.child.kill();
-                panic!("the monitor did not quit on q; screen:\n{}", self.screen());
-            }
-            thread::sleep(Duration::from_millis(50));
-        };
-        assert!(status.success(), "{status:?}");
-    }
-}
-
 #[test]
 fn the_monitor_reads_a_sweep_with_fifos_and_quits_on_q() {
     let tmp = tempfile::tempdir().unwrap();
@@ -564,7 +464,8 @@ fn the_monitor_reads_a_sweep_with_fifos_and_quits_on_q() {
     mkfifo(&run_dir(&dir, RUN).join("checkpoint.ckpt.history"));
     mkfifo(&dir.join(format!("locks/{OTHER}.lock")));
     mkfifo(&run_dir(&dir, OTHER).join("failed"));
-    let monitor = Monitor::spawn(&dir);
+    let mut monitor = Pty::lab(&dir, &["tui", "--sweep", dir.to_str().unwrap()]);
+    monitor.exit = LIMIT;
     let s = monitor.wait_for("the table", |s| {
         s.contains("2 runs") && s.contains("failed")
     });

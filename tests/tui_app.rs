@@ -6,7 +6,7 @@ mod common;
 
 use std::time::Duration;
 
-use common::tui::{app, fig5, key, render, text, trainer_in};
+use common::tui::{app, fig5, fig5_trainer, key, render, text, trainer_in};
 use musclelab::config::{Estimator, ForwardModelVariant, MotorNoise};
 use musclelab::experiment::checkpoint;
 use musclelab::preset;
@@ -63,8 +63,7 @@ fn q_and_ctrl_c_quit() {
 
 #[test]
 fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     for _ in 0..5 {
         trainer.train_one();
     }
@@ -108,8 +107,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
 
 #[test]
 fn the_latest_value_of_a_knob_wins() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     a.selected = 4; // criterion c
@@ -127,8 +125,7 @@ fn the_latest_value_of_a_knob_wins() {
 
 #[test]
 fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     trainer.handle(Request::Set {
         setting: Setting::Delay(50),
         seq: 1,
@@ -148,8 +145,7 @@ fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
 
 #[test]
 fn an_estimator_knob_change_applies_at_the_next_trial() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     a.selected = 1; // estimator
@@ -171,8 +167,7 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
 
 #[test]
 fn noise_kind_and_level_make_the_motor_noise() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     trainer.handle(Request::Set {
         setting: Setting::NoiseLevel(0.05),
         seq: 1,
@@ -196,8 +191,7 @@ fn noise_kind_and_level_make_the_motor_noise() {
 
 #[test]
 fn pause_stops_training_and_space_resumes() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
     a.update(key(KeyCode::Char(' ')));
@@ -215,8 +209,7 @@ fn pause_stops_training_and_space_resumes() {
 
 #[test]
 fn saving_never_overwrites_another_run() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (dir, mut trainer) = fig5_trainer();
     for _ in 0..3 {
         trainer.train_one();
     }
@@ -284,8 +277,7 @@ fn saving_never_overwrites_another_run() {
 
 #[test]
 fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (dir, mut trainer) = fig5_trainer();
     trainer.train_one();
     trainer.handle(Request::Set {
         setting: Setting::Exploration(0.3),
@@ -334,8 +326,7 @@ fn opening_a_checkpoint_keeps_its_knob_history_and_appends() {
 
 #[test]
 fn a_greedy_trial_is_replayed_and_leaves_the_run_unchanged() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     for _ in 0..3 {
         trainer.train_one();
     }
@@ -353,8 +344,7 @@ fn a_greedy_trial_is_replayed_and_leaves_the_run_unchanged() {
 
 #[test]
 fn the_replay_asks_for_a_new_trial_when_it_ends() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     trainer.train_one();
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
@@ -394,8 +384,7 @@ fn pickers_send_the_picked_preset_and_esc_cancels() {
 
 #[test]
 fn a_preset_that_cannot_run_is_reported_and_the_old_run_goes_on() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     trainer.train_one();
     trainer.handle(Request::Preset("no-such-preset".into()));
     trainer.boundary();
@@ -411,8 +400,7 @@ fn a_preset_that_cannot_run_is_reported_and_the_old_run_goes_on() {
 
 #[test]
 fn a_dead_policy_shows_on_the_message_line() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (_dir, mut trainer) = fig5_trainer();
     trainer.train_one();
     let mut snapshot = trainer.snapshot();
     let run = &mut snapshot.run;
@@ -440,8 +428,7 @@ fn select_knob(a: &mut App, label: &str) {
 #[test]
 fn the_force_field_knob_applies_a_curl_field_and_is_recorded_and_saved() {
     use musclelab::sim::ForceField;
-    let dir = tempfile::tempdir().unwrap();
-    let mut trainer = trainer_in(dir.path(), fig5(None));
+    let (dir, mut trainer) = fig5_trainer();
     trainer.train_one();
     let mut a = app();
     a.update(Msg::Snapshot(Box::new(trainer.snapshot())));

@@ -7,44 +7,11 @@
 mod common;
 
 use common::musclelab_path as musclelab;
-use std::io::{Read, Write};
+use common::tui::{pty_command, Pty, COLS, ROWS};
 use std::path::Path;
-use std::sync::{Arc, Mutex};
-use std::thread;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use portable_pty::{native_pty_system, CommandBuilder, PtySize};
-
-const ROWS: u16 = 30;
-const COLS: u16 = 100;
 const WAIT: Duration = Duration::from_secs(60);
-
-/// The screen as a terminal emulator sees the bytes the lab wrote.
-struct Screen {
-    parser: Arc<Mutex<vt100::Parser>>,
-}
-
-impl Screen {
-    fn contents(&self) -> String {
-        self.parser.lock().unwrap().screen().contents()
-    }
-
-    /// Waits until `pred` holds for the screen; panics with the screen after
-    /// [`WAIT`].
-    fn wait_for(&self, what: &str, pred: impl Fn(&str) -> bool) -> String {
-        let start = Instant::now();
-        loop {
-            let s = self.contents();
-            if pred(&s) {
-                return s;
-            }
-            if start.elapsed() > WAIT {
-                panic!("timed out waiting for {what}; the screen:\n{s}");
-            }
-            thread::sleep(Duration::from_millis(100));
-        }
-    }
-}
 
 /// The number after "trial " on the status line.
 fn trial_counter(screen: &str) -> Option<u64> {
@@ -59,101 +26,29 @@ fn trial_counter(screen: &str) -> Option<u64> {
     })
 }
 
-/// The lab running in a pseudo-terminal.
-struct Lab {
-    screen: Screen,
-    child: Box<dyn portable_pty::Child + Send + Sync>,
-    writer: Box<dyn Write + Send>,
-    master: Box<dyn portable_pty::MasterPty + Send>,
-    reader_thread: thread::JoinHandle<()>,
-}
-
-impl Lab {
-    fn spawn(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Self {
-        let pty = native_pty_system()
-            .openpty(PtySize {
-                rows: ROWS,
-                cols: COLS,
-                pixel_width: 0,
-                pixel_height: 0,
-            })
-            .unwrap();
-        let mut cmd = CommandBuilder::new(musclelab());
-        cmd.args(args);
-        cmd.cwd(dir);
-        cmd.env("TERM", "xterm-256color");
-        cmd.env_remove("NO_COLOR");
-        for (k, v) in env {
-            cmd.env(k, v);
-        }
-        let child = pty.slave.spawn_command(cmd).unwrap();
-        drop(pty.slave);
-        let parser = Arc::new(Mutex::new(vt100::Parser::new(
-            ROWS.try_into().unwrap(),
-            COLS.try_into().unwrap(),
-            0,
-        )));
-        let mut reader = pty.master.try_clone_reader().unwrap();
-        let writer = pty.master.take_writer().unwrap();
-        let feed = Arc::clone(&parser);
-        // Feed everything the lab writes to the emulator until the pty closes.
-        let reader_thread = thread::spawn(move || {
-            let mut buf = [0u8; 8192];
-            loop {
-                match reader.read(&mut buf) {
-                    Ok(0) | Err(_) => break,
-                    Ok(n) => feed.lock().unwrap().process(&buf[..n]),
-                }
-            }
-        });
-        Self {
-            screen: Screen { parser },
-            child,
-            writer,
-            master: pty.master,
-            reader_thread,
-        }
+/// The lab (`musclelab ARGS`) in a pseudo-terminal in `dir`, `NO_COLOR`
+/// unset and `env` set; every wait bounded by [`WAIT`].
+fn spawn_lab(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Pty {
+    let mut cmd = pty_command(dir, musclelab(), args);
+    cmd.env_remove("NO_COLOR");
+    for (k, v) in env {
+        cmd.env(k, v);
     }
-
-    fn send(&mut self, bytes: &[u8]) {
-        self.writer.write_all(bytes).unwrap();
-        self.writer.flush().unwrap();
-    }
-
-    /// Sends `q` and waits for a clean exit.
-    fn quit(mut self) {
-        self.send(b"q");
-        let start = Instant::now();
-        let status = loop {
-            if let Some(status) = self.child.try_wait().unwrap() {
-                break status;
-            }
-            if start.elapsed() > WAIT {
-                let _ = self.child.kill();
-                panic!(
-                    "the lab did not quit on q; screen:\n{}",
-                    self.screen.contents()
-                );
-            }
-            thread::sleep(Duration::from_millis(100));
-        };
-        assert!(status.success(), "exit status {status:?}");
-        drop(self.writer);
-        drop(self.master);
-        let _ = self.reader_thread.join();
-    }
+    let mut lab = Pty::spawn(cmd);
+    lab.start = WAIT;
+    lab.exit = WAIT;
+    lab
 }
 
 #[test]
 fn train_turn_a_knob_save_quit_and_evaluate_in_a_real_terminal() {
     let dir = tempfile::tempdir().unwrap();
-    let mut lab = Lab::spawn(dir.path(), &["tui", "--preset", "fig5-no-delay"], &[]);
-    let screen = &lab.screen;
+    let mut lab = spawn_lab(dir.path(), &["tui", "--preset", "fig5-no-delay"], &[]);
 
     // Training starts at once and the counter advances.
-    let first = screen.wait_for("the trial counter", |s| trial_counter(s).is_some());
+    let first = lab.wait_for("the trial counter", |s| trial_counter(s).is_some());
     let n0 = trial_counter(&first).unwrap();
-    let later = screen.wait_for("the trial counter to advance", |s| {
+    let later = lab.wait_for("the trial counter to advance", |s| {
         trial_counter(s).is_some_and(|n| n > n0)
     });
     assert!(trial_counter(&later).unwrap() > n0);
@@ -162,34 +57,26 @@ fn train_turn_a_knob_save_quit_and_evaluate_in_a_real_terminal() {
     for _ in 0..5 {
         lab.send(b"\t");
     }
-    lab.screen.wait_for("the exploration knob selected", |s| {
+    lab.wait_for("the exploration knob selected", |s| {
         s.contains("> exploration")
     });
     lab.send(b"\x1b[C");
-    lab.screen.wait_for("the knob change applied", |s| {
+    lab.wait_for("the knob change applied", |s| {
         s.contains("exploration_sd = 0.25") && s.contains("1 change recorded")
     });
 
     // Save to the default name, shown on the status line.
     let name = "fig5-no-delay-seed1.ckpt";
-    assert!(
-        lab.screen.contents().contains(name),
-        "{}",
-        lab.screen.contents()
-    );
+    assert!(lab.screen().contains(name), "{}", lab.screen());
     lab.send(b"s");
-    let saved = lab
-        .screen
-        .wait_for("the save", |s| s.contains(&format!("saved {name}")));
+    let saved = lab.wait_for("the save", |s| s.contains(&format!("saved {name}")));
     assert!(saved.contains("at trial"), "{saved}");
 
     // The help lists every key.
     lab.send(b"?");
-    lab.screen
-        .wait_for("the help", |s| s.contains("Help: every key"));
+    lab.wait_for("the help", |s| s.contains("Help: every key"));
     lab.send(b"\x1b");
-    lab.screen
-        .wait_for("the help closed", |s| !s.contains("Help: every key"));
+    lab.wait_for("the help closed", |s| !s.contains("Help: every key"));
 
     lab.quit();
 
@@ -227,15 +114,15 @@ fn check_checkpoint(ckpt: &Path) {
 #[test]
 fn musclelab_alone_opens_the_lab_on_the_default_preset_and_honours_no_color() {
     let dir = tempfile::tempdir().unwrap();
-    let lab = Lab::spawn(dir.path(), &[], &[("NO_COLOR", "1")]);
+    let mut lab = spawn_lab(dir.path(), &[], &[("NO_COLOR", "1")]);
     let name = musclelab::preset::DEFAULT_PRESET;
     // It trains the default preset, named on screen.
-    let s = lab.screen.wait_for("the default preset", |s| {
+    let s = lab.wait_for("the default preset", |s| {
         s.contains(name) && s.contains("quit")
     });
     assert!(!s.contains("panicked"), "{s}");
     {
-        let parser = lab.screen.parser.lock().unwrap();
+        let parser = lab.parser.lock().unwrap();
         let screen = parser.screen();
         for row in 0..ROWS {
             for col in 0..COLS {
@@ -284,7 +171,7 @@ fn a_baseline_checkpoint_made_by_train_is_compared_in_a_real_terminal() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("missing.ckpt"), "{err}");
 
-    let mut lab = Lab::spawn(
+    let mut lab = spawn_lab(
         dir.path(),
         &[
             "tui",
@@ -297,22 +184,20 @@ fn a_baseline_checkpoint_made_by_train_is_compared_in_a_real_terminal() {
         &[],
     );
     // The baseline's line, its curves behind the run's, both greedy paths.
-    let s = lab.screen.wait_for("the baseline", |s| {
+    let s = lab.wait_for("the baseline", |s| {
         s.contains("vs base.ckpt (fig5-no-delay, 20 trials") && s.contains("baseline 20 trials")
     });
     assert!(s.is_ascii(), "{s}");
     // `b` lists the directory's checkpoints; Enter loads one as the baseline.
     lab.send(b"b");
-    lab.screen
-        .wait_for("the baseline picker", |s| s.contains("Compare against"));
+    lab.wait_for("the baseline picker", |s| s.contains("Compare against"));
     lab.send(b"\r");
-    lab.screen.wait_for("the baseline loaded again", |s| {
+    lab.wait_for("the baseline loaded again", |s| {
         s.contains("baseline base.ckpt (fig5-no-delay, 20 trials)")
     });
     // The help lists the baseline key.
     lab.send(b"?");
-    lab.screen
-        .wait_for("the help", |s| s.contains("compare against a checkpoint"));
+    lab.wait_for("the help", |s| s.contains("compare against a checkpoint"));
     lab.send(b"\x1b");
     lab.quit();
     assert_eq!(std::fs::read(&base).unwrap(), before, "read only");
@@ -341,14 +226,14 @@ fn watch_a_sweep_filter_open_a_run_go_back_and_quit_without_writing() {
     let tmp = tempfile::tempdir().unwrap();
     let sweep = tiny_sweep(tmp.path());
     let before = common::tree(&sweep, &[]);
-    let mut lab = Lab::spawn(
+    let mut lab = spawn_lab(
         tmp.path(),
         &["tui", "--sweep", sweep.to_str().unwrap()],
         &[],
     );
 
     // Every run is done, with its trials and its numbers.
-    let s = lab.screen.wait_for("the table of done runs", |s| {
+    let s = lab.wait_for("the table of done runs", |s| {
         s.contains("4 runs: 4 done") && s.matches("20/20").count() == 4
     });
     assert!(s.contains("delay=0.05") && s.contains("delay=0.1"), "{s}");
@@ -356,10 +241,9 @@ fn watch_a_sweep_filter_open_a_run_go_back_and_quit_without_writing() {
 
     // `/` filters by condition text; Enter keeps the filter.
     lab.send(b"/delay=0.1");
-    lab.screen
-        .wait_for("the filter", |s| s.contains("2 of 4 runs"));
+    lab.wait_for("the filter", |s| s.contains("2 of 4 runs"));
     lab.send(b"\r");
-    let s = lab.screen.wait_for("the filter kept", |s| {
+    let s = lab.wait_for("the filter kept", |s| {
         s.contains("filter: delay=0.1 ") && s.contains("(Esc clears)")
     });
     assert!(!s.contains("delay=0.05"), "{s}");
@@ -367,23 +251,22 @@ fn watch_a_sweep_filter_open_a_run_go_back_and_quit_without_writing() {
     // Enter opens the selected run: the lab's panels on its checkpoint,
     // replaying a greedy trial; Esc goes back to the filtered table.
     lab.send(b"\r");
-    let s = lab.screen.wait_for("the run opened", |s| {
+    let s = lab.wait_for("the run opened", |s| {
         s.contains("read-only; its checkpoint at trial 20") && s.contains("Arm:")
     });
     assert!(s.contains("Curves"), "{s}");
     lab.send(b"\x1b");
-    lab.screen.wait_for("the table again", |s| {
+    lab.wait_for("the table again", |s| {
         s.contains("2 of 4 runs") && !s.contains("Arm:")
     });
 
     // The help lists the monitor's keys.
     lab.send(b"?");
-    lab.screen.wait_for("the help", |s| {
+    lab.wait_for("the help", |s| {
         s.contains("Help: every key") && s.contains("filter by condition")
     });
     lab.send(b"?");
-    lab.screen
-        .wait_for("the help closed", |s| !s.contains("Help: every key"));
+    lab.wait_for("the help closed", |s| !s.contains("Help: every key"));
 
     lab.quit();
     let after = common::tree(&sweep, &[]);

@@ -10,32 +10,17 @@
 
 mod common;
 
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::{Arc, Mutex};
-use std::thread;
-use std::time::{Duration, Instant};
 
+use common::tui::{pty_command, Pty, COLS, ROWS};
 use common::{musclelab, musclelab_path, refused};
-use portable_pty::{native_pty_system, CommandBuilder, PtySize};
 use predicates::prelude::*;
-
-const ROWS: u16 = 30;
-const COLS: u16 = 100;
-/// How long the lab may take to show its first screen (slow machines).
-const START: Duration = Duration::from_secs(60);
-/// How long the lab may take to exit after a signal.
-const EXIT: Duration = Duration::from_secs(20);
 
 const ENTER_ALT: &[u8] = b"\x1b[?1049h";
 const LEAVE_ALT: &[u8] = b"\x1b[?1049l";
 const HIDE_CURSOR: &[u8] = b"\x1b[?25l";
 const SHOW_CURSOR: &[u8] = b"\x1b[?25h";
-
-fn nonzero(n: u16) -> std::num::NonZeroU16 {
-    std::num::NonZeroU16::new(n).expect("a size of at least 1")
-}
 
 /// The last position of `needle` in `hay`.
 fn last(hay: &[u8], needle: &[u8]) -> Option<usize> {
@@ -62,162 +47,6 @@ fn restored(bytes: &[u8]) -> bool {
         (Some(_), None) => false,
     };
     left && shown
-}
-
-/// A program in a pseudo-terminal: every byte it wrote, and the screen a
-/// terminal emulator shows for them.
-struct Pty {
-    bytes: Arc<Mutex<Vec<u8>>>,
-    parser: Arc<Mutex<vt100::Parser>>,
-    child: Box<dyn portable_pty::Child + Send + Sync>,
-    writer: Box<dyn Write + Send>,
-    master: Box<dyn portable_pty::MasterPty + Send>,
-    reader: thread::JoinHandle<()>,
-}
-
-impl Pty {
-    /// Runs `program args` in `dir` in a new pseudo-terminal of ROWSxCOLS.
-    fn spawn(dir: &Path, program: &str, args: &[&str]) -> Self {
-        let pty = native_pty_system()
-            .openpty(PtySize {
-                rows: ROWS,
-                cols: COLS,
-                pixel_width: 0,
-                pixel_height: 0,
-            })
-            .unwrap();
-        let mut cmd = CommandBuilder::new(program);
-        cmd.args(args);
-        cmd.cwd(dir);
-        cmd.env("TERM", "xterm-256color");
-        let child = pty.slave.spawn_command(cmd).unwrap();
-        drop(pty.slave);
-        let bytes = Arc::new(Mutex::new(Vec::new()));
-        let parser = Arc::new(Mutex::new(vt100::Parser::new(
-            nonzero(ROWS),
-            nonzero(COLS),
-            0,
-        )));
-        let mut source = pty.master.try_clone_reader().unwrap();
-        let (all, screen) = (Arc::clone(&bytes), Arc::clone(&parser));
-        // Everything the program writes, until the pty closes.
-        let reader = thread::spawn(move || {
-            let mut buf = [0u8; 8192];
-            loop {
-                match source.read(&mut buf) {
-                    Ok(0) | Err(_) => break,
-                    Ok(n) => {
-                        all.lock().unwrap().extend_from_slice(&buf[..n]);
-                        screen.lock().unwrap().process(&buf[..n]);
-                    }
-                }
-            }
-        });
-        let writer = pty.master.take_writer().unwrap();
-        Self {
-            bytes,
-            parser,
-            child,
-            writer,
-            master: pty.master,
-            reader,
-        }
-    }
-
-    /// The lab (`musclelab ARGS`) in `dir`.
-    fn lab(dir: &Path, args: &[&str]) -> Self {
-        Self::spawn(dir, musclelab_path(), args)
-    }
-
-    fn bytes(&self) -> Vec<u8> {
-        self.bytes.lock().unwrap().clone()
-    }
-
-    fn screen(&self) -> String {
-        self.parser.lock().unwrap().screen().contents()
-    }
-
-    /// Waits until `pred` holds for the screen; kills the program and
-    /// panics with the screen after [`START`].
-    fn wait_for(&mut self, what: &str, pred: impl Fn(&str) -> bool) -> String {
-        self.wait_until(what, |p| pred(&p.screen()));
-        self.screen()
-    }
-
-    /// Waits until `pred` holds; kills the program and panics after
-    /// [`START`].
-    fn wait_until(&mut self, what: &str, pred: impl Fn(&Pty) -> bool) {
-        let start = Instant::now();
-        while !pred(self) {
-            if start.elapsed() > START {
-                let screen = self.screen();
-                let _ = self.child.kill();
-                panic!("timed out waiting for {what}; the screen:\n{screen}");
-            }
-            thread::sleep(Duration::from_millis(50));
-        }
-    }
-
-    fn send(&mut self, bytes: &[u8]) {
-        self.writer.write_all(bytes).unwrap();
-        self.writer.flush().unwrap();
-    }
-
-    /// Sends `signal` (a name: `TERM`) with kill(1).
-    fn signal(&self, signal: &str) {
-        let pid = self.child.process_id().expect("the child has a pid");
-        let status = Command::new("kill")
-            .arg(format!("-{signal}"))
-            .arg(pid.to_string())
-            .status()
-            .unwrap();
-        assert!(status.success(), "kill -{signal} {pid} failed");
-    }
-
-    /// Resizes the terminal (the program gets SIGWINCH) and the emulator.
-    fn resize(&self, rows: u16, cols: u16) {
-        self.master
-            .resize(PtySize {
-                rows,
-                cols,
-                pixel_width: 0,
-                pixel_height: 0,
-            })
-            .unwrap();
-        self.parser
-            .lock()
-            .unwrap()
-            .set_size(nonzero(rows), nonzero(cols));
-    }
-
-    /// `true` when the terminal is in cooked mode (canonical input, echo,
-    /// signals from keys), as a shell wants it; `false` in raw mode.
-    fn cooked(&self) -> bool {
-        let termios = self.master.get_termios().expect("the pty's termios");
-        let flags = format!("{:?}", termios.local_flags);
-        ["ICANON", "ISIG", "ECHO"].iter().all(|f| flags.contains(f))
-    }
-
-    /// Waits (at most [`EXIT`]) for the program to exit and for the pty to
-    /// hand over its last bytes; returns the exit code and every byte.
-    fn exit(&mut self) -> (u32, Vec<u8>) {
-        let start = Instant::now();
-        let status = loop {
-            if let Some(status) = self.child.try_wait().unwrap() {
-                break status;
-            }
-            if start.elapsed() > EXIT {
-                let _ = self.child.kill();
-                panic!("the program did not exit; the screen:\n{}", self.screen());
-            }
-            thread::sleep(Duration::from_millis(50));
-        };
-        let start = Instant::now();
-        while !self.reader.is_finished() && start.elapsed() < EXIT {
-            thread::sleep(Duration::from_millis(20));
-        }
-        (status.exit_code(), self.bytes())
-    }
 }
 
 /// A planned sweep of 2 runs of 20 trials in `dir/sweep`.
@@ -420,7 +249,11 @@ fn without_a_terminal_the_lab_says_so_and_writes_nothing_to_stdout() {
     // A terminal on stdin, stdout a file: nothing reaches the file.
     let out = dir.path().join("out");
     let script = format!("exec \"$0\" tui > {}", out.display());
-    let mut pty = Pty::spawn(dir.path(), "sh", &["-c", &script, musclelab_path()]);
+    let mut pty = Pty::spawn(pty_command(
+        dir.path(),
+        "sh",
+        &["-c", &script, musclelab_path()],
+    ));
     let (code, bytes) = pty.exit();
     let text = String::from_utf8_lossy(&bytes);
     assert_eq!(code, 2, "{text}");

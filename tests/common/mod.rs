@@ -9,6 +9,40 @@ pub fn musclelab() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("musclelab").expect("the musclelab binary is built")
 }
 
+/// Longest a [`train`] may take before it fails (slow, shared machines).
+pub const TRAIN_LIMIT: std::time::Duration = std::time::Duration::from_secs(120);
+
+/// `musclelab train ARGS`, which must succeed within [`TRAIN_LIMIT`].
+pub fn train(args: &[&str]) {
+    musclelab()
+        .arg("train")
+        .args(args)
+        .timeout(TRAIN_LIMIT)
+        .assert()
+        .success();
+}
+
+/// `musclelab train ARGS --save DIR/NAME.ckpt --metrics DIR/NAME.csv`,
+/// which must succeed; returns the checkpoint's and the metrics' paths.
+pub fn train_saving(
+    dir: &std::path::Path,
+    name: &str,
+    args: &[&str],
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let ckpt = dir.join(format!("{name}.ckpt"));
+    let csv = dir.join(format!("{name}.csv"));
+    musclelab()
+        .arg("train")
+        .args(args)
+        .arg("--save")
+        .arg(&ckpt)
+        .arg("--metrics")
+        .arg(&csv)
+        .assert()
+        .success();
+    (ckpt, csv)
+}
+
 /// Path of the real `musclelab` binary (for a pseudo-terminal).
 pub fn musclelab_path() -> &'static str {
     env!("CARGO_BIN_EXE_musclelab")
@@ -90,4 +124,34 @@ pub fn assert_same_tree(
     for (name, bytes) in a {
         assert!(bytes == &b[name], "{what}: {name} differs");
     }
+}
+
+/// Waits for `child` at most `limit`, polling; kills it and panics naming
+/// `what` if it has not ended by then. Returns its output.
+pub fn wait_bounded(
+    mut child: std::process::Child,
+    what: &str,
+    limit: std::time::Duration,
+) -> std::process::Output {
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{what} hung (killed after {limit:?})");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// Mounts a tmpfs of `kib` KiB at `dir` (`false` where that is not
+/// allowed: not root, no `mount`).
+pub fn mount_tmpfs(dir: &std::path::Path, kib: u64) -> bool {
+    std::process::Command::new("mount")
+        .args(["-t", "tmpfs", "-o", &format!("size={kib}k"), "tmpfs"])
+        .arg(dir)
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|st| st.success())
 }
