@@ -62,6 +62,7 @@ fn every_value_the_lab_writes_reads_back_as_itself() {
         assert!(values.iter().any(|v| v.knob() == k), "{k:?} untested");
     }
     for v in values {
+        assert!(KNOBS.contains(&v.knob()), "{v:?}: its knob is not in KNOBS");
         let text = v.to_text();
         assert_eq!(v.knob().parse(&text, 0.01), Ok(v), "{text}");
     }
