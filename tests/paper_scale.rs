@@ -3,6 +3,7 @@
 //! `cargo test --release --test paper_scale -- --ignored`.
 
 use musclelab::experiment::metrics::last_window;
+use musclelab::experiment::metrics::summary::SUCCESS_RATE;
 use musclelab::experiment::Run;
 use musclelab::preset;
 
@@ -15,7 +16,11 @@ fn fig5_no_delay_learns_the_reach_within_30000_trials() {
         run.train_trial();
     }
     let last = last_window(run.history.last_window(), 1000);
-    assert!(last.success_rate >= 0.7, "success {:.3}", last.success_rate);
+    assert!(
+        last.real(&SUCCESS_RATE) >= 0.7,
+        "success {:.3}",
+        last.real(&SUCCESS_RATE)
+    );
     let greedy = run.greedy_trial(0, None);
     assert!(greedy.reached && greedy.held_goal, "{greedy:?}");
 }

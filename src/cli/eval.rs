@@ -6,7 +6,8 @@ use clap::Args;
 
 use musclelab::experiment::checkpoint;
 use musclelab::experiment::history::history_path;
-use musclelab::experiment::metrics::{mean, Summary};
+use musclelab::experiment::metrics::summary;
+use musclelab::experiment::metrics::{mean, table, Summary};
 use musclelab::experiment::{TraceCsv, TrialMetrics};
 use musclelab::{files, Result};
 
@@ -53,43 +54,20 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     if let Some(path) = &args.trace {
         files::write_atomically(path, trace.as_str())?;
     }
-    let s = Summary::of(&all);
-    // The time to the goal of the trials that reached it.
-    let time_to_goal = mean(
-        all.iter()
-            .filter(|m| m.reached)
-            .filter_map(|m| m.time_to_goal),
-    );
     let mut summary = serde_json::json!({
         "checkpoint": args.checkpoint.display().to_string(),
         "preset": run.config.name,
         "trained_trials": run.trials_done,
-        "trials": s.trials,
-        "reached_fraction": s.success_rate,
-        "held_goal_fraction": s.held_goal_rate,
-        "time_to_goal_s": time_to_goal,
-        "final_distance_cm": s.final_distance,
-        "cumulative_reward": s.cumulative_reward,
-        "total_muscle_force_n": s.total_muscle_force,
-        "modeling_error_cm": s.modeling_error,
-        "max_modeling_error_cm": s.max_modeling_error,
-        "straightness_cm": s.straightness,
-        "endpoint_rms_speed_cm_s": s.endpoint_rms_speed,
-        "speed_peaks": s.speed_peaks,
-        "min_jerk_r": s.min_jerk_r,
-        "peak_speed_cm_s": s.peak_speed,
-        "peak_to_mean_speed": s.peak_to_mean_speed,
-        "straightness_ratio": s.straightness_ratio,
-        "endpoint_vibration_cm": s.endpoint_vibration,
-        "cocontraction_n": s.cocontraction,
-        "lateral_error_cm": s.lateral_error,
-        "abs_lateral_error_cm": s.abs_lateral_error,
-        "field_on_fraction": s.field_on_rate,
+        "trials": all.len(),
     });
+    let keys = eval_keys();
+    for (key, value) in keys.iter().zip(eval_values(&all)) {
+        summary[*key] = serde_json::json!(value);
+    }
     // The learner's delay estimate, when it is not told the delay (the key
     // is left out otherwise).
     if let Some(ms) = all.last().and_then(|m| m.estimated_delay_ms) {
-        summary["estimated_delay_ms"] = serde_json::json!(ms);
+        summary[table::ESTIMATED_DELAY_MS.column] = serde_json::json!(ms);
     }
     if args.json {
         out!("{summary}");
@@ -101,29 +79,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             run.trials_done
         );
         let obj = summary.as_object().expect("an object");
-        for key in [
-            "reached_fraction",
-            "held_goal_fraction",
-            "time_to_goal_s",
-            "final_distance_cm",
-            "cumulative_reward",
-            "total_muscle_force_n",
-            "modeling_error_cm",
-            "max_modeling_error_cm",
-            "straightness_cm",
-            "endpoint_rms_speed_cm_s",
-            "speed_peaks",
-            "min_jerk_r",
-            "peak_speed_cm_s",
-            "peak_to_mean_speed",
-            "straightness_ratio",
-            "endpoint_vibration_cm",
-            "cocontraction_n",
-            "lateral_error_cm",
-            "abs_lateral_error_cm",
-            "field_on_fraction",
-            "estimated_delay_ms",
-        ] {
+        for &key in keys.iter().chain([&table::ESTIMATED_DELAY_MS.column]) {
             if obj.get(key).is_none() {
                 continue;
             }
@@ -139,4 +95,29 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The keys of `eval --json`'s summaries, in [`summary::eval_order`].
+fn eval_keys() -> Vec<&'static str> {
+    summary::eval_order().filter_map(|s| s.shown.eval).collect()
+}
+
+/// The values of [`eval_keys`] over the greedy trials `all`: the table's
+/// summaries, except the time to the goal, taken over the trials that
+/// reached it.
+fn eval_values(all: &[TrialMetrics]) -> Vec<Option<f64>> {
+    let s = Summary::of(all);
+    summary::eval_order()
+        .map(|stat| {
+            if stat.column == summary::TIME_TO_GOAL.column {
+                mean(
+                    all.iter()
+                        .filter(|m| m.reached)
+                        .filter_map(|m| m.time_to_goal),
+                )
+            } else {
+                s.get(stat)
+            }
+        })
+        .collect()
 }

@@ -15,7 +15,7 @@ use musclelab::experiment::checkpoint_writer::CheckpointWriter;
 use musclelab::experiment::history::fnv1a;
 use musclelab::experiment::history::history_path;
 use musclelab::experiment::metrics::{
-    first_window, last_window, write_history_csv, CSV_HEADER, WINDOW_TRIALS,
+    first_window, last_window, summary, write_history_csv, CSV_HEADER, WINDOW_TRIALS,
 };
 use musclelab::experiment::{Journal, Run};
 use musclelab::{files, preset, Error, Result};
@@ -285,8 +285,8 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             bar.set_position(i);
             bar.set_message(format!(
                 "success {:.0}% reward {:.1}",
-                100.0 * w.success_rate,
-                w.cumulative_reward
+                100.0 * w.real(&summary::SUCCESS_RATE),
+                w.real(&summary::CUMULATIVE_REWARD)
             ));
         }
         if let Some(k) = args.autosave {
@@ -320,10 +320,10 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             "steps": run.steps_done,
             "wall_s": wall,
             "steps_per_sec": steps as f64 / wall.max(1e-9),
-            "success_rate_last_1000": last.success_rate,
-            "mean_reward_last_1000": last.cumulative_reward,
-            "total_muscle_force_first_1000": first.total_muscle_force,
-            "total_muscle_force_last_1000": last.total_muscle_force,
+            "success_rate_last_1000": last.real(&summary::SUCCESS_RATE),
+            "mean_reward_last_1000": last.real(&summary::CUMULATIVE_REWARD),
+            "total_muscle_force_first_1000": first.real(&summary::TOTAL_MUSCLE_FORCE),
+            "total_muscle_force_last_1000": last.real(&summary::TOTAL_MUSCLE_FORCE),
             "dead_policy": dead,
             "interrupted": trained < args.trials,
         });
@@ -338,11 +338,11 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         out!(
             "last {} trials: success {:.1}%, reward {:.2} per trial, total muscle force {:.0} N (first {}: {:.0} N)",
             last.trials,
-            100.0 * last.success_rate,
-            last.cumulative_reward,
-            last.total_muscle_force,
+            100.0 * last.real(&summary::SUCCESS_RATE),
+            last.real(&summary::CUMULATIVE_REWARD),
+            last.real(&summary::TOTAL_MUSCLE_FORCE),
             first.trials,
-            first.total_muscle_force
+            first.real(&summary::TOTAL_MUSCLE_FORCE)
         );
         if dead {
             out!("warning: dead policy: the actor has switched every muscle off");

@@ -6,6 +6,7 @@
 use rand_chacha::ChaCha8Rng;
 
 use super::checkpoint::{CheckpointFile, KnobChange, NetworkFile};
+use super::metrics::table::{Check, METRICS};
 use super::metrics::{Outcome, TrialMetrics};
 use super::rngs::Rngs;
 use crate::config::check as require;
@@ -316,55 +317,52 @@ fn check_trial(i: u64, m: &TrialMetrics, steps_per_trial: usize) -> Result<(), S
             "must be at most the trial's steps",
             m.speed_peaks,
         )?;
-        for (name, v) in [
-            ("cumulative_reward", m.cumulative_reward),
-            ("final_distance", m.final_distance),
-            ("total_muscle_force", m.total_muscle_force),
-            ("straightness", m.straightness),
-            ("endpoint_rms_speed", m.endpoint_rms_speed),
-            ("peak_speed", m.peak_speed),
-            ("straightness_ratio", m.straightness_ratio),
-            ("endpoint_vibration", m.endpoint_vibration),
-            ("cocontraction", m.cocontraction),
-        ] {
-            require(v.is_finite(), &field(name), "must be finite", v)?;
-        }
-        for (name, v) in [
-            ("mean_activation", m.mean_activation),
-            ("exploration_sd", m.exploration_sd),
-        ] {
-            require(
-                v.is_finite() && (0.0..=1.0).contains(&v),
-                &field(name),
-                "must be in [0, 1]",
-                v,
-            )?;
-        }
-        for (name, v) in [
-            ("time_to_goal", m.time_to_goal),
-            ("min_jerk_r", m.min_jerk_r),
-            ("peak_to_mean_speed", m.peak_to_mean_speed),
-        ] {
-            require(
-                v.is_none_or(f64::is_finite),
-                &field(name),
-                "must be finite",
-                v,
-            )?;
-        }
-        let diverged = m.outcome == Outcome::Diverged;
-        for (name, v) in [
-            ("modeling_error", m.modeling_error),
-            ("max_modeling_error", m.max_modeling_error),
-            ("model_test_error", m.model_test_error),
-        ] {
-            require(
-                diverged || v.is_none_or(f64::is_finite),
-                &field(name),
-                "must be finite (outside a diverged trial)",
-                v,
-            )?;
-        }
+        check_values(m, &field)?;
+    }
+    Ok(())
+}
+
+/// The checks of the metric table ([`Check`]) on trial `m`, quoting
+/// `field(name)`: finite numbers every trial has, then those in `[0, 1]`,
+/// then the finite optional ones, then those a diverged trial may have
+/// non-finite.
+fn check_values(m: &TrialMetrics, field: &dyn Fn(&str) -> String) -> Result<(), String> {
+    let diverged = m.outcome == Outcome::Diverged;
+    let pass = |check: Check, optional: bool| {
+        METRICS
+            .iter()
+            .filter(move |metric| metric.check == check && metric.is_optional() == optional)
+    };
+    for metric in pass(Check::Finite, false) {
+        let v = (metric.value)(m).number().unwrap_or(f64::NAN);
+        require(v.is_finite(), &field(metric.name), "must be finite", v)?;
+    }
+    for metric in pass(Check::Unit, false) {
+        let v = (metric.value)(m).number().unwrap_or(f64::NAN);
+        require(
+            v.is_finite() && (0.0..=1.0).contains(&v),
+            &field(metric.name),
+            "must be in [0, 1]",
+            v,
+        )?;
+    }
+    for metric in pass(Check::Finite, true) {
+        let v = (metric.value)(m).number();
+        require(
+            v.is_none_or(f64::is_finite),
+            &field(metric.name),
+            "must be finite",
+            v,
+        )?;
+    }
+    for metric in pass(Check::FiniteUnlessDiverged, true) {
+        let v = (metric.value)(m).number();
+        require(
+            diverged || v.is_none_or(f64::is_finite),
+            &field(metric.name),
+            "must be finite (outside a diverged trial)",
+            v,
+        )?;
     }
     Ok(())
 }

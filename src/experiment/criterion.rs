@@ -5,6 +5,7 @@ use std::collections::VecDeque;
 
 use super::journal::Journal;
 use super::metrics::last_window;
+use super::metrics::summary::SUCCESS_RATE;
 #[cfg(test)]
 use super::metrics::TrialMetrics;
 use crate::config::{CriterionSchedule, WINDOW_TRIALS};
@@ -12,7 +13,7 @@ use crate::config::{CriterionSchedule, WINDOW_TRIALS};
 /// Whether the criterion is on from the trial after `history` (the rule,
 /// applied to the success rate over the last [`WINDOW_TRIALS`] trials).
 pub fn switches_on_after(schedule: &CriterionSchedule, history: &Journal) -> bool {
-    let success = last_window(history.last_window(), WINDOW_TRIALS).success_rate;
+    let success = last_window(history.last_window(), WINDOW_TRIALS).real(&SUCCESS_RATE);
     schedule.switches_on(history.len() as u64, success)
 }
 
@@ -122,7 +123,7 @@ mod tests {
         let mut journal = Journal::new();
         let mut brute = None;
         for t in 0..=history.len() {
-            let success = last_window(&history[..t], WINDOW_TRIALS).success_rate;
+            let success = last_window(&history[..t], WINDOW_TRIALS).real(&SUCCESS_RATE);
             if brute.is_none() && schedule.switches_on(t as u64, success) {
                 brute = Some(t as u64);
             }

@@ -9,11 +9,63 @@
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::metrics::{
-    Outcome, TrialMetrics, CSV_HEADER, OLD_CSV_HEADER, PRE_DELAY_CSV_HEADER, PRE_FIELD_CSV_HEADER,
-    PRE_STEP_ERROR_CSV_HEADER,
-};
+use super::metrics::table::{self, header_of_first, index_of, Metric, COLUMNS};
+use super::metrics::{TrialMetrics, CSV_HEADER};
 use crate::files;
+
+pub use super::metrics::table::parse_row;
+
+/// What this musclelab does with the history of an older one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Older {
+    /// It lacks only trailing optional columns: read with those cells
+    /// empty, and rewritten whole at the next save.
+    Read,
+    /// It lacks columns that cannot be recomputed from its rows: refused
+    /// with a message naming them.
+    Refused,
+}
+
+/// The headers older musclelabs wrote, newest first: the table's columns
+/// before `first_added`, the first column added since. (A column appended
+/// to the table adds a row here, `Read` when the metric is optional.)
+const OLDER: [(Metric, Older); 4] = [
+    (table::MODEL_STEP_ERROR, Older::Read),
+    (table::ESTIMATED_DELAY_MS, Older::Read),
+    (table::LATERAL_ERROR, Older::Refused),
+    (table::PEAK_SPEED, Older::Refused),
+];
+
+/// The older header `header` is, if any: how many columns it has and what
+/// to do with it.
+fn older_header(header: &[u8]) -> Option<(usize, Older)> {
+    OLDER.iter().find_map(|(first_added, what)| {
+        let n = index_of(first_added);
+        (header == format!("{}\n", header_of_first(n)).as_bytes()).then_some((n, *what))
+    })
+}
+
+/// The message refusing an older history of `n` columns: the columns added
+/// after them up to the next older header's (`a, b and c`).
+fn refused(label: &str, n: usize) -> String {
+    let end = OLDER
+        .iter()
+        .map(|(m, _)| index_of(m))
+        .filter(|&k| k > n)
+        .min()
+        .unwrap_or(COLUMNS.len());
+    let added = &COLUMNS[n..end];
+    let names = match added.split_last() {
+        Some((last, [])) => last.to_string(),
+        Some((last, rest)) => format!("{} and {last}", rest.join(", ")),
+        None => String::new(),
+    };
+    format!(
+        "{label}: this history was written by an older musclelab, without the metrics \
+         {names}, which cannot be recomputed from it: continue that run with the musclelab \
+         that wrote it, or train it again with this one"
+    )
+}
 
 /// The longest row read (a row is about 250 bytes).
 const MAX_ROW: u64 = 4096;
@@ -111,36 +163,20 @@ pub fn read(
         Ok(n > 0 && line.ends_with(b"\n"))
     };
     let complete = next(&mut line)?;
-    if complete && line == format!("{OLD_CSV_HEADER}\n").as_bytes() {
-        return Err(format!(
-            "{label}: this history was written by an older musclelab, without the metrics \
-             peak_speed_cm_s, peak_to_mean_speed, straightness_ratio, endpoint_vibration_cm and \
-             cocontraction_n, which cannot be recomputed from it: continue that run with the \
-             musclelab that wrote it, or train it again with this one"
-        ));
+    let older = if complete { older_header(&line) } else { None };
+    if let Some((n, Older::Refused)) = older {
+        return Err(refused(&label.to_string(), n));
     }
-    if complete && line == format!("{PRE_FIELD_CSV_HEADER}\n").as_bytes() {
-        return Err(format!(
-            "{label}: this history was written by an older musclelab, without the metrics \
-             lateral_error_cm, field_on and catch_trial, which cannot be recomputed from it: \
-             continue that run with the musclelab that wrote it, or train it again with this one"
-        ));
-    }
-    // Older headers that lack only trailing optional columns: their rows
-    // are read with those cells empty.
-    let legacy = [(PRE_STEP_ERROR_CSV_HEADER, 1), (PRE_DELAY_CSV_HEADER, 2)]
-        .into_iter()
-        .find(|(h, _)| complete && line == format!("{h}\n").as_bytes());
-    if legacy.is_none() && (!complete || line != format!("{CSV_HEADER}\n").as_bytes()) {
+    if older.is_none() && (!complete || line != format!("{CSV_HEADER}\n").as_bytes()) {
         return Err(format!(
             "{label}: not a musclelab history (its first line is not the metrics header)"
         ));
     }
     let mut mark = HistoryMark::empty();
-    let missing = legacy.map_or(0, |(h, n)| {
-        mark.bytes = h.len() as u64 + 1;
+    let missing = older.map_or(0, |(n, _)| {
+        mark.bytes = header_of_first(n).len() as u64 + 1;
         mark.legacy = true;
-        n
+        COLUMNS.len() - n
     });
     let pad = ",".repeat(missing);
     while mark.trials < trials {
@@ -170,64 +206,6 @@ pub fn read(
     Ok(mark)
 }
 
-/// Parses a row written by [`TrialMetrics::csv_row`].
-pub fn parse_row(row: &str) -> Option<TrialMetrics> {
-    let cells: Vec<&str> = row.split(',').collect();
-    let [trial, steps, outcome, cumulative_reward, reached, time_to_goal, held_goal, final_distance, total_muscle_force, modeling_error, max_modeling_error, model_test_error, straightness, endpoint_rms_speed, speed_peaks, min_jerk_r, mean_activation, exploration_sd, peak_speed, peak_to_mean_speed, straightness_ratio, endpoint_vibration, cocontraction, lateral_error, field_on, catch_trial, estimated_delay_ms, model_step_error] =
-        cells[..]
-    else {
-        return None;
-    };
-    let f = |s: &str| s.parse::<f64>().ok();
-    let opt = |s: &str| {
-        if s.is_empty() {
-            Some(None)
-        } else {
-            f(s).map(Some)
-        }
-    };
-    let flag = |s: &str| match s {
-        "0" => Some(false),
-        "1" => Some(true),
-        _ => None,
-    };
-    Some(TrialMetrics {
-        trial: trial.parse().ok()?,
-        steps: steps.parse().ok()?,
-        outcome: match outcome {
-            "Timeout" => Outcome::Timeout,
-            "LeftWorkingArea" => Outcome::LeftWorkingArea,
-            "Diverged" => Outcome::Diverged,
-            _ => return None,
-        },
-        cumulative_reward: f(cumulative_reward)?,
-        reached: flag(reached)?,
-        time_to_goal: opt(time_to_goal)?,
-        held_goal: flag(held_goal)?,
-        final_distance: f(final_distance)?,
-        total_muscle_force: f(total_muscle_force)?,
-        modeling_error: opt(modeling_error)?,
-        max_modeling_error: opt(max_modeling_error)?,
-        model_test_error: opt(model_test_error)?,
-        straightness: f(straightness)?,
-        endpoint_rms_speed: f(endpoint_rms_speed)?,
-        speed_peaks: speed_peaks.parse().ok()?,
-        min_jerk_r: opt(min_jerk_r)?,
-        mean_activation: f(mean_activation)?,
-        exploration_sd: f(exploration_sd)?,
-        peak_speed: f(peak_speed)?,
-        peak_to_mean_speed: opt(peak_to_mean_speed)?,
-        straightness_ratio: f(straightness_ratio)?,
-        endpoint_vibration: f(endpoint_vibration)?,
-        cocontraction: f(cocontraction)?,
-        lateral_error: f(lateral_error)?,
-        field_on: flag(field_on)?,
-        catch_trial: flag(catch_trial)?,
-        estimated_delay_ms: opt(estimated_delay_ms)?,
-        model_step_error: opt(model_step_error)?,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,7 +217,9 @@ mod tests {
     #[test]
     fn older_headers_without_trailing_optional_columns_read_with_them_empty() {
         let dir = tempfile::tempdir().unwrap();
-        for (header, keep) in [(PRE_STEP_ERROR_CSV_HEADER, 27), (PRE_DELAY_CSV_HEADER, 26)] {
+        let pre_step_error = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms";
+        let pre_delay = pre_step_error.trim_end_matches(",estimated_delay_ms");
+        for (header, keep) in [(pre_step_error, 27), (pre_delay, 26)] {
             let mut history: Vec<TrialMetrics> = (0..3).map(trial).collect();
             for m in &mut history {
                 m.model_step_error = Some(0.5);
@@ -271,5 +251,43 @@ mod tests {
                 assert_eq!(r.lateral_error, m.lateral_error);
             }
         }
+    }
+
+    /// Histories of older musclelabs without columns that cannot be
+    /// recomputed are refused with a message naming those columns.
+    #[test]
+    fn older_headers_without_recomputable_columns_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let pre_field = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n";
+        let old = pre_field.split(',').take(18).collect::<Vec<_>>().join(",");
+        for (header, names) in [
+            (
+                old.as_str(),
+                "peak_speed_cm_s, peak_to_mean_speed, straightness_ratio, \
+                 endpoint_vibration_cm and cocontraction_n",
+            ),
+            (pre_field, "lateral_error_cm, field_on and catch_trial"),
+        ] {
+            let path = dir.path().join("h");
+            std::fs::write(&path, format!("{header}\n")).unwrap();
+            let e = read(&path, 0, EMPTY_HASH, |_| {}).unwrap_err();
+            assert_eq!(
+                e,
+                format!(
+                    "{}: this history was written by an older musclelab, without the metrics \
+                     {names}, which cannot be recomputed from it: continue that run with the \
+                     musclelab that wrote it, or train it again with this one",
+                    path.display()
+                )
+            );
+        }
+        // The current header reads; a header of no musclelab is refused.
+        let path = dir.path().join("h");
+        std::fs::write(&path, format!("{CSV_HEADER}\n")).unwrap();
+        assert_eq!(read(&path, 0, EMPTY_HASH, |_| {}), Ok(HistoryMark::empty()));
+        std::fs::write(&path, "trial,steps\n").unwrap();
+        assert!(read(&path, 0, EMPTY_HASH, |_| {})
+            .unwrap_err()
+            .contains("not a musclelab history"));
     }
 }

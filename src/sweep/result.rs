@@ -2,6 +2,7 @@
 //! and this one row), its learning curves, and CSV cells.
 
 use crate::error::{Error, Result};
+use crate::experiment::metrics::summary::TOTAL_MUSCLE_FORCE as FORCE;
 use crate::experiment::metrics::{
     first_window, last_window, Summary, SUMMARY_COLUMNS, WINDOW_TRIALS,
 };
@@ -20,18 +21,81 @@ pub const CURVE_WINDOW: usize = 100;
 /// Points kept per learning curve.
 pub const CURVE_POINTS: usize = 600;
 
+/// Names of the metric columns of a row that the reports read: made at
+/// compile time from the summary table ([`STATS`](crate::experiment::metrics::summary::STATS)),
+/// `last_` or `greedy_` and the summary's column; a test checks each is a
+/// column of [`header`].
+pub mod col {
+    use crate::experiment::metrics::summary as s;
+    use crate::experiment::metrics::table::const_join;
+
+    /// The prefix of the last window's summaries.
+    pub const LAST: &str = "last_";
+    /// The prefix of the greedy trial's summaries.
+    pub const GREEDY: &str = "greedy_";
+    /// The prefix of the first window's force.
+    pub const FIRST: &str = "first_";
+
+    pub const LAST_SUCCESS_RATE: &str = const_join!(""; LAST, s::SUCCESS_RATE.column);
+    pub const LAST_CUMULATIVE_REWARD: &str = const_join!(""; LAST, s::CUMULATIVE_REWARD.column);
+    pub const LAST_TOTAL_MUSCLE_FORCE: &str = const_join!(""; LAST, s::TOTAL_MUSCLE_FORCE.column);
+    /// The first window's mean total muscle force.
+    pub const FIRST_TOTAL_MUSCLE_FORCE: &str = const_join!(""; FIRST, s::TOTAL_MUSCLE_FORCE.column);
+    /// The relative fall of the force from the first window to the last.
+    pub const FORCE_FALL: &str = "force_fall";
+    /// Whether the policy died (its last trial).
+    pub const DEAD_POLICY: &str = "dead_policy";
+    pub const GREEDY_HELD_GOAL_RATE: &str = const_join!(""; GREEDY, s::HELD_GOAL_RATE.column);
+    pub const GREEDY_STRAIGHTNESS: &str = const_join!(""; GREEDY, s::STRAIGHTNESS.column);
+    pub const GREEDY_STRAIGHTNESS_RATIO: &str =
+        const_join!(""; GREEDY, s::STRAIGHTNESS_RATIO.column);
+    pub const GREEDY_ENDPOINT_RMS_SPEED: &str =
+        const_join!(""; GREEDY, s::ENDPOINT_RMS_SPEED.column);
+    pub const GREEDY_ENDPOINT_VIBRATION: &str =
+        const_join!(""; GREEDY, s::ENDPOINT_VIBRATION.column);
+    pub const GREEDY_SPEED_PEAKS: &str = const_join!(""; GREEDY, s::SPEED_PEAKS.column);
+    pub const GREEDY_PEAK_SPEED: &str = const_join!(""; GREEDY, s::PEAK_SPEED.column);
+    pub const GREEDY_PEAK_TO_MEAN_SPEED: &str =
+        const_join!(""; GREEDY, s::PEAK_TO_MEAN_SPEED.column);
+    pub const GREEDY_MIN_JERK_R: &str = const_join!(""; GREEDY, s::MIN_JERK_R.column);
+
+    /// Every name above (for the test that ties them to the header).
+    #[cfg(test)]
+    pub const ALL: [&str; 15] = [
+        LAST_SUCCESS_RATE,
+        LAST_CUMULATIVE_REWARD,
+        LAST_TOTAL_MUSCLE_FORCE,
+        FIRST_TOTAL_MUSCLE_FORCE,
+        FORCE_FALL,
+        DEAD_POLICY,
+        GREEDY_HELD_GOAL_RATE,
+        GREEDY_STRAIGHTNESS,
+        GREEDY_STRAIGHTNESS_RATIO,
+        GREEDY_ENDPOINT_RMS_SPEED,
+        GREEDY_ENDPOINT_VIBRATION,
+        GREEDY_SPEED_PEAKS,
+        GREEDY_PEAK_SPEED,
+        GREEDY_PEAK_TO_MEAN_SPEED,
+        GREEDY_MIN_JERK_R,
+    ];
+}
+
 /// The metric columns of a row, in order: the last window's means, the
 /// first window's force and the relative fall of the force, whether the
 /// policy died, and the greedy trial's metrics.
 pub fn metric_columns() -> Vec<String> {
     let mut cols: Vec<String> = SUMMARY_COLUMNS
         .iter()
-        .map(|m| format!("last_{m}"))
+        .map(|m| format!("{}{m}", col::LAST))
         .collect();
-    cols.push("first_total_muscle_force_n".into());
-    cols.push("force_fall".into());
-    cols.push("dead_policy".into());
-    cols.extend(SUMMARY_COLUMNS.iter().map(|m| format!("greedy_{m}")));
+    cols.push(col::FIRST_TOTAL_MUSCLE_FORCE.into());
+    cols.push(col::FORCE_FALL.into());
+    cols.push(col::DEAD_POLICY.into());
+    cols.extend(
+        SUMMARY_COLUMNS
+            .iter()
+            .map(|m| format!("{}{m}", col::GREEDY)),
+    );
     cols
 }
 
@@ -82,8 +146,8 @@ pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> Strin
     let history = &run.history;
     let last = last_window(history.last_window(), WINDOW_TRIALS);
     let first = first_window(history.first_window(), WINDOW_TRIALS);
-    let fall = (first.total_muscle_force > 0.0)
-        .then(|| 1.0 - last.total_muscle_force / first.total_muscle_force);
+    let (first_force, last_force) = (first.real(&FORCE), last.real(&FORCE));
+    let fall = (first_force > 0.0).then(|| 1.0 - last_force / first_force);
     let dead = history.last().is_some_and(|m| m.is_dead_policy());
     let mut cells = vec![
         cell(id),
@@ -92,7 +156,7 @@ pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> Strin
         run.trials_done.to_string(),
     ];
     cells.extend(last.cells());
-    cells.push(first.total_muscle_force.to_string());
+    cells.push(first_force.to_string());
     cells.push(opt(fall));
     cells.push(u8::from(dead).to_string());
     cells.extend(Summary::of(std::slice::from_ref(greedy)).cells());
@@ -268,5 +332,19 @@ mod tests {
             ",first_total_muscle_force_n,force_fall,dead_policy,greedy_cumulative_reward,"
         ));
         assert_eq!(h.split(',').count(), 4 + 2 * SUMMARY_COLUMNS.len() + 3);
+    }
+
+    /// Every column name the reports read is a column of the header, and
+    /// the names are made as `runs.csv` always spelled them.
+    #[test]
+    fn the_named_columns_are_columns_of_the_header() {
+        let h = header();
+        let cols: Vec<&str> = h.split(',').collect();
+        for name in col::ALL {
+            assert!(cols.contains(&name), "{name}");
+        }
+        assert_eq!(col::LAST_SUCCESS_RATE, "last_success_rate");
+        assert_eq!(col::FIRST_TOTAL_MUSCLE_FORCE, "first_total_muscle_force_n");
+        assert_eq!(col::GREEDY_PEAK_TO_MEAN_SPEED, "greedy_peak_to_mean_speed");
     }
 }

@@ -2,7 +2,7 @@
 //! window of a run's history or over greedy trials, defined once for
 //! `train`, `eval`, `reproduce` and the TUI.
 
-use super::{opt, TrialMetrics};
+use super::{opt, Metric, TrialMetrics};
 
 /// The arithmetic mean, summed in order (`None` for no values).
 pub fn mean(values: impl IntoIterator<Item = f64>) -> Option<f64> {
@@ -12,134 +12,274 @@ pub fn mean(values: impl IntoIterator<Item = f64>) -> Option<f64> {
     (n > 0).then(|| sum / n as f64)
 }
 
-/// The metrics of a set of trials: means of the per-trial metrics (0 for no
-/// trials), rates as fractions; optional metrics are averaged over the
-/// trials that have them.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Summary {
-    pub trials: usize,
-    pub cumulative_reward: f64,
-    /// Fraction of trials that ended with the hand in the goal (`reached`).
-    pub success_rate: f64,
-    /// Fraction of trials that held the goal.
-    pub held_goal_rate: f64,
-    pub time_to_goal: Option<f64>,
-    pub final_distance: f64,
-    pub total_muscle_force: f64,
-    pub modeling_error: Option<f64>,
-    /// The largest `max_modeling_error` of the trials (not a mean).
-    pub max_modeling_error: Option<f64>,
-    pub straightness: f64,
-    pub endpoint_rms_speed: f64,
-    pub speed_peaks: f64,
-    pub min_jerk_r: Option<f64>,
-    pub mean_activation: f64,
-    pub exploration_sd: f64,
-    pub peak_speed: f64,
-    pub peak_to_mean_speed: Option<f64>,
-    pub straightness_ratio: f64,
-    pub endpoint_vibration: f64,
-    pub cocontraction: f64,
-    /// Mean signed lateral error, cm.
-    pub lateral_error: f64,
-    /// Mean of the lateral error's size `|lateral_error_cm|`, cm.
-    pub abs_lateral_error: f64,
-    /// Fraction of trials in which the force field acted.
-    pub field_on_rate: f64,
-    /// Fraction of catch trials.
-    pub catch_rate: f64,
+/// How a summary is taken over the trials.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// The mean over the trials that have the metric (flags as 0 or 1):
+    /// `None` where none has it, and 0 for no trials when every trial has
+    /// the metric.
+    Mean,
+    /// The mean of the metric's size `|v|`, as [`Rule::Mean`].
+    MeanAbs,
+    /// The largest value of the trials that have the metric (not a mean).
+    Max,
 }
 
-/// Names of the columns of [`Summary::columns`].
-pub const SUMMARY_COLUMNS: [&str; 22] = [
-    "cumulative_reward",
-    "success_rate",
-    "held_goal_rate",
-    "time_to_goal_s",
-    "final_distance_cm",
-    "total_muscle_force_n",
-    "modeling_error_cm",
-    "straightness_cm",
-    "endpoint_rms_speed_cm_s",
-    "speed_peaks",
-    "min_jerk_r",
-    "mean_activation",
-    "exploration_sd",
-    "peak_speed_cm_s",
-    "peak_to_mean_speed",
-    "straightness_ratio",
-    "endpoint_vibration_cm",
-    "cocontraction_n",
-    "lateral_error_cm",
-    "abs_lateral_error_cm",
-    "field_on",
-    "catch_trial",
+/// Where a summary is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shown {
+    /// A column of `runs.csv` and `conditions.csv` (`last_*`, `greedy_*`)
+    /// and of `reproduce`'s tables: [`SUMMARY_COLUMNS`].
+    pub runs: bool,
+    /// Its key in `eval --json` (and the lines `eval` prints).
+    pub eval: Option<&'static str>,
+    /// `eval` prints it among the first lines (the trial's outcome).
+    pub headline: bool,
+}
+
+/// One summary over a set of trials: its column, the per-trial metric it
+/// summarises, the rule and where it is shown.
+#[derive(Clone, Copy, Debug)]
+pub struct Stat {
+    /// Its name in `runs.csv` after `last_` or `greedy_` (and in
+    /// [`Summary::columns`]).
+    pub column: &'static str,
+    pub metric: Metric,
+    pub rule: Rule,
+    pub shown: Shown,
+}
+
+impl Stat {
+    /// The mean of `metric`, named as its CSV column, in `runs.csv` and
+    /// `eval --json` under that name.
+    pub const fn mean(metric: Metric) -> Self {
+        Self {
+            column: metric.column,
+            metric,
+            rule: Rule::Mean,
+            shown: Shown {
+                runs: true,
+                eval: Some(metric.column),
+                headline: false,
+            },
+        }
+    }
+
+    /// The summary under another column name.
+    pub const fn named(self, column: &'static str) -> Self {
+        Self { column, ..self }
+    }
+
+    /// The summary taken by `rule`.
+    pub const fn by(self, rule: Rule) -> Self {
+        Self { rule, ..self }
+    }
+
+    /// The summary under key `key` in `eval --json` (`None`: not there).
+    pub const fn eval(self, key: Option<&'static str>) -> Self {
+        Self {
+            shown: Shown {
+                eval: key,
+                ..self.shown
+            },
+            ..self
+        }
+    }
+
+    /// The summary printed among `eval`'s first lines.
+    pub const fn headline(self) -> Self {
+        Self {
+            shown: Shown {
+                headline: true,
+                ..self.shown
+            },
+            ..self
+        }
+    }
+
+    /// The summary left out of `runs.csv`.
+    pub const fn not_in_runs(self) -> Self {
+        Self {
+            shown: Shown {
+                runs: false,
+                ..self.shown
+            },
+            ..self
+        }
+    }
+
+    /// The summary of `trials` (summed in order).
+    pub fn of(&self, trials: &[TrialMetrics]) -> Option<f64> {
+        let values = trials
+            .iter()
+            .filter_map(|m| (self.metric.value)(m).number());
+        let none = (!self.metric.is_optional()).then_some(0.0);
+        match self.rule {
+            Rule::Mean => mean(values).or(none),
+            Rule::MeanAbs => mean(values.map(f64::abs)).or(none),
+            Rule::Max => values.reduce(f64::max),
+        }
+    }
+}
+
+use super::table as t;
+
+/// `reached` as a rate.
+pub const SUCCESS_RATE: Stat = Stat::mean(t::REACHED)
+    .named("success_rate")
+    .eval(Some("reached_fraction"))
+    .headline();
+/// `held_goal` as a rate.
+pub const HELD_GOAL_RATE: Stat = Stat::mean(t::HELD_GOAL)
+    .named("held_goal_rate")
+    .eval(Some("held_goal_fraction"))
+    .headline();
+pub const CUMULATIVE_REWARD: Stat = Stat::mean(t::CUMULATIVE_REWARD);
+/// `eval --json` shows the mean of the trials that reached the goal (see
+/// `cli/eval.rs`).
+pub const TIME_TO_GOAL: Stat = Stat::mean(t::TIME_TO_GOAL).headline();
+pub const FINAL_DISTANCE: Stat = Stat::mean(t::FINAL_DISTANCE).headline();
+pub const TOTAL_MUSCLE_FORCE: Stat = Stat::mean(t::TOTAL_MUSCLE_FORCE);
+pub const MODELING_ERROR: Stat = Stat::mean(t::MODELING_ERROR);
+/// The largest `max_modeling_error` of the trials (not a mean).
+pub const MAX_MODELING_ERROR: Stat = Stat::mean(t::MAX_MODELING_ERROR)
+    .by(Rule::Max)
+    .not_in_runs();
+pub const STRAIGHTNESS: Stat = Stat::mean(t::STRAIGHTNESS);
+pub const ENDPOINT_RMS_SPEED: Stat = Stat::mean(t::ENDPOINT_RMS_SPEED);
+pub const SPEED_PEAKS: Stat = Stat::mean(t::SPEED_PEAKS);
+pub const MIN_JERK_R: Stat = Stat::mean(t::MIN_JERK_R);
+pub const MEAN_ACTIVATION: Stat = Stat::mean(t::MEAN_ACTIVATION).eval(None);
+pub const EXPLORATION_SD: Stat = Stat::mean(t::EXPLORATION_SD).eval(None);
+pub const PEAK_SPEED: Stat = Stat::mean(t::PEAK_SPEED);
+pub const PEAK_TO_MEAN_SPEED: Stat = Stat::mean(t::PEAK_TO_MEAN_SPEED);
+pub const STRAIGHTNESS_RATIO: Stat = Stat::mean(t::STRAIGHTNESS_RATIO);
+pub const ENDPOINT_VIBRATION: Stat = Stat::mean(t::ENDPOINT_VIBRATION);
+pub const COCONTRACTION: Stat = Stat::mean(t::COCONTRACTION);
+/// Mean signed lateral error, cm.
+pub const LATERAL_ERROR: Stat = Stat::mean(t::LATERAL_ERROR);
+/// Mean of the lateral error's size `|lateral_error_cm|`, cm.
+pub const ABS_LATERAL_ERROR: Stat = Stat::mean(t::LATERAL_ERROR)
+    .named("abs_lateral_error_cm")
+    .eval(Some("abs_lateral_error_cm"))
+    .by(Rule::MeanAbs);
+/// Fraction of trials in which the force field acted.
+pub const FIELD_ON_RATE: Stat = Stat::mean(t::FIELD_ON).eval(Some("field_on_fraction"));
+/// Fraction of catch trials.
+pub const CATCH_RATE: Stat = Stat::mean(t::CATCH_TRIAL).eval(None);
+
+/// Every summary, in the order of [`SUMMARY_COLUMNS`] (and of `eval`'s
+/// lines after the headline ones).
+pub const STATS: [Stat; 23] = [
+    CUMULATIVE_REWARD,
+    SUCCESS_RATE,
+    HELD_GOAL_RATE,
+    TIME_TO_GOAL,
+    FINAL_DISTANCE,
+    TOTAL_MUSCLE_FORCE,
+    MODELING_ERROR,
+    MAX_MODELING_ERROR,
+    STRAIGHTNESS,
+    ENDPOINT_RMS_SPEED,
+    SPEED_PEAKS,
+    MIN_JERK_R,
+    MEAN_ACTIVATION,
+    EXPLORATION_SD,
+    PEAK_SPEED,
+    PEAK_TO_MEAN_SPEED,
+    STRAIGHTNESS_RATIO,
+    ENDPOINT_VIBRATION,
+    COCONTRACTION,
+    LATERAL_ERROR,
+    ABS_LATERAL_ERROR,
+    FIELD_ON_RATE,
+    CATCH_RATE,
 ];
+
+/// How many summaries are columns of `runs.csv`.
+const RUNS_LEN: usize = {
+    let mut n = 0;
+    let mut i = 0;
+    while i < STATS.len() {
+        n += STATS[i].shown.runs as usize;
+        i += 1;
+    }
+    n
+};
+
+/// Names of the columns of [`Summary::columns`]: the summaries shown in
+/// `runs.csv`, in table order.
+pub const SUMMARY_COLUMNS: [&str; RUNS_LEN] = {
+    let mut columns = [""; RUNS_LEN];
+    let (mut i, mut k) = (0, 0);
+    while i < STATS.len() {
+        if STATS[i].shown.runs {
+            columns[k] = STATS[i].column;
+            k += 1;
+        }
+        i += 1;
+    }
+    columns
+};
+
+/// The summaries `eval` shows, in the order it prints them (and its JSON
+/// holds them): the headline ones (the trials' outcome), then the others,
+/// each in table order.
+pub fn eval_order() -> impl Iterator<Item = &'static Stat> {
+    let shown = || STATS.iter().filter(|s| s.shown.eval.is_some());
+    shown()
+        .filter(|s| s.shown.headline)
+        .chain(shown().filter(|s| !s.shown.headline))
+}
+
+/// The summaries of a set of trials ([`STATS`]): rates as fractions;
+/// optional metrics are averaged over the trials that have them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    pub trials: usize,
+    values: [Option<f64>; STATS.len()],
+}
+
+impl Default for Summary {
+    /// The summary of no trials.
+    fn default() -> Self {
+        Self::of(&[])
+    }
+}
 
 impl Summary {
     /// The summary of `trials`.
     pub fn of(trials: &[TrialMetrics]) -> Self {
-        let avg = |f: fn(&TrialMetrics) -> f64| mean(trials.iter().map(f)).unwrap_or(0.0);
-        let some = |f: fn(&TrialMetrics) -> Option<f64>| mean(trials.iter().filter_map(f));
         Self {
             trials: trials.len(),
-            cumulative_reward: avg(|m| m.cumulative_reward),
-            success_rate: avg(|m| f64::from(u8::from(m.reached))),
-            held_goal_rate: avg(|m| f64::from(u8::from(m.held_goal))),
-            time_to_goal: some(|m| m.time_to_goal),
-            final_distance: avg(|m| m.final_distance),
-            total_muscle_force: avg(|m| m.total_muscle_force),
-            modeling_error: some(|m| m.modeling_error),
-            max_modeling_error: trials
-                .iter()
-                .filter_map(|m| m.max_modeling_error)
-                .reduce(f64::max),
-            straightness: avg(|m| m.straightness),
-            endpoint_rms_speed: avg(|m| m.endpoint_rms_speed),
-            speed_peaks: avg(|m| f64::from(m.speed_peaks)),
-            min_jerk_r: some(|m| m.min_jerk_r),
-            mean_activation: avg(|m| m.mean_activation),
-            exploration_sd: avg(|m| m.exploration_sd),
-            peak_speed: avg(|m| m.peak_speed),
-            peak_to_mean_speed: some(|m| m.peak_to_mean_speed),
-            straightness_ratio: avg(|m| m.straightness_ratio),
-            endpoint_vibration: avg(|m| m.endpoint_vibration),
-            cocontraction: avg(|m| m.cocontraction),
-            lateral_error: avg(|m| m.lateral_error),
-            abs_lateral_error: avg(|m| m.lateral_error.abs()),
-            field_on_rate: avg(|m| f64::from(u8::from(m.field_on))),
-            catch_rate: avg(|m| f64::from(u8::from(m.catch_trial))),
+            values: STATS.map(|stat| stat.of(trials)),
         }
     }
 
-    /// The means as `(name, value)` in the order of [`SUMMARY_COLUMNS`]
-    /// (`None` where no trial has the metric).
+    /// The value of `stat` (`None` where no trial has the metric).
+    pub fn get(&self, stat: &Stat) -> Option<f64> {
+        let i = STATS
+            .iter()
+            .position(|s| s.column == stat.column)
+            .expect("every summary constant is in STATS");
+        self.values[i]
+    }
+
+    /// The value of `stat`, 0 where no trial has the metric (for the means
+    /// of metrics every trial has: never `None`).
+    pub fn real(&self, stat: &Stat) -> f64 {
+        self.get(stat).unwrap_or(0.0)
+    }
+
+    /// The summaries shown in `runs.csv` as `(name, value)` in the order of
+    /// [`SUMMARY_COLUMNS`] (`None` where no trial has the metric).
     pub fn columns(&self) -> [(&'static str, Option<f64>); SUMMARY_COLUMNS.len()] {
-        let values = [
-            Some(self.cumulative_reward),
-            Some(self.success_rate),
-            Some(self.held_goal_rate),
-            self.time_to_goal,
-            Some(self.final_distance),
-            Some(self.total_muscle_force),
-            self.modeling_error,
-            Some(self.straightness),
-            Some(self.endpoint_rms_speed),
-            Some(self.speed_peaks),
-            self.min_jerk_r,
-            Some(self.mean_activation),
-            Some(self.exploration_sd),
-            Some(self.peak_speed),
-            self.peak_to_mean_speed,
-            Some(self.straightness_ratio),
-            Some(self.endpoint_vibration),
-            Some(self.cocontraction),
-            Some(self.lateral_error),
-            Some(self.abs_lateral_error),
-            Some(self.field_on_rate),
-            Some(self.catch_rate),
-        ];
-        std::array::from_fn(|i| (SUMMARY_COLUMNS[i], values[i]))
+        let mut shown = STATS
+            .iter()
+            .zip(self.values)
+            .filter(|(stat, _)| stat.shown.runs)
+            .map(|(stat, v)| (stat.column, v));
+        std::array::from_fn(|_| shown.next().expect("SUMMARY_COLUMNS counts them"))
     }
 
     /// CSV cells in the order of [`SUMMARY_COLUMNS`] (empty where none).
@@ -216,30 +356,40 @@ pub(crate) mod tests {
         b.field_on = true;
         let s = Summary::of(&[a, b]);
         assert_eq!(s.trials, 2);
-        assert_eq!(s.success_rate, 0.5);
-        assert_eq!(s.held_goal_rate, 0.5);
-        assert_eq!(s.time_to_goal, Some(0.5));
-        assert_eq!(s.total_muscle_force, 1500.0);
-        assert_eq!(s.speed_peaks, 1.5);
-        assert_eq!(s.min_jerk_r, Some(0.9));
-        assert_eq!(s.modeling_error, None);
-        assert_eq!(s.max_modeling_error, Some(0.7));
-        assert_eq!(s.peak_to_mean_speed, Some(1.9));
-        assert_eq!(s.cocontraction, 500.0);
-        assert!((s.endpoint_vibration - 0.3).abs() < 1e-15);
-        assert_eq!(s.peak_speed, 60.0);
-        assert_eq!(s.straightness_ratio, 0.08);
+        assert_eq!(s.real(&SUCCESS_RATE), 0.5);
+        assert_eq!(s.real(&HELD_GOAL_RATE), 0.5);
+        assert_eq!(s.get(&TIME_TO_GOAL), Some(0.5));
+        assert_eq!(s.real(&TOTAL_MUSCLE_FORCE), 1500.0);
+        assert_eq!(s.real(&SPEED_PEAKS), 1.5);
+        assert_eq!(s.get(&MIN_JERK_R), Some(0.9));
+        assert_eq!(s.get(&MODELING_ERROR), None);
+        assert_eq!(s.get(&MAX_MODELING_ERROR), Some(0.7));
+        assert_eq!(s.get(&PEAK_TO_MEAN_SPEED), Some(1.9));
+        assert_eq!(s.real(&COCONTRACTION), 500.0);
+        assert!((s.real(&ENDPOINT_VIBRATION) - 0.3).abs() < 1e-15);
+        assert_eq!(s.real(&PEAK_SPEED), 60.0);
+        assert_eq!(s.real(&STRAIGHTNESS_RATIO), 0.08);
         let cells = s.cells();
         assert_eq!(cells.len(), SUMMARY_COLUMNS.len());
         assert_eq!(cells[0], "10");
         assert_eq!(cells[6], "", "no modeling error: an empty cell");
         assert_eq!(s.columns()[5], ("total_muscle_force_n", Some(1500.0)));
         assert_eq!(s.columns()[17], ("cocontraction_n", Some(500.0)));
-        assert_eq!(s.lateral_error, -1.0);
-        assert_eq!(s.abs_lateral_error, 2.0);
+        assert_eq!(s.real(&LATERAL_ERROR), -1.0);
+        assert_eq!(s.real(&ABS_LATERAL_ERROR), 2.0);
         assert_eq!(s.columns()[20], ("field_on", Some(0.5)));
         assert_eq!(s.columns()[21], ("catch_trial", Some(0.0)));
-        assert_eq!(Summary::of(&[]), Summary::default());
+        // No trials: 0 for the means of metrics every trial has, none for
+        // the others (what the derived `Default` gave).
+        let none = Summary::of(&[]);
+        assert_eq!(none, Summary::default());
+        assert_eq!(none.trials, 0);
+        for stat in &STATS {
+            let want = (!stat.metric.is_optional()).then_some(0.0);
+            assert_eq!(none.get(stat), want, "{}", stat.column);
+        }
+        assert_eq!(none.get(&SUCCESS_RATE), Some(0.0));
+        assert_eq!(none.get(&TIME_TO_GOAL), None);
     }
 
     #[test]
@@ -250,8 +400,8 @@ pub(crate) mod tests {
                 ..trial(i)
             })
             .collect();
-        assert_eq!(first_window(&history, 2).cumulative_reward, 0.5);
-        assert_eq!(last_window(&history, 2).cumulative_reward, 3.5);
+        assert_eq!(first_window(&history, 2).real(&CUMULATIVE_REWARD), 0.5);
+        assert_eq!(last_window(&history, 2).real(&CUMULATIVE_REWARD), 3.5);
         assert_eq!(last_window(&history, 10).trials, 5);
         assert_eq!(mean([]), None);
         assert_eq!(mean([1.0, 2.0]), Some(1.5));
