@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 use crate::sweep::gather::ConditionStats;
+use crate::sweep::result::col;
 use crate::sweep::stats::{self, Stat};
 
 /// The condition names the claims are decided on.
@@ -36,12 +37,12 @@ pub const MIN_JERK_PEAK_TO_MEAN: f64 = crate::sweep::report::MIN_JERK_PEAK_TO_ME
 /// The metrics whose per-seed values the claims use (pairs with a control,
 /// seeds whose reach held).
 pub const PER_SEED: [&str; 6] = [
-    "last_success_rate",
-    "force_fall",
-    "greedy_straightness_ratio",
-    "greedy_peak_speed_cm_s",
-    "greedy_peak_to_mean_speed",
-    "greedy_endpoint_vibration_cm",
+    col::LAST_SUCCESS_RATE,
+    col::FORCE_FALL,
+    col::GREEDY_STRAIGHTNESS_RATIO,
+    col::GREEDY_PEAK_SPEED,
+    col::GREEDY_PEAK_TO_MEAN_SPEED,
+    col::GREEDY_ENDPOINT_VIBRATION,
 ];
 
 /// The outcome of checking one claim.
@@ -115,16 +116,16 @@ impl ConditionMeans {
     ) -> Option<ConditionMeans> {
         Some(ConditionMeans {
             seeds: c.finished,
-            success: c.get("last_success_rate")?,
-            reward: c.get("last_cumulative_reward")?,
-            force_first: c.get("first_total_muscle_force_n")?,
-            force_last: c.get("last_total_muscle_force_n")?,
-            force_fall: c.get("force_fall"),
-            greedy_held: c.get("greedy_held_goal_rate")?,
-            greedy_rms_speed: c.get("greedy_endpoint_rms_speed_cm_s")?,
-            greedy_peaks: c.get("greedy_speed_peaks")?,
-            greedy_straightness: c.get("greedy_straightness_cm")?,
-            greedy_min_jerk_r: c.get("greedy_min_jerk_r"),
+            success: c.get(col::LAST_SUCCESS_RATE)?,
+            reward: c.get(col::LAST_CUMULATIVE_REWARD)?,
+            force_first: c.get(col::FIRST_TOTAL_MUSCLE_FORCE)?,
+            force_last: c.get(col::LAST_TOTAL_MUSCLE_FORCE)?,
+            force_fall: c.get(col::FORCE_FALL),
+            greedy_held: c.get(col::GREEDY_HELD_GOAL_RATE)?,
+            greedy_rms_speed: c.get(col::GREEDY_ENDPOINT_RMS_SPEED)?,
+            greedy_peaks: c.get(col::GREEDY_SPEED_PEAKS)?,
+            greedy_straightness: c.get(col::GREEDY_STRAIGHTNESS)?,
+            greedy_min_jerk_r: c.get(col::GREEDY_MIN_JERK_R),
             per_seed,
         })
     }
@@ -137,7 +138,7 @@ impl ConditionMeans {
     /// The seeds whose reach held: success over the last window at least
     /// [`HELD_SUCCESS`].
     pub fn held(&self) -> Vec<u64> {
-        stats::seeds_at_least(self.values("last_success_rate"), HELD_SUCCESS)
+        stats::seeds_at_least(self.values(col::LAST_SUCCESS_RATE), HELD_SUCCESS)
     }
 
     /// A metric's statistics over `seeds`.
@@ -268,7 +269,7 @@ pub fn fig6(results: &Results) -> ClaimVerdict {
         &[FIG6_50, FIG6_100, FIG6_200],
         |m| {
             let (a, b, c) = (m[0], m[1], m[2]);
-            let metric = "greedy_endpoint_vibration_cm";
+            let metric = col::GREEDY_ENDPOINT_VIBRATION;
             let grows = b.paired(a, metric, &b.seeds_of(metric), |v| v);
             let fails = c.success.mean < NOT_LEARNED_SUCCESS
                 || (a.success.mean > 0.0 && c.success.mean <= 0.5 * a.success.mean);
@@ -323,7 +324,7 @@ pub fn fig7(results: &Results) -> ClaimVerdict {
 /// fall over the held seeds.
 fn held_fall(mme: &ConditionMeans) -> (Vec<u64>, Option<Stat>) {
     let held = mme.held();
-    let fall = mme.over("force_fall", &held);
+    let fall = mme.over(col::FORCE_FALL, &held);
     (held, fall)
 }
 
@@ -340,11 +341,11 @@ pub fn fig9(results: &Results) -> ClaimVerdict {
         |m| {
             let (mme, c0) = (m[0], m[1]);
             let (held, fall) = held_fall(mme);
-            let seeds = mme.values("last_success_rate").len();
+            let seeds = mme.values(col::LAST_SUCCESS_RATE).len();
             let survives = seeds > 0 && held.len() as f64 >= SURVIVING_SEEDS * seeds as f64;
-            let straight = mme.paired(c0, "greedy_straightness_ratio", &held, |v| v);
-            let peak = mme.paired(c0, "greedy_peak_speed_cm_s", &held, |v| v);
-            let bell = mme.paired(c0, "greedy_peak_to_mean_speed", &held, |v| {
+            let straight = mme.paired(c0, col::GREEDY_STRAIGHTNESS_RATIO, &held, |v| v);
+            let peak = mme.paired(c0, col::GREEDY_PEAK_SPEED, &held, |v| v);
+            let bell = mme.paired(c0, col::GREEDY_PEAK_TO_MEAN_SPEED, &held, |v| {
                 (v - MIN_JERK_PEAK_TO_MEAN).abs()
             });
             let below = |d: Option<Stat>| d.is_some_and(|d| d.n >= 2 && d.hi < 0.0);
@@ -363,12 +364,12 @@ pub fn fig9(results: &Results) -> ClaimVerdict {
                     opt(straight, 3),
                     opt(peak, 1),
                     opt(bell, 2),
-                    opt(mme.over("greedy_straightness_ratio", &held), 3),
-                    opt(c0.over("greedy_straightness_ratio", &held), 3),
-                    opt(mme.over("greedy_peak_speed_cm_s", &held), 0),
-                    opt(c0.over("greedy_peak_speed_cm_s", &held), 0),
-                    opt(mme.over("greedy_peak_to_mean_speed", &held), 2),
-                    opt(c0.over("greedy_peak_to_mean_speed", &held), 2),
+                    opt(mme.over(col::GREEDY_STRAIGHTNESS_RATIO, &held), 3),
+                    opt(c0.over(col::GREEDY_STRAIGHTNESS_RATIO, &held), 3),
+                    opt(mme.over(col::GREEDY_PEAK_SPEED, &held), 0),
+                    opt(c0.over(col::GREEDY_PEAK_SPEED, &held), 0),
+                    opt(mme.over(col::GREEDY_PEAK_TO_MEAN_SPEED, &held), 2),
+                    opt(c0.over(col::GREEDY_PEAK_TO_MEAN_SPEED, &held), 2),
                 ),
             )
         },

@@ -8,6 +8,7 @@ use std::path::Path;
 use super::claims::{self, ClaimVerdict, ConditionMeans, Results};
 use crate::sweep::gather::Gathered;
 use crate::sweep::report::{self as sweep_report, cell};
+use crate::sweep::result::col;
 
 /// Each finished condition's statistics, by name, with the per-run numbers
 /// beyond the paper read from the run directories under `dir`.
@@ -49,26 +50,26 @@ fn claims_table(claims: &[ClaimVerdict]) -> String {
 /// The per-seed table of the numbers the claims decide on.
 fn per_seed_table(g: &Gathered) -> String {
     let cols = [
-        ("last_success_rate", "success", 100.0),
-        ("last_cumulative_reward", "reward", 1.0),
-        ("first_total_muscle_force_n", "force first (N)", 1.0),
-        ("last_total_muscle_force_n", "force last (N)", 1.0),
-        ("force_fall", "force fall", 100.0),
-        ("greedy_held_goal_rate", "greedy held", 1.0),
-        ("greedy_straightness_ratio", "straightness ratio", 1.0),
-        ("greedy_peak_speed_cm_s", "peak speed (cm/s)", 1.0),
-        ("greedy_peak_to_mean_speed", "peak/mean speed", 1.0),
+        (col::LAST_SUCCESS_RATE, "success", 100.0),
+        (col::LAST_CUMULATIVE_REWARD, "reward", 1.0),
+        (col::FIRST_TOTAL_MUSCLE_FORCE, "force first (N)", 1.0),
+        (col::LAST_TOTAL_MUSCLE_FORCE, "force last (N)", 1.0),
+        (col::FORCE_FALL, "force fall", 100.0),
+        (col::GREEDY_HELD_GOAL_RATE, "greedy held", 1.0),
+        (col::GREEDY_STRAIGHTNESS_RATIO, "straightness ratio", 1.0),
+        (col::GREEDY_PEAK_SPEED, "peak speed (cm/s)", 1.0),
+        (col::GREEDY_PEAK_TO_MEAN_SPEED, "peak/mean speed", 1.0),
         (
-            "greedy_endpoint_rms_speed_cm_s",
+            col::GREEDY_ENDPOINT_RMS_SPEED,
             "endpoint RMS speed (cm/s)",
             1.0,
         ),
         (
-            "greedy_endpoint_vibration_cm",
+            col::GREEDY_ENDPOINT_VIBRATION,
             "endpoint vibration (cm)",
             1.0,
         ),
-        ("greedy_min_jerk_r", "min-jerk r", 1.0),
+        (col::GREEDY_MIN_JERK_R, "min-jerk r", 1.0),
     ];
     let mut out = String::from("| condition | seed |");
     for (_, label, _) in cols {

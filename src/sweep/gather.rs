@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use super::manifest::{Manifest, RunSpec};
-use super::result::{self, split_line};
+use super::result::{self, col, split_line};
 use super::stats::{self, Stat};
 use super::status::{self, State};
 use crate::error::{Error, Result};
@@ -136,7 +136,7 @@ impl Gathered {
     /// Seeds of condition `name` whose reach held: success over the last
     /// window at least `threshold`.
     pub fn held_seeds(&self, name: &str, threshold: f64) -> Vec<u64> {
-        stats::seeds_at_least(&self.values(name, "last_success_rate"), threshold)
+        stats::seeds_at_least(&self.values(name, col::LAST_SUCCESS_RATE), threshold)
     }
 
     /// A metric's statistics over the seeds of condition `name` in `seeds`.

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::gather::{read_numbers, Gathered};
 use super::manifest::{run_files, Layout};
-use super::result::CURVE_WINDOW;
+use super::result::{col, CURVE_WINDOW};
 use super::stats::Stat;
 use super::svg::{self, Chart, Circle, Mark, Series};
 use crate::error::Result;
@@ -275,21 +275,21 @@ pub fn conditions_table(g: &Gathered) -> String {
             cell(&c.name),
             c.finished,
             c.runs,
-            show_pct(c.get("last_success_rate"), 1),
+            show_pct(c.get(col::LAST_SUCCESS_RATE), 1),
             held.len(),
             c.finished,
-            show_pct(g.stat_over(&c.name, "force_fall", &held), 1),
-            show(c.get("last_cumulative_reward"), 2),
-            show(c.get("first_total_muscle_force_n"), 0),
-            show(c.get("last_total_muscle_force_n"), 0),
-            show_pct(c.get("force_fall"), 1),
-            show_pct(c.get("greedy_held_goal_rate"), 0),
-            show(c.get("greedy_straightness_cm"), 2),
-            show(c.get("greedy_endpoint_rms_speed_cm_s"), 3),
-            show(c.get("greedy_endpoint_vibration_cm"), 3),
-            show(c.get("greedy_peak_speed_cm_s"), 0),
-            show(c.get("greedy_peak_to_mean_speed"), 2),
-            show(c.get("greedy_min_jerk_r"), 3),
+            show_pct(g.stat_over(&c.name, col::FORCE_FALL, &held), 1),
+            show(c.get(col::LAST_CUMULATIVE_REWARD), 2),
+            show(c.get(col::FIRST_TOTAL_MUSCLE_FORCE), 0),
+            show(c.get(col::LAST_TOTAL_MUSCLE_FORCE), 0),
+            show_pct(c.get(col::FORCE_FALL), 1),
+            show_pct(c.get(col::GREEDY_HELD_GOAL_RATE), 0),
+            show(c.get(col::GREEDY_STRAIGHTNESS), 2),
+            show(c.get(col::GREEDY_ENDPOINT_RMS_SPEED), 3),
+            show(c.get(col::GREEDY_ENDPOINT_VIBRATION), 3),
+            show(c.get(col::GREEDY_PEAK_SPEED), 0),
+            show(c.get(col::GREEDY_PEAK_TO_MEAN_SPEED), 2),
+            show(c.get(col::GREEDY_MIN_JERK_R), 3),
         );
     }
     out
@@ -297,28 +297,23 @@ pub fn conditions_table(g: &Gathered) -> String {
 
 /// The metrics of the paired table: `(column, label, digits, percent)`.
 const PAIRED: [(&str, &str, usize, bool); 6] = [
-    ("last_success_rate", "success (last 1,000)", 1, true),
-    ("force_fall", "force fall", 1, true),
+    (col::LAST_SUCCESS_RATE, "success (last 1,000)", 1, true),
+    (col::FORCE_FALL, "force fall", 1, true),
     (
-        "last_total_muscle_force_n",
+        col::LAST_TOTAL_MUSCLE_FORCE,
         "force, last 1,000 (N)",
         0,
         false,
     ),
     (
-        "greedy_straightness_ratio",
+        col::GREEDY_STRAIGHTNESS_RATIO,
         "greedy straightness ratio",
         3,
         false,
     ),
+    (col::GREEDY_PEAK_SPEED, "greedy peak speed (cm/s)", 1, false),
     (
-        "greedy_peak_speed_cm_s",
-        "greedy peak speed (cm/s)",
-        1,
-        false,
-    ),
-    (
-        "greedy_endpoint_vibration_cm",
+        col::GREEDY_ENDPOINT_VIBRATION,
         "greedy endpoint vibration (cm)",
         3,
         false,
@@ -347,7 +342,7 @@ pub fn paired_table(g: &Gathered, links: &str) -> String {
     out.push('\n');
     for (name, control) in controlled {
         let pairs = g
-            .paired(name, control, "last_success_rate")
+            .paired(name, control, col::LAST_SUCCESS_RATE)
             .map_or(0, |s| s.n);
         let _ = write!(out, "| `{}` | `{}` | {pairs} |", cell(name), cell(control));
         for (metric, _, digits, pct) in PAIRED {
@@ -359,7 +354,7 @@ pub fn paired_table(g: &Gathered, links: &str) -> String {
             };
             let _ = write!(out, " {shown} |");
         }
-        let d = g.paired_by(name, control, "greedy_peak_to_mean_speed", |v| {
+        let d = g.paired_by(name, control, col::GREEDY_PEAK_TO_MEAN_SPEED, |v| {
             (v - MIN_JERK_PEAK_TO_MEAN).abs()
         });
         let _ = writeln!(out, " {} |", show(d, 3));

@@ -19,7 +19,7 @@ use crate::experiment::history::parse_row;
 use crate::experiment::metrics::WINDOW_TRIALS;
 use crate::files::Confined;
 use crate::sweep::manifest::{run_files, Layout, Manifest};
-use crate::sweep::result::split_line;
+use crate::sweep::result::{col, split_line};
 use crate::sweep::status::{self, State};
 
 /// A run's latest means (over its last [`WINDOW_TRIALS`] trials).
@@ -263,9 +263,9 @@ pub fn result_latest(root: &Confined, rel: &Path) -> Option<Latest> {
         row.get(i)?.parse::<f64>().ok()
     };
     Some(Latest {
-        success: get("last_success_rate"),
-        reward: get("last_cumulative_reward"),
-        force: get("last_total_muscle_force_n"),
+        success: get(col::LAST_SUCCESS_RATE),
+        reward: get(col::LAST_CUMULATIVE_REWARD),
+        force: get(col::LAST_TOTAL_MUSCLE_FORCE),
     })
 }
 
