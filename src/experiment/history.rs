@@ -9,7 +9,7 @@
 use std::io::{BufRead, BufReader, Read};
 use std::path::{Path, PathBuf};
 
-use super::metrics::table::{self, header_of_first, index_of, Metric, COLUMNS};
+use super::metrics::table::{self, header_of_first, index_of, Metric, COLUMNS, METRICS};
 use super::metrics::{TrialMetrics, CSV_HEADER};
 use crate::files;
 
@@ -26,32 +26,41 @@ enum Older {
     Refused,
 }
 
-/// The headers older musclelabs wrote, newest first: the table's columns
-/// before `first_added`, the first column added since. (A column appended
-/// to the table adds a row here, `Read` when the metric is optional.)
-const OLDER: [(Metric, Older); 4] = [
-    (table::MODEL_STEP_ERROR, Older::Read),
-    (table::ESTIMATED_DELAY_MS, Older::Read),
-    (table::LATERAL_ERROR, Older::Refused),
-    (table::PEAK_SPEED, Older::Refused),
-];
+/// The first columns added since the older headers that are refused (each
+/// older header: the table's columns before it). Any other header made of
+/// the table's first columns, every later one optional (a metric appended
+/// since), is read.
+const REFUSED: [Metric; 2] = [table::LATERAL_ERROR, table::PEAK_SPEED];
+
+/// The table's columns from `n` on are all optional (empty in an older
+/// history that lacks them).
+fn optional_from(n: usize) -> bool {
+    METRICS[n..].iter().all(Metric::is_optional)
+}
 
 /// The older header `header` is, if any: how many columns it has and what
 /// to do with it.
 fn older_header(header: &[u8]) -> Option<(usize, Older)> {
-    OLDER.iter().find_map(|(first_added, what)| {
-        let n = index_of(first_added);
-        (header == format!("{}\n", header_of_first(n)).as_bytes()).then_some((n, *what))
+    (1..COLUMNS.len()).rev().find_map(|n| {
+        let what = if optional_from(n) {
+            Older::Read
+        } else if REFUSED.iter().any(|m| index_of(m) == n) {
+            Older::Refused
+        } else {
+            return None;
+        };
+        (header == format!("{}\n", header_of_first(n)).as_bytes()).then_some((n, what))
     })
 }
 
 /// The message refusing an older history of `n` columns: the columns added
 /// after them up to the next older header's (`a, b and c`).
 fn refused(label: &str, n: usize) -> String {
-    let end = OLDER
-        .iter()
-        .map(|(m, _)| index_of(m))
-        .filter(|&k| k > n)
+    let next_refused = REFUSED.iter().map(index_of).filter(|&k| k > n).min();
+    let first_read = (n + 1..COLUMNS.len()).find(|&k| optional_from(k));
+    let end = next_refused
+        .into_iter()
+        .chain(first_read)
         .min()
         .unwrap_or(COLUMNS.len());
     let added = &COLUMNS[n..end];
@@ -281,13 +290,18 @@ mod tests {
                 )
             );
         }
-        // The current header reads; a header of no musclelab is refused.
+        // The current header reads.
         let path = dir.path().join("h");
         std::fs::write(&path, format!("{CSV_HEADER}\n")).unwrap();
         assert_eq!(read(&path, 0, EMPTY_HASH, |_| {}), Ok(HistoryMark::empty()));
-        std::fs::write(&path, "trial,steps\n").unwrap();
-        assert!(read(&path, 0, EMPTY_HASH, |_| {})
-            .unwrap_err()
-            .contains("not a musclelab history"));
+        // Nor does a header that lacks a column every trial has (here
+        // `catch_trial`), nor one of no musclelab.
+        let pre_catch = format!("{pre_field},lateral_error_cm,field_on");
+        for header in [pre_catch.as_str(), "trial,steps"] {
+            std::fs::write(&path, format!("{header}\n")).unwrap();
+            assert!(read(&path, 0, EMPTY_HASH, |_| {})
+                .unwrap_err()
+                .contains("not a musclelab history"));
+        }
     }
 }

@@ -301,23 +301,20 @@ pub fn first_window(history: &[TrialMetrics], n: usize) -> Summary {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::experiment::Outcome;
 
-    /// A trial that reached and held the goal.
+    /// A trial that reached and held the goal (the metrics not named here
+    /// as `TrialMetrics::default()` has them: 0, none, false, a timeout).
     pub(crate) fn trial(i: u64) -> TrialMetrics {
         TrialMetrics {
             trial: i,
             steps: 150,
-            outcome: Outcome::Timeout,
             cumulative_reward: 10.0,
             reached: true,
             time_to_goal: Some(0.5),
             held_goal: true,
             final_distance: 1.0,
             total_muscle_force: 1000.0,
-            modeling_error: None,
             max_modeling_error: Some(0.3),
-            model_test_error: None,
             straightness: 2.0,
             endpoint_rms_speed: 1.0,
             speed_peaks: 1,
@@ -329,11 +326,7 @@ pub(crate) mod tests {
             straightness_ratio: 0.08,
             endpoint_vibration: 0.2,
             cocontraction: 400.0,
-            lateral_error: 0.0,
-            field_on: false,
-            catch_trial: false,
-            estimated_delay_ms: None,
-            model_step_error: None,
+            ..TrialMetrics::default()
         }
     }
 
