@@ -3,6 +3,7 @@
 //! [`Config`](crate::config::Config) that cannot hold bad values.
 
 pub mod file;
+pub mod tree;
 mod validate;
 mod write;
 
@@ -116,8 +117,14 @@ pub fn parse(text: &str, label: &str) -> Result<Config> {
 /// Parses preset text without validating it (a leading UTF-8 byte-order
 /// mark is skipped).
 pub fn parse_file(text: &str, label: &str) -> Result<PresetFile> {
+    read_file(text).map_err(|e| Error::input(e.at(label)))
+}
+
+/// Parses preset text without validating it (a leading UTF-8 byte-order
+/// mark is skipped); the error keeps its place apart from its message.
+pub fn read_file(text: &str) -> std::result::Result<PresetFile, RonError> {
     let text = strip_bom(text);
-    ron::from_str::<PresetFile>(text).map_err(|e| Error::input(ron_error(label, text, &e)))
+    ron::from_str::<PresetFile>(text).map_err(|e| RonError::new(text, &e))
 }
 
 /// `text` without a leading UTF-8 byte-order mark (which some editors
@@ -126,20 +133,40 @@ pub fn strip_bom(text: &str) -> &str {
     text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
-/// `label:line:col: message` for a RON error in `text`; where ron's message
-/// does not say what was wrong (a fraction or exponent in a whole-number
-/// field reads as "Expected comma"), the field and what it wants are added.
+/// A RON error in a text: where (1-based line and column) and what.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RonError {
+    pub line: usize,
+    pub col: usize,
+    /// What was wrong; where ron's message does not say (a fraction or
+    /// exponent in a whole-number field reads as "Expected comma"), the
+    /// field and what it wants are added.
+    pub message: String,
+}
+
+impl RonError {
+    /// The error `e` of parsing `text`.
+    pub fn new(text: &str, e: &ron::error::SpannedError) -> Self {
+        let at = e.span.start;
+        let hint = offset(text, at.line, at.col)
+            .and_then(|i| whole_number_hint(text, i))
+            .unwrap_or_default();
+        Self {
+            line: at.line,
+            col: at.col,
+            message: format!("{}{hint}", ron_message(&e.code)),
+        }
+    }
+
+    /// `label:line:col: message`.
+    pub fn at(&self, label: &str) -> String {
+        format!("{label}:{}:{}: {}", self.line, self.col, self.message)
+    }
+}
+
+/// `label:line:col: message` for a RON error in `text` (see [`RonError`]).
 pub fn ron_error(label: &str, text: &str, e: &ron::error::SpannedError) -> String {
-    let at = e.span.start;
-    let hint = offset(text, at.line, at.col)
-        .and_then(|i| whole_number_hint(text, i))
-        .unwrap_or_default();
-    format!(
-        "{label}:{}:{}: {}{hint}",
-        at.line,
-        at.col,
-        ron_message(&e.code)
-    )
+    RonError::new(text, e).at(label)
 }
 
 /// ron's message for `code`, except where it speaks of ron's own API (the
@@ -206,17 +233,9 @@ fn whole_number_hint(text: &str, i: usize) -> Option<String> {
     })
 }
 
-/// The fields [`to_ron`] leaves out when they hold their defaults (the
-/// `skip_serializing_if` fields of [`file`]), by path; a sweep may set them
-/// all the same.
-pub const OPTIONAL_FIELDS: [&str; 4] = [
-    "task.force_field",
-    "task.force_field_schedule",
-    "sensing.delay_estimate",
-    "sensing.delay_change",
-];
-
-/// Renders a configuration as a preset file, every field written out.
+/// Renders a configuration as a preset file: every field written out,
+/// except the `skip_serializing_if` fields of [`file`] that hold their
+/// defaults (a sweep may set those all the same, see [`tree`]).
 pub fn to_ron(config: &Config) -> String {
     let pretty = ron::ser::PrettyConfig::new()
         .struct_names(false)

@@ -14,8 +14,8 @@
 //! )
 //! ```
 //!
-//! Values stay RON text ([`RawValue`]) until they are spliced into a
-//! preset and parsed with the field's own type (`super::splice`).
+//! Values stay RON text ([`RawValue`]) until they are set in a preset's
+//! tree and parsed with the field's own type (`crate::preset::tree`).
 
 use std::fmt;
 
