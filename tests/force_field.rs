@@ -163,9 +163,14 @@ fn the_curl_adaptation_preset_is_fig5_with_a_scheduled_curl_field() {
     // A forward model beside the reach, which with no delay does not steer
     // it (the Smith predictor rolls it forward zero steps).
     assert_eq!(
-        curl.sensing.estimator,
+        curl.sensing.estimator(),
         Estimator::ForwardModel(ForwardModelVariant::Anchored)
     );
-    fig5.sensing.estimator = curl.sensing.estimator;
+    fig5.sensing = musclelab::config::Sensing::new(
+        fig5.sensing.delay(),
+        curl.sensing.estimator(),
+        fig5.plant.dt,
+    )
+    .unwrap();
     assert_eq!(fig5, curl, "fig5-no-delay's settings otherwise");
 }

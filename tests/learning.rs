@@ -279,7 +279,7 @@ fn every_step_is_learned_exactly_once_whatever_the_delay() {
             let log = run.update_log().unwrap();
             assert_eq!(log.len(), steps as usize, "{name}");
         }
-        assert_eq!(run.config.sensing.delay_steps, delay);
+        assert_eq!(run.config.sensing.delay_steps(), delay);
     }
 }
 

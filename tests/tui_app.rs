@@ -135,8 +135,8 @@ fn a_delay_switches_a_no_delay_run_to_the_delayed_estimator() {
     });
     trainer.boundary();
     let run = trainer.run();
-    assert_eq!(run.config.sensing.delay_steps, 5);
-    assert_eq!(run.config.sensing.estimator, Estimator::Delayed);
+    assert_eq!(run.config.sensing.delay_steps(), 5);
+    assert_eq!(run.config.sensing.estimator(), Estimator::Delayed);
     let knobs: Vec<&str> = trainer
         .knob_changes()
         .iter()
@@ -163,7 +163,7 @@ fn an_estimator_knob_change_applies_at_the_next_trial() {
     let (level, text) = last_notice(&mut trainer);
     assert_ne!(level, Level::Error, "{text}");
     assert_eq!(
-        trainer.run().config.sensing.estimator,
+        trainer.run().config.sensing.estimator(),
         Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
     );
     assert_eq!(trainer.knob_changes().len(), 1);

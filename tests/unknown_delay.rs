@@ -68,9 +68,9 @@ fn a_reconfigured_run_keeps_its_estimate_and_the_learner_is_not_told() {
     }
     let before = run.delay_estimator().cloned().unwrap();
     let mut config = run.config.clone();
-    config.sensing = musclelab::config::Sensing::new(0.2, config.sensing.estimator, 0.01)
+    config.sensing = musclelab::config::Sensing::new(0.2, config.sensing.estimator(), 0.01)
         .unwrap()
-        .with_delay_estimate(config.sensing.delay_estimate, 0.01)
+        .with_delay_estimate(config.sensing.delay_estimate(), 0.01)
         .unwrap();
     run.reconfigure(config).unwrap();
     assert_eq!(run.delay_estimator(), Some(&before));
@@ -226,9 +226,9 @@ fn measure_following_a_changed_delay() {
             if at > 0 {
                 let mut config = run.config.clone();
                 config.sensing =
-                    musclelab::config::Sensing::new(delay, config.sensing.estimator, 0.01)
+                    musclelab::config::Sensing::new(delay, config.sensing.estimator(), 0.01)
                         .unwrap()
-                        .with_delay_estimate(config.sensing.delay_estimate, 0.01)
+                        .with_delay_estimate(config.sensing.delay_estimate(), 0.01)
                         .unwrap();
                 run.reconfigure(config).unwrap();
             }

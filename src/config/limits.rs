@@ -53,9 +53,9 @@ pub fn weight_steps(config: &Config) -> u64 {
     let learner = (fields + 1) * (actor + critic) + (actor + 1) * 6 + critic + 1;
     let hidden = config.forward_model.hidden as u64;
     let model = 7 * hidden + (hidden + 1) * 4;
-    let delay = config.sensing.delay_steps as u64;
+    let delay = config.sensing.delay_steps() as u64;
     let learner_passes = if delay > 0 { 2 } else { 1 };
-    let model_passes = match config.sensing.estimator {
+    let model_passes = match config.sensing.estimator() {
         Estimator::ForwardModel(ForwardModelVariant::Anchored) => {
             1 + config.sensing.assumed_delay_bound() as u64
         }
@@ -65,8 +65,8 @@ pub fn weight_steps(config: &Config) -> u64 {
     // candidate lag each step.
     let estimate = config
         .sensing
-        .online
-        .map_or(0, |o| (o.max_steps as u64 + 1) * DELAY_FIT_WEIGHTS);
+        .online()
+        .map_or(0, |o| (o.max_steps() as u64 + 1) * DELAY_FIT_WEIGHTS);
     config.task.steps_per_trial as u64
         * (learner * learner_passes + model * model_passes + estimate)
 }

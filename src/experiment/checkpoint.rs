@@ -216,7 +216,7 @@ impl CheckpointFile {
             (None, Some(_)) => return Err("the forward model's weights are missing".to_string()),
             (None, None) => None,
         };
-        match (config.sensing.online, &self.delay_estimator) {
+        match (config.sensing.online(), &self.delay_estimator) {
             (Some(online), Some(e)) => e.check(online)?,
             (Some(_), None) => return Err("the delay estimate's state is missing".to_string()),
             (None, _) => {}

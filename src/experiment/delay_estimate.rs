@@ -119,9 +119,9 @@ impl DelayEstimator {
     /// A fresh estimate at the prior.
     pub fn new(online: OnlineDelay) -> Self {
         Self {
-            lag: online.prior_steps.min(online.max_steps),
+            lag: online.prior_steps().min(online.max_steps()),
             samples: 0,
-            lags: (0..=online.max_steps).map(|_| LagModel::new()).collect(),
+            lags: (0..=online.max_steps()).map(|_| LagModel::new()).collect(),
         }
     }
 
@@ -133,17 +133,18 @@ impl DelayEstimator {
     /// Whether this state fits `online`'s range and holds only finite
     /// numbers (a checkpoint's); the message says what is wrong.
     pub fn check(&self, online: OnlineDelay) -> Result<(), String> {
-        if self.lags.len() != online.max_steps + 1 {
+        if self.lags.len() != online.max_steps() + 1 {
             return Err(format!(
                 "the delay estimate has {} candidate lags but the preset's range makes {}",
                 self.lags.len(),
-                online.max_steps + 1
+                online.max_steps() + 1
             ));
         }
-        if self.lag > online.max_steps {
+        if self.lag > online.max_steps() {
             return Err(format!(
                 "the delay estimate {} steps is beyond the range's {}",
-                self.lag, online.max_steps
+                self.lag,
+                online.max_steps()
             ));
         }
         let finite = self.lags.iter().all(|m| {
@@ -229,10 +230,7 @@ mod tests {
     /// torque is low-pass noise (so neighbouring lags are correlated).
     fn run_synthetic(true_lag: usize, prior: usize, steps: usize) -> DelayEstimator {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let mut est = DelayEstimator::new(OnlineDelay {
-            max_steps: 20,
-            prior_steps: prior,
-        });
+        let mut est = DelayEstimator::new(OnlineDelay::new(20, prior).unwrap());
         let mut torques: Vec<Vector2<f64>> = Vec::new();
         let mut drive = Vector2::zeros();
         let mut q = ArmState::at_rest(Vector2::new(0.3, 1.8));

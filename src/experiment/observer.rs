@@ -64,10 +64,10 @@ impl Observer {
         model: Option<ForwardModel>,
         delay_estimator: Option<DelayEstimator>,
     ) -> Self {
-        let delay = config.sensing.delay_steps;
-        let delay_estimator = config.sensing.online.map(|online| {
+        let delay = config.sensing.delay_steps();
+        let delay_estimator = config.sensing.online().map(|online| {
             delay_estimator
-                .filter(|e| e.max_lag() == online.max_steps)
+                .filter(|e| e.max_lag() == online.max_steps())
                 .unwrap_or_else(|| DelayEstimator::new(online))
         });
         let sent = match delay_estimator {
@@ -75,7 +75,7 @@ impl Observer {
             None => Vec::new(),
         };
         Self {
-            estimator: config.sensing.estimator,
+            estimator: config.sensing.estimator(),
             delay,
             line: VecDeque::with_capacity(delay + 2),
             commands: VecDeque::with_capacity(delay + 1),

@@ -158,7 +158,7 @@ impl Run {
         Self {
             recorder: Recorder::new(config.task, config.plant.dt),
             td: DelayedTd::new(
-                config.sensing.delay_steps,
+                config.sensing.delay_steps(),
                 config.sensing.assumed_delay_bound(),
                 &learner,
             ),
@@ -268,10 +268,10 @@ impl Run {
     /// resumed, one saved after it holds the new delay already).
     fn change_delay_if_due(&mut self) {
         let sensing = self.config.sensing;
-        let Some(change) = sensing.delay_change else {
+        let Some(change) = sensing.delay_change() else {
             return;
         };
-        if change.at != self.trials_done || change.delay == sensing.delay {
+        if change.at != self.trials_done || change.delay == sensing.delay() {
             return;
         }
         let mut config = self.config.clone();

@@ -91,10 +91,10 @@ impl From<&Config> for PresetFile {
                 force_field_schedule: task.force_field_schedule,
             },
             sensing: SensingFile {
-                delay: config.sensing.delay,
-                estimator: config.sensing.estimator,
-                delay_estimate: config.sensing.delay_estimate,
-                delay_change: config.sensing.delay_change,
+                delay: config.sensing.delay(),
+                estimator: config.sensing.estimator(),
+                delay_estimate: config.sensing.delay_estimate(),
+                delay_change: config.sensing.delay_change(),
             },
             motor_noise: config.motor_noise,
             reward: RewardFile {

@@ -145,13 +145,13 @@ pub fn field_phases(h: &[TrialMetrics], s: FieldSchedule) -> Vec<(&'static str, 
 /// the last trial. Empty without an online estimate.
 pub fn delay_tracking(h: &[TrialMetrics], config: &Config) -> Vec<(&'static str, f64)> {
     let sensing = config.sensing;
-    if sensing.online.is_none() {
+    if sensing.online().is_none() {
         return Vec::new();
     }
-    let change = sensing.delay_change;
+    let change = sensing.delay_change();
     let truth = |t: u64| match change {
         Some(c) if t >= c.at => c.delay,
-        _ => sensing.delay,
+        _ => sensing.delay(),
     } * 1000.0;
     let error = |m: &TrialMetrics| m.estimated_delay_ms.map(|e| (e - truth(m.trial)).abs());
     let until = change.map_or(u64::MAX, |c| c.at);
@@ -207,7 +207,7 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
             continue;
         };
         let schedule = config.task.force_field_schedule;
-        if schedule.is_none() && config.sensing.online.is_none() {
+        if schedule.is_none() && config.sensing.online().is_none() {
             continue;
         }
         let Some(history) = read_history(&run_dir.join(run_files::METRICS)) else {

@@ -103,8 +103,8 @@ impl Knobs {
         // run; the trainer refreshes the shown value from the run.
         let criterion_ramp = c.is_scheduled().then_some((c.initial, c.final_));
         Self {
-            delay_ms: (config.sensing.delay * 1000.0).round().max(0.0) as u32,
-            estimator: config.sensing.estimator,
+            delay_ms: (config.sensing.delay() * 1000.0).round().max(0.0) as u32,
+            estimator: config.sensing.estimator(),
             noise_kind,
             noise_level,
             criterion,
@@ -161,17 +161,17 @@ impl Knobs {
             let delay = if self.delay_ms != from.delay_ms {
                 f64::from(self.delay_ms) / 1000.0
             } else {
-                c.sensing.delay
+                c.sensing.delay()
             };
             let estimator = if self.estimator != from.estimator {
                 self.estimator
             } else {
-                c.sensing.estimator
+                c.sensing.estimator()
             };
             // An online delay estimate stays on while the forward model
             // is the estimator (the learner is not told the new delay).
             let estimate = match estimator {
-                Estimator::ForwardModel(_) => c.sensing.delay_estimate,
+                Estimator::ForwardModel(_) => c.sensing.delay_estimate(),
                 _ => DelayEstimate::Known,
             };
             c.sensing = Sensing::new(delay, estimator, c.plant.dt)?

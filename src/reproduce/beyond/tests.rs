@@ -90,7 +90,10 @@ fn a_run_that_ends_before_the_field_has_only_its_null_numbers() {
 /// whose estimate is `estimate(trial)` ms.
 fn tracked(at: u64, estimate: impl Fn(u64) -> f64) -> Vec<(&'static str, f64)> {
     let mut config = crate::preset::load("unknown-delay-change").unwrap();
-    config.sensing.delay_change = Some(DelayChange { at, delay: 0.2 });
+    config.sensing = config
+        .sensing
+        .with_delay_change(Some(DelayChange { at, delay: 0.2 }), config.plant.dt)
+        .unwrap();
     let h: Vec<TrialMetrics> = (0..6000)
         .map(|i| {
             let mut m = trial(i);
