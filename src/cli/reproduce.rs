@@ -8,7 +8,7 @@ use clap::Args;
 
 use musclelab::reproduce::{self, report};
 use musclelab::sweep::manifest::Manifest;
-use musclelab::sweep::plan::{self, Written};
+use musclelab::sweep::plan_write::{self, Written};
 use musclelab::sweep::slurm::{self, SlurmOptions};
 use musclelab::{Error, Result};
 
@@ -76,7 +76,7 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         .transpose()?;
     let plan = reproduce::plan(args.seeds, args.trials, only.as_deref())?;
     let out = &args.out;
-    match plan::write(&plan, out, musclelab::sweep::REPRODUCE)? {
+    match plan_write::write(&plan, out, musclelab::sweep::REPRODUCE)? {
         Written::New => {}
         Written::AlreadyPlanned => eprintln!(
             "musclelab: {} holds this reproduction already: continuing it (finished runs are kept)",

@@ -12,7 +12,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use musclelab::sweep::execute::{self, Tally};
 use musclelab::sweep::file::{Report, SweepFile};
 use musclelab::sweep::manifest::Manifest;
-use musclelab::sweep::plan::{self, Written};
+use musclelab::sweep::plan;
+use musclelab::sweep::plan_write::{self, Written};
 use musclelab::sweep::slurm::{self, SlurmOptions};
 use musclelab::sweep::{gather, report, status};
 use musclelab::{files, reproduce, Error, Result};
@@ -131,7 +132,7 @@ fn plan_cmd(sweep: &Path, out: &Path) -> Result<()> {
     let text = files::read_bounded(sweep, files::PRESET_LIMIT, "sweep file")?;
     let file = SweepFile::parse(&text, &label)?;
     let plan = plan::expand(&file, &label, &text)?;
-    let written = plan::write(&plan, out, &text)?;
+    let written = plan_write::write(&plan, out, &text)?;
     let m = &plan.manifest;
     let trials: u64 = m.runs.iter().map(|r| r.trials).sum();
     match written {

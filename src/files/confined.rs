@@ -134,24 +134,21 @@ impl Confined {
     /// error (exit code 2, naming it) when it is anything else, or when a
     /// directory on its way is a symlink or not a directory.
     pub fn exists(&self, rel: &Path) -> Result<bool> {
-        let path = self.walk(rel)?;
-        match fs::symlink_metadata(path) {
-            Ok(m) if m.is_file() => Ok(true),
-            Ok(m) => Err(self.refusal(rel, m.file_type())),
-            Err(e) if e.kind() == ErrorKind::NotFound => Ok(false),
-            Err(e) => Err(Error::input(format!(
-                "{}: cannot look at it: {e}",
-                self.shown(rel).display()
-            ))),
-        }
+        self.is_kind(rel, |m| m.is_file())
     }
 
     /// `true` when `rel` is a real directory, `false` when it is absent;
     /// an error (exit code 2) when it is anything else.
     pub fn is_dir(&self, rel: &Path) -> Result<bool> {
+        self.is_kind(rel, |m| m.is_dir())
+    }
+
+    /// `true` when `rel` is there and `kind` of it, `false` when it is
+    /// absent; an error (exit code 2) when it is anything else.
+    fn is_kind(&self, rel: &Path, kind: fn(&Metadata) -> bool) -> Result<bool> {
         let path = self.walk(rel)?;
         match fs::symlink_metadata(path) {
-            Ok(m) if m.is_dir() => Ok(true),
+            Ok(m) if kind(&m) => Ok(true),
             Ok(m) => Err(self.refusal(rel, m.file_type())),
             Err(e) if e.kind() == ErrorKind::NotFound => Ok(false),
             Err(e) => Err(Error::input(format!(
@@ -314,6 +311,16 @@ impl Confined {
                 "{}: cannot remove: {e}",
                 self.shown(rel).display()
             ))),
+        }
+    }
+
+    /// Removes `rel` if present: a directory with what it holds, or a file
+    /// (a symbolic link itself, never what it points to).
+    pub fn remove_all(&self, rel: &Path) -> std::io::Result<()> {
+        match self.metadata(rel) {
+            Some(m) if m.is_dir() => fs::remove_dir_all(self.real(rel)),
+            Some(_) => fs::remove_file(self.real(rel)),
+            None => Ok(()),
         }
     }
 

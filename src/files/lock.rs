@@ -22,15 +22,40 @@ pub fn host() -> String {
         .unwrap_or_default()
 }
 
+/// Who holds a lock file or a sweep's plan marker: the `pid host` its
+/// text starts with.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Holder {
+    pub pid: u32,
+    pub host: String,
+}
+
+impl Holder {
+    /// The holder named by `text` (its first two words); `None` when the
+    /// first is no pid.
+    pub fn parse(text: &str) -> Option<Holder> {
+        let mut words = text.split_whitespace();
+        let pid = words.next()?.parse::<u32>().ok()?;
+        let host = words.next().unwrap_or("").to_string();
+        Some(Holder { pid, host })
+    }
+
+    /// `true` when the holder is a process of this host that runs.
+    pub fn alive_here(&self) -> bool {
+        self.host == host() && pid_alive(self.pid)
+    }
+
+    /// `true` when the holder is a process of this host that is dead.
+    pub fn dead_here(&self) -> bool {
+        self.host == host() && !pid_alive(self.pid)
+    }
+}
+
 /// `true` when the text of a lock file (`pid host`) names a process of
 /// this host that is dead: only then may the lock be removed. An unreadable
 /// text, another host or a live process is never stale.
 pub fn holder_is_dead(text: &str) -> bool {
-    let mut words = text.split_whitespace();
-    match words.next().and_then(|p| p.parse::<u32>().ok()) {
-        Some(pid) => words.next().unwrap_or("") == host() && !pid_alive(pid),
-        None => false,
-    }
+    Holder::parse(text).is_some_and(|h| h.dead_here())
 }
 
 impl Lock {

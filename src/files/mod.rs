@@ -12,7 +12,7 @@ mod temp;
 mod write;
 
 pub use confined::{read_no_follow, Confined};
-pub use lock::{holder_is_dead, host, KernelLock, Lock};
+pub use lock::{holder_is_dead, host, Holder, KernelLock, Lock};
 pub use read::{open_regular, read_bounded, CHECKPOINT_LIMIT, PRESET_LIMIT};
 pub use target::{real_path, same_file, Target};
 pub use temp::remove_stale_temps;

@@ -11,11 +11,11 @@ use std::time::{Instant, SystemTime, UNIX_EPOCH};
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
 use super::pool;
 use super::result;
-use super::status;
+use super::run_dir;
+pub use super::run_dir::check_runs;
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
 use crate::experiment::checkpoint_writer::CheckpointWriter;
-use crate::experiment::history::history_path;
 use crate::experiment::metrics::write_history_csv;
 use crate::experiment::{Run, TraceCsv};
 use crate::files::{self, Confined, KernelLock};
@@ -86,57 +86,6 @@ fn log(root: &Confined, id: &str, line: &str) {
     let _ = root.append(&Layout::log_rel(id), text.as_bytes());
 }
 
-/// The files of a run directory, other than its temp files.
-fn run_file_names() -> Vec<String> {
-    let ckpt = run_files::CHECKPOINT;
-    let history = history_path(Path::new(ckpt)).display().to_string();
-    let mut names: Vec<String> = [
-        run_files::PRESET,
-        ckpt,
-        run_files::METRICS,
-        run_files::GREEDY,
-        run_files::PATH,
-        run_files::CURVES,
-        run_files::RESULT,
-        run_files::FAILED,
-        run_files::DONE,
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    names.push(format!("{ckpt}.lock"));
-    names.push(format!("{history}.lock"));
-    names.push(history);
-    names
-}
-
-/// Checks, before a run is touched, everything of run `id` that `sweep
-/// run` reads or writes (exit code 2 naming the first bad one): `runs/`,
-/// `locks/`, `logs/` and `runs/<id>/` real directories (not symlinks), and
-/// every entry of the run's directory, its lock and its log regular files
-/// or absent. So no link is followed, and no FIFO waited on, later.
-pub fn check_run(root: &Confined, id: &str) -> Result<()> {
-    for d in ["runs", "locks", "logs"] {
-        root.is_dir(Path::new(d))?;
-    }
-    let run_dir = Layout::run_rel(id);
-    for (name, _) in root.entries(&run_dir)? {
-        root.exists(&run_dir.join(name))?;
-    }
-    for name in run_file_names() {
-        root.exists(&run_dir.join(name))?;
-    }
-    root.exists(&Layout::lock_rel(id))?;
-    root.exists(&Layout::log_rel(id))?;
-    Ok(())
-}
-
-/// [`check_run`] of every run in `runs`, before any is started.
-pub fn check_runs(dir: &Path, runs: &[&RunSpec]) -> Result<()> {
-    let root = Confined::new(dir)?;
-    runs.iter().try_for_each(|r| check_run(&root, &r.id))
-}
-
 /// The pid of a temp file of an atomic write, `.<name>.tmp-<pid>`.
 fn temp_pid(name: &str) -> Option<u32> {
     let (_, pid) = name.strip_prefix('.')?.rsplit_once(".tmp-")?;
@@ -187,14 +136,14 @@ pub fn run_one(
     stop: &AtomicBool,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Outcome> {
-    if status::done(root, spec).unwrap_or(false) {
+    if run_dir::done(root, spec).unwrap_or(false) {
         return Ok(Outcome::AlreadyDone);
     }
     if stop.load(Ordering::SeqCst) {
         // Stopped before this run began: leave it untouched.
         return Ok(Outcome::NotStarted);
     }
-    check_run(root, &spec.id)?;
+    run_dir::check_run(root, &spec.id)?;
     let lock_rel = Layout::lock_rel(&spec.id);
     // Who held the run last (`pid host`), before taking it over.
     let previous = root
@@ -233,7 +182,7 @@ pub fn run_one(
 /// results is removed (its preset must be the planned one), the last
 /// failure's marker removed, the directory checked again and tidied.
 fn begin(root: &Confined, spec: &RunSpec, previous: Option<&str>) -> Result<Option<Outcome>> {
-    match status::done(root, spec) {
+    match run_dir::done(root, spec) {
         Ok(true) => return Ok(Some(Outcome::AlreadyDone)),
         Ok(false) => {}
         Err(e) => {
@@ -243,7 +192,7 @@ fn begin(root: &Confined, spec: &RunSpec, previous: Option<&str>) -> Result<Opti
         }
     }
     root.remove(&Layout::run_file(&spec.id, run_files::FAILED))?;
-    check_run(root, &spec.id)?;
+    run_dir::check_run(root, &spec.id)?;
     tidy(root, &spec.id, previous);
     Ok(None)
 }

@@ -108,18 +108,18 @@ impl Manifest {
         let rel = Path::new(MANIFEST);
         let path = root.shown(rel);
         let Some(text) = root.read_opt(rel, 64 << 20, "sweep manifest")? else {
-            if root.metadata(Path::new(super::plan::PLANNING)).is_some() {
+            if root.metadata(Path::new(Layout::PLANNING)).is_some() {
                 return Err(Error::input(format!(
                     "{}: a plan that was interrupted before it wrote {MANIFEST}: run the same \
                      `musclelab sweep plan SWEEP.ron --out {}` again (it cleans up and plans)",
                     dir.display(),
-                    super::slurm::quote_path(dir)
+                    super::shell::quote_path(dir)
                 )));
             }
             return Err(Error::input(format!(
                 "{}: not a sweep directory (no {MANIFEST}; plan one with `musclelab sweep plan SWEEP.ron --out {}`)",
                 dir.display(),
-                super::slurm::quote_path(dir)
+                super::shell::quote_path(dir)
             )));
         };
         let manifest: Manifest = serde_json::from_str(&text).map_err(|e| {
@@ -294,6 +294,12 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The marker a plan keeps in the directory while it writes (removed
+    /// when the manifest is written): the planner's `pid host`, then the
+    /// entries it created, one a line, so an interrupted plan is cleaned up
+    /// by the next.
+    pub const PLANNING: &'static str = ".musclelab-planning";
+
     pub fn new(dir: &Path) -> Self {
         Layout {
             dir: dir.to_path_buf(),

@@ -4,7 +4,7 @@
 //!
 //! The pieces, in the order they act: [`file`] (the sweep file), [`plan`](mod@plan)
 //! (conditions and runs, each run's preset validated and written, with
-//! [`splice`] setting a preset field by its path), [`manifest`] (what a
+//! [`crate::preset::tree`] setting a preset field by its path), [`manifest`] (what a
 //! sweep directory holds), [`execute`] (runs under kernel locks, resumed
 //! from their autosaves, on the thread [`pool`]), [`status`], [`slurm`]
 //! (the sbatch scripts), [`gather`] (`runs.csv`, `conditions.csv`, with
@@ -27,11 +27,13 @@ pub mod file;
 pub mod gather;
 pub mod manifest;
 pub mod plan;
+pub mod plan_write;
 pub mod pool;
 pub mod report;
 pub mod result;
+pub mod run_dir;
+pub mod shell;
 pub mod slurm;
-pub mod splice;
 pub mod stats;
 pub mod status;
 pub mod svg;

@@ -3,17 +3,12 @@
 //! manifest and presets written into the sweep directory.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
 
 use super::file::{self, SweepFile};
-use super::manifest::{
-    preset_hash, run_files, Condition, Layout, Manifest, RunSpec, MANIFEST, MANIFEST_VERSION,
-};
-use super::splice;
+use super::manifest::{preset_hash, Condition, Manifest, RunSpec, MANIFEST_VERSION};
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::files::Confined;
-use crate::{files, preset};
+use crate::preset;
 
 /// `musclelab <version> (<git commit>[-dirty])`, fixed at build time.
 pub const VERSION: &str = env!("MUSCLELAB_VERSION");
@@ -59,7 +54,7 @@ fn configure(
 ) -> Result<Config> {
     let config =
         preset::load(base).map_err(|e| Error::input(format!("{label}: base `{base}`: {e}")))?;
-    let mut ron_text = preset::to_ron(&config);
+    let mut tree = preset::tree::Node::of(&preset::PresetFile::from(&config));
     for (path, value) in overrides {
         if matches!(path.as_str(), "seed" | "version") {
             return Err(Error::input(format!(
@@ -72,19 +67,14 @@ fn configure(
                 }
             )));
         }
-        ron_text = splice::set(&ron_text, path, value, &preset::OPTIONAL_FIELDS)
+        tree.set(path, value)
             .map_err(|e| Error::input(format!("{}: {what}: {e}", file::at(label, text, path))))?;
     }
-    let parsed =
-        preset::parse_file(&ron_text, "").and_then(|f| preset::validate(f).map_err(Error::input));
-    parsed.map_err(|e| {
-        let msg = e.to_string();
-        // A RON error carries the place in the generated preset: drop it.
-        let msg = msg.trim_start_matches(':');
-        let msg = match msg.split_once(": ") {
-            Some((place, rest)) if place.chars().all(|c| c.is_ascii_digit() || c == ':') => rest,
-            _ => msg,
-        };
+    // A RON error's place is in the generated preset: only its message is shown.
+    let checked = preset::read_file(&tree.to_ron())
+        .map_err(|e| e.message)
+        .and_then(preset::validate);
+    checked.map_err(|msg| {
         let first = overrides.first().map_or("", |(p, _)| p.as_str());
         Error::input(format!("{}: {what}: {msg}", file::at(label, text, first)))
     })
@@ -126,201 +116,21 @@ fn slug(name: &str) -> String {
 
 /// Expands a parsed sweep file into a plan, every condition validated.
 pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
-    let mut planned: Vec<Planned> = Vec::new();
-    for named in &sweep.conditions {
-        let base = named
-            .base
-            .clone()
-            .or_else(|| sweep.base.clone())
-            .expect("checked by SweepFile::parse");
-        let overrides: Vec<(String, String)> = named
-            .set
-            .0
-            .iter()
-            .map(|(k, v)| (k.clone(), v.get_ron().trim().to_string()))
-            .collect();
-        let what = format!("condition `{}`", named.name);
-        let config = configure(&base, &overrides, &what, label, text)?;
-        let trials = check_trials(
-            named.trials.or(sweep.trials).unwrap_or(config.trials),
-            &what,
-            label,
-        )?;
-        planned.push(Planned {
-            condition: Condition {
-                name: named.name.clone(),
-                base,
-                overrides,
-                trials,
-                control: named.control.clone(),
-            },
-            config,
-        });
-    }
-    let axes: Vec<String> = sweep.axes.0.iter().map(|(k, _)| k.clone()).collect();
-    if !axes.is_empty() {
-        let base = sweep.base.clone().expect("checked by SweepFile::parse");
-        let labels = axis_labels(&axes);
-        // Every value of every axis alone first: the message names the axis.
-        for (axis, values) in &sweep.axes.0 {
-            for v in values {
-                let value = v.get_ron().trim().to_string();
-                let what = format!("axis `{axis}` value `{}`", file::compact(&value));
-                configure(&base, &[(axis.clone(), value)], &what, label, text)?;
-            }
-        }
-        let sizes: Vec<usize> = sweep.axes.0.iter().map(|(_, v)| v.len()).collect();
-        let total: usize = sizes
-            .iter()
-            .try_fold(1usize, |acc, n| acc.checked_mul(*n))
-            .unwrap_or(usize::MAX);
-        if total.saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
-            return Err(Error::input(format!(
-                "{label}: the grid has {total} conditions x {} seeds, more than {} runs",
-                sweep.seeds.0.len(),
-                file::MAX_RUNS
-            )));
-        }
-        let base_config = preset::load(&base)?;
-        for k in 0..total {
-            // Mixed radix, the last axis fastest.
-            let mut rest = k;
-            let mut picks = vec![0usize; sizes.len()];
-            for (i, n) in sizes.iter().enumerate().rev() {
-                picks[i] = rest % n;
-                rest /= n;
-            }
-            let overrides: Vec<(String, String)> = sweep
-                .axes
-                .0
-                .iter()
-                .zip(&picks)
-                .map(|((axis, values), &p)| (axis.clone(), values[p].get_ron().trim().to_string()))
-                .collect();
-            let name = overrides
-                .iter()
-                .zip(&labels)
-                .map(|((_, v), l)| format!("{l}={}", file::compact(v)))
-                .collect::<Vec<_>>()
-                .join(",");
-            file::check_name(&name).map_err(|e| {
-                Error::input(format!(
-                    "{label}: the grid's condition {}: {e}; sweep such values as named conditions",
-                    file::shown(&name)
-                ))
-            })?;
-            let what = format!("condition `{name}`");
-            let config = configure(&base, &overrides, &what, label, text)?;
-            let trials = check_trials(sweep.trials.unwrap_or(base_config.trials), &what, label)?;
-            planned.push(Planned {
-                condition: Condition {
-                    name,
-                    base: base.clone(),
-                    overrides,
-                    trials,
-                    control: None,
-                },
-                config,
-            });
-        }
+    let mut planned = named_conditions(sweep, label, text)?;
+    if !sweep.axes.0.is_empty() {
+        planned.extend(grid_conditions(sweep, label, text)?);
     }
     if planned.is_empty() {
-        let base = sweep.base.clone().expect("checked by SweepFile::parse");
-        let config = configure(&base, &[], "the base preset", label, text)?;
-        file::check_name(&config.name).map_err(|e| {
-            Error::input(format!(
-                "{label}: the base preset's name {} names the condition: {e}",
-                file::shown(&config.name)
-            ))
-        })?;
-        let trials = check_trials(
-            sweep.trials.unwrap_or(config.trials),
-            "the base preset",
-            label,
-        )?;
-        planned.push(Planned {
-            condition: Condition {
-                name: config.name.clone(),
-                base,
-                overrides: Vec::new(),
-                trials,
-                control: None,
-            },
-            config,
-        });
+        planned.push(base_condition(sweep, label, text)?);
     }
-    let mut names = BTreeSet::new();
-    if let Some(dup) = planned
-        .iter()
-        .find(|p| !names.insert(p.condition.name.clone()))
-    {
-        return Err(Error::input(format!(
-            "{label}: two conditions are named `{}`",
-            dup.condition.name
-        )));
-    }
-    if let Some(control) = sweep.control.as_ref().filter(|c| !names.contains(*c)) {
-        let known: Vec<&str> = planned.iter().map(|p| p.condition.name.as_str()).collect();
-        return Err(Error::input(format!(
-            "{label}: control: no condition is named `{control}` (the conditions: {})",
-            known.join(", ")
-        )));
-    }
-    // Controls: a condition's own, else the sweep's; each names another
-    // condition.
-    for p in &mut planned {
-        if p.condition.control.is_none() && sweep.control.as_ref() != Some(&p.condition.name) {
-            p.condition.control.clone_from(&sweep.control);
-        }
-    }
-    for p in &planned {
-        let Some(control) = &p.condition.control else {
-            continue;
-        };
-        if control == &p.condition.name || !names.contains(control) {
-            let known: Vec<&str> = planned.iter().map(|p| p.condition.name.as_str()).collect();
-            return Err(Error::input(format!(
-                "{label}: condition `{}`: control: {} (the conditions: {})",
-                p.condition.name,
-                if control == &p.condition.name {
-                    "a condition cannot be its own control".to_string()
-                } else {
-                    format!("no condition is named `{control}`")
-                },
-                known.join(", ")
-            )));
-        }
-    }
+    check_controls(&mut planned, sweep, label)?;
     if planned.len().saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
         return Err(Error::input(format!(
             "{label}: more than {} runs",
             file::MAX_RUNS
         )));
     }
-    // Ids: the condition's slug and the seed; indexed when slugs collide.
-    let slugs: Vec<String> = planned.iter().map(|p| slug(&p.condition.name)).collect();
-    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
-    for s in &slugs {
-        *counts.entry(s.as_str()).or_default() += 1;
-    }
-    let width = planned.len().to_string().len();
-    let mut runs = Vec::new();
-    for (i, (p, s)) in planned.iter().zip(&slugs).enumerate() {
-        let stem = if counts[s.as_str()] > 1 {
-            format!("c{i:0width$}-{s}")
-        } else {
-            s.clone()
-        };
-        for &seed in &sweep.seeds.0 {
-            runs.push(RunSpec {
-                id: format!("{stem}-seed{seed}"),
-                condition: i,
-                seed,
-                trials: p.condition.trials,
-                preset_fnv: None,
-            });
-        }
-    }
+    let runs = run_specs(&planned, &sweep.seeds.0);
     let configs = planned.iter().map(|p| p.config.clone()).collect();
     let mut plan = Plan {
         manifest: Manifest {
@@ -345,6 +155,231 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
     Ok(plan)
 }
 
+/// The sweep's base preset (checked there by `SweepFile::parse` when a
+/// condition has none of its own).
+fn sweep_base(sweep: &SweepFile) -> String {
+    sweep.base.clone().expect("checked by SweepFile::parse")
+}
+
+/// The named conditions (`conditions: [...]`), each validated.
+fn named_conditions(sweep: &SweepFile, label: &str, text: &str) -> Result<Vec<Planned>> {
+    let mut planned = Vec::new();
+    for named in &sweep.conditions {
+        let base = named.base.clone().unwrap_or_else(|| sweep_base(sweep));
+        let overrides: Vec<(String, String)> = named
+            .set
+            .0
+            .iter()
+            .map(|(k, v)| (k.clone(), v.get_ron().trim().to_string()))
+            .collect();
+        let what = format!("condition `{}`", named.name);
+        let config = configure(&base, &overrides, &what, label, text)?;
+        let trials = check_trials(
+            named.trials.or(sweep.trials).unwrap_or(config.trials),
+            &what,
+            label,
+        )?;
+        planned.push(Planned {
+            condition: Condition {
+                name: named.name.clone(),
+                base,
+                overrides,
+                trials,
+                control: named.control.clone(),
+            },
+            config,
+        });
+    }
+    Ok(planned)
+}
+
+/// The grid's conditions (`axes: {...}`), every combination, the last
+/// axis fastest; every value of every axis is validated alone first, so a
+/// message names the axis.
+fn grid_conditions(sweep: &SweepFile, label: &str, text: &str) -> Result<Vec<Planned>> {
+    let base = sweep_base(sweep);
+    let axes: Vec<String> = sweep.axes.0.iter().map(|(k, _)| k.clone()).collect();
+    let labels = axis_labels(&axes);
+    for (axis, values) in &sweep.axes.0 {
+        for v in values {
+            let value = v.get_ron().trim().to_string();
+            let what = format!("axis `{axis}` value `{}`", file::compact(&value));
+            configure(&base, &[(axis.clone(), value)], &what, label, text)?;
+        }
+    }
+    let sizes: Vec<usize> = sweep.axes.0.iter().map(|(_, v)| v.len()).collect();
+    let total: usize = sizes
+        .iter()
+        .try_fold(1usize, |acc, n| acc.checked_mul(*n))
+        .unwrap_or(usize::MAX);
+    if total.saturating_mul(sweep.seeds.0.len()) > file::MAX_RUNS {
+        return Err(Error::input(format!(
+            "{label}: the grid has {total} conditions x {} seeds, more than {} runs",
+            sweep.seeds.0.len(),
+            file::MAX_RUNS
+        )));
+    }
+    let base_config = preset::load(&base)?;
+    let mut planned = Vec::new();
+    for k in 0..total {
+        let overrides = grid_overrides(sweep, &sizes, k);
+        let name = grid_name(&overrides, &labels, label)?;
+        let what = format!("condition `{name}`");
+        let config = configure(&base, &overrides, &what, label, text)?;
+        let trials = check_trials(sweep.trials.unwrap_or(base_config.trials), &what, label)?;
+        planned.push(Planned {
+            condition: Condition {
+                name,
+                base: base.clone(),
+                overrides,
+                trials,
+                control: None,
+            },
+            config,
+        });
+    }
+    Ok(planned)
+}
+
+/// The overrides of the grid's combination `k` (mixed radix over the axes'
+/// `sizes`, the last axis fastest).
+fn grid_overrides(sweep: &SweepFile, sizes: &[usize], k: usize) -> Vec<(String, String)> {
+    let mut rest = k;
+    let mut picks = vec![0usize; sizes.len()];
+    for (i, n) in sizes.iter().enumerate().rev() {
+        picks[i] = rest % n;
+        rest /= n;
+    }
+    sweep
+        .axes
+        .0
+        .iter()
+        .zip(&picks)
+        .map(|((axis, values), &p)| (axis.clone(), values[p].get_ron().trim().to_string()))
+        .collect()
+}
+
+/// A grid condition's name, `label=value,...`, checked as a name.
+fn grid_name(overrides: &[(String, String)], labels: &[String], label: &str) -> Result<String> {
+    let name = overrides
+        .iter()
+        .zip(labels)
+        .map(|((_, v), l)| format!("{l}={}", file::compact(v)))
+        .collect::<Vec<_>>()
+        .join(",");
+    file::check_name(&name).map_err(|e| {
+        Error::input(format!(
+            "{label}: the grid's condition {}: {e}; sweep such values as named conditions",
+            file::shown(&name)
+        ))
+    })?;
+    Ok(name)
+}
+
+/// The one condition of a sweep with neither conditions nor axes: the base
+/// preset, named after it.
+fn base_condition(sweep: &SweepFile, label: &str, text: &str) -> Result<Planned> {
+    let base = sweep_base(sweep);
+    let config = configure(&base, &[], "the base preset", label, text)?;
+    file::check_name(&config.name).map_err(|e| {
+        Error::input(format!(
+            "{label}: the base preset's name {} names the condition: {e}",
+            file::shown(&config.name)
+        ))
+    })?;
+    let trials = check_trials(
+        sweep.trials.unwrap_or(config.trials),
+        "the base preset",
+        label,
+    )?;
+    Ok(Planned {
+        condition: Condition {
+            name: config.name.clone(),
+            base,
+            overrides: Vec::new(),
+            trials,
+            control: None,
+        },
+        config,
+    })
+}
+
+/// Checks that condition names are unique, and sets and checks the
+/// controls: a condition's own, else the sweep's; each names another
+/// condition.
+fn check_controls(planned: &mut [Planned], sweep: &SweepFile, label: &str) -> Result<()> {
+    let mut names = BTreeSet::new();
+    if let Some(dup) = planned
+        .iter()
+        .find(|p| !names.insert(p.condition.name.clone()))
+    {
+        return Err(Error::input(format!(
+            "{label}: two conditions are named `{}`",
+            dup.condition.name
+        )));
+    }
+    let known: Vec<&str> = planned.iter().map(|p| p.condition.name.as_str()).collect();
+    let known = known.join(", ");
+    if let Some(control) = sweep.control.as_ref().filter(|c| !names.contains(*c)) {
+        return Err(Error::input(format!(
+            "{label}: control: no condition is named `{control}` (the conditions: {})",
+            known
+        )));
+    }
+    for p in planned.iter_mut() {
+        if p.condition.control.is_none() && sweep.control.as_ref() != Some(&p.condition.name) {
+            p.condition.control.clone_from(&sweep.control);
+        }
+    }
+    for p in planned.iter() {
+        let Some(control) = &p.condition.control else {
+            continue;
+        };
+        if control == &p.condition.name || !names.contains(control) {
+            return Err(Error::input(format!(
+                "{label}: condition `{}`: control: {} (the conditions: {})",
+                p.condition.name,
+                if control == &p.condition.name {
+                    "a condition cannot be its own control".to_string()
+                } else {
+                    format!("no condition is named `{control}`")
+                },
+                known
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The runs: every condition with every seed; ids are the condition's slug
+/// and the seed, indexed when slugs collide.
+fn run_specs(planned: &[Planned], seeds: &[u64]) -> Vec<RunSpec> {
+    let slugs: Vec<String> = planned.iter().map(|p| slug(&p.condition.name)).collect();
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    for s in &slugs {
+        *counts.entry(s.as_str()).or_default() += 1;
+    }
+    let width = planned.len().to_string().len();
+    let mut runs = Vec::new();
+    for (i, (p, s)) in planned.iter().zip(&slugs).enumerate() {
+        let stem = if counts[s.as_str()] > 1 {
+            format!("c{i:0width$}-{s}")
+        } else {
+            s.clone()
+        };
+        for &seed in seeds {
+            runs.push(RunSpec {
+                id: format!("{stem}-seed{seed}"),
+                condition: i,
+                seed,
+                trials: p.condition.trials,
+                preset_fnv: None,
+            });
+        }
+    }
+    runs
+}
+
 /// A run's effective preset: its condition's configuration with the
 /// run's seed and trials, named after the condition.
 pub fn run_config(plan: &Plan, run: &RunSpec) -> Config {
@@ -360,217 +395,6 @@ pub fn run_config(plan: &Plan, run: &RunSpec) -> Config {
         };
     }
     config
-}
-
-/// What [`write`] did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Written {
-    New,
-    /// The directory held this very sweep already: nothing was changed.
-    AlreadyPlanned,
-}
-
-/// The marker a plan keeps in the directory while it writes (removed when
-/// the manifest is written): the planner's `pid host`, then the entries
-/// it created, one a line, so an interrupted plan is cleaned up by the next.
-pub const PLANNING: &str = ".musclelab-planning";
-
-/// What a sweep directory's commands write besides `runs/` and the
-/// manifest: a directory that holds one of these already (a file of the
-/// user's) is refused by `plan`, so nothing of the user's is overwritten.
-pub const OUTPUTS: [&str; 10] = [
-    "locks",
-    "logs",
-    "runs.csv",
-    "conditions.csv",
-    "paired.csv",
-    "figures",
-    "REPORT.md",
-    "sweep.sbatch",
-    "gather.sbatch",
-    "slurm",
-];
-
-/// The entries a plan may create and so remove (the marker lists them).
-const CREATED: [&str; 4] = ["runs", "locks", "logs", "sweep.ron"];
-
-/// Refuses a directory path that holds a control character (exit code 2):
-/// it would reach messages, scripts and reports.
-fn check_dir_name(dir: &Path) -> Result<()> {
-    let s = dir.to_string_lossy();
-    if let Some(c) = s.chars().find(|c| c.is_control()) {
-        return Err(Error::input(format!(
-            "--out {s:?}: holds the control character {c:?}; choose a directory name without one"
-        )));
-    }
-    Ok(())
-}
-
-/// `true` while the planner named in the marker runs on this host.
-fn planner_alive(marker_text: &str) -> bool {
-    let mut holder = marker_text.lines().next().unwrap_or("").split_whitespace();
-    let pid = holder.next().and_then(|p| p.parse::<u32>().ok());
-    let host = holder.next().unwrap_or("");
-    pid.is_some_and(|pid| host == files::host() && files::pid_alive(pid))
-}
-
-/// Removes `rel` (a directory with what it holds, or a file) if present.
-fn remove_entry(root: &Confined, rel: &Path) -> Result<()> {
-    match root.metadata(rel) {
-        Some(m) if m.is_dir() => std::fs::remove_dir_all(root.real(rel)),
-        Some(_) => std::fs::remove_file(root.real(rel)),
-        None => Ok(()),
-    }
-    .map_err(|e| {
-        Error::failure(format!(
-            "{}: cannot remove what an interrupted plan left: {e}",
-            root.shown(rel).display()
-        ))
-    })
-}
-
-/// Cleans up after an interrupted plan (its marker left in the directory):
-/// removes what the marker says that plan created, then the marker. The
-/// marker of a planner still alive on this host is refused (exit code 2).
-fn clean_interrupted(root: &Confined) -> Result<bool> {
-    let marker = Path::new(PLANNING);
-    let Some(text) = root.read_opt(marker, 64 << 10, "plan marker")? else {
-        return Ok(false);
-    };
-    if planner_alive(&text) {
-        return Err(Error::input(format!(
-            "{}: being planned by another musclelab ({}, marker {}); wait for it to finish",
-            root.dir().display(),
-            text.lines().next().unwrap_or("").trim(),
-            root.shown(marker).display()
-        )));
-    }
-    for entry in text.lines().skip(1).filter(|l| CREATED.contains(l)) {
-        remove_entry(root, Path::new(entry))?;
-    }
-    root.remove(marker)?;
-    Ok(true)
-}
-
-/// Writes a plan into `dir`: every run's `preset.ron`, the sweep file's
-/// text as `sweep.ron`, and the manifest last, through [`Confined`] (no link
-/// followed). A directory that holds another sweep, or files a sweep would
-/// write, is refused (exit code 2); one that holds this same sweep is left
-/// as it is. Only what this call creates is ever removed (on a failure); a
-/// `sweep.ron` already there is kept when it is this sweep's text and
-/// refused otherwise. A plan that was interrupted (killed) is cleaned up and
-/// made again by the same command.
-pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
-    check_dir_name(dir)?;
-    if std::fs::symlink_metadata(dir).is_err() {
-        std::fs::create_dir_all(dir).map_err(|e| {
-            Error::input(format!(
-                "{}: cannot create the directory: {e}",
-                dir.display()
-            ))
-        })?;
-    }
-    let root = Confined::new(dir)?;
-    let marker = Path::new(PLANNING);
-    if root.exists(Path::new(MANIFEST))? {
-        let old = Manifest::load(dir)?;
-        if old.same_sweep(&plan.manifest) {
-            // A plan killed between its manifest and its marker's removal.
-            if let Some(text) = root.read_opt(marker, 64 << 10, "plan marker")? {
-                if !planner_alive(&text) {
-                    root.remove(marker)?;
-                }
-            }
-            return Ok(Written::AlreadyPlanned);
-        }
-        return Err(Error::input(format!(
-            "{}: holds another sweep ({} runs of {} conditions, planned by {}); plan into a new directory",
-            dir.display(),
-            old.runs.len(),
-            old.conditions.len(),
-            old.planned_by
-        )));
-    }
-    if clean_interrupted(&root)? {
-        eprintln!(
-            "musclelab: {}: an interrupted plan was cleaned up; planning again",
-            dir.display()
-        );
-    }
-    if root.metadata(Path::new("runs")).is_some() {
-        return Err(Error::input(format!(
-            "{}: has a runs/ directory but no {MANIFEST}: not a sweep this musclelab planned; plan into a new directory",
-            dir.display()
-        )));
-    }
-    for name in OUTPUTS {
-        if let Some(m) = root.metadata(Path::new(name)) {
-            let link = if m.file_type().is_symlink() {
-                " (a symbolic link)"
-            } else {
-                ""
-            };
-            return Err(Error::input(format!(
-                "{}: holds {name}{link}, which a sweep writes; plan into a new or empty directory",
-                dir.display()
-            )));
-        }
-    }
-    let sweep_file = Path::new("sweep.ron");
-    let write_sweep_file = match root.read_opt(sweep_file, files::PRESET_LIMIT, "sweep file")? {
-        Some(t) if t == sweep_text => false,
-        Some(_) => {
-            return Err(Error::input(format!(
-                "{}: exists and is not this sweep file; plan into a new or empty directory",
-                root.shown(sweep_file).display()
-            )))
-        }
-        None => true,
-    };
-    let mut created: Vec<&str> = vec!["runs", "locks", "logs"];
-    if write_sweep_file {
-        created.push("sweep.ron");
-    }
-    let mut marker_text = format!("{} {}\n", std::process::id(), files::host());
-    for c in &created {
-        marker_text.push_str(c);
-        marker_text.push('\n');
-    }
-    root.write(marker, &marker_text).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot write in the directory ({e})",
-            dir.display()
-        ))
-    })?;
-    let result = (|| -> Result<()> {
-        for d in ["runs", "locks", "logs"] {
-            root.create_dir_all(Path::new(d))?;
-        }
-        for run in &plan.manifest.runs {
-            root.create_dir_all(&Layout::run_rel(&run.id))?;
-            let config = run_config(plan, run);
-            root.write(
-                &Layout::run_file(&run.id, run_files::PRESET),
-                preset::to_ron(&config),
-            )?;
-        }
-        if write_sweep_file {
-            root.write(sweep_file, sweep_text)?;
-        }
-        root.write(Path::new(MANIFEST), plan.manifest.to_json())?;
-        root.remove(marker).map(drop)
-    })();
-    if let Err(e) = result {
-        // Leave no half-planned sweep behind (a full disk): what this plan
-        // created goes (and only that), so the same plan can be tried again.
-        let _ = root.remove(Path::new(MANIFEST));
-        for c in &created {
-            let _ = remove_entry(&root, Path::new(c));
-        }
-        let _ = root.remove(marker);
-        return Err(e);
-    }
-    Ok(Written::New)
 }
 
 #[cfg(test)]
@@ -610,7 +434,7 @@ mod tests {
             "delay-0.05_motor_noise-SignalDependent0.02-seed2"
         );
         assert!(p.manifest.runs.iter().all(|r| r.trials == 50));
-        assert_eq!(p.configs[3].sensing.delay_steps, 10);
+        assert_eq!(p.configs[3].sensing.delay_steps(), 10);
         assert_ne!(p.configs[0].motor_noise, p.configs[1].motor_noise);
         let c = run_config(&p, &p.manifest.runs[7]);
         assert_eq!((c.seed, c.trials), (2, 50));

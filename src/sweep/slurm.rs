@@ -7,6 +7,7 @@ use std::path::Path;
 use std::process::Command;
 
 use super::manifest::Manifest;
+pub use super::shell::{quote_path, shell_quote};
 use crate::error::{Error, Result};
 use crate::files;
 
@@ -19,26 +20,6 @@ pub struct SlurmOptions {
     /// At most this many array tasks at once (`%K`).
     pub max_parallel: Option<u64>,
     pub runs_per_task: usize,
-}
-
-/// Quotes a word for a POSIX shell: as it is when it holds only characters
-/// no shell treats specially, else in single quotes (a `'` inside written
-/// `'\''`), so a pasted command line sees exactly one word.
-pub fn shell_quote(s: &str) -> String {
-    if !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
-    {
-        s.to_string()
-    } else {
-        format!("'{}'", s.replace('\'', "'\\''"))
-    }
-}
-
-/// [`shell_quote`] of a path shown lossily: for command lines printed to
-/// people (a path that is not UTF-8 is shown with U+FFFD; scripts refuse it).
-pub fn quote_path(path: &Path) -> String {
-    shell_quote(&path.to_string_lossy())
 }
 
 /// A path that goes into a generated script: UTF-8, and no control

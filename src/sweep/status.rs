@@ -5,8 +5,7 @@ use std::io::Read;
 use std::path::Path;
 
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
-use super::result;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::experiment::history::history_path;
 use crate::files::{Confined, KernelLock};
 
@@ -111,26 +110,6 @@ pub fn history_rows(root: &Confined, rel: &Path) -> std::result::Result<u64, Str
     }
 }
 
-/// Whether run `run` is done: `Ok(true)` when its `done` marker is there
-/// with a `result.csv` whose row names it and a preset as planned;
-/// `Ok(false)` without a marker; an error (exit code 2) that says what to
-/// do for a marker that cannot be trusted.
-pub fn done(root: &Confined, run: &RunSpec) -> Result<bool> {
-    let marker = Layout::run_file(&run.id, run_files::DONE);
-    if !root.exists(&marker)? {
-        return Ok(false);
-    }
-    Manifest::read_preset(root, run)?;
-    result::read_row(root, &run.id).map_err(|e| {
-        Error::input(format!(
-            "{}: a done marker without its results ({e}); `musclelab sweep run {}` runs it again",
-            root.shown(&marker).display(),
-            root.dir().display()
-        ))
-    })?;
-    Ok(true)
-}
-
 /// The failure the run's log tells of last, when its last line is one
 /// (a run whose `failed` marker could not be written).
 fn failure_in_log(root: &Confined, id: &str) -> Option<String> {
@@ -162,13 +141,13 @@ pub fn of_with(
 ) -> RunStatus {
     let lock = Layout::lock_rel(&run.id);
     let ckpt = Layout::run_file(&run.id, run_files::CHECKPOINT);
-    if let Err(e) = super::execute::check_run(root, &run.id) {
+    if let Err(e) = super::run_dir::check_run(root, &run.id) {
         return RunStatus {
             count_error: Some(format!("not counted: {e}")),
             ..RunStatus::failed(0, e.to_string())
         };
     }
-    match done(root, run) {
+    match super::run_dir::done(root, run) {
         Ok(true) => {
             return RunStatus {
                 state: State::Done,

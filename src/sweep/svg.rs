@@ -107,9 +107,52 @@ fn range(values: impl Iterator<Item = f64>, from_zero: bool) -> (f64, f64) {
     (if from_zero && lo >= 0.0 { lo } else { lo - pad }, hi + pad)
 }
 
+/// Where a chart's plot area is and what it shows: the panel's corner,
+/// the plot area's top-left corner and size, px, and the data ranges.
+#[derive(Clone, Copy)]
+struct Frame {
+    x0: f64,
+    y0: f64,
+    left: f64,
+    top: f64,
+    pw: f64,
+    ph: f64,
+    xlo: f64,
+    xhi: f64,
+    ylo: f64,
+    yhi: f64,
+}
+
+impl Frame {
+    /// The x pixel of data `x`.
+    fn sx(&self, x: f64) -> f64 {
+        self.left + (x - self.xlo) / (self.xhi - self.xlo) * self.pw
+    }
+
+    /// The y pixel of data `y`.
+    fn sy(&self, y: f64) -> f64 {
+        self.top + self.ph - (y - self.ylo) / (self.yhi - self.ylo) * self.ph
+    }
+}
+
 impl Chart {
     /// Draws the chart into `out` with its top-left corner at `(x0, y0)`.
     pub fn render_into(&self, out: &mut String, x0: f64, y0: f64) {
+        let f = self.frame(x0, y0);
+        self.axes(out, &f);
+        let _ = writeln!(out, r##"<g clip-path="url(#clip{})">"##, clip_id(x0, y0));
+        self.circles(out, &f);
+        self.bands(out, &f);
+        self.lines(out, &f);
+        self.marks(out, &f);
+        let _ = writeln!(out, "</g>");
+        self.legend(out, &f);
+    }
+
+    /// The plot area of the panel at `(x0, y0)` and the data ranges: every
+    /// point, band, circle and mark inside (one scale on both axes when
+    /// `equal_aspect`).
+    fn frame(&self, x0: f64, y0: f64) -> Frame {
         let (w, h) = PANEL;
         let (pw, ph) = (
             w - MARGIN_LEFT - MARGIN_RIGHT,
@@ -149,11 +192,35 @@ impl Chart {
             (xlo, xhi) = (cx - pw / scale / 2.0, cx + pw / scale / 2.0);
             (ylo, yhi) = (cy - ph / scale / 2.0, cy + ph / scale / 2.0);
         }
-        let left = x0 + MARGIN_LEFT;
-        let top = y0 + MARGIN_TOP;
-        let sx = move |x: f64| left + (x - xlo) / (xhi - xlo) * pw;
-        let sy = move |y: f64| top + ph - (y - ylo) / (yhi - ylo) * ph;
+        Frame {
+            x0,
+            y0,
+            left: x0 + MARGIN_LEFT,
+            top: y0 + MARGIN_TOP,
+            pw,
+            ph,
+            xlo,
+            xhi,
+            ylo,
+            yhi,
+        }
+    }
 
+    /// The title, the plot area, the ticks and grid lines, the axis labels
+    /// and the plot area's clip path.
+    fn axes(&self, out: &mut String, f: &Frame) {
+        let Frame {
+            x0,
+            y0,
+            left,
+            top,
+            pw,
+            ph,
+            xlo,
+            xhi,
+            ylo,
+            yhi,
+        } = *f;
         let _ = writeln!(
             out,
             r##"<text x="{:.1}" y="{:.1}" font-size="15" text-anchor="middle" font-weight="bold">{}</text>"##,
@@ -166,7 +233,7 @@ impl Chart {
             r##"<rect x="{left:.1}" y="{top:.1}" width="{pw:.1}" height="{ph:.1}" fill="white" stroke="#444"/>"##
         );
         for t in ticks(xlo, xhi) {
-            let x = sx(t);
+            let x = f.sx(t);
             let _ = writeln!(
                 out,
                 r##"<line x1="{x:.1}" y1="{top:.1}" x2="{x:.1}" y2="{:.1}" stroke="#e4e4e4"/><text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle">{}</text>"##,
@@ -176,7 +243,7 @@ impl Chart {
             );
         }
         for t in ticks(ylo, yhi) {
-            let y = sy(t);
+            let y = f.sy(t);
             let _ = writeln!(
                 out,
                 r##"<line x1="{left:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#e4e4e4"/><text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end">{}</text>"##,
@@ -204,16 +271,24 @@ impl Chart {
             r##"<clipPath id="clip{}"><rect x="{left:.1}" y="{top:.1}" width="{pw:.1}" height="{ph:.1}"/></clipPath>"##,
             clip_id(x0, y0)
         );
-        let _ = writeln!(out, r##"<g clip-path="url(#clip{})">"##, clip_id(x0, y0));
+    }
+
+    /// The circles (the goal).
+    fn circles(&self, out: &mut String, f: &Frame) {
+        let (xlo, xhi, pw) = (f.xlo, f.xhi, f.pw);
         for c in &self.circles {
             let r = c.radius / (xhi - xlo) * pw;
             let _ = writeln!(
                 out,
                 r##"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="#ffe9a8" stroke="#b8860b" stroke-width="1.5"/>"##,
-                sx(c.centre.0),
-                sy(c.centre.1)
+                f.sx(c.centre.0),
+                f.sy(c.centre.1)
             );
         }
+    }
+
+    /// Each series' band, shaded in its colour (only finite corners).
+    fn bands(&self, out: &mut String, f: &Frame) {
         for (i, s) in self.series.iter().enumerate() {
             let colour = PALETTE[i % PALETTE.len()];
             let band: Vec<&(f64, f64, f64)> = s
@@ -228,12 +303,12 @@ impl Chart {
                         d,
                         "{}{:.1},{:.1} ",
                         if k == 0 { "M" } else { "L" },
-                        sx(b.0),
-                        sy(b.2)
+                        f.sx(b.0),
+                        f.sy(b.2)
                     );
                 }
                 for b in band.iter().rev() {
-                    let _ = write!(d, "L{:.1},{:.1} ", sx(b.0), sy(b.1));
+                    let _ = write!(d, "L{:.1},{:.1} ", f.sx(b.0), f.sy(b.1));
                 }
                 let _ = writeln!(
                     out,
@@ -242,6 +317,10 @@ impl Chart {
                 );
             }
         }
+    }
+
+    /// Each series' line, lifted over non-finite points.
+    fn lines(&self, out: &mut String, f: &Frame) {
         for (i, s) in self.series.iter().enumerate() {
             let colour = PALETTE[i % PALETTE.len()];
             let mut d = String::new();
@@ -255,8 +334,8 @@ impl Chart {
                     d,
                     "{}{:.1},{:.1} ",
                     if pen_down { "L" } else { "M" },
-                    sx(x),
-                    sy(y)
+                    f.sx(x),
+                    f.sy(y)
                 );
                 pen_down = true;
             }
@@ -268,8 +347,12 @@ impl Chart {
                 );
             }
         }
+    }
+
+    /// The marks (the start), a cross each.
+    fn marks(&self, out: &mut String, f: &Frame) {
         for m in &self.marks {
-            let (x, y) = (sx(m.at.0), sy(m.at.1));
+            let (x, y) = (f.sx(m.at.0), f.sy(m.at.1));
             let _ = writeln!(
                 out,
                 r##"<path d="M{:.1},{:.1} L{:.1},{:.1} M{:.1},{:.1} L{:.1},{:.1}" stroke="black" stroke-width="2"/>"##,
@@ -283,8 +366,11 @@ impl Chart {
                 y - 6.0
             );
         }
-        let _ = writeln!(out, "</g>");
-        // Legend: series, then the circles and marks.
+    }
+
+    /// The legend: series, then the circles and marks.
+    fn legend(&self, out: &mut String, f: &Frame) {
+        let (left, top, pw) = (f.left, f.top, f.pw);
         let mut entries: Vec<(String, &str)> = self
             .series
             .iter()
