@@ -96,6 +96,54 @@ fn clean_interrupted(root: &Confined) -> Result<bool> {
 /// refused otherwise. A plan that was interrupted (killed) is cleaned up and
 /// made again by the same command.
 pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
+    let root = open_dir(dir)?;
+    if let Some(written) = already_planned(&root, dir, plan)? {
+        return Ok(written);
+    }
+    check_free(&root, dir)?;
+    let sweep_file = Path::new("sweep.ron");
+    let write_sweep_file = match root.read_opt(sweep_file, files::PRESET_LIMIT, "sweep file")? {
+        Some(t) if t == sweep_text => false,
+        Some(_) => {
+            return Err(Error::input(format!(
+                "{}: exists and is not this sweep file; plan into a new or empty directory",
+                root.shown(sweep_file).display()
+            )))
+        }
+        None => true,
+    };
+    let mut created: Vec<&str> = vec!["runs", "locks", "logs"];
+    if write_sweep_file {
+        created.push("sweep.ron");
+    }
+    let marker = Path::new(Layout::PLANNING);
+    let mut marker_text = format!("{} {}\n", std::process::id(), files::host());
+    for c in &created {
+        marker_text.push_str(c);
+        marker_text.push('\n');
+    }
+    root.write(marker, &marker_text).map_err(|e| {
+        Error::input(format!(
+            "{}: cannot write in the directory ({e})",
+            dir.display()
+        ))
+    })?;
+    let sweep_text = write_sweep_file.then_some(sweep_text);
+    if let Err(e) = write_files(&root, plan, sweep_text) {
+        // Leave no half-planned sweep behind (a full disk): what this plan
+        // created goes (and only that), so the same plan can be tried again.
+        let _ = root.remove(Path::new(MANIFEST));
+        for c in &created {
+            let _ = remove_entry(&root, Path::new(c));
+        }
+        let _ = root.remove(marker);
+        return Err(e);
+    }
+    Ok(Written::New)
+}
+
+/// The sweep directory `dir`, made when absent (its name checked first).
+fn open_dir(dir: &Path) -> Result<Confined> {
     check_dir_name(dir)?;
     if std::fs::symlink_metadata(dir).is_err() {
         std::fs::create_dir_all(dir).map_err(|e| {
@@ -105,28 +153,40 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             ))
         })?;
     }
-    let root = Confined::new(dir)?;
-    let marker = Path::new(Layout::PLANNING);
-    if root.exists(Path::new(MANIFEST))? {
-        let old = Manifest::load(dir)?;
-        if old.same_sweep(&plan.manifest) {
-            // A plan killed between its manifest and its marker's removal.
-            if let Some(text) = root.read_opt(marker, 64 << 10, "plan marker")? {
-                if !planner_alive(&text) {
-                    root.remove(marker)?;
-                }
-            }
-            return Ok(Written::AlreadyPlanned);
-        }
-        return Err(Error::input(format!(
-            "{}: holds another sweep ({} runs of {} conditions, planned by {}); plan into a new directory",
-            dir.display(),
-            old.runs.len(),
-            old.conditions.len(),
-            old.planned_by
-        )));
+    Confined::new(dir)
+}
+
+/// `Some(AlreadyPlanned)` when `dir` holds this very sweep (a marker a
+/// killed plan left after its manifest removed), `None` without a
+/// manifest; another sweep's manifest is an error (exit code 2).
+fn already_planned(root: &Confined, dir: &Path, plan: &Plan) -> Result<Option<Written>> {
+    if !root.exists(Path::new(MANIFEST))? {
+        return Ok(None);
     }
-    if clean_interrupted(&root)? {
+    let old = Manifest::load(dir)?;
+    if old.same_sweep(&plan.manifest) {
+        // A plan killed between its manifest and its marker's removal.
+        let marker = Path::new(Layout::PLANNING);
+        if let Some(text) = root.read_opt(marker, 64 << 10, "plan marker")? {
+            if !planner_alive(&text) {
+                root.remove(marker)?;
+            }
+        }
+        return Ok(Some(Written::AlreadyPlanned));
+    }
+    Err(Error::input(format!(
+        "{}: holds another sweep ({} runs of {} conditions, planned by {}); plan into a new directory",
+        dir.display(),
+        old.runs.len(),
+        old.conditions.len(),
+        old.planned_by
+    )))
+}
+
+/// Cleans up an interrupted plan, then refuses (exit code 2) a directory
+/// that holds `runs/` or any of [`OUTPUTS`].
+fn check_free(root: &Confined, dir: &Path) -> Result<()> {
+    if clean_interrupted(root)? {
         eprintln!(
             "musclelab: {}: an interrupted plan was cleaned up; planning again",
             dir.display()
@@ -151,59 +211,26 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
             )));
         }
     }
-    let sweep_file = Path::new("sweep.ron");
-    let write_sweep_file = match root.read_opt(sweep_file, files::PRESET_LIMIT, "sweep file")? {
-        Some(t) if t == sweep_text => false,
-        Some(_) => {
-            return Err(Error::input(format!(
-                "{}: exists and is not this sweep file; plan into a new or empty directory",
-                root.shown(sweep_file).display()
-            )))
-        }
-        None => true,
-    };
-    let mut created: Vec<&str> = vec!["runs", "locks", "logs"];
-    if write_sweep_file {
-        created.push("sweep.ron");
+    Ok(())
+}
+
+/// The directories, every run's preset, the sweep file (when `sweep_text`
+/// is to be written) and the manifest, then the marker removed.
+fn write_files(root: &Confined, plan: &Plan, sweep_text: Option<&str>) -> Result<()> {
+    for d in ["runs", "locks", "logs"] {
+        root.create_dir_all(Path::new(d))?;
     }
-    let mut marker_text = format!("{} {}\n", std::process::id(), files::host());
-    for c in &created {
-        marker_text.push_str(c);
-        marker_text.push('\n');
+    for run in &plan.manifest.runs {
+        root.create_dir_all(&Layout::run_rel(&run.id))?;
+        let config = run_config(plan, run);
+        root.write(
+            &Layout::run_file(&run.id, run_files::PRESET),
+            preset::to_ron(&config),
+        )?;
     }
-    root.write(marker, &marker_text).map_err(|e| {
-        Error::input(format!(
-            "{}: cannot write in the directory ({e})",
-            dir.display()
-        ))
-    })?;
-    let result = (|| -> Result<()> {
-        for d in ["runs", "locks", "logs"] {
-            root.create_dir_all(Path::new(d))?;
-        }
-        for run in &plan.manifest.runs {
-            root.create_dir_all(&Layout::run_rel(&run.id))?;
-            let config = run_config(plan, run);
-            root.write(
-                &Layout::run_file(&run.id, run_files::PRESET),
-                preset::to_ron(&config),
-            )?;
-        }
-        if write_sweep_file {
-            root.write(sweep_file, sweep_text)?;
-        }
-        root.write(Path::new(MANIFEST), plan.manifest.to_json())?;
-        root.remove(marker).map(drop)
-    })();
-    if let Err(e) = result {
-        // Leave no half-planned sweep behind (a full disk): what this plan
-        // created goes (and only that), so the same plan can be tried again.
-        let _ = root.remove(Path::new(MANIFEST));
-        for c in &created {
-            let _ = remove_entry(&root, Path::new(c));
-        }
-        let _ = root.remove(marker);
-        return Err(e);
+    if let Some(text) = sweep_text {
+        root.write(Path::new("sweep.ron"), text)?;
     }
-    Ok(Written::New)
+    root.write(Path::new(MANIFEST), plan.manifest.to_json())?;
+    root.remove(Path::new(Layout::PLANNING)).map(drop)
 }
