@@ -250,11 +250,11 @@ pub fn apply(config: &Config, values: &[KnobValue]) -> Result<Config, String> {
         _ => None,
     });
     if delay.is_some() || estimator.is_some() {
-        let delay = delay.unwrap_or(c.sensing.delay);
-        let estimator = estimator.unwrap_or(c.sensing.estimator);
+        let delay = delay.unwrap_or(c.sensing.delay());
+        let estimator = estimator.unwrap_or(c.sensing.estimator());
         // The learner is not told a new delay while it estimates it.
         let estimate = match estimator {
-            Estimator::ForwardModel(_) => c.sensing.delay_estimate,
+            Estimator::ForwardModel(_) => c.sensing.delay_estimate(),
             _ => DelayEstimate::Known,
         };
         c.sensing = Sensing::new(delay, estimator, c.plant.dt)?

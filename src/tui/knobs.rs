@@ -106,8 +106,8 @@ impl Knobs {
         // run; the trainer refreshes the shown value from the run.
         let criterion_ramp = c.is_scheduled().then_some((c.initial, c.final_));
         Self {
-            delay_ms: (config.sensing.delay * 1000.0).round().max(0.0) as u32,
-            estimator: config.sensing.estimator,
+            delay_ms: (config.sensing.delay() * 1000.0).round().max(0.0) as u32,
+            estimator: config.sensing.estimator(),
             noise_kind,
             noise_level,
             criterion,

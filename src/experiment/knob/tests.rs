@@ -101,7 +101,7 @@ fn applying_sets_each_value_on_the_config() {
         KnobValue::Field(ForceField::Curl(13.0)),
     ];
     let c = apply(&config, &set).unwrap();
-    assert_eq!(c.sensing.delay, 0.05);
+    assert_eq!(c.sensing.delay(), 0.05);
     assert_eq!(
         c.reward.criterion_weight,
         CriterionSchedule::constant(0.5).unwrap()
