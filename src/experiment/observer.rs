@@ -98,6 +98,14 @@ impl Observer {
         self.delay_estimator.as_ref().map_or(self.delay, |e| e.lag)
     }
 
+    /// The most control steps of delay a trial can wait for: the true
+    /// `Δ`, or an online estimate's largest lag when that is more (room
+    /// for the TD queue, which waits [`Observer::assumed_delay`]).
+    pub fn delay_bound(&self) -> usize {
+        let lag = self.delay_estimator.as_ref().map_or(0, |e| e.max_lag());
+        self.delay.max(lag)
+    }
+
     /// The forward model, if there is one.
     pub fn model(&self) -> Option<&ForwardModel> {
         self.model.as_ref()

@@ -5,20 +5,19 @@
 //! just become observable, the metrics and trace, and the delayed TD update
 //! ([`DelayedTd`]).
 
+mod trial;
+
 use super::criterion::{switch_trial_of, switches_on_after};
 use super::delay_estimate::DelayEstimator;
-use super::environment::{environment_step, Now, Sent};
 use super::journal::Journal;
-use super::metrics::{cocontraction, Outcome, Recorder, StepSample, TrialMetrics};
-use super::noise::{apply_motor_noise, ExplorationNoise};
+use super::metrics::{Recorder, TrialMetrics};
 use super::observer::{test_transitions, Observer};
 use super::rngs::{stream, Rngs, STREAM_INIT, STREAM_MODEL, STREAM_TEST_SET};
-use super::rollback::Rollback;
 use super::td::{DelayedTd, UpdateRecord};
 use super::trace::TraceRow;
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, MotorCommand, Transition};
+use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, Transition};
 use crate::sim::{Activation, ArmState, ForceField, Plant};
 use rand::Rng;
 
@@ -155,15 +154,12 @@ impl Run {
         } else {
             Vec::new()
         };
+        let observer = Observer::new(&config, model, delay_estimator);
         Self {
             recorder: Recorder::new(config.task, config.plant.dt),
-            td: DelayedTd::new(
-                config.sensing.delay_steps,
-                config.sensing.assumed_delay_bound(),
-                &learner,
-            ),
+            td: DelayedTd::new(observer.delay_bound(), &learner),
             scratch: learner.evaluation(),
-            observer: Observer::new(&config, model, delay_estimator),
+            observer,
             test_set,
             field_test_set: None,
             criterion_on,
@@ -341,172 +337,6 @@ impl Run {
             criterion_on,
         );
         Ok(())
-    }
-
-    fn trial(
-        &mut self,
-        mode: Mode,
-        rngs: &mut Rngs,
-        mut trace: Option<&mut Vec<TraceRow>>,
-        field: FieldState,
-    ) -> TrialMetrics {
-        let learning = mode == Mode::Train;
-        let plant = self.trial_plant(field);
-        let task = self.config.task;
-        let exploration = self.config.learner.exploration;
-        let motor_noise = self.config.motor_noise;
-        let criterion = self.criterion_weight();
-        let rollback = learning.then(|| Rollback::take(&self.learner, self.observer.model()));
-
-        let mut q = ArmState::at_rest(task.start_posture);
-        let mut hand = plant.arm.hand(&q.angle);
-        let mut previous = Activation::zeros();
-        let mut noise = ExplorationNoise::new(&exploration, plant.dt);
-        if learning {
-            self.learner.reset_traces();
-        }
-        self.recorder.reset(hand);
-        self.observer.reset(q);
-        self.td.set_delay(self.observer.assumed_delay());
-        self.td.reset();
-        let mut outcome = Outcome::Timeout;
-        let mut estimate = self.observer.estimate(&plant);
-        let mut s = learner_state(&estimate, &previous);
-        let mut eval = self.td.evaluation(&self.learner);
-        for t in 0..task.steps_per_trial {
-            self.learner.set_state(&s, self.td.slot_mut(eval));
-            if learning {
-                self.td.learn(&mut self.learner, Some(t), Some(eval), true);
-            }
-            let ev = self.td.forwarded(&self.learner, eval);
-            let action = ev.command();
-            let value = ev.value();
-            let sd = if learning {
-                exploration.sd_under(value, criterion)
-            } else {
-                0.0
-            };
-            if learning {
-                noise.advance(sd, &mut rngs.exploration);
-            }
-            let command = (action + noise.value()).map(|v| v.clamp(0.0, 1.0));
-            let applied = command - action;
-            let explore = if sd > 0.0 {
-                applied / sd
-            } else {
-                MotorCommand::zeros()
-            };
-            let sent = Sent {
-                command,
-                activation: apply_motor_noise(motor_noise, &command, &mut rngs.motor),
-            };
-            let now = Now {
-                q: &q,
-                hand,
-                estimate: &estimate,
-            };
-            let step = environment_step(
-                &self.config,
-                &plant,
-                &mut self.observer,
-                now,
-                &sent,
-                criterion,
-                learning,
-            );
-            self.recorder.step(&StepSample {
-                mean_activation: sent.activation.mean(),
-                tension_sum: step.tension.sum(),
-                cocontraction: cocontraction(&step.tension),
-                exploration_sd: sd,
-                hand: step.hand,
-                in_goal: step.in_goal,
-                hand_speed: step.speed,
-                reward: step.reward,
-                model_error: step.model_error,
-                model_step_error: step.model_step_error,
-            });
-            if let Some(rows) = trace.as_deref_mut() {
-                rows.push(TraceRow {
-                    t: t as f64 * plant.dt,
-                    state: q.to_array(),
-                    estimate: estimate.to_array(),
-                    hand: hand.into(),
-                    estimated_hand: plant.arm.hand(&estimate.angle).into(),
-                    command: command.into(),
-                    exploration: applied.into(),
-                    activation: sent.activation.into(),
-                    tension: step.tension.into(),
-                    reward: step.reward,
-                    value,
-                    td_error: f64::NAN,
-                });
-            }
-            if let Some(end) = step.end {
-                outcome = end;
-            }
-            if outcome == Outcome::Diverged {
-                break;
-            }
-            let terminal = step.end.is_some();
-            if learning {
-                self.td.push(eval, explore, step.reward, terminal);
-                eval = self.td.evaluation(&self.learner);
-            }
-            q = step.next;
-            hand = step.hand;
-            previous = command;
-            estimate = step.estimate;
-            s = learner_state(&estimate, &previous);
-            if !learning {
-                if let Some(row) = trace.as_deref_mut().and_then(|rows| rows.last_mut()) {
-                    row.td_error = self.greedy_td_error(&s, value, step.reward, terminal);
-                }
-            }
-            if terminal {
-                break;
-            }
-        }
-        if let Some(rollback) = rollback {
-            let current = if outcome == Outcome::Timeout {
-                self.learner.set_state(&s, self.td.slot_mut(eval));
-                Some(eval)
-            } else {
-                None
-            };
-            self.td.learn(&mut self.learner, None, current, false);
-            if rollback.restore_if_diverged(&mut self.learner, self.observer.model_mut()) {
-                outcome = Outcome::Diverged;
-            }
-        }
-        self.td.recycle(eval);
-        if learning {
-            self.observer.decide_delay();
-        }
-        let mut metrics = self.recorder.finish(self.trials_done, outcome);
-        let dt_ms = self.config.plant.dt * 1000.0;
-        metrics.estimated_delay_ms = self
-            .observer
-            .delay_estimator()
-            .map(|e| e.lag as f64 * dt_ms);
-        metrics.field_on = field.on;
-        metrics.catch_trial = field.catch;
-        let tested = !learning
-            || self
-                .trials_done
-                .is_multiple_of(self.config.forward_model.test_every);
-        if tested && self.observer.model_mut().is_some() {
-            if field.on {
-                self.make_field_test_set();
-            }
-            let set = match (&self.field_test_set, field.on) {
-                (Some((_, set)), true) => set,
-                _ => &self.test_set,
-            };
-            let model = self.observer.model_mut().expect("checked");
-            metrics.model_test_error = Some(model.test_error(set));
-        }
-        metrics
     }
 
     /// The held-out transitions under the task's force field (the same

@@ -56,12 +56,13 @@ pub struct DelayedTd {
 }
 
 impl DelayedTd {
-    /// A queue for a delay of `delay` control steps, with room for delays
-    /// up to `bound` (at least `delay`) without allocating.
-    pub fn new(delay: usize, bound: usize, learner: &ActorCritic) -> Self {
-        let capacity = delay.max(bound) + 2;
+    /// A queue with room for delays up to `bound` control steps without
+    /// allocating; the delay it waits for is given each trial
+    /// ([`DelayedTd::reset`], by the observer).
+    pub fn new(bound: usize, learner: &ActorCritic) -> Self {
+        let capacity = bound + 2;
         Self {
-            delay,
+            delay: 0,
             pending: VecDeque::with_capacity(capacity),
             first_pending: 0,
             slots: (0..capacity).map(|_| learner.evaluation()).collect(),
@@ -72,14 +73,11 @@ impl DelayedTd {
         }
     }
 
-    /// The delay the updates wait for from the next trial on (an online
-    /// estimate's, MODEL.md section 7).
-    pub fn set_delay(&mut self, delay: usize) {
+    /// Starts a trial whose updates wait `delay` control steps (the delay
+    /// the observer assumes: `Δ`, or an online estimate's, MODEL.md
+    /// section 7): nothing pending, the log cleared.
+    pub fn reset(&mut self, delay: usize) {
         self.delay = delay;
-    }
-
-    /// Starts a trial: nothing pending, the log cleared.
-    pub fn reset(&mut self) {
         for rec in self.pending.drain(..) {
             self.free.push(rec.slot);
         }
@@ -256,9 +254,9 @@ mod tests {
             let mut rng = ChaCha8Rng::seed_from_u64(delay as u64);
             let features = GaussianFeatures::new(Vec::clone(&rows));
             let mut learner = ActorCritic::new(params, features, 7, 5, 0.5, 0.5, 0.0, &mut rng);
-            let mut td = DelayedTd::new(delay, 4, &learner);
+            let mut td = DelayedTd::new(delay.max(4), &learner);
             for trial in 0..3 {
-                td.reset();
+                td.reset(delay);
                 learner.reset_traces();
                 let mut eval = td.evaluation(&learner);
                 for t in 0..12 {
@@ -315,9 +313,9 @@ mod tests {
             let features = GaussianFeatures::new(rows.clone());
             let mut learner = ActorCritic::new(params, features, 9, 6, 0.5, 0.5, 0.0, &mut rng);
             let mut plain = learner.clone();
-            let mut td = DelayedTd::new(delay, 6, &learner);
+            let mut td = DelayedTd::new(delay.max(6), &learner);
             for _ in 0..4 {
-                td.reset();
+                td.reset(delay);
                 learner.reset_traces();
                 plain.reset_traces();
                 let mut queue: Vec<(Evaluation, MotorCommand, f64, bool)> = Vec::new();
