@@ -17,7 +17,8 @@ use super::replay_state;
 use crate::sim::ForceField;
 use crate::tui::app::App;
 use crate::tui::knobs::field_label;
-use crate::tui::trainer::{Frame, Scene};
+use crate::tui::theme::Theme;
+use crate::tui::trainer::{Frame, Replay, Scene};
 
 /// The arm view: stick figure, ghost, goal, start, trail, paths, field.
 pub(super) struct ArmView<'a>(pub(super) &'a App);
@@ -154,6 +155,227 @@ fn field_force(field: ForceField, frames: &[Frame], i: usize, dt: f64) -> Option
     Some([f[0], f[1]])
 }
 
+/// A greedy or baseline hand path, m, if there is one.
+type HandPath<'a> = Option<&'a [[f64; 2]]>;
+
+/// The replayed trial shown now: the replay, the frame's index, the frame.
+type Shown<'a> = Option<(&'a Replay, usize, &'a Frame)>;
+
+/// The panel's title: the trial shown and where the replay is in it.
+fn title(app: &App, shown: Shown<'_>) -> String {
+    match shown {
+        Some((r, _, f)) => format!(
+            " Arm: trial {}{} {:.2}/{:.2} s, {}x ",
+            r.trial + 1,
+            if r.greedy { " (greedy)" } else { "" },
+            f.t,
+            r.duration(),
+            app.replay_speed
+        ),
+        None => " Arm ".to_string(),
+    }
+}
+
+/// The legend under the view, as many of its items as fit in `width`
+/// cells: the marks first, then the paths drawn, then the rest.
+fn legend(theme: &Theme, paths: (bool, bool), field_shown: bool, width: u16) -> String {
+    let ascii = theme.ascii;
+    let (greedy, baseline) = paths;
+    let mut legend: Vec<&str> = vec!["S E @ shoulder elbow hand"];
+    if greedy {
+        legend.push(if ascii { "= greedy" } else { "cyan: greedy" });
+    }
+    if baseline {
+        legend.push(if ascii {
+            "% baseline"
+        } else if theme.color {
+            "magenta: baseline"
+        } else {
+            "dotted: baseline"
+        });
+    }
+    if field_shown && ascii {
+        legend.push("~ field");
+    }
+    legend.extend(if ascii {
+        ["O goal", "+ start", ": model", "* trail"].as_slice()
+    } else if theme.color {
+        ["grey: model", "yellow: trail"].as_slice()
+    } else {
+        ["dotted: model", "thin: trail"].as_slice()
+    });
+    let room = usize::from(width).saturating_sub(4);
+    let mut text = String::new();
+    for item in legend {
+        let next = if text.is_empty() {
+            item.to_string()
+        } else {
+            format!("{text}, {item}")
+        };
+        if next.chars().count() > room {
+            break;
+        }
+        text = next;
+    }
+    text
+}
+
+/// How the canvas draws: the theme, the size of a cell and of a braille
+/// dot in world units.
+struct Pen<'a> {
+    theme: &'a Theme,
+    ascii: bool,
+    cell: [f64; 2],
+    dot: [f64; 2],
+}
+
+impl Pen<'_> {
+    /// The marker for glyph `c`: the glyph itself in ASCII, braille else.
+    fn marker(&self, c: char) -> Marker {
+        if self.ascii {
+            Marker::Custom(c)
+        } else {
+            Marker::Braille
+        }
+    }
+}
+
+/// What stays still in a replay: the working area, the greedy and
+/// baseline paths, the trail of the trial shown so far, the goal and the
+/// start, each on a layer of its own.
+fn paint_scene(
+    ctx: &mut Context,
+    pen: &Pen,
+    scene: &Scene,
+    paths: (HandPath<'_>, HandPath<'_>),
+    shown: Shown<'_>,
+) {
+    let (theme, ascii, cell, dot) = (pen.theme, pen.ascii, pen.cell, pen.dot);
+    let (greedy_path, baseline_path) = paths;
+    // Working area S, dotted.
+    let (ax, ay) = (scene.area_x, scene.area_y);
+    let corners = [
+        [ax.0, ay.0],
+        [ax.1, ay.0],
+        [ax.1, ay.1],
+        [ax.0, ay.1],
+        [ax.0, ay.0],
+    ];
+    let step = if ascii { cell[0] } else { dot[0] * 1.5 };
+    ctx.draw(&Points {
+        coords: &dotted(&corners, step),
+        color: theme.area(),
+    });
+    ctx.layer();
+    if let Some(path) = baseline_path {
+        ctx.marker(pen.marker('%'));
+        let step = if ascii { cell[0] / 2.0 } else { dot[0] };
+        ctx.draw(&Points {
+            coords: &dotted(path, step),
+            color: theme.baseline_path(),
+        });
+        ctx.layer();
+    }
+    if let Some(path) = greedy_path {
+        ctx.marker(pen.marker('='));
+        polyline(ctx, path, theme.greedy_path());
+        ctx.layer();
+    }
+    if let Some((r, i, _)) = shown {
+        ctx.marker(pen.marker('*'));
+        let trail: Vec<[f64; 2]> = r.frames[..=i].iter().map(|f| f.hand).collect();
+        polyline(ctx, &trail, theme.trail());
+        ctx.layer();
+    }
+    ctx.marker(pen.marker(marks::GOAL));
+    ctx.draw(&Circle {
+        x: scene.goal[0],
+        y: scene.goal[1],
+        radius: scene.goal_radius,
+        color: theme.goal(),
+    });
+    ctx.layer();
+    ctx.marker(pen.marker(marks::START));
+    let s = scene.start;
+    let d = scene.goal_radius * 0.6;
+    line(ctx, [s[0] - d, s[1]], [s[0] + d, s[1]], theme.goal());
+    line(ctx, [s[0], s[1] - d], [s[0], s[1] + d], theme.goal());
+    ctx.layer();
+}
+
+/// The arm of frame `f`: the learner's estimate (the ghost) where it
+/// differs, the thick segments, the field's force on the hand, the marks.
+fn paint_arm(ctx: &mut Context, pen: &Pen, f: &Frame, field_now: Option<[f64; 2]>) {
+    let (theme, ascii, cell, dot) = (pen.theme, pen.ascii, pen.cell, pen.dot);
+    let same = (f.ghost_hand[0] - f.hand[0]).abs() < 1e-6
+        && (f.ghost_hand[1] - f.hand[1]).abs() < 1e-6
+        && (f.ghost_elbow[0] - f.elbow[0]).abs() < 1e-6
+        && (f.ghost_elbow[1] - f.elbow[1]).abs() < 1e-6;
+    if !same {
+        ctx.marker(pen.marker(':'));
+        ctx.draw(&Points {
+            coords: &dotted(
+                &[[0.0, 0.0], f.ghost_elbow, f.ghost_hand],
+                if ascii { cell[0] / 2.0 } else { dot[0] * 1.2 },
+            ),
+            color: theme.ghost(),
+        });
+        ctx.layer();
+    }
+    ctx.marker(pen.marker('#'));
+    let width = if ascii { [cell[0], cell[1] / 2.0] } else { dot };
+    thick(ctx, [0.0, 0.0], f.elbow, width, theme.arm());
+    thick(ctx, f.elbow, f.hand, width, theme.arm());
+    ctx.layer();
+    if let Some(force) = field_now {
+        paint_force(ctx, pen, f.hand, force);
+    }
+    let joint = Style::new().add_modifier(Modifier::BOLD);
+    ctx.print(0.0, 0.0, Span::styled(marks::SHOULDER, joint));
+    ctx.print(f.elbow[0], f.elbow[1], Span::styled(marks::ELBOW, joint));
+    ctx.print(f.hand[0], f.hand[1], Span::styled(marks::HAND, joint));
+}
+
+/// The field's force `force` (N) on the hand at `hand`: 1 cm per newton,
+/// an arrow head of two short strokes (nothing for a force under 0.01 N).
+fn paint_force(ctx: &mut Context, pen: &Pen, hand: [f64; 2], force: [f64; 2]) {
+    let theme = pen.theme;
+    let (fx, fy) = (force[0] * 0.01, force[1] * 0.01);
+    let len = (fx * fx + fy * fy).sqrt();
+    if len > 1e-4 {
+        ctx.marker(pen.marker(marks::FIELD));
+        let tip = [hand[0] + fx, hand[1] + fy];
+        line(ctx, hand, tip, theme.field());
+        let (ux, uy) = (fx / len, fy / len);
+        let h = (0.3 * len).min(0.02);
+        for side in [-1.0, 1.0] {
+            let back = [
+                tip[0] - h * (ux - side * 0.6 * uy),
+                tip[1] - h * (uy + side * 0.6 * ux),
+            ];
+            line(ctx, tip, back, theme.field());
+        }
+        ctx.layer();
+    }
+}
+
+/// The field's mark, top right of `inner`: what acts in the trial shown.
+fn render_field_mark(app: &App, scene: &Scene, shown: Shown<'_>, inner: Rect, buf: &mut Buffer) {
+    let field_text = match shown {
+        Some((r, _, _)) if r.metrics.catch_trial => Some("catch trial: field off".to_string()),
+        Some((r, _, _)) if r.metrics.field_on => {
+            Some(format!("field: {}", field_label(scene.field)))
+        }
+        _ => None,
+    };
+    if let Some(t) = field_text {
+        let w = (t.chars().count() as u16).min(inner.width);
+        Paragraph::new(t)
+            .style(app.theme.warn())
+            .render(Rect::new(inner.x + inner.width - w, inner.y, w, 1), buf);
+    }
+}
+
 impl Widget for ArmView<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
@@ -167,62 +389,16 @@ impl Widget for ArmView<'_> {
             .and_then(|s| s.greedy_path.as_deref())
             .map(Vec::as_slice);
         let shown = replay_state(app);
-        let title = match shown {
-            Some((r, _, f)) => format!(
-                " Arm: trial {}{} {:.2}/{:.2} s, {}x ",
-                r.trial + 1,
-                if r.greedy { " (greedy)" } else { "" },
-                f.t,
-                r.duration(),
-                app.replay_speed
-            ),
-            None => " Arm ".to_string(),
-        };
-        let ascii = theme.ascii;
         let field_now = run.zip(shown).and_then(|(run, (r, i, _))| {
             r.metrics
                 .field_on
                 .then(|| field_force(run.scene.field, &r.frames, i, r.dt))
                 .flatten()
         });
-        // The marks first, then the paths, then the rest, while they fit.
-        let mut legend: Vec<&str> = vec!["S E @ shoulder elbow hand"];
-        if greedy_path.is_some() {
-            legend.push(if ascii { "= greedy" } else { "cyan: greedy" });
-        }
-        if baseline_path.is_some() {
-            legend.push(if ascii {
-                "% baseline"
-            } else if theme.color {
-                "magenta: baseline"
-            } else {
-                "dotted: baseline"
-            });
-        }
-        if field_now.is_some() && ascii {
-            legend.push("~ field");
-        }
-        legend.extend(if ascii {
-            ["O goal", "+ start", ": model", "* trail"].as_slice()
-        } else if theme.color {
-            ["grey: model", "yellow: trail"].as_slice()
-        } else {
-            ["dotted: model", "thin: trail"].as_slice()
-        });
-        let room = usize::from(area.width).saturating_sub(4);
-        let mut text = String::new();
-        for item in legend {
-            let next = if text.is_empty() {
-                item.to_string()
-            } else {
-                format!("{text}, {item}")
-            };
-            if next.chars().count() > room {
-                break;
-            }
-            text = next;
-        }
-        let b = block(theme, title).title_bottom(Line::styled(format!(" {text} "), theme.dim()));
+        let paths = (greedy_path.is_some(), baseline_path.is_some());
+        let text = legend(theme, paths, field_now.is_some(), area.width);
+        let b = block(theme, title(app, shown))
+            .title_bottom(Line::styled(format!(" {text} "), theme.dim()));
         let inner = b.inner(area);
         b.render(area, buf);
         let Some(run) = run else {
@@ -241,116 +417,21 @@ impl Widget for ArmView<'_> {
             (xb[1] - xb[0]) / f64::from(inner.width.max(1)),
             (yb[1] - yb[0]) / f64::from(inner.height.max(1)),
         ];
-        let dot = [cell[0] / 2.0, cell[1] / 4.0];
-        let marker = |c: char| {
-            if ascii {
-                Marker::Custom(c)
-            } else {
-                Marker::Braille
-            }
+        let pen = Pen {
+            theme,
+            ascii: theme.ascii,
+            cell,
+            dot: [cell[0] / 2.0, cell[1] / 4.0],
         };
         let canvas = Canvas::default()
             .x_bounds(xb)
             .y_bounds(yb)
-            .marker(marker('.'))
+            .marker(pen.marker('.'))
             .paint(|ctx| {
-                // Working area S, dotted.
-                let (ax, ay) = (scene.area_x, scene.area_y);
-                let corners = [
-                    [ax.0, ay.0],
-                    [ax.1, ay.0],
-                    [ax.1, ay.1],
-                    [ax.0, ay.1],
-                    [ax.0, ay.0],
-                ];
-                let step = if ascii { cell[0] } else { dot[0] * 1.5 };
-                ctx.draw(&Points {
-                    coords: &dotted(&corners, step),
-                    color: theme.area(),
-                });
-                ctx.layer();
-                if let Some(path) = baseline_path {
-                    ctx.marker(marker('%'));
-                    let step = if ascii { cell[0] / 2.0 } else { dot[0] };
-                    ctx.draw(&Points {
-                        coords: &dotted(path, step),
-                        color: theme.baseline_path(),
-                    });
-                    ctx.layer();
+                paint_scene(ctx, &pen, &scene, (greedy_path, baseline_path), shown);
+                if let Some((_, _, f)) = shown {
+                    paint_arm(ctx, &pen, f, field_now);
                 }
-                if let Some(path) = greedy_path {
-                    ctx.marker(marker('='));
-                    polyline(ctx, path, theme.greedy_path());
-                    ctx.layer();
-                }
-                if let Some((r, i, _)) = shown {
-                    ctx.marker(marker('*'));
-                    let trail: Vec<[f64; 2]> = r.frames[..=i].iter().map(|f| f.hand).collect();
-                    polyline(ctx, &trail, theme.trail());
-                    ctx.layer();
-                }
-                ctx.marker(marker(marks::GOAL));
-                ctx.draw(&Circle {
-                    x: scene.goal[0],
-                    y: scene.goal[1],
-                    radius: scene.goal_radius,
-                    color: theme.goal(),
-                });
-                ctx.layer();
-                ctx.marker(marker(marks::START));
-                let s = scene.start;
-                let d = scene.goal_radius * 0.6;
-                line(ctx, [s[0] - d, s[1]], [s[0] + d, s[1]], theme.goal());
-                line(ctx, [s[0], s[1] - d], [s[0], s[1] + d], theme.goal());
-                ctx.layer();
-                let Some((_, _, f)) = shown else {
-                    return;
-                };
-                let same = (f.ghost_hand[0] - f.hand[0]).abs() < 1e-6
-                    && (f.ghost_hand[1] - f.hand[1]).abs() < 1e-6
-                    && (f.ghost_elbow[0] - f.elbow[0]).abs() < 1e-6
-                    && (f.ghost_elbow[1] - f.elbow[1]).abs() < 1e-6;
-                if !same {
-                    ctx.marker(marker(':'));
-                    ctx.draw(&Points {
-                        coords: &dotted(
-                            &[[0.0, 0.0], f.ghost_elbow, f.ghost_hand],
-                            if ascii { cell[0] / 2.0 } else { dot[0] * 1.2 },
-                        ),
-                        color: theme.ghost(),
-                    });
-                    ctx.layer();
-                }
-                ctx.marker(marker('#'));
-                let width = if ascii { [cell[0], cell[1] / 2.0] } else { dot };
-                thick(ctx, [0.0, 0.0], f.elbow, width, theme.arm());
-                thick(ctx, f.elbow, f.hand, width, theme.arm());
-                ctx.layer();
-                if let Some(force) = field_now {
-                    // The field's force on the hand: 1 cm per newton,
-                    // an arrow head of two short strokes.
-                    let (fx, fy) = (force[0] * 0.01, force[1] * 0.01);
-                    let len = (fx * fx + fy * fy).sqrt();
-                    if len > 1e-4 {
-                        ctx.marker(marker(marks::FIELD));
-                        let tip = [f.hand[0] + fx, f.hand[1] + fy];
-                        line(ctx, f.hand, tip, theme.field());
-                        let (ux, uy) = (fx / len, fy / len);
-                        let h = (0.3 * len).min(0.02);
-                        for side in [-1.0, 1.0] {
-                            let back = [
-                                tip[0] - h * (ux - side * 0.6 * uy),
-                                tip[1] - h * (uy + side * 0.6 * ux),
-                            ];
-                            line(ctx, tip, back, theme.field());
-                        }
-                        ctx.layer();
-                    }
-                }
-                let joint = Style::new().add_modifier(Modifier::BOLD);
-                ctx.print(0.0, 0.0, Span::styled(marks::SHOULDER, joint));
-                ctx.print(f.elbow[0], f.elbow[1], Span::styled(marks::ELBOW, joint));
-                ctx.print(f.hand[0], f.hand[1], Span::styled(marks::HAND, joint));
             });
         canvas.render(inner, buf);
         if shown.is_none() {
@@ -358,19 +439,6 @@ impl Widget for ArmView<'_> {
                 .style(theme.dim())
                 .render(Rect::new(inner.x, inner.y, inner.width, 1), buf);
         }
-        // The field's mark, top right: what acts in the trial shown.
-        let field_text = match shown {
-            Some((r, _, _)) if r.metrics.catch_trial => Some("catch trial: field off".to_string()),
-            Some((r, _, _)) if r.metrics.field_on => {
-                Some(format!("field: {}", field_label(scene.field)))
-            }
-            _ => None,
-        };
-        if let Some(t) = field_text {
-            let w = (t.chars().count() as u16).min(inner.width);
-            Paragraph::new(t)
-                .style(theme.warn())
-                .render(Rect::new(inner.x + inner.width - w, inner.y, w, 1), buf);
-        }
+        render_field_mark(app, &scene, shown, inner, buf);
     }
 }
