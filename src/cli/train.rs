@@ -17,6 +17,7 @@ use musclelab::experiment::history::history_path;
 use musclelab::experiment::metrics::{
     first_window, last_window, write_history_csv, CSV_HEADER, WINDOW_TRIALS,
 };
+use musclelab::experiment::training::{self, Session, TrainingHooks};
 use musclelab::experiment::{Journal, Run};
 use musclelab::{files, preset, Error, Result};
 
@@ -227,90 +228,72 @@ fn refuse_clashes(args: &TrainArgs) -> Result<()> {
     files::refuse_same_file(&pairs)
 }
 
-pub fn run(args: &TrainArgs) -> Result<()> {
-    refuse_clashes(args)?;
-    for path in [&args.save, &args.metrics].into_iter().flatten() {
-        files::check_writable(path)?;
-    }
-    let (mut run, knobs, origin) = match (&args.resume, &args.preset) {
+/// The run to train: the `--resume` checkpoint's (with its knob changes
+/// and origin) or a fresh one of `--preset` (with `--seed`).
+fn open_run(args: &TrainArgs) -> Result<(Run, Vec<KnobChange>, Option<checkpoint::Origin>)> {
+    match (&args.resume, &args.preset) {
         (Some(path), _) => {
             let loaded = checkpoint::load(path)?;
-            (loaded.run, loaded.knob_changes, Some(loaded.origin))
+            Ok((loaded.run, loaded.knob_changes, Some(loaded.origin)))
         }
         (None, Some(spec)) => {
             let mut config = preset::load(spec)?;
             if let Some(seed) = args.seed {
                 config.seed = seed;
             }
-            (Run::new(config), Vec::new(), None)
+            Ok((Run::new(config), Vec::new(), None))
         }
-        (None, None) => return Err(Error::input("give --preset or --resume")),
-    };
-    let mut writer = match &args.save {
-        Some(path) => Some(CheckpointWriter::open(
-            path,
-            &run,
-            origin.as_ref(),
-            args.force,
-        )?),
-        None => None,
-    };
-    let mut metrics = args.metrics.as_deref().map(MetricsCsv::new);
-    // The first save before the first trial: a full disk or a device that
-    // refuses writes is found now, not after the run.
-    write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs)?;
-
-    let interrupted = Arc::new(AtomicBool::new(false));
-    {
-        let flag = Arc::clone(&interrupted);
-        // A second handler cannot be installed (tests call run() once per process).
-        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+        (None, None) => Err(Error::input("give --preset or --resume")),
     }
+}
 
-    let bar = ProgressBar::new(args.trials);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}")
-            .expect("valid template"),
-    );
-    let start = Instant::now();
-    let steps_before = run.steps_done;
-    let first_trial = run.trials_done;
-    for i in 1..=args.trials {
-        if interrupted.load(Ordering::SeqCst) {
-            break;
-        }
-        run.train_trial();
-        if i % 50 == 0 || i == args.trials {
+/// `train`'s side of the training loop: the progress bar (every 50
+/// trials and at the last) and the autosaves of the checkpoint and the
+/// metrics (a failure is printed; training goes on).
+struct TrainHooks<'a> {
+    bar: &'a ProgressBar,
+    trials: u64,
+    writer: Option<&'a mut CheckpointWriter>,
+    metrics: Option<&'a mut MetricsCsv>,
+    knobs: &'a [KnobChange],
+}
+
+impl TrainingHooks for TrainHooks<'_> {
+    fn trained(&mut self, run: &Run, done: u64) {
+        if done.is_multiple_of(50) || done == self.trials {
             let w = last_window(run.history.last_window(), WINDOW_TRIALS);
-            bar.set_position(i);
-            bar.set_message(format!(
+            self.bar.set_position(done);
+            self.bar.set_message(format!(
                 "success {:.0}% reward {:.1}",
                 100.0 * w.success_rate,
                 w.cumulative_reward
             ));
         }
-        if let Some(k) = args.autosave {
-            if i % k == 0 && i != args.trials {
-                if let Err(e) = write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs) {
-                    bar.suspend(|| {
-                        eprintln!(
-                            "musclelab: autosave at trial {} failed: {e}; training goes on and the next autosave tries again (the last good checkpoint is kept)",
-                            run.trials_done
-                        )
-                    });
-                }
-            }
+    }
+
+    fn autosave(&mut self, run: &Run) {
+        let saved = write_outputs(
+            self.writer.as_deref_mut(),
+            self.metrics.as_deref_mut(),
+            run,
+            self.knobs,
+        );
+        if let Err(e) = saved {
+            self.bar.suspend(|| {
+                eprintln!(
+                    "musclelab: autosave at trial {} failed: {e}; training goes on and the next autosave tries again (the last good checkpoint is kept)",
+                    run.trials_done
+                )
+            });
         }
     }
-    bar.finish_and_clear();
-    let wall = start.elapsed().as_secs_f64();
-    write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs)?;
+}
 
-    let steps = run.steps_done - steps_before;
+/// The summary of a training: one JSON object with `--json`, else lines.
+fn print_summary(args: &TrainArgs, run: &Run, trained: u64, steps: u64, wall: f64) {
     let last = last_window(run.history.last_window(), WINDOW_TRIALS);
     let first = first_window(run.history.first_window(), WINDOW_TRIALS);
     let dead = run.history.last().is_some_and(|m| m.is_dead_policy());
-    let trained = run.trials_done - first_trial;
     if args.json {
         let summary = serde_json::json!({
             "preset": run.config.name,
@@ -328,29 +311,85 @@ pub fn run(args: &TrainArgs) -> Result<()> {
             "interrupted": trained < args.trials,
         });
         out!("{summary}");
-    } else {
-        out!("preset {} seed {}", run.config.name, run.config.seed);
-        out!(
-            "trained {trained} trials ({} in the run), {steps} steps in {wall:.1} s ({:.0} steps/s)",
-            run.trials_done,
-            steps as f64 / wall.max(1e-9)
-        );
-        out!(
-            "last {} trials: success {:.1}%, reward {:.2} per trial, total muscle force {:.0} N (first {}: {:.0} N)",
-            last.trials,
-            100.0 * last.success_rate,
-            last.cumulative_reward,
-            last.total_muscle_force,
-            first.trials,
-            first.total_muscle_force
-        );
-        if dead {
-            out!("warning: dead policy: the actor has switched every muscle off");
-        }
-        if let Some(path) = &args.save {
-            out!("checkpoint saved to {}", path.display());
-        }
+        return;
     }
+    out!("preset {} seed {}", run.config.name, run.config.seed);
+    out!(
+        "trained {trained} trials ({} in the run), {steps} steps in {wall:.1} s ({:.0} steps/s)",
+        run.trials_done,
+        steps as f64 / wall.max(1e-9)
+    );
+    out!(
+        "last {} trials: success {:.1}%, reward {:.2} per trial, total muscle force {:.0} N (first {}: {:.0} N)",
+        last.trials,
+        100.0 * last.success_rate,
+        last.cumulative_reward,
+        last.total_muscle_force,
+        first.trials,
+        first.total_muscle_force
+    );
+    if dead {
+        out!("warning: dead policy: the actor has switched every muscle off");
+    }
+    if let Some(path) = &args.save {
+        out!("checkpoint saved to {}", path.display());
+    }
+}
+
+/// The Ctrl-C flag: set by the first Ctrl-C, seen between trials.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&interrupted);
+    // A second handler cannot be installed (tests call run() once per process).
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    interrupted
+}
+
+pub fn run(args: &TrainArgs) -> Result<()> {
+    refuse_clashes(args)?;
+    for path in [&args.save, &args.metrics].into_iter().flatten() {
+        files::check_writable(path)?;
+    }
+    let (mut run, knobs, origin) = open_run(args)?;
+    let mut writer = match &args.save {
+        Some(path) => Some(CheckpointWriter::open(
+            path,
+            &run,
+            origin.as_ref(),
+            args.force,
+        )?),
+        None => None,
+    };
+    let mut metrics = args.metrics.as_deref().map(MetricsCsv::new);
+    // The first save before the first trial: a full disk or a device that
+    // refuses writes is found now, not after the run.
+    write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs)?;
+    let interrupted = interrupt_flag();
+    let bar = ProgressBar::new(args.trials);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}")
+            .expect("valid template"),
+    );
+    let start = Instant::now();
+    let (steps_before, first_trial) = (run.steps_done, run.trials_done);
+    let session = Session {
+        trials: args.trials,
+        autosave: args.autosave,
+        autosave_from: first_trial,
+    };
+    let mut hooks = TrainHooks {
+        bar: &bar,
+        trials: args.trials,
+        writer: writer.as_mut(),
+        metrics: metrics.as_mut(),
+        knobs: &knobs,
+    };
+    training::train(&mut run, &session, &interrupted, &mut hooks);
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    write_outputs(writer.as_mut(), metrics.as_mut(), &run, &knobs)?;
+    let trained = run.trials_done - first_trial;
+    print_summary(args, &run, trained, run.steps_done - steps_before, wall);
     if trained < args.trials {
         eprintln!(
             "musclelab: interrupted after {trained} of {} trials{}",

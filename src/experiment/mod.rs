@@ -11,6 +11,8 @@
 //! checked in `checkpoint_check.rs`), their saving (`checkpoint_writer.rs`)
 //! and their append-only per-trial history (`history.rs`); a run keeps its
 //! own history in bounded memory, its rows in a spool file (`journal.rs`).
+//! The loop "train N trials, autosave, stop flag, progress" is
+//! `training.rs`; the task a run reaches for is [`crate::task`].
 
 pub mod checkpoint;
 mod checkpoint_check;
@@ -28,6 +30,7 @@ mod rollback;
 mod run;
 mod td;
 mod trace;
+pub mod training;
 
 pub use environment::step_reward;
 pub use journal::Journal;

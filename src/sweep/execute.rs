@@ -17,6 +17,7 @@ use crate::experiment::checkpoint;
 use crate::experiment::checkpoint_writer::CheckpointWriter;
 use crate::experiment::history::history_path;
 use crate::experiment::metrics::write_history_csv;
+use crate::experiment::training::{self, Ended, Session, TrainingHooks};
 use crate::experiment::{Run, TraceCsv};
 use crate::files::{self, Confined, KernelLock};
 use crate::preset;
@@ -248,6 +249,31 @@ fn begin(root: &Confined, spec: &RunSpec, previous: Option<&str>) -> Result<Opti
     Ok(None)
 }
 
+/// A sweep run's side of the training loop: a tick every 20 trials of the
+/// run, its autosaves (a failure is printed and the run goes on).
+struct SweepHooks<'a> {
+    id: &'a str,
+    writer: &'a mut CheckpointWriter,
+    tick: &'a (dyn Fn(u64) + Sync),
+}
+
+impl TrainingHooks for SweepHooks<'_> {
+    fn trained(&mut self, run: &Run, _done: u64) {
+        if run.trials_done.is_multiple_of(20) {
+            (self.tick)(20);
+        }
+    }
+
+    fn autosave(&mut self, run: &Run) {
+        if let Err(e) = self.writer.save(run, &[]) {
+            eprintln!(
+                "musclelab: {}: autosave at trial {} failed: {e}; the run goes on",
+                self.id, run.trials_done
+            );
+        }
+    }
+}
+
 fn train(
     root: &Confined,
     manifest: &Manifest,
@@ -292,25 +318,21 @@ fn train(
     if origin.is_none() {
         writer.save(&run, &[])?;
     }
-    while run.trials_done < spec.trials {
-        if stop.load(Ordering::SeqCst) {
-            writer.save(&run, &[])?;
-            return Ok(Outcome::Interrupted);
-        }
-        run.train_trial();
-        if run.trials_done % 20 == 0 {
-            tick(20);
-        }
-        if run.trials_done % manifest.autosave == 0 && run.trials_done < spec.trials {
-            if let Err(e) = writer.save(&run, &[]) {
-                eprintln!(
-                    "musclelab: {}: autosave at trial {} failed: {e}; the run goes on",
-                    spec.id, run.trials_done
-                );
-            }
-        }
-    }
+    let session = Session {
+        trials: spec.trials - run.trials_done,
+        autosave: Some(manifest.autosave),
+        autosave_from: 0,
+    };
+    let mut hooks = SweepHooks {
+        id: &spec.id,
+        writer: &mut writer,
+        tick,
+    };
+    let ended = training::train(&mut run, &session, stop, &mut hooks);
     writer.save(&run, &[])?;
+    if ended == Ended::Stopped {
+        return Ok(Outcome::Interrupted);
+    }
     drop(writer);
     let mut trace = Vec::new();
     let greedy = run.greedy_trial(0, Some(&mut trace));
