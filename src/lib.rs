@@ -9,6 +9,9 @@
 //! - [`learn`]: Gauss-Sigmoid networks, the actor-critic and the neural
 //!   forward model (MODEL.md sections 2-3).
 //! - [`config`]: the validated configuration of a run.
+//! - [`task`]: the task (start, goals, working area, force field) and its
+//!   variants, which the environment, the learner's state, the metrics and
+//!   the lab ask.
 //! - [`preset`]: the RON preset files, embedded and on disk, and their
 //!   validation into a [`config::Config`].
 //! - [`experiment`]: runs and their trial loop, metrics, traces and
@@ -27,6 +30,7 @@ pub mod preset;
 pub mod reproduce;
 pub mod sim;
 pub mod sweep;
+pub mod task;
 pub mod tui;
 
 pub use error::{Error, Result};

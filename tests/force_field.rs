@@ -10,7 +10,9 @@ use nalgebra::Vector2;
 
 fn config(field: ForceField) -> Config {
     let mut config = preset::load("fig5-no-delay").expect("embedded preset");
-    config.task.force_field = field;
+    config.task = config
+        .task
+        .with_field(field, config.task.force_field_schedule());
     config
 }
 
@@ -113,11 +115,14 @@ fn a_viscous_field_of_the_curl_matrix_is_the_curl_field() {
 #[test]
 fn the_schedule_switches_the_field_and_greedy_trials_follow_it_without_catch() {
     let mut config = config(ForceField::Curl(13.0));
-    config.task.force_field_schedule = Some(FieldSchedule {
+    let schedule = FieldSchedule {
         on: 3,
         off: 40,
         catch: 0.5,
-    });
+    };
+    config.task = config
+        .task
+        .with_field(ForceField::Curl(13.0), Some(schedule));
     let mut run = Run::new(config);
     assert!(!run.greedy_trial(0, None).field_on);
     for _ in 0..45 {
@@ -144,9 +149,9 @@ fn the_schedule_switches_the_field_and_greedy_trials_follow_it_without_catch() {
 #[test]
 fn the_curl_adaptation_preset_is_fig5_with_a_scheduled_curl_field() {
     let curl = preset::load("curl-adaptation").expect("embedded preset");
-    assert_eq!(curl.task.force_field, ForceField::Curl(13.0));
+    assert_eq!(curl.task.force_field(), ForceField::Curl(13.0));
     assert_eq!(
-        curl.task.force_field_schedule,
+        curl.task.force_field_schedule(),
         Some(FieldSchedule {
             on: 15000,
             off: 25000,
@@ -157,8 +162,9 @@ fn the_curl_adaptation_preset_is_fig5_with_a_scheduled_curl_field() {
     let mut fig5 = preset::load("fig5-no-delay").expect("embedded preset");
     fig5.name = curl.name.clone();
     fig5.description = curl.description.clone();
-    fig5.task.force_field = curl.task.force_field;
-    fig5.task.force_field_schedule = curl.task.force_field_schedule;
+    fig5.task = fig5
+        .task
+        .with_field(curl.task.force_field(), curl.task.force_field_schedule());
     fig5.trials = curl.trials;
     // A forward model beside the reach, which with no delay does not steer
     // it (the Smith predictor rolls it forward zero steps).

@@ -114,7 +114,7 @@ fn check_preset(text: &str) -> Result<(), TestCaseError> {
     let result = preset::parse(text, "fuzz.ron");
     match result {
         Ok(config) => {
-            prop_assert!(config.task.steps_per_trial <= limits::MAX_STEPS_PER_TRIAL);
+            prop_assert!(config.task.steps_per_trial() <= limits::MAX_STEPS_PER_TRIAL);
             prop_assert!(limits::weight_steps(&config) <= limits::MAX_WEIGHT_STEPS_PER_TRIAL);
         }
         Err(Error::Input(m)) => prop_assert!(m.starts_with("fuzz.ron"), "{m}"),

@@ -175,7 +175,7 @@ fn hand_kinematics_at_hand_computed_points() {
     // The start posture puts the hand at (0, 0.30), 30 cm from the shoulder,
     // on the elbow-positive branch.
     let config = preset::load("fig5-no-delay").unwrap();
-    let q = config.task.start_posture;
+    let q = config.task.start_posture();
     assert!(q[1] > 0.0 && q[1] < std::f64::consts::PI);
     assert_relative_eq!(arm.hand(&q), Vector2::new(0.0, 0.30), epsilon = 1e-12);
     // cos θ2 = (0.09 - 2·0.35²) / (2·0.35²)

@@ -5,6 +5,7 @@ use musclelab::experiment::observer::Observer;
 use musclelab::experiment::{apply_motor_noise, step_reward, Outcome, Run};
 use musclelab::preset::{self, PresetFile};
 use musclelab::sim::{Activation, ArmState};
+use musclelab::task::{Goal, Task, TaskVariant};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -64,7 +65,7 @@ fn anchored_with_a_perfect_model_reproduces_the_true_state() {
             let plant = config.plant;
             // Without a forward model the observer's internal model is the plant.
             let mut sensing = Observer::new(&config, None, None);
-            let mut q = ArmState::at_rest(config.task.start_posture);
+            let mut q = ArmState::at_rest(config.task.start_posture());
             sensing.reset(q);
             let mut rng = ChaCha8Rng::seed_from_u64(1);
             for t in 0..150 {
@@ -86,7 +87,7 @@ fn the_delayed_observation_arrives_exactly_delta_later() {
     let config = config_with("fig6-delay100-nomodel", |_| {});
     let plant = config.plant;
     let mut sensing = Observer::new(&config, None, None);
-    let mut states = vec![ArmState::at_rest(config.task.start_posture)];
+    let mut states = vec![ArmState::at_rest(config.task.start_posture())];
     sensing.reset(states[0]);
     for t in 0..60 {
         let seen = sensing.estimate(&plant);
@@ -158,7 +159,9 @@ fn reward_cases_of_eq_14() {
     // area without the goal is no preset's, so the validated config is
     // edited.)
     let mut config = preset::load("fig5-no-delay").unwrap();
-    config.task.working_area.x = (-0.2, 0.005);
+    let mut parts = config.task.parts();
+    parts.working_area.x = (-0.2, 0.005);
+    config.task = Task::new(parts);
     let mut run = Run::new(config);
     let m = run.train_trial().clone();
     assert_eq!(m.outcome, Outcome::LeftWorkingArea);
@@ -177,8 +180,12 @@ fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
             f.reward.criterion_weight.after_success = 0.0;
             f.reward.error_unit = unit;
         });
-        config.task.goal = nalgebra::Vector2::new(0.0, 0.30);
-        config.task.goal_radius = 0.05;
+        let mut parts = config.task.parts();
+        parts.variant = TaskVariant::SingleReach(Goal {
+            centre: nalgebra::Vector2::new(0.0, 0.30),
+            radius: 0.05,
+        });
+        config.task = Task::new(parts);
         let mut run = Run::new(config);
         let mut rows = Vec::new();
         run.greedy_trial(0, Some(&mut rows));

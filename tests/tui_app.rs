@@ -455,7 +455,10 @@ fn the_force_field_knob_applies_a_curl_field_and_is_recorded_and_saved() {
         }]
     );
     exchange(&mut a, &mut trainer);
-    assert_eq!(trainer.run().config.task.force_field, ForceField::Curl(5.0));
+    assert_eq!(
+        trainer.run().config.task.force_field(),
+        ForceField::Curl(5.0)
+    );
     let change = trainer.knob_changes().last().unwrap();
     assert_eq!(
         (change.knob.as_str(), change.value.as_str()),
@@ -467,7 +470,7 @@ fn the_force_field_knob_applies_a_curl_field_and_is_recorded_and_saved() {
     assert!(trainer.run().history.last().unwrap().field_on);
     a.update(key(KeyCode::Left));
     exchange(&mut a, &mut trainer);
-    assert_eq!(trainer.run().config.task.force_field, ForceField::Off);
+    assert_eq!(trainer.run().config.task.force_field(), ForceField::Off);
     assert_eq!(trainer.knob_changes().last().unwrap().value, "Off");
     trainer.train_one();
     assert!(!trainer.run().history.last().unwrap().field_on);
@@ -498,8 +501,8 @@ fn the_field_knob_over_a_preset_schedule_replaces_it_and_the_run_still_saves() {
     a.update(key(KeyCode::Right));
     exchange(&mut a, &mut trainer);
     let task = &trainer.run().config.task;
-    assert_eq!(task.force_field, ForceField::Curl(20.0));
-    assert_eq!(task.force_field_schedule, None);
+    assert_eq!(task.force_field(), ForceField::Curl(20.0));
+    assert_eq!(task.force_field_schedule(), None);
     assert!(
         trainer.run().rngs.catch.is_none(),
         "no schedule, no catch stream"

@@ -31,11 +31,11 @@ fn synthetic_snapshot() -> Snapshot {
     let arm = config.plant.arm;
     let task = config.task;
     let dt = config.plant.dt;
-    let steps = task.steps_per_trial;
+    let steps = task.steps_per_trial();
     let hand_at = |k: usize| {
         let tau = (k as f64 * dt / 0.6).min(1.0);
         let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-        task.start + (task.goal - task.start) * s
+        task.start() + (task.goal(0).centre - task.start()) * s
     };
     let pt = |v: nalgebra::Vector2<f64>| [v[0], v[1]];
     let frames: Vec<Frame> = (0..steps)
@@ -102,13 +102,13 @@ fn synthetic_snapshot() -> Snapshot {
     // fig9's criterion switches on once the reach is learned: still 0 here.
     let knobs = Knobs::from_config(&config, 0.0, 0.02, Speed::Full);
     let scene = Scene {
-        start: pt(task.start),
-        goal: pt(task.goal),
-        goal_radius: task.goal_radius,
-        area_x: task.working_area.x,
-        area_y: task.working_area.y,
+        start: pt(task.start()),
+        goal: pt(task.goal(0).centre),
+        goal_radius: task.goal(0).radius,
+        area_x: task.working_area().x,
+        area_y: task.working_area().y,
         reach: arm.upper_arm.length + arm.forearm.length,
-        field: config.task.force_field,
+        field: config.task.force_field(),
     };
     Snapshot {
         run: RunView {

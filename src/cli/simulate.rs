@@ -60,7 +60,7 @@ fn parse_duration(text: &str) -> std::result::Result<f64, String> {
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let config = preset::load(&args.preset)?;
-    let plant = config.plant.with_field(config.task.force_field);
+    let plant = config.plant.with_field(config.task.force_field());
     let steps = (args.duration / plant.dt + 1e-9).floor() as usize;
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());

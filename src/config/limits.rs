@@ -67,7 +67,7 @@ pub fn weight_steps(config: &Config) -> u64 {
         .sensing
         .online
         .map_or(0, |o| (o.max_steps as u64 + 1) * DELAY_FIT_WEIGHTS);
-    config.task.steps_per_trial as u64
+    config.task.steps_per_trial() as u64
         * (learner * learner_passes + model * model_passes + estimate)
 }
 
@@ -80,7 +80,7 @@ pub fn check_work(config: &Config) -> Result<(), String> {
         "learner",
         &format!(
             "networks, delay and estimator make a trial of {} control steps cost {work} weight-steps, more than the {MAX_WEIGHT_STEPS_PER_TRIAL} allowed (fewer hidden units or receptive fields, shorter trials, a shorter delay or another estimator)",
-            config.task.steps_per_trial
+            config.task.steps_per_trial()
         ),
         work,
     )

@@ -12,7 +12,8 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use crate::learn::{ForwardModelParams, GaussianFeatures, LearnerParams};
-use crate::sim::{ForceField, Plant};
+use crate::sim::Plant;
+pub use crate::task::{FieldSchedule, Goal, Task, TaskParts, TaskVariant, WorkingArea};
 
 /// Trials over which a run's moving success rate and its summaries are
 /// taken (the criterion's switch-on rule, `train`'s summary, the reports).
@@ -48,87 +49,6 @@ pub enum ReferencePosture {
     Start,
     /// Given joint angles `[θ1, θ2]`, rad.
     Angles(Vector2<f64>),
-}
-
-/// The reaching task, in SI units and control steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Task {
-    pub start: Vector2<f64>,
-    pub goal: Vector2<f64>,
-    pub goal_radius: f64,
-    /// Joint angles with the hand at `start`.
-    pub start_posture: Vector2<f64>,
-    /// Trial length, s.
-    pub trial_duration: f64,
-    /// Control steps per trial.
-    pub steps_per_trial: usize,
-    pub working_area: WorkingArea,
-    /// The force field at the hand (MODEL.md section 7).
-    pub force_field: ForceField,
-    /// When the field acts (`None`: on every trial, unless it is `Off`).
-    pub force_field_schedule: Option<FieldSchedule>,
-}
-
-/// When a force field acts over training: on zero-based trials
-/// `on <= trial < off`, except catch trials (field off, unannounced), each
-/// trial of that range one with probability `catch`, drawn from a random
-/// stream of its own (`experiment::rngs`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FieldSchedule {
-    /// First trial with the field (zero-based).
-    pub on: u64,
-    /// First trial after the field (zero-based; the washout starts here).
-    pub off: u64,
-    /// Probability of a catch trial between `on` and `off`, in `[0, 1]`.
-    #[serde(default)]
-    pub catch: f64,
-}
-
-impl Task {
-    /// Whether zero-based training trial `trial` falls where the field acts
-    /// (before any catch trial is drawn): the field is not `Off` and the
-    /// schedule, if any, has it on.
-    pub fn field_scheduled(&self, trial: u64) -> bool {
-        !self.force_field.is_off()
-            && self
-                .force_field_schedule
-                .is_none_or(|s| (s.on..s.off).contains(&trial))
-    }
-
-    /// The catch probability at trial `trial` (0 outside the schedule's
-    /// field phase or without a schedule).
-    pub fn catch_probability(&self, trial: u64) -> f64 {
-        match self.force_field_schedule {
-            Some(s) if self.field_scheduled(trial) => s.catch,
-            _ => 0.0,
-        }
-    }
-
-    /// `true` when `hand` is in the goal circle.
-    pub fn in_goal(&self, hand: &Vector2<f64>) -> bool {
-        (hand - self.goal).norm() <= self.goal_radius
-    }
-}
-
-/// The working area `S`: the hand in a box and the elbow in an open range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WorkingArea {
-    pub x: (f64, f64),
-    pub y: (f64, f64),
-    pub elbow: (f64, f64),
-}
-
-impl WorkingArea {
-    /// `true` when the hand at `hand` with elbow angle `theta2` is inside `S`.
-    pub fn contains(&self, hand: &Vector2<f64>, theta2: f64) -> bool {
-        hand[0] >= self.x.0
-            && hand[0] <= self.x.1
-            && hand[1] >= self.y.0
-            && hand[1] <= self.y.1
-            && theta2 > self.elbow.0
-            && theta2 < self.elbow.1
-    }
 }
 
 /// How the learner's state estimate `q̂_t` is formed.

@@ -295,7 +295,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
     let mut rows = RowChecks::default();
     let steps = preset::validate(file.preset.clone())
         .ok()
-        .map(|c| c.task.steps_per_trial);
+        .map(|c| c.task.steps_per_trial());
     let mark = history::read(
         &history::history_path(&snapshot),
         file.trials_done,

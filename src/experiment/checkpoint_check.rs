@@ -226,7 +226,7 @@ fn check_rngs(file: &CheckpointFile, config: &Config) -> Result<(), String> {
     ] {
         check_stream(field, got, want, seed, most)?;
     }
-    let scheduled = config.task.force_field_schedule.is_some();
+    let scheduled = config.task.force_field_schedule().is_some();
     match &file.rngs.catch {
         Some(got) => {
             require(

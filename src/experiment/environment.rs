@@ -65,9 +65,11 @@ pub(super) struct Now<'a> {
 /// was `sent`, what `observer` sees of it (and, when `learning`, the
 /// forward model's training on the transition that has just become
 /// observable), the working area and the reward with criterion weight
-/// `criterion`.
+/// `criterion`, on zero-based trial `trial` (whose goal the task gives).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn environment_step(
     config: &Config,
+    trial: u64,
     plant: &Plant,
     observer: &mut Observer,
     now: Now<'_>,
@@ -76,14 +78,15 @@ pub(super) fn environment_step(
     learning: bool,
 ) -> EnvStep {
     let plant = *plant;
-    let task = config.task;
+    let task = &config.task;
+    let goal = task.goal(trial);
     let (next, tension) = plant.step_with_tension(now.q, &sent.activation);
     if !next.is_finite() {
         return EnvStep {
             next,
             tension,
             hand: now.hand,
-            in_goal: task.in_goal(&now.hand),
+            in_goal: goal.contains(&now.hand),
             speed: 0.0,
             estimate: *now.estimate,
             model_error: None,
@@ -102,14 +105,14 @@ pub(super) fn environment_step(
     }
     let estimate = observer.estimate(&plant);
     let hand = plant.arm.hand(&next.angle);
-    let in_goal = task.in_goal(&hand);
+    let in_goal = goal.contains(&hand);
     let model_error = config
         .sensing
         .uses_model()
         .then(|| (hand - plant.arm.hand(&estimate.angle)).norm());
     let (reward, end) = if !estimate.is_finite() {
         (-1.0, Some(Outcome::Diverged))
-    } else if !task.working_area.contains(&hand, next.angle[1]) {
+    } else if !task.working_area().contains(&hand, next.angle[1]) {
         (-1.0, Some(Outcome::LeftWorkingArea))
     } else {
         let unit = config.reward.error_unit;

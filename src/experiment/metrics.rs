@@ -16,7 +16,7 @@ pub use summary::{first_window, last_window, mean, Summary, SUMMARY_COLUMNS};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use crate::config::Task;
+use crate::config::{Goal, Task};
 
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -280,6 +280,8 @@ pub struct StepSample {
 #[derive(Clone, Debug)]
 pub struct Recorder {
     task: Task,
+    /// The goal of the trial recorded (the task's for its trial).
+    goal: Goal,
     dt: f64,
     /// Hand speed at each sample, m/s, from the trial's start state on.
     speed: Vec<f64>,
@@ -310,8 +312,9 @@ const CM: f64 = 100.0;
 impl Recorder {
     /// A recorder for trials of `task` with control step `dt`.
     pub fn new(task: Task, dt: f64) -> Self {
-        let capacity = task.steps_per_trial;
+        let capacity = task.steps_per_trial();
         Self {
+            goal: task.goal(0),
             task,
             dt,
             speed: Vec::with_capacity(capacity + 1),
@@ -331,13 +334,15 @@ impl Recorder {
             first_entry: None,
             entry_sample: None,
             left_goal_after_entry: false,
-            last_hand: task.start,
+            last_hand: task.start(),
             last_in_goal: false,
         }
     }
 
-    /// Starts a trial at the hand's start position, at rest.
-    pub fn reset(&mut self, hand: Vector2<f64>) {
+    /// Starts a trial at the hand's start position, at rest, reaching for
+    /// `goal` (the task's goal of the trial).
+    pub fn reset(&mut self, hand: Vector2<f64>, goal: Goal) {
+        self.goal = goal;
         self.speed.clear();
         self.speed.push(0.0);
         self.hand.clear();
@@ -358,7 +363,7 @@ impl Recorder {
         self.entry_sample = None;
         self.left_goal_after_entry = false;
         self.last_hand = hand;
-        self.last_in_goal = self.task.in_goal(&hand);
+        self.last_in_goal = self.goal.contains(&hand);
     }
 
     /// Records one control step.
@@ -380,8 +385,8 @@ impl Recorder {
         }
         self.speed.push(sample.hand_speed);
         self.hand.push(sample.hand);
-        let axis = self.task.goal - self.task.start;
-        let rel = sample.hand - self.task.start;
+        let axis = self.goal.centre - self.task.start();
+        let rel = sample.hand - self.task.start();
         let off = (axis[0] * rel[1] - axis[1] * rel[0]).abs() / axis.norm();
         self.max_off_line = self.max_off_line.max(off);
         if self.first_entry.is_none() && sample.in_goal {
@@ -409,7 +414,7 @@ impl Recorder {
             .sqrt();
         let reached = outcome == Outcome::Timeout && self.last_in_goal;
         let vibration = endpoint_vibration(&self.hand, self.dt);
-        let distance = (self.task.goal - self.task.start).norm();
+        let distance = (self.goal.centre - self.task.start()).norm();
         TrialMetrics {
             trial,
             steps: self.steps,
@@ -418,7 +423,7 @@ impl Recorder {
             reached,
             time_to_goal: self.first_entry,
             held_goal: reached && !self.left_goal_after_entry,
-            final_distance: (self.last_hand - self.task.goal).norm() * CM,
+            final_distance: (self.last_hand - self.goal.centre).norm() * CM,
             total_muscle_force: self.force_sum / n,
             modeling_error: (self.model_error_n > 0)
                 .then(|| self.model_error_sum / f64::from(self.model_error_n) * CM),
@@ -436,8 +441,8 @@ impl Recorder {
             endpoint_vibration: vibration * CM,
             cocontraction: self.cocontraction_sum / n,
             lateral_error: lateral_error(
-                &self.task.start,
-                &self.task.goal,
+                &self.task.start(),
+                &self.goal.centre,
                 &self.hand,
                 &self.speed,
             ) * CM,
@@ -504,24 +509,24 @@ mod tests {
         let task = crate::preset::load("fig5-no-delay").unwrap().task;
         let dt = 0.01;
         let mut r = Recorder::new(task, dt);
-        r.reset(task.start);
-        let axis = task.goal - task.start;
+        r.reset(task.start(), task.goal(0));
+        let axis = task.goal(0).centre - task.start();
         let distance = axis.norm();
         let normal = Vector2::new(-axis[1], axis[0]) / distance;
         let tension = crate::sim::Tension::from([300.0, 100.0, 300.0, 100.0, 100.0, 300.0]);
-        for k in 1..=task.steps_per_trial {
+        for k in 1..=task.steps_per_trial() {
             let tau = ((k as f64 * dt - 0.1) / 0.6).clamp(0.0, 1.0);
             let along = distance * tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
             let bump = 0.01 * (std::f64::consts::PI * tau).sin().powi(2);
             let speed = distance / 0.6 * 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau);
-            let hand = task.start + axis / distance * along + normal * bump;
+            let hand = task.start() + axis / distance * along + normal * bump;
             r.step(&StepSample {
                 mean_activation: 0.3,
                 tension_sum: tension.sum(),
                 cocontraction: cocontraction(&tension),
                 exploration_sd: 0.0,
                 hand,
-                in_goal: task.in_goal(&hand),
+                in_goal: task.goal(0).contains(&hand),
                 hand_speed: speed,
                 reward: 0.0,
                 model_error: None,
@@ -545,13 +550,13 @@ mod tests {
         );
         // A trial in which the hand never moves has no peak-to-mean ratio:
         // an empty cell.
-        r.reset(task.start);
+        r.reset(task.start(), task.goal(0));
         r.step(&StepSample {
             mean_activation: 0.0,
             tension_sum: 0.0,
             cocontraction: 0.0,
             exploration_sd: 0.0,
-            hand: task.start,
+            hand: task.start(),
             in_goal: false,
             hand_speed: 0.0,
             reward: 0.0,

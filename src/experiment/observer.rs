@@ -71,7 +71,7 @@ impl Observer {
                 .unwrap_or_else(|| DelayEstimator::new(online))
         });
         let sent = match delay_estimator {
-            Some(_) => Vec::with_capacity(config.task.steps_per_trial + 1),
+            Some(_) => Vec::with_capacity(config.task.steps_per_trial() + 1),
             None => Vec::new(),
         };
         Self {
@@ -79,11 +79,11 @@ impl Observer {
             delay,
             line: VecDeque::with_capacity(delay + 2),
             commands: VecDeque::with_capacity(delay + 1),
-            model_state: ArmState::at_rest(config.task.start_posture),
+            model_state: ArmState::at_rest(config.task.start_posture()),
             model,
             delay_estimator,
             sent,
-            previous: ArmState::at_rest(config.task.start_posture),
+            previous: ArmState::at_rest(config.task.start_posture()),
         }
     }
 
@@ -272,7 +272,7 @@ pub fn test_transitions(
     use rand_distr::{Distribution, StandardNormal};
     let plant = &config.plant;
     let changed = plant.with_field(field);
-    let start = ArmState::at_rest(config.task.start_posture);
+    let start = ArmState::at_rest(config.task.start_posture());
     let filter = (-plant.dt / 0.1f64).exp();
     let kick = (1.0 - filter * filter).sqrt();
     let mut out = Vec::with_capacity(count);
@@ -288,8 +288,8 @@ pub fn test_transitions(
         let next = plant.step(&q, &u);
         let hand = plant.arm.hand(&next.angle);
         let fresh = !next.is_finite()
-            || !config.task.working_area.contains(&hand, next.angle[1])
-            || step >= config.task.steps_per_trial;
+            || !config.task.working_area().contains(&hand, next.angle[1])
+            || step >= config.task.steps_per_trial();
         if fresh {
             q = start;
             noise = Activation::zeros();

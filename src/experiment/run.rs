@@ -71,8 +71,11 @@ fn fresh_model(config: &Config) -> ForwardModel {
     ForwardModel::new(f.params, f.hidden, f.init_weight, &mut rng)
 }
 
-/// The learner's state vector `s = (q̂, u_{t-1})`.
-fn learner_state(estimate: &ArmState, previous: &Activation) -> LearnerState {
+/// The learner's state vector `s = (q̂, u_{t-1}, cue)`, where `cue` is the
+/// task-dependent part ([`crate::task::Task::cue`]). The learner's state
+/// has room for none yet: every task variant so far has an empty cue.
+fn learner_state(estimate: &ArmState, previous: &Activation, cue: &[f64]) -> LearnerState {
+    assert!(cue.is_empty(), "the learner's state has no room for a cue");
     let q = estimate.to_array();
     LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
 }
@@ -92,7 +95,7 @@ impl Run {
             l.critic_output_bias,
             &mut init,
         );
-        let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule.is_some());
+        let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule().is_some());
         let model = config.sensing.uses_model().then(|| fresh_model(&config));
         Self::from_parts(config, learner, model, None, rngs, 0, 0, Journal::new())
     }
@@ -136,7 +139,7 @@ impl Run {
         history: Journal,
         criterion_on: Option<u64>,
     ) -> Self {
-        if config.task.force_field_schedule.is_some() && rngs.catch.is_none() {
+        if config.task.force_field_schedule().is_some() && rngs.catch.is_none() {
             rngs.catch = Some(Rngs::fresh_catch(config.seed));
         }
         let model = model.map(|mut m| {
@@ -282,7 +285,7 @@ impl Run {
     /// field when `field.on`.
     fn trial_plant(&self, field: FieldState) -> Plant {
         if field.on {
-            self.config.plant.with_field(self.config.task.force_field)
+            self.config.plant.with_field(self.config.task.force_field())
         } else {
             self.config.plant
         }
@@ -304,7 +307,7 @@ impl Run {
         learner.params = config.learner.params;
         let history = std::mem::take(&mut self.history);
         let mut rngs = self.rngs.clone();
-        if config.task.force_field_schedule.is_none() {
+        if config.task.force_field_schedule().is_none() {
             // No schedule, no catch trials (a knob set the field).
             rngs.catch = None;
         }
@@ -342,7 +345,7 @@ impl Run {
     /// The held-out transitions under the task's force field (the same
     /// states and commands as the null-field ones, from the same stream).
     fn make_field_test_set(&mut self) {
-        let field = self.config.task.force_field;
+        let field = self.config.task.force_field();
         if self
             .field_test_set
             .as_ref()

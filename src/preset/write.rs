@@ -9,6 +9,7 @@ use super::file::{
 use crate::config::{Config, Exploration, ReferencePosture};
 use crate::learn::FieldRow;
 use crate::sim::LinkParams;
+use crate::task::TaskVariant;
 
 impl From<&LinkParams> for LinkFile {
     fn from(l: &LinkParams) -> Self {
@@ -49,7 +50,8 @@ impl From<&Config> for PresetFile {
         let plant = &config.plant;
         let m = &plant.muscles;
         let task = &config.task;
-        let wa = &task.working_area;
+        let wa = task.working_area();
+        let TaskVariant::SingleReach(goal) = task.variant();
         let l = &config.learner;
         let rows = l.features.rows();
         let f = &config.forward_model;
@@ -75,10 +77,10 @@ impl From<&Config> for PresetFile {
                 },
             },
             task: TaskFile {
-                start: vec![task.start[0], task.start[1]],
-                goal: vec![task.goal[0], task.goal[1]],
-                goal_radius: task.goal_radius,
-                trial_duration: task.trial_duration,
+                start: vec![task.start()[0], task.start()[1]],
+                goal: vec![goal.centre[0], goal.centre[1]],
+                goal_radius: goal.radius,
+                trial_duration: task.trial_duration(),
                 control_step: plant.dt,
                 substeps: plant.substeps,
                 kink_refinement: plant.kink_refinement,
@@ -87,8 +89,8 @@ impl From<&Config> for PresetFile {
                     y: vec![wa.y.0, wa.y.1],
                     elbow: vec![wa.elbow.0, wa.elbow.1],
                 },
-                force_field: task.force_field,
-                force_field_schedule: task.force_field_schedule,
+                force_field: task.force_field(),
+                force_field_schedule: task.force_field_schedule(),
             },
             sensing: SensingFile {
                 delay: config.sensing.delay,

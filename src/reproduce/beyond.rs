@@ -206,7 +206,7 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
         let Ok(config) = crate::preset::parse(&text, "preset.ron") else {
             continue;
         };
-        let schedule = config.task.force_field_schedule;
+        let schedule = config.task.force_field_schedule();
         if schedule.is_none() && config.sensing.online.is_none() {
             continue;
         }

@@ -234,7 +234,7 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
         let schedule = crate::preset::parse(&text, "preset.ron")
             .ok()?
             .task
-            .force_field_schedule?;
+            .force_field_schedule()?;
         let Some(h) = beyond::read_history(&d.join(run_files::METRICS)) else {
             continue;
         };

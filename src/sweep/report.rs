@@ -111,14 +111,15 @@ pub fn goal_and_start(config: Option<&crate::config::Config>) -> (Vec<Circle>, V
     let Some(c) = config else {
         return (Vec::new(), Vec::new());
     };
+    let goal = c.task.goal(0);
     (
         vec![Circle {
-            centre: (100.0 * c.task.goal[0], 100.0 * c.task.goal[1]),
-            radius: 100.0 * c.task.goal_radius,
+            centre: (100.0 * goal.centre[0], 100.0 * goal.centre[1]),
+            radius: 100.0 * goal.radius,
             label: "goal".into(),
         }],
         vec![Mark {
-            at: (100.0 * c.task.start[0], 100.0 * c.task.start[1]),
+            at: (100.0 * c.task.start()[0], 100.0 * c.task.start()[1]),
             label: "start".into(),
         }],
     )

@@ -110,8 +110,8 @@ impl Knobs {
             criterion,
             criterion_ramp,
             exploration: config.learner.exploration.initial_sd,
-            field: config.task.force_field,
-            field_scheduled: config.task.force_field_schedule.is_some(),
+            field: config.task.force_field(),
+            field_scheduled: config.task.force_field_schedule().is_some(),
             speed,
         }
     }
@@ -191,8 +191,7 @@ impl Knobs {
         }
         if self.field != from.field || self.field_scheduled != from.field_scheduled {
             // The knob's field acts on every trial from the next one on.
-            c.task.force_field = self.field;
-            c.task.force_field_schedule = None;
+            c.task = c.task.with_field(self.field, None);
         }
         limits::check_work(&c)?;
         Ok(c)

@@ -77,7 +77,7 @@ impl Run {
         let mut noise = ExplorationNoise::new(&setup.exploration, setup.plant.dt);
         let mut cur = self.start_trial(&setup);
         let mut outcome = Outcome::Timeout;
-        for t in 0..self.config.task.steps_per_trial {
+        for t in 0..self.config.task.steps_per_trial() {
             let act = self.policy(&setup, &cur, t, &mut noise, rngs);
             let now = Now {
                 q: &cur.q,
@@ -86,6 +86,7 @@ impl Run {
             };
             let step = environment_step(
                 &self.config,
+                self.trials_done,
                 &setup.plant,
                 &mut self.observer,
                 now,
@@ -132,17 +133,17 @@ impl Run {
     /// delay the observer assumes), the first state and its slot.
     fn start_trial(&mut self, setup: &TrialSetup) -> Cursor {
         let task = &self.config.task;
-        let q = ArmState::at_rest(task.start_posture);
+        let q = ArmState::at_rest(task.start_posture());
         let hand = setup.plant.arm.hand(&q.angle);
         let previous = Activation::zeros();
         if setup.learning {
             self.learner.reset_traces();
         }
-        self.recorder.reset(hand);
+        self.recorder.reset(hand, task.goal(self.trials_done));
         self.observer.reset(q);
         self.td.reset(self.observer.assumed_delay());
         let estimate = self.observer.estimate(&setup.plant);
-        let s = learner_state(&estimate, &previous);
+        let s = learner_state(&estimate, &previous, task.cue(self.trials_done));
         let eval = self.td.evaluation(&self.learner);
         Cursor {
             q,
@@ -262,7 +263,8 @@ impl Run {
         cur.hand = step.hand;
         cur.previous = act.sent.command;
         cur.estimate = step.estimate;
-        cur.s = learner_state(&cur.estimate, &cur.previous);
+        let cue = self.config.task.cue(self.trials_done);
+        cur.s = learner_state(&cur.estimate, &cur.previous, cue);
         if !setup.learning {
             if let Some(row) = trace.and_then(|rows| rows.last_mut()) {
                 row.td_error = self.greedy_td_error(&cur.s, act.value, step.reward, terminal);

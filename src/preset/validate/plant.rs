@@ -62,7 +62,7 @@ pub fn reference_posture(m: &MusclesFile) -> Result<ReferencePosture, String> {
 /// The joint angles the reference posture stands for in `task`.
 pub fn resolve(reference: ReferencePosture, task: &Task) -> Vector2<f64> {
     match reference {
-        ReferencePosture::Start => task.start_posture,
+        ReferencePosture::Start => task.start_posture(),
         ReferencePosture::Angles(p) => p,
     }
 }

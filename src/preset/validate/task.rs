@@ -7,9 +7,10 @@ use nalgebra::Vector2;
 
 use super::{fixed, interval};
 use crate::config::limits;
-use crate::config::{check, is_multiple, positive, FieldSchedule, Task, WorkingArea};
+use crate::config::{check, is_multiple, positive};
 use crate::preset::file::TaskFile;
 use crate::sim::{ArmParams, ForceField};
+use crate::task::{FieldSchedule, Goal, Task, TaskParts, TaskVariant, WorkingArea};
 
 /// `task.control_step`, s.
 pub fn control_step(t: &TaskFile) -> Result<f64, String> {
@@ -152,17 +153,19 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         &t.start,
     )?;
     let (force_field, force_field_schedule) = force_field(t)?;
-    Ok(Task {
+    Ok(Task::new(TaskParts {
         start,
-        goal,
-        goal_radius: t.goal_radius,
         start_posture,
+        variant: TaskVariant::SingleReach(Goal {
+            centre: goal,
+            radius: t.goal_radius,
+        }),
+        working_area,
         trial_duration: t.trial_duration,
         steps_per_trial,
-        working_area,
         force_field,
         force_field_schedule,
-    })
+    }))
 }
 
 /// `task.force_field` and `task.force_field_schedule`: every coefficient

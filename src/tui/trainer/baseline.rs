@@ -20,7 +20,7 @@ const IGNORED: [&str; 3] = ["version", "name", "description"];
 /// The hand path of one greedy trial of `run` (deterministic: the same
 /// greedy stream every time; the run is unchanged), m.
 pub(super) fn greedy_path(run: &mut Run) -> Vec<[f64; 2]> {
-    let mut rows = Vec::with_capacity(run.config.task.steps_per_trial);
+    let mut rows = Vec::with_capacity(run.config.task.steps_per_trial());
     let m = run.greedy_trial(0, Some(&mut rows));
     Replay::from_trace(0, run, true, &rows, m)
         .frames

@@ -439,7 +439,7 @@ impl Trainer {
         let run = &mut self.run;
         let steps_before = run.steps_done;
         if self.want_trace {
-            let mut rows = Vec::with_capacity(run.config.task.steps_per_trial);
+            let mut rows = Vec::with_capacity(run.config.task.steps_per_trial());
             let m = run.train_trial_traced(Some(&mut rows)).clone();
             self.replay_id += 1;
             self.replay = Some(Arc::new(Replay::from_trace(

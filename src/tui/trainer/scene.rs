@@ -27,18 +27,19 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The scene of `run`'s task and arm.
+    /// The scene of `run`'s task and arm (the goal of its next trial).
     pub fn of(run: &Run) -> Self {
         let t = &run.config.task;
         let arm = &run.config.plant.arm;
+        let (start, goal, area) = (t.start(), t.goal(run.trials_done), t.working_area());
         Self {
-            start: [t.start[0], t.start[1]],
-            goal: [t.goal[0], t.goal[1]],
-            goal_radius: t.goal_radius,
-            area_x: t.working_area.x,
-            area_y: t.working_area.y,
+            start: [start[0], start[1]],
+            goal: [goal.centre[0], goal.centre[1]],
+            goal_radius: goal.radius,
+            area_x: area.x,
+            area_y: area.y,
             reach: arm.upper_arm.length + arm.forearm.length,
-            field: t.force_field,
+            field: t.force_field(),
         }
     }
 }

@@ -1,0 +1,212 @@
+//! The task: where a trial starts, what it reaches for, the working area
+//! that ends it, how long it lasts and the force field that acts on the
+//! hand, trial by trial (MODEL.md 2.1, section 7). One definition asked by
+//! everything that needs it: the environment (goal, working area, reward),
+//! the learner's state (its task-dependent part, [`Task::cue`]), the
+//! metrics (the goal of a trial) and the lab's arm view.
+//!
+//! What changes from one task to another is its [`TaskVariant`]; today's
+//! single reach is [`TaskVariant::SingleReach`]. A task of several goals
+//! adds a variant (its goals, its schedule, its cue) here and in the
+//! preset's `task` section, and nothing else needs to know.
+//!
+//! The type is validated where it is built (`preset::validate::task`):
+//! its fields are private, read through getters.
+
+mod field;
+
+pub use field::FieldSchedule;
+
+use nalgebra::Vector2;
+
+use crate::sim::ForceField;
+
+/// A goal circle: the hand is in it within `radius` of `centre`, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Goal {
+    pub centre: Vector2<f64>,
+    pub radius: f64,
+}
+
+impl Goal {
+    /// `true` when `hand` is in the goal circle (on its edge included).
+    pub fn contains(&self, hand: &Vector2<f64>) -> bool {
+        (hand - self.centre).norm() <= self.radius
+    }
+}
+
+/// What a task reaches for, trial by trial.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TaskVariant {
+    /// One goal on every trial (the paper's task); the learner's state
+    /// holds nothing of it.
+    SingleReach(Goal),
+}
+
+impl TaskVariant {
+    /// The goal of zero-based trial `trial`.
+    pub fn goal(&self, trial: u64) -> Goal {
+        let _ = trial;
+        match self {
+            TaskVariant::SingleReach(goal) => *goal,
+        }
+    }
+
+    /// Every goal of the task, in a fixed order (what the arm view draws).
+    pub fn goals(&self) -> &[Goal] {
+        match self {
+            TaskVariant::SingleReach(goal) => std::slice::from_ref(goal),
+        }
+    }
+
+    /// The task-dependent part of the learner's state on trial `trial`:
+    /// empty for a single reach (the state is `(q̂, u)` alone).
+    pub fn cue(&self, trial: u64) -> &[f64] {
+        let _ = trial;
+        match self {
+            TaskVariant::SingleReach(_) => &[],
+        }
+    }
+}
+
+/// The working area `S`: the hand in a box and the elbow in an open range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorkingArea {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub elbow: (f64, f64),
+}
+
+impl WorkingArea {
+    /// `true` when the hand at `hand` with elbow angle `theta2` is inside `S`.
+    pub fn contains(&self, hand: &Vector2<f64>, theta2: f64) -> bool {
+        hand[0] >= self.x.0
+            && hand[0] <= self.x.1
+            && hand[1] >= self.y.0
+            && hand[1] <= self.y.1
+            && theta2 > self.elbow.0
+            && theta2 < self.elbow.1
+    }
+}
+
+/// The parts of a [`Task`], as `preset::validate::task` checks them: the
+/// start and its posture, the variant (its goals), the working area, the
+/// trial's length and the force field with its schedule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskParts {
+    pub start: Vector2<f64>,
+    /// Joint angles with the hand at `start`.
+    pub start_posture: Vector2<f64>,
+    pub variant: TaskVariant,
+    pub working_area: WorkingArea,
+    /// Trial length, s.
+    pub trial_duration: f64,
+    /// Control steps per trial.
+    pub steps_per_trial: usize,
+    /// The force field at the hand (MODEL.md section 7).
+    pub force_field: ForceField,
+    /// When the field acts (`None`: on every trial, unless it is `Off`).
+    pub force_field_schedule: Option<FieldSchedule>,
+}
+
+/// The reaching task, in SI units and control steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Task(TaskParts);
+
+impl Task {
+    /// The task of `parts`, which the caller has checked (the preset's
+    /// validation, or a test or knob editing a validated task's parts).
+    pub fn new(parts: TaskParts) -> Self {
+        Self(parts)
+    }
+
+    /// The parts, to write the task back or to edit a copy.
+    pub fn parts(&self) -> TaskParts {
+        self.0
+    }
+
+    /// The hand's start, m.
+    pub fn start(&self) -> Vector2<f64> {
+        self.0.start
+    }
+
+    /// Joint angles with the hand at [`Task::start`].
+    pub fn start_posture(&self) -> Vector2<f64> {
+        self.0.start_posture
+    }
+
+    /// What the task reaches for.
+    pub fn variant(&self) -> &TaskVariant {
+        &self.0.variant
+    }
+
+    /// The goal of zero-based trial `trial`.
+    pub fn goal(&self, trial: u64) -> Goal {
+        self.0.variant.goal(trial)
+    }
+
+    /// Every goal of the task (what the arm view draws).
+    pub fn goals(&self) -> &[Goal] {
+        self.0.variant.goals()
+    }
+
+    /// The task-dependent part of the learner's state on trial `trial`
+    /// (empty for a single reach).
+    pub fn cue(&self, trial: u64) -> &[f64] {
+        self.0.variant.cue(trial)
+    }
+
+    /// The working area `S`.
+    pub fn working_area(&self) -> &WorkingArea {
+        &self.0.working_area
+    }
+
+    /// Trial length, s.
+    pub fn trial_duration(&self) -> f64 {
+        self.0.trial_duration
+    }
+
+    /// Control steps per trial.
+    pub fn steps_per_trial(&self) -> usize {
+        self.0.steps_per_trial
+    }
+
+    /// The force field at the hand.
+    pub fn force_field(&self) -> ForceField {
+        self.0.force_field
+    }
+
+    /// When the field acts (`None`: on every trial, unless it is `Off`).
+    pub fn force_field_schedule(&self) -> Option<FieldSchedule> {
+        self.0.force_field_schedule
+    }
+
+    /// This task with `field` acting as `schedule` says (the lab's field
+    /// knob sets a field on every trial: `None`).
+    pub fn with_field(self, field: ForceField, schedule: Option<FieldSchedule>) -> Self {
+        Self(TaskParts {
+            force_field: field,
+            force_field_schedule: schedule,
+            ..self.0
+        })
+    }
+
+    /// Whether zero-based training trial `trial` falls where the field acts
+    /// (before any catch trial is drawn): the field is not `Off` and the
+    /// schedule, if any, has it on.
+    pub fn field_scheduled(&self, trial: u64) -> bool {
+        field::scheduled(self.0.force_field, self.0.force_field_schedule, trial)
+    }
+
+    /// The catch probability at trial `trial` (0 outside the schedule's
+    /// field phase or without a schedule).
+    pub fn catch_probability(&self, trial: u64) -> f64 {
+        match self.0.force_field_schedule {
+            Some(s) if self.field_scheduled(trial) => s.catch,
+            _ => 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

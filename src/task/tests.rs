@@ -1,0 +1,48 @@
+use super::*;
+
+fn task_of(preset: &str) -> Task {
+    crate::preset::load(preset).unwrap().task
+}
+
+/// Every trial's goal is one of the goals the arm view draws, and a
+/// single reach's is the same on every trial, with an empty cue (so the
+/// learner's state is `(q̂, u)` as before).
+#[test]
+fn a_single_reach_has_one_goal_on_every_trial_and_no_cue() {
+    let task = task_of("fig5-no-delay");
+    let TaskVariant::SingleReach(goal) = *task.variant();
+    assert_eq!(task.goals(), &[goal]);
+    for trial in [0, 1, 999, u64::MAX] {
+        assert_eq!(task.goal(trial), goal);
+        assert!(task.goals().contains(&task.goal(trial)));
+        assert!(task.cue(trial).is_empty());
+    }
+    assert!(goal.contains(&goal.centre));
+    let edge = goal.centre + Vector2::new(goal.radius, 0.0);
+    assert!(goal.contains(&edge));
+    assert!(!goal.contains(&(edge + Vector2::new(1e-9, 0.0))));
+    assert!(!goal.contains(&task.start()));
+}
+
+/// The field acts on `on <= trial < off` only, catch trials drawn there
+/// alone; a field set by the knob acts on every trial.
+#[test]
+fn the_schedule_says_when_the_field_acts() {
+    let task = task_of("fig5-no-delay");
+    assert!(!task.field_scheduled(0), "no field");
+    let schedule = FieldSchedule {
+        on: 10,
+        off: 20,
+        catch: 0.25,
+    };
+    let curl = task.with_field(ForceField::Curl(13.0), Some(schedule));
+    let on: Vec<u64> = (0..30).filter(|&t| curl.field_scheduled(t)).collect();
+    assert_eq!(on, (10..20).collect::<Vec<_>>());
+    assert_eq!(curl.catch_probability(9), 0.0);
+    assert_eq!(curl.catch_probability(10), 0.25);
+    assert_eq!(curl.catch_probability(20), 0.0);
+    let always = curl.with_field(ForceField::Curl(13.0), None);
+    assert!((0..30).all(|t| always.field_scheduled(t)));
+    assert_eq!(always.catch_probability(15), 0.0);
+    assert_eq!(Task::new(curl.parts()), curl);
+}
