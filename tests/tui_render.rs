@@ -29,7 +29,7 @@ use ratatui::style::Color;
 fn synthetic_snapshot() -> Snapshot {
     let config = preset::load("fig5-no-delay").unwrap();
     let arm = config.plant.arm;
-    let task = config.task;
+    let task = &config.task;
     let dt = config.plant.dt;
     let steps = task.steps_per_trial();
     let hand_at = |k: usize| {

@@ -315,6 +315,7 @@ impl Recorder {
         let capacity = task.steps_per_trial();
         Self {
             goal: task.goal(0),
+            last_hand: task.start(),
             task,
             dt,
             speed: Vec::with_capacity(capacity + 1),
@@ -334,7 +335,6 @@ impl Recorder {
             first_entry: None,
             entry_sample: None,
             left_goal_after_entry: false,
-            last_hand: task.start(),
             last_in_goal: false,
         }
     }
@@ -508,7 +508,7 @@ mod tests {
     fn the_recorder_measures_a_hand_made_reach() {
         let task = crate::preset::load("fig5-no-delay").unwrap().task;
         let dt = 0.01;
-        let mut r = Recorder::new(task, dt);
+        let mut r = Recorder::new(task.clone(), dt);
         r.reset(task.start(), task.goal(0));
         let axis = task.goal(0).centre - task.start();
         let distance = axis.norm();

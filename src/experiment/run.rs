@@ -159,7 +159,7 @@ impl Run {
         };
         let observer = Observer::new(&config, model, delay_estimator);
         Self {
-            recorder: Recorder::new(config.task, config.plant.dt),
+            recorder: Recorder::new(config.task.clone(), config.plant.dt),
             td: DelayedTd::new(observer.delay_bound(), &learner),
             scratch: learner.evaluation(),
             observer,

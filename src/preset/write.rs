@@ -49,9 +49,6 @@ impl From<&Config> for PresetFile {
     fn from(config: &Config) -> Self {
         let plant = &config.plant;
         let m = &plant.muscles;
-        let task = &config.task;
-        let wa = task.working_area();
-        let TaskVariant::SingleReach(goal) = task.variant();
         let l = &config.learner;
         let rows = l.features.rows();
         let f = &config.forward_model;
@@ -76,22 +73,7 @@ impl From<&Config> for PresetFile {
                     ReferencePosture::Angles(p) => Some(vec![p[0], p[1]]),
                 },
             },
-            task: TaskFile {
-                start: vec![task.start()[0], task.start()[1]],
-                goal: vec![goal.centre[0], goal.centre[1]],
-                goal_radius: goal.radius,
-                trial_duration: task.trial_duration(),
-                control_step: plant.dt,
-                substeps: plant.substeps,
-                kink_refinement: plant.kink_refinement,
-                working_area: WorkingAreaFile {
-                    x: vec![wa.x.0, wa.x.1],
-                    y: vec![wa.y.0, wa.y.1],
-                    elbow: vec![wa.elbow.0, wa.elbow.1],
-                },
-                force_field: task.force_field(),
-                force_field_schedule: task.force_field_schedule(),
-            },
+            task: task_file(config),
             sensing: SensingFile {
                 delay: config.sensing.delay,
                 estimator: config.sensing.estimator,
@@ -133,5 +115,30 @@ impl From<&Config> for PresetFile {
             },
             trials: config.trials,
         }
+    }
+}
+
+/// The `task` section that validates to `config`'s task (with the plant's
+/// integration settings, which the file keeps there).
+fn task_file(config: &Config) -> TaskFile {
+    let plant = &config.plant;
+    let task = &config.task;
+    let wa = task.working_area();
+    let TaskVariant::SingleReach(goal) = task.variant();
+    TaskFile {
+        start: vec![task.start()[0], task.start()[1]],
+        goal: vec![goal.centre[0], goal.centre[1]],
+        goal_radius: goal.radius,
+        trial_duration: task.trial_duration(),
+        control_step: plant.dt,
+        substeps: plant.substeps,
+        kink_refinement: plant.kink_refinement,
+        working_area: WorkingAreaFile {
+            x: vec![wa.x.0, wa.x.1],
+            y: vec![wa.y.0, wa.y.1],
+            elbow: vec![wa.elbow.0, wa.elbow.1],
+        },
+        force_field: task.force_field(),
+        force_field_schedule: task.force_field_schedule(),
     }
 }

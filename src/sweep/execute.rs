@@ -334,6 +334,20 @@ fn train(
         return Ok(Outcome::Interrupted);
     }
     drop(writer);
+    write_results(root, manifest, spec, &mut run)?;
+    Ok(Outcome::Finished)
+}
+
+/// The outputs of a run trained to its end, its completion marker last:
+/// the metrics, a greedy trial's trace and hand path, the curves, the
+/// result row.
+fn write_results(
+    root: &Confined,
+    manifest: &Manifest,
+    spec: &RunSpec,
+    run: &mut Run,
+) -> Result<()> {
+    let file = |name: &str| Layout::run_file(&spec.id, name);
     let mut trace = Vec::new();
     let greedy = run.greedy_trial(0, Some(&mut trace));
     root.write_with(&file(run_files::METRICS), |w| {
@@ -367,11 +381,10 @@ fn train(
     let row = format!(
         "{}\n{}\n",
         result::header(),
-        result::row(&spec.id, condition, &run, &greedy)
+        result::row(&spec.id, condition, run, &greedy)
     );
     root.write(&file(run_files::RESULT), row)?;
-    root.write(&file(run_files::DONE), format!("{}\n", spec.id))?;
-    Ok(Outcome::Finished)
+    root.write(&file(run_files::DONE), format!("{}\n", spec.id))
 }
 
 /// The outcomes of a batch of runs.

@@ -36,7 +36,7 @@ impl Goal {
 }
 
 /// What a task reaches for, trial by trial.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum TaskVariant {
     /// One goal on every trial (the paper's task); the learner's state
     /// holds nothing of it.
@@ -92,7 +92,7 @@ impl WorkingArea {
 /// The parts of a [`Task`], as `preset::validate::task` checks them: the
 /// start and its posture, the variant (its goals), the working area, the
 /// trial's length and the force field with its schedule.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct TaskParts {
     pub start: Vector2<f64>,
     /// Joint angles with the hand at `start`.
@@ -109,8 +109,9 @@ pub struct TaskParts {
     pub force_field_schedule: Option<FieldSchedule>,
 }
 
-/// The reaching task, in SI units and control steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The reaching task, in SI units and control steps. `Clone`, not
+/// `Copy`: a variant may hold a list of goals.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Task(TaskParts);
 
 impl Task {
@@ -122,7 +123,7 @@ impl Task {
 
     /// The parts, to write the task back or to edit a copy.
     pub fn parts(&self) -> TaskParts {
-        self.0
+        self.0.clone()
     }
 
     /// The hand's start, m.
@@ -183,11 +184,11 @@ impl Task {
 
     /// This task with `field` acting as `schedule` says (the lab's field
     /// knob sets a field on every trial: `None`).
-    pub fn with_field(self, field: ForceField, schedule: Option<FieldSchedule>) -> Self {
+    pub fn with_field(&self, field: ForceField, schedule: Option<FieldSchedule>) -> Self {
         Self(TaskParts {
             force_field: field,
             force_field_schedule: schedule,
-            ..self.0
+            ..self.parts()
         })
     }
 

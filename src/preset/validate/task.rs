@@ -24,8 +24,27 @@ pub fn control_step(t: &TaskFile) -> Result<f64, String> {
     Ok(dt)
 }
 
-/// The task, for an arm `arm` and the control step `dt`.
+/// The task, for an arm `arm` and the control step `dt`: its timing,
+/// its places, its force field (checked in that order).
 pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
+    let steps_per_trial = steps_per_trial(t, dt)?;
+    let places = places(t, arm)?;
+    let (force_field, force_field_schedule) = force_field(t)?;
+    Ok(Task::new(TaskParts {
+        start: places.start,
+        start_posture: places.start_posture,
+        variant: TaskVariant::SingleReach(places.goal),
+        working_area: places.working_area,
+        trial_duration: t.trial_duration,
+        steps_per_trial,
+        force_field,
+        force_field_schedule,
+    }))
+}
+
+/// The control steps of a trial: the integration's sub-steps, the trial's
+/// length a multiple of `dt`, and the work of a trial within the limits.
+fn steps_per_trial(t: &TaskFile, dt: f64) -> Result<usize, String> {
     let max = limits::MAX_SUBSTEP_PIECES;
     check(
         (1..=max).contains(&t.substeps),
@@ -82,6 +101,22 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         ),
         t.substeps,
     )?;
+    Ok(steps_per_trial)
+}
+
+/// Where a task takes place: the start, its posture, the goal and the
+/// working area.
+struct Places {
+    start: Vector2<f64>,
+    start_posture: Vector2<f64>,
+    goal: Goal,
+    working_area: WorkingArea,
+}
+
+/// The start, the goal and the working area of `t` for the arm `arm`: both
+/// points reachable and inside the working area (the goal circle with its
+/// radius), the start outside the goal circle.
+fn places(t: &TaskFile, arm: &ArmParams) -> Result<Places, String> {
     let (inner, outer) = arm.reach_annulus();
     let reachable = |field: &str, p: &[f64]| -> Result<Vector2<f64>, String> {
         let p: [f64; 2] = fixed(field, p)?;
@@ -152,20 +187,15 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         ),
         &t.start,
     )?;
-    let (force_field, force_field_schedule) = force_field(t)?;
-    Ok(Task::new(TaskParts {
+    Ok(Places {
         start,
         start_posture,
-        variant: TaskVariant::SingleReach(Goal {
+        goal: Goal {
             centre: goal,
             radius: t.goal_radius,
-        }),
+        },
         working_area,
-        trial_duration: t.trial_duration,
-        steps_per_trial,
-        force_field,
-        force_field_schedule,
-    }))
+    })
 }
 
 /// `task.force_field` and `task.force_field_schedule`: every coefficient
