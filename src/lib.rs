@@ -11,6 +11,9 @@
 //! - [`simd`]: the CPU paths (portable, AVX2) and the lane types the
 //!   kernels of [`learn`] and the minimum-jerk fit share.
 //! - [`config`]: the validated configuration of a run.
+//! - [`task`]: the task (start, goals, working area, force field) and its
+//!   variants, which the environment, the learner's state, the metrics and
+//!   the lab ask.
 //! - [`preset`]: the RON preset files, embedded and on disk, and their
 //!   validation into a [`config::Config`].
 //! - [`experiment`]: runs and their trial loop, metrics, traces and
@@ -30,6 +33,7 @@ pub mod reproduce;
 pub mod sim;
 pub mod simd;
 pub mod sweep;
+pub mod task;
 pub mod tui;
 
 pub use error::{Error, Result};

@@ -271,8 +271,8 @@ pub fn apply(config: &Config, values: &[KnobValue]) -> Result<Config, String> {
                 c.learner.exploration = c.learner.exploration.with_initial_sd(sd)?;
             }
             KnobValue::Field(f) => {
-                c.task.force_field = f;
-                c.task.force_field_schedule = None;
+                // The knob's field acts on every trial from the next one on.
+                c.task = c.task.with_field(f, None);
             }
         }
     }

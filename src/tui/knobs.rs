@@ -113,8 +113,8 @@ impl Knobs {
             criterion,
             criterion_ramp,
             exploration: config.learner.exploration.initial_sd,
-            field: config.task.force_field,
-            field_scheduled: config.task.force_field_schedule.is_some(),
+            field: config.task.force_field(),
+            field_scheduled: config.task.force_field_schedule().is_some(),
             speed,
         }
     }

@@ -106,7 +106,7 @@ fn applying_sets_each_value_on_the_config() {
         c.reward.criterion_weight,
         CriterionSchedule::constant(0.5).unwrap()
     );
-    assert_eq!(c.task.force_field, ForceField::Curl(13.0));
-    assert!(c.task.force_field_schedule.is_none());
+    assert_eq!(c.task.force_field(), ForceField::Curl(13.0));
+    assert!(c.task.force_field_schedule().is_none());
     assert_eq!(c.motor_noise, config.motor_noise);
 }
