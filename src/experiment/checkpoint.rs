@@ -6,47 +6,19 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use super::checkpoint_check::RowChecks;
-use super::delay_estimate::DelayEstimator;
+pub use super::checkpoint_file::{
+    CheckpointFile, KnobChange, NetworkFile, CHECKPOINT_VERSION, FORMAT,
+};
 use super::history::{self, HistoryMark};
 use super::journal::Journal;
-use super::rngs::Rngs;
 use super::run::Run;
 use crate::error::{Error, Result};
 use crate::files;
 use crate::learn::{ActorCritic, ForwardModel, Matrix, Network, Output, Weights};
 use crate::preset::{self, PresetFile};
-
-/// What the first field of every checkpoint says.
-pub const FORMAT: &str = "musclelab checkpoint";
-/// The current checkpoint format version.
-/// Version 2: the per-trial history moved out of the snapshot into
-/// `<checkpoint>.history`.
-pub const CHECKPOINT_VERSION: u32 = 2;
-
-/// A change of a knob during a run (made in the terminal lab).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct KnobChange {
-    /// Trials completed when the change took effect.
-    pub trial: u64,
-    pub knob: String,
-    pub value: String,
-}
-
-/// One network's weights, each matrix in column-major order.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NetworkFile {
-    pub inputs: usize,
-    pub hidden: usize,
-    pub outputs: usize,
-    pub output: Output,
-    pub hidden_weights: Vec<f64>,
-    pub output_weights: Vec<f64>,
-}
 
 impl NetworkFile {
     fn from_network(n: &Network) -> Self {
@@ -111,33 +83,6 @@ impl NetworkFile {
             output_kind: self.output,
         })
     }
-}
-
-/// The checkpoint file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CheckpointFile {
-    pub format: String,
-    pub version: u32,
-    /// The musclelab version that wrote it.
-    pub written_by: String,
-    /// The effective configuration (the preset with every knob change applied).
-    pub preset: PresetFile,
-    pub knob_changes: Vec<KnobChange>,
-    pub trials_done: u64,
-    pub steps_done: u64,
-    pub actor: NetworkFile,
-    pub critic: NetworkFile,
-    /// The neural forward model, when the run has one.
-    pub forward_model: Option<NetworkFile>,
-    pub rngs: Rngs,
-    /// FNV-1a hash of the first `trials_done` rows of the history file
-    /// beside the checkpoint (`<checkpoint>.history`), the rows it covers.
-    pub history_fnv1a: u64,
-    /// The online delay estimate, when the learner is not told the delay
-    /// (written only then).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub delay_estimator: Option<DelayEstimator>,
 }
 
 impl CheckpointFile {

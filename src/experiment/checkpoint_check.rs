@@ -5,7 +5,7 @@
 
 use rand_chacha::ChaCha8Rng;
 
-use super::checkpoint::{CheckpointFile, KnobChange, NetworkFile};
+use super::checkpoint_file::{CheckpointFile, KnobChange, NetworkFile};
 use super::knob::KnobId;
 use super::metrics::table::{Check, METRICS};
 use super::metrics::{Outcome, TrialMetrics};

@@ -8,7 +8,7 @@
 //! (`rollback.rs`), the criterion's switch-on rule over a history (`criterion.rs`), the random
 //! streams (`rngs.rs`), the per-trial metrics (`metrics.rs`), the per-step
 //! trace (`trace.rs`), checkpoints (`checkpoint.rs`; their content is
-//! checked in `checkpoint_check.rs`), their saving (`checkpoint_writer.rs`)
+//! checked in `checkpoint_check.rs`, their types in `checkpoint_file.rs`), their saving (`checkpoint_writer.rs`)
 //! and their append-only per-trial history (`history.rs`); a run keeps its
 //! own history in bounded memory, its rows in a spool file (`journal.rs`).
 //! The loop "train N trials, autosave, stop flag, progress" is
@@ -16,6 +16,7 @@
 
 pub mod checkpoint;
 mod checkpoint_check;
+mod checkpoint_file;
 pub mod checkpoint_writer;
 mod criterion;
 pub mod delay_estimate;
