@@ -5,9 +5,9 @@
 //! The library holds the model; the binary's commands are thin front ends.
 //! The layers point down: front ends → [`reproduce`] → [`experiment`] →
 //! [`learn`], [`sim`]; [`preset`] produces the [`config`] every layer reads.
-//! - [`sim`]: the plant, arm and muscles (MODEL.md section 1).
+//! - [`sim`]: the plant, arm and muscles (docs/MODEL.md section 1).
 //! - [`learn`]: Gauss-Sigmoid networks, the actor-critic and the neural
-//!   forward model (MODEL.md sections 2-3).
+//!   forward model (docs/MODEL.md sections 2-3).
 //! - [`simd`]: the CPU paths (portable, AVX2) and the lane types the
 //!   kernels of [`learn`] and the minimum-jerk fit share.
 //! - [`config`]: the validated configuration of a run.
@@ -17,7 +17,7 @@
 //! - [`preset`]: the RON preset files, embedded and on disk, and their
 //!   validation into a [`config::Config`].
 //! - [`experiment`]: runs and their trial loop, metrics, traces and
-//!   checkpoints (MODEL.md sections 2, 5).
+//!   checkpoints (docs/MODEL.md sections 2, 5).
 //! - [`reproduce`]: the paper's experiments, their claims and the report.
 //! - [`tui`]: the terminal lab, a front end over [`experiment`].
 //! - [`files`]: every file read and written: atomic, bounded, locked.

@@ -1,4 +1,4 @@
-//! The force field at the hand (MODEL.md section 7), checked on the
+//! The force field at the hand (docs/MODEL.md section 7), checked on the
 //! library: the plant's accuracy with a field on, the curl field's
 //! sign and its doing no work over a simulated trial, and the schedule.
 

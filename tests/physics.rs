@@ -1,4 +1,4 @@
-//! The physics facts of MODEL.md section 1, checked on the library.
+//! The physics facts of docs/MODEL.md section 1, checked on the library.
 
 mod common;
 
@@ -83,7 +83,7 @@ fn step_matches_a_fine_reference_integration_to_1e_5_rad() {
 
 #[test]
 fn a_single_rk4_step_per_control_step_is_not_accurate_enough_when_muscles_go_slack() {
-    // Why the default has sub-steps: MODEL.md section 1 measured 1.5e-5 rad.
+    // Why the default has sub-steps: docs/MODEL.md section 1 measured 1.5e-5 rad.
     let plant = plant();
     let u = Activation::from_row_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let (mut a, mut b) = (

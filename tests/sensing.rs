@@ -1,4 +1,4 @@
-//! Delay, the internal model, motor noise and the reward (MODEL.md 2.2-2.4).
+//! Delay, the internal model, motor noise and the reward (docs/MODEL.md 2.2-2.4).
 
 use musclelab::config::{Config, CriterionSchedule, Estimator, ForwardModelVariant, MotorNoise};
 use musclelab::experiment::observer::Observer;

@@ -1,4 +1,4 @@
-//! The delay the learner does not know (MODEL.md section 7,
+//! The delay the learner does not know (docs/MODEL.md section 7,
 //! docs/UNKNOWN-DELAY.md): the presets, the estimate on the Run and in the
 //! metrics, exact resumption with the estimator's state, and bad values.
 

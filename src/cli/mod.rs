@@ -98,7 +98,7 @@ pub enum Verb {
     Eval(eval::EvalArgs),
     /// Full-training throughput on one thread; last line `steps_per_sec=N`.
     Bench(bench::BenchArgs),
-    /// The paper's experiments (MODEL.md section 4) for several seeds on all
+    /// The paper's experiments (docs/MODEL.md section 4) for several seeds on all
     /// cores: CSVs, SVG figures, a Markdown report of the claims.
     Reproduce(reproduce::ReproduceArgs),
     /// Many conditions x many seeds: plan, run (all cores or Slurm), status, gather.

@@ -55,7 +55,7 @@ pub enum ReferencePosture {
     Angles(Vector2<f64>),
 }
 
-/// Biological motor noise, unknown to the learner (MODEL.md 2.3).
+/// Biological motor noise, unknown to the learner (docs/MODEL.md 2.3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub enum MotorNoise {
     #[default]
@@ -166,7 +166,7 @@ impl CriterionSchedule {
 }
 
 /// Low-pass filtered Gaussian exploration noise whose size shrinks as the
-/// critic's value rises (MODEL.md 2.3).
+/// critic's value rises (docs/MODEL.md 2.3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Exploration {
     /// Standard deviation of the filtered noise at low value (paper: 0.2).

@@ -26,7 +26,7 @@ pub enum ForwardModelVariant {
     Anchored,
 }
 
-/// Whether the learner knows the sensory delay (MODEL.md section 7,
+/// Whether the learner knows the sensory delay (docs/MODEL.md section 7,
 /// docs/UNKNOWN-DELAY.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub enum DelayEstimate {

@@ -1,4 +1,4 @@
-//! The delay the learner does not know (MODEL.md section 7,
+//! The delay the learner does not know (docs/MODEL.md section 7,
 //! docs/UNKNOWN-DELAY.md): an online estimate `Δ̂` of the sensory delay in
 //! whole control steps, from the learner's own data only.
 //!

@@ -1,4 +1,4 @@
-//! The per-trial metrics of MODEL.md section 5, defined once and used by the
+//! The per-trial metrics of docs/MODEL.md section 5, defined once and used by the
 //! CLI, the TUI, `reproduce` and the tests; their summaries over a set of
 //! trials are in `metrics/summary.rs` (re-exported here).
 
@@ -31,7 +31,7 @@ pub enum Outcome {
     Diverged,
 }
 
-/// Metrics of one trial (MODEL.md section 5). Lengths in cm, speeds in cm/s,
+/// Metrics of one trial (docs/MODEL.md section 5). Lengths in cm, speeds in cm/s,
 /// forces in N, times in s. Each field is a row of the metric table
 /// ([`METRICS`], `metrics/table.rs`), which writes and reads it.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -97,7 +97,7 @@ pub struct TrialMetrics {
     /// A catch trial: in the schedule's field phase, with the field off.
     pub catch_trial: bool,
     /// The learner's estimate of the sensory delay after the trial, ms,
-    /// when it is not told the delay (MODEL.md section 7).
+    /// when it is not told the delay (docs/MODEL.md section 7).
     #[serde(default)]
     pub estimated_delay_ms: Option<f64>,
     /// The forward model's mean squared one-step error (normalised units)
@@ -181,7 +181,7 @@ pub fn speed_peaks(speed: &[f64]) -> u32 {
 }
 
 /// Trials in the windows the summaries are taken over (the last and first
-/// 1,000 training trials of MODEL.md section 4).
+/// 1,000 training trials of docs/MODEL.md section 4).
 pub use crate::config::WINDOW_TRIALS;
 
 /// Mean activation below which a trial counts as a dead policy: the actor

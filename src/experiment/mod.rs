@@ -1,4 +1,4 @@
-//! Experiments: trials, runs and their metrics (MODEL.md sections 2, 5).
+//! Experiments: trials, runs and their metrics (docs/MODEL.md sections 2, 5).
 //!
 //! [`Run`] owns a run's state and its trial loop (`run.rs`); the loop's
 //! parts live beside it: one control step of the world (`environment.rs`),

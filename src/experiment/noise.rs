@@ -1,5 +1,5 @@
 //! The two noises of a trial: the learner's exploration (low-pass filtered
-//! Gaussian noise on the command, MODEL.md 2.3) and the body's motor noise
+//! Gaussian noise on the command, docs/MODEL.md 2.3) and the body's motor noise
 //! (added to the command before the plant, unknown to the learner).
 
 use rand_distr::{Distribution, StandardNormal};
@@ -42,7 +42,7 @@ impl ExplorationNoise {
     }
 }
 
-/// Biological motor noise (MODEL.md 2.3) added to the command `u`; the
+/// Biological motor noise (docs/MODEL.md 2.3) added to the command `u`; the
 /// result is clamped to `[0, 1]`.
 pub fn apply_motor_noise(
     noise: MotorNoise,

@@ -1,4 +1,4 @@
-//! What the learner knows of the arm (MODEL.md 2.2): the delay line of
+//! What the learner knows of the arm (docs/MODEL.md 2.2): the delay line of
 //! observations, the commands sent since the newest observation, and the
 //! internal model's estimate `q̂_t` (delayed, open-loop or anchored).
 
@@ -45,7 +45,7 @@ pub struct Observer {
     /// model.
     model: Option<ForwardModel>,
     /// The online estimate of the delay, when the learner is not told it
-    /// (MODEL.md section 7): then `commands` is unused and `sent` holds
+    /// (docs/MODEL.md section 7): then `commands` is unused and `sent` holds
     /// the commands of the trial.
     delay_estimator: Option<DelayEstimator>,
     /// Commands `u_0 .. u_t` sent in this trial (with an online estimate).

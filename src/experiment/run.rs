@@ -1,4 +1,4 @@
-//! A training run: the trial loop of MODEL.md sections 2-3 around the plant
+//! A training run: the trial loop of docs/MODEL.md sections 2-3 around the plant
 //! and the actor-critic. One control step, in order: the learner's state
 //! estimate, the actor's command plus exploration, motor noise, the plant
 //! (`environment.rs`), the forward model's training on what has

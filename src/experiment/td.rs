@@ -74,7 +74,7 @@ impl DelayedTd {
     }
 
     /// Starts a trial whose updates wait `delay` control steps (the delay
-    /// the observer assumes: `Δ`, or an online estimate's, MODEL.md
+    /// the observer assumes: `Δ`, or an online estimate's, docs/MODEL.md
     /// section 7): nothing pending, the log cleared.
     pub fn reset(&mut self, delay: usize) {
         self.delay = delay;

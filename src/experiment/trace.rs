@@ -1,8 +1,8 @@
-//! The per-step trace of a trial (LAB.md "Trace CSV"): what `eval
+//! The per-step trace of a trial (docs/REFERENCE.md "Trace CSV"): what `eval
 //! --trace`, the lab's replay and `reproduce`'s greedy CSVs show, and the
 //! one writer of its CSV.
 
-/// One row of a per-step trace (LAB.md "Trace CSV").
+/// One row of a per-step trace (docs/REFERENCE.md "Trace CSV").
 #[derive(Clone, Debug, PartialEq)]
 pub struct TraceRow {
     /// Time at the start of the step, s.

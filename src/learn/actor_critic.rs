@@ -1,4 +1,4 @@
-//! The actor-critic of MODEL.md section 3: two Gauss-Sigmoid networks that
+//! The actor-critic of docs/MODEL.md section 3: two Gauss-Sigmoid networks that
 //! share one receptive-field layer, trained by TD(λ) (λ = 0: the paper's
 //! TD(0)).
 //!

@@ -1,4 +1,4 @@
-//! The neural internal (forward) model of MODEL.md 2.2: a sigmoid MLP that
+//! The neural internal (forward) model of docs/MODEL.md 2.2: a sigmoid MLP that
 //! predicts the change of the joint state over one control step, `Δq`, from
 //! the state and the joint torque `τ^M` of the muscle model, trained online
 //! by back-propagation on normalised inputs and targets.

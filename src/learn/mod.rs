@@ -1,4 +1,4 @@
-//! Learning: Gauss-Sigmoid networks, the actor-critic (MODEL.md section 3).
+//! Learning: Gauss-Sigmoid networks, the actor-critic (docs/MODEL.md section 3).
 //! Pure library code: no I/O; randomness only from RNGs passed in.
 
 mod actor_critic;

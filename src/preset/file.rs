@@ -127,7 +127,7 @@ impl Default for MusclesFile {
     }
 }
 
-/// The reaching task (MODEL.md 2.1).
+/// The reaching task (docs/MODEL.md 2.1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TaskFile {
@@ -197,7 +197,7 @@ impl Default for WorkingAreaFile {
     }
 }
 
-/// What the learner observes (MODEL.md 2.2).
+/// What the learner observes (docs/MODEL.md 2.2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SensingFile {
@@ -245,8 +245,8 @@ impl Default for RewardFile {
     }
 }
 
-/// The actor-critic learner (MODEL.md section 3). Numbers the paper does not
-/// give are ours; README "How the learner's numbers were chosen" says how.
+/// The actor-critic learner (docs/MODEL.md section 3). Numbers the paper does not
+/// give are ours; docs/MODEL-CHOICES.md says how.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnerFile {
@@ -271,7 +271,7 @@ pub struct LearnerFile {
     pub critic_output_bias: f64,
     /// Gaussian receptive fields of the state inputs.
     pub receptive_fields: ReceptiveFieldsFile,
-    /// Exploration noise (MODEL.md 2.3).
+    /// Exploration noise (docs/MODEL.md 2.3).
     pub exploration: ExplorationFile,
 }
 
@@ -365,7 +365,7 @@ impl Default for ExplorationFile {
     }
 }
 
-/// The neural forward model (MODEL.md 2.2), used by the `ForwardModel`
+/// The neural forward model (docs/MODEL.md 2.2), used by the `ForwardModel`
 /// estimator.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -1,4 +1,4 @@
-//! The per-run numbers of the experiments beyond the paper (MODEL.md
+//! The per-run numbers of the experiments beyond the paper (docs/MODEL.md
 //! section 7), computed from a finished run's history and configuration:
 //! the phases of force-field adaptation, and how the online delay estimate
 //! tracks the plant's delay. [`per_seed`] reads them from a sweep's run

@@ -1,4 +1,4 @@
-//! The paper's claims (the "expected" column of MODEL.md section 4) as pure
+//! The paper's claims (the "expected" column of docs/MODEL.md section 4) as pure
 //! functions from per-condition means to verdicts.
 
 use std::collections::BTreeMap;
@@ -169,7 +169,7 @@ impl ConditionMeans {
 pub struct ClaimVerdict {
     /// `fig5`, `fig6`, ...
     pub figure: &'static str,
-    /// The paper's claim, as MODEL.md section 4 states it.
+    /// The paper's claim, as docs/MODEL.md section 4 states it.
     pub claim: &'static str,
     /// The criterion applied, with its thresholds.
     pub criterion: &'static str,
@@ -408,7 +408,7 @@ pub fn fig11(results: &Results) -> ClaimVerdict {
     )
 }
 
-/// Every claim, in the order of MODEL.md section 4.
+/// Every claim, in the order of docs/MODEL.md section 4.
 pub fn judge(results: &Results) -> Vec<ClaimVerdict> {
     vec![
         fig5(results),

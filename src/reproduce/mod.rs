@@ -1,4 +1,4 @@
-//! `musclelab reproduce`: the experiments of MODEL.md section 4 (plus the
+//! `musclelab reproduce`: the experiments of docs/MODEL.md section 4 (plus the
 //! `c = 0` control of `fig9`) as a built-in sweep (`presets/sweeps/reproduce.ron`,
 //! every condition an embedded preset), run on the sweep engine (all cores,
 //! or Slurm), and judged from the gathered tables: [`claims`] decides the

@@ -129,7 +129,7 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
     let _ = writeln!(sections, "## Beyond the paper\n");
     let _ = writeln!(
         sections,
-        "Two experiments the paper does not run (MODEL.md section 7): adaptation to a curl force field with catch trials and washout (`{}`), and a sensory delay the learner is not told (`unknown-delay*`, against the same learner told the delay; `{}` changes the delay during training). Decided as above, on the means over the seeds of numbers computed from each run's metrics CSV.\n",
+        "Two experiments the paper does not run (docs/MODEL.md section 7): adaptation to a curl force field with catch trials and washout (`{}`), and a sensory delay the learner is not told (`unknown-delay*`, against the same learner told the delay; `{}` changes the delay during training). Decided as above, on the means over the seeds of numbers computed from each run's metrics CSV.\n",
         claims::beyond::CURL,
         claims::beyond::DELAY_CHANGE
     );
@@ -146,7 +146,7 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
     }
     let _ = writeln!(
         sections,
-        "\nThe lateral error is measured at peak speed from the start-goal line (MODEL.md section 7). The learned null-field reach does not run along that line, so each curl claim is also decided from the arm's own null-field path (its mean lateral error over the last 1,000 trials before the field).\n"
+        "\nThe lateral error is measured at peak speed from the start-goal line (docs/MODEL.md section 7). The learned null-field reach does not run along that line, so each curl claim is also decided from the arm's own null-field path (its mean lateral error over the last 1,000 trials before the field).\n"
     );
     let _ = writeln!(sections, "## Per seed\n");
     sections.push_str(&per_seed_table(g));

@@ -1,4 +1,4 @@
-//! A force field at the hand (MODEL.md section 7): `F = B v`, `v = J(θ) θ̇`
+//! A force field at the hand (docs/MODEL.md section 7): `F = B v`, `v = J(θ) θ̇`
 //! the hand velocity, and the joint torque `J(θ)ᵀ F` it adds to the
 //! muscles' (inside every RK4 evaluation, see [`super::Plant`]).
 

@@ -1,4 +1,4 @@
-//! The plant of MODEL.md section 1: a two-link arm driven by six muscles.
+//! The plant of docs/MODEL.md section 1: a two-link arm driven by six muscles.
 //! Pure library code: no I/O, no randomness.
 
 mod arm;

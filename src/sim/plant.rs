@@ -1,5 +1,5 @@
 //! The plant: arm plus muscles under a zero-order-hold command, integrated
-//! with classic RK4 (MODEL.md section 1).
+//! with classic RK4 (docs/MODEL.md section 1).
 
 use nalgebra::{Matrix2, Vector2};
 
@@ -24,7 +24,7 @@ pub struct Plant {
     /// kink, where RK4 loses its order) is redone in this many pieces.
     pub kink_refinement: u32,
     /// The force field `B` at the hand (`None`: no field): its torque
-    /// `J(θ)ᵀ B J(θ) θ̇` is part of every RK4 evaluation (MODEL.md 7).
+    /// `J(θ)ᵀ B J(θ) θ̇` is part of every RK4 evaluation (docs/MODEL.md 7).
     pub field: Option<Matrix2<f64>>,
     jacobian: MuscleJacobian,
 }

@@ -1,6 +1,6 @@
 //! The task: where a trial starts, what it reaches for, the working area
 //! that ends it, how long it lasts and the force field that acts on the
-//! hand, trial by trial (MODEL.md 2.1, section 7). One definition asked by
+//! hand, trial by trial (docs/MODEL.md 2.1, section 7). One definition asked by
 //! everything that needs it: the environment (goal, working area, reward),
 //! the learner's state (its task-dependent part, [`Task::cue`]), the
 //! metrics (the goal of a trial) and the lab's arm view.
@@ -103,7 +103,7 @@ pub struct TaskParts {
     pub trial_duration: f64,
     /// Control steps per trial.
     pub steps_per_trial: usize,
-    /// The force field at the hand (MODEL.md section 7).
+    /// The force field at the hand (docs/MODEL.md section 7).
     pub force_field: ForceField,
     /// When the field acts (`None`: on every trial, unless it is `Off`).
     pub force_field_schedule: Option<FieldSchedule>,

@@ -1,4 +1,4 @@
-//! The terminal lab (LAB.md "TUI"): watch the arm learn, turn the knobs,
+//! The terminal lab (docs/REFERENCE.md "The terminal lab"): watch the arm learn, turn the knobs,
 //! save and resume.
 //!
 //! Elm-style: keys and snapshots become [`app::Msg`]s, [`app::App::update`]

@@ -1,4 +1,4 @@
-//! The minimum-jerk fit of a tangential speed profile (MODEL.md section 5):
+//! The minimum-jerk fit of a tangential speed profile (docs/MODEL.md section 5):
 //! how bell-shaped a reach is, in O(1) per candidate profile.
 
 // The moments are indexed by their power (`for q in 0..4`).

@@ -26,7 +26,7 @@ pub fn peak_speed(speed: &[f64]) -> f64 {
 }
 
 /// Peak over mean tangential speed of a movement sampled at a fixed rate
-/// (MODEL.md section 7).
+/// (docs/MODEL.md section 7).
 ///
 /// The movement starts at the first sample whose speed is at least
 /// [`MOVING_FRACTION`] of the trial's peak, moved back while the speed
@@ -67,7 +67,7 @@ pub fn peak_to_mean_speed(speed: &[f64], entry: Option<usize>) -> Option<f64> {
 /// The signed perpendicular distance of the hand from the line from
 /// `start` to `goal` at the sample of peak tangential speed (the first, if
 /// several share it), in the units of `hand`; positive to the left of the
-/// start-to-goal direction (MODEL.md section 7). `hand[k]` and `speed[k]`
+/// start-to-goal direction (docs/MODEL.md section 7). `hand[k]` and `speed[k]`
 /// are the same sample; 0 for no samples.
 pub fn lateral_error(
     start: &Vector2<f64>,

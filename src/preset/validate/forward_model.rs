@@ -1,4 +1,4 @@
-//! The `forward_model` section: the neural internal model (MODEL.md 2.2).
+//! The `forward_model` section: the neural internal model (docs/MODEL.md 2.2).
 
 use super::fixed;
 use crate::config::limits::{MAX_CENTRE, MAX_HIDDEN, MAX_TEST_TRANSITIONS, SCALE_RANGE};

@@ -1,5 +1,5 @@
 //! The `learner` section: the actor-critic, its receptive fields and its
-//! exploration (MODEL.md section 3).
+//! exploration (docs/MODEL.md section 3).
 
 use super::fixed;
 use crate::config::limits::{MAX_FIELDS, MAX_FIELDS_PER_ROW, MAX_HIDDEN};

@@ -1,5 +1,5 @@
 //! The `task` section: timing, integration, the start, the goal and the
-//! working area `S` (MODEL.md 2.1). The limits on the control step, the
+//! working area `S` (docs/MODEL.md 2.1). The limits on the control step, the
 //! steps per trial and the integration work keep every trial short and its
 //! buffers small (REFERENCE.md "Limits").
 

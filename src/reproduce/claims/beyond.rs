@@ -1,4 +1,4 @@
-//! The claims beyond the paper (issue "Beyond the paper", MODEL.md section
+//! The claims beyond the paper (issue "Beyond the paper", docs/MODEL.md section
 //! 7): force-field adaptation with catch trials and washout, and the delay
 //! the learner does not know. Decided, like the paper's, on the means over
 //! the seeds of per-run numbers ([`crate::reproduce::beyond`]).
