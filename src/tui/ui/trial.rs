@@ -11,6 +11,8 @@ use super::panel::block;
 use super::replay_state;
 use crate::sim::MUSCLE_NAMES;
 use crate::tui::app::App;
+use crate::tui::theme::Theme;
+use crate::tui::trainer::Replay;
 
 /// The shown trial: speed profile and muscle forces.
 pub(super) struct TrialPanel<'a>(pub(super) &'a App);
@@ -23,29 +25,7 @@ impl Widget for TrialPanel<'_> {
         let app = self.0;
         let theme = &app.theme;
         let shown = replay_state(app);
-        let title = match shown {
-            Some((r, _, _)) => {
-                let m = &r.metrics;
-                // The field tag: a catch trial (field off, unannounced)
-                // in the field phase, or the field on.
-                let field = if m.catch_trial {
-                    " CATCH"
-                } else if m.field_on {
-                    " [field]"
-                } else {
-                    ""
-                };
-                format!(
-                    " Trial {}{}{field}: reward {}, {} ",
-                    r.trial + 1,
-                    if r.greedy { " (greedy)" } else { "" },
-                    num(m.cumulative_reward),
-                    if m.reached { "reached" } else { "missed" }
-                )
-            }
-            None => " Shown trial ".to_string(),
-        };
-        let b = block(theme, title);
+        let b = block(theme, title(shown.map(|(r, _, _)| r)));
         let inner = b.inner(area);
         b.render(area, buf);
         let Some((r, i, f)) = shown else {
@@ -75,82 +55,131 @@ impl Widget for TrialPanel<'_> {
             ),
         ])
         .render(head, buf);
-        // The profile up to the frame shown, then the rest dimmed.
-        let cols = usize::from(speed.width);
-        let profile = resample(&speeds, cols);
-        let upto = if speeds.is_empty() {
-            0
-        } else {
-            ((i + 1) * profile.len()).div_ceil(speeds.len())
-        };
-        let peak = peak.max(1e-9);
-        let bar = |v: &f64| 1 + (v / peak * 999.0).round() as u64;
-        let done: Vec<u64> = profile[..upto].iter().map(bar).collect();
-        let rest: Vec<u64> = profile[upto..].iter().map(bar).collect();
-        let w = done.len() as u16;
+        render_profile(theme, &speeds, peak, i, speed, buf);
+        Paragraph::new(muscle_lines(theme, &f.tension, scale, bar_rows, bars.width))
+            .render(bars, buf);
+    }
+}
+
+/// The panel's title: the trial's number, greedy or not, its field tag,
+/// reward and outcome; a plain title when no trial is shown.
+fn title(shown: Option<&Replay>) -> String {
+    let Some(r) = shown else {
+        return " Shown trial ".to_string();
+    };
+    let m = &r.metrics;
+    // The field tag: a catch trial (field off, unannounced)
+    // in the field phase, or the field on.
+    let field = if m.catch_trial {
+        " CATCH"
+    } else if m.field_on {
+        " [field]"
+    } else {
+        ""
+    };
+    format!(
+        " Trial {}{}{field}: reward {}, {} ",
+        r.trial + 1,
+        if r.greedy { " (greedy)" } else { "" },
+        num(m.cumulative_reward),
+        if m.reached { "reached" } else { "missed" }
+    )
+}
+
+/// Draws the speed profile `speeds` (scaled to `peak`) into `area`: up to
+/// frame `i` in the chart's style, the rest dimmed.
+fn render_profile(
+    theme: &Theme,
+    speeds: &[f64],
+    peak: f64,
+    i: usize,
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let cols = usize::from(area.width);
+    let profile = resample(speeds, cols);
+    let upto = if speeds.is_empty() {
+        0
+    } else {
+        ((i + 1) * profile.len()).div_ceil(speeds.len())
+    };
+    let peak = peak.max(1e-9);
+    let bar = |v: &f64| 1 + (v / peak * 999.0).round() as u64;
+    let done: Vec<u64> = profile[..upto].iter().map(bar).collect();
+    let rest: Vec<u64> = profile[upto..].iter().map(bar).collect();
+    let w = done.len() as u16;
+    Sparkline::default()
+        .data(done)
+        .max(1000)
+        .bar_set(theme.bars())
+        .style(theme.chart())
+        .render(
+            Rect::new(area.x, area.y, w.min(area.width), area.height),
+            buf,
+        );
+    if w < area.width {
         Sparkline::default()
-            .data(done)
+            .data(rest)
             .max(1000)
             .bar_set(theme.bars())
-            .style(theme.chart())
+            .style(theme.dim())
             .render(
-                Rect::new(speed.x, speed.y, w.min(speed.width), speed.height),
+                Rect::new(area.x + w, area.y, area.width - w, area.height),
                 buf,
             );
-        if w < speed.width {
-            Sparkline::default()
-                .data(rest)
-                .max(1000)
-                .bar_set(theme.bars())
-                .style(theme.dim())
-                .render(
-                    Rect::new(speed.x + w, speed.y, speed.width - w, speed.height),
-                    buf,
-                );
-        }
-        let (full, empty) = if theme.ascii {
-            ("#", ".")
-        } else {
-            ("█", "░")
-        };
-        let bar = |name: &str, name_w: usize, bar_w: usize, t: f64| {
-            let n = ((t / scale).clamp(0.0, 1.0) * bar_w as f64).round() as usize;
-            vec![
-                Span::styled(format!("{name:<name_w$}"), theme.dim()),
-                Span::styled(full.repeat(n), theme.chart()),
-                Span::styled(empty.repeat(bar_w - n), theme.border()),
-                Span::styled(format!("{:>5} N", format!("{t:.0}")), theme.value()),
-            ]
-        };
-        let lines: Vec<Line> = if bar_rows == 6 {
-            let name_w = 21usize;
-            let bar_w = usize::from(bars.width).saturating_sub(name_w + 7).min(60);
-            MUSCLE_NAMES
-                .iter()
-                .zip(f.tension)
-                .map(|(name, t)| Line::from(bar(name, name_w, bar_w, t)))
-                .collect()
-        } else {
-            // Two muscles a row (flexor, extensor), short names.
-            let half = usize::from(bars.width) / 2;
-            let name_w = 8usize;
-            let bar_w = half.saturating_sub(name_w + 7 + 1).min(30);
-            (0..3)
-                .map(|row| {
-                    let mut spans = bar(SHORT_NAMES[2 * row], name_w, bar_w, f.tension[2 * row]);
-                    spans.push(Span::raw(" "));
-                    spans.extend(bar(
-                        SHORT_NAMES[2 * row + 1],
-                        name_w,
-                        bar_w,
-                        f.tension[2 * row + 1],
-                    ));
-                    Line::from(spans)
-                })
-                .collect()
-        };
-        Paragraph::new(lines).render(bars, buf);
     }
+}
+
+/// The six muscle tensions as bars from 0 to `scale` N: one a row with
+/// full names when `bar_rows` is 6, else two a row with short names, to
+/// fit `width` columns.
+fn muscle_lines(
+    theme: &Theme,
+    tension: &[f64; 6],
+    scale: f64,
+    bar_rows: u16,
+    width: u16,
+) -> Vec<Line<'static>> {
+    let (full, empty) = if theme.ascii {
+        ("#", ".")
+    } else {
+        ("█", "░")
+    };
+    let bar = |name: &str, name_w: usize, bar_w: usize, t: f64| {
+        let n = ((t / scale).clamp(0.0, 1.0) * bar_w as f64).round() as usize;
+        vec![
+            Span::styled(format!("{name:<name_w$}"), theme.dim()),
+            Span::styled(full.repeat(n), theme.chart()),
+            Span::styled(empty.repeat(bar_w - n), theme.border()),
+            Span::styled(format!("{:>5} N", format!("{t:.0}")), theme.value()),
+        ]
+    };
+    if bar_rows == 6 {
+        let name_w = 21usize;
+        let bar_w = usize::from(width).saturating_sub(name_w + 7).min(60);
+        return MUSCLE_NAMES
+            .iter()
+            .zip(tension)
+            .map(|(name, &t)| Line::from(bar(name, name_w, bar_w, t)))
+            .collect();
+    }
+    // Two muscles a row (flexor, extensor), short names.
+    let half = usize::from(width) / 2;
+    let name_w = 8usize;
+    let bar_w = half.saturating_sub(name_w + 7 + 1).min(30);
+    (0..3)
+        .map(|row| {
+            let mut spans = bar(SHORT_NAMES[2 * row], name_w, bar_w, tension[2 * row]);
+            spans.push(Span::raw(" "));
+            spans.extend(bar(
+                SHORT_NAMES[2 * row + 1],
+                name_w,
+                bar_w,
+                tension[2 * row + 1],
+            ));
+            Line::from(spans)
+        })
+        .collect()
 }
 
 /// The muscles' short names, in the order of [`MUSCLE_NAMES`].
