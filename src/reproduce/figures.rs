@@ -86,18 +86,30 @@ fn columns(path: &Path, names: &[&str]) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The reproduction's figures, `(file name, SVG)`; a figure whose
-/// conditions did not run is left out.
+/// The reproduction's figures, `(file name, SVG)`, in the order of
+/// [`FILES`] with [`CURL_FILE`] before the last; a figure whose conditions
+/// did not run is left out.
 pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
     let layout = Layout::new(dir);
+    let mut out = path_figures(g, &layout);
+    out.extend(force_figure(g, &layout));
+    if let Some(svg) = curl_figure(g, dir) {
+        out.push((CURL_FILE.to_string(), svg));
+    }
+    out.extend(effort_figure(g, &layout));
+    out
+}
+
+/// Fig. 9 against the control and Fig. 7: the greedy hand paths and the
+/// speed profiles of the seeds whose reach held ([`FILES`]' first two),
+/// or nothing when none of these conditions ran.
+fn path_figures(g: &Gathered, layout: &Layout) -> Vec<(String, String)> {
     let mut out = Vec::new();
-    // Fig. 9 against the control and Fig. 7: the greedy trials of the
-    // seeds whose reach held.
     let compared = [FIG7, FIG9_C0, FIG9];
     let mut paths = Vec::new();
     let mut speeds = Vec::new();
     for name in compared {
-        let dirs = run_dirs(g, &layout, name, true);
+        let dirs = run_dirs(g, layout, name, true);
         if dirs.is_empty() {
             continue;
         }
@@ -155,11 +167,16 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             }]),
         ));
     }
-    // Fig. 10: the six muscle forces of the greedy trial.
+    out
+}
+
+/// Fig. 10: the six muscle forces of the greedy trial, with and without
+/// the criterion ([`FILES`]' third), or `None` when neither ran.
+fn force_figure(g: &Gathered, layout: &Layout) -> Option<(String, String)> {
     let muscles = ["T1", "T2", "T3", "T4", "T5", "T6"];
     let mut charts = Vec::new();
     for name in [FIG9, FIG9_C0] {
-        let dirs = run_dirs(g, &layout, name, true);
+        let dirs = run_dirs(g, layout, name, true);
         let runs: Vec<Vec<Vec<f64>>> = dirs
             .iter()
             .map(|d| {
@@ -184,13 +201,15 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             ..Chart::default()
         });
     }
-    if !charts.is_empty() {
-        out.push((FILES[2].to_string(), svg::document(&charts)));
-    }
-    // Fig. 11: total muscle force over the trials, every seed.
+    (!charts.is_empty()).then(|| (FILES[2].to_string(), svg::document(&charts)))
+}
+
+/// Fig. 11: total muscle force over the trials, every seed ([`FILES`]'
+/// last), or `None` when none of its conditions ran.
+fn effort_figure(g: &Gathered, layout: &Layout) -> Option<(String, String)> {
     let mut series = Vec::new();
     for name in [FIG9, FIG11, FIG9_C0] {
-        let runs: Vec<Vec<Vec<f64>>> = run_dirs(g, &layout, name, false)
+        let runs: Vec<Vec<Vec<f64>>> = run_dirs(g, layout, name, false)
             .iter()
             .map(|d| read_numbers(&d.join(run_files::CURVES)))
             .filter(|r| !r.is_empty())
@@ -200,25 +219,18 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
             series.push(banded(&of_seeds(name, runs.len(), false), &runs, 3, 1.0));
         }
     }
-    if let Some(svg) = curl_figure(g, dir) {
-        out.push((CURL_FILE.to_string(), svg));
+    if series.is_empty() {
+        return None;
     }
-    if !series.is_empty() {
-        out.push((
-            FILES[3].to_string(),
-            svg::document(&[Chart {
-                title: format!(
-                    "total muscle force ({CURVE_WINDOW}-trial mean over the seeds, 95% band)"
-                ),
-                x_label: "trial".into(),
-                y_label: "total muscle force (N)".into(),
-                series,
-                y_from_zero: true,
-                ..Chart::default()
-            }]),
-        ));
-    }
-    out
+    let chart = Chart {
+        title: format!("total muscle force ({CURVE_WINDOW}-trial mean over the seeds, 95% band)"),
+        x_label: "trial".into(),
+        y_label: "total muscle force (N)".into(),
+        series,
+        y_from_zero: true,
+        ..Chart::default()
+    };
+    Some((FILES[3].to_string(), svg::document(&[chart])))
 }
 
 /// The curl-adaptation figure: per seed and bin of [`CURL_BIN`] trials,
