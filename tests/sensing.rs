@@ -245,13 +245,7 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
 
 #[test]
 fn the_criterion_weight_follows_its_schedule() {
-    let schedule = CriterionSchedule {
-        initial: 5.0,
-        final_: 10.0,
-        start: 100,
-        after_success: 0.9,
-        ramp_trials: 50,
-    };
+    let schedule = CriterionSchedule::new(5.0, 10.0, 100, 0.9, 50).unwrap();
     assert!(!schedule.switches_on(99, 1.0), "not before `start`");
     assert!(
         !schedule.switches_on(100, 0.89),

@@ -99,40 +99,74 @@ pub struct Reward {
 /// `after_success` ("as learning progresses"). From there `c` rises
 /// linearly from `initial` to `final` over `ramp_trials` trials (the paper:
 /// 5 rising to 10).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
+/// Built only by [`new`](Self::new) or [`constant`](Self::constant), so its
+/// weights and threshold are always in range.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CriterionSchedule {
-    pub initial: f64,
-    #[serde(rename = "final")]
-    pub final_: f64,
-    pub start: u64,
-    pub after_success: f64,
-    pub ramp_trials: u64,
+    initial: f64,
+    final_: f64,
+    start: u64,
+    after_success: f64,
+    ramp_trials: u64,
 }
 
 impl CriterionSchedule {
-    /// A constant `c`, on from the first trial.
-    pub fn constant(c: f64) -> Result<Self, String> {
-        Self {
-            initial: c,
-            final_: c,
-            ..Self::default()
-        }
-        .validated()
-    }
-
-    /// Checks the weights and the switch-on threshold.
-    pub fn validated(self) -> Result<Self, String> {
+    /// The schedule, once the weights are in `[0, MAX_CRITERION_WEIGHT]`
+    /// and the switch-on threshold `after_success` in `[0, 1]` (errors name
+    /// the `reward.criterion_weight.*` field).
+    pub fn new(
+        initial: f64,
+        final_: f64,
+        start: u64,
+        after_success: f64,
+        ramp_trials: u64,
+    ) -> Result<Self, String> {
         let max = limits::MAX_CRITERION_WEIGHT;
-        in_range("reward.criterion_weight.initial", self.initial, 0.0, max)?;
-        in_range("reward.criterion_weight.final", self.final_, 0.0, max)?;
+        in_range("reward.criterion_weight.initial", initial, 0.0, max)?;
+        in_range("reward.criterion_weight.final", final_, 0.0, max)?;
         check(
-            (0.0..=1.0).contains(&self.after_success),
+            (0.0..=1.0).contains(&after_success),
             "reward.criterion_weight.after_success",
             "must be in [0, 1]",
-            self.after_success,
+            after_success,
         )?;
-        Ok(self)
+        Ok(Self {
+            initial,
+            final_,
+            start,
+            after_success,
+            ramp_trials,
+        })
+    }
+
+    /// A constant `c`, on from the first trial.
+    pub fn constant(c: f64) -> Result<Self, String> {
+        Self::new(c, c, 0, 0.0, 0)
+    }
+
+    /// `c` when the criterion switches on.
+    pub fn initial(&self) -> f64 {
+        self.initial
+    }
+
+    /// `c` at the end of the ramp (the file's `final`).
+    pub fn final_(&self) -> f64 {
+        self.final_
+    }
+
+    /// The first trial at which the criterion may switch on.
+    pub fn start(&self) -> u64 {
+        self.start
+    }
+
+    /// The success rate the criterion waits for (0: none), in `[0, 1]`.
+    pub fn after_success(&self) -> f64 {
+        self.after_success
+    }
+
+    /// Trials over which `c` rises from `initial` to `final`.
+    pub fn ramp_trials(&self) -> u64 {
+        self.ramp_trials
     }
 
     /// `true` when `c` is not one constant from the first trial (a ramp, or

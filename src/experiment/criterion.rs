@@ -106,13 +106,7 @@ mod tests {
     /// window, as the prefix-by-prefix rule does.
     #[test]
     fn the_replay_switches_where_the_rule_first_holds() {
-        let schedule = CriterionSchedule {
-            initial: 1.0,
-            final_: 1.0,
-            start: 10,
-            after_success: 0.6,
-            ramp_trials: 0,
-        };
+        let schedule = CriterionSchedule::new(1.0, 1.0, 10, 0.6, 0).unwrap();
         let history: Vec<TrialMetrics> = (0..3000)
             .map(|i| {
                 let mut m = trial(i);

@@ -324,11 +324,12 @@ impl Run {
             self.config.reward.criterion_weight,
             config.reward.criterion_weight,
         );
-        let criterion_on = if (old.start, old.after_success) == (new.start, new.after_success) {
-            self.criterion_on
-        } else {
-            switch_trial_of(&new, &history)
-        };
+        let criterion_on =
+            if (old.start(), old.after_success()) == (new.start(), new.after_success()) {
+                self.criterion_on
+            } else {
+                switch_trial_of(&new, &history)
+            };
         *self = Self::assemble(
             config,
             learner,

@@ -5,9 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{
-    CriterionSchedule, DelayChange, DelayEstimate, Estimator, FieldSchedule, MotorNoise,
-};
+use crate::config::{DelayChange, DelayEstimate, Estimator, FieldSchedule, MotorNoise};
 use crate::sim::ForceField;
 
 /// The current preset format version.
@@ -231,7 +229,7 @@ impl Default for SensingFile {
 #[serde(deny_unknown_fields, default)]
 pub struct RewardFile {
     /// Criterion weight `c` of the modeling-error term over training.
-    pub criterion_weight: CriterionSchedule,
+    pub criterion_weight: CriterionScheduleFile,
     /// Length unit of `r_E`, m (0.01: `r_E` in cm²).
     pub error_unit: f64,
 }
@@ -239,10 +237,24 @@ pub struct RewardFile {
 impl Default for RewardFile {
     fn default() -> Self {
         Self {
-            criterion_weight: CriterionSchedule::default(),
+            criterion_weight: CriterionScheduleFile::default(),
             error_unit: 0.01,
         }
     }
+}
+
+/// The criterion weight's schedule as the file gives it (unchecked; see
+/// [`crate::config::CriterionSchedule`] for what the fields mean). Named
+/// `CriterionSchedule` for serde, as ron's messages print the name.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename = "CriterionSchedule", deny_unknown_fields, default)]
+pub struct CriterionScheduleFile {
+    pub initial: f64,
+    #[serde(rename = "final")]
+    pub final_: f64,
+    pub start: u64,
+    pub after_success: f64,
+    pub ramp_trials: u64,
 }
 
 /// The actor-critic learner (MODEL.md section 3). Numbers the paper does not

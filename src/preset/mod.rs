@@ -261,4 +261,18 @@ mod tests {
         let m = ron_error("c.ron", comment, &e);
         assert!(m.starts_with("c.ron:1:") && !m.contains("ron::"), "{m}");
     }
+
+    /// The file twins carry the checked types' names into ron's messages,
+    /// and a schedule read from a file is checked before it is one.
+    #[test]
+    fn a_criterion_schedule_from_a_file_is_named_and_checked() {
+        let text = "(criterion_weight: (bogus: 1))";
+        let e = ron::from_str::<file::RewardFile>(text).unwrap_err();
+        assert!(e.to_string().contains("`CriterionSchedule`"), "{e}");
+        let mut f: file::RewardFile = ron::from_str("(criterion_weight: (final: 2.0))").unwrap();
+        assert_eq!(validate::reward(&f).unwrap().criterion_weight.final_(), 2.0);
+        f.criterion_weight.after_success = 1.5;
+        let e = validate::reward(&f).unwrap_err();
+        assert!(e.contains("reward.criterion_weight.after_success"), "{e}");
+    }
 }

@@ -2,11 +2,11 @@
 //! what checkpoints store and `musclelab presets show` prints.
 
 use super::file::{
-    ArmFile, ExplorationFile, FieldRowFile, ForwardModelFile, LearnerFile, LinkFile, MusclesFile,
-    PresetFile, ReceptiveFieldsFile, RewardFile, SensingFile, TaskFile, WorkingAreaFile,
-    PRESET_VERSION,
+    ArmFile, CriterionScheduleFile, ExplorationFile, FieldRowFile, ForwardModelFile, LearnerFile,
+    LinkFile, MusclesFile, PresetFile, ReceptiveFieldsFile, RewardFile, SensingFile, TaskFile,
+    WorkingAreaFile, PRESET_VERSION,
 };
-use crate::config::{Config, Exploration, ReferencePosture};
+use crate::config::{Config, CriterionSchedule, Exploration, ReferencePosture};
 use crate::learn::FieldRow;
 use crate::sim::LinkParams;
 use crate::task::TaskVariant;
@@ -40,6 +40,18 @@ impl From<&Exploration> for ExplorationFile {
             full_value: e.full_value,
             time_constant: e.time_constant,
             with_criterion: e.with_criterion,
+        }
+    }
+}
+
+impl From<&CriterionSchedule> for CriterionScheduleFile {
+    fn from(c: &CriterionSchedule) -> Self {
+        Self {
+            initial: c.initial(),
+            final_: c.final_(),
+            start: c.start(),
+            after_success: c.after_success(),
+            ramp_trials: c.ramp_trials(),
         }
     }
 }
@@ -82,7 +94,7 @@ impl From<&Config> for PresetFile {
             },
             motor_noise: config.motor_noise,
             reward: RewardFile {
-                criterion_weight: config.reward.criterion_weight,
+                criterion_weight: (&config.reward.criterion_weight).into(),
                 error_unit: config.reward.error_unit,
             },
             learner: LearnerFile {

@@ -104,7 +104,7 @@ impl Knobs {
         let c = &config.reward.criterion_weight;
         // A schedule (a ramp, or a switch-on later in the run) moves with the
         // run; the trainer refreshes the shown value from the run.
-        let criterion_ramp = c.is_scheduled().then_some((c.initial, c.final_));
+        let criterion_ramp = c.is_scheduled().then_some((c.initial(), c.final_()));
         Self {
             delay_ms: (config.sensing.delay() * 1000.0).round().max(0.0) as u32,
             estimator: config.sensing.estimator(),

@@ -10,7 +10,7 @@ mod task;
 use nalgebra::Vector2;
 
 use super::file::{PresetFile, RewardFile, PRESET_VERSION};
-use crate::config::{check, in_range, limits, Config, Reward, Sensing};
+use crate::config::{check, in_range, limits, Config, CriterionSchedule, Reward, Sensing};
 use crate::sim::Plant;
 
 /// A list field that must have exactly `N` entries.
@@ -96,8 +96,10 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     Ok(config)
 }
 
-fn reward(r: &RewardFile) -> Result<Reward, String> {
-    let criterion_weight = r.criterion_weight.validated()?;
+pub(super) fn reward(r: &RewardFile) -> Result<Reward, String> {
+    let c = &r.criterion_weight;
+    let criterion_weight =
+        CriterionSchedule::new(c.initial, c.final_, c.start, c.after_success, c.ramp_trials)?;
     in_range("reward.error_unit", r.error_unit, 1e-4, 1.0)?;
     Ok(Reward {
         criterion_weight,
