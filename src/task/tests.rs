@@ -18,9 +18,12 @@ fn a_single_reach_has_one_goal_on_every_trial_and_no_cue() {
         assert!(task.cue(trial).is_empty());
     }
     assert!(goal.contains(&goal.centre));
-    let edge = goal.centre + Vector2::new(goal.radius, 0.0);
-    assert!(goal.contains(&edge));
-    assert!(!goal.contains(&(edge + Vector2::new(1e-9, 0.0))));
+    // Just inside and just outside the circle (the edge itself is not
+    // representable exactly: (0.25 + 0.02) - 0.25 > 0.02 in f64).
+    let inside = goal.centre + Vector2::new(goal.radius * (1.0 - 1e-9), 0.0);
+    let outside = goal.centre + Vector2::new(goal.radius * (1.0 + 1e-9), 0.0);
+    assert!(goal.contains(&inside));
+    assert!(!goal.contains(&outside));
     assert!(!goal.contains(&task.start()));
 }
 
