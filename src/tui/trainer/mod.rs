@@ -24,7 +24,7 @@ use crate::experiment::{Run, TrialMetrics};
 use crate::preset;
 use curves::CurveBuilder;
 use rate::TrialRate;
-use save_path::{default_save_path, resolve_save_path, stamp, FileStamp};
+use save_path::{default_save_path, FileStamp};
 
 pub use baseline::config_diff;
 pub use curves::{Curves, CURVE_POINTS, SUCCESS_WINDOW};
@@ -392,41 +392,6 @@ impl Trainer {
         }
         self.replay = Some(Arc::new(replay));
         self.say(Level::Info, text);
-    }
-
-    /// Saves a checkpoint to the save path, or beside it when it holds
-    /// another run's file (the lab's policy: so its writer may overwrite).
-    fn save(&mut self) {
-        let run = &self.run;
-        let wanted = self.save_path.clone();
-        let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
-        let trial = run.trials_done;
-        if self.writer.as_ref().map(CheckpointWriter::path) != Some(path.as_path()) {
-            self.writer = None;
-            match CheckpointWriter::open(&path, run, self.origin.as_ref(), true) {
-                Ok(w) => self.writer = Some(w),
-                Err(e) => return self.say(Level::Error, format!("not saved: {e}")),
-            }
-        }
-        let writer = self.writer.as_mut().expect("opened above");
-        match writer.save(run, &self.knob_changes) {
-            Ok(()) => {
-                let label = path.display().to_string();
-                let text = if path == wanted {
-                    format!("saved {label} at trial {trial}")
-                } else {
-                    format!(
-                        "{} holds another run: saved as {label} at trial {trial}",
-                        wanted.display()
-                    )
-                };
-                self.last_checkpoint = Some((label, trial));
-                self.own_file = stamp(&path);
-                self.save_path = path;
-                self.say(Level::Info, text);
-            }
-            Err(e) => self.say(Level::Error, format!("not saved: {e}")),
-        }
     }
 
     /// `true` when training should run now.

@@ -1,10 +1,12 @@
-//! Where `s` saves: a run's default checkpoint name, and the policy that
-//! never overwrites another run's file (an earlier state of the same run,
-//! or the file this lab last wrote, may be overwritten).
+//! Where `s` saves, and the save: a run's default checkpoint name, the
+//! policy that never overwrites another run's file (an earlier state of the
+//! same run, or the file this lab last wrote, may be overwritten), and
+//! `Trainer::save`, which follows it.
 
 use std::path::{Path, PathBuf};
 
-use crate::experiment::checkpoint_writer::earlier_state;
+use super::{Level, Trainer};
+use crate::experiment::checkpoint_writer::{earlier_state, CheckpointWriter};
 use crate::experiment::Run;
 
 /// The default checkpoint name of a run: `<preset>-seed<S>.ckpt` in `dir`.
@@ -66,4 +68,41 @@ pub(super) fn resolve_save_path(wanted: &Path, run: &Run, own: Option<&FileStamp
         candidate = numbered(wanted, k);
     }
     candidate
+}
+
+impl Trainer {
+    /// Saves a checkpoint to the save path, or beside it when it holds
+    /// another run's file (the lab's policy: so its writer may overwrite).
+    pub(super) fn save(&mut self) {
+        let run = &self.run;
+        let wanted = self.save_path.clone();
+        let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
+        let trial = run.trials_done;
+        if self.writer.as_ref().map(CheckpointWriter::path) != Some(path.as_path()) {
+            self.writer = None;
+            match CheckpointWriter::open(&path, run, self.origin.as_ref(), true) {
+                Ok(w) => self.writer = Some(w),
+                Err(e) => return self.say(Level::Error, format!("not saved: {e}")),
+            }
+        }
+        let writer = self.writer.as_mut().expect("opened above");
+        match writer.save(run, &self.knob_changes) {
+            Ok(()) => {
+                let label = path.display().to_string();
+                let text = if path == wanted {
+                    format!("saved {label} at trial {trial}")
+                } else {
+                    format!(
+                        "{} holds another run: saved as {label} at trial {trial}",
+                        wanted.display()
+                    )
+                };
+                self.last_checkpoint = Some((label, trial));
+                self.own_file = stamp(&path);
+                self.save_path = path;
+                self.say(Level::Info, text);
+            }
+            Err(e) => self.say(Level::Error, format!("not saved: {e}")),
+        }
+    }
 }
