@@ -157,3 +157,19 @@ fn the_knob_changes_the_lab_writes_are_accepted() {
         .assert()
         .success();
 }
+
+/// docs/REFERENCE.md names every knob a checkpoint's `knob_changes` may
+/// record, as `KNOBS` has them, in its order.
+#[test]
+fn the_reference_names_every_recorded_knob() {
+    let reference = include_str!("../docs/REFERENCE.md").replace('\n', " ");
+    let names: Vec<String> = musclelab::experiment::knob::KNOBS
+        .iter()
+        .map(|k| format!("`{}`", k.name()))
+        .collect();
+    let list = format!("for every change ({})", names.join(", "));
+    assert!(
+        reference.contains(&list),
+        "docs/REFERENCE.md must list the recorded knobs as: {list}"
+    );
+}

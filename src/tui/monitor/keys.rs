@@ -150,3 +150,19 @@ pub const KEYS: &[Binding<Action>] = &[
         hint: Some(Hint::new(Label::plain("q"), "quit")),
     },
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::keys::markdown_table;
+
+    #[test]
+    fn the_reference_lists_every_key_of_the_monitor_as_the_table_has_it() {
+        let reference = include_str!("../../../docs/REFERENCE.md");
+        let table = markdown_table(KEYS);
+        assert!(
+            reference.contains(&table),
+            "docs/REFERENCE.md's table of the monitor's keys must read:\n{table}"
+        );
+    }
+}
