@@ -1,11 +1,15 @@
 //! The training loop written once: train a run for N more trials, until a
 //! stop flag is set, with the caller told of every trial (its progress)
-//! and of every autosave due. `train` and `sweep run` drive it; what they
-//! save, and where they report, is theirs ([`TrainingHooks`]).
+//! and of every autosave due. [`Training::step`] is one trial of it, with
+//! the stop check and the autosave decision; [`train`] loops over it for
+//! `train` and `sweep run`, the lab's trainer calls it once per trial
+//! between its requests. What they save, trace and report is theirs
+//! ([`TrainingHooks`]).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::run::Run;
+use super::trace::TraceRow;
 
 /// How long a session trains and how often it autosaves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,6 +25,26 @@ pub struct Session {
     pub autosave_from: u64,
 }
 
+impl Session {
+    /// A session without an end or autosaves (the lab's: it trains until
+    /// it quits, and saves when asked): `u64::MAX` trials, no autosave.
+    pub fn endless() -> Self {
+        Self {
+            trials: u64::MAX,
+            autosave: None,
+            autosave_from: 0,
+        }
+    }
+
+    /// Starts the session: no trial of it trained yet.
+    pub fn start(self) -> Training {
+        Training {
+            session: self,
+            done: 0,
+        }
+    }
+}
+
 /// How a session ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ended {
@@ -30,8 +54,22 @@ pub enum Ended {
     Stopped,
 }
 
-/// What the caller of [`train`] does between trials.
+/// What one [`Training::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stepped {
+    /// One trial was trained (and its hooks called).
+    Trained,
+    /// Nothing was trained: the session has ended.
+    Ended(Ended),
+}
+
+/// What the caller of [`train`] and [`Training::step`] does between trials.
 pub trait TrainingHooks {
+    /// Where the next trial records its per-step trace (`None`, the
+    /// default: it is not traced).
+    fn trace(&mut self) -> Option<&mut Vec<TraceRow>> {
+        None
+    }
     /// After the `done`-th trial of the session (from 1).
     fn trained(&mut self, run: &Run, done: u64);
     /// An autosave is due (never after the session's last trial: the
@@ -40,31 +78,70 @@ pub trait TrainingHooks {
     fn autosave(&mut self, run: &Run);
 }
 
+/// A session under way: the session and the trials of it trained so far.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Training {
+    session: Session,
+    done: u64,
+}
+
+impl Training {
+    /// Trials of the session trained so far.
+    pub fn done(&self) -> u64 {
+        self.done
+    }
+
+    /// One step of the session: [`Ended::Finished`] when all its trials
+    /// are trained, else [`Ended::Stopped`] when `stop` is set (nothing
+    /// trained either way); else trains one trial of `run` (traced into
+    /// [`TrainingHooks::trace`]), calls [`TrainingHooks::trained`] and then
+    /// [`TrainingHooks::autosave`] when one is due, and returns
+    /// [`Stepped::Trained`]. Nothing is saved here: the caller saves the
+    /// run once the session ends.
+    pub fn step(
+        &mut self,
+        run: &mut Run,
+        stop: &AtomicBool,
+        hooks: &mut dyn TrainingHooks,
+    ) -> Stepped {
+        let session = &self.session;
+        if self.done >= session.trials {
+            return Stepped::Ended(Ended::Finished);
+        }
+        if stop.load(Ordering::SeqCst) {
+            return Stepped::Ended(Ended::Stopped);
+        }
+        run.train_trial_traced(hooks.trace());
+        self.done += 1;
+        hooks.trained(run, self.done);
+        let due = session
+            .autosave
+            .is_some_and(|k| (run.trials_done - session.autosave_from).is_multiple_of(k));
+        if due && self.done != session.trials {
+            hooks.autosave(run);
+        }
+        Stepped::Trained
+    }
+}
+
 /// Trains `run` for `session.trials` trials, checking `stop` before each
 /// (a set flag ends the session before the next trial, with
 /// [`Ended::Stopped`]), calling [`TrainingHooks::trained`] after every
-/// trial and then [`TrainingHooks::autosave`] when one is due. Nothing is
-/// saved here: the caller saves the run once it ends, either way.
+/// trial and then [`TrainingHooks::autosave`] when one is due: the
+/// session's [`Training::step`]s until it ends. Nothing is saved here: the
+/// caller saves the run once it ends, either way.
 pub fn train(
     run: &mut Run,
     session: &Session,
     stop: &AtomicBool,
     hooks: &mut dyn TrainingHooks,
 ) -> Ended {
-    for done in 1..=session.trials {
-        if stop.load(Ordering::SeqCst) {
-            return Ended::Stopped;
-        }
-        run.train_trial();
-        hooks.trained(run, done);
-        let due = session
-            .autosave
-            .is_some_and(|k| (run.trials_done - session.autosave_from).is_multiple_of(k));
-        if due && done != session.trials {
-            hooks.autosave(run);
+    let mut training = session.start();
+    loop {
+        if let Stepped::Ended(ended) = training.step(run, stop, hooks) {
+            return ended;
         }
     }
-    Ended::Finished
 }
 
 #[cfg(test)]
@@ -136,5 +213,76 @@ mod tests {
             (ended, run.trials_done, log.trained),
             (Ended::Stopped, 9, vec![1, 2])
         );
+    }
+
+    /// Hooks that trace every trial when `traced` and keep each trace's
+    /// length.
+    struct Tracing {
+        traced: bool,
+        rows: Vec<TraceRow>,
+        lengths: Vec<usize>,
+        done: Vec<u64>,
+    }
+
+    impl TrainingHooks for Tracing {
+        fn trace(&mut self) -> Option<&mut Vec<TraceRow>> {
+            self.traced.then_some(&mut self.rows)
+        }
+        fn trained(&mut self, _run: &Run, done: u64) {
+            self.lengths.push(std::mem::take(&mut self.rows).len());
+            self.done.push(done);
+        }
+        fn autosave(&mut self, _run: &Run) {}
+    }
+
+    /// Stepping a session trains what `train` trains, traced or not; once
+    /// its trials are trained, or its stop flag set, a step trains nothing.
+    #[test]
+    fn steps_train_what_train_trains_and_end_the_session() {
+        let fresh = || Run::new(crate::preset::load("fig5-no-delay").unwrap());
+        let s = Session {
+            trials: 2,
+            autosave: None,
+            autosave_from: 0,
+        };
+        let (mut looped, mut stepped) = (fresh(), fresh());
+        let (ended, _) = session(&mut looped, s, None);
+        assert_eq!(ended, Ended::Finished);
+        let stop = AtomicBool::new(false);
+        let mut hooks = Tracing {
+            traced: true,
+            rows: Vec::new(),
+            lengths: Vec::new(),
+            done: Vec::new(),
+        };
+        let mut training = s.start();
+        assert_eq!(
+            training.step(&mut stepped, &stop, &mut hooks),
+            Stepped::Trained
+        );
+        hooks.traced = false;
+        assert_eq!(
+            training.step(&mut stepped, &stop, &mut hooks),
+            Stepped::Trained
+        );
+        let steps = stepped.config.task.steps_per_trial();
+        assert_eq!((hooks.lengths, hooks.done), (vec![steps, 0], vec![1, 2]));
+        assert_eq!(
+            training.step(&mut stepped, &stop, &mut Hooks(&mut Log::default(), &stop)),
+            Stepped::Ended(Ended::Finished)
+        );
+        assert_eq!((training.done(), stepped.trials_done), (2, 2));
+        let last = |r: &Run| r.history.last().cloned();
+        assert_eq!(last(&stepped), last(&looped));
+        assert_eq!(stepped.steps_done, looped.steps_done);
+        // An endless session never finishes; its stop flag ends it.
+        let mut endless = Session::endless().start();
+        stop.store(true, Ordering::SeqCst);
+        let mut log = Log::default();
+        assert_eq!(
+            endless.step(&mut stepped, &stop, &mut Hooks(&mut log, &stop)),
+            Stepped::Ended(Ended::Stopped)
+        );
+        assert_eq!((endless.done(), stepped.trials_done), (0, 2));
     }
 }

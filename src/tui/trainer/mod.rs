@@ -10,9 +10,11 @@ mod rate;
 mod save_path;
 mod scene;
 mod thread;
+mod train;
 
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -20,6 +22,7 @@ use super::knobs::{Knobs, Setting, Speed, DEFAULT_NOISE_LEVEL};
 use crate::error::Result;
 use crate::experiment::checkpoint::{self, KnobChange, Origin};
 use crate::experiment::checkpoint_writer::CheckpointWriter;
+use crate::experiment::training::{Session, Training};
 use crate::experiment::{Run, TrialMetrics};
 use crate::preset;
 use curves::CurveBuilder;
@@ -74,6 +77,10 @@ pub struct Trainer {
     dir: PathBuf,
     rate: TrialRate,
     totals: SessionTotals,
+    /// The lab's session of the training loop ([`Session::endless`]).
+    session: Training,
+    /// The session's stop flag, set by [`Request::Quit`].
+    stop: AtomicBool,
     changed: bool,
 }
 
@@ -115,6 +122,8 @@ impl Trainer {
             dir,
             rate: TrialRate::default(),
             totals: SessionTotals::default(),
+            session: Session::endless().start(),
+            stop: AtomicBool::new(false),
             changed: true,
         }
     }
@@ -244,7 +253,10 @@ impl Trainer {
             Request::Open(path) => self.open_requested = Some(path),
             Request::Preset(name) => self.preset_requested = Some(name),
             Request::Baseline(path) => self.baseline_requested = Some(path),
-            Request::Quit => return false,
+            Request::Quit => {
+                self.stop.store(true, Ordering::SeqCst);
+                return false;
+            }
         }
         self.changed = true;
         true
@@ -397,33 +409,6 @@ impl Trainer {
     /// `true` when training should run now.
     pub fn training(&self) -> bool {
         self.knobs.speed != Speed::Paused
-    }
-
-    /// Trains one trial (traced when a replay was asked for).
-    pub fn train_one(&mut self) {
-        let run = &mut self.run;
-        let steps_before = run.steps_done;
-        if self.want_trace {
-            let mut rows = Vec::with_capacity(run.config.task.steps_per_trial());
-            let m = run.train_trial_traced(Some(&mut rows)).clone();
-            self.replay_id += 1;
-            self.replay = Some(Arc::new(Replay::from_trace(
-                self.replay_id,
-                run,
-                false,
-                &rows,
-                m,
-            )));
-            self.want_trace = false;
-        } else {
-            run.train_trial();
-        }
-        self.totals.trials += 1;
-        self.totals.steps += run.steps_done - steps_before;
-        if let Some(m) = run.history.last() {
-            self.curves.push(m);
-        }
-        self.changed = true;
     }
 
     /// What the lab draws now.

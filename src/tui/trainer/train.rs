@@ -1,0 +1,73 @@
+//! The lab's side of the one training loop
+//! ([`crate::experiment::training`]): its session has no end and no
+//! autosave (`s` saves), and [`Trainer::train_one`] is one
+//! [`Training::step`] of it; the lab's hooks trace the trial when a replay
+//! was asked for and count it into the session's totals and curves.
+
+use std::sync::Arc;
+
+use super::curves::CurveBuilder;
+use super::{Replay, SessionTotals, Trainer};
+use crate::experiment::training::{Stepped, TrainingHooks};
+use crate::experiment::{Run, TraceRow};
+
+/// The lab's hooks for one trial: the trace buffer when a replay was asked
+/// for, and what the trial is counted into.
+struct LabTrial<'a> {
+    /// `Some` when the trial is traced for a replay.
+    rows: Option<Vec<TraceRow>>,
+    /// The run's control steps before the trial.
+    steps_before: u64,
+    totals: &'a mut SessionTotals,
+    curves: &'a mut CurveBuilder,
+    replay: &'a mut Option<Arc<Replay>>,
+    replay_id: &'a mut u64,
+}
+
+impl TrainingHooks for LabTrial<'_> {
+    fn trace(&mut self) -> Option<&mut Vec<TraceRow>> {
+        self.rows.as_mut()
+    }
+
+    /// Makes the replay of a traced trial, then counts the trial into the
+    /// totals (`done`: the session's trials) and the curves.
+    fn trained(&mut self, run: &Run, done: u64) {
+        if let (Some(rows), Some(m)) = (self.rows.take(), run.history.last()) {
+            *self.replay_id += 1;
+            let replay = Replay::from_trace(*self.replay_id, run, false, &rows, m.clone());
+            *self.replay = Some(Arc::new(replay));
+        }
+        self.totals.trials = done;
+        self.totals.steps += run.steps_done - self.steps_before;
+        if let Some(m) = run.history.last() {
+            self.curves.push(m);
+        }
+    }
+
+    /// Never called: the lab's session has no autosave (`s` saves).
+    fn autosave(&mut self, _run: &Run) {}
+}
+
+impl Trainer {
+    /// Trains one trial, one step of the lab's session (traced when a
+    /// replay was asked for); after [`Request::Quit`](super::Request::Quit)
+    /// the session is stopped and nothing is trained.
+    pub fn train_one(&mut self) {
+        let traced = self.want_trace;
+        let steps = self.run.config.task.steps_per_trial();
+        let mut hooks = LabTrial {
+            rows: traced.then(|| Vec::with_capacity(steps)),
+            steps_before: self.run.steps_done,
+            totals: &mut self.totals,
+            curves: &mut self.curves,
+            replay: &mut self.replay,
+            replay_id: &mut self.replay_id,
+        };
+        if self.session.step(&mut self.run, &self.stop, &mut hooks) == Stepped::Trained {
+            if traced {
+                self.want_trace = false;
+            }
+            self.changed = true;
+        }
+    }
+}
