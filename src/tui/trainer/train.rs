@@ -71,3 +71,28 @@ impl Trainer {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::Request;
+    use super::*;
+    use std::path::PathBuf;
+
+    /// The lab's first trial is traced for its replay, the next is not;
+    /// each counts into the totals; after `Quit` a step trains nothing.
+    #[test]
+    fn the_lab_steps_its_session_until_it_quits() {
+        let run = Run::new(crate::preset::load("fig5-no-delay").unwrap());
+        let mut t = Trainer::new(run, Vec::new(), None, PathBuf::new());
+        t.train_one();
+        let first = t.replay.clone().expect("the first trial is replayed");
+        assert_eq!(first.frames.len() as u64, t.totals.steps);
+        t.train_one();
+        assert!(Arc::ptr_eq(&first, t.replay.as_ref().unwrap()));
+        assert_eq!((t.totals.trials, t.session.done()), (2, 2));
+        assert_eq!(t.totals.steps, t.run.steps_done);
+        assert!(!t.handle(Request::Quit));
+        t.train_one();
+        assert_eq!((t.totals.trials, t.run.trials_done), (2, 2));
+    }
+}
