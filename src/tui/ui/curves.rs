@@ -7,13 +7,13 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::Widget;
+use ratatui::widgets::{Block, Widget};
 
 use super::numbers::{num, range};
 use super::panel::block;
 use crate::tui::app::App;
 use crate::tui::theme::Theme;
-use crate::tui::trainer::{Curves, SUCCESS_WINDOW};
+use crate::tui::trainer::{Baseline, Curves, RunView, SUCCESS_WINDOW};
 
 /// The learning curves.
 pub(super) struct CurvesPanel<'a>(pub(super) &'a App);
@@ -82,82 +82,23 @@ impl Series<'_> {
 }
 
 impl Widget for CurvesPanel<'_> {
+    /// The panel's frame (title, baseline note), then one row per curve,
+    /// each over the trials of the run or its baseline, whichever is longer.
     fn render(self, area: Rect, buf: &mut Buffer) {
         let app = self.0;
         let theme = &app.theme;
         let snapshot = app.snapshot.as_ref();
         let run = snapshot.map(|s| &s.run);
         let baseline = snapshot.and_then(|s| s.baseline.as_deref());
-        let title = match run {
-            Some(r) if r.curves.bucket > 1 => {
-                let long = format!(
-                    " Curves: {} trials, {} per column ",
-                    r.trials_done, r.curves.bucket
-                );
-                if long.len() + 2 <= usize::from(area.width) {
-                    long
-                } else {
-                    format!(
-                        " Curves: {} trials, {}/col ",
-                        r.trials_done, r.curves.bucket
-                    )
-                }
-            }
-            Some(r) => format!(" Curves: {} trials ", r.trials_done),
-            None => " Curves ".to_string(),
-        };
-        let mut b = block(theme, title);
-        if let Some(base) = baseline {
-            let text = if theme.ascii {
-                format!(" ':' baseline {} trials ", base.trials_done)
-            } else {
-                format!(" dim: baseline {} trials ", base.trials_done)
-            };
-            b = b.title_bottom(Line::styled(text, theme.dim()));
-        }
+        let b = frame(theme, title(run, area.width), baseline);
         let inner = b.inner(area);
         b.render(area, buf);
         let Some(run) = run else {
             return;
         };
         let rows = Layout::vertical([Constraint::Fill(1); 4]).split(inner);
-        let latest = run.latest.as_ref();
-        let curves = [
-            Curve {
-                label: ("reward/trial", "reward"),
-                which: Which::Reward,
-                now: latest.map(|m| m.cumulative_reward),
-                percent: false,
-                note: None,
-                no_points: "",
-            },
-            Curve {
-                label: ("muscle force N", "force N"),
-                which: Which::Force,
-                now: latest.map(|m| m.total_muscle_force),
-                percent: false,
-                note: None,
-                no_points: "",
-            },
-            Curve {
-                label: ("success %", "success %"),
-                which: Which::Success,
-                now: Some(100.0 * run.success_rate),
-                percent: true,
-                note: Some(format!(" (last {SUCCESS_WINDOW})")),
-                no_points: "",
-            },
-            Curve {
-                label: ("model error cm", "model err cm"),
-                which: Which::ModelError,
-                now: latest.and_then(|m| m.modeling_error),
-                percent: false,
-                note: None,
-                no_points: "no internal model",
-            },
-        ];
         let total = run.trials_done.max(baseline.map_or(0, |b| b.trials_done));
-        for (curve, rect) in curves.iter().zip(rows.iter()) {
+        for (curve, rect) in curves(run).iter().zip(rows.iter()) {
             let current = Series {
                 points: curve.which.of(&run.curves),
                 bucket: run.curves.bucket,
@@ -171,6 +112,84 @@ impl Widget for CurvesPanel<'_> {
             curve.render(theme, current, base, total, *rect, buf);
         }
     }
+}
+
+/// The panel's title: the trials done and, when a column holds several
+/// trials, how many (said shorter when the long form does not fit `width`).
+fn title(run: Option<&RunView>, width: u16) -> String {
+    match run {
+        Some(r) if r.curves.bucket > 1 => {
+            let long = format!(
+                " Curves: {} trials, {} per column ",
+                r.trials_done, r.curves.bucket
+            );
+            if long.len() + 2 <= usize::from(width) {
+                long
+            } else {
+                format!(
+                    " Curves: {} trials, {}/col ",
+                    r.trials_done, r.curves.bucket
+                )
+            }
+        }
+        Some(r) => format!(" Curves: {} trials ", r.trials_done),
+        None => " Curves ".to_string(),
+    }
+}
+
+/// The panel's block with `title`, and at its bottom how a baseline's
+/// curves are drawn and how many trials it has, when there is one.
+fn frame<'a>(theme: &Theme, title: String, baseline: Option<&Baseline>) -> Block<'a> {
+    let mut b = block(theme, title);
+    if let Some(base) = baseline {
+        let text = if theme.ascii {
+            format!(" ':' baseline {} trials ", base.trials_done)
+        } else {
+            format!(" dim: baseline {} trials ", base.trials_done)
+        };
+        b = b.title_bottom(Line::styled(text, theme.dim()));
+    }
+    b
+}
+
+/// The panel's four rows, top to bottom: reward, muscle force, success
+/// rate, modeling error, each with the run's newest value.
+fn curves(run: &RunView) -> [Curve; 4] {
+    let latest = run.latest.as_ref();
+    [
+        Curve {
+            label: ("reward/trial", "reward"),
+            which: Which::Reward,
+            now: latest.map(|m| m.cumulative_reward),
+            percent: false,
+            note: None,
+            no_points: "",
+        },
+        Curve {
+            label: ("muscle force N", "force N"),
+            which: Which::Force,
+            now: latest.map(|m| m.total_muscle_force),
+            percent: false,
+            note: None,
+            no_points: "",
+        },
+        Curve {
+            label: ("success %", "success %"),
+            which: Which::Success,
+            now: Some(100.0 * run.success_rate),
+            percent: true,
+            note: Some(format!(" (last {SUCCESS_WINDOW})")),
+            no_points: "",
+        },
+        Curve {
+            label: ("model error cm", "model err cm"),
+            which: Which::ModelError,
+            now: latest.and_then(|m| m.modeling_error),
+            percent: false,
+            note: None,
+            no_points: "no internal model",
+        },
+    ]
 }
 
 /// One row of the panel: a learning curve and how it is shown.
@@ -199,7 +218,8 @@ pub fn span(points: &[f64], baseline: &[f64], now: Option<f64>) -> Option<(f64, 
 }
 
 impl Curve {
-    /// A head line (label, value, note, range) over the bars.
+    /// A head line (label, value, note, range) over the bars; with no
+    /// finite point yet, the label and why instead.
     fn render(
         &self,
         theme: &Theme,
@@ -209,89 +229,16 @@ impl Curve {
         area: Rect,
         buf: &mut Buffer,
     ) {
-        let scale = if self.percent { 100.0 } else { 1.0 };
-        let pts: Vec<f64> = current.points.iter().map(|v| v * scale).collect();
-        let base_pts: Vec<f64> = base
-            .map(|b| b.points.iter().map(|v| v * scale).collect())
-            .unwrap_or_default();
-        let span = if self.percent {
-            range(&pts).map(|_| (0.0, 100.0))
-        } else {
-            span(&pts, &base_pts, self.now)
-        };
-        let span_text = match span {
-            Some(_) if self.percent => "[0 .. 100]".to_string(),
-            Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
-            None => String::new(),
-        };
-        let now = self.now.map_or(
-            if self.no_points.is_empty() {
-                "-"
-            } else {
-                "n/a"
-            }
-            .to_string(),
-            |v| {
-                if self.percent {
-                    format!("{v:.0}")
-                } else {
-                    num(v)
-                }
-            },
-        );
-        let width = usize::from(area.width);
+        let span = self.span(current, base);
         let [h, s] = Layout::vertical([Constraint::Length(1), Constraint::Fill(1)]).areas(area);
         let Some((lo, hi)) = span else {
-            // No point yet: the label and why.
-            let label = if self.label.0.len() + 2 + self.no_points.len() <= width {
-                self.label.0
-            } else {
-                self.label.1
-            };
-            let label_w = if 15 + 1 + self.no_points.len() <= width {
-                15
-            } else {
-                label.len()
-            };
-            Line::from(vec![
-                Span::styled(format!("{label:<label_w$}"), theme.dim()),
-                Span::styled(format!(" {}", self.no_points), theme.dim()),
-            ])
-            .render(h, buf);
+            self.empty_head(theme, usize::from(area.width))
+                .render(h, buf);
             return;
         };
-        let note = self.note.as_deref().unwrap_or("");
-        let long = format!("{note}  {span_text}");
-        let short = format!(" {span_text}");
-        // The longest head that fits: full label and note, then shorter.
-        // The longest head that fits: the full label and note, then shorter,
-        // the value's column narrowed last; the value and its whole range
-        // always show.
-        // (The value's column holds a space before it.)
-        let tight = now.len() + 1;
-        let wide = tight.max(7);
-        let (label, now_w, rest) = [
-            (self.label.0, wide, &long),
-            (self.label.0, wide, &short),
-            (self.label.1, wide, &short),
-            (self.label.1, tight, &short),
-        ]
-        .into_iter()
-        .find(|(l, n, r)| l.len() + n + r.len() <= width)
-        .unwrap_or(("", tight, &short));
-        let label_w = if label.is_empty() {
-            0
-        } else if 15 + now_w + rest.len() <= width {
-            15
-        } else {
-            label.len()
-        };
-        let head = Line::from(vec![
-            Span::styled(format!("{label:<label_w$}"), theme.dim()),
-            Span::styled(format!("{now:>now_w$}"), theme.value()),
-            Span::styled(rest.clone(), theme.dim()),
-        ]);
-        head.render(h, buf);
+        self.head(theme, &self.span_text(span), usize::from(area.width))
+            .render(h, buf);
+        let scale = self.scale();
         let cols = usize::from(s.width);
         let level = |v: f64| -> Option<f64> {
             let v = v * scale;
@@ -313,6 +260,113 @@ impl Curve {
             .map(level)
             .collect();
         bars(buf, s, &values, theme.bars(), theme.chart());
+    }
+
+    /// What a point is multiplied by to be shown: 100 for a percent.
+    fn scale(&self) -> f64 {
+        if self.percent {
+            100.0
+        } else {
+            1.0
+        }
+    }
+
+    /// The range the bars span, in shown units: 0 to 100 for a percent
+    /// (once there is a point), else [`span`] of the run's and baseline's
+    /// points and the newest value; `None` while there is no finite point.
+    fn span(&self, current: Series, base: Option<Series>) -> Option<(f64, f64)> {
+        let scale = self.scale();
+        let pts: Vec<f64> = current.points.iter().map(|v| v * scale).collect();
+        let base_pts: Vec<f64> = base
+            .map(|b| b.points.iter().map(|v| v * scale).collect())
+            .unwrap_or_default();
+        if self.percent {
+            range(&pts).map(|_| (0.0, 100.0))
+        } else {
+            span(&pts, &base_pts, self.now)
+        }
+    }
+
+    /// The range as the head shows it, e.g. `[0 .. 100]`; empty for none.
+    fn span_text(&self, span: Option<(f64, f64)>) -> String {
+        match span {
+            Some(_) if self.percent => "[0 .. 100]".to_string(),
+            Some((lo, hi)) => format!("[{} .. {}]", num(lo), num(hi)),
+            None => String::new(),
+        }
+    }
+
+    /// The newest value as the head shows it: `-` (or `n/a` for a curve
+    /// that may have no points) when there is none.
+    fn now_text(&self) -> String {
+        self.now.map_or(
+            if self.no_points.is_empty() {
+                "-"
+            } else {
+                "n/a"
+            }
+            .to_string(),
+            |v| {
+                if self.percent {
+                    format!("{v:.0}")
+                } else {
+                    num(v)
+                }
+            },
+        )
+    }
+
+    /// The head of a curve with no point yet, `width` columns wide: the
+    /// label (the short one when the long does not fit) and why.
+    fn empty_head(&self, theme: &Theme, width: usize) -> Line<'static> {
+        let label = if self.label.0.len() + 2 + self.no_points.len() <= width {
+            self.label.0
+        } else {
+            self.label.1
+        };
+        let label_w = if 15 + 1 + self.no_points.len() <= width {
+            15
+        } else {
+            label.len()
+        };
+        Line::from(vec![
+            Span::styled(format!("{label:<label_w$}"), theme.dim()),
+            Span::styled(format!(" {}", self.no_points), theme.dim()),
+        ])
+    }
+
+    /// The longest head that fits `width`: the full label and note, then
+    /// shorter, the value's column narrowed last; the value and its whole
+    /// range `span_text` always show.
+    fn head(&self, theme: &Theme, span_text: &str, width: usize) -> Line<'static> {
+        let now = self.now_text();
+        let note = self.note.as_deref().unwrap_or("");
+        let long = format!("{note}  {span_text}");
+        let short = format!(" {span_text}");
+        // (The value's column holds a space before it.)
+        let tight = now.len() + 1;
+        let wide = tight.max(7);
+        let (label, now_w, rest) = [
+            (self.label.0, wide, &long),
+            (self.label.0, wide, &short),
+            (self.label.1, wide, &short),
+            (self.label.1, tight, &short),
+        ]
+        .into_iter()
+        .find(|(l, n, r)| l.len() + n + r.len() <= width)
+        .unwrap_or(("", tight, &short));
+        let label_w = if label.is_empty() {
+            0
+        } else if 15 + now_w + rest.len() <= width {
+            15
+        } else {
+            label.len()
+        };
+        Line::from(vec![
+            Span::styled(format!("{label:<label_w$}"), theme.dim()),
+            Span::styled(format!("{now:>now_w$}"), theme.value()),
+            Span::styled(rest.clone(), theme.dim()),
+        ])
     }
 }
 
