@@ -1,18 +1,18 @@
 //! A gathered sweep's figures (`figures/*.svg`: learning curves as the
-//! mean over seeds with a 95% band, greedy hand paths and speed profiles)
-//! and its `REPORT.md`.
+//! mean over seeds with a 95% band, greedy hand paths and speed profiles;
+//! drawn in `report/figures.rs`) and its `REPORT.md`.
 
 use std::fmt::Write;
 use std::path::Path;
 
-use super::gather::{read_numbers, Gathered};
-use super::manifest::{run_files, Layout};
-use super::result::{col, CURVE_WINDOW};
+use super::gather::Gathered;
+use super::result::col;
 use super::stats::Stat;
-use super::svg::{self, Chart, Circle, Mark, Series};
 use crate::error::Result;
 use crate::files::Confined;
-use crate::preset;
+
+mod figures;
+pub use figures::{banded, figure_files, figure_stem, figures, goal_and_start, write_figures};
 
 /// `YYYY-MM-DD HH:MM UTC` for a Unix time (days-to-civil, proleptic
 /// Gregorian).
@@ -46,197 +46,6 @@ pub fn shell_block(text: &str) -> String {
     let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
     let fence = "`".repeat(longest.max(2) + 1);
     format!("{fence}sh\n{text}\n{fence}")
-}
-
-/// The stem of condition `i`'s figure files: its runs' id without the seed.
-pub fn figure_stem(g: &Gathered, i: usize) -> String {
-    g.manifest
-        .runs
-        .iter()
-        .find(|r| r.condition == i)
-        .map(|r| {
-            let suffix = format!("-seed{}", r.seed);
-            r.id.strip_suffix(&suffix).unwrap_or(&r.id).to_string()
-        })
-        .unwrap_or_else(|| format!("c{i}"))
-}
-
-/// The figure files of condition `i`: curves, path, speed.
-pub fn figure_files(g: &Gathered, i: usize) -> [String; 3] {
-    let stem = figure_stem(g, i);
-    [
-        format!("{stem}-curves.svg"),
-        format!("{stem}-path.svg"),
-        format!("{stem}-speed.svg"),
-    ]
-}
-
-/// Mean and 95% band over runs of curves sampled at the same points.
-pub fn banded(label: &str, curves: &[Vec<Vec<f64>>], column: usize, scale: f64) -> Series {
-    let len = curves.iter().map(Vec::len).min().unwrap_or(0);
-    let mut points = Vec::new();
-    let mut band = Vec::new();
-    for k in 0..len {
-        let x = curves[0][k][0];
-        let v: Vec<f64> = curves
-            .iter()
-            .map(|c| scale * c[k][column])
-            .filter(|v| v.is_finite())
-            .collect();
-        if let Some(s) = Stat::of(&v) {
-            points.push((x, s.mean));
-            if s.n > 1 {
-                band.push((x, s.lo, s.hi));
-            }
-        }
-    }
-    Series {
-        label: label.to_string(),
-        points,
-        band,
-    }
-}
-
-/// Each finished run's curves of condition `i`.
-fn curves_of(g: &Gathered, layout: &Layout, i: usize) -> Vec<Vec<Vec<f64>>> {
-    g.rows_of(i)
-        .map(|r| read_numbers(&layout.run_dir(&r.run.id).join(run_files::CURVES)))
-        .filter(|c| !c.is_empty())
-        .collect()
-}
-
-/// The goal circle and the start mark of a run's task, in cm, for a hand
-/// path chart (none without a configuration).
-pub fn goal_and_start(config: Option<&crate::config::Config>) -> (Vec<Circle>, Vec<Mark>) {
-    let Some(c) = config else {
-        return (Vec::new(), Vec::new());
-    };
-    let goal = c.task.goal(0);
-    (
-        vec![Circle {
-            centre: (100.0 * goal.centre[0], 100.0 * goal.centre[1]),
-            radius: 100.0 * goal.radius,
-            label: "goal".into(),
-        }],
-        vec![Mark {
-            at: (100.0 * c.task.start()[0], 100.0 * c.task.start()[1]),
-            label: "start".into(),
-        }],
-    )
-}
-
-/// Every figure, `(file name, SVG)`.
-pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
-    let layout = Layout::new(dir);
-    let mut out = Vec::new();
-    let mut overview_success = Vec::new();
-    let mut overview_force = Vec::new();
-    for (i, c) in g.manifest.conditions.iter().enumerate() {
-        let Some(first) = g.rows_of(i).next() else {
-            continue;
-        };
-        let curves = curves_of(g, &layout, i);
-        let n = curves.len();
-        let label = format!(
-            "mean of {n} seed{} (95% band)",
-            if n == 1 { "" } else { "s" }
-        );
-        let chart = |title: &str, y: &str, col: usize, scale: f64| Chart {
-            title: format!("{}: {title} ({CURVE_WINDOW}-trial mean)", c.name),
-            x_label: "trial".into(),
-            y_label: y.into(),
-            series: vec![banded(&label, &curves, col, scale)],
-            y_from_zero: col != 1,
-            ..Chart::default()
-        };
-        let charts = [
-            chart("reward per trial", "cumulative reward", 1, 1.0),
-            chart("success rate", "success (%)", 2, 100.0),
-            chart("total muscle force", "total muscle force (N)", 3, 1.0),
-        ];
-        overview_success.push(banded(&c.name, &curves, 2, 100.0));
-        overview_force.push(banded(&c.name, &curves, 3, 1.0));
-        let [curves_file, path_file, speed_file] = figure_files(g, i);
-        out.push((curves_file, svg::document(&charts)));
-
-        let config = preset::load(
-            &layout
-                .run_dir(&first.run.id)
-                .join(run_files::PRESET)
-                .display()
-                .to_string(),
-        )
-        .ok();
-        let mut paths = Vec::new();
-        let mut speeds = Vec::new();
-        for r in g.rows_of(i) {
-            let rows = read_numbers(&layout.run_dir(&r.run.id).join(run_files::PATH));
-            let label = format!("seed {}", r.run.seed);
-            paths.push(Series {
-                label: label.clone(),
-                points: rows.iter().map(|p| (p[1], p[2])).collect(),
-                ..Series::default()
-            });
-            speeds.push(Series {
-                label,
-                points: rows.iter().map(|p| (p[0], p[3])).collect(),
-                ..Series::default()
-            });
-        }
-        let (circles, marks) = goal_and_start(config.as_ref());
-        out.push((
-            path_file,
-            svg::document(&[Chart {
-                title: format!("{}: greedy hand path", c.name),
-                x_label: "x (cm)".into(),
-                y_label: "y (cm)".into(),
-                series: paths,
-                circles,
-                marks,
-                equal_aspect: true,
-                ..Chart::default()
-            }]),
-        ));
-        out.push((
-            speed_file,
-            svg::document(&[Chart {
-                title: format!("{}: greedy tangential speed", c.name),
-                x_label: "time (s)".into(),
-                y_label: "hand speed (cm/s)".into(),
-                series: speeds,
-                y_from_zero: true,
-                ..Chart::default()
-            }]),
-        ));
-    }
-    if !overview_success.is_empty() {
-        out.push((
-            "overview.svg".to_string(),
-            svg::document(&[
-                Chart {
-                    title: format!(
-                        "success rate by condition ({CURVE_WINDOW}-trial mean, 95% band)"
-                    ),
-                    x_label: "trial".into(),
-                    y_label: "success (%)".into(),
-                    series: overview_success,
-                    y_from_zero: true,
-                    ..Chart::default()
-                },
-                Chart {
-                    title: format!(
-                        "total muscle force by condition ({CURVE_WINDOW}-trial mean, 95% band)"
-                    ),
-                    x_label: "trial".into(),
-                    y_label: "total muscle force (N)".into(),
-                    series: overview_force,
-                    y_from_zero: true,
-                    ..Chart::default()
-                },
-            ]),
-        ));
-    }
-    out
 }
 
 /// `mean [lo, hi]` of a condition's metric, or `n/a`.
@@ -463,21 +272,6 @@ pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
     }
     write_figures(dir, figures(g, dir))?;
     root.write(Path::new("REPORT.md"), report)
-}
-
-/// Writes `(file name, SVG)` figures into `dir/figures/` (made if need
-/// be, a real directory); returns the file names written. A symlink or
-/// anything but a regular file in their way is refused (exit code 2).
-pub fn write_figures(dir: &Path, figures: Vec<(String, String)>) -> Result<Vec<String>> {
-    let root = Confined::new(dir)?;
-    let figures_dir = Path::new("figures");
-    root.create_dir_all(figures_dir)?;
-    let mut written = Vec::new();
-    for (file, svg) in figures {
-        root.write(&figures_dir.join(&file), svg)?;
-        written.push(file);
-    }
-    Ok(written)
 }
 
 #[cfg(test)]
