@@ -149,6 +149,28 @@ impl Manifest {
     /// run's condition in range, condition names unique and every control
     /// an existing condition. The error says which field of which run.
     pub fn check(&self) -> std::result::Result<(), String> {
+        self.check_text()?;
+        if self.autosave == 0 {
+            return Err("`autosave` is 0; it must be at least 1 trial".into());
+        }
+        if self.runs.len() > MAX_RUNS {
+            return Err(format!(
+                "{} runs, more than the {MAX_RUNS} a sweep may have",
+                self.runs.len()
+            ));
+        }
+        self.check_conditions()?;
+        let mut ids = std::collections::HashSet::new();
+        for (i, r) in self.runs.iter().enumerate() {
+            self.check_run(i, r, &mut ids)?;
+        }
+        Ok(())
+    }
+
+    /// No control character in `planned_by`, a condition's `base` or an
+    /// override's path; none but line breaks and tabs in an override's
+    /// value (a RON value may span lines).
+    fn check_text(&self) -> std::result::Result<(), String> {
         let plain = |what: &str, text: &str| {
             if text.chars().any(char::is_control) {
                 Err(format!(
@@ -164,7 +186,6 @@ impl Manifest {
             plain(&format!("condition {i}: `base`"), &c.base)?;
             for (path, value) in &c.overrides {
                 plain(&format!("condition {i}: an override"), path)?;
-                // A RON value may span lines; nothing else unprintable.
                 let escapes = value
                     .chars()
                     .any(|ch| ch.is_control() && !matches!(ch, '\n' | '\r' | '\t'));
@@ -175,15 +196,13 @@ impl Manifest {
                 }
             }
         }
-        if self.autosave == 0 {
-            return Err("`autosave` is 0; it must be at least 1 trial".into());
-        }
-        if self.runs.len() > MAX_RUNS {
-            return Err(format!(
-                "{} runs, more than the {MAX_RUNS} a sweep may have",
-                self.runs.len()
-            ));
-        }
+        Ok(())
+    }
+
+    /// Every condition's name and control a valid name, the names unique,
+    /// trials in 1..=[`MAX_TRIALS`]; then every control a condition of
+    /// this sweep.
+    fn check_conditions(&self) -> std::result::Result<(), String> {
         let mut names = std::collections::HashSet::new();
         for (i, c) in self.conditions.iter().enumerate() {
             super::file::check_name(&c.name)
@@ -216,38 +235,47 @@ impl Manifest {
                 }
             }
         }
-        let mut ids = std::collections::HashSet::new();
-        for (i, r) in self.runs.iter().enumerate() {
-            if !is_safe_id(&r.id) {
+        Ok(())
+    }
+
+    /// Run `i`, `r`: its id a plain name not in `ids` (the ids before it;
+    /// added), its condition in range, its trials in 1..=[`MAX_TRIALS`],
+    /// its preset hash (if any) 16 hex digits.
+    fn check_run<'a>(
+        &self,
+        i: usize,
+        r: &'a RunSpec,
+        ids: &mut std::collections::HashSet<&'a str>,
+    ) -> std::result::Result<(), String> {
+        if !is_safe_id(&r.id) {
+            return Err(format!(
+                "run {i}: the id {:?} is not a plain name (letters, digits, `.`, `-`, `_`)",
+                r.id
+            ));
+        }
+        if !ids.insert(r.id.as_str()) {
+            return Err(format!("run {i}: the id `{}` is used twice", r.id));
+        }
+        if r.condition >= self.conditions.len() {
+            return Err(format!(
+                "run `{}`: `condition` is {}, but there are {} conditions",
+                r.id,
+                r.condition,
+                self.conditions.len()
+            ));
+        }
+        if !(1..=MAX_TRIALS).contains(&r.trials) {
+            return Err(format!(
+                "run `{}`: `trials` is {}; it must be in 1..={MAX_TRIALS}",
+                r.id, r.trials
+            ));
+        }
+        if let Some(h) = &r.preset_fnv {
+            if h.len() != 16 || !h.chars().all(|c| c.is_ascii_hexdigit()) {
                 return Err(format!(
-                    "run {i}: the id {:?} is not a plain name (letters, digits, `.`, `-`, `_`)",
+                    "run `{}`: `preset_fnv` {h:?} is not 16 hex digits",
                     r.id
                 ));
-            }
-            if !ids.insert(r.id.as_str()) {
-                return Err(format!("run {i}: the id `{}` is used twice", r.id));
-            }
-            if r.condition >= self.conditions.len() {
-                return Err(format!(
-                    "run `{}`: `condition` is {}, but there are {} conditions",
-                    r.id,
-                    r.condition,
-                    self.conditions.len()
-                ));
-            }
-            if !(1..=MAX_TRIALS).contains(&r.trials) {
-                return Err(format!(
-                    "run `{}`: `trials` is {}; it must be in 1..={MAX_TRIALS}",
-                    r.id, r.trials
-                ));
-            }
-            if let Some(h) = &r.preset_fnv {
-                if h.len() != 16 || !h.chars().all(|c| c.is_ascii_hexdigit()) {
-                    return Err(format!(
-                        "run `{}`: `preset_fnv` {h:?} is not 16 hex digits",
-                        r.id
-                    ));
-                }
             }
         }
         Ok(())
