@@ -196,52 +196,83 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
         .map(|(r, s)| (r.id.clone(), s.state))
         .collect();
     if !unfinished.is_empty() && !partial {
-        let mut by_state = Vec::new();
-        for state in State::ALL {
-            let ids: Vec<&str> = unfinished
-                .iter()
-                .filter(|(_, s)| *s == state)
-                .map(|(id, _)| id.as_str())
-                .collect();
-            if !ids.is_empty() {
-                let shown: Vec<&str> = ids.iter().take(5).copied().collect();
-                let more = if ids.len() > 5 {
-                    format!(" and {} more", ids.len() - 5)
-                } else {
-                    String::new()
-                };
-                by_state.push(format!(
-                    "{} {} ({}{more})",
-                    ids.len(),
-                    state.name(),
-                    shown.join(", ")
-                ));
-            }
-        }
-        let failures: String = manifest
-            .runs
-            .iter()
-            .zip(&states)
-            .filter_map(|(r, s)| s.error.as_ref().map(|e| format!("\n  {}: {e}", r.id)))
-            .take(5)
-            .collect();
-        return Err(Error::input(format!(
-            "{}: {} of {} runs are not finished: {}; `musclelab sweep run {}` runs them (again), \
-             `--partial` gathers the finished ones{failures}",
-            dir.display(),
-            unfinished.len(),
-            manifest.runs.len(),
-            by_state.join("; "),
-            dir.display()
-        )));
+        return Err(not_finished(dir, &manifest, &states, &unfinished));
     }
     let columns = result::metric_columns();
+    let rows = finished_rows(&root, &manifest, &states)?;
+    let conditions = condition_stats(&manifest, &columns, &rows);
+    Ok(Gathered {
+        manifest,
+        columns,
+        rows,
+        conditions,
+        unfinished,
+    })
+}
+
+/// The refusal to gather a sweep with `unfinished` runs: how many of each
+/// state (the first 5 ids of each), the first 5 failures' messages, and
+/// what to do (exit code 2).
+fn not_finished(
+    dir: &Path,
+    manifest: &Manifest,
+    states: &[status::RunStatus],
+    unfinished: &[(String, State)],
+) -> Error {
+    let mut by_state = Vec::new();
+    for state in State::ALL {
+        let ids: Vec<&str> = unfinished
+            .iter()
+            .filter(|(_, s)| *s == state)
+            .map(|(id, _)| id.as_str())
+            .collect();
+        if !ids.is_empty() {
+            let shown: Vec<&str> = ids.iter().take(5).copied().collect();
+            let more = if ids.len() > 5 {
+                format!(" and {} more", ids.len() - 5)
+            } else {
+                String::new()
+            };
+            by_state.push(format!(
+                "{} {} ({}{more})",
+                ids.len(),
+                state.name(),
+                shown.join(", ")
+            ));
+        }
+    }
+    let failures: String = manifest
+        .runs
+        .iter()
+        .zip(states)
+        .filter_map(|(r, s)| s.error.as_ref().map(|e| format!("\n  {}: {e}", r.id)))
+        .take(5)
+        .collect();
+    Error::input(format!(
+        "{}: {} of {} runs are not finished: {}; `musclelab sweep run {}` runs them (again), \
+         `--partial` gathers the finished ones{failures}",
+        dir.display(),
+        unfinished.len(),
+        manifest.runs.len(),
+        by_state.join("; "),
+        dir.display()
+    ))
+}
+
+/// The rows of the runs whose state is done, in the manifest's order,
+/// each as its `result.csv` wrote it and its metric values (a cell that
+/// is not a finite number: `None`).
+fn finished_rows(
+    root: &Confined,
+    manifest: &Manifest,
+    states: &[status::RunStatus],
+) -> Result<Vec<RunRow>> {
     let mut rows = Vec::new();
-    for (run, st) in manifest.runs.iter().zip(&states) {
+    for (run, st) in manifest.runs.iter().zip(states) {
         if st.state != State::Done {
             continue;
         }
-        let line = result::read_row(&root, &run.id)?;
+        let line = result::read_row(root, &run.id)?;
         let cells = split_line(&line);
         let values = cells[result::KEY_COLUMNS.len()..]
             .iter()
@@ -253,7 +284,17 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
             values,
         });
     }
-    let conditions = manifest
+    Ok(rows)
+}
+
+/// Each condition's statistics over its finished `rows`: per metric of
+/// `columns`, over the seeds that have a value.
+fn condition_stats(
+    manifest: &Manifest,
+    columns: &[String],
+    rows: &[RunRow],
+) -> Vec<ConditionStats> {
+    manifest
         .conditions
         .iter()
         .enumerate()
@@ -274,14 +315,7 @@ pub fn gather(dir: &Path, partial: bool) -> Result<Gathered> {
                 metrics,
             }
         })
-        .collect();
-    Ok(Gathered {
-        manifest,
-        columns,
-        rows,
-        conditions,
-        unfinished,
-    })
+        .collect()
 }
 
 /// Reads a small numeric CSV (header skipped): its rows of numbers (none
