@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use musclelab::sweep::execute::{self, Tally};
 use musclelab::sweep::file::{Report, SweepFile};
-use musclelab::sweep::manifest::Manifest;
+use musclelab::sweep::manifest::{Manifest, RunSpec};
 use musclelab::sweep::plan;
 use musclelab::sweep::plan_write::{self, Written};
 use musclelab::sweep::slurm::{self, SlurmOptions};
@@ -181,9 +181,40 @@ pub fn run_local(
     execute::check_runs(dir, &runs)?;
     let root = files::Confined::new(dir)?;
     let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(&root, r)).collect();
+    let bar = progress_bar(&runs, &states, jobs);
+    let stop = stop_flag();
+    let tally = execute::run_many(
+        dir,
+        manifest,
+        &runs,
+        jobs,
+        &stop,
+        &|n| bar.inc(n),
+        &|r, o| {
+            if let execute::Outcome::Failed(e) = o {
+                bar.suspend(|| eprintln!("musclelab: run {} failed: {e}", r.id));
+            }
+        },
+    )?;
+    bar.finish_and_clear();
+    print_tally(&tally);
+    if tally.interrupted > 0 || stop.load(Ordering::SeqCst) {
+        eprintln!("musclelab: stopped; every run that began saved its checkpoint and resumes from it when started again");
+        std::process::exit(130);
+    }
+    if !tally.failed.is_empty() {
+        return Err(failed(&tally));
+    }
+    Ok(tally)
+}
+
+/// A progress bar over the trials the unfinished `runs` (with their
+/// `states`) have left, saying how many runs on how many of `jobs`
+/// threads; drawn only when stderr is a terminal.
+fn progress_bar(runs: &[&RunSpec], states: &[status::RunStatus], jobs: usize) -> ProgressBar {
     let left = runs
         .iter()
-        .zip(&states)
+        .zip(states)
         .filter(|(_, s)| s.state != status::State::Done)
         .fold(0u64, |n, (r, s)| {
             n.saturating_add(r.trials.saturating_sub(s.trials_done))
@@ -201,21 +232,12 @@ pub fn run_local(
         .filter(|s| s.state != status::State::Done)
         .count();
     bar.set_message(format!("{todo} runs on {} threads", jobs.min(todo.max(1))));
-    let stop = stop_flag();
-    let tally = execute::run_many(
-        dir,
-        manifest,
-        &runs,
-        jobs,
-        &stop,
-        &|n| bar.inc(n),
-        &|r, o| {
-            if let execute::Outcome::Failed(e) = o {
-                bar.suspend(|| eprintln!("musclelab: run {} failed: {e}", r.id));
-            }
-        },
-    )?;
-    bar.finish_and_clear();
+    bar
+}
+
+/// Prints on stderr how the runs ended: finished, done before, running
+/// elsewhere, interrupted, failed, and not started when any were not.
+fn print_tally(tally: &Tally) {
     let not_started = if tally.not_started > 0 {
         format!(", {} not started", tally.not_started)
     } else {
@@ -229,31 +251,30 @@ pub fn run_local(
         tally.interrupted,
         tally.failed.len()
     );
-    if tally.interrupted > 0 || stop.load(Ordering::SeqCst) {
-        eprintln!("musclelab: stopped; every run that began saved its checkpoint and resumes from it when started again");
-        std::process::exit(130);
+}
+
+/// The failure (exit 1) naming the runs that failed and where their
+/// messages are: their `failed` markers, or only their logs for those
+/// whose marker could not be written.
+fn failed(tally: &Tally) -> Error {
+    let ids: Vec<&str> = tally.failed.iter().map(|(id, _)| id.as_str()).collect();
+    let marked = tally.failed.len() - tally.unmarked.len();
+    let mut wheres = Vec::new();
+    if marked > 0 {
+        wheres.push("in runs/<id>/failed".to_string());
     }
-    if !tally.failed.is_empty() {
-        let ids: Vec<&str> = tally.failed.iter().map(|(id, _)| id.as_str()).collect();
-        let marked = tally.failed.len() - tally.unmarked.len();
-        let mut wheres = Vec::new();
-        if marked > 0 {
-            wheres.push("in runs/<id>/failed".to_string());
-        }
-        if !tally.unmarked.is_empty() {
-            wheres.push(format!(
-                "for {} in logs/<id>.log only (their failed marker could not be written)",
-                tally.unmarked.join(", ")
-            ));
-        }
-        return Err(Error::failure(format!(
-            "{} run(s) failed: {} (their messages are above and {}; `sweep run` tries them again)",
-            ids.len(),
-            ids.join(", "),
-            wheres.join(", ")
-        )));
+    if !tally.unmarked.is_empty() {
+        wheres.push(format!(
+            "for {} in logs/<id>.log only (their failed marker could not be written)",
+            tally.unmarked.join(", ")
+        ));
     }
-    Ok(tally)
+    Error::failure(format!(
+        "{} run(s) failed: {} (their messages are above and {}; `sweep run` tries them again)",
+        ids.len(),
+        ids.join(", "),
+        wheres.join(", ")
+    ))
 }
 
 fn jobs_or_cores(jobs: Option<u64>) -> usize {
