@@ -8,6 +8,9 @@ use std::path::Path;
 use super::beyond;
 use super::claims::beyond::CURL;
 use super::claims::{FIG11, FIG7, FIG9, FIG9_C0};
+use crate::config::FieldSchedule;
+use crate::experiment::metrics::mean;
+use crate::experiment::TrialMetrics;
 use crate::sweep::gather::{read_numbers, Gathered};
 use crate::sweep::manifest::{run_files, Layout};
 use crate::sweep::report::{banded, goal_and_start, HELD};
@@ -236,17 +239,14 @@ fn effort_figure(g: &Gathered, layout: &Layout) -> Option<(String, String)> {
 /// The curl-adaptation figure: per seed and bin of [`CURL_BIN`] trials,
 /// the mean lateral error minus the seed's null-field mean (reaches, and
 /// catch trials apart) and the mean `model_step_error` of the reaches.
+/// None when no run has a bin, or when a run's preset cannot be read or
+/// has no force-field schedule; a run without its metrics or its
+/// null-field mean is left out.
 fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
-    use crate::experiment::metrics::mean;
     let layout = Layout::new(dir);
     let mut runs = Vec::new();
     for d in run_dirs(g, &layout, CURL, false) {
-        let text =
-            crate::files::read_no_follow(&d.join(run_files::PRESET), crate::files::PRESET_LIMIT)?;
-        let schedule = crate::preset::parse(&text, "preset.ron")
-            .ok()?
-            .task
-            .force_field_schedule()?;
+        let schedule = curl_schedule(&d)?;
         let Some(h) = beyond::read_history(&d.join(run_files::METRICS)) else {
             continue;
         };
@@ -256,36 +256,7 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
         else {
             continue;
         };
-        // From a third of the null-field phase before the field on, so the
-        // model's first learning does not set the scale.
-        let from = (schedule.on - schedule.on / 3) as usize;
-        let rows: Vec<Vec<f64>> = h
-            .get(from..)
-            .unwrap_or_default()
-            .chunks(CURL_BIN as usize)
-            .map(|bin| {
-                let shift = |catch: bool| {
-                    mean(
-                        bin.iter()
-                            .filter(|m| m.catch_trial == catch)
-                            .map(|m| m.lateral_error - reference),
-                    )
-                    .unwrap_or(f64::NAN)
-                };
-                let model = mean(
-                    bin.iter()
-                        .filter(|m| !m.catch_trial)
-                        .filter_map(|m| m.model_step_error),
-                );
-                let x = bin[0].trial as f64 + CURL_BIN as f64 / 2.0;
-                vec![
-                    x,
-                    shift(false),
-                    shift(true),
-                    1e4 * model.unwrap_or(f64::NAN),
-                ]
-            })
-            .collect();
+        let rows = curl_bins(&h, schedule, reference);
         if !rows.is_empty() {
             runs.push(rows);
         }
@@ -293,6 +264,59 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
     if runs.is_empty() {
         return None;
     }
+    Some(svg::document(&curl_charts(&runs)))
+}
+
+/// The force-field schedule of the run in directory `d`, from its preset
+/// (None when the preset cannot be read or parsed, or has none).
+fn curl_schedule(d: &Path) -> Option<FieldSchedule> {
+    let text =
+        crate::files::read_no_follow(&d.join(run_files::PRESET), crate::files::PRESET_LIMIT)?;
+    crate::preset::parse(&text, "preset.ron")
+        .ok()?
+        .task
+        .force_field_schedule()
+}
+
+/// A run's history `h` in bins of [`CURL_BIN`] trials, from a third of
+/// the null-field phase before the field goes on (so the model's first
+/// learning does not set the scale): per bin, its middle trial, the mean
+/// lateral error minus `reference` of the reaches and of the catch
+/// trials, and 1e4 x the reaches' mean `model_step_error` (NaN for none).
+fn curl_bins(h: &[TrialMetrics], schedule: FieldSchedule, reference: f64) -> Vec<Vec<f64>> {
+    let from = (schedule.on - schedule.on / 3) as usize;
+    h.get(from..)
+        .unwrap_or_default()
+        .chunks(CURL_BIN as usize)
+        .map(|bin| {
+            let shift = |catch: bool| {
+                mean(
+                    bin.iter()
+                        .filter(|m| m.catch_trial == catch)
+                        .map(|m| m.lateral_error - reference),
+                )
+                .unwrap_or(f64::NAN)
+            };
+            let model = mean(
+                bin.iter()
+                    .filter(|m| !m.catch_trial)
+                    .filter_map(|m| m.model_step_error),
+            );
+            let x = bin[0].trial as f64 + CURL_BIN as f64 / 2.0;
+            vec![
+                x,
+                shift(false),
+                shift(true),
+                1e4 * model.unwrap_or(f64::NAN),
+            ]
+        })
+        .collect()
+}
+
+/// The curl figure's two charts over the seeds' binned `runs` (see
+/// [`curl_bins`]): the lateral error of reaches and catch trials, then
+/// the forward model's on-trial error.
+fn curl_charts(runs: &[Vec<Vec<f64>>]) -> [Chart; 2] {
     let n = runs.len();
     let lateral = Chart {
         title: format!(
@@ -302,8 +326,8 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
         x_label: "trial".into(),
         y_label: "lateral error - null-field mean (cm)".into(),
         series: vec![
-            banded("reaches (field on its phase)", &runs, 1, 1.0),
-            banded("catch trials (field off)", &runs, 2, 1.0),
+            banded("reaches (field on its phase)", runs, 1, 1.0),
+            banded("catch trials (field off)", runs, 2, 1.0),
         ],
         ..Chart::default()
     };
@@ -314,11 +338,11 @@ fn curl_figure(g: &Gathered, dir: &Path) -> Option<String> {
         ),
         x_label: "trial".into(),
         y_label: "model_step_error x 1e4".into(),
-        series: vec![banded("reaches", &runs, 3, 1.0)],
+        series: vec![banded("reaches", runs, 3, 1.0)],
         y_from_zero: true,
         ..Chart::default()
     };
-    Some(svg::document(&[lateral, model]))
+    [lateral, model]
 }
 
 /// Writes [`figures`] into `dir/figures/`; returns the files written.
