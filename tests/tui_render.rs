@@ -88,6 +88,8 @@ fn synthetic_snapshot() -> Snapshot {
         catch_trial: false,
         estimated_delay_ms: None,
         model_step_error: None,
+        oscillation: None,
+        oscillation_hz: None,
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();

@@ -11,8 +11,9 @@ pub mod table;
 pub use min_jerk::min_jerk_fit;
 pub use recorder::{Recorder, StepSample};
 pub use shape::{
-    cocontraction, endpoint_vibration, lateral_error, peak_speed, peak_to_mean_speed,
-    MOVING_FRACTION, STILL_PEAK, VIBRATION_AVERAGE, VIBRATION_WINDOW,
+    cocontraction, endpoint_vibration, lateral_error, oscillation, peak_speed, peak_to_mean_speed,
+    speed_peaks, Oscillation, SpeedPeaks, MOVING_FRACTION, OSCILLATION_AFTER_PEAK,
+    OSCILLATION_HZ_STEP, STILL_PEAK, VIBRATION_AVERAGE, VIBRATION_WINDOW,
 };
 pub use summary::{first_window, last_window, mean, Summary, SUMMARY_COLUMNS};
 pub use table::{Metric, CSV_HEADER, METRICS};
@@ -106,6 +107,15 @@ pub struct TrialMetrics {
     /// trials with a forward model only).
     #[serde(default)]
     pub model_step_error: Option<f64>,
+    /// RMS distance of the hand from its final position, from 100 ms after
+    /// the first speed peak to the trial's end ([`oscillation`]); 0 for an
+    /// empty window, `None` only in histories written before it.
+    #[serde(default)]
+    pub oscillation: Option<f64>,
+    /// Dominant frequency, Hz, of that distance signal ([`oscillation`]); 0
+    /// for an empty window or a flat signal, `None` as `oscillation`.
+    #[serde(default)]
+    pub oscillation_hz: Option<f64>,
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -152,32 +162,6 @@ pub fn write_history_csv(
     out.write_all(CSV_HEADER.as_bytes())?;
     out.write_all(b"\n")?;
     history.copy_rows(0, out).map(drop)
-}
-
-/// Peaks of a speed profile: rises of at least `h` from the last valley
-/// followed by a fall of at least `h` (or the end of the trial), with `h` the
-/// larger of 1 cm/s and 10% of the top speed.
-pub fn speed_peaks(speed: &[f64]) -> u32 {
-    let top = speed.iter().copied().fold(0.0, f64::max);
-    let h = (0.1 * top).max(0.01);
-    let mut peaks = 0;
-    let mut valley = f64::INFINITY;
-    let mut candidate: Option<f64> = None;
-    for &v in speed {
-        match candidate {
-            None if v < valley => valley = v,
-            None if v - valley >= h => candidate = Some(v),
-            None => {}
-            Some(c) if v > c => candidate = Some(v),
-            Some(c) if c - v >= h => {
-                peaks += 1;
-                candidate = None;
-                valley = v;
-            }
-            Some(_) => {}
-        }
-    }
-    peaks + u32::from(candidate.is_some())
 }
 
 /// Trials in the windows the summaries are taken over (the last and first

@@ -4,8 +4,8 @@
 use nalgebra::Vector2;
 
 use super::{
-    endpoint_vibration, lateral_error, min_jerk_fit, peak_speed, peak_to_mean_speed, speed_peaks,
-    Outcome, TrialMetrics,
+    endpoint_vibration, lateral_error, min_jerk_fit, oscillation, peak_speed, peak_to_mean_speed,
+    speed_peaks, Outcome, TrialMetrics,
 };
 use crate::config::{Goal, Task};
 
@@ -39,6 +39,8 @@ pub struct Recorder {
     speed: Vec<f64>,
     /// Hand position at each sample, m, from the trial's start state on.
     hand: Vec<Vector2<f64>>,
+    /// The oscillation's distance signal (a buffer reused by `finish`).
+    distance: Vec<f64>,
     cocontraction_sum: f64,
     max_off_line: f64,
     force_sum: f64,
@@ -72,6 +74,7 @@ impl Recorder {
             dt,
             speed: Vec::with_capacity(capacity + 1),
             hand: Vec::with_capacity(capacity + 1),
+            distance: Vec::with_capacity(capacity + 1),
             cocontraction_sum: 0.0,
             max_off_line: 0.0,
             force_sum: 0.0,
@@ -153,7 +156,7 @@ impl Recorder {
     }
 
     /// The metrics of the trial recorded since [`Recorder::reset`].
-    pub fn finish(&self, trial: u64, outcome: Outcome) -> TrialMetrics {
+    pub fn finish(&mut self, trial: u64, outcome: Outcome) -> TrialMetrics {
         let n = f64::from(self.steps.max(1));
         let tail = ((0.3 / self.dt).round() as usize)
             .max(1)
@@ -167,6 +170,7 @@ impl Recorder {
         let reached = outcome == Outcome::Timeout && self.last_in_goal;
         let vibration = endpoint_vibration(&self.hand, self.dt);
         let distance = (self.goal.centre - self.task.start()).norm();
+        let oscillation = oscillation(&self.hand, &self.speed, self.dt, &mut self.distance);
         TrialMetrics {
             trial,
             steps: self.steps,
@@ -203,6 +207,8 @@ impl Recorder {
             estimated_delay_ms: None,
             model_step_error: (self.step_error_n > 0)
                 .then(|| self.step_error_sum / f64::from(self.step_error_n)),
+            oscillation: Some(oscillation.rms * CM),
+            oscillation_hz: Some(oscillation.hz),
         }
     }
 }
@@ -278,7 +284,7 @@ mod tests {
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,"),
+            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0"),
             "{}",
             still.csv_row()
         );

@@ -25,6 +25,70 @@ pub fn peak_speed(speed: &[f64]) -> f64 {
     speed.iter().copied().fold(0.0, f64::max)
 }
 
+/// Rise and fall, m/s, a speed peak needs at the least (1 cm/s; see
+/// [`SpeedPeaks`]).
+pub const PEAK_MIN_RISE: f64 = 0.01;
+
+/// The peaks of a tangential speed profile, as the indices of their
+/// samples in order: rises of at least `h` from the last valley followed
+/// by a fall of at least `h` (or the end of the trial), with `h` the larger
+/// of [`PEAK_MIN_RISE`] and 10% of the [`peak_speed`]. A peak's index is
+/// the first sample of its largest speed. The one definition of a speed
+/// peak: [`speed_peaks`] counts them, [`oscillation`] starts after the
+/// first.
+#[derive(Clone, Debug)]
+pub struct SpeedPeaks<'a> {
+    speed: &'a [f64],
+    h: f64,
+    next: usize,
+    valley: f64,
+    /// The index and speed of the highest sample since the last valley,
+    /// once the rise from it reached `h`.
+    candidate: Option<(usize, f64)>,
+}
+
+impl<'a> SpeedPeaks<'a> {
+    /// The peaks of `speed`, found as the iterator advances.
+    pub fn new(speed: &'a [f64]) -> Self {
+        Self {
+            speed,
+            h: (0.1 * peak_speed(speed)).max(PEAK_MIN_RISE),
+            next: 0,
+            valley: f64::INFINITY,
+            candidate: None,
+        }
+    }
+}
+
+impl Iterator for SpeedPeaks<'_> {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        while let Some(&v) = self.speed.get(self.next) {
+            let k = self.next;
+            self.next += 1;
+            match self.candidate {
+                None if v < self.valley => self.valley = v,
+                None if v - self.valley >= self.h => self.candidate = Some((k, v)),
+                None => {}
+                Some((_, c)) if v > c => self.candidate = Some((k, v)),
+                Some((peak, c)) if c - v >= self.h => {
+                    self.candidate = None;
+                    self.valley = v;
+                    return Some(peak);
+                }
+                Some(_) => {}
+            }
+        }
+        self.candidate.take().map(|(peak, _)| peak)
+    }
+}
+
+/// How many [`SpeedPeaks`] the speed profile has.
+pub fn speed_peaks(speed: &[f64]) -> u32 {
+    SpeedPeaks::new(speed).fold(0, |n, _| n + 1)
+}
+
 /// Peak over mean tangential speed of a movement sampled at a fixed rate
 /// (docs/MODEL.md section 7).
 ///
@@ -181,215 +245,119 @@ pub fn endpoint_vibration(hand: &[Vector2<f64>], dt: f64) -> f64 {
     (sum / m as f64).sqrt()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Time after the first speed peak at which the oscillation's window
+/// starts, s ([`oscillation`]).
+pub const OSCILLATION_AFTER_PEAK: f64 = 0.1;
+/// Step of the frequency grid of the oscillation's periodogram, Hz.
+pub const OSCILLATION_HZ_STEP: f64 = 0.1;
 
-    const DT: f64 = 0.01;
-    /// Samples of a 1.5 s trial at 10 ms, both ends included.
-    const N: usize = 151;
+/// The oscillation of the hand about its final position (docs/MODEL.md
+/// section 7), in the units of the path and in Hz.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Oscillation {
+    /// RMS distance of the hand from its final position over the window.
+    pub rms: f64,
+    /// Dominant frequency of that distance signal, Hz (0: none).
+    pub hz: f64,
+}
 
-    /// The minimum-jerk position fraction at `tau` in [0, 1] (clamped).
-    fn min_jerk(tau: f64) -> f64 {
-        let t = tau.clamp(0.0, 1.0);
-        t * t * t * (10.0 - 15.0 * t + 6.0 * t * t)
+/// The oscillation of the hand path `hand` (sampled every `dt`, `speed[k]`
+/// the tangential speed of `hand[k]`) about its final position, the last
+/// sample. The window runs from [`OSCILLATION_AFTER_PEAK`] after the first
+/// of the [`SpeedPeaks`] (`round(0.1/dt)` samples later) to the last
+/// sample; `distance` receives the distance signal `d_k = |x_k - x_end|`
+/// over it (a buffer reused, allocated only when it is too small).
+///
+/// `rms` is `sqrt(mean d_k²)`; `hz` is the [`dominant_frequency`] of `d`.
+/// Both are 0 for an empty window (no speed peak, or a trial that ends
+/// before the window starts). The distance is unsigned: an oscillation
+/// symmetric about the final point shows at twice its frequency.
+pub fn oscillation(
+    hand: &[Vector2<f64>],
+    speed: &[f64],
+    dt: f64,
+    distance: &mut Vec<f64>,
+) -> Oscillation {
+    distance.clear();
+    let (Some(peak), Some(end)) = (SpeedPeaks::new(speed).next(), hand.last()) else {
+        return Oscillation::default();
+    };
+    let first = peak + (OSCILLATION_AFTER_PEAK / dt).round() as usize;
+    if first >= hand.len() {
+        return Oscillation::default();
     }
-
-    /// A 25 cm minimum-jerk reach along x from `onset` lasting `duration`.
-    fn reach(onset: f64, duration: f64) -> Vec<Vector2<f64>> {
-        (0..N)
-            .map(|i| Vector2::new(0.25 * min_jerk((i as f64 * DT - onset) / duration), 0.30))
-            .collect()
-    }
-
-    fn vibration(path: &[Vector2<f64>]) -> f64 {
-        endpoint_vibration(path, DT)
-    }
-
-    /// A hand at rest at `centre` plus `amplitude sin(2π hz t + phase)`
-    /// along the direction `(1, 1)/√2`.
-    fn sinusoid(centre: Vector2<f64>, amplitude: f64, hz: f64, phase: f64) -> Vec<Vector2<f64>> {
-        let direction = Vector2::new(1.0, 1.0).normalize();
-        (0..N)
-            .map(|i| {
-                let t = i as f64 * DT;
-                centre + direction * amplitude * (2.0 * std::f64::consts::PI * hz * t + phase).sin()
-            })
-            .collect()
-    }
-
-    #[test]
-    fn a_sampled_minimum_jerk_reach_has_peak_to_mean_1_875() {
-        // 0.5 s, 0.6 s and 0.73 s reaches inside a 1.5 s trial at rest
-        // before and after; the speed is the analytic one, sampled.
-        for (onset, duration) in [(0.2, 0.5), (0.1, 0.6), (0.3, 0.73)] {
-            let speed: Vec<f64> = (0..N)
-                .map(|i| {
-                    let tau = (i as f64 * DT - onset) / duration;
-                    if (0.0..=1.0).contains(&tau) {
-                        0.25 / duration * 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect();
-            let r = peak_to_mean_speed(&speed, None).unwrap();
-            assert!((r - 1.875).abs() < 1e-2, "{onset} {duration}: {r}");
-            assert!((peak_speed(&speed) - 1.875 * 0.25 / duration).abs() < 0.01);
-        }
-    }
-
-    #[test]
-    fn peak_to_mean_is_one_at_constant_speed_and_none_for_a_still_hand() {
-        assert!((peak_to_mean_speed(&[0.2; 50], None).unwrap() - 1.0).abs() < 1e-12);
-        assert_eq!(peak_to_mean_speed(&[0.0; 50], None), None);
-        assert_eq!(peak_to_mean_speed(&[0.0, 0.0009, 0.0], None), None);
-        assert_eq!(peak_to_mean_speed(&[], None), None);
-        // A triangle 0, 1, 2, 1, 0: mean 1, peak 2.
-        assert_eq!(
-            peak_to_mean_speed(&[0.0, 0.0, 1.0, 2.0, 1.0, 0.0, 0.0], None),
-            Some(2.0)
-        );
-        // A slow creep below 5% of the peak after the reach, the speed
-        // rising again, is not part of the movement.
-        let v = [0.0, 1.0, 2.0, 1.0, 0.0, 0.05, 0.05, 0.05];
-        assert_eq!(peak_to_mean_speed(&v, None), Some(2.0));
-    }
-
-    #[test]
-    fn vibration_in_the_goal_after_the_arrival_is_not_part_of_the_movement() {
-        // A triangle reach 0, 1, 2, 1, 0 entering the goal at the sample
-        // of speed 1 on the way down, then oscillating at 0.5 in the goal.
-        let mut v = vec![0.0, 1.0, 2.0, 1.0, 0.0];
-        v.extend([0.5, 0.0].repeat(20));
-        assert_eq!(peak_to_mean_speed(&v, Some(3)), Some(2.0));
-        // Without the entry the oscillation counts: a lower mean, a larger
-        // ratio.
-        assert!(peak_to_mean_speed(&v, None).unwrap() > 4.0);
-        // A minimum-jerk reach entering a goal before it stops still gives
-        // 1.875: the deceleration it enters the goal in is kept.
-        let speed: Vec<f64> = (0..N)
-            .map(|i| {
-                let tau = (i as f64 * DT - 0.2) / 0.6;
-                if (0.0..=1.0).contains(&tau) {
-                    30.0 * tau * tau * (1.0 - tau) * (1.0 - tau)
-                } else {
-                    0.0
-                }
-            })
-            .collect();
-        let entry = (0.2 + 0.8 * 0.6) / DT;
-        let r = peak_to_mean_speed(&speed, Some(entry as usize)).unwrap();
-        assert!((r - 1.875).abs() < 1e-2, "{r}");
-    }
-
-    #[test]
-    fn cocontraction_sums_the_smaller_tension_of_each_pair() {
-        let t = Tension::from([10.0, 4.0, 3.0, 7.0, 0.0, 5.0]);
-        assert_eq!(cocontraction(&t), 7.0);
-        assert_eq!(cocontraction(&Tension::repeat(100.0)), 300.0);
-    }
-
-    #[test]
-    fn a_still_hand_does_not_vibrate() {
-        let still = vec![Vector2::new(0.1, 0.3); N];
-        assert_eq!(vibration(&still), 0.0);
-        assert_eq!(vibration(&still[..1]), 0.0);
-        assert_eq!(vibration(&[]), 0.0);
-    }
-
-    #[test]
-    fn a_5_hz_oscillation_of_amplitude_a_gives_a_over_root_2_wherever_it_is() {
-        let a = 0.01;
-        let expected = a / std::f64::consts::SQRT_2;
-        let goal = Vector2::new(0.25, 0.30);
-        for phase in [0.0, 1.0, 2.0, 3.0] {
-            let at_goal = vibration(&sinusoid(goal, a, 5.0, phase));
-            // Within 5% (the end of the trial, where the average is taken
-            // over the fitted line, costs up to 3.5%).
-            assert!(
-                (at_goal / expected - 1.0).abs() < 0.05,
-                "{phase}: {at_goal} vs {expected}"
-            );
-            // Short of the goal: the same oscillation, the same number.
-            let short = vibration(&sinusoid(Vector2::new(0.18, 0.33), a, 5.0, phase));
-            assert!((short - at_goal).abs() < 1e-9 * a, "{short} vs {at_goal}");
-        }
-        // 10 Hz is counted in full, 2 Hz mostly, a slow 0.5 Hz sway hardly.
-        for (hz, low, high) in [(10.0, 0.95, 1.05), (2.0, 0.6, 1.0), (0.5, 0.0, 0.1)] {
-            let v = vibration(&sinusoid(goal, a, hz, 0.0)) / expected;
-            assert!((low..=high).contains(&v), "{hz} Hz: {v}");
-        }
-    }
-
-    #[test]
-    fn a_reach_that_ends_at_rest_before_the_window_does_not_vibrate() {
-        // 25 cm in 0.6 s, at rest from 0.7 s; the window is the last 0.5 s.
-        assert!(vibration(&reach(0.1, 0.6)) < 1e-12);
-        // Ending 0.1 s before the window (within the average's reach):
-        // under 0.1 mm.
-        let v = vibration(&reach(0.3, 0.6));
-        assert!(v < 1e-4, "{v} m");
-    }
-
-    #[test]
-    fn a_slow_drift_is_not_vibration() {
-        // 2 cm/s in a straight line over the whole trial.
-        let drift: Vec<Vector2<f64>> = (0..N)
-            .map(|i| Vector2::new(0.2 + 0.02 * i as f64 * DT, 0.3 - 0.01 * i as f64 * DT))
-            .collect();
-        let v = vibration(&drift);
-        assert!(v < 1e-9, "{v} m");
-        // An exponential approach, 5 cm with a 0.3 s time constant: under
-        // 0.1 mm.
-        let approach: Vec<Vector2<f64>> = (0..N)
-            .map(|i| Vector2::new(0.05 * (1.0 - (-(i as f64 * DT) / 0.3).exp()), 0.3))
-            .collect();
-        let v = vibration(&approach);
-        assert!(v < 1e-4, "{v} m");
-    }
-
-    #[test]
-    fn a_trial_shorter_than_the_window_uses_what_there_is() {
-        let a = 0.01;
-        let short = &sinusoid(Vector2::new(0.25, 0.30), a, 5.0, 0.0)[..31];
-        let v = vibration(short);
-        assert!(
-            v.is_finite() && v > 0.5 * a / std::f64::consts::SQRT_2 && v < a,
-            "{v}"
-        );
-    }
-
-    /// Hand-made paths for the default task (start (0, 0.30), goal
-    /// (0.25, 0.30)): a bulge up (y > 0.30, to the left of the rightward
-    /// reach) is positive, a bulge down negative, taken where the speed
-    /// peaks, not where the bulge does.
-    #[test]
-    fn the_lateral_error_is_signed_left_of_the_reach_at_peak_speed() {
-        let (start, goal) = (Vector2::new(0.0, 0.30), Vector2::new(0.25, 0.30));
-        let path = |offsets: &[f64]| -> Vec<Vector2<f64>> {
-            offsets
-                .iter()
-                .enumerate()
-                .map(|(k, dy)| Vector2::new(0.05 * k as f64, 0.30 + dy))
-                .collect()
-        };
-        let speed = [0.0, 0.2, 0.5, 0.3, 0.1, 0.0];
-        let up = path(&[0.0, 0.01, 0.02, 0.03, 0.01, 0.0]);
-        assert!((lateral_error(&start, &goal, &up, &speed) - 0.02).abs() < 1e-12);
-        let down = path(&[0.0, -0.01, -0.015, -0.03, -0.01, 0.0]);
-        assert!((lateral_error(&start, &goal, &down, &speed) + 0.015).abs() < 1e-12);
-        // The same path walked the other way (goal to start): the sides swap.
-        assert!((lateral_error(&goal, &start, &up, &speed) + 0.02).abs() < 1e-12);
-        // A reach straight up (start (0.1, 0.2) to (0.1, 0.4)): left is -x.
-        let (s2, g2) = (Vector2::new(0.1, 0.2), Vector2::new(0.1, 0.4));
-        let left = [s2, Vector2::new(0.07, 0.3), g2];
-        let e = lateral_error(&s2, &g2, &left, &[0.0, 1.0, 0.0]);
-        assert!((e - 0.03).abs() < 1e-12, "{e}");
-        // On the line, at rest, or with no samples: 0.
-        let line = path(&[0.0; 6]);
-        assert_eq!(lateral_error(&start, &goal, &line, &speed), 0.0);
-        assert_eq!(lateral_error(&start, &goal, &up, &[0.0; 6]), 0.0);
-        assert_eq!(lateral_error(&start, &goal, &[], &[]), 0.0);
+    distance.extend(hand[first..].iter().map(|x| (x - end).norm()));
+    let squares: f64 = distance.iter().map(|d| d * d).sum();
+    Oscillation {
+        rms: (squares / distance.len() as f64).sqrt(),
+        hz: dominant_frequency(distance, dt),
     }
 }
+
+/// The frequency, Hz, at which the periodogram `|Σ_k x_k e^{-2πi f k dt}|²`
+/// of `signal` less its mean (`x_k`, sampled every `dt`) is largest on the
+/// grid `f = 1/T + j·`[`OSCILLATION_HZ_STEP`] up to the Nyquist limit
+/// `1/(2 dt)`, `T = n·dt` the signal's length (the lowest frequency with
+/// one full cycle in it); the lowest such frequency on ties. Each value is
+/// the sum itself, evaluated by Goertzel's recurrence (a fixed order of f64
+/// operations, no FFT). 0 for a flat signal (every `x_k` zero) and for a
+/// signal too short for one cycle below the Nyquist limit.
+pub fn dominant_frequency(signal: &[f64], dt: f64) -> f64 {
+    let n = signal.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let mean = signal.iter().sum::<f64>() / n as f64;
+    let lowest = 1.0 / (n as f64 * dt);
+    let nyquist = 0.5 / dt;
+    let grid = |j: u32| lowest + f64::from(j) * OSCILLATION_HZ_STEP;
+    let (mut best_hz, mut best_power) = (0.0, 0.0);
+    let mut j = 0;
+    while grid(j) <= nyquist {
+        let block: [u32; LANES] = std::array::from_fn(|l| j + l as u32);
+        let power = periodograms(signal, mean, block.map(|k| grid(k) * dt));
+        for (k, p) in block.into_iter().zip(power) {
+            if grid(k) <= nyquist && p > best_power {
+                (best_hz, best_power) = (grid(k), p);
+            }
+        }
+        j += LANES as u32;
+    }
+    best_hz
+}
+
+/// Frequencies [`periodograms`] evaluates in one pass over the signal.
+const LANES: usize = 8;
+
+/// [`periodogram`] at each of `cycles` in one pass over `signal` (its
+/// independent recurrences side by side: the same operations, so the same
+/// values, each lane as [`periodogram`] gives it).
+fn periodograms(signal: &[f64], mean: f64, cycles: [f64; LANES]) -> [f64; LANES] {
+    let coefficient = cycles.map(|c| 2.0 * (2.0 * std::f64::consts::PI * c).cos());
+    let (mut s1, mut s2) = ([0.0; LANES], [0.0; LANES]);
+    for &v in signal {
+        let x = v - mean;
+        for l in 0..LANES {
+            let s = x + coefficient[l] * s1[l] - s2[l];
+            (s2[l], s1[l]) = (s1[l], s);
+        }
+    }
+    std::array::from_fn(|l| s1[l] * s1[l] + s2[l] * s2[l] - coefficient[l] * s1[l] * s2[l])
+}
+
+/// `|Σ_k (signal_k - mean) e^{-2πi c k}|²` at `c` cycles per sample, by
+/// Goertzel's recurrence, one frequency at a time (the reference the
+/// tests hold [`periodograms`] to).
+#[cfg(test)]
+pub fn periodogram(signal: &[f64], mean: f64, cycles: f64) -> f64 {
+    let coefficient = 2.0 * (2.0 * std::f64::consts::PI * cycles).cos();
+    let (mut s1, mut s2) = (0.0, 0.0);
+    for &v in signal {
+        let s = (v - mean) + coefficient * s1 - s2;
+        (s2, s1) = (s1, s);
+    }
+    s1 * s1 + s2 * s2 - coefficient * s1 * s2
+}
+
+#[cfg(test)]
+mod tests;

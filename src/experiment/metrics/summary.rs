@@ -167,10 +167,14 @@ pub const ABS_LATERAL_ERROR: Stat = Stat::mean(t::LATERAL_ERROR)
 pub const FIELD_ON_RATE: Stat = Stat::mean(t::FIELD_ON).eval(Some("field_on_fraction"));
 /// Fraction of catch trials.
 pub const CATCH_RATE: Stat = Stat::mean(t::CATCH_TRIAL).eval(None);
+/// Mean RMS distance from the final hand position, cm.
+pub const OSCILLATION: Stat = Stat::mean(t::OSCILLATION);
+/// Mean dominant frequency of that distance, Hz.
+pub const OSCILLATION_HZ: Stat = Stat::mean(t::OSCILLATION_HZ);
 
 /// Every summary, in the order of [`SUMMARY_COLUMNS`] (and of `eval`'s
 /// lines after the headline ones).
-pub const STATS: [Stat; 23] = [
+pub const STATS: [Stat; 25] = [
     CUMULATIVE_REWARD,
     SUCCESS_RATE,
     HELD_GOAL_RATE,
@@ -194,6 +198,8 @@ pub const STATS: [Stat; 23] = [
     ABS_LATERAL_ERROR,
     FIELD_ON_RATE,
     CATCH_RATE,
+    OSCILLATION,
+    OSCILLATION_HZ,
 ];
 
 /// How many summaries are columns of `runs.csv`.

@@ -247,6 +247,8 @@ metrics! {
     CATCH_TRIAL: catch_trial, "catch_trial", "", Unchecked;
     ESTIMATED_DELAY_MS: estimated_delay_ms, "estimated_delay_ms", "ms", Unchecked;
     MODEL_STEP_ERROR: model_step_error, "model_step_error", "", Unchecked;
+    OSCILLATION: oscillation, "oscillation_cm", "cm", Finite;
+    OSCILLATION_HZ: oscillation_hz, "oscillation_hz", "Hz", Finite;
 }
 
 /// The table's columns, in order.

@@ -380,6 +380,8 @@ mod tests {
             catch_trial: false,
             estimated_delay_ms: None,
             model_step_error: None,
+            oscillation: None,
+            oscillation_hz: None,
         };
         format!("{}\n", m.csv_row())
     }
