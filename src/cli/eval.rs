@@ -6,10 +6,11 @@ use clap::Args;
 
 use musclelab::experiment::checkpoint;
 use musclelab::experiment::history::history_path;
+use musclelab::experiment::knob::{self, KnobId};
 use musclelab::experiment::metrics::summary;
 use musclelab::experiment::metrics::{mean, table, Summary};
-use musclelab::experiment::{TraceCsv, TrialMetrics};
-use musclelab::{files, Result};
+use musclelab::experiment::{Run, TraceCsv, TrialMetrics};
+use musclelab::{files, Error, Result};
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -25,6 +26,11 @@ pub struct EvalArgs {
     /// Print the metrics as one JSON object.
     #[arg(long)]
     json: bool,
+    /// Evaluate the learned policy under this sensory delay (ms) instead of
+    /// its own: a whole multiple of the control step, as the lab's delay
+    /// knob takes it.
+    #[arg(long, value_name = "MS", allow_negative_numbers = true)]
+    delay: Option<String>,
 }
 
 pub fn run(args: &EvalArgs) -> Result<()> {
@@ -43,6 +49,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         files::check_writable(path)?;
     }
     let mut run = checkpoint::load(&args.checkpoint)?.run;
+    let trained_delay_ms = delay_ms(&run);
+    if let Some(text) = &args.delay {
+        impose_delay(&mut run, text)?;
+    }
     let mut trace = TraceCsv::numbered();
     let mut all: Vec<TrialMetrics> = Vec::new();
     for k in 0..args.trials {
@@ -60,6 +70,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         "trained_trials": run.trials_done,
         "trials": all.len(),
     });
+    if args.delay.is_some() {
+        summary["delay_ms"] = serde_json::json!(delay_ms(&run));
+        summary["trained_delay_ms"] = serde_json::json!(trained_delay_ms);
+    }
     let keys = eval_keys();
     for (key, value) in keys.iter().zip(eval_values(&all)) {
         summary[*key] = serde_json::json!(value);
@@ -78,6 +92,12 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             run.config.name,
             run.trials_done
         );
+        if args.delay.is_some() {
+            out!(
+                "under an imposed sensory delay of {} ms (trained with {trained_delay_ms} ms)",
+                delay_ms(&run)
+            );
+        }
         let obj = summary.as_object().expect("an object");
         for &key in keys.iter().chain([&table::ESTIMATED_DELAY_MS.column]) {
             if obj.get(key).is_none() {
@@ -120,4 +140,23 @@ fn eval_values(all: &[TrialMetrics]) -> Vec<Option<f64>> {
             }
         })
         .collect()
+}
+
+/// The run's sensory delay, whole ms (the delay knob's unit; at most 2 s).
+fn delay_ms(run: &Run) -> u32 {
+    (run.config.sensing.delay() * 1000.0).round() as u32
+}
+
+/// Sets the run's sensory delay to `text` ms the way the lab's delay knob
+/// does ([`KnobId::Delay`]: its check of the value at the run's control
+/// step, then [`knob::apply`] and [`Run::reconfigure`]); the learned
+/// weights and the estimator stay. A value the knob refuses is bad input
+/// naming `--delay`.
+fn impose_delay(run: &mut Run, text: &str) -> Result<()> {
+    let bad = |e: String| Error::input(format!("--delay {text:?}: {e}"));
+    let value = KnobId::Delay
+        .parse(text, run.config.plant.dt)
+        .map_err(bad)?;
+    let config = knob::apply(&run.config, &[value]).map_err(bad)?;
+    run.reconfigure(config)
 }
