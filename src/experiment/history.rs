@@ -228,10 +228,17 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let pre_step_error = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms";
         let pre_delay = pre_step_error.trim_end_matches(",estimated_delay_ms");
-        for (header, keep) in [(pre_step_error, 27), (pre_delay, 26)] {
+        let pre_oscillation = format!("{pre_step_error},model_step_error");
+        for (header, keep) in [
+            (pre_oscillation.as_str(), 28),
+            (pre_step_error, 27),
+            (pre_delay, 26),
+        ] {
             let mut history: Vec<TrialMetrics> = (0..3).map(trial).collect();
             for m in &mut history {
                 m.model_step_error = Some(0.5);
+                m.oscillation = Some(2.0);
+                m.oscillation_hz = Some(0.8);
                 if keep == 26 {
                     m.estimated_delay_ms = Some(100.0);
                 }
@@ -252,7 +259,8 @@ mod tests {
             assert!(mark.legacy);
             assert_eq!(mark.bytes, (header.len() + 1 + rows.len()) as u64);
             for (r, m) in read.iter().zip(&history) {
-                assert_eq!(r.model_step_error, None);
+                assert_eq!(r.model_step_error, m.model_step_error.filter(|_| keep > 27));
+                assert_eq!((r.oscillation, r.oscillation_hz), (None, None));
                 assert_eq!(
                     r.estimated_delay_ms,
                     m.estimated_delay_ms.filter(|_| keep > 26)
