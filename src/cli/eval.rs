@@ -86,35 +86,48 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     if args.json {
         out!("{summary}");
     } else {
-        out!(
-            "{} greedy trial(s) of {} after {} training trials",
-            all.len(),
-            run.config.name,
-            run.trials_done
-        );
-        if args.delay.is_some() {
-            out!(
-                "under an imposed sensory delay of {} ms (trained with {trained_delay_ms} ms)",
-                delay_ms(&run)
-            );
-        }
-        let obj = summary.as_object().expect("an object");
-        for &key in keys.iter().chain([&table::ESTIMATED_DELAY_MS.column]) {
-            if obj.get(key).is_none() {
-                continue;
-            }
-            let v = &obj[key];
-            let text = v
-                .as_f64()
-                .map(|f| format!("{f:.4}"))
-                .unwrap_or_else(|| "n/a".to_string());
-            out!("  {key:24} {text}");
-        }
-        if let Some(path) = &args.trace {
-            out!("trace written to {}", path.display());
-        }
+        print_lines(args, &run, trained_delay_ms, &summary, &keys);
     }
     Ok(())
+}
+
+/// `eval`'s printed output: what ran (and under which delay, with
+/// `--delay`), then a line per key of `summary` it has, in `keys`' order
+/// and the delay estimate's last.
+fn print_lines(
+    args: &EvalArgs,
+    run: &Run,
+    trained_delay_ms: u32,
+    summary: &serde_json::Value,
+    keys: &[&'static str],
+) {
+    let obj = summary.as_object().expect("an object");
+    out!(
+        "{} greedy trial(s) of {} after {} training trials",
+        obj["trials"],
+        run.config.name,
+        run.trials_done
+    );
+    if args.delay.is_some() {
+        out!(
+            "under an imposed sensory delay of {} ms (trained with {trained_delay_ms} ms)",
+            delay_ms(run)
+        );
+    }
+    for &key in keys.iter().chain([&table::ESTIMATED_DELAY_MS.column]) {
+        if obj.get(key).is_none() {
+            continue;
+        }
+        let v = &obj[key];
+        let text = v
+            .as_f64()
+            .map(|f| format!("{f:.4}"))
+            .unwrap_or_else(|| "n/a".to_string());
+        out!("  {key:24} {text}");
+    }
+    if let Some(path) = &args.trace {
+        out!("trace written to {}", path.display());
+    }
 }
 
 /// The keys of `eval --json`'s summaries, in [`summary::eval_order`].
