@@ -48,7 +48,7 @@ fn the_papers_conditions_are_set_as_model_md_section_4_says() {
         assert_eq!(c.sensing.delay_steps(), delay, "{name}");
         assert_eq!(c.sensing.estimator(), estimator, "{name}");
         assert_eq!(c.task.steps_per_trial(), 150);
-        let mme = c.reward.criterion_weight.at(c.trials, Some(0)) > 0.0;
+        let mme = c.reward.criterion_weight().at(c.trials, Some(0)) > 0.0;
         assert_eq!(
             mme,
             name.starts_with("fig9") || name.starts_with("fig11"),

@@ -119,7 +119,7 @@ fn the_latest_value_of_a_knob_wins() {
     assert_eq!(changes.len(), 1, "{changes:?}");
     assert_eq!(changes[0].knob, "criterion_weight");
     assert_eq!(changes[0].value, "0.5");
-    let c = trainer.run().config.reward.criterion_weight;
+    let c = trainer.run().config.reward.criterion_weight();
     assert_eq!((c.initial(), c.final_()), (0.5, 0.5));
 }
 

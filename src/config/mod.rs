@@ -5,9 +5,11 @@
 
 mod check;
 pub mod limits;
+mod reward;
 mod sensing;
 
 pub use check::{check, in_range, is_multiple, non_negative, positive, Shown};
+pub use reward::{CriterionSchedule, Reward};
 pub use sensing::{
     DelayChange, DelayEstimate, Estimator, ForwardModelVariant, OnlineDelay, Sensing,
 };
@@ -81,121 +83,6 @@ impl MotorNoise {
             }
         }
         Ok(self)
-    }
-}
-
-/// Reward of paper eq. 13-14.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Reward {
-    /// Criterion weight `c` of the modeling-error term over training.
-    pub criterion_weight: CriterionSchedule,
-    /// Length unit of `r_E`, m (0.01: `r_E` in cm²).
-    pub error_unit: f64,
-}
-
-/// `c` is 0 until the criterion switches on: at trial `start`, or later if
-/// `after_success` > 0, at the first trial from `start` on at which the
-/// success rate over the last [`WINDOW_TRIALS`] trials has reached
-/// `after_success` ("as learning progresses"). From there `c` rises
-/// linearly from `initial` to `final` over `ramp_trials` trials (the paper:
-/// 5 rising to 10).
-/// Built only by [`new`](Self::new) or [`constant`](Self::constant), so its
-/// weights and threshold are always in range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CriterionSchedule {
-    initial: f64,
-    final_: f64,
-    start: u64,
-    after_success: f64,
-    ramp_trials: u64,
-}
-
-impl CriterionSchedule {
-    /// The schedule, once the weights are in `[0, MAX_CRITERION_WEIGHT]`
-    /// and the switch-on threshold `after_success` in `[0, 1]` (errors name
-    /// the `reward.criterion_weight.*` field).
-    pub fn new(
-        initial: f64,
-        final_: f64,
-        start: u64,
-        after_success: f64,
-        ramp_trials: u64,
-    ) -> Result<Self, String> {
-        let max = limits::MAX_CRITERION_WEIGHT;
-        in_range("reward.criterion_weight.initial", initial, 0.0, max)?;
-        in_range("reward.criterion_weight.final", final_, 0.0, max)?;
-        check(
-            (0.0..=1.0).contains(&after_success),
-            "reward.criterion_weight.after_success",
-            "must be in [0, 1]",
-            after_success,
-        )?;
-        Ok(Self {
-            initial,
-            final_,
-            start,
-            after_success,
-            ramp_trials,
-        })
-    }
-
-    /// A constant `c`, on from the first trial.
-    pub fn constant(c: f64) -> Result<Self, String> {
-        Self::new(c, c, 0, 0.0, 0)
-    }
-
-    /// `c` when the criterion switches on.
-    pub fn initial(&self) -> f64 {
-        self.initial
-    }
-
-    /// `c` at the end of the ramp (the file's `final`).
-    pub fn final_(&self) -> f64 {
-        self.final_
-    }
-
-    /// The first trial at which the criterion may switch on.
-    pub fn start(&self) -> u64 {
-        self.start
-    }
-
-    /// The success rate the criterion waits for (0: none), in `[0, 1]`.
-    pub fn after_success(&self) -> f64 {
-        self.after_success
-    }
-
-    /// Trials over which `c` rises from `initial` to `final`.
-    pub fn ramp_trials(&self) -> u64 {
-        self.ramp_trials
-    }
-
-    /// `true` when `c` is not one constant from the first trial (a ramp, or
-    /// a switch-on later in the run).
-    pub fn is_scheduled(&self) -> bool {
-        self.initial != self.final_ || self.start > 0 || self.after_success > 0.0
-    }
-
-    /// The criterion weight `c` at (zero-based) trial `trial`, when the
-    /// criterion switched on at trial `on` (`None`: not yet).
-    pub fn at(&self, trial: u64, on: Option<u64>) -> f64 {
-        match on {
-            Some(on) if trial >= on => {
-                if self.ramp_trials == 0 {
-                    self.final_
-                } else {
-                    let f = ((trial - on) as f64 / self.ramp_trials as f64).min(1.0);
-                    self.initial + (self.final_ - self.initial) * f
-                }
-            }
-            _ => 0.0,
-        }
-    }
-
-    /// The switch-on rule: whether the criterion is on from trial `trial`
-    /// when the success rate over the last [`WINDOW_TRIALS`] trials before
-    /// it is `success_rate` (`experiment::criterion` applies it to a run).
-    pub fn switches_on(&self, trial: u64, success_rate: f64) -> bool {
-        trial >= self.start && (self.after_success <= 0.0 || success_rate >= self.after_success)
     }
 }
 

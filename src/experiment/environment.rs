@@ -115,7 +115,7 @@ pub(super) fn environment_step(
     } else if !task.working_area().contains(&hand, next.angle[1]) {
         (-1.0, Some(Outcome::LeftWorkingArea))
     } else {
-        let unit = config.reward.error_unit;
+        let unit = config.reward.error_unit();
         let r_e = model_error.map_or(0.0, |e| (e / unit).powi(2));
         (step_reward(in_goal, criterion, r_e), None)
     };

@@ -265,7 +265,9 @@ pub fn apply(config: &Config, values: &[KnobValue]) -> Result<Config, String> {
             KnobValue::Delay(_) | KnobValue::Estimator(_) => {}
             KnobValue::MotorNoise(n) => c.motor_noise = n.validated()?,
             KnobValue::Criterion(w) => {
-                c.reward.criterion_weight = CriterionSchedule::constant(w)?;
+                c.reward = c
+                    .reward
+                    .with_criterion_weight(CriterionSchedule::constant(w)?);
             }
             KnobValue::Exploration(sd) => {
                 c.learner.exploration = c.learner.exploration.with_initial_sd(sd)?;

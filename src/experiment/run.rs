@@ -114,7 +114,7 @@ impl Run {
         steps_done: u64,
         history: Journal,
     ) -> Self {
-        let criterion_on = switch_trial_of(&config.reward.criterion_weight, &history);
+        let criterion_on = switch_trial_of(&config.reward.criterion_weight(), &history);
         Self::assemble(
             config,
             learner,
@@ -179,7 +179,7 @@ impl Run {
     pub fn criterion_weight(&self) -> f64 {
         self.config
             .reward
-            .criterion_weight
+            .criterion_weight()
             .at(self.trials_done, self.criterion_on)
     }
 
@@ -224,7 +224,7 @@ impl Run {
     pub fn train_trial_traced(&mut self, trace: Option<&mut Vec<TraceRow>>) -> &TrialMetrics {
         self.change_delay_if_due();
         if self.criterion_on.is_none()
-            && switches_on_after(&self.config.reward.criterion_weight, &self.history)
+            && switches_on_after(&self.config.reward.criterion_weight(), &self.history)
         {
             self.criterion_on = Some(self.trials_done);
         }
@@ -321,8 +321,8 @@ impl Run {
         // The switch-on trial depends on the schedule's start and
         // threshold only: replayed over the history when they change.
         let (old, new) = (
-            self.config.reward.criterion_weight,
-            config.reward.criterion_weight,
+            self.config.reward.criterion_weight(),
+            config.reward.criterion_weight(),
         );
         let criterion_on =
             if (old.start(), old.after_success()) == (new.start(), new.after_success()) {

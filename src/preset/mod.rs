@@ -270,7 +270,10 @@ mod tests {
         let e = ron::from_str::<file::RewardFile>(text).unwrap_err();
         assert!(e.to_string().contains("`CriterionSchedule`"), "{e}");
         let mut f: file::RewardFile = ron::from_str("(criterion_weight: (final: 2.0))").unwrap();
-        assert_eq!(validate::reward(&f).unwrap().criterion_weight.final_(), 2.0);
+        assert_eq!(
+            validate::reward(&f).unwrap().criterion_weight().final_(),
+            2.0
+        );
         f.criterion_weight.after_success = 1.5;
         let e = validate::reward(&f).unwrap_err();
         assert!(e.contains("reward.criterion_weight.after_success"), "{e}");

@@ -94,8 +94,8 @@ impl From<&Config> for PresetFile {
             },
             motor_noise: config.motor_noise,
             reward: RewardFile {
-                criterion_weight: (&config.reward.criterion_weight).into(),
-                error_unit: config.reward.error_unit,
+                criterion_weight: (&config.reward.criterion_weight()).into(),
+                error_unit: config.reward.error_unit(),
             },
             learner: LearnerFile {
                 discount: l.params.discount,

@@ -457,7 +457,7 @@ mod tests {
         assert_eq!(p.manifest.runs[0].id, "fig5-seed1");
         assert_eq!(p.manifest.runs[0].trials, 10);
         assert_eq!(p.manifest.runs[3].trials, 30000);
-        assert_eq!(p.configs[1].reward.criterion_weight.final_(), 0.0);
+        assert_eq!(p.configs[1].reward.criterion_weight().final_(), 0.0);
     }
 
     #[test]

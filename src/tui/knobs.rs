@@ -101,7 +101,7 @@ impl Knobs {
             MotorNoise::SignalDependent(k) => (NoiseKind::SignalDependent, k),
             MotorNoise::Constant(s) => (NoiseKind::Constant, s),
         };
-        let c = &config.reward.criterion_weight;
+        let c = &config.reward.criterion_weight();
         // A schedule (a ramp, or a switch-on later in the run) moves with the
         // run; the trainer refreshes the shown value from the run.
         let criterion_ramp = c.is_scheduled().then_some((c.initial(), c.final_()));

@@ -103,7 +103,7 @@ fn applying_sets_each_value_on_the_config() {
     let c = apply(&config, &set).unwrap();
     assert_eq!(c.sensing.delay(), 0.05);
     assert_eq!(
-        c.reward.criterion_weight,
+        c.reward.criterion_weight(),
         CriterionSchedule::constant(0.5).unwrap()
     );
     assert_eq!(c.task.force_field(), ForceField::Curl(13.0));

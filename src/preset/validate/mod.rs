@@ -10,7 +10,7 @@ mod task;
 use nalgebra::Vector2;
 
 use super::file::{PresetFile, RewardFile, PRESET_VERSION};
-use crate::config::{check, in_range, limits, Config, CriterionSchedule, Reward, Sensing};
+use crate::config::{check, limits, Config, CriterionSchedule, Reward, Sensing};
 use crate::sim::Plant;
 
 /// A list field that must have exactly `N` entries.
@@ -100,9 +100,5 @@ pub(super) fn reward(r: &RewardFile) -> Result<Reward, String> {
     let c = &r.criterion_weight;
     let criterion_weight =
         CriterionSchedule::new(c.initial, c.final_, c.start, c.after_success, c.ramp_trials)?;
-    in_range("reward.error_unit", r.error_unit, 1e-4, 1.0)?;
-    Ok(Reward {
-        criterion_weight,
-        error_unit: r.error_unit,
-    })
+    Reward::new(criterion_weight, r.error_unit)
 }
