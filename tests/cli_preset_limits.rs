@@ -233,7 +233,7 @@ fn exploration_with_the_criterion_on() {
         "learner.exploration.with_criterion",
     );
     let config = parses(&with).unwrap();
-    assert_eq!(config.learner.exploration.with_criterion, Some(0.05));
+    assert_eq!(config.learner.exploration().with_criterion(), Some(0.05));
     assert!(preset::to_ron(&config).contains("with_criterion: Some(0.05),"));
     assert!(full().contains("with_criterion: None,"));
     let dir = tempfile::tempdir().unwrap();

@@ -12,7 +12,8 @@ fn config(field: ForceField) -> Config {
     let mut config = preset::load("fig5-no-delay").expect("embedded preset");
     config.task = config
         .task
-        .with_field(field, config.task.force_field_schedule());
+        .with_field(field, config.task.force_field_schedule())
+        .unwrap();
     config
 }
 
@@ -122,7 +123,8 @@ fn the_schedule_switches_the_field_and_greedy_trials_follow_it_without_catch() {
     };
     config.task = config
         .task
-        .with_field(ForceField::Curl(13.0), Some(schedule));
+        .with_field(ForceField::Curl(13.0), Some(schedule))
+        .unwrap();
     let mut run = Run::new(config);
     assert!(!run.greedy_trial(0, None).field_on);
     for _ in 0..45 {
@@ -164,7 +166,8 @@ fn the_curl_adaptation_preset_is_fig5_with_a_scheduled_curl_field() {
     fig5.description = curl.description.clone();
     fig5.task = fig5
         .task
-        .with_field(curl.task.force_field(), curl.task.force_field_schedule());
+        .with_field(curl.task.force_field(), curl.task.force_field_schedule())
+        .unwrap();
     fig5.trials = curl.trials;
     // A forward model beside the reach, which with no delay does not steer
     // it (the Smith predictor rolls it forward zero steps).

@@ -161,7 +161,7 @@ fn reward_cases_of_eq_14() {
     let mut config = preset::load("fig5-no-delay").unwrap();
     let mut parts = config.task.parts();
     parts.working_area.x = (-0.2, 0.005);
-    config.task = Task::new(parts);
+    config.task = Task::new(parts).unwrap();
     let mut run = Run::new(config);
     let m = run.train_trial().clone();
     assert_eq!(m.outcome, Outcome::LeftWorkingArea);
@@ -185,7 +185,7 @@ fn the_mme_term_is_the_squared_modeling_error_in_the_preset_unit() {
             centre: nalgebra::Vector2::new(0.0, 0.30),
             radius: 0.05,
         });
-        config.task = Task::new(parts);
+        config.task = Task::new(parts).unwrap();
         let mut run = Run::new(config);
         let mut rows = Vec::new();
         run.greedy_trial(0, Some(&mut rows));
@@ -233,7 +233,7 @@ fn the_forward_model_is_saved_and_resumed_exactly() {
     }
     // The model's error along the trial every trial; its held-out one-step
     // error every `test_every`-th trial.
-    let every = run.config.forward_model.test_every;
+    let every = run.config.forward_model.test_every();
     assert!(every > 1);
     assert!(run
         .history

@@ -85,7 +85,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     exchange(&mut a, &mut trainer);
     assert!(!a.knobs_pending());
     let run = trainer.run();
-    assert_eq!(run.config.learner.exploration.initial_sd, 0.25);
+    assert_eq!(run.config.learner.exploration().initial_sd(), 0.25);
     assert_eq!(run.trials_done, 5);
     let changes = trainer.knob_changes();
     assert_eq!(changes.len(), 1);

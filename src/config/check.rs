@@ -7,8 +7,13 @@ pub fn check(ok: bool, field: &str, what: &str, value: impl Shown) -> Result<(),
     if ok {
         Ok(())
     } else {
-        Err(format!("`{field}` {what}, got {}", value.shown()))
+        Err(refusal(field, what, value))
     }
+}
+
+/// The message of a failed [`check`]: "`field` what, got value".
+fn refusal(field: &str, what: &str, value: impl Shown) -> String {
+    format!("`{field}` {what}, got {}", value.shown())
 }
 
 /// A value as the messages quote it: the way a preset file writes it
@@ -110,6 +115,33 @@ impl Shown for super::DelayEstimate {
 impl Shown for super::DelayChange {
     fn shown(&self) -> String {
         format!("(at: {}, delay: {})", self.at, self.delay.shown())
+    }
+}
+
+/// A task's refused field or schedule, worded as the preset's other
+/// messages (naming the `task.force_field*` field, quoting the value).
+impl From<crate::task::TaskError> for String {
+    fn from(e: crate::task::TaskError) -> Self {
+        use crate::task::{TaskError, MAX_FIELD, MAX_SCHEDULE_TRIAL};
+        let schedule = "task.force_field_schedule";
+        match e {
+            TaskError::FieldCoefficients(f) => refusal(
+                "task.force_field",
+                &format!("coefficients must be finite with |b| <= {MAX_FIELD} N s/m"),
+                f,
+            ),
+            TaskError::ScheduleWithoutField(s) => {
+                refusal(schedule, "needs a `task.force_field` (it is `Off`)", s)
+            }
+            TaskError::ScheduleOrder(s) => refusal(
+                schedule,
+                &format!("must have on <= off <= {MAX_SCHEDULE_TRIAL}"),
+                s,
+            ),
+            TaskError::Catch(c) => {
+                refusal("task.force_field_schedule.catch", "must be in [0, 1]", c)
+            }
+        }
     }
 }
 

@@ -15,9 +15,9 @@ pub const MAX_SUBSTEP_PIECES: u32 = 1000;
 /// Most RK4 pieces of one trial in the worst case (steps per trial ×
 /// substeps × kink refinement).
 pub const MAX_RK4_PIECES_PER_TRIAL: u64 = 1_000_000;
-/// Largest coefficient of `task.force_field`, N s/m (experiments use
-/// 10-20; an arm reaching at 1 m/s against 100 N s/m meets 100 N).
-pub const MAX_FIELD: f64 = 100.0;
+/// Largest coefficient of `task.force_field`, N s/m (defined beside the
+/// task's field rules).
+pub use crate::task::MAX_FIELD;
 /// Most hidden units of any network (actor, critic, forward model).
 pub const MAX_HIDDEN: usize = 256;
 /// Most receptive fields in one row.
@@ -48,10 +48,10 @@ pub const DELAY_FIT_WEIGHTS: u64 = 40;
 /// predicted step: `1 + Δ` steps for the anchored estimate).
 pub fn weight_steps(config: &Config) -> u64 {
     let l = &config.learner;
-    let fields = l.features.len() as u64;
-    let (actor, critic) = (l.actor_hidden as u64, l.critic_hidden as u64);
+    let fields = l.features().len() as u64;
+    let (actor, critic) = (l.actor_hidden() as u64, l.critic_hidden() as u64);
     let learner = (fields + 1) * (actor + critic) + (actor + 1) * 6 + critic + 1;
-    let hidden = config.forward_model.hidden as u64;
+    let hidden = config.forward_model.hidden() as u64;
     let model = 7 * hidden + (hidden + 1) * 4;
     let delay = config.sensing.delay_steps() as u64;
     let learner_passes = if delay > 0 { 2 } else { 1 };

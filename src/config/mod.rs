@@ -4,11 +4,15 @@
 //! constructors here, which check the same rules.
 
 mod check;
+mod learner;
 pub mod limits;
 mod reward;
 mod sensing;
 
 pub use check::{check, in_range, is_multiple, non_negative, positive, Shown};
+pub use learner::{
+    Exploration, ExplorationParts, ForwardModelConfig, Learner, LearnerParts, FIELD_ROWS,
+};
 pub use reward::{CriterionSchedule, Reward};
 pub use sensing::{
     DelayChange, DelayEstimate, Estimator, ForwardModelVariant, OnlineDelay, Sensing,
@@ -17,7 +21,6 @@ pub use sensing::{
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use crate::learn::{ForwardModelParams, GaussianFeatures, LearnerParams};
 use crate::sim::Plant;
 pub use crate::task::{FieldSchedule, Goal, Task, TaskParts, TaskVariant, WorkingArea};
 
@@ -84,84 +87,4 @@ impl MotorNoise {
         }
         Ok(self)
     }
-}
-
-/// Low-pass filtered Gaussian exploration noise whose size shrinks as the
-/// critic's value rises (docs/MODEL.md 2.3).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Exploration {
-    /// Standard deviation of the filtered noise at low value (paper: 0.2).
-    pub initial_sd: f64,
-    /// Standard deviation at high value (paper: 0.01).
-    pub final_sd: f64,
-    /// The scaled value `(1-γ)V̂` at which the sd reaches `final_sd`.
-    pub full_value: f64,
-    /// Low-pass time constant `τ_n`, s (paper: 0.1).
-    pub time_constant: f64,
-    /// The sd once the MME criterion weight is above 0, instead of
-    /// [`sd`](Self::sd)'s value-dependent one (`None`: that one throughout).
-    pub with_criterion: Option<f64>,
-}
-
-impl Exploration {
-    /// The noise sd at the scaled value `value`: `initial_sd` at 0 or
-    /// below, `final_sd` from `full_value` on, linear between.
-    pub fn sd(&self, value: f64) -> f64 {
-        let level = (value / self.full_value).clamp(0.0, 1.0);
-        self.initial_sd - (self.initial_sd - self.final_sd) * level
-    }
-
-    /// The noise sd at the scaled value `value` under criterion weight
-    /// `criterion`: [`with_criterion`](Self::with_criterion) when set and
-    /// the criterion is on, else [`sd`](Self::sd).
-    pub fn sd_under(&self, value: f64, criterion: f64) -> f64 {
-        match self.with_criterion {
-            Some(sd) if criterion > 0.0 => sd,
-            _ => self.sd(value),
-        }
-    }
-
-    /// The exploration with another initial sd (in `[0, 1]`).
-    pub fn with_initial_sd(self, sd: f64) -> Result<Self, String> {
-        check_sd("learner.exploration.initial_sd", sd)?;
-        Ok(Self {
-            initial_sd: sd,
-            ..self
-        })
-    }
-}
-
-/// An exploration sd: in `[0, 1]`.
-pub fn check_sd(field: &str, sd: f64) -> Result<(), String> {
-    check(
-        sd.is_finite() && (0.0..=1.0).contains(&sd),
-        field,
-        "must be in [0, 1]",
-        sd,
-    )
-}
-
-/// The learner's settings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Learner {
-    pub params: LearnerParams,
-    pub features: GaussianFeatures,
-    pub actor_hidden: usize,
-    pub critic_hidden: usize,
-    pub init_weight: f64,
-    pub actor_output_bias: f64,
-    pub critic_output_bias: f64,
-    pub exploration: Exploration,
-}
-
-/// The forward model's settings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ForwardModelConfig {
-    pub params: ForwardModelParams,
-    pub hidden: usize,
-    pub init_weight: f64,
-    /// Held-out plant transitions the one-step error is measured on.
-    pub test_transitions: usize,
-    /// Training trials between two measurements of that error.
-    pub test_every: u64,
 }

@@ -144,17 +144,17 @@ impl CheckpointFile {
         let critic = self.critic.to_network("critic", &fresh.learner.critic)?;
         let model = match (&self.forward_model, fresh.model()) {
             (Some(file), Some(like)) => Some(ForwardModel::from_network(
-                config.forward_model.params,
+                config.forward_model.params(),
                 file.to_network("forward model", &like.network)?,
             )),
             (Some(file), None) => {
                 // A model trained earlier in the run, kept while the estimator is off.
                 let like = Network {
-                    weights: Weights::zeros(6, config.forward_model.hidden, 4),
+                    weights: Weights::zeros(6, config.forward_model.hidden(), 4),
                     output_kind: Output::Linear,
                 };
                 Some(ForwardModel::from_network(
-                    config.forward_model.params,
+                    config.forward_model.params(),
                     file.to_network("forward model", &like)?,
                 ))
             }
@@ -167,8 +167,8 @@ impl CheckpointFile {
             (None, _) => {}
         }
         let learner = ActorCritic::from_networks(
-            config.learner.params,
-            config.learner.features.clone(),
+            config.learner.params(),
+            config.learner.features().clone(),
             actor,
             critic,
         );

@@ -67,18 +67,18 @@ fn shape_text(s: Shape) -> String {
 /// Each network has the shape the preset makes: inputs x hidden x outputs
 /// and the kind of its output units.
 fn check_networks(file: &CheckpointFile, config: &Config) -> Result<(), String> {
-    let fields = config.learner.features.len();
-    let model = (6, config.forward_model.hidden, 4, Output::Linear);
+    let fields = config.learner.features().len();
+    let model = (6, config.forward_model.hidden(), 4, Output::Linear);
     let networks = [
         (
             "actor",
             Some(&file.actor),
-            (fields, config.learner.actor_hidden, 6, Output::Sigmoid),
+            (fields, config.learner.actor_hidden(), 6, Output::Sigmoid),
         ),
         (
             "critic",
             Some(&file.critic),
-            (fields, config.learner.critic_hidden, 1, Output::Linear),
+            (fields, config.learner.critic_hidden(), 1, Output::Linear),
         ),
         ("forward_model", file.forward_model.as_ref(), model),
     ];

@@ -10,12 +10,12 @@
 //! (`tui::knobs`) and the checkpoint check both read it from here, so what
 //! the lab writes is what a checkpoint accepts.
 
-use crate::config::limits::MAX_FIELD;
 use crate::config::{
-    check_sd, Config, CriterionSchedule, DelayEstimate, Estimator, ForwardModelVariant, MotorNoise,
-    Sensing,
+    Config, CriterionSchedule, DelayEstimate, Estimator, Exploration, ForwardModelVariant,
+    MotorNoise, Sensing,
 };
 use crate::sim::ForceField;
+use crate::task::{field_in_range, MAX_FIELD};
 
 /// A knob of a run (the lab's own knobs, its training and replay speeds,
 /// are not the run's and are not here).
@@ -216,13 +216,9 @@ impl KnobValue {
             KnobValue::Criterion(c) => {
                 CriterionSchedule::constant(c)?;
             }
-            KnobValue::Exploration(sd) => check_sd("learner.exploration.initial_sd", sd)?,
+            KnobValue::Exploration(sd) => Exploration::check_initial_sd(sd)?,
             KnobValue::Field(field) => {
-                if field
-                    .coefficients()
-                    .iter()
-                    .any(|b| !(b.is_finite() && b.abs() <= MAX_FIELD))
-                {
+                if !field_in_range(field) {
                     return Err(Check::Knob(format!(
                         "wants coefficients of at most {MAX_FIELD} N s/m"
                     )));
@@ -270,11 +266,12 @@ pub fn apply(config: &Config, values: &[KnobValue]) -> Result<Config, String> {
                     .with_criterion_weight(CriterionSchedule::constant(w)?);
             }
             KnobValue::Exploration(sd) => {
-                c.learner.exploration = c.learner.exploration.with_initial_sd(sd)?;
+                let exploration = c.learner.exploration().with_initial_sd(sd)?;
+                c.learner = c.learner.with_exploration(exploration);
             }
             KnobValue::Field(f) => {
                 // The knob's field acts on every trial from the next one on.
-                c.task = c.task.with_field(f, None);
+                c.task = c.task.with_field(f, None)?;
             }
         }
     }

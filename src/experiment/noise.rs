@@ -20,7 +20,7 @@ pub struct ExplorationNoise {
 impl ExplorationNoise {
     /// Zero noise, with the filter of `exploration` at control step `dt`.
     pub fn new(exploration: &Exploration, dt: f64) -> Self {
-        let filter = (-dt / exploration.time_constant).exp();
+        let filter = (-dt / exploration.time_constant()).exp();
         Self {
             filter,
             kick: (1.0 - filter * filter).sqrt(),

@@ -68,7 +68,7 @@ pub struct Run {
 fn fresh_model(config: &Config) -> ForwardModel {
     let f = &config.forward_model;
     let mut rng = stream(config.seed, STREAM_MODEL);
-    ForwardModel::new(f.params, f.hidden, f.init_weight, &mut rng)
+    ForwardModel::new(f.params(), f.hidden(), f.init_weight(), &mut rng)
 }
 
 /// The learner's state vector `s = (q̂, u_{t-1}, cue)`, where `cue` is the
@@ -86,13 +86,13 @@ impl Run {
         let l = &config.learner;
         let mut init = stream(config.seed, STREAM_INIT);
         let learner = ActorCritic::new(
-            l.params,
-            l.features.clone(),
-            l.actor_hidden,
-            l.critic_hidden,
-            l.init_weight,
-            l.actor_output_bias,
-            l.critic_output_bias,
+            l.params(),
+            l.features().clone(),
+            l.actor_hidden(),
+            l.critic_hidden(),
+            l.init_weight(),
+            l.actor_output_bias(),
+            l.critic_output_bias(),
             &mut init,
         );
         let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule().is_some());
@@ -143,14 +143,14 @@ impl Run {
             rngs.catch = Some(Rngs::fresh_catch(config.seed));
         }
         let model = model.map(|mut m| {
-            m.params = config.forward_model.params;
+            m.params = config.forward_model.params();
             m
         });
         let test_set = if model.is_some() {
             let mut rng = stream(config.seed, STREAM_TEST_SET);
             test_transitions(
                 &config,
-                config.forward_model.test_transitions,
+                config.forward_model.test_transitions(),
                 ForceField::Off,
                 &mut rng,
             )
@@ -296,15 +296,16 @@ impl Run {
     /// change; the learner's architecture may not.
     pub fn reconfigure(&mut self, config: Config) -> Result<()> {
         let (old, new) = (&self.config.learner, &config.learner);
-        if (old.features != new.features)
-            || (old.actor_hidden, old.critic_hidden) != (new.actor_hidden, new.critic_hidden)
+        if (old.features() != new.features())
+            || (old.actor_hidden(), old.critic_hidden())
+                != (new.actor_hidden(), new.critic_hidden())
         {
             return Err(Error::input(
                 "the learner's receptive fields and hidden layers cannot change during a run",
             ));
         }
         let mut learner = self.learner.clone();
-        learner.params = config.learner.params;
+        learner.params = config.learner.params();
         let history = std::mem::take(&mut self.history);
         let mut rngs = self.rngs.clone();
         if config.task.force_field_schedule().is_none() {
@@ -353,7 +354,7 @@ impl Run {
             .is_none_or(|(f, _)| *f != field)
         {
             let mut rng = stream(self.config.seed, STREAM_TEST_SET);
-            let count = self.config.forward_model.test_transitions;
+            let count = self.config.forward_model.test_transitions();
             let set = test_transitions(&self.config, count, field, &mut rng);
             self.field_test_set = Some((field, set));
         }

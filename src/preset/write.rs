@@ -35,11 +35,11 @@ impl From<&FieldRow> for FieldRowFile {
 impl From<&Exploration> for ExplorationFile {
     fn from(e: &Exploration) -> Self {
         Self {
-            initial_sd: e.initial_sd,
-            final_sd: e.final_sd,
-            full_value: e.full_value,
-            time_constant: e.time_constant,
-            with_criterion: e.with_criterion,
+            initial_sd: e.initial_sd(),
+            final_sd: e.final_sd(),
+            full_value: e.full_value(),
+            time_constant: e.time_constant(),
+            with_criterion: e.with_criterion(),
         }
     }
 }
@@ -62,7 +62,7 @@ impl From<&Config> for PresetFile {
         let plant = &config.plant;
         let m = &plant.muscles;
         let l = &config.learner;
-        let rows = l.features.rows();
+        let rows = l.features().rows();
         let f = &config.forward_model;
         Self {
             version: PRESET_VERSION,
@@ -98,32 +98,32 @@ impl From<&Config> for PresetFile {
                 error_unit: config.reward.error_unit(),
             },
             learner: LearnerFile {
-                discount: l.params.discount,
-                trace_decay: l.params.trace_decay,
-                actor_rate: l.params.actor_rate,
-                critic_rate: l.params.critic_rate,
-                actor_hidden: l.actor_hidden,
-                critic_hidden: l.critic_hidden,
-                init_weight: l.init_weight,
-                actor_output_bias: l.actor_output_bias,
-                critic_output_bias: l.critic_output_bias,
+                discount: l.params().discount,
+                trace_decay: l.params().trace_decay,
+                actor_rate: l.params().actor_rate,
+                critic_rate: l.params().critic_rate,
+                actor_hidden: l.actor_hidden(),
+                critic_hidden: l.critic_hidden(),
+                init_weight: l.init_weight(),
+                actor_output_bias: l.actor_output_bias(),
+                critic_output_bias: l.critic_output_bias(),
                 receptive_fields: ReceptiveFieldsFile {
                     shoulder_angle: (&rows[0]).into(),
                     elbow_angle: (&rows[1]).into(),
                     angular_velocity: (&rows[2]).into(),
                     activation: (&rows[4]).into(),
                 },
-                exploration: (&l.exploration).into(),
+                exploration: (&l.exploration()).into(),
             },
             forward_model: ForwardModelFile {
-                hidden: f.hidden,
-                rate: f.params.rate,
-                init_weight: f.init_weight,
-                input_centre: f.params.input_centre.to_vec(),
-                input_scale: f.params.input_scale.to_vec(),
-                target_scale: f.params.target_scale.to_vec(),
-                test_transitions: f.test_transitions,
-                test_every: f.test_every,
+                hidden: f.hidden(),
+                rate: f.params().rate,
+                init_weight: f.init_weight(),
+                input_centre: f.params().input_centre.to_vec(),
+                input_scale: f.params().input_scale.to_vec(),
+                target_scale: f.params().target_scale.to_vec(),
+                test_transitions: f.test_transitions(),
+                test_every: f.test_every(),
             },
             trials: config.trials,
         }

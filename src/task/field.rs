@@ -1,4 +1,5 @@
-//! When a task's force field acts: its schedule over training.
+//! A task's force field: the bound on its coefficients, when it acts (its
+//! schedule over training) and the rules both obey.
 
 use serde::{Deserialize, Serialize};
 
@@ -24,4 +25,55 @@ pub struct FieldSchedule {
 /// (before any catch trial is drawn).
 pub(super) fn scheduled(field: ForceField, schedule: Option<FieldSchedule>, trial: u64) -> bool {
     !field.is_off() && schedule.is_none_or(|s| (s.on..s.off).contains(&trial))
+}
+
+/// Largest coefficient of `task.force_field`, N s/m (experiments use
+/// 10-20; an arm reaching at 1 m/s against 100 N s/m meets 100 N).
+pub const MAX_FIELD: f64 = 100.0;
+
+/// The last trial a schedule may name.
+pub const MAX_SCHEDULE_TRIAL: u64 = 10_000_000;
+
+/// `true` when every coefficient of `field` is finite with `|b| <=`
+/// [`MAX_FIELD`] (the rule of the preset and of the lab's field knob).
+pub fn field_in_range(field: ForceField) -> bool {
+    field
+        .coefficients()
+        .iter()
+        .all(|b| b.is_finite() && b.abs() <= MAX_FIELD)
+}
+
+/// Why a task's field or schedule was refused (worded, naming the preset
+/// field, by `config`'s `From<TaskError> for String`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TaskError {
+    /// A coefficient is not finite or above [`MAX_FIELD`].
+    FieldCoefficients(ForceField),
+    /// A schedule for a field that is `Off`.
+    ScheduleWithoutField(FieldSchedule),
+    /// A schedule without `on <= off <=` [`MAX_SCHEDULE_TRIAL`].
+    ScheduleOrder(FieldSchedule),
+    /// A catch probability outside `[0, 1]`.
+    Catch(f64),
+}
+
+/// The rules of a field and its schedule, in this order: the coefficients
+/// in range, a schedule only for a field, `on <= off <=`
+/// [`MAX_SCHEDULE_TRIAL`], `catch` in `[0, 1]`.
+pub(super) fn check(field: ForceField, schedule: Option<FieldSchedule>) -> Result<(), TaskError> {
+    if !field_in_range(field) {
+        return Err(TaskError::FieldCoefficients(field));
+    }
+    let Some(s) = schedule else {
+        return Ok(());
+    };
+    if field.is_off() {
+        Err(TaskError::ScheduleWithoutField(s))
+    } else if !(s.on <= s.off && s.off <= MAX_SCHEDULE_TRIAL) {
+        Err(TaskError::ScheduleOrder(s))
+    } else if !(s.catch.is_finite() && (0.0..=1.0).contains(&s.catch)) {
+        Err(TaskError::Catch(s.catch))
+    } else {
+        Ok(())
+    }
 }

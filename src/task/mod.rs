@@ -10,12 +10,14 @@
 //! adds a variant (its goals, its schedule, its cue) here and in the
 //! preset's `task` section, and nothing else needs to know.
 //!
-//! The type is validated where it is built (`preset::validate::task`):
-//! its fields are private, read through getters.
+//! [`Task::new`] checks the rules that need nothing but the task (its
+//! force field and schedule); `preset::validate::task` checks the places
+//! against the arm before it calls it. The fields are private, read
+//! through getters.
 
 mod field;
 
-pub use field::FieldSchedule;
+pub use field::{field_in_range, FieldSchedule, TaskError, MAX_FIELD, MAX_SCHEDULE_TRIAL};
 
 use nalgebra::Vector2;
 
@@ -115,10 +117,14 @@ pub struct TaskParts {
 pub struct Task(TaskParts);
 
 impl Task {
-    /// The task of `parts`, which the caller has checked (the preset's
-    /// validation, or a test or knob editing a validated task's parts).
-    pub fn new(parts: TaskParts) -> Self {
-        Self(parts)
+    /// The task of `parts`, once its force field and schedule pass
+    /// their rules (coefficients within [`MAX_FIELD`], a schedule only for
+    /// a field, `on <= off <= MAX_SCHEDULE_TRIAL`, `catch` in `[0, 1]`).
+    /// The places are the caller's to check against the arm (the preset's
+    /// validation does; a test may edit a validated task's parts).
+    pub fn new(parts: TaskParts) -> Result<Self, TaskError> {
+        field::check(parts.force_field, parts.force_field_schedule)?;
+        Ok(Self(parts))
     }
 
     /// The parts, to write the task back or to edit a copy.
@@ -183,9 +189,14 @@ impl Task {
     }
 
     /// This task with `field` acting as `schedule` says (the lab's field
-    /// knob sets a field on every trial: `None`).
-    pub fn with_field(&self, field: ForceField, schedule: Option<FieldSchedule>) -> Self {
-        Self(TaskParts {
+    /// knob sets a field on every trial: `None`), checked as
+    /// [`Task::new`] checks them.
+    pub fn with_field(
+        &self,
+        field: ForceField,
+        schedule: Option<FieldSchedule>,
+    ) -> Result<Self, TaskError> {
+        Self::new(TaskParts {
             force_field: field,
             force_field_schedule: schedule,
             ..self.parts()

@@ -38,14 +38,49 @@ fn the_schedule_says_when_the_field_acts() {
         off: 20,
         catch: 0.25,
     };
-    let curl = task.with_field(ForceField::Curl(13.0), Some(schedule));
+    let curl = task
+        .with_field(ForceField::Curl(13.0), Some(schedule))
+        .unwrap();
     let on: Vec<u64> = (0..30).filter(|&t| curl.field_scheduled(t)).collect();
     assert_eq!(on, (10..20).collect::<Vec<_>>());
     assert_eq!(curl.catch_probability(9), 0.0);
     assert_eq!(curl.catch_probability(10), 0.25);
     assert_eq!(curl.catch_probability(20), 0.0);
-    let always = curl.with_field(ForceField::Curl(13.0), None);
+    let always = curl.with_field(ForceField::Curl(13.0), None).unwrap();
     assert!((0..30).all(|t| always.field_scheduled(t)));
     assert_eq!(always.catch_probability(15), 0.0);
-    assert_eq!(Task::new(curl.parts()), curl);
+    assert_eq!(Task::new(curl.parts()), Ok(curl));
+}
+
+/// `Task::new` refuses a field or a schedule that breaks its rules, in
+/// their order, and a task edited through `with_field` stays valid.
+#[test]
+fn a_task_refuses_a_bad_field_or_schedule() {
+    let task = task_of("fig5-no-delay");
+    let s = |on, off, catch| Some(FieldSchedule { on, off, catch });
+    let curl = ForceField::Curl(13.0);
+    let cases = [
+        (ForceField::Curl(MAX_FIELD * 2.0), None, "FieldCoefficients"),
+        (
+            ForceField::Curl(f64::NAN),
+            s(0, 1, 0.0),
+            "FieldCoefficients",
+        ),
+        (ForceField::Off, s(0, 1, 0.0), "ScheduleWithoutField"),
+        (curl, s(2, 1, 0.0), "ScheduleOrder"),
+        (curl, s(0, MAX_SCHEDULE_TRIAL + 1, 0.0), "ScheduleOrder"),
+        (curl, s(0, 1, 1.5), "Catch"),
+    ];
+    for (field, schedule, why) in cases {
+        let e = task.with_field(field, schedule).unwrap_err();
+        assert!(format!("{e:?}").starts_with(why), "{field:?}: {e:?}");
+    }
+    assert!(task
+        .with_field(ForceField::Curl(MAX_FIELD), s(0, 1, 1.0))
+        .is_ok());
+    let e: String = TaskError::Catch(2.0).into();
+    assert_eq!(
+        e,
+        "`task.force_field_schedule.catch` must be in [0, 1], got 2.0"
+    );
 }

@@ -112,7 +112,7 @@ impl Knobs {
             noise_level,
             criterion,
             criterion_ramp,
-            exploration: config.learner.exploration.initial_sd,
+            exploration: config.learner.exploration().initial_sd(),
             field: config.task.force_field(),
             field_scheduled: config.task.force_field_schedule().is_some(),
             speed,

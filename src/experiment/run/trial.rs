@@ -122,7 +122,7 @@ impl Run {
         TrialSetup {
             learning: mode == Mode::Train,
             plant: self.trial_plant(field),
-            exploration: self.config.learner.exploration,
+            exploration: self.config.learner.exploration(),
             motor_noise: self.config.motor_noise,
             criterion: self.criterion_weight(),
         }
@@ -310,7 +310,7 @@ impl Run {
         let tested = !learning
             || self
                 .trials_done
-                .is_multiple_of(self.config.forward_model.test_every);
+                .is_multiple_of(self.config.forward_model.test_every());
         if tested && self.observer.model_mut().is_some() {
             if field.on {
                 self.make_field_test_set();

@@ -9,8 +9,8 @@ use super::{fixed, interval};
 use crate::config::limits;
 use crate::config::{check, is_multiple, positive};
 use crate::preset::file::TaskFile;
-use crate::sim::{ArmParams, ForceField};
-use crate::task::{FieldSchedule, Goal, Task, TaskParts, TaskVariant, WorkingArea};
+use crate::sim::ArmParams;
+use crate::task::{Goal, Task, TaskParts, TaskVariant, WorkingArea};
 
 /// `task.control_step`, s.
 pub fn control_step(t: &TaskFile) -> Result<f64, String> {
@@ -25,11 +25,11 @@ pub fn control_step(t: &TaskFile) -> Result<f64, String> {
 }
 
 /// The task, for an arm `arm` and the control step `dt`: its timing,
-/// its places, its force field (checked in that order).
+/// its places, then its force field (checked by [`Task::new`]), in that
+/// order.
 pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
     let steps_per_trial = steps_per_trial(t, dt)?;
     let places = places(t, arm)?;
-    let (force_field, force_field_schedule) = force_field(t)?;
     Ok(Task::new(TaskParts {
         start: places.start,
         start_posture: places.start_posture,
@@ -37,9 +37,9 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         working_area: places.working_area,
         trial_duration: t.trial_duration,
         steps_per_trial,
-        force_field,
-        force_field_schedule,
-    }))
+        force_field: t.force_field,
+        force_field_schedule: t.force_field_schedule,
+    })?)
 }
 
 /// The control steps of a trial: the integration's sub-steps, the trial's
@@ -117,22 +117,59 @@ struct Places {
 /// points reachable and inside the working area (the goal circle with its
 /// radius), the start outside the goal circle.
 fn places(t: &TaskFile, arm: &ArmParams) -> Result<Places, String> {
-    let (inner, outer) = arm.reach_annulus();
-    let reachable = |field: &str, p: &[f64]| -> Result<Vector2<f64>, String> {
-        let p: [f64; 2] = fixed(field, p)?;
-        let v = Vector2::new(p[0], p[1]);
-        check(
-            v.iter().all(|c| c.is_finite()) && v.norm() > inner && v.norm() < outer,
-            field,
-            &format!("must lie inside the reachable annulus {inner:.3} m < |p| < {outer:.3} m"),
-            p,
-        )?;
-        Ok(v)
-    };
-    let start = reachable("task.start", &t.start)?;
-    let goal = reachable("task.goal", &t.goal)?;
+    let start = reachable("task.start", &t.start, arm)?;
+    let goal = reachable("task.goal", &t.goal, arm)?;
     positive("task.goal_radius", t.goal_radius)?;
-    let r = t.goal_radius;
+    let goal = Goal {
+        centre: goal,
+        radius: t.goal_radius,
+    };
+    let working_area = working_area(t)?;
+    let start_posture = arm
+        .inverse_kinematics(&start)
+        .ok_or_else(|| format!("`task.start` is not reachable, got {:?}", &t.start))?;
+    check(
+        working_area.contains(&start, start_posture[1]),
+        "task.start",
+        "must lie inside the working area",
+        &t.start,
+    )?;
+    goal_inside(t, &goal, &working_area, arm)?;
+    check(
+        (start - goal.centre).norm() > goal.radius,
+        "task.start",
+        &format!(
+            "must not lie in the goal circle (`task.goal` {:?}, radius {})",
+            &t.goal, goal.radius
+        ),
+        &t.start,
+    )?;
+    Ok(Places {
+        start,
+        start_posture,
+        goal,
+        working_area,
+    })
+}
+
+/// The point `p` named `field`: `[x, y]`, finite, inside the arm's
+/// reachable annulus.
+fn reachable(field: &str, p: &[f64], arm: &ArmParams) -> Result<Vector2<f64>, String> {
+    let (inner, outer) = arm.reach_annulus();
+    let p: [f64; 2] = fixed(field, p)?;
+    let v = Vector2::new(p[0], p[1]);
+    check(
+        v.iter().all(|c| c.is_finite()) && v.norm() > inner && v.norm() < outer,
+        field,
+        &format!("must lie inside the reachable annulus {inner:.3} m < |p| < {outer:.3} m"),
+        p,
+    )?;
+    Ok(v)
+}
+
+/// `task.working_area`: three `[min, max]` intervals, the elbow's within
+/// `[0, π]`.
+fn working_area(t: &TaskFile) -> Result<WorkingArea, String> {
     let w = &t.working_area;
     let working_area = WorkingArea {
         x: interval("task.working_area.x", &w.x)?,
@@ -145,20 +182,24 @@ fn places(t: &TaskFile, arm: &ArmParams) -> Result<Places, String> {
         "must lie within [0, π]",
         &w.elbow,
     )?;
-    let start_posture = arm
-        .inverse_kinematics(&start)
-        .ok_or_else(|| format!("`task.start` is not reachable, got {:?}", &t.start))?;
+    Ok(working_area)
+}
+
+/// The goal circle inside the working area's box, and the goal's posture
+/// (its elbow angle) inside the working area.
+fn goal_inside(
+    t: &TaskFile,
+    goal: &Goal,
+    working_area: &WorkingArea,
+    arm: &ArmParams,
+) -> Result<(), String> {
+    let (c, r) = (goal.centre, goal.radius);
+    let w = &t.working_area;
     check(
-        working_area.contains(&start, start_posture[1]),
-        "task.start",
-        "must lie inside the working area",
-        &t.start,
-    )?;
-    check(
-        goal[0] - r >= working_area.x.0
-            && goal[0] + r <= working_area.x.1
-            && goal[1] - r >= working_area.y.0
-            && goal[1] + r <= working_area.y.1,
+        c[0] - r >= working_area.x.0
+            && c[0] + r <= working_area.x.1
+            && c[1] - r >= working_area.y.0
+            && c[1] + r <= working_area.y.1,
         "task.goal",
         &format!(
             "with `task.goal_radius` {r} must lie inside the working area x {:?}, y {:?}",
@@ -167,69 +208,15 @@ fn places(t: &TaskFile, arm: &ArmParams) -> Result<Places, String> {
         &t.goal,
     )?;
     let goal_posture = arm
-        .inverse_kinematics(&goal)
+        .inverse_kinematics(&c)
         .ok_or_else(|| format!("`task.goal` is not reachable, got {:?}", &t.goal))?;
     check(
-        working_area.contains(&goal, goal_posture[1]),
+        working_area.contains(&c, goal_posture[1]),
         "task.goal",
         &format!(
             "must lie inside the working area (elbow angle {:.3} rad, `task.working_area.elbow` {:?})",
             goal_posture[1], &w.elbow
         ),
         &t.goal,
-    )?;
-    check(
-        (start - goal).norm() > r,
-        "task.start",
-        &format!(
-            "must not lie in the goal circle (`task.goal` {:?}, radius {r})",
-            &t.goal
-        ),
-        &t.start,
-    )?;
-    Ok(Places {
-        start,
-        start_posture,
-        goal: Goal {
-            centre: goal,
-            radius: t.goal_radius,
-        },
-        working_area,
-    })
-}
-
-/// `task.force_field` and `task.force_field_schedule`: every coefficient
-/// finite with `|b| <= MAX_FIELD` N s/m, `on <= off`, `catch` in `[0, 1]`,
-/// and a schedule only for a field that is not `Off`.
-fn force_field(t: &TaskFile) -> Result<(ForceField, Option<FieldSchedule>), String> {
-    let max = limits::MAX_FIELD;
-    for b in t.force_field.coefficients() {
-        check(
-            b.is_finite() && b.abs() <= max,
-            "task.force_field",
-            &format!("coefficients must be finite with |b| <= {max} N s/m"),
-            t.force_field,
-        )?;
-    }
-    if let Some(s) = t.force_field_schedule {
-        check(
-            !t.force_field.is_off(),
-            "task.force_field_schedule",
-            "needs a `task.force_field` (it is `Off`)",
-            s,
-        )?;
-        check(
-            s.on <= s.off && s.off <= 10_000_000,
-            "task.force_field_schedule",
-            "must have on <= off <= 10000000",
-            s,
-        )?;
-        check(
-            s.catch.is_finite() && (0.0..=1.0).contains(&s.catch),
-            "task.force_field_schedule.catch",
-            "must be in [0, 1]",
-            s.catch,
-        )?;
-    }
-    Ok((t.force_field, t.force_field_schedule))
+    )
 }
