@@ -114,7 +114,7 @@ impl Shown for super::DelayEstimate {
 
 impl Shown for super::DelayChange {
     fn shown(&self) -> String {
-        format!("(at: {}, delay: {})", self.at, self.delay.shown())
+        format!("(at: {}, delay: {})", self.at(), self.delay().shown())
     }
 }
 
@@ -200,7 +200,7 @@ mod tests {
             prior: 0.1,
         };
         assert_eq!(e.shown(), "Online(max: 0.5, prior: 0.1)");
-        let c = DelayChange { at: 3, delay: 0.1 };
+        let c = DelayChange::new(3, 0.1, 0.01).unwrap();
         assert_eq!(c.shown(), "(at: 3, delay: 0.1)");
         assert_eq!(crate::sim::ForceField::Curl(5.0).shown(), "Curl(5.0)");
     }

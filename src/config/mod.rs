@@ -19,7 +19,6 @@ pub use sensing::{
 };
 
 use nalgebra::Vector2;
-use serde::{Deserialize, Serialize};
 
 use crate::sim::Plant;
 pub use crate::task::{FieldSchedule, Goal, Task, TaskParts, TaskVariant, WorkingArea};
@@ -61,7 +60,9 @@ pub enum ReferencePosture {
 }
 
 /// Biological motor noise, unknown to the learner (docs/MODEL.md 2.3).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+/// A preset's (its file side is `preset::file::MotorNoiseFile`) and a
+/// knob's pass [`validated`](Self::validated) before they are one.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum MotorNoise {
     #[default]
     Off,

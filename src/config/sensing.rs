@@ -27,8 +27,9 @@ pub enum ForwardModelVariant {
 }
 
 /// Whether the learner knows the sensory delay (docs/MODEL.md section 7,
-/// docs/UNKNOWN-DELAY.md).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+/// docs/UNKNOWN-DELAY.md), as asked for: [`Sensing::with_delay_estimate`]
+/// checks it (the file side is `preset::file::DelayEstimateFile`).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum DelayEstimate {
     /// The learner is told `Δ` (the paper).
     #[default]
@@ -36,13 +37,6 @@ pub enum DelayEstimate {
     /// The learner estimates `Δ` online among the lags `0..=max` s,
     /// starting from `prior` s (both multiples of the control step).
     Online { max: f64, prior: f64 },
-}
-
-impl DelayEstimate {
-    /// `true` for [`DelayEstimate::Known`] (the file leaves it out).
-    pub fn is_known(&self) -> bool {
-        *self == DelayEstimate::Known
-    }
 }
 
 /// An online delay estimate's range and prior, in control steps.
@@ -104,13 +98,33 @@ pub struct Sensing {
 /// A change of the true sensory delay during training: from zero-based
 /// trial `at` on the delay is `delay` s. The learner is told it when the
 /// delay is known, and must find it when it estimates the delay online.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Built only by [`DelayChange::new`] (the file side is
+/// `preset::file::DelayChangeFile`).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DelayChange {
+    at: u64,
+    delay: f64,
+}
+
+impl DelayChange {
+    /// The change to `delay` s from trial `at`: `at >= 1`, the delay a
+    /// delay of control steps `dt` as [`Sensing::new`] accepts it (errors
+    /// name `sensing.delay_change.*`).
+    pub fn new(at: u64, delay: f64, dt: f64) -> Result<Self, String> {
+        check(at >= 1, "sensing.delay_change.at", "must be at least 1", at)?;
+        delay_steps("sensing.delay_change.delay", delay, dt)?;
+        Ok(Self { at, delay })
+    }
+
     /// First trial with the new delay (zero-based, at least 1).
-    pub at: u64,
+    pub fn at(&self) -> u64 {
+        self.at
+    }
+
     /// The new delay, s; a multiple of the control step.
-    pub delay: f64,
+    pub fn delay(&self) -> f64 {
+        self.delay
+    }
 }
 
 /// A delay of `delay` s in control steps of `dt` s: in `[0, 2]` s, a
@@ -169,9 +183,9 @@ impl Sensing {
         })
     }
 
-    /// This sensing with the true delay changing as `change` says: from
-    /// trial `at >= 1` on, a delay with this sensing's estimator.
-    pub fn with_delay_change(self, change: Option<DelayChange>, dt: f64) -> Result<Self, String> {
+    /// This sensing with the true delay changing as `change` (checked by
+    /// [`DelayChange::new`]) says: a delay needs an estimator.
+    pub fn with_delay_change(self, change: Option<DelayChange>) -> Result<Self, String> {
         let Some(c) = change else {
             return Ok(Self {
                 delay_change: None,
@@ -179,14 +193,7 @@ impl Sensing {
             });
         };
         check(
-            c.at >= 1,
-            "sensing.delay_change.at",
-            "must be at least 1",
-            c.at,
-        )?;
-        let steps = delay_steps("sensing.delay_change.delay", c.delay, dt)?;
-        check(
-            !(steps > 0 && self.estimator == Estimator::None),
+            !(c.delay > 0.0 && self.estimator == Estimator::None),
             "sensing.delay_change.delay",
             "needs an estimator: with `estimator: None` the delay stays 0",
             c.delay,

@@ -14,6 +14,7 @@ use crate::config::{
     Config, CriterionSchedule, DelayEstimate, Estimator, Exploration, ForwardModelVariant,
     MotorNoise, Sensing,
 };
+use crate::preset::file::MotorNoiseFile;
 use crate::sim::ForceField;
 use crate::task::{field_in_range, MAX_FIELD};
 
@@ -131,7 +132,8 @@ impl KnobId {
                 KnobValue::Estimator(ron::from_str(text).map_err(|_| unreadable())?)
             }
             KnobId::MotorNoise => {
-                KnobValue::MotorNoise(ron::from_str(text).map_err(|_| unreadable())?)
+                let file: MotorNoiseFile = ron::from_str(text).map_err(|_| unreadable())?;
+                KnobValue::MotorNoise(file.validated()?)
             }
             KnobId::Criterion => KnobValue::Criterion(text.parse().map_err(|_| unreadable())?),
             KnobId::Exploration => KnobValue::Exploration(text.parse().map_err(|_| unreadable())?),

@@ -270,12 +270,12 @@ impl Run {
         let Some(change) = sensing.delay_change() else {
             return;
         };
-        if change.at != self.trials_done || change.delay == sensing.delay() {
+        if change.at() != self.trials_done || change.delay() == sensing.delay() {
             return;
         }
         let mut config = self.config.clone();
         config.sensing = sensing
-            .delay_changed(change.delay, config.plant.dt)
+            .delay_changed(change.delay(), config.plant.dt)
             .expect("validated with the preset");
         self.reconfigure(config)
             .expect("a delay change keeps the learner's shape");

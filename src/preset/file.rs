@@ -31,7 +31,7 @@ pub struct PresetFile {
     #[serde(default)]
     pub sensing: SensingFile,
     #[serde(default)]
-    pub motor_noise: MotorNoise,
+    pub motor_noise: MotorNoiseFile,
     #[serde(default)]
     pub reward: RewardFile,
     #[serde(default)]
@@ -205,12 +205,12 @@ pub struct SensingFile {
     /// `Known` (the paper: the learner is told `delay`) or `Online(max: s,
     /// prior: s)`: the learner estimates the delay (docs/UNKNOWN-DELAY.md;
     /// written back only when not `Known`).
-    #[serde(skip_serializing_if = "DelayEstimate::is_known")]
-    pub delay_estimate: DelayEstimate,
+    #[serde(skip_serializing_if = "DelayEstimateFile::is_known")]
+    pub delay_estimate: DelayEstimateFile,
     /// `Some((at: trial, delay: s))`: the true delay changes to `delay`
     /// from zero-based trial `at` on (written back only when present).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub delay_change: Option<DelayChange>,
+    pub delay_change: Option<DelayChangeFile>,
 }
 
 impl Default for SensingFile {
@@ -218,8 +218,104 @@ impl Default for SensingFile {
         Self {
             delay: 0.0,
             estimator: Estimator::None,
-            delay_estimate: DelayEstimate::Known,
+            delay_estimate: DelayEstimateFile::Known,
             delay_change: None,
+        }
+    }
+}
+
+/// Whether the learner knows the delay, as the file gives it (unchecked:
+/// `Sensing::with_delay_estimate` checks it; see [`DelayEstimate`]). Named
+/// `DelayEstimate` for serde, as ron's messages print the name.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename = "DelayEstimate")]
+pub enum DelayEstimateFile {
+    #[default]
+    Known,
+    Online {
+        max: f64,
+        prior: f64,
+    },
+}
+
+impl DelayEstimateFile {
+    /// `true` for [`DelayEstimateFile::Known`] (the file leaves it out).
+    pub fn is_known(&self) -> bool {
+        *self == DelayEstimateFile::Known
+    }
+}
+
+impl From<DelayEstimateFile> for DelayEstimate {
+    fn from(e: DelayEstimateFile) -> Self {
+        match e {
+            DelayEstimateFile::Known => DelayEstimate::Known,
+            DelayEstimateFile::Online { max, prior } => DelayEstimate::Online { max, prior },
+        }
+    }
+}
+
+impl From<DelayEstimate> for DelayEstimateFile {
+    fn from(e: DelayEstimate) -> Self {
+        match e {
+            DelayEstimate::Known => DelayEstimateFile::Known,
+            DelayEstimate::Online { max, prior } => DelayEstimateFile::Online { max, prior },
+        }
+    }
+}
+
+/// A change of the true delay as the file gives it (unchecked:
+/// [`DelayChange::new`] checks it). Named `DelayChange` for serde, as
+/// ron's messages print the name.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "DelayChange", deny_unknown_fields)]
+pub struct DelayChangeFile {
+    /// First trial with the new delay (zero-based, at least 1).
+    pub at: u64,
+    /// The new delay, s; a multiple of the control step.
+    pub delay: f64,
+}
+
+impl From<DelayChange> for DelayChangeFile {
+    fn from(c: DelayChange) -> Self {
+        Self {
+            at: c.at(),
+            delay: c.delay(),
+        }
+    }
+}
+
+/// Motor noise as the file (or a knob's recorded value) gives it,
+/// unchecked: [`MotorNoiseFile::validated`] makes it a [`MotorNoise`].
+/// Named `MotorNoise` for serde, as ron's messages print the name.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename = "MotorNoise")]
+pub enum MotorNoiseFile {
+    #[default]
+    Off,
+    /// `sd = κ·u_i`.
+    SignalDependent(f64),
+    /// `sd = σ0`.
+    Constant(f64),
+}
+
+impl MotorNoiseFile {
+    /// The noise, once its level passes [`MotorNoise::validated`].
+    pub fn validated(self) -> Result<MotorNoise, String> {
+        match self {
+            MotorNoiseFile::Off => MotorNoise::Off,
+            MotorNoiseFile::SignalDependent(k) => MotorNoise::SignalDependent(k),
+            MotorNoiseFile::Constant(s) => MotorNoise::Constant(s),
+        }
+        .validated()
+    }
+}
+
+impl From<MotorNoise> for MotorNoiseFile {
+    fn from(n: MotorNoise) -> Self {
+        match n {
+            MotorNoise::Off => MotorNoiseFile::Off,
+            MotorNoise::SignalDependent(k) => MotorNoiseFile::SignalDependent(k),
+            MotorNoise::Constant(s) => MotorNoiseFile::Constant(s),
         }
     }
 }

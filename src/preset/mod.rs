@@ -278,4 +278,28 @@ mod tests {
         let e = validate::reward(&f).unwrap_err();
         assert!(e.contains("reward.criterion_weight.after_success"), "{e}");
     }
+
+    /// Motor noise and the sensing's delay estimate and change, read from a
+    /// file, keep the checked types' names in ron's messages and pass their
+    /// checks before they are config values.
+    #[test]
+    fn noise_and_delay_values_from_a_file_are_named_and_checked() {
+        let e = ron::from_str::<file::MotorNoiseFile>("Loud(1.0)").unwrap_err();
+        assert!(e.to_string().contains("`MotorNoise`"), "{e}");
+        let noise: file::MotorNoiseFile = ron::from_str("Constant(2.0)").unwrap();
+        let e = noise.validated().unwrap_err();
+        assert_eq!(e, "`motor_noise` level must be in [0, 1], got 2.0");
+        let e = ron::from_str::<file::SensingFile>("(delay_estimate: Guess)").unwrap_err();
+        assert!(e.to_string().contains("`DelayEstimate`"), "{e}");
+        let e =
+            ron::from_str::<file::SensingFile>("(delay_change: Some((at: 1, x: 0)))").unwrap_err();
+        assert!(e.to_string().contains("`DelayChange`"), "{e}");
+        let e = crate::config::DelayChange::new(0, 0.1, 0.01).unwrap_err();
+        assert_eq!(e, "`sensing.delay_change.at` must be at least 1, got 0");
+        let e = crate::config::DelayChange::new(5, 0.015, 0.01).unwrap_err();
+        assert!(
+            e.starts_with("`sensing.delay_change.delay` must be a multiple"),
+            "{e}"
+        );
+    }
 }

@@ -89,10 +89,10 @@ impl From<&Config> for PresetFile {
             sensing: SensingFile {
                 delay: config.sensing.delay(),
                 estimator: config.sensing.estimator(),
-                delay_estimate: config.sensing.delay_estimate(),
-                delay_change: config.sensing.delay_change(),
+                delay_estimate: config.sensing.delay_estimate().into(),
+                delay_change: config.sensing.delay_change().map(Into::into),
             },
-            motor_noise: config.motor_noise,
+            motor_noise: config.motor_noise.into(),
             reward: RewardFile {
                 criterion_weight: (&config.reward.criterion_weight()).into(),
                 error_unit: config.reward.error_unit(),

@@ -150,11 +150,11 @@ pub fn delay_tracking(h: &[TrialMetrics], config: &Config) -> Vec<(&'static str,
     }
     let change = sensing.delay_change();
     let truth = |t: u64| match change {
-        Some(c) if t >= c.at => c.delay,
+        Some(c) if t >= c.at() => c.delay(),
         _ => sensing.delay(),
     } * 1000.0;
     let error = |m: &TrialMetrics| m.estimated_delay_ms.map(|e| (e - truth(m.trial)).abs());
-    let until = change.map_or(u64::MAX, |c| c.at);
+    let until = change.map_or(u64::MAX, |c| c.at());
     let mut out = Vec::new();
     let settled = h
         .iter()
@@ -167,7 +167,7 @@ pub fn delay_tracking(h: &[TrialMetrics], config: &Config) -> Vec<(&'static str,
         out.push(("delay_settled_error_ms", e));
     }
     if let Some(c) = change {
-        let after: Vec<&TrialMetrics> = h.iter().filter(|m| m.trial >= c.at).collect();
+        let after: Vec<&TrialMetrics> = h.iter().filter(|m| m.trial >= c.at()).collect();
         // The last trial outside 10 ms; the estimate follows from the next.
         let last_off = after
             .iter()

@@ -110,11 +110,14 @@ fn fields_are_set_at_any_depth() {
     tree.set("name", "\"x, (y)\"").unwrap();
     let file = reparsed(&tree);
     assert_eq!(file.sensing.delay, 0.2);
-    assert_eq!(file.motor_noise, crate::config::MotorNoise::Constant(0.014));
+    assert_eq!(
+        file.motor_noise,
+        crate::preset::file::MotorNoiseFile::Constant(0.014)
+    );
     assert_eq!(file.reward.criterion_weight.final_, 10.0);
     assert!(matches!(
         file.sensing.delay_estimate,
-        crate::config::DelayEstimate::Online { max, .. } if max == 0.4
+        crate::preset::file::DelayEstimateFile::Online { max, .. } if max == 0.4
     ));
     assert_eq!(file.name, "x, (y)");
 }

@@ -9,8 +9,8 @@ mod task;
 
 use nalgebra::Vector2;
 
-use super::file::{PresetFile, RewardFile, PRESET_VERSION};
-use crate::config::{check, limits, Config, CriterionSchedule, Reward, Sensing};
+use super::file::{PresetFile, RewardFile, SensingFile, PRESET_VERSION};
+use crate::config::{check, limits, Config, CriterionSchedule, DelayChange, Reward, Sensing};
 use crate::sim::Plant;
 
 /// A list field that must have exactly `N` entries.
@@ -56,9 +56,7 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     let dt = task::control_step(&file.task)?;
     let task = task::task(&file.task, &arm, dt)?;
     let reference_posture = plant::reference_posture(&file.muscles)?;
-    let sensing = Sensing::new(file.sensing.delay, file.sensing.estimator, dt)?
-        .with_delay_estimate(file.sensing.delay_estimate, dt)?
-        .with_delay_change(file.sensing.delay_change, dt)?;
+    let sensing = sensing(&file.sensing, dt)?;
     let motor_noise = file.motor_noise.validated()?;
     let reward = reward(&file.reward)?;
     let learner = learner::learner(&file.learner, dt)?;
@@ -94,6 +92,18 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     };
     limits::check_work(&config)?;
     Ok(config)
+}
+
+/// The `sensing` section at control step `dt`: the delay and estimator,
+/// the delay estimate, then the delay change (checked in that order).
+fn sensing(s: &SensingFile, dt: f64) -> Result<Sensing, String> {
+    let change = s
+        .delay_change
+        .map(|c| DelayChange::new(c.at, c.delay, dt))
+        .transpose();
+    Sensing::new(s.delay, s.estimator, dt)?
+        .with_delay_estimate(s.delay_estimate.into(), dt)?
+        .with_delay_change(change?)
 }
 
 pub(super) fn reward(r: &RewardFile) -> Result<Reward, String> {

@@ -92,7 +92,7 @@ fn tracked(at: u64, estimate: impl Fn(u64) -> f64) -> Vec<(&'static str, f64)> {
     let mut config = crate::preset::load("unknown-delay-change").unwrap();
     config.sensing = config
         .sensing
-        .with_delay_change(Some(DelayChange { at, delay: 0.2 }), config.plant.dt)
+        .with_delay_change(Some(DelayChange::new(at, 0.2, config.plant.dt).unwrap()))
         .unwrap();
     let h: Vec<TrialMetrics> = (0..6000)
         .map(|i| {
