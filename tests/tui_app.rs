@@ -85,7 +85,7 @@ fn a_knob_change_applies_at_the_boundary_and_is_recorded() {
     exchange(&mut a, &mut trainer);
     assert!(!a.knobs_pending());
     let run = trainer.run();
-    assert_eq!(run.config.learner.exploration.initial_sd, 0.25);
+    assert_eq!(run.config.learner.exploration().initial_sd(), 0.25);
     assert_eq!(run.trials_done, 5);
     let changes = trainer.knob_changes();
     assert_eq!(changes.len(), 1);
@@ -119,7 +119,7 @@ fn the_latest_value_of_a_knob_wins() {
     assert_eq!(changes.len(), 1, "{changes:?}");
     assert_eq!(changes[0].knob, "criterion_weight");
     assert_eq!(changes[0].value, "0.5");
-    let c = trainer.run().config.reward.criterion_weight;
+    let c = trainer.run().config.reward.criterion_weight();
     assert_eq!((c.initial(), c.final_()), (0.5, 0.5));
 }
 

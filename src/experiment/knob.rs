@@ -10,12 +10,13 @@
 //! (`tui::knobs`) and the checkpoint check both read it from here, so what
 //! the lab writes is what a checkpoint accepts.
 
-use crate::config::limits::MAX_FIELD;
 use crate::config::{
-    check_sd, Config, CriterionSchedule, DelayEstimate, Estimator, ForwardModelVariant, MotorNoise,
-    Sensing,
+    Config, CriterionSchedule, DelayEstimate, Estimator, Exploration, ForwardModelVariant,
+    MotorNoise, Sensing,
 };
+use crate::preset::file::MotorNoiseFile;
 use crate::sim::ForceField;
+use crate::task::{field_in_range, MAX_FIELD};
 
 /// A knob of a run (the lab's own knobs, its training and replay speeds,
 /// are not the run's and are not here).
@@ -131,7 +132,8 @@ impl KnobId {
                 KnobValue::Estimator(ron::from_str(text).map_err(|_| unreadable())?)
             }
             KnobId::MotorNoise => {
-                KnobValue::MotorNoise(ron::from_str(text).map_err(|_| unreadable())?)
+                let file: MotorNoiseFile = ron::from_str(text).map_err(|_| unreadable())?;
+                KnobValue::MotorNoise(file.validated()?)
             }
             KnobId::Criterion => KnobValue::Criterion(text.parse().map_err(|_| unreadable())?),
             KnobId::Exploration => KnobValue::Exploration(text.parse().map_err(|_| unreadable())?),
@@ -216,13 +218,9 @@ impl KnobValue {
             KnobValue::Criterion(c) => {
                 CriterionSchedule::constant(c)?;
             }
-            KnobValue::Exploration(sd) => check_sd("learner.exploration.initial_sd", sd)?,
+            KnobValue::Exploration(sd) => Exploration::check_initial_sd(sd)?,
             KnobValue::Field(field) => {
-                if field
-                    .coefficients()
-                    .iter()
-                    .any(|b| !(b.is_finite() && b.abs() <= MAX_FIELD))
-                {
+                if !field_in_range(field) {
                     return Err(Check::Knob(format!(
                         "wants coefficients of at most {MAX_FIELD} N s/m"
                     )));
@@ -265,14 +263,17 @@ pub fn apply(config: &Config, values: &[KnobValue]) -> Result<Config, String> {
             KnobValue::Delay(_) | KnobValue::Estimator(_) => {}
             KnobValue::MotorNoise(n) => c.motor_noise = n.validated()?,
             KnobValue::Criterion(w) => {
-                c.reward.criterion_weight = CriterionSchedule::constant(w)?;
+                c.reward = c
+                    .reward
+                    .with_criterion_weight(CriterionSchedule::constant(w)?);
             }
             KnobValue::Exploration(sd) => {
-                c.learner.exploration = c.learner.exploration.with_initial_sd(sd)?;
+                let exploration = c.learner.exploration().with_initial_sd(sd)?;
+                c.learner = c.learner.with_exploration(exploration);
             }
             KnobValue::Field(f) => {
                 // The knob's field acts on every trial from the next one on.
-                c.task = c.task.with_field(f, None);
+                c.task = c.task.with_field(f, None)?;
             }
         }
     }

@@ -68,7 +68,7 @@ pub struct Run {
 fn fresh_model(config: &Config) -> ForwardModel {
     let f = &config.forward_model;
     let mut rng = stream(config.seed, STREAM_MODEL);
-    ForwardModel::new(f.params, f.hidden, f.init_weight, &mut rng)
+    ForwardModel::new(f.params(), f.hidden(), f.init_weight(), &mut rng)
 }
 
 /// The learner's state vector `s = (q̂, u_{t-1}, cue)`, where `cue` is the
@@ -86,13 +86,13 @@ impl Run {
         let l = &config.learner;
         let mut init = stream(config.seed, STREAM_INIT);
         let learner = ActorCritic::new(
-            l.params,
-            l.features.clone(),
-            l.actor_hidden,
-            l.critic_hidden,
-            l.init_weight,
-            l.actor_output_bias,
-            l.critic_output_bias,
+            l.params(),
+            l.features().clone(),
+            l.actor_hidden(),
+            l.critic_hidden(),
+            l.init_weight(),
+            l.actor_output_bias(),
+            l.critic_output_bias(),
             &mut init,
         );
         let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule().is_some());
@@ -114,7 +114,7 @@ impl Run {
         steps_done: u64,
         history: Journal,
     ) -> Self {
-        let criterion_on = switch_trial_of(&config.reward.criterion_weight, &history);
+        let criterion_on = switch_trial_of(&config.reward.criterion_weight(), &history);
         Self::assemble(
             config,
             learner,
@@ -143,14 +143,14 @@ impl Run {
             rngs.catch = Some(Rngs::fresh_catch(config.seed));
         }
         let model = model.map(|mut m| {
-            m.params = config.forward_model.params;
+            m.params = config.forward_model.params();
             m
         });
         let test_set = if model.is_some() {
             let mut rng = stream(config.seed, STREAM_TEST_SET);
             test_transitions(
                 &config,
-                config.forward_model.test_transitions,
+                config.forward_model.test_transitions(),
                 ForceField::Off,
                 &mut rng,
             )
@@ -179,7 +179,7 @@ impl Run {
     pub fn criterion_weight(&self) -> f64 {
         self.config
             .reward
-            .criterion_weight
+            .criterion_weight()
             .at(self.trials_done, self.criterion_on)
     }
 
@@ -224,7 +224,7 @@ impl Run {
     pub fn train_trial_traced(&mut self, trace: Option<&mut Vec<TraceRow>>) -> &TrialMetrics {
         self.change_delay_if_due();
         if self.criterion_on.is_none()
-            && switches_on_after(&self.config.reward.criterion_weight, &self.history)
+            && switches_on_after(&self.config.reward.criterion_weight(), &self.history)
         {
             self.criterion_on = Some(self.trials_done);
         }
@@ -270,12 +270,12 @@ impl Run {
         let Some(change) = sensing.delay_change() else {
             return;
         };
-        if change.at != self.trials_done || change.delay == sensing.delay() {
+        if change.at() != self.trials_done || change.delay() == sensing.delay() {
             return;
         }
         let mut config = self.config.clone();
         config.sensing = sensing
-            .delay_changed(change.delay, config.plant.dt)
+            .delay_changed(change.delay(), config.plant.dt)
             .expect("validated with the preset");
         self.reconfigure(config)
             .expect("a delay change keeps the learner's shape");
@@ -296,15 +296,16 @@ impl Run {
     /// change; the learner's architecture may not.
     pub fn reconfigure(&mut self, config: Config) -> Result<()> {
         let (old, new) = (&self.config.learner, &config.learner);
-        if (old.features != new.features)
-            || (old.actor_hidden, old.critic_hidden) != (new.actor_hidden, new.critic_hidden)
+        if (old.features() != new.features())
+            || (old.actor_hidden(), old.critic_hidden())
+                != (new.actor_hidden(), new.critic_hidden())
         {
             return Err(Error::input(
                 "the learner's receptive fields and hidden layers cannot change during a run",
             ));
         }
         let mut learner = self.learner.clone();
-        learner.params = config.learner.params;
+        learner.params = config.learner.params();
         let history = std::mem::take(&mut self.history);
         let mut rngs = self.rngs.clone();
         if config.task.force_field_schedule().is_none() {
@@ -321,8 +322,8 @@ impl Run {
         // The switch-on trial depends on the schedule's start and
         // threshold only: replayed over the history when they change.
         let (old, new) = (
-            self.config.reward.criterion_weight,
-            config.reward.criterion_weight,
+            self.config.reward.criterion_weight(),
+            config.reward.criterion_weight(),
         );
         let criterion_on =
             if (old.start(), old.after_success()) == (new.start(), new.after_success()) {
@@ -353,7 +354,7 @@ impl Run {
             .is_none_or(|(f, _)| *f != field)
         {
             let mut rng = stream(self.config.seed, STREAM_TEST_SET);
-            let count = self.config.forward_model.test_transitions;
+            let count = self.config.forward_model.test_transitions();
             let set = test_transitions(&self.config, count, field, &mut rng);
             self.field_test_set = Some((field, set));
         }

@@ -5,7 +5,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::{DelayChange, DelayEstimate, Estimator, FieldSchedule, MotorNoise};
+mod twins;
+
+pub use twins::{DelayChangeFile, DelayEstimateFile, MotorNoiseFile};
+
+use crate::config::{Estimator, FieldSchedule};
 use crate::sim::ForceField;
 
 /// The current preset format version.
@@ -31,7 +35,7 @@ pub struct PresetFile {
     #[serde(default)]
     pub sensing: SensingFile,
     #[serde(default)]
-    pub motor_noise: MotorNoise,
+    pub motor_noise: MotorNoiseFile,
     #[serde(default)]
     pub reward: RewardFile,
     #[serde(default)]
@@ -205,12 +209,12 @@ pub struct SensingFile {
     /// `Known` (the paper: the learner is told `delay`) or `Online(max: s,
     /// prior: s)`: the learner estimates the delay (docs/UNKNOWN-DELAY.md;
     /// written back only when not `Known`).
-    #[serde(skip_serializing_if = "DelayEstimate::is_known")]
-    pub delay_estimate: DelayEstimate,
+    #[serde(skip_serializing_if = "DelayEstimateFile::is_known")]
+    pub delay_estimate: DelayEstimateFile,
     /// `Some((at: trial, delay: s))`: the true delay changes to `delay`
     /// from zero-based trial `at` on (written back only when present).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub delay_change: Option<DelayChange>,
+    pub delay_change: Option<DelayChangeFile>,
 }
 
 impl Default for SensingFile {
@@ -218,7 +222,7 @@ impl Default for SensingFile {
         Self {
             delay: 0.0,
             estimator: Estimator::None,
-            delay_estimate: DelayEstimate::Known,
+            delay_estimate: DelayEstimateFile::Known,
             delay_change: None,
         }
     }

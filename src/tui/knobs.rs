@@ -101,7 +101,7 @@ impl Knobs {
             MotorNoise::SignalDependent(k) => (NoiseKind::SignalDependent, k),
             MotorNoise::Constant(s) => (NoiseKind::Constant, s),
         };
-        let c = &config.reward.criterion_weight;
+        let c = &config.reward.criterion_weight();
         // A schedule (a ramp, or a switch-on later in the run) moves with the
         // run; the trainer refreshes the shown value from the run.
         let criterion_ramp = c.is_scheduled().then_some((c.initial(), c.final_()));
@@ -112,7 +112,7 @@ impl Knobs {
             noise_level,
             criterion,
             criterion_ramp,
-            exploration: config.learner.exploration.initial_sd,
+            exploration: config.learner.exploration().initial_sd(),
             field: config.task.force_field(),
             field_scheduled: config.task.force_field_schedule().is_some(),
             speed,
