@@ -90,6 +90,7 @@ fn synthetic_snapshot() -> Snapshot {
         model_step_error: None,
         oscillation: None,
         oscillation_hz: None,
+        in_goal_error: None,
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();

@@ -229,7 +229,9 @@ mod tests {
         let pre_step_error = "trial,steps,outcome,cumulative_reward,reached,time_to_goal_s,held_goal,final_distance_cm,total_muscle_force_n,modeling_error_cm,max_modeling_error_cm,model_test_error,straightness_cm,endpoint_rms_speed_cm_s,speed_peaks,min_jerk_r,mean_activation,exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms";
         let pre_delay = pre_step_error.trim_end_matches(",estimated_delay_ms");
         let pre_oscillation = format!("{pre_step_error},model_step_error");
+        let pre_in_goal = format!("{pre_oscillation},oscillation_cm,oscillation_hz");
         for (header, keep) in [
+            (pre_in_goal.as_str(), 30),
             (pre_oscillation.as_str(), 28),
             (pre_step_error, 27),
             (pre_delay, 26),
@@ -239,6 +241,7 @@ mod tests {
                 m.model_step_error = Some(0.5);
                 m.oscillation = Some(2.0);
                 m.oscillation_hz = Some(0.8);
+                m.in_goal_error = Some(0.1);
                 if keep == 26 {
                     m.estimated_delay_ms = Some(100.0);
                 }
@@ -260,7 +263,10 @@ mod tests {
             assert_eq!(mark.bytes, (header.len() + 1 + rows.len()) as u64);
             for (r, m) in read.iter().zip(&history) {
                 assert_eq!(r.model_step_error, m.model_step_error.filter(|_| keep > 27));
-                assert_eq!((r.oscillation, r.oscillation_hz), (None, None));
+                let oscillation = (m.oscillation, m.oscillation_hz);
+                let kept = if keep > 28 { oscillation } else { (None, None) };
+                assert_eq!((r.oscillation, r.oscillation_hz), kept);
+                assert_eq!(r.in_goal_error, None);
                 assert_eq!(
                     r.estimated_delay_ms,
                     m.estimated_delay_ms.filter(|_| keep > 26)

@@ -116,6 +116,13 @@ pub struct TrialMetrics {
     /// for an empty window or a flat signal, `None` as `oscillation`.
     #[serde(default)]
     pub oscillation_hz: Option<f64>,
+    /// Mean squared modeling error `r_E` over the steps the hand spent in
+    /// the goal, in cm² whatever `reward.error_unit` (the in-goal term of
+    /// paper eq. 13, 1 cm as unit); `None` without a forward-model
+    /// estimate, when the hand was never in the goal, or in histories
+    /// written before it.
+    #[serde(default)]
+    pub in_goal_error: Option<f64>,
 }
 
 fn opt(v: Option<f64>) -> String {

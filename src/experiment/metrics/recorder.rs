@@ -47,6 +47,9 @@ pub struct Recorder {
     model_error_sum: f64,
     model_error_n: u32,
     model_error_max: f64,
+    /// Sum and count of the in-goal steps' `(|x - x^M| / 1 cm)²`.
+    in_goal_error_sum: f64,
+    in_goal_error_n: u32,
     step_error_sum: f64,
     step_error_n: u32,
     activation_sum: f64,
@@ -81,6 +84,8 @@ impl Recorder {
             model_error_sum: 0.0,
             model_error_n: 0,
             model_error_max: 0.0,
+            in_goal_error_sum: 0.0,
+            in_goal_error_n: 0,
             step_error_sum: 0.0,
             step_error_n: 0,
             activation_sum: 0.0,
@@ -108,6 +113,8 @@ impl Recorder {
         self.model_error_sum = 0.0;
         self.model_error_n = 0;
         self.model_error_max = 0.0;
+        self.in_goal_error_sum = 0.0;
+        self.in_goal_error_n = 0;
         self.step_error_sum = 0.0;
         self.step_error_n = 0;
         self.activation_sum = 0.0;
@@ -133,6 +140,10 @@ impl Recorder {
             self.model_error_sum += e;
             self.model_error_n += 1;
             self.model_error_max = self.model_error_max.max(e);
+            if sample.in_goal {
+                self.in_goal_error_sum += (e * CM).powi(2);
+                self.in_goal_error_n += 1;
+            }
         }
         if let Some(e) = sample.model_step_error {
             self.step_error_sum += e;
@@ -209,6 +220,8 @@ impl Recorder {
                 .then(|| self.step_error_sum / f64::from(self.step_error_n)),
             oscillation: Some(oscillation.rms * CM),
             oscillation_hz: Some(oscillation.hz),
+            in_goal_error: (self.in_goal_error_n > 0)
+                .then(|| self.in_goal_error_sum / f64::from(self.in_goal_error_n)),
         }
     }
 }
@@ -237,16 +250,18 @@ mod tests {
             let bump = 0.01 * (std::f64::consts::PI * tau).sin().powi(2);
             let speed = distance / 0.6 * 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau);
             let hand = task.start() + axis / distance * along + normal * bump;
+            let in_goal = task.goal(0).contains(&hand);
             r.step(&StepSample {
                 mean_activation: 0.3,
                 tension_sum: tension.sum(),
                 cocontraction: cocontraction(&tension),
                 exploration_sd: 0.0,
                 hand,
-                in_goal: task.goal(0).contains(&hand),
+                in_goal,
                 hand_speed: speed,
                 reward: 0.0,
-                model_error: None,
+                // 2 mm in the goal, 1 cm outside it.
+                model_error: Some(if in_goal { 0.002 } else { 0.01 }),
                 model_step_error: None,
             });
         }
@@ -258,6 +273,10 @@ mod tests {
         assert!((ratio - 1.875).abs() < 1e-2, "{ratio}");
         assert!(m.endpoint_vibration < 1e-12, "{}", m.endpoint_vibration);
         assert_eq!(m.cocontraction, 300.0);
+        // r_E over the in-goal steps only: (0.2 cm)².
+        let in_goal = m.in_goal_error.unwrap();
+        assert!((in_goal - 0.04).abs() < 1e-12, "{in_goal}");
+        assert!(m.modeling_error.unwrap() > 0.2);
         // The row round-trips through the history's parser.
         let back = crate::experiment::history::parse_row(&m.csv_row()).unwrap();
         assert_eq!(back, m);
@@ -283,8 +302,9 @@ mod tests {
         let still = r.finish(1, Outcome::Timeout);
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
+        assert_eq!(still.in_goal_error, None);
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0"),
+            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0,"),
             "{}",
             still.csv_row()
         );

@@ -171,10 +171,12 @@ pub const CATCH_RATE: Stat = Stat::mean(t::CATCH_TRIAL).eval(None);
 pub const OSCILLATION: Stat = Stat::mean(t::OSCILLATION);
 /// Mean dominant frequency of that distance, Hz.
 pub const OSCILLATION_HZ: Stat = Stat::mean(t::OSCILLATION_HZ);
+/// Mean in-goal `r_E`, cm².
+pub const IN_GOAL_ERROR: Stat = Stat::mean(t::IN_GOAL_ERROR);
 
 /// Every summary, in the order of [`SUMMARY_COLUMNS`] (and of `eval`'s
 /// lines after the headline ones).
-pub const STATS: [Stat; 25] = [
+pub const STATS: [Stat; 26] = [
     CUMULATIVE_REWARD,
     SUCCESS_RATE,
     HELD_GOAL_RATE,
@@ -200,6 +202,7 @@ pub const STATS: [Stat; 25] = [
     CATCH_RATE,
     OSCILLATION,
     OSCILLATION_HZ,
+    IN_GOAL_ERROR,
 ];
 
 /// How many summaries are columns of `runs.csv`.

@@ -249,6 +249,7 @@ metrics! {
     MODEL_STEP_ERROR: model_step_error, "model_step_error", "", Unchecked;
     OSCILLATION: oscillation, "oscillation_cm", "cm", Finite;
     OSCILLATION_HZ: oscillation_hz, "oscillation_hz", "Hz", Finite;
+    IN_GOAL_ERROR: in_goal_error, "in_goal_error_cm2", "cm²", FiniteUnlessDiverged;
 }
 
 /// The table's columns, in order.

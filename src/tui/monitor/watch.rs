@@ -382,6 +382,7 @@ mod tests {
             model_step_error: None,
             oscillation: None,
             oscillation_hz: None,
+            in_goal_error: None,
         };
         format!("{}\n", m.csv_row())
     }
