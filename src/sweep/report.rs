@@ -106,7 +106,7 @@ pub fn conditions_table(g: &Gathered) -> String {
 }
 
 /// The metrics of the paired table: `(column, label, digits, percent)`.
-const PAIRED: [(&str, &str, usize, bool); 6] = [
+const PAIRED: [(&str, &str, usize, bool); 9] = [
     (col::LAST_SUCCESS_RATE, "success (last 1,000)", 1, true),
     (col::FORCE_FALL, "force fall", 1, true),
     (
@@ -128,6 +128,19 @@ const PAIRED: [(&str, &str, usize, bool); 6] = [
         3,
         false,
     ),
+    (
+        col::GREEDY_IN_GOAL_ERROR,
+        "greedy in-goal r_E (cm²)",
+        3,
+        false,
+    ),
+    (
+        col::LAST_OSCILLATION,
+        "oscillation, last 1,000 (cm)",
+        2,
+        false,
+    ),
+    (col::LAST_OSCILLATION_HZ, "its frequency (Hz)", 2, false),
 ];
 
 /// Peak-to-mean speed of a minimum-jerk reach (Flash & Hogan 1985).

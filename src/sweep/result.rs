@@ -58,10 +58,13 @@ pub mod col {
     pub const GREEDY_PEAK_TO_MEAN_SPEED: &str =
         const_join!(""; GREEDY, s::PEAK_TO_MEAN_SPEED.column);
     pub const GREEDY_MIN_JERK_R: &str = const_join!(""; GREEDY, s::MIN_JERK_R.column);
+    pub const GREEDY_IN_GOAL_ERROR: &str = const_join!(""; GREEDY, s::IN_GOAL_ERROR.column);
+    pub const LAST_OSCILLATION: &str = const_join!(""; LAST, s::OSCILLATION.column);
+    pub const LAST_OSCILLATION_HZ: &str = const_join!(""; LAST, s::OSCILLATION_HZ.column);
 
     /// Every name above (for the test that ties them to the header).
     #[cfg(test)]
-    pub const ALL: [&str; 15] = [
+    pub const ALL: [&str; 18] = [
         LAST_SUCCESS_RATE,
         LAST_CUMULATIVE_REWARD,
         LAST_TOTAL_MUSCLE_FORCE,
@@ -77,6 +80,9 @@ pub mod col {
         GREEDY_PEAK_SPEED,
         GREEDY_PEAK_TO_MEAN_SPEED,
         GREEDY_MIN_JERK_R,
+        GREEDY_IN_GOAL_ERROR,
+        LAST_OSCILLATION,
+        LAST_OSCILLATION_HZ,
     ];
 }
 
