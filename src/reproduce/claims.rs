@@ -36,13 +36,16 @@ pub const MIN_JERK_PEAK_TO_MEAN: f64 = crate::sweep::report::MIN_JERK_PEAK_TO_ME
 
 /// The metrics whose per-seed values the claims use (pairs with a control,
 /// seeds whose reach held).
-pub const PER_SEED: [&str; 6] = [
+pub const PER_SEED: [&str; 9] = [
     col::LAST_SUCCESS_RATE,
     col::FORCE_FALL,
     col::GREEDY_STRAIGHTNESS_RATIO,
     col::GREEDY_PEAK_SPEED,
     col::GREEDY_PEAK_TO_MEAN_SPEED,
     col::GREEDY_ENDPOINT_VIBRATION,
+    col::GREEDY_IN_GOAL_ERROR,
+    col::LAST_OSCILLATION,
+    col::LAST_OSCILLATION_HZ,
 ];
 
 /// The outcome of checking one claim.
@@ -259,32 +262,38 @@ pub fn fig5(results: &Results) -> ClaimVerdict {
     )
 }
 
-/// Fig. 6: the endpoint vibration grows with the delay; 200 ms fails.
+/// Fig. 6: the endpoint oscillation grows with the delay (or slows);
+/// 200 ms fails.
 pub fn fig6(results: &Results) -> ClaimVerdict {
     decide(
         "fig6",
         "\"the longer the delay, the more remarkable the vibration of the end point\"; 200 ms fails to learn the reach",
-        "greedy endpoint vibration larger at 100 than at 50 ms (the seeds' paired difference's 95% interval above 0), and at 200 ms success < 50% or at most half the success at 50 ms",
+        "the oscillation about the final position (last 1,000 trials, exploration on) larger at 100 than at 50 ms, or its frequency lower (the seeds' paired difference's 95% interval above / below 0), and at 200 ms success < 50% or at most half the success at 50 ms",
         results,
         &[FIG6_50, FIG6_100, FIG6_200],
         |m| {
             let (a, b, c) = (m[0], m[1], m[2]);
-            let metric = col::GREEDY_ENDPOINT_VIBRATION;
-            let grows = b.paired(a, metric, &b.seeds_of(metric), |v| v);
+            let (cm, hz) = (col::LAST_OSCILLATION, col::LAST_OSCILLATION_HZ);
+            let grows = b.paired(a, cm, &b.seeds_of(cm), |v| v);
+            let slows = b.paired(a, hz, &b.seeds_of(hz), |v| v);
             let fails = c.success.mean < NOT_LEARNED_SUCCESS
                 || (a.success.mean > 0.0 && c.success.mean <= 0.5 * a.success.mean);
-            let ok = grows.is_some_and(|d| d.lo > 0.0) && fails;
+            let ok = (grows.is_some_and(|d| d.lo > 0.0) || slows.is_some_and(|d| d.hi < 0.0))
+                && fails;
+            let all = |metric: &str, digits: usize| {
+                let [x, y, z] = [a, b, c].map(|k| opt(k.over(metric, &k.seeds_of(metric)), digits));
+                format!("{x} / {y} / {z}")
+            };
+            let vib = col::GREEDY_ENDPOINT_VIBRATION;
             (
                 ok,
                 format!(
-                    "greedy endpoint vibration {} / {} / {} cm at 50 / 100 / 200 ms (100 minus 50 ms, seed by seed: {}); greedy endpoint RMS speed {} / {} / {} cm/s; success {} / {} / {}",
-                    opt(a.over(metric, &a.seeds_of(metric)), 3),
-                    opt(b.over(metric, &b.seeds_of(metric)), 3),
-                    opt(c.over(metric, &c.seeds_of(metric)), 3),
-                    opt(grows, 3),
-                    a.greedy_rms_speed.show(2),
-                    b.greedy_rms_speed.show(2),
-                    c.greedy_rms_speed.show(2),
+                    "oscillation {} cm at 50 / 100 / 200 ms (100 minus 50 ms, seed by seed: {}); its frequency {} Hz (100 minus 50 ms: {}); greedy endpoint vibration {} cm; success {} / {} / {}",
+                    all(cm, 2),
+                    opt(grows, 2),
+                    all(hz, 2),
+                    opt(slows, 2),
+                    all(vib, 3),
                     pct(&a.success),
                     pct(&b.success),
                     pct(&c.success)

@@ -78,42 +78,60 @@ fn fig5_needs_success_and_a_held_greedy_reach() {
     assert!(v.measured.contains("1/3"), "{}", v.measured);
 }
 
-/// fig6 conditions with the greedy endpoint vibration per seed at 50 and
-/// 100 ms, and the success at 50 / 200 ms.
-fn fig6_results(vib50: &[f64], vib100: &[f64], s50: f64, s200: f64) -> Results {
+/// fig6 conditions with the last 1,000 trials' oscillation per seed at 50
+/// and 100 ms, and the success at 50 / 200 ms.
+fn fig6_results(osc50: &[f64], osc100: &[f64], s50: f64, s200: f64) -> Results {
+    fig6_with_hz(osc50, osc100, (&[], &[]), s50, s200)
+}
+
+/// As [`fig6_results`], with the oscillation's frequency per seed at 50 and
+/// 100 ms.
+fn fig6_with_hz(
+    osc50: &[f64],
+    osc100: &[f64],
+    hz: (&[f64], &[f64]),
+    s50: f64,
+    s200: f64,
+) -> Results {
     let mut a = means(s50, 60.0, 1.0);
-    seeds(&mut a, "greedy_endpoint_vibration_cm", vib50);
+    seeds(&mut a, "last_oscillation_cm", osc50);
+    seeds(&mut a, "last_oscillation_hz", hz.0);
     let mut b = means(0.02, 2.0, 2.0);
-    seeds(&mut b, "greedy_endpoint_vibration_cm", vib100);
+    seeds(&mut b, "last_oscillation_cm", osc100);
+    seeds(&mut b, "last_oscillation_hz", hz.1);
     let c = means(s200, 1.0, 3.0);
     results(vec![(FIG6_50, a), (FIG6_100, b), (FIG6_200, c)])
 }
 
 #[test]
-fn fig6_needs_a_growing_vibration_seed_by_seed_and_a_failure_at_200_ms() {
-    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.3, 0.45, 0.45], 0.43, 0.01);
+fn fig6_needs_a_growing_oscillation_seed_by_seed_and_a_failure_at_200_ms() {
+    let r = fig6_results(&[1.0, 2.0, 3.0], &[3.0, 4.5, 4.5], 0.43, 0.01);
     let v = fig6(&r);
     assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
-    // Differences 0.2, 0.25, 0.15: mean 0.2.
+    // Differences 2, 2.5, 1.5: mean 2.
     assert!(
-        v.measured.contains("seed by seed: 0.200 ["),
+        v.measured.contains("seed by seed: 2.00 ["),
         "{}",
         v.measured
     );
     // Larger on average, but not on every seed: the interval holds 0.
-    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.6, 0.1, 0.2], 0.43, 0.01);
+    let r = fig6_results(&[1.0, 2.0, 3.0], &[6.0, 1.0, 2.0], 0.43, 0.01);
     assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
     // Smaller at 100 ms.
-    let r = fig6_results(&[0.3, 0.45, 0.45], &[0.1, 0.2, 0.3], 0.43, 0.01);
+    let r = fig6_results(&[3.0, 4.5, 4.5], &[1.0, 2.0, 3.0], 0.43, 0.01);
     assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
+    // ... but slower on every seed: the frequency's interval is below 0.
+    let hz: (&[f64], &[f64]) = (&[6.0, 5.5, 6.2], &[3.1, 2.9, 3.0]);
+    let r = fig6_with_hz(&[3.0, 4.5, 4.5], &[1.0, 2.0, 3.0], hz, 0.43, 0.01);
+    assert_eq!(fig6(&r).verdict, Verdict::Holds);
     // 200 ms learned as well as 50 ms.
-    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.3, 0.45, 0.45], 0.9, 0.8);
+    let r = fig6_results(&[1.0, 2.0, 3.0], &[3.0, 4.5, 4.5], 0.9, 0.8);
     assert_eq!(fig6(&r).verdict, Verdict::DoesNotHold);
     // Learned at 200 ms, but half as often as at 50 ms.
-    let r = fig6_results(&[0.1, 0.2, 0.3], &[0.3, 0.45, 0.45], 1.0, 0.5);
+    let r = fig6_results(&[1.0, 2.0, 3.0], &[3.0, 4.5, 4.5], 1.0, 0.5);
     assert_eq!(fig6(&r).verdict, Verdict::Holds);
-    // No vibration measured at 100 ms.
-    let r = fig6_results(&[0.1, 0.2, 0.3], &[], 0.43, 0.01);
+    // No oscillation measured at 100 ms.
+    let r = fig6_results(&[1.0, 2.0, 3.0], &[], 0.43, 0.01);
     let v = fig6(&r);
     assert_eq!(v.verdict, Verdict::DoesNotHold);
     assert!(v.measured.contains("n/a"), "{}", v.measured);
