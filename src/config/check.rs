@@ -138,6 +138,14 @@ impl From<crate::task::TaskError> for String {
                 &format!("must have on <= off <= {MAX_SCHEDULE_TRIAL}"),
                 s,
             ),
+            TaskError::RewardFrom {
+                from,
+                trial_duration,
+            } => refusal(
+                "task.reward_from",
+                &format!("must be in [0, {trial_duration}) s, before the trial ends"),
+                from,
+            ),
             TaskError::Catch(c) => {
                 refusal("task.force_field_schedule.catch", "must be in [0, 1]", c)
             }

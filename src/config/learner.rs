@@ -143,6 +143,8 @@ pub struct LearnerParts {
     /// Receptive-field rows of [`FIELD_ROWS`], in that order.
     pub rows: [FieldRow; 4],
     pub exploration: ExplorationParts,
+    /// `(actor, critic)` rates once the criterion is on (`None`: `params`').
+    pub rates_with_criterion: Option<(f64, f64)>,
 }
 
 /// The receptive-field rows of a learner, as the preset names them under
@@ -168,6 +170,7 @@ pub struct Learner {
     actor_output_bias: f64,
     critic_output_bias: f64,
     exploration: Exploration,
+    rates_with_criterion: Option<(f64, f64)>,
 }
 
 impl Learner {
@@ -175,13 +178,29 @@ impl Learner {
     /// [0, 1), rates in [0, 10], hidden units in `1..=MAX_HIDDEN`, initial
     /// weights in [0, 10], output biases in [-100, 100], receptive fields
     /// within [`MAX_FIELDS_PER_ROW`] and [`MAX_FIELDS`], the exploration
-    /// as [`Exploration::new`] checks it; errors name the `learner.*` field,
-    /// checked in the order of the file.
+    /// as [`Exploration::new`] checks it, the rates once the criterion is
+    /// on as the rates; errors name the `learner.*` field, checked in the
+    /// order of the file.
     pub fn new(p: LearnerParts, dt: f64) -> Result<Self, String> {
         check_params(&p.params)?;
         check_networks(&p)?;
         let features = features(p.rows)?;
         let exploration = Exploration::new(p.exploration, dt)?;
+        if let Some((actor, critic)) = p.rates_with_criterion {
+            let field = "learner.rates_with_criterion";
+            check(
+                rate_ok(actor),
+                field,
+                "actor rate must be in [0, 10]",
+                actor,
+            )?;
+            check(
+                rate_ok(critic),
+                field,
+                "critic rate must be in [0, 10]",
+                critic,
+            )?;
+        }
         Ok(Self {
             params: p.params,
             features,
@@ -191,7 +210,29 @@ impl Learner {
             actor_output_bias: p.actor_output_bias,
             critic_output_bias: p.critic_output_bias,
             exploration,
+            rates_with_criterion: p.rates_with_criterion,
         })
+    }
+
+    /// The `(actor, critic)` learning rates once the criterion weight is
+    /// above 0 (`None`: [`params`](Self::params)' throughout).
+    pub fn rates_with_criterion(&self) -> Option<(f64, f64)> {
+        self.rates_with_criterion
+    }
+
+    /// The learner's parameters under criterion weight `criterion`: the
+    /// rates of [`rates_with_criterion`](Self::rates_with_criterion) when
+    /// set and the criterion is on (`criterion > 0`, as
+    /// [`Exploration::sd_under`] decides), else [`params`](Self::params).
+    pub fn params_under(&self, criterion: f64) -> LearnerParams {
+        match self.rates_with_criterion {
+            Some((actor_rate, critic_rate)) if criterion > 0.0 => LearnerParams {
+                actor_rate,
+                critic_rate,
+                ..self.params
+            },
+            _ => self.params,
+        }
     }
 
     /// Discount, trace decay and the two learning rates.
@@ -263,13 +304,13 @@ fn check_params(p: &LearnerParams) -> Result<(), String> {
 }
 
 /// A learning rate: in [0, 10] (the error names `field`).
-pub(crate) fn check_rate(field: &str, rate: f64) -> Result<(), String> {
-    check(
-        rate.is_finite() && (0.0..=10.0).contains(&rate),
-        field,
-        "must be in [0, 10]",
-        rate,
-    )
+fn check_rate(field: &str, rate: f64) -> Result<(), String> {
+    check(rate_ok(rate), field, "must be in [0, 10]", rate)
+}
+
+/// `true` for a learning rate in [0, 10].
+fn rate_ok(rate: f64) -> bool {
+    rate.is_finite() && (0.0..=10.0).contains(&rate)
 }
 
 /// Hidden units in `1..=MAX_HIDDEN`, the initial weight in [0, 10], the
@@ -451,4 +492,66 @@ fn check_scales(p: &ForwardModelParams) -> Result<(), String> {
         in_range(&format!("forward_model.target_scale[{i}]"), *v, lo, hi)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's learner with `rates` once the criterion is on.
+    fn parts(rates: Option<(f64, f64)>) -> LearnerParts {
+        let row = |count, lo, hi| FieldRow {
+            count,
+            lo,
+            hi,
+            width: 1.0,
+        };
+        LearnerParts {
+            params: LearnerParams {
+                discount: 0.99,
+                trace_decay: 0.7,
+                actor_rate: 0.15,
+                critic_rate: 0.1,
+            },
+            actor_hidden: 18,
+            critic_hidden: 12,
+            init_weight: 0.1,
+            actor_output_bias: 1.0,
+            critic_output_bias: 0.0,
+            rows: [
+                row(15, -0.8, 1.2),
+                row(15, 1.2, 2.8),
+                row(10, -6.0, 6.0),
+                row(6, 0.0, 1.0),
+            ],
+            exploration: ExplorationParts {
+                initial_sd: 0.2,
+                final_sd: 0.01,
+                full_value: 1.0,
+                time_constant: 0.1,
+                with_criterion: None,
+            },
+            rates_with_criterion: rates,
+        }
+    }
+
+    /// The rates once the criterion is on replace the learner's only while
+    /// the criterion weight is above 0, and are checked like its rates.
+    #[test]
+    fn the_rates_with_the_criterion_replace_the_rates_once_it_is_on() {
+        let dt = 0.01;
+        let l = Learner::new(parts(Some((0.05, 0.02))), dt).unwrap();
+        let p = l.params();
+        assert_eq!(l.params_under(0.0), p);
+        let on = l.params_under(0.5);
+        assert_eq!((on.actor_rate, on.critic_rate), (0.05, 0.02));
+        assert_eq!((on.discount, on.trace_decay), (p.discount, p.trace_decay));
+        let plain = Learner::new(parts(None), dt).unwrap();
+        assert_eq!(plain.params_under(5.0), plain.params());
+        for (rates, what) in [((11.0, 0.1), "actor"), ((0.1, f64::NAN), "critic")] {
+            let e = Learner::new(parts(Some(rates)), dt).unwrap_err();
+            let want = format!("`learner.rates_with_criterion` {what} rate must be in [0, 10]");
+            assert!(e.starts_with(&want), "{e}");
+        }
+    }
 }

@@ -37,6 +37,8 @@ pub const SCALE_RANGE: (f64, f64) = (1e-6, 1e6);
 pub const MAX_CENTRE: f64 = 1e6;
 /// Largest criterion weight `c`.
 pub const MAX_CRITERION_WEIGHT: f64 = 1000.0;
+/// Largest effort weight `e` (`reward.effort_weight`).
+pub const MAX_EFFORT_WEIGHT: f64 = 100.0;
 
 /// Work of one candidate lag's fit in one step of an online delay estimate,
 /// in weight-steps (two outputs of five features and a 5x5 update).

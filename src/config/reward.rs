@@ -3,25 +3,40 @@
 
 use super::{check, in_range, limits};
 
-/// Reward of paper eq. 13-14. Built only by [`Reward::new`], so its
-/// length unit is always in range.
+/// Reward of paper eq. 13-14, with the effort term (an extension, see
+/// [`effort_weight`](Self::effort_weight)). Built only by [`Reward::new`],
+/// so its length unit and effort weight are always in range.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Reward {
     /// Criterion weight `c` of the modeling-error term over training.
     criterion_weight: CriterionSchedule,
     /// Length unit of `r_E`, m (0.01: `r_E` in cm²).
     error_unit: f64,
+    /// Weight `e` of the effort term.
+    effort_weight: f64,
 }
 
 impl Reward {
-    /// The reward with the schedule `criterion_weight` and the length unit
-    /// `error_unit` m of `r_E` (in `[1e-4, 1]`; the error names
-    /// `reward.error_unit`).
-    pub fn new(criterion_weight: CriterionSchedule, error_unit: f64) -> Result<Self, String> {
+    /// The reward with the schedule `criterion_weight`, the length unit
+    /// `error_unit` m of `r_E` (in `[1e-4, 1]`) and the effort weight
+    /// `effort_weight` (in `[0, MAX_EFFORT_WEIGHT]`); the errors name the
+    /// `reward.*` field, checked in that order.
+    pub fn new(
+        criterion_weight: CriterionSchedule,
+        error_unit: f64,
+        effort_weight: f64,
+    ) -> Result<Self, String> {
         in_range("reward.error_unit", error_unit, 1e-4, 1.0)?;
+        in_range(
+            "reward.effort_weight",
+            effort_weight,
+            0.0,
+            limits::MAX_EFFORT_WEIGHT,
+        )?;
         Ok(Self {
             criterion_weight,
             error_unit,
+            effort_weight,
         })
     }
 
@@ -33,6 +48,19 @@ impl Reward {
     /// The length unit of `r_E`, m, in `[1e-4, 1]`.
     pub fn error_unit(&self) -> f64 {
         self.error_unit
+    }
+
+    /// Weight `e` of the effort term: every step that stays in the working
+    /// area adds `-e·p_t·Σ u_i²` (`u` the command sent, `p_t` the
+    /// criterion's [`progress`](CriterionSchedule::progress)); 0: none.
+    pub fn effort_weight(&self) -> f64 {
+        self.effort_weight
+    }
+
+    /// The effort term's weight `e·p_t` at trial `trial`, the criterion
+    /// having switched on at trial `on` (`None`: not yet; then 0).
+    pub fn effort_at(&self, trial: u64, on: Option<u64>) -> f64 {
+        self.effort_weight * self.criterion_weight.progress(trial, on)
     }
 
     /// This reward with the schedule `criterion_weight` (already checked by
@@ -135,8 +163,26 @@ impl CriterionSchedule {
                 if self.ramp_trials == 0 {
                     self.final_
                 } else {
-                    let f = ((trial - on) as f64 / self.ramp_trials as f64).min(1.0);
+                    let f = self.progress(trial, Some(on));
                     self.initial + (self.final_ - self.initial) * f
+                }
+            }
+            _ => 0.0,
+        }
+    }
+
+    /// How far the ramp has come at (zero-based) trial `trial`, when the
+    /// criterion switched on at trial `on`: 0 before it switches on (or
+    /// `None`), then rising linearly to 1 over `ramp_trials` trials (1 at
+    /// once when `ramp_trials` is 0), in `[0, 1]`: exactly `c_t / final`
+    /// for a ramp from 0 to `final`.
+    pub fn progress(&self, trial: u64, on: Option<u64>) -> f64 {
+        match on {
+            Some(on) if trial >= on => {
+                if self.ramp_trials == 0 {
+                    1.0
+                } else {
+                    ((trial - on) as f64 / self.ramp_trials as f64).min(1.0)
                 }
             }
             _ => 0.0,
@@ -158,14 +204,42 @@ mod tests {
     #[test]
     fn a_reward_keeps_its_unit_in_range() {
         let c = CriterionSchedule::constant(1.0).unwrap();
-        let r = Reward::new(c, 0.01).unwrap();
+        let r = Reward::new(c, 0.01, 0.0).unwrap();
         assert_eq!((r.criterion_weight(), r.error_unit()), (c, 0.01));
         for unit in [0.0, 2.0, f64::NAN] {
-            let e = Reward::new(c, unit).unwrap_err();
+            let e = Reward::new(c, unit, 0.0).unwrap_err();
             assert!(
                 e.starts_with("`reward.error_unit` must be in [0.0001, 1]"),
                 "{e}"
             );
         }
+    }
+
+    #[test]
+    fn the_effort_weight_is_checked_and_follows_the_ramp() {
+        let c = CriterionSchedule::new(0.0, 0.0, 0, 0.9, 4).unwrap();
+        for e in [-0.1, 100.5, f64::NAN, f64::INFINITY] {
+            let m = Reward::new(c, 0.01, e).unwrap_err();
+            assert!(
+                m.starts_with("`reward.effort_weight` must be in [0, 100]"),
+                "{m}"
+            );
+        }
+        let r = Reward::new(c, 0.01, 2.0).unwrap();
+        assert_eq!(r.effort_weight(), 2.0);
+        assert_eq!(r.effort_at(5, None), 0.0, "before the criterion is on");
+        assert_eq!(r.effort_at(9, Some(10)), 0.0);
+        let ramp: Vec<f64> = (10..16).map(|t| r.effort_at(t, Some(10))).collect();
+        assert_eq!(ramp, [0.0, 0.5, 1.0, 1.5, 2.0, 2.0]);
+        // Progress is c_t / final for a ramp from 0, and 1 at once without one.
+        let to5 = CriterionSchedule::new(0.0, 5.0, 0, 0.0, 4).unwrap();
+        for t in 0..8 {
+            assert_eq!(to5.progress(t, Some(0)), to5.at(t, Some(0)) / 5.0);
+        }
+        let at_once = CriterionSchedule::constant(3.0).unwrap();
+        assert_eq!(
+            (at_once.progress(0, Some(0)), at_once.progress(0, None)),
+            (1.0, 0.0)
+        );
     }
 }

@@ -52,9 +52,39 @@ pub fn step_reward(in_goal: bool, criterion_weight: f64, r_e: f64) -> f64 {
     }
 }
 
-/// The arm now: its state `q_t`, the hand there and the learner's
-/// estimate `q̂_t`.
+/// The reward with the extensions beyond paper eq. 14 for a step that
+/// stayed in `S`: [`step_reward`], the goal counting only when
+/// `goal_rewarded` (the movement time has come; before it the goal is
+/// neutral), minus `effort·Σ u_i²` of the command `command` sent (nothing
+/// subtracted when `effort` is 0).
+pub fn shaped_step_reward(
+    in_goal: bool,
+    goal_rewarded: bool,
+    criterion_weight: f64,
+    r_e: f64,
+    effort: f64,
+    command: &Activation,
+) -> f64 {
+    let reward = step_reward(in_goal && goal_rewarded, criterion_weight, r_e);
+    if effort > 0.0 {
+        reward - effort * command.norm_squared()
+    } else {
+        reward
+    }
+}
+
+/// The reward's weights on one trial: the criterion weight `c` and the
+/// effort term's `e·p_t` (`config::Reward::effort_at`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Weights {
+    pub criterion: f64,
+    pub effort: f64,
+}
+
+/// The arm now: the zero-based step `t`, the arm's state `q_t`, the hand
+/// there and the learner's estimate `q̂_t`.
 pub(super) struct Now<'a> {
+    pub t: usize,
     pub q: &'a ArmState,
     pub hand: Vector2<f64>,
     pub estimate: &'a ArmState,
@@ -64,8 +94,8 @@ pub(super) struct Now<'a> {
 /// configured one, with the trial's force field if any) under what
 /// was `sent`, what `observer` sees of it (and, when `learning`, the
 /// forward model's training on the transition that has just become
-/// observable), the working area and the reward with criterion weight
-/// `criterion`, on zero-based trial `trial` (whose goal the task gives).
+/// observable), the working area and the reward with the trial's
+/// `weights`, on zero-based trial `trial` (whose goal the task gives).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn environment_step(
     config: &Config,
@@ -74,7 +104,7 @@ pub(super) fn environment_step(
     observer: &mut Observer,
     now: Now<'_>,
     sent: &Sent,
-    criterion: f64,
+    weights: Weights,
     learning: bool,
 ) -> EnvStep {
     let plant = *plant;
@@ -117,7 +147,16 @@ pub(super) fn environment_step(
     } else {
         let unit = config.reward.error_unit();
         let r_e = model_error.map_or(0.0, |e| (e / unit).powi(2));
-        (step_reward(in_goal, criterion, r_e), None)
+        let counts = task.goal_rewarded(now.t, plant.dt);
+        let reward = shaped_step_reward(
+            in_goal,
+            counts,
+            weights.criterion,
+            r_e,
+            weights.effort,
+            &sent.command,
+        );
+        (reward, None)
     };
     EnvStep {
         next,
@@ -140,4 +179,43 @@ fn train_model(observer: &mut Observer, plant: &Plant, seen: &Observed) -> Optio
     let model = observer.model_mut()?;
     let torque = plant.torque(&seen.before, &seen.command);
     Some(model.train(&seen.before, &torque, &seen.change()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The effort term and the movement time change a step's reward only
+    /// as the extensions say; without them it is paper eq. 14's.
+    #[test]
+    fn the_effort_term_and_the_movement_time_shape_the_step_reward() {
+        let u = Activation::from_element(0.5);
+        for (in_goal, c, r_e) in [(true, 5.0, 0.1), (false, 5.0, 0.1), (true, 0.0, 0.0)] {
+            let paper = step_reward(in_goal, c, r_e);
+            assert_eq!(shaped_step_reward(in_goal, true, c, r_e, 0.0, &u), paper);
+        }
+        // Before the movement time the goal is neutral.
+        assert_eq!(shaped_step_reward(true, false, 5.0, 0.1, 0.0, &u), 0.0);
+        // Σ u² = 6 × 0.25 = 1.5, weighted by e·p = 0.5, in or out of the goal.
+        assert_eq!(shaped_step_reward(false, true, 0.0, 0.0, 0.5, &u), -0.75);
+        assert_eq!(
+            shaped_step_reward(true, true, 5.0, 0.1, 0.5, &u),
+            0.5 - 0.75
+        );
+        assert_eq!(shaped_step_reward(true, false, 5.0, 0.1, 0.5, &u), -0.75);
+    }
+
+    /// The goal rewards from the step that ends at the movement time on.
+    #[test]
+    fn the_goal_rewards_from_the_movement_time_on() {
+        let mut parts = crate::preset::load("fig5-no-delay").unwrap().task.parts();
+        assert!(crate::task::Task::new(parts.clone())
+            .unwrap()
+            .goal_rewarded(0, 0.01));
+        parts.reward_from = Some(0.5);
+        let task = crate::task::Task::new(parts).unwrap();
+        assert!(!task.goal_rewarded(48, 0.01), "ends at 0.49 s");
+        assert!(task.goal_rewarded(49, 0.01), "ends at 0.50 s");
+        assert!(task.goal_rewarded(149, 0.01));
+    }
 }

@@ -158,6 +158,10 @@ pub struct TaskFile {
     /// probability `p`; `None`: on every trial (written back only when set).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_field_schedule: Option<FieldSchedule>,
+    /// `Some(s)`: the goal earns its reward only on steps ending at or
+    /// after `s` s of the trial (a movement time; before it the goal is
+    /// neutral); `None`: from the first step.
+    pub reward_from: Option<f64>,
 }
 
 impl Default for TaskFile {
@@ -173,6 +177,7 @@ impl Default for TaskFile {
             working_area: WorkingAreaFile::default(),
             force_field: ForceField::Off,
             force_field_schedule: None,
+            reward_from: None,
         }
     }
 }
@@ -236,6 +241,10 @@ pub struct RewardFile {
     pub criterion_weight: CriterionScheduleFile,
     /// Length unit of `r_E`, m (0.01: `r_E` in cm²).
     pub error_unit: f64,
+    /// Weight `e` of the effort term `-e·p·Σ u_i²` on every step in the
+    /// working area, `p` the criterion ramp's progress (0: none; an
+    /// extension beyond the paper).
+    pub effort_weight: f64,
 }
 
 impl Default for RewardFile {
@@ -243,6 +252,7 @@ impl Default for RewardFile {
         Self {
             criterion_weight: CriterionScheduleFile::default(),
             error_unit: 0.01,
+            effort_weight: 0.0,
         }
     }
 }
@@ -289,6 +299,9 @@ pub struct LearnerFile {
     pub receptive_fields: ReceptiveFieldsFile,
     /// Exploration noise (docs/MODEL.md 2.3).
     pub exploration: ExplorationFile,
+    /// `Some((actor, critic))`: the learning rates once the criterion
+    /// weight is above 0, instead of `actor_rate` and `critic_rate`.
+    pub rates_with_criterion: Option<(f64, f64)>,
 }
 
 impl Default for LearnerFile {
@@ -305,6 +318,7 @@ impl Default for LearnerFile {
             critic_output_bias: 0.0,
             receptive_fields: ReceptiveFieldsFile::default(),
             exploration: ExplorationFile::default(),
+            rates_with_criterion: None,
         }
     }
 }

@@ -96,6 +96,7 @@ impl From<&Config> for PresetFile {
             reward: RewardFile {
                 criterion_weight: (&config.reward.criterion_weight()).into(),
                 error_unit: config.reward.error_unit(),
+                effort_weight: config.reward.effort_weight(),
             },
             learner: LearnerFile {
                 discount: l.params().discount,
@@ -114,6 +115,7 @@ impl From<&Config> for PresetFile {
                     activation: (&rows[4]).into(),
                 },
                 exploration: (&l.exploration()).into(),
+                rates_with_criterion: l.rates_with_criterion(),
             },
             forward_model: ForwardModelFile {
                 hidden: f.hidden(),
@@ -152,5 +154,6 @@ fn task_file(config: &Config) -> TaskFile {
         },
         force_field: task.force_field(),
         force_field_schedule: task.force_field_schedule(),
+        reward_from: task.reward_from(),
     }
 }

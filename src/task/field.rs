@@ -55,6 +55,8 @@ pub enum TaskError {
     ScheduleOrder(FieldSchedule),
     /// A catch probability outside `[0, 1]`.
     Catch(f64),
+    /// A movement time outside `[0, trial_duration)`.
+    RewardFrom { from: f64, trial_duration: f64 },
 }
 
 /// The rules of a field and its schedule, in this order: the coefficients

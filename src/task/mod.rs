@@ -109,6 +109,9 @@ pub struct TaskParts {
     pub force_field: ForceField,
     /// When the field acts (`None`: on every trial, unless it is `Off`).
     pub force_field_schedule: Option<FieldSchedule>,
+    /// The movement time, s: the goal earns its reward only on steps
+    /// ending at or after it (`None`: from the first step).
+    pub reward_from: Option<f64>,
 }
 
 /// The reaching task, in SI units and control steps. `Clone`, not
@@ -119,11 +122,20 @@ pub struct Task(TaskParts);
 impl Task {
     /// The task of `parts`, once its force field and schedule pass
     /// their rules (coefficients within [`MAX_FIELD`], a schedule only for
-    /// a field, `on <= off <= MAX_SCHEDULE_TRIAL`, `catch` in `[0, 1]`).
+    /// a field, `on <= off <= MAX_SCHEDULE_TRIAL`, `catch` in `[0, 1]`)
+    /// and its movement time is in `[0, trial_duration)`.
     /// The places are the caller's to check against the arm (the preset's
     /// validation does; a test may edit a validated task's parts).
     pub fn new(parts: TaskParts) -> Result<Self, TaskError> {
         field::check(parts.force_field, parts.force_field_schedule)?;
+        if let Some(from) = parts.reward_from {
+            if !(from.is_finite() && from >= 0.0 && from < parts.trial_duration) {
+                return Err(TaskError::RewardFrom {
+                    from,
+                    trial_duration: parts.trial_duration,
+                });
+            }
+        }
         Ok(Self(parts))
     }
 
@@ -186,6 +198,20 @@ impl Task {
     /// When the field acts (`None`: on every trial, unless it is `Off`).
     pub fn force_field_schedule(&self) -> Option<FieldSchedule> {
         self.0.force_field_schedule
+    }
+
+    /// The movement time, s (`None`: the goal rewards from the first step).
+    pub fn reward_from(&self) -> Option<f64> {
+        self.0.reward_from
+    }
+
+    /// Whether being in the goal earns its reward on zero-based step
+    /// `step` of control steps `dt` s: the step ends at or after the
+    /// movement time, `(step + 1)·dt >= reward_from` (always without one).
+    pub fn goal_rewarded(&self, step: usize, dt: f64) -> bool {
+        self.0
+            .reward_from
+            .is_none_or(|from| (step + 1) as f64 * dt >= from)
     }
 
     /// This task with `field` acting as `schedule` says (the lab's field

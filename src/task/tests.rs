@@ -84,3 +84,21 @@ fn a_task_refuses_a_bad_field_or_schedule() {
         "`task.force_field_schedule.catch` must be in [0, 1], got 2.0"
     );
 }
+
+/// A movement time must fall inside the trial: in `[0, trial_duration)`.
+#[test]
+fn a_movement_time_falls_inside_the_trial() {
+    let mut parts = task_of("fig5-no-delay").parts();
+    for from in [-0.1, 1.5, 2.0, f64::NAN] {
+        parts.reward_from = Some(from);
+        let e: String = Task::new(parts.clone()).unwrap_err().into();
+        assert!(
+            e.starts_with("`task.reward_from` must be in [0, 1.5) s, before the trial ends"),
+            "{e}"
+        );
+    }
+    for from in [0.0, 0.5, 1.49] {
+        parts.reward_from = Some(from);
+        assert_eq!(Task::new(parts.clone()).unwrap().reward_from(), Some(from));
+    }
+}

@@ -8,7 +8,7 @@ use nalgebra::Vector2;
 
 use super::{learner_state, FieldState, Mode, Run};
 use crate::config::{Exploration, MotorNoise};
-use crate::experiment::environment::{environment_step, EnvStep, Now, Sent};
+use crate::experiment::environment::{environment_step, EnvStep, Now, Sent, Weights};
 use crate::experiment::metrics::{cocontraction, Outcome, StepSample, TrialMetrics};
 use crate::experiment::noise::{apply_motor_noise, ExplorationNoise};
 use crate::experiment::rngs::Rngs;
@@ -28,6 +28,8 @@ struct TrialSetup {
     motor_noise: MotorNoise,
     /// The criterion weight `c` of the trial.
     criterion: f64,
+    /// The effort term's weight `e·p_t` of the trial.
+    effort: f64,
 }
 
 /// The arm and the learner's view of it at the start of a control step.
@@ -80,6 +82,7 @@ impl Run {
         for t in 0..self.config.task.steps_per_trial() {
             let act = self.policy(&setup, &cur, t, &mut noise, rngs);
             let now = Now {
+                t,
                 q: &cur.q,
                 hand: cur.hand,
                 estimate: &cur.estimate,
@@ -91,7 +94,10 @@ impl Run {
                 &mut self.observer,
                 now,
                 &act.sent,
-                setup.criterion,
+                Weights {
+                    criterion: setup.criterion,
+                    effort: setup.effort,
+                },
                 setup.learning,
             );
             self.record(&setup.plant, &cur, &act, &step, t, trace.as_deref_mut());
@@ -125,6 +131,10 @@ impl Run {
             exploration: self.config.learner.exploration(),
             motor_noise: self.config.motor_noise,
             criterion: self.criterion_weight(),
+            effort: self
+                .config
+                .reward
+                .effort_at(self.trials_done, self.criterion_on),
         }
     }
 
@@ -138,6 +148,7 @@ impl Run {
         let previous = Activation::zeros();
         if setup.learning {
             self.learner.reset_traces();
+            self.learner.params = self.config.learner.params_under(setup.criterion);
         }
         self.recorder.reset(hand, task.goal(self.trials_done));
         self.observer.reset(q);

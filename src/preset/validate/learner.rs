@@ -35,6 +35,7 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
             actor_output_bias: l.actor_output_bias,
             critic_output_bias: l.critic_output_bias,
             rows,
+            rates_with_criterion: l.rates_with_criterion,
             exploration: ExplorationParts {
                 initial_sd: e.initial_sd,
                 final_sd: e.final_sd,

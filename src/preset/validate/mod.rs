@@ -110,5 +110,5 @@ pub(super) fn reward(r: &RewardFile) -> Result<Reward, String> {
     let c = &r.criterion_weight;
     let criterion_weight =
         CriterionSchedule::new(c.initial, c.final_, c.start, c.after_success, c.ramp_trials)?;
-    Reward::new(criterion_weight, r.error_unit)
+    Reward::new(criterion_weight, r.error_unit, r.effort_weight)
 }

@@ -39,6 +39,7 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
         steps_per_trial,
         force_field: t.force_field,
         force_field_schedule: t.force_field_schedule,
+        reward_from: t.reward_from,
     })?)
 }
 
