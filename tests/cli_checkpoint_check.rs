@@ -106,7 +106,7 @@ fn a_history_without_the_shape_metrics_is_refused_with_a_clear_message() {
     let history = common::read_text(dir.path().join("run.ckpt.history"));
     let header = history.lines().next().unwrap();
     assert!(header.ends_with(
-        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms,model_step_error"
+        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms,model_step_error,oscillation_cm,oscillation_hz,in_goal_error_cm2"
     ));
     let old: String = history
         .lines()
@@ -156,4 +156,20 @@ fn the_knob_changes_the_lab_writes_are_accepted() {
         .args(["eval", "--checkpoint", &path])
         .assert()
         .success();
+}
+
+/// docs/REFERENCE.md names every knob a checkpoint's `knob_changes` may
+/// record, as `KNOBS` has them, in its order.
+#[test]
+fn the_reference_names_every_recorded_knob() {
+    let reference = include_str!("../docs/REFERENCE.md").replace('\n', " ");
+    let names: Vec<String> = musclelab::experiment::knob::KNOBS
+        .iter()
+        .map(|k| format!("`{}`", k.name()))
+        .collect();
+    let list = format!("for every change ({})", names.join(", "));
+    assert!(
+        reference.contains(&list),
+        "docs/REFERENCE.md must list the recorded knobs as: {list}"
+    );
 }
