@@ -143,6 +143,8 @@ pub struct LearnerParts {
     /// Receptive-field rows of [`FIELD_ROWS`], in that order.
     pub rows: [FieldRow; 4],
     pub exploration: ExplorationParts,
+    /// `(actor, critic)` rates once the criterion is on (`None`: `params`').
+    pub rates_with_criterion: Option<(f64, f64)>,
 }
 
 /// The receptive-field rows of a learner, as the preset names them under
@@ -168,6 +170,7 @@ pub struct Learner {
     actor_output_bias: f64,
     critic_output_bias: f64,
     exploration: Exploration,
+    rates_with_criterion: Option<(f64, f64)>,
 }
 
 impl Learner {
@@ -175,13 +178,29 @@ impl Learner {
     /// [0, 1), rates in [0, 10], hidden units in `1..=MAX_HIDDEN`, initial
     /// weights in [0, 10], output biases in [-100, 100], receptive fields
     /// within [`MAX_FIELDS_PER_ROW`] and [`MAX_FIELDS`], the exploration
-    /// as [`Exploration::new`] checks it; errors name the `learner.*` field,
-    /// checked in the order of the file.
+    /// as [`Exploration::new`] checks it, the rates once the criterion is
+    /// on as the rates; errors name the `learner.*` field, checked in the
+    /// order of the file.
     pub fn new(p: LearnerParts, dt: f64) -> Result<Self, String> {
         check_params(&p.params)?;
         check_networks(&p)?;
         let features = features(p.rows)?;
         let exploration = Exploration::new(p.exploration, dt)?;
+        if let Some((actor, critic)) = p.rates_with_criterion {
+            let field = "learner.rates_with_criterion";
+            check(
+                rate_ok(actor),
+                field,
+                "actor rate must be in [0, 10]",
+                actor,
+            )?;
+            check(
+                rate_ok(critic),
+                field,
+                "critic rate must be in [0, 10]",
+                critic,
+            )?;
+        }
         Ok(Self {
             params: p.params,
             features,
@@ -191,7 +210,29 @@ impl Learner {
             actor_output_bias: p.actor_output_bias,
             critic_output_bias: p.critic_output_bias,
             exploration,
+            rates_with_criterion: p.rates_with_criterion,
         })
+    }
+
+    /// The `(actor, critic)` learning rates once the criterion weight is
+    /// above 0 (`None`: [`params`](Self::params)' throughout).
+    pub fn rates_with_criterion(&self) -> Option<(f64, f64)> {
+        self.rates_with_criterion
+    }
+
+    /// The learner's parameters under criterion weight `criterion`: the
+    /// rates of [`rates_with_criterion`](Self::rates_with_criterion) when
+    /// set and the criterion is on (`criterion > 0`, as
+    /// [`Exploration::sd_under`] decides), else [`params`](Self::params).
+    pub fn params_under(&self, criterion: f64) -> LearnerParams {
+        match self.rates_with_criterion {
+            Some((actor_rate, critic_rate)) if criterion > 0.0 => LearnerParams {
+                actor_rate,
+                critic_rate,
+                ..self.params
+            },
+            _ => self.params,
+        }
     }
 
     /// Discount, trace decay and the two learning rates.
@@ -263,13 +304,13 @@ fn check_params(p: &LearnerParams) -> Result<(), String> {
 }
 
 /// A learning rate: in [0, 10] (the error names `field`).
-pub(crate) fn check_rate(field: &str, rate: f64) -> Result<(), String> {
-    check(
-        rate.is_finite() && (0.0..=10.0).contains(&rate),
-        field,
-        "must be in [0, 10]",
-        rate,
-    )
+fn check_rate(field: &str, rate: f64) -> Result<(), String> {
+    check(rate_ok(rate), field, "must be in [0, 10]", rate)
+}
+
+/// `true` for a learning rate in [0, 10].
+fn rate_ok(rate: f64) -> bool {
+    rate.is_finite() && (0.0..=10.0).contains(&rate)
 }
 
 /// Hidden units in `1..=MAX_HIDDEN`, the initial weight in [0, 10], the
@@ -452,3 +493,6 @@ fn check_scales(p: &ForwardModelParams) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests;
