@@ -740,3 +740,28 @@ fn fields_left_out_at_their_defaults_can_be_swept() {
         "its fields: delay, estimator, delay_estimate, delay_change",
     );
 }
+
+/// Every sweep file of the MME study (docs/mme-study/*.ron) plans: its
+/// presets and overrides still validate, so the study can be run again.
+#[test]
+fn the_mme_study_sweeps_still_plan() {
+    let files: Vec<_> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/mme-study"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+            .collect();
+    assert!(files.len() >= 6, "{files:?}");
+    let tmp = tempfile::tempdir().unwrap();
+    for (i, file) in files.iter().enumerate() {
+        let out = tmp.path().join(i.to_string());
+        musclelab()
+            .args(["sweep", "plan"])
+            .arg(file)
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .success();
+        assert!(out.join("manifest.json").is_file(), "{}", file.display());
+    }
+}
