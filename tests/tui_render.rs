@@ -70,8 +70,6 @@ fn synthetic_snapshot() -> Snapshot {
         final_distance: 0.4,
         total_muscle_force: 1620.0,
         modeling_error: Some(0.21),
-        max_modeling_error: None,
-        model_test_error: None,
         straightness: 0.3,
         endpoint_rms_speed: 0.8,
         speed_peaks: 1,
@@ -83,14 +81,7 @@ fn synthetic_snapshot() -> Snapshot {
         straightness_ratio: 0.012,
         endpoint_vibration: 0.05,
         cocontraction: 420.0,
-        lateral_error: 0.0,
-        field_on: false,
-        catch_trial: false,
-        estimated_delay_ms: None,
-        model_step_error: None,
-        oscillation: None,
-        oscillation_hz: None,
-        in_goal_error: None,
+        ..TrialMetrics::default()
     };
     let n = 188;
     let curve = |f: &dyn Fn(f64) -> f64| (0..n).map(|i| f(i as f64 / n as f64)).collect();
