@@ -389,10 +389,7 @@ pub fn run_many(
             Ok(Outcome::Failed(e))
             | Err(crate::Error::Failure(e))
             | Err(crate::Error::Input(e)) => {
-                let failed = Layout::run_file(&r.id, run_files::FAILED);
-                let marked = root.exists(&failed).unwrap_or(false)
-                    || root.write(&failed, format!("{e}\n")).is_ok();
-                if !marked {
+                if !mark_failed(&root, r, &e) {
                     tally.unmarked.push(r.id.clone());
                 }
                 tally.failed.push((r.id.clone(), e));
@@ -402,9 +399,67 @@ pub fn run_many(
     Ok(tally)
 }
 
+/// Marks run `spec` failed with `error` after its worker gave up on it (a
+/// failure before its lock was taken, a panic, or a marker its worker
+/// could not write), under the run's kernel lock: not when it is done or
+/// another worker holds it now (its state is that worker's to say), so a
+/// finished run never carries a stale `failed`. Whether the run needs no
+/// further marking (`false`: the marker could not be written).
+fn mark_failed(root: &Confined, spec: &RunSpec, error: &str) -> bool {
+    let failed = Layout::run_file(&spec.id, run_files::FAILED);
+    if root.exists(&failed).unwrap_or(false) {
+        return true;
+    }
+    let lock_rel = Layout::lock_rel(&spec.id);
+    let Ok(file) = root.open_lock(&lock_rel) else {
+        return false;
+    };
+    match KernelLock::try_acquire_file(file, &root.shown(&lock_rel)) {
+        Ok(Some(_held)) => {
+            run_dir::done(root, spec).unwrap_or(false)
+                || root.write(&failed, format!("{error}\n")).is_ok()
+        }
+        Ok(None) => true,
+        Err(_) => false,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A run given up on is marked failed only under its lock: not while
+    /// another worker holds the run (it may be finishing it), and a marker
+    /// already there is left as it is.
+    #[test]
+    fn a_run_is_marked_failed_only_under_its_lock() {
+        let tmp = tempfile::tempdir().unwrap();
+        let root = Confined::new(tmp.path()).unwrap();
+        root.create_dir_all(Path::new("runs/r")).unwrap();
+        root.create_dir_all(Path::new("locks")).unwrap();
+        let spec = RunSpec {
+            id: "r".into(),
+            condition: 0,
+            seed: 1,
+            trials: 10,
+            preset_fnv: None,
+        };
+        let failed = Layout::run_file("r", run_files::FAILED);
+        let lock_rel = Layout::lock_rel("r");
+        let other = KernelLock::try_acquire_file(root.open_lock(&lock_rel).unwrap(), &lock_rel)
+            .unwrap()
+            .unwrap();
+        assert!(mark_failed(&root, &spec, "disk full"));
+        assert!(
+            !root.exists(&failed).unwrap(),
+            "marked under another's lock"
+        );
+        drop(other);
+        assert!(mark_failed(&root, &spec, "disk full"));
+        assert_eq!(root.read(&failed, 100, "marker").unwrap(), "disk full\n");
+        assert!(mark_failed(&root, &spec, "another"));
+        assert_eq!(root.read(&failed, 100, "marker").unwrap(), "disk full\n");
+    }
 
     #[test]
     fn temp_files_name_their_writer() {
