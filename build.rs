@@ -1,11 +1,17 @@
 //! Sets `MUSCLELAB_VERSION` to `musclelab <version> (<commit>[-dirty])`, or
 //! `(unknown)` without git, for the reports of `musclelab reproduce`.
 //!
-//! It reruns only when the commit, the index or a tracked top-level entry
-//! changes, not on every build.
+//! `-dirty` means the sources the binary is built from (`src`, `presets`,
+//! `build.rs`, `Cargo.toml`, `Cargo.lock`) differ from the commit. It reruns
+//! only when the commit or one of those sources changes: never for the git
+//! index (which `git status`, `git add` and many other commands rewrite),
+//! the tests or the docs, so none of those rebuilds the optimised binary.
 
 use std::path::Path;
 use std::process::Command;
+
+/// What the binary is built from: the entries whose edits make it dirty.
+const SOURCES: [&str; 5] = ["src", "presets", "build.rs", "Cargo.toml", "Cargo.lock"];
 
 fn git(args: &[&str]) -> Option<String> {
     let out = Command::new("git").args(args).output().ok()?;
@@ -17,15 +23,7 @@ fn git(args: &[&str]) -> Option<String> {
 fn main() {
     let version = env!("CARGO_PKG_VERSION");
     println!("cargo:rerun-if-changed=build.rs");
-    // The sources whose edits make the tree dirty.
-    for entry in [
-        "src",
-        "tests",
-        "presets",
-        "Cargo.toml",
-        "Cargo.lock",
-        "README.md",
-    ] {
+    for entry in SOURCES {
         if Path::new(entry).exists() {
             println!("cargo:rerun-if-changed={entry}");
         }
@@ -33,8 +31,8 @@ fn main() {
     let commit = git(&["rev-parse", "--short", "HEAD"]);
     if commit.is_some() {
         // In a worktree `.git` is a file: ask git where HEAD, the branch's
-        // ref and the index live.
-        let mut watched = vec!["HEAD".to_string(), "index".to_string()];
+        // ref live.
+        let mut watched = vec!["HEAD".to_string()];
         if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
             watched.push(branch);
         }
@@ -49,10 +47,10 @@ fn main() {
     }
     let label = match commit {
         Some(c) if !c.is_empty() => {
-            // `--no-optional-locks`: do not rewrite the index (which would
-            // trigger this script again).
-            let dirty = git(&["--no-optional-locks", "status", "--porcelain"])
-                .is_some_and(|s| !s.is_empty());
+            // `--no-optional-locks`: do not rewrite the index.
+            let mut args = vec!["--no-optional-locks", "status", "--porcelain", "--"];
+            args.extend(SOURCES);
+            let dirty = git(&args).is_some_and(|s| !s.is_empty());
             format!("{c}{}", if dirty { "-dirty" } else { "" })
         }
         _ => "unknown".to_string(),

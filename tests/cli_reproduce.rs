@@ -258,3 +258,136 @@ fn bad_input_is_exit_code_2_before_any_run() {
     refused(assert, "cannot create the directory");
     assert_eq!(read_text(&file), "x");
 }
+
+/// A rectangle of an SVG figure, px: left, top, right, bottom.
+type Box4 = (f64, f64, f64, f64);
+
+fn attr(element: &str, name: &str) -> Option<f64> {
+    let start = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    element[start..].split('"').next()?.parse().ok()
+}
+
+/// The polylines of a path's `d` ("M x,y L x,y ... [Z]"), and whether it
+/// is closed (a filled band).
+fn polylines(d: &str) -> (Vec<Vec<(f64, f64)>>, bool) {
+    let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
+    for token in d.split_whitespace() {
+        let (op, rest) = token.split_at(1);
+        let rest = rest.trim_end_matches('Z');
+        let Some((x, y)) = rest.split_once(',') else {
+            continue;
+        };
+        let p = (x.parse().unwrap(), y.parse().unwrap());
+        if op == "M" || lines.is_empty() {
+            lines.push(vec![p]);
+        } else {
+            lines.last_mut().unwrap().push(p);
+        }
+    }
+    (lines, d.trim_end().ends_with('Z'))
+}
+
+/// Whether the segment a-b passes through `r` (sampled every 0.25 px).
+fn segment_meets(r: Box4, a: (f64, f64), b: (f64, f64)) -> bool {
+    let n = ((b.0 - a.0).hypot(b.1 - a.1) / 0.25).ceil().max(1.0) as usize;
+    (0..=n).any(|k| {
+        let t = k as f64 / n as f64;
+        let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        x > r.0 && x < r.2 && y > r.1 && y < r.3
+    })
+}
+
+/// The legend boxes of `svg` that cover a line, a band, a circle or a mark
+/// of their own panel (each panel starts at its plot area's rectangle).
+fn covering_legends(svg: &str) -> Vec<String> {
+    let mut bad = Vec::new();
+    for panel in svg.split(r##"fill="white" stroke="#444"/>"##).skip(1) {
+        let legends: Vec<Box4> = panel
+            .lines()
+            .filter(|l| l.starts_with("<rect") && l.contains(r#"fill-opacity="0.8""#))
+            .map(|l| {
+                let (x, y) = (attr(l, "x").unwrap(), attr(l, "y").unwrap());
+                (
+                    x,
+                    y,
+                    x + attr(l, "width").unwrap(),
+                    y + attr(l, "height").unwrap(),
+                )
+            })
+            .collect();
+        for r in legends {
+            for l in panel.lines() {
+                let hit = if l.starts_with("<circle") {
+                    let (cx, cy, rad) = (
+                        attr(l, "cx").unwrap(),
+                        attr(l, "cy").unwrap(),
+                        attr(l, "r").unwrap(),
+                    );
+                    let (nx, ny) = (cx.clamp(r.0, r.2), cy.clamp(r.1, r.3));
+                    (nx - cx).hypot(ny - cy) < rad
+                } else if let Some(d) = l.strip_prefix("<path d=\"") {
+                    let (lines, closed) = polylines(d.split('"').next().unwrap());
+                    lines.iter().any(|pl| {
+                        let ring = closed.then(|| (pl[pl.len() - 1], pl[0]));
+                        pl.windows(2)
+                            .map(|w| (w[0], w[1]))
+                            .chain(ring)
+                            .any(|(a, b)| segment_meets(r, a, b))
+                    })
+                } else {
+                    false
+                };
+                if hit {
+                    bad.push(format!("legend {r:?} covers {}", &l[..l.len().min(120)]));
+                }
+            }
+        }
+    }
+    bad
+}
+
+/// The legends of the figures `reproduce` writes cover no data: each sits
+/// in a free corner of its plot, or beside it.
+#[test]
+fn figure_legends_cover_no_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("repro");
+    musclelab()
+        .args([
+            "reproduce",
+            "--trials",
+            "300",
+            "--seeds",
+            "2",
+            "--only",
+            "fig5-no-delay,fig11-constant-noise",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let mut checked = 0;
+    for entry in std::fs::read_dir(out.join("figures")).unwrap() {
+        let path = entry.unwrap().path();
+        let svg = read_text(&path);
+        let bad = covering_legends(&svg);
+        assert!(bad.is_empty(), "{}: {bad:#?}", path.display());
+        checked += svg.matches(r#"fill-opacity="0.8""#).count();
+    }
+    assert!(checked >= 4, "only {checked} legends were checked");
+}
+
+#[test]
+fn the_legend_check_sees_a_legend_over_a_line() {
+    let svg = concat!(
+        "<rect x=\"0\" y=\"0\" width=\"100\" height=\"100\" fill=\"white\" stroke=\"#444\"/>\n",
+        "<path d=\"M0.0,50.0 L100.0,50.0\" fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.6\"/>\n",
+        "<rect x=\"40.0\" y=\"40.0\" width=\"30.0\" height=\"20.0\" fill=\"white\" fill-opacity=\"0.8\" stroke=\"#ccc\"/>\n",
+    );
+    assert_eq!(covering_legends(svg).len(), 1);
+    assert!(covering_legends(
+        &svg.replace("L100.0,50.0", "L100.0,10.0")
+            .replace("M0.0,50.0", "M0.0,10.0")
+    )
+    .is_empty());
+}

@@ -419,3 +419,38 @@ fn bench_prints_steps_per_sec_last() {
         .unwrap();
     assert!(rate > 0.0);
 }
+
+/// `bench --plant` steps the plant alone: as many steps as asked, the same
+/// final state on every run (the plant is deterministic), the rate last.
+#[test]
+fn bench_plant_times_the_plant_alone_and_is_deterministic() {
+    let run = || {
+        let out = musclelab()
+            .args([
+                "bench",
+                "--plant",
+                "--preset",
+                "fig5-no-delay",
+                "--steps",
+                "2000",
+            ])
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        String::from_utf8(out).unwrap()
+    };
+    let (a, b) = (run(), run());
+    let line = |text: &str, key: &str| {
+        text.lines()
+            .find_map(|l| l.strip_prefix(key).map(str::to_string))
+            .unwrap_or_else(|| panic!("no {key} in {text}"))
+    };
+    assert_eq!(line(&a, "steps="), "2000");
+    assert_eq!(line(&a, "final_state="), line(&b, "final_state="));
+    assert!(line(&a, "plant=").contains("4 RK4 sub-steps"), "{a}");
+    let last = a.lines().last().unwrap();
+    assert!(last.starts_with("steps_per_sec="), "{a}");
+    assert!(!line(&a, "final_state=").contains("NaN"), "{a}");
+}

@@ -2,6 +2,10 @@
 
 use std::fmt::Write;
 
+mod legend;
+
+use legend::{Drawn, Rect};
+
 /// Line colours, one per series (seed), cycled.
 const PALETTE: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
@@ -129,6 +133,16 @@ impl Frame {
         self.left + (x - self.xlo) / (self.xhi - self.xlo) * self.pw
     }
 
+    /// The plot area, px.
+    fn plot(&self) -> Rect {
+        Rect {
+            x: self.left,
+            y: self.top,
+            w: self.pw,
+            h: self.ph,
+        }
+    }
+
     /// The y pixel of data `y`.
     fn sy(&self, y: f64) -> f64 {
         self.top + self.ph - (y - self.ylo) / (self.yhi - self.ylo) * self.ph
@@ -137,8 +151,22 @@ impl Frame {
 
 impl Chart {
     /// Draws the chart into `out` with its top-left corner at `(x0, y0)`.
+    /// The legend takes the first corner of the plot area that covers no
+    /// data, else a column to the right of a narrowed plot area.
     pub fn render_into(&self, out: &mut String, x0: f64, y0: f64) {
-        let f = self.frame(x0, y0);
+        let entries = self.legend_entries();
+        let size = legend_size(&entries);
+        let mut f = self.frame(x0, y0, 0.0);
+        let corner = legend::free_corner(&f.plot(), size, 6.0, &self.drawn(&f));
+        let place = corner.unwrap_or_else(|| {
+            f = self.frame(x0, y0, size.0 + 12.0);
+            Rect {
+                x: f.left + f.pw + 8.0,
+                y: f.top,
+                w: size.0,
+                h: size.1,
+            }
+        });
         self.axes(out, &f);
         let _ = writeln!(out, r##"<g clip-path="url(#clip{})">"##, clip_id(x0, y0));
         self.circles(out, &f);
@@ -146,16 +174,18 @@ impl Chart {
         self.lines(out, &f);
         self.marks(out, &f);
         let _ = writeln!(out, "</g>");
-        self.legend(out, &f);
+        if !entries.is_empty() {
+            legend(out, &entries, &place);
+        }
     }
 
     /// The plot area of the panel at `(x0, y0)` and the data ranges: every
     /// point, band, circle and mark inside (one scale on both axes when
-    /// `equal_aspect`).
-    fn frame(&self, x0: f64, y0: f64) -> Frame {
+    /// `equal_aspect`), `reserve` px narrower than the panel allows.
+    fn frame(&self, x0: f64, y0: f64, reserve: f64) -> Frame {
         let (w, h) = PANEL;
         let (pw, ph) = (
-            w - MARGIN_LEFT - MARGIN_RIGHT,
+            w - MARGIN_LEFT - MARGIN_RIGHT - reserve,
             h - MARGIN_TOP - MARGIN_BOTTOM,
         );
         let xs = self
@@ -368,10 +398,10 @@ impl Chart {
         }
     }
 
-    /// The legend: series, then the circles and marks.
-    fn legend(&self, out: &mut String, f: &Frame) {
-        let (left, top, pw) = (f.left, f.top, f.pw);
-        let mut entries: Vec<(String, &str)> = self
+    /// The legend's entries: the series, then the circles and marks, each
+    /// with its colour.
+    fn legend_entries(&self) -> Vec<(String, &'static str)> {
+        let mut entries: Vec<(String, &'static str)> = self
             .series
             .iter()
             .enumerate()
@@ -383,36 +413,73 @@ impl Chart {
                 .iter()
                 .map(|m| (format!("× {}", m.label), "black")),
         );
-        // Wide enough for the longest label (about 6.5 px a character at
-        // 12 px), at least the 144 px it always had.
-        let longest = entries
-            .iter()
-            .map(|(l, _)| l.chars().count())
-            .max()
-            .unwrap_or(0);
-        let width = (30.0 + 6.5 * longest as f64).max(144.0);
-        if !entries.is_empty() {
-            let _ = writeln!(
-                out,
-                r##"<rect x="{:.1}" y="{:.1}" width="{width:.1}" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ccc"/>"##,
-                left + pw - width - 12.0,
-                top + 3.0,
-                16.0 * entries.len() as f64 + 4.0
-            );
+        entries
+    }
+
+    /// What the chart draws inside `f`, in pixels (what the legend must
+    /// not cover): the lines between non-finite points, the bands, the
+    /// circles, the marks.
+    fn drawn(&self, f: &Frame) -> Drawn {
+        let px = |(x, y): (f64, f64)| (f.sx(x), f.sy(y));
+        let mut drawn = Drawn::default();
+        for s in &self.series {
+            for run in s.points.split(|p| !(p.0.is_finite() && p.1.is_finite())) {
+                drawn.lines.push(run.iter().copied().map(px).collect());
+            }
+            let band: Vec<_> = s
+                .band
+                .iter()
+                .filter(|b| b.0.is_finite() && b.1.is_finite() && b.2.is_finite())
+                .collect();
+            if band.len() > 1 {
+                let upper = band.iter().map(|b| px((b.0, b.2)));
+                let lower = band.iter().rev().map(|b| px((b.0, b.1)));
+                drawn.areas.push(upper.chain(lower).collect());
+            }
         }
-        for (k, (label, colour)) in entries.iter().enumerate() {
-            let y = top + 14.0 + 16.0 * k as f64;
-            let x = left + pw - width - 6.0;
-            let _ = writeln!(
-                out,
-                r##"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{y:.1}" font-size="12">{}</text>"##,
-                y - 4.0,
-                x + 18.0,
-                y - 4.0,
-                x + 24.0,
-                escape(label)
-            );
+        for c in &self.circles {
+            let r = c.radius / (f.xhi - f.xlo) * f.pw;
+            drawn.discs.push((px(c.centre), r));
         }
+        for m in &self.marks {
+            drawn.discs.push((px(m.at), 6.0 * std::f64::consts::SQRT_2));
+        }
+        drawn
+    }
+}
+
+/// The legend box's size for `entries`: wide enough for the longest label
+/// (about 7 px a character of 12 px sans-serif), at least 144 px; 16 px a
+/// row.
+fn legend_size(entries: &[(String, &str)]) -> (f64, f64) {
+    let longest = entries
+        .iter()
+        .map(|(l, _)| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let width = (30.0 + 7.0 * longest as f64).max(144.0);
+    (width, 16.0 * entries.len() as f64 + 4.0)
+}
+
+/// Draws the legend's box at `at` and its entries in it.
+fn legend(out: &mut String, entries: &[(String, &str)], at: &Rect) {
+    let _ = writeln!(
+        out,
+        r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ccc"/>"##,
+        at.x, at.y, at.w, at.h
+    );
+    for (k, (label, colour)) in entries.iter().enumerate() {
+        let y = at.y + 11.0 + 16.0 * k as f64;
+        let x = at.x + 6.0;
+        let _ = writeln!(
+            out,
+            r##"<line x1="{x:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{y:.1}" font-size="12">{}</text>"##,
+            y - 4.0,
+            x + 18.0,
+            y - 4.0,
+            x + 24.0,
+            escape(label)
+        );
     }
 }
 
