@@ -181,7 +181,16 @@ pub fn run_local(
     execute::check_runs(dir, &runs)?;
     let root = files::Confined::new(dir)?;
     let states: Vec<status::RunStatus> = runs.iter().map(|r| status::of(&root, r)).collect();
-    let bar = progress_bar(&runs, &states, jobs);
+    let todo = states
+        .iter()
+        .filter(|s| s.state != status::State::Done)
+        .count();
+    let bar = progress_bar(&runs, &states);
+    let ended = std::sync::atomic::AtomicUsize::new(0);
+    let threads = jobs.min(todo.max(1));
+    let plural = if threads == 1 { "" } else { "s" };
+    let runs_message = |ended: usize| format!("runs {ended}/{todo} on {threads} thread{plural}");
+    bar.set_message(runs_message(0));
     let stop = stop_flag();
     let tally = execute::run_many(
         dir,
@@ -193,6 +202,9 @@ pub fn run_local(
         &|r, o| {
             if let execute::Outcome::Failed(e) = o {
                 bar.suspend(|| eprintln!("musclelab: run {} failed: {e}", r.id));
+            }
+            if !matches!(o, execute::Outcome::AlreadyDone) {
+                bar.set_message(runs_message(ended.fetch_add(1, Ordering::SeqCst) + 1));
             }
         },
     )?;
@@ -209,9 +221,9 @@ pub fn run_local(
 }
 
 /// A progress bar over the trials the unfinished `runs` (with their
-/// `states`) have left, saying how many runs on how many of `jobs`
-/// threads; drawn only when stderr is a terminal.
-fn progress_bar(runs: &[&RunSpec], states: &[status::RunStatus], jobs: usize) -> ProgressBar {
+/// `states`) have left: trials done, trials a second, time left, and a
+/// message (the runs ended); drawn only when stderr is a terminal.
+fn progress_bar(runs: &[&RunSpec], states: &[status::RunStatus]) -> ProgressBar {
     let left = runs
         .iter()
         .zip(states)
@@ -224,14 +236,9 @@ fn progress_bar(runs: &[&RunSpec], states: &[status::RunStatus], jobs: usize) ->
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
     bar.set_style(
-        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} {msg}")
+        ProgressStyle::with_template("{bar:30} trial {pos}/{len} {per_sec} eta {eta} · {msg}")
             .expect("valid template"),
     );
-    let todo = states
-        .iter()
-        .filter(|s| s.state != status::State::Done)
-        .count();
-    bar.set_message(format!("{todo} runs on {} threads", jobs.min(todo.max(1))));
     bar
 }
 
