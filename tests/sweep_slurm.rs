@@ -6,7 +6,8 @@
 //! (spaces, quotes, `$(...)`, `%j`, `#`, `;`), which must reach Slurm as
 //! one path.
 //!
-//! Without a cluster the test says so and passes, except where
+//! Without a cluster each test prints `skipped: no Slurm cluster` (on the
+//! terminal, past the test harness's capture) and passes, except where
 //! `MUSCLELAB_REQUIRE_SLURM=1` (`.ci/run` sets it after starting the
 //! cluster): there it fails.
 
@@ -37,7 +38,15 @@ fn have_slurm() -> bool {
         !required,
         "MUSCLELAB_REQUIRE_SLURM=1 but Slurm does not answer (sinfo): start it with `scripts/slurm-local.sh start`"
     );
-    eprintln!("sweep_slurm: no Slurm cluster answers (sinfo); start one with `scripts/slurm-local.sh start` to run this test");
+    // Written to stderr directly, not through the test harness's capture
+    // (which shows `eprintln!` only for a failing test): a user running
+    // the suite sees that this test did not run.
+    use std::io::Write;
+    let _ = writeln!(
+        std::io::stderr(),
+        "skipped: no Slurm cluster (sinfo does not answer): {} did not run; `eval \"$(scripts/slurm-local.sh start)\"` starts one",
+        std::thread::current().name().unwrap_or("this test")
+    );
     false
 }
 
