@@ -15,7 +15,7 @@ use musclelab::sweep::manifest::{Manifest, RunSpec};
 use musclelab::sweep::plan;
 use musclelab::sweep::plan_write::{self, Written};
 use musclelab::sweep::slurm::{self, SlurmOptions};
-use musclelab::sweep::{gather, report, status};
+use musclelab::sweep::{gather, report, reuse, status};
 use musclelab::{files, reproduce, Error, Result};
 
 #[derive(Args, Debug)]
@@ -35,6 +35,9 @@ enum Action {
         /// The sweep directory (created; refused if it holds another sweep).
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// Take the finished runs of these sweeps that are the same run (preset, trials, build) instead of training them.
+        #[arg(long, value_name = "DIR", num_args = 1..)]
+        reuse: Vec<PathBuf>,
     },
     /// Run the unfinished runs (all of them, or one Slurm array task's).
     Run(RunArgs),
@@ -47,6 +50,8 @@ enum Action {
         #[arg(long)]
         json: bool,
     },
+    /// Compress the per-trial rows of the finished runs (kept once, gzip), for archiving; gather, status and tui read it as before.
+    Compact { dir: PathBuf },
     /// DIR/runs.csv, DIR/conditions.csv (mean, sd, 95% interval), figures and DIR/REPORT.md.
     Gather {
         dir: PathBuf,
@@ -96,7 +101,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             super::print_text(musclelab::sweep::EXAMPLE);
             Ok(())
         }
-        Action::Plan { sweep, out } => plan_cmd(sweep, out),
+        Action::Plan { sweep, out, reuse } => plan_cmd(sweep, out, reuse),
         Action::Run(a) => run_cmd(a),
         Action::Slurm(a) => slurm_cmd(a),
         Action::Status { dir, json } => {
@@ -109,6 +114,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
             }
             Ok(())
         }
+        Action::Compact { dir } => compact_cmd(dir),
         Action::Gather { dir, partial } => {
             let g = gather_cmd(
                 dir,
@@ -116,6 +122,13 @@ pub fn run(args: &SweepArgs) -> Result<()> {
                 &format!("musclelab sweep gather {}", slurm::quote_path(dir)),
                 "",
             )?;
+            for (column, ids) in g.missing_columns() {
+                eprintln!(
+                    "musclelab: {column} is empty for {} run(s) written by an older musclelab (first: {}); said in REPORT.md",
+                    ids.len(),
+                    ids[0]
+                );
+            }
             out!(
                 "gathered {} of {} runs into {}",
                 g.rows.len(),
@@ -127,12 +140,58 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     }
 }
 
-fn plan_cmd(sweep: &Path, out: &Path) -> Result<()> {
+fn compact_cmd(dir: &Path) -> Result<()> {
+    let c = musclelab::sweep::compact::compact(dir)?;
+    let mb = |b: u64| b as f64 / 1e6;
+    out!(
+        "compacted {} run(s) of {} ({:.1} MB -> {:.1} MB); {} compact already; {} left as they are",
+        c.runs,
+        dir.display(),
+        mb(c.before),
+        mb(c.after),
+        c.already,
+        c.left.len()
+    );
+    for (id, why) in c.left.iter().take(10) {
+        eprintln!("musclelab: {id}: left as it is: {why}");
+    }
+    if c.left.len() > 10 {
+        eprintln!(
+            "musclelab: ... and {} more left as they are",
+            c.left.len() - 10
+        );
+    }
+    Ok(())
+}
+
+fn plan_cmd(sweep: &Path, out: &Path, reuse_dirs: &[PathBuf]) -> Result<()> {
     let label = sweep.display().to_string();
     let text = files::read_bounded(sweep, files::PRESET_LIMIT, "sweep file")?;
     let file = SweepFile::parse(&text, &label)?;
-    let plan = plan::expand(&file, &label, &text)?;
-    let written = plan_write::write(&plan, out, &text)?;
+    let mut plan = plan::expand(&file, &label, &text)?;
+    let sources = reuse::sources(reuse_dirs)?;
+    let found = reuse::mark(&mut plan, &sources);
+    let copied = std::cell::Cell::new(0);
+    let bring = |root: &files::Confined| {
+        for m in &found {
+            copied.set(copied.get() + reuse::bring(root, &plan, &sources, m)?);
+        }
+        Ok(())
+    };
+    let written = plan_write::write_reusing(&plan, out, &text, &bring)?;
+    if written == Written::New && !reuse_dirs.is_empty() {
+        out!(
+            "reused {} finished run(s) of {} ({} file(s) copied, the rest hard links); {} to train",
+            found.len(),
+            reuse_dirs
+                .iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            copied.get(),
+            plan.manifest.runs.len() - found.len()
+        );
+    }
     let m = &plan.manifest;
     let trials: u64 = m.runs.iter().map(|r| r.trials).sum();
     match written {

@@ -72,6 +72,24 @@ fn refuse_shared_history(checkpoint: &Path, history: &Path) -> Result<()> {
     )))
 }
 
+/// Refuses (exit code 2) to write checkpoint `checkpoint` whose history
+/// `history` is there only compressed (`sweep compact` of a finished run):
+/// nothing is written; `gunzip -k` gives the history back, byte for byte.
+fn refuse_compacted(checkpoint: &Path, history: &Path) -> Result<()> {
+    if !files::only_compressed(history) {
+        return Ok(());
+    }
+    let gz = files::gz_path(history);
+    Err(Error::input(format!(
+        "{}: its history is compressed ({}, by `musclelab sweep compact`): a compacted run is \
+         finished and read-only, so nothing is written; to train it on, `gunzip -k {}` first, \
+         or save to another checkpoint (--save)",
+        checkpoint.display(),
+        gz.display(),
+        gz.display()
+    )))
+}
+
 /// Takes the kernel lock of the open history `file` (at `path`), without
 /// waiting: another process holding it is an error (exit code 2).
 fn lock_history(file: &File, path: &Path) -> Result<()> {
@@ -114,6 +132,7 @@ impl CheckpointWriter {
         let real = files::real_path(&end);
         writer._lock = Some(Lock::acquire(&real)?);
         writer.history = history::history_path(&real);
+        refuse_compacted(&real, &writer.history)?;
         refuse_shared_history(&real, &writer.history)?;
         writer.hold_history()?;
         files::remove_stale_temps(&real);

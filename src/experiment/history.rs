@@ -153,7 +153,9 @@ pub fn read(
     mut visit: impl FnMut(TrialMetrics),
 ) -> Result<HistoryMark, String> {
     let label = path.display();
-    let file = files::open_regular(path, u64::MAX, "history").map_err(|e| e.to_string())?;
+    // A finished sweep run's history compressed by `sweep compact` reads
+    // as the plain file.
+    let file = files::open_plain_or_gz(path, u64::MAX, "history").map_err(|e| e.to_string())?;
     let mut reader = BufReader::new(file);
     let mut line = Vec::new();
     let mut lines = 0u64;

@@ -4,14 +4,18 @@
 //! dead processes cleaned up; [`Confined`] for the files of a sweep
 //! directory, where nothing is followed. docs/REFERENCE.md "Files" states the rules.
 
+mod compressed;
 mod confined;
+mod link;
 mod lock;
 mod read;
 mod target;
 mod temp;
 mod write;
 
+pub use compressed::{gz_path, only_compressed, open_plain_or_gz, read_plain_or_gz, GZ};
 pub use confined::{read_no_follow, Confined};
+pub use link::Linked;
 pub use lock::{holder_is_dead, host, Holder, KernelLock, Lock};
 pub use read::{open_regular, read_bounded, CHECKPOINT_LIMIT, PRESET_LIMIT};
 pub use target::{real_path, same_file, Target};

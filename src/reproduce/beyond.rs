@@ -230,7 +230,13 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
 
 /// The rows of a run's metrics CSV (`None` if it cannot be read whole).
 pub(crate) fn read_history(path: &Path) -> Option<Vec<TrialMetrics>> {
-    let text = crate::files::read_no_follow(path, 1 << 40)?;
+    let text = crate::files::read_no_follow(path, 1 << 40).or_else(|| {
+        // A compacted sweep run keeps its rows once: its checkpoint's
+        // history, compressed (`sweep compact`).
+        let ckpt = path.with_file_name(crate::sweep::manifest::run_files::CHECKPOINT);
+        let history = crate::experiment::history::history_path(&ckpt);
+        crate::files::read_plain_or_gz(&history, 1 << 40)
+    })?;
     text.lines().skip(1).map(parse_row).collect()
 }
 

@@ -16,7 +16,6 @@ pub use super::run_dir::check_runs;
 use crate::error::{Error, Result};
 use crate::experiment::checkpoint;
 use crate::experiment::checkpoint_writer::CheckpointWriter;
-use crate::experiment::metrics::write_history_csv;
 use crate::experiment::training::{self, Ended, Session, TrainingHooks};
 use crate::experiment::{Run, TraceCsv};
 use crate::files::{self, Confined, KernelLock};
@@ -193,6 +192,9 @@ fn begin(root: &Confined, spec: &RunSpec, previous: Option<&str>) -> Result<Opti
         }
     }
     root.remove(&Layout::run_file(&spec.id, run_files::FAILED))?;
+    // Written at the end again; while it is a second name of the history,
+    // the checkpoint's writer would refuse that history.
+    root.remove(&Layout::run_file(&spec.id, run_files::METRICS))?;
     run_dir::check_run(root, &spec.id)?;
     tidy(root, &spec.id, previous);
     Ok(None)
@@ -299,9 +301,7 @@ fn write_results(
     let file = |name: &str| Layout::run_file(&spec.id, name);
     let mut trace = Vec::new();
     let greedy = run.greedy_trial(0, Some(&mut trace));
-    root.write_with(&file(run_files::METRICS), |w| {
-        write_history_csv(&run.history, w)
-    })?;
+    run_dir::keep_metrics(root, &spec.id, run)?;
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
     root.write(&file(run_files::GREEDY), csv.as_str())?;

@@ -19,6 +19,9 @@ pub struct RunRow {
     pub line: String,
     /// The metric columns' values (`None`: empty cell).
     pub values: Vec<Option<f64>>,
+    /// The metric columns its `result.csv` lacks (an older musclelab's):
+    /// empty in [`line`](Self::line).
+    pub missing: Vec<String>,
 }
 
 /// One condition's statistics over its finished runs.
@@ -92,6 +95,24 @@ impl Gathered {
             None,
             f,
         )
+    }
+
+    /// The metric columns some finished runs lack (their `result.csv` is an
+    /// older musclelab's), each with those runs' ids: empty cells there.
+    pub fn missing_columns(&self) -> Vec<(String, Vec<String>)> {
+        let mut out: Vec<(String, Vec<String>)> = Vec::new();
+        for c in &self.columns {
+            let ids: Vec<String> = self
+                .rows
+                .iter()
+                .filter(|r| r.missing.contains(c))
+                .map(|r| r.run.id.clone())
+                .collect();
+            if !ids.is_empty() {
+                out.push((c.clone(), ids));
+            }
+        }
+        out
     }
 
     /// As [`paired_by`](Self::paired_by), of the values themselves.
@@ -272,7 +293,7 @@ fn finished_rows(
         if st.state != State::Done {
             continue;
         }
-        let line = result::read_row(root, &run.id)?;
+        let (line, missing) = result::read_row_of(root, &run.id)?;
         let cells = split_line(&line);
         let values = cells[result::KEY_COLUMNS.len()..]
             .iter()
@@ -282,6 +303,7 @@ fn finished_rows(
             run: run.clone(),
             line,
             values,
+            missing,
         });
     }
     Ok(rows)

@@ -47,6 +47,11 @@ pub struct RunSpec {
     /// musclelabs that did not record it (their presets are not checked).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset_fnv: Option<String>,
+    /// Where the run's results were taken from by `sweep plan --reuse`
+    /// (`DIR/runs/<id>` of another sweep of the same build), instead of
+    /// training it; `None` for a run trained here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reused_from: Option<String>,
 }
 
 /// The hash [`RunSpec::preset_fnv`] records of a preset's text.
@@ -270,6 +275,15 @@ impl Manifest {
                 r.id, r.trials
             ));
         }
+        if r.reused_from
+            .as_deref()
+            .is_some_and(|t| t.chars().any(char::is_control))
+        {
+            return Err(format!(
+                "run `{}`: `reused_from` holds a control character",
+                r.id
+            ));
+        }
         if let Some(h) = &r.preset_fnv {
             if h.len() != 16 || !h.chars().all(|c| c.is_ascii_hexdigit()) {
                 return Err(format!(
@@ -385,6 +399,7 @@ mod tests {
             seed,
             trials: 20,
             preset_fnv: Some(preset_hash("(version: 1)")),
+            reused_from: None,
         };
         Manifest {
             version: MANIFEST_VERSION,

@@ -14,14 +14,17 @@
 //! ```text
 //! DIR/sweep.ron            the sweep file as given
 //! DIR/manifest.json        conditions and runs (ids, seeds, trials); written last by `plan`
-//! DIR/runs/<id>/           preset.ron, checkpoint.ckpt(.history), metrics.csv, greedy.csv,
-//!                          path.csv, curves.csv, result.csv, and `done`, written last
+//! DIR/runs/<id>/           preset.ron, checkpoint.ckpt(.history), metrics.csv (a second name
+//!                          of the history: one copy on disk), greedy.csv, path.csv,
+//!                          curves.csv, result.csv, and `done`, written last; after
+//!                          `compact`, checkpoint.ckpt.history.gz instead of the two
 //! DIR/locks/<id>.lock      the run's kernel lock (never removed)
 //! DIR/logs/<id>.log        where and when the run ran (not a result)
 //! DIR/runs.csv, conditions.csv, figures/, REPORT.md     from `gather`
 //! DIR/sweep.sbatch, gather.sbatch, slurm/               from `slurm`
 //! ```
 
+pub mod compact;
 pub mod execute;
 pub mod file;
 pub mod gather;
@@ -31,6 +34,7 @@ pub mod plan_write;
 pub mod pool;
 pub mod report;
 pub mod result;
+pub mod reuse;
 pub mod run_dir;
 pub mod shell;
 pub mod slurm;

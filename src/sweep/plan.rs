@@ -374,6 +374,7 @@ fn run_specs(planned: &[Planned], seeds: &[u64]) -> Vec<RunSpec> {
                 seed,
                 trials: p.condition.trials,
                 preset_fnv: None,
+                reused_from: None,
             });
         }
     }

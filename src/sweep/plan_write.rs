@@ -96,6 +96,19 @@ fn clean_interrupted(root: &Confined) -> Result<bool> {
 /// refused otherwise. A plan that was interrupted (killed) is cleaned up and
 /// made again by the same command.
 pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
+    write_reusing(plan, dir, sweep_text, &|_| Ok(()))
+}
+
+/// As [`write`], with `reuse` called once every run's preset is written and
+/// before the manifest (the runs `sweep plan --reuse` takes from other
+/// sweeps brought in): what it brought goes with `runs/` if it fails or the
+/// plan is killed.
+pub fn write_reusing(
+    plan: &Plan,
+    dir: &Path,
+    sweep_text: &str,
+    reuse: &dyn Fn(&Confined) -> Result<()>,
+) -> Result<Written> {
     let root = open_dir(dir)?;
     if let Some(written) = already_planned(&root, dir, plan)? {
         return Ok(written);
@@ -129,7 +142,7 @@ pub fn write(plan: &Plan, dir: &Path, sweep_text: &str) -> Result<Written> {
         ))
     })?;
     let sweep_text = write_sweep_file.then_some(sweep_text);
-    if let Err(e) = write_files(&root, plan, sweep_text) {
+    if let Err(e) = write_files(&root, plan, sweep_text, reuse) {
         // Leave no half-planned sweep behind (a full disk): what this plan
         // created goes (and only that), so the same plan can be tried again.
         let _ = root.remove(Path::new(MANIFEST));
@@ -216,7 +229,12 @@ fn check_free(root: &Confined, dir: &Path) -> Result<()> {
 
 /// The directories, every run's preset, the sweep file (when `sweep_text`
 /// is to be written) and the manifest, then the marker removed.
-fn write_files(root: &Confined, plan: &Plan, sweep_text: Option<&str>) -> Result<()> {
+fn write_files(
+    root: &Confined,
+    plan: &Plan,
+    sweep_text: Option<&str>,
+    reuse: &dyn Fn(&Confined) -> Result<()>,
+) -> Result<()> {
     for d in ["runs", "locks", "logs"] {
         root.create_dir_all(Path::new(d))?;
     }
@@ -228,6 +246,7 @@ fn write_files(root: &Confined, plan: &Plan, sweep_text: Option<&str>) -> Result
             preset::to_ron(&config),
         )?;
     }
+    reuse(root)?;
     if let Some(text) = sweep_text {
         root.write(Path::new("sweep.ron"), text)?;
     }

@@ -186,6 +186,15 @@ pub fn paired_table(g: &Gathered, links: &str) -> String {
     out
 }
 
+/// Up to five ids in backquotes, then how many more.
+fn shown_ids(ids: &[String]) -> String {
+    let shown: Vec<String> = ids.iter().take(5).map(|id| format!("`{id}`")).collect();
+    match ids.len() {
+        n if n > 5 => format!("{} and {} more", shown.join(", "), n - 5),
+        _ => shown.join(", "),
+    }
+}
+
 /// `REPORT.md`: what was gathered, the sections given (the paper's claims
 /// for `reproduce`), the conditions' table and the figures. Links are
 /// relative to the sweep directory, each prefixed with `links`.
@@ -222,6 +231,14 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
             out,
             "- **partial**: not finished and left out: {}",
             ids.join(", ")
+        );
+    }
+    for (column, ids) in g.missing_columns() {
+        let _ = writeln!(
+            out,
+            "- **older results**: `{column}` is empty for {} run(s) whose `result.csv` an older musclelab wrote: {}",
+            ids.len(),
+            shown_ids(&ids)
         );
     }
     let _ = writeln!(

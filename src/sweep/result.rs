@@ -172,27 +172,76 @@ pub fn row(id: &str, condition: &str, run: &Run, greedy: &TrialMetrics) -> Strin
 /// The row run `id` wrote in its `result.csv` (no line break), checked: a
 /// regular file (never followed) with this musclelab's header and a row of
 /// as many cells that names run `id`. Else an error (exit code 2) naming
-/// the file.
+/// the file. A `result.csv` of an older musclelab, whose header lacks some
+/// of this one's metric columns, reads too: see [`read_row_of`].
 pub fn read_row(root: &Confined, id: &str) -> Result<String> {
+    read_row_of(root, id).map(|(line, _)| line)
+}
+
+/// As [`read_row`], with the metric columns the file lacks: a header of
+/// the key columns and some of this musclelab's metric columns (an older
+/// musclelab's, before metrics were added) gives the row in this header's
+/// order with those cells empty, and their names. A header with a column
+/// this musclelab does not know (a newer one's) is refused.
+pub fn read_row_of(root: &Confined, id: &str) -> Result<(String, Vec<String>)> {
     let rel = Layout::run_file(id, run_files::RESULT);
     let path = root.shown(&rel);
     let text = root.read(&rel, 1 << 20, "run result")?;
     let mut lines = text.lines();
-    if lines.next() != Some(header().as_str()) {
+    let head = lines.next().unwrap_or_default();
+    let now = header();
+    let Some(missing) = missing_columns(head, &now) else {
         return Err(Error::input(format!(
             "{}: its columns are not this musclelab's (written by another version?)",
             path.display()
         )));
-    }
+    };
     let line = lines.next().unwrap_or_default().to_string();
     let cells = split_line(&line);
-    if cells.len() != KEY_COLUMNS.len() + metric_columns().len() || cells[0] != id {
+    if cells.len() != head.split(',').count() || cells[0] != id {
         return Err(Error::input(format!(
             "{}: not the result of run `{id}`",
             path.display()
         )));
     }
-    Ok(line)
+    if missing.is_empty() {
+        return Ok((line, missing));
+    }
+    let names: Vec<&str> = head.split(',').collect();
+    let line = now
+        .split(',')
+        .map(|c| {
+            names
+                .iter()
+                .position(|n| *n == c)
+                .map_or(String::new(), |k| cell(&cells[k]))
+        })
+        .collect::<Vec<_>>()
+        .join(",");
+    Ok((line, missing))
+}
+
+/// The metric columns of header `now` that header `head` lacks, when
+/// `head` starts with the key columns and holds only columns of `now`,
+/// each once; `None` otherwise.
+fn missing_columns(head: &str, now: &str) -> Option<Vec<String>> {
+    if head == now {
+        return Some(Vec::new());
+    }
+    let names: Vec<&str> = head.split(',').collect();
+    let known: Vec<&str> = now.split(',').collect();
+    let keyed = names.len() > KEY_COLUMNS.len() && names[..KEY_COLUMNS.len()] == KEY_COLUMNS;
+    let unique = names.iter().collect::<std::collections::HashSet<_>>().len() == names.len();
+    if !keyed || !unique || !names.iter().all(|n| known.contains(n)) {
+        return None;
+    }
+    Some(
+        known
+            .iter()
+            .filter(|c| !names.contains(c))
+            .map(|c| c.to_string())
+            .collect(),
+    )
 }
 
 /// Moving averages over `window` values, sampled at up to

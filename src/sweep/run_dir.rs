@@ -2,12 +2,15 @@
 //! `sweep run` makes before it touches a run and `sweep status` makes
 //! before it reports one.
 
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 use super::manifest::{run_files, Layout, Manifest, RunSpec};
 use super::result;
 use crate::error::{Error, Result};
-use crate::experiment::history::history_path;
+use crate::experiment::history::{fnv1a, history_path, EMPTY_HASH};
+use crate::experiment::metrics::{write_history_csv, CSV_HEADER};
+use crate::experiment::Run;
 use crate::files::Confined;
 
 /// The files of a run directory, other than its temp files.
@@ -30,6 +33,7 @@ pub fn run_file_names() -> Vec<String> {
     .collect();
     names.push(format!("{ckpt}.lock"));
     names.push(format!("{history}.lock"));
+    names.push(format!("{history}{}", crate::files::GZ));
     names.push(history);
     names
 }
@@ -79,4 +83,51 @@ pub fn done(root: &Confined, run: &RunSpec) -> Result<bool> {
         ))
     })?;
     Ok(true)
+}
+
+/// Whether the history file `rel` holds exactly `run`'s rows under this
+/// musclelab's header: the bytes `metrics.csv` would have.
+fn holds_metrics_of(root: &Confined, rel: &Path, run: &Run) -> bool {
+    let whole = CSV_HEADER.len() as u64 + 1 + run.history.bytes();
+    if !root
+        .metadata(rel)
+        .is_some_and(|m| m.is_file() && m.len() == whole)
+    {
+        return false;
+    }
+    let Ok(Some(file)) = root.open_read(rel) else {
+        return false;
+    };
+    let mut reader = BufReader::with_capacity(1 << 16, file.take(whole));
+    let mut header = Vec::new();
+    if reader.read_until(b'\n', &mut header).is_err()
+        || header != format!("{CSV_HEADER}\n").as_bytes()
+    {
+        return false;
+    }
+    let mut hash = EMPTY_HASH;
+    loop {
+        let chunk = match reader.fill_buf() {
+            Ok([]) => return hash == run.history.hash(),
+            Ok(c) => c,
+            Err(_) => return false,
+        };
+        hash = fnv1a(hash, chunk);
+        let n = chunk.len();
+        reader.consume(n);
+    }
+}
+
+/// Writes run `id`'s `metrics.csv` once its checkpoint is saved at its
+/// end: a second name (a hard link) of the checkpoint's history, which
+/// holds the same bytes, so each row is kept once on disk; a file of its
+/// own where the history is not those bytes or the file system has no
+/// hard links. Atomic either way.
+pub fn keep_metrics(root: &Confined, id: &str, run: &Run) -> Result<()> {
+    let metrics = Layout::run_file(id, run_files::METRICS);
+    let history = history_path(&Layout::run_file(id, run_files::CHECKPOINT));
+    if holds_metrics_of(root, &history, run) && root.link_as(&history, &metrics)?.is_some() {
+        return Ok(());
+    }
+    root.write_with(&metrics, |w| write_history_csv(&run.history, w))
 }

@@ -262,6 +262,7 @@ pub fn json(manifest: &Manifest, states: &[RunStatus]) -> serde_json::Value {
                 "state": s.state.name(),
                 "trials_done": if s.count_error.is_some() { serde_json::Value::Null } else { s.trials_done.into() },
                 "trials": r.trials, "holder": s.holder, "error": s.error, "count_error": s.count_error,
+                "reused_from": r.reused_from,
             })
         })
         .collect();
@@ -283,6 +284,17 @@ pub fn table(manifest: &Manifest, states: &[RunStatus]) -> String {
         c[3],
         c[4]
     );
+    let reused = manifest
+        .runs
+        .iter()
+        .filter(|r| r.reused_from.is_some())
+        .count();
+    if reused > 0 {
+        let _ = writeln!(
+            out,
+            "{reused} of them reused from other sweeps by `sweep plan --reuse`, not trained here (manifest.json `reused_from`)"
+        );
+    }
     let width = manifest
         .conditions
         .iter()

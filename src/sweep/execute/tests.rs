@@ -15,6 +15,7 @@ fn a_run_is_marked_failed_only_under_its_lock() {
         seed: 1,
         trials: 10,
         preset_fnv: None,
+        reused_from: None,
     };
     let failed = Layout::run_file("r", run_files::FAILED);
     let lock_rel = Layout::lock_rel("r");
