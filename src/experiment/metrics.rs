@@ -11,9 +11,9 @@ pub mod table;
 pub use min_jerk::min_jerk_fit;
 pub use recorder::{Recorder, StepSample};
 pub use shape::{
-    cocontraction, endpoint_vibration, lateral_error, oscillation, peak_speed, peak_to_mean_speed,
-    speed_peaks, Oscillation, SpeedPeaks, MOVING_FRACTION, OSCILLATION_AFTER_PEAK,
-    OSCILLATION_HZ_STEP, STILL_PEAK, VIBRATION_AVERAGE, VIBRATION_WINDOW,
+    cocontraction, endpoint_vibration, lateral_error, movement_time, oscillation, peak_speed,
+    peak_to_mean_speed, speed_peaks, Oscillation, SpeedPeaks, MOVING_FRACTION,
+    OSCILLATION_AFTER_PEAK, OSCILLATION_HZ_STEP, STILL_PEAK, VIBRATION_AVERAGE, VIBRATION_WINDOW,
 };
 pub use summary::{first_window, last_window, mean, Summary, SUMMARY_COLUMNS};
 pub use table::{Metric, CSV_HEADER, METRICS};
@@ -123,6 +123,12 @@ pub struct TrialMetrics {
     /// written before it.
     #[serde(default)]
     pub in_goal_error: Option<f64>,
+    /// Time from movement onset (the first sample at or above
+    /// [`MOVING_FRACTION`] of the trial's peak speed) to the first entry
+    /// into the goal ([`movement_time`]); `None` when the hand never
+    /// entered the goal, or in histories written before it.
+    #[serde(default)]
+    pub movement_time: Option<f64>,
 }
 
 fn opt(v: Option<f64>) -> String {

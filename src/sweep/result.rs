@@ -61,10 +61,12 @@ pub mod col {
     pub const GREEDY_IN_GOAL_ERROR: &str = const_join!(""; GREEDY, s::IN_GOAL_ERROR.column);
     pub const LAST_OSCILLATION: &str = const_join!(""; LAST, s::OSCILLATION.column);
     pub const LAST_OSCILLATION_HZ: &str = const_join!(""; LAST, s::OSCILLATION_HZ.column);
+    pub const LAST_MOVEMENT_TIME: &str = const_join!(""; LAST, s::MOVEMENT_TIME.column);
+    pub const GREEDY_MOVEMENT_TIME: &str = const_join!(""; GREEDY, s::MOVEMENT_TIME.column);
 
     /// Every name above (for the test that ties them to the header).
     #[cfg(test)]
-    pub const ALL: [&str; 18] = [
+    pub const ALL: [&str; 20] = [
         LAST_SUCCESS_RATE,
         LAST_CUMULATIVE_REWARD,
         LAST_TOTAL_MUSCLE_FORCE,
@@ -83,6 +85,8 @@ pub mod col {
         GREEDY_IN_GOAL_ERROR,
         LAST_OSCILLATION,
         LAST_OSCILLATION_HZ,
+        LAST_MOVEMENT_TIME,
+        GREEDY_MOVEMENT_TIME,
     ];
 }
 

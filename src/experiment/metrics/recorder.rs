@@ -4,8 +4,8 @@
 use nalgebra::Vector2;
 
 use super::{
-    endpoint_vibration, lateral_error, min_jerk_fit, oscillation, peak_speed, peak_to_mean_speed,
-    speed_peaks, Outcome, TrialMetrics,
+    endpoint_vibration, lateral_error, min_jerk_fit, movement_time, oscillation, peak_speed,
+    peak_to_mean_speed, speed_peaks, Outcome, TrialMetrics,
 };
 use crate::config::{Goal, Task};
 
@@ -222,6 +222,7 @@ impl Recorder {
             oscillation_hz: Some(oscillation.hz),
             in_goal_error: (self.in_goal_error_n > 0)
                 .then(|| self.in_goal_error_sum / f64::from(self.in_goal_error_n)),
+            movement_time: movement_time(&self.speed, self.entry_sample, self.dt),
         }
     }
 }
@@ -277,6 +278,18 @@ mod tests {
         let in_goal = m.in_goal_error.unwrap();
         assert!((in_goal - 0.04).abs() < 1e-12, "{in_goal}");
         assert!(m.modeling_error.unwrap() > 0.2);
+        // Movement time: from the first sample at 5% of the peak speed to
+        // the first one in the goal.
+        let peak = 1.875 * distance / 0.6;
+        let onset = (1..=task.steps_per_trial())
+            .find(|&k| {
+                let tau = ((k as f64 * dt - 0.1) / 0.6).clamp(0.0, 1.0);
+                distance / 0.6 * 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) >= 0.05 * peak
+            })
+            .unwrap();
+        let want = m.time_to_goal.unwrap() - onset as f64 * dt;
+        let got = m.movement_time.unwrap();
+        assert!((got - want).abs() < 1e-9 && got > 0.2, "{got} vs {want}");
         // The row round-trips through the history's parser.
         let back = crate::experiment::history::parse_row(&m.csv_row()).unwrap();
         assert_eq!(back, m);
@@ -303,8 +316,9 @@ mod tests {
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
         assert_eq!(still.in_goal_error, None);
+        assert_eq!(still.movement_time, None);
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0,"),
+            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0,,"),
             "{}",
             still.csv_row()
         );

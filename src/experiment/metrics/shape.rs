@@ -128,6 +128,22 @@ pub fn peak_to_mean_speed(speed: &[f64], entry: Option<usize>) -> Option<f64> {
     Some(peak_speed(window) / (area / (last - first) as f64))
 }
 
+/// The movement time of a trial sampled every `dt` s (docs/MODEL.md section
+/// 7): from the onset, the first sample whose speed reaches
+/// [`MOVING_FRACTION`] of the trial's peak, to `entry`, the first sample
+/// with the hand in the goal, in s. An onset after the entry (the hand
+/// crept into the goal and sped up later) gives 0. `None` when the hand
+/// never entered the goal.
+pub fn movement_time(speed: &[f64], entry: Option<usize>, dt: f64) -> Option<f64> {
+    let entry = entry.filter(|&e| e < speed.len())?;
+    let threshold = MOVING_FRACTION * peak_speed(speed);
+    let onset = speed[..=entry]
+        .iter()
+        .position(|&v| v >= threshold)
+        .unwrap_or(entry);
+    Some((entry - onset) as f64 * dt)
+}
+
 /// The signed perpendicular distance of the hand from the line from
 /// `start` to `goal` at the sample of peak tangential speed (the first, if
 /// several share it), in the units of `hand`; positive to the left of the

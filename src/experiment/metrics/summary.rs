@@ -173,10 +173,13 @@ pub const OSCILLATION: Stat = Stat::mean(t::OSCILLATION);
 pub const OSCILLATION_HZ: Stat = Stat::mean(t::OSCILLATION_HZ);
 /// Mean in-goal `r_E`, cm².
 pub const IN_GOAL_ERROR: Stat = Stat::mean(t::IN_GOAL_ERROR);
+/// Mean movement time (onset to the first goal entry) of the trials that
+/// entered the goal, s.
+pub const MOVEMENT_TIME: Stat = Stat::mean(t::MOVEMENT_TIME);
 
 /// Every summary, in the order of [`SUMMARY_COLUMNS`] (and of `eval`'s
 /// lines after the headline ones).
-pub const STATS: [Stat; 26] = [
+pub const STATS: [Stat; 27] = [
     CUMULATIVE_REWARD,
     SUCCESS_RATE,
     HELD_GOAL_RATE,
@@ -203,6 +206,7 @@ pub const STATS: [Stat; 26] = [
     OSCILLATION,
     OSCILLATION_HZ,
     IN_GOAL_ERROR,
+    MOVEMENT_TIME,
 ];
 
 /// How many summaries are columns of `runs.csv`.

@@ -433,3 +433,30 @@ fn the_dominant_frequency_is_the_arg_max_of_the_periodogram() {
         );
     }
 }
+
+#[test]
+fn the_movement_time_runs_from_onset_to_the_first_goal_entry() {
+    // Still for 10 samples, then speeds 1..=10 and down again: the peak is
+    // 10, so the onset (5% of it, 0.5) is sample 10 (speed 1).
+    let mut speed = vec![0.0; 10];
+    speed.extend((1..=10).map(f64::from));
+    speed.extend((0..10).rev().map(f64::from));
+    let dt = 0.01;
+    // The goal entered at sample 25: 15 samples after the onset.
+    let t = movement_time(&speed, Some(25), dt).unwrap();
+    assert!((t - 0.15).abs() < 1e-12, "{t}");
+    // Never entered: none.
+    assert_eq!(movement_time(&speed, None, dt), None);
+    // Entered before the hand reached 5% of its later peak: 0, not negative.
+    assert_eq!(movement_time(&speed, Some(5), dt), Some(0.0));
+    // An onset at the very entry sample: 0.
+    assert_eq!(movement_time(&speed, Some(10), dt), Some(0.0));
+    // A threshold of 5% exactly counts as moving (0.5 of a peak of 10).
+    let mut half = speed.clone();
+    half[10] = 0.5;
+    let t = movement_time(&half, Some(25), dt).unwrap();
+    assert!((t - 0.15).abs() < 1e-12, "{t}");
+    half[10] = 0.49;
+    let t = movement_time(&half, Some(25), dt).unwrap();
+    assert!((t - 0.14).abs() < 1e-12, "{t}");
+}
