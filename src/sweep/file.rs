@@ -38,6 +38,16 @@ pub enum Report {
     PaperClaims,
 }
 
+/// An analysis `sweep gather` makes across the conditions, beside the
+/// tables (`analysis: Fitts` in the sweep file).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
+pub enum Analysis {
+    /// Fitts' law: per group of conditions that differ only in the goal
+    /// (`task.goal`, `task.goal_radius`), the least-squares line of the
+    /// runs' movement time on the index of difficulty (`sweep/fitts.rs`).
+    Fitts,
+}
+
 /// A named condition: overrides of its own base (or the sweep's).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,6 +90,10 @@ pub struct SweepFile {
     /// condition's name); the report then has the paired differences.
     #[serde(default)]
     pub control: Option<String>,
+    /// An analysis across the conditions made by `sweep gather` (none by
+    /// default).
+    #[serde(default)]
+    pub analysis: Option<Analysis>,
 }
 
 fn default_autosave() -> u64 {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::file::{Report, MAX_RUNS};
+use super::file::{Analysis, Report, MAX_RUNS};
 use crate::error::{Error, Result};
 use crate::experiment::history::{fnv1a, EMPTY_HASH};
 use crate::files::{Confined, PRESET_LIMIT};
@@ -66,6 +66,9 @@ pub struct Manifest {
     /// Trials between autosaves of a run's checkpoint.
     pub autosave: u64,
     pub report: Report,
+    /// The sweep file's `analysis` (absent when it has none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analysis: Option<Analysis>,
     pub conditions: Vec<Condition>,
     pub runs: Vec<RunSpec>,
 }
@@ -75,6 +78,7 @@ impl Manifest {
     pub fn same_sweep(&self, other: &Manifest) -> bool {
         self.autosave == other.autosave
             && self.report == other.report
+            && self.analysis == other.analysis
             && self.conditions == other.conditions
             && self.runs.len() == other.runs.len()
             && self.runs.iter().zip(&other.runs).all(|(a, b)| {
@@ -391,6 +395,7 @@ mod tests {
             planned_by: "test".into(),
             autosave: 10,
             report: Report::Conditions,
+            analysis: None,
             conditions: vec![Condition {
                 name: "c".into(),
                 base: "fig5-no-delay".into(),

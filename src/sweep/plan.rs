@@ -138,6 +138,7 @@ pub fn expand(sweep: &SweepFile, label: &str, text: &str) -> Result<Plan> {
             planned_by: VERSION.to_string(),
             autosave: sweep.autosave,
             report: sweep.report,
+            analysis: sweep.analysis,
             conditions: planned.into_iter().map(|p| p.condition).collect(),
             runs,
         },
