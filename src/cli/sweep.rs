@@ -10,7 +10,8 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use musclelab::sweep::execute::{self, Tally};
-use musclelab::sweep::file::{Report, SweepFile};
+use musclelab::sweep::file::{Analysis, Report, SweepFile};
+use musclelab::sweep::fitts::Fitts;
 use musclelab::sweep::manifest::{Manifest, RunSpec};
 use musclelab::sweep::plan;
 use musclelab::sweep::plan_write::{self, Written};
@@ -350,6 +351,7 @@ pub fn gather_cmd(
     links: &str,
 ) -> Result<gather::Gathered> {
     let g = gather::gather(dir, partial)?;
+    let fitts = (g.manifest.analysis == Some(Analysis::Fitts)).then(|| Fitts::of(&g, dir));
     let text = match g.manifest.report {
         Report::PaperClaims => {
             let drawn = reproduce::figures::write(&g, dir)?;
@@ -359,10 +361,12 @@ pub fn gather_cmd(
             &g,
             "Sweep report",
             &format!("Produced with\n\n{}", report::shell_block(command)),
-            "",
+            &fitts
+                .as_ref()
+                .map_or(String::new(), |f| f.markdown(&g, links)),
             links,
         ),
     };
-    report::write_all(&g, dir, &text)?;
+    report::write_all(&g, dir, &text, fitts.as_ref())?;
     Ok(g)
 }

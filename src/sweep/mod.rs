@@ -24,6 +24,7 @@
 
 pub mod execute;
 pub mod file;
+pub mod fitts;
 pub mod gather;
 pub mod manifest;
 pub mod plan;

@@ -21,12 +21,13 @@ pub enum Written {
 /// What a sweep directory's commands write besides `runs/` and the
 /// manifest: a directory that holds one of these already (a file of the
 /// user's) is refused by `plan`, so nothing of the user's is overwritten.
-pub const OUTPUTS: [&str; 10] = [
+pub const OUTPUTS: [&str; 11] = [
     "locks",
     "logs",
     "runs.csv",
     "conditions.csv",
     "paired.csv",
+    super::fitts::CSV,
     "figures",
     "REPORT.md",
     "sweep.sbatch",

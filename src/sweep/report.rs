@@ -5,6 +5,7 @@
 use std::fmt::Write;
 use std::path::Path;
 
+use super::fitts::{self, Fitts, CSV as FITTS_CSV};
 use super::gather::Gathered;
 use super::result::col;
 use super::stats::Stat;
@@ -268,13 +269,20 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
     out
 }
 
-/// Writes `runs.csv`, `conditions.csv`, the figures and `REPORT.md` into
-/// the sweep directory, each atomically; a symlink or anything but a
+/// Writes `runs.csv`, `conditions.csv`, `paired.csv` (with controls),
+/// `fitts.csv` and `figures/fitts.svg` (with a Fitts analysis), the
+/// figures and `REPORT.md` into the sweep directory, each atomically; a symlink or anything but a
 /// regular file at one of them is refused (exit code 2) and left alone.
-pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
+pub fn write_all(g: &Gathered, dir: &Path, report: &str, fitts: Option<&Fitts>) -> Result<()> {
     let root = Confined::new(dir)?;
     // Refused before anything is written: no half-gathered directory.
-    for name in ["runs.csv", "conditions.csv", "paired.csv", "REPORT.md"] {
+    for name in [
+        "runs.csv",
+        "conditions.csv",
+        "paired.csv",
+        FITTS_CSV,
+        "REPORT.md",
+    ] {
         root.exists(Path::new(name))?;
     }
     root.is_dir(Path::new("figures"))?;
@@ -283,7 +291,12 @@ pub fn write_all(g: &Gathered, dir: &Path, report: &str) -> Result<()> {
     if let Some(paired) = g.paired_csv() {
         root.write(Path::new("paired.csv"), paired)?;
     }
-    write_figures(dir, figures(g, dir))?;
+    let mut drawn = figures(g, dir);
+    if let Some(fitts) = fitts {
+        root.write(Path::new(FITTS_CSV), fitts.csv())?;
+        drawn.push((fitts::FIGURE.to_string(), fitts::figure(fitts)));
+    }
+    write_figures(dir, drawn)?;
     root.write(Path::new("REPORT.md"), report)
 }
 
