@@ -45,6 +45,25 @@ pub fn figure(f: &Fitts) -> String {
     out
 }
 
+/// Where a panel's plot area is and the data ranges it shows.
+struct Frame {
+    left: f64,
+    top: f64,
+    xlo: f64,
+    xhi: f64,
+    ylo: f64,
+    yhi: f64,
+}
+
+impl Frame {
+    fn sx(&self, x: f64) -> f64 {
+        self.left + (x - self.xlo) / (self.xhi - self.xlo) * PLOT.0
+    }
+    fn sy(&self, y: f64) -> f64 {
+        self.top + PLOT.1 - (y - self.ylo) / (self.yhi - self.ylo) * PLOT.1
+    }
+}
+
 /// One measure's panel with its top at `y0`.
 fn panel(out: &mut String, f: &Fitts, m: usize, measure: &str, y0: f64) {
     let xs = f
@@ -57,9 +76,15 @@ fn panel(out: &mut String, f: &Fitts, m: usize, measure: &str, y0: f64) {
         .flat_map(|g| g.points[m].iter().map(|p| p.1));
     let (xlo, xhi) = range(xs, false);
     let (ylo, yhi) = range(ys, true);
-    let (left, top) = (LEFT, y0 + TOP);
-    let sx = |x: f64| left + (x - xlo) / (xhi - xlo) * PLOT.0;
-    let sy = |y: f64| top + PLOT.1 - (y - ylo) / (yhi - ylo) * PLOT.1;
+    let fr = Frame {
+        left: LEFT,
+        top: y0 + TOP,
+        xlo,
+        xhi,
+        ylo,
+        yhi,
+    };
+    let (left, top) = (fr.left, fr.top);
     let _ = writeln!(
         out,
         r##"<text x="{:.1}" y="{:.1}" font-size="15" text-anchor="middle" font-weight="bold">movement time against the index of difficulty ({})</text>"##,
@@ -67,6 +92,24 @@ fn panel(out: &mut String, f: &Fitts, m: usize, measure: &str, y0: f64) {
         y0 + 24.0,
         escape(measure)
     );
+    axes(out, &fr);
+    let _ = writeln!(
+        out,
+        r##"<clipPath id="fitts{m}"><rect x="{left:.1}" y="{top:.1}" width="{:.1}" height="{:.1}"/></clipPath>"##,
+        PLOT.0, PLOT.1
+    );
+    for (k, group) in f.groups.iter().enumerate() {
+        series(out, &fr, m, k, group);
+    }
+}
+
+/// The plot area, its ticks and grid lines, and the axis labels.
+fn axes(out: &mut String, fr: &Frame) {
+    let (left, top) = (fr.left, fr.top);
+    let (xlo, xhi) = (fr.xlo, fr.xhi);
+    let sx = |x: f64| fr.sx(x);
+    let sy = |y: f64| fr.sy(y);
+    let (ylo, yhi) = (fr.ylo, fr.yhi);
     let _ = writeln!(
         out,
         r##"<rect x="{left:.1}" y="{top:.1}" width="{:.1}" height="{:.1}" fill="white" stroke="#444"/>"##,
@@ -104,51 +147,53 @@ fn panel(out: &mut String, f: &Fitts, m: usize, measure: &str, y0: f64) {
         r##"<text x="16" y="{0:.1}" font-size="12" text-anchor="middle" transform="rotate(-90 16 {0:.1})">movement time (s)</text>"##,
         top + PLOT.1 / 2.0
     );
-    let _ = writeln!(
-        out,
-        r##"<clipPath id="fitts{m}"><rect x="{left:.1}" y="{top:.1}" width="{:.1}" height="{:.1}"/></clipPath>"##,
-        PLOT.0, PLOT.1
-    );
-    for (k, group) in f.groups.iter().enumerate() {
-        let colour = PALETTE[k % PALETTE.len()];
-        let _ = writeln!(out, r##"<g clip-path="url(#fitts{m})">"##);
-        for &(x, y) in group.points[m].iter().filter(|p| p.1.is_finite()) {
-            let _ = writeln!(
-                out,
-                r##"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{colour}" fill-opacity="0.6"/>"##,
-                sx(x),
-                sy(y)
-            );
-        }
-        let line = group.fits[m];
-        if let Some(fit) = line {
-            let (a, b) = (fit.intercept, fit.slope);
-            let _ = writeln!(
-                out,
-                r##"<path d="M{:.1},{:.1} L{:.1},{:.1}" stroke="{colour}" stroke-width="2"/>"##,
-                sx(xlo),
-                sy(a + b * xlo),
-                sx(xhi),
-                sy(a + b * xhi)
-            );
-        }
-        out.push_str("</g>\n");
-        let text = match line {
-            Some(fit) => format!(
-                "{}: b = {:.3} s/bit, r² = {:.2}",
-                group.label, fit.slope, fit.r2
-            ),
-            None => format!("{}: no fit", group.label),
-        };
-        let (lx, ly) = (left + PLOT.0 + 20.0, top + 12.0 + 18.0 * k as f64);
+}
+
+/// Group `k`'s dots and fitted line of measure `m` (clipped to the plot
+/// area), and its legend line.
+fn series(out: &mut String, fr: &Frame, m: usize, k: usize, group: &super::Group) {
+    let (left, top) = (fr.left, fr.top);
+    let (xlo, xhi) = (fr.xlo, fr.xhi);
+    let sx = |x: f64| fr.sx(x);
+    let sy = |y: f64| fr.sy(y);
+    let colour = PALETTE[k % PALETTE.len()];
+    let _ = writeln!(out, r##"<g clip-path="url(#fitts{m})">"##);
+    for &(x, y) in group.points[m].iter().filter(|p| p.1.is_finite()) {
         let _ = writeln!(
             out,
-            r##"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="12">{}</text>"##,
-            lx + 4.0,
-            ly - 4.0,
-            lx + 14.0,
-            ly,
-            escape(&text)
+            r##"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{colour}" fill-opacity="0.6"/>"##,
+            sx(x),
+            sy(y)
         );
     }
+    let line = group.fits[m];
+    if let Some(fit) = line {
+        let (a, b) = (fit.intercept, fit.slope);
+        let _ = writeln!(
+            out,
+            r##"<path d="M{:.1},{:.1} L{:.1},{:.1}" stroke="{colour}" stroke-width="2"/>"##,
+            sx(xlo),
+            sy(a + b * xlo),
+            sx(xhi),
+            sy(a + b * xhi)
+        );
+    }
+    out.push_str("</g>\n");
+    let text = match line {
+        Some(fit) => format!(
+            "{}: b = {:.3} s/bit, r² = {:.2}",
+            group.label, fit.slope, fit.r2
+        ),
+        None => format!("{}: no fit", group.label),
+    };
+    let (lx, ly) = (left + PLOT.0 + 20.0, top + 12.0 + 18.0 * k as f64);
+    let _ = writeln!(
+        out,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="4" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="12">{}</text>"##,
+        lx + 4.0,
+        ly - 4.0,
+        lx + 14.0,
+        ly,
+        escape(&text)
+    );
 }
