@@ -27,6 +27,7 @@
 pub mod compact;
 pub mod execute;
 pub mod file;
+pub mod fitts;
 pub mod gather;
 pub mod manifest;
 pub mod plan;
