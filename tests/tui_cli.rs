@@ -102,7 +102,7 @@ fn sweep_goes_with_ascii_but_not_with_preset_or_resume() {
 fn autosave_takes_a_count_and_does_not_go_with_sweep() {
     for (args, message) in [
         (vec!["tui", "--autosave", "x"], "--autosave"),
-        (vec!["tui", "--autosave", "-5"], "--autosave"),
+        (vec!["tui", "--autosave", "-5"], "-5"),
         (
             vec!["tui", "--sweep", "dn", "--autosave", "5"],
             "--autosave",

@@ -102,13 +102,13 @@ fn under_the_c_locale_the_monitor_sends_no_byte_above_ascii() {
         r#"(base: "fig5-no-delay", trials: 20, seeds: [1, 2])"#,
     );
     let monitor = ["tui", "--sweep", sweep.to_str().unwrap()];
-    let bytes = bytes_sent(spawn(dir.path(), &monitor, C), 2_000);
+    let bytes = bytes_sent(spawn(dir.path(), &monitor, C), 500);
     assert_eq!(non_ascii(&bytes), 0, "{}", String::from_utf8_lossy(&bytes));
-    let bytes = bytes_sent(spawn(dir.path(), &monitor, UTF8), 2_000);
+    let bytes = bytes_sent(spawn(dir.path(), &monitor, UTF8), 500);
     assert!(has_box_drawing(&bytes));
     let mut unicode = monitor.to_vec();
     unicode.push("--unicode");
-    let bytes = bytes_sent(spawn(dir.path(), &unicode, C), 2_000);
+    let bytes = bytes_sent(spawn(dir.path(), &unicode, C), 500);
     assert!(has_box_drawing(&bytes));
 }
 

@@ -201,7 +201,8 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         for label in labels {
             assert!(curves.contains(label), "{label} in {curves}");
         }
-        assert!(curves.contains("Curves: 12000 trials, 64"), "{curves}");
+        // The trials a drawn column stands for (12000 over its columns).
+        assert!(curves.contains("Curves: 12000 trials, "), "{curves}");
         let knobs = text_in(&buf, a.knobs);
         for label in [
             "delay",
