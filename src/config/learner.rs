@@ -142,6 +142,9 @@ pub struct LearnerParts {
     pub critic_output_bias: f64,
     /// Receptive-field rows of [`FIELD_ROWS`], in that order.
     pub rows: [FieldRow; 4],
+    /// The rows of the target's centre `(x, y)` ([`CUE_ROWS`]), for a task
+    /// of several targets; `None`: no cue (a single reach).
+    pub cue_rows: Option<[FieldRow; 2]>,
     pub exploration: ExplorationParts,
     /// `(actor, critic)` rates once the criterion is on (`None`: `params`').
     pub rates_with_criterion: Option<(f64, f64)>,
@@ -156,6 +159,10 @@ pub const FIELD_ROWS: [&str; 4] = [
     "angular_velocity",
     "activation",
 ];
+
+/// The receptive-field rows of the cue (the target's centre), as the
+/// preset names them under `learner.receptive_fields`.
+pub const CUE_ROWS: [&str; 2] = ["target_x", "target_y"];
 
 /// The learner's settings. Built only by [`Learner::new`] (and
 /// [`with_exploration`](Self::with_exploration)), so every number is in
@@ -184,7 +191,7 @@ impl Learner {
     pub fn new(p: LearnerParts, dt: f64) -> Result<Self, String> {
         check_params(&p.params)?;
         check_networks(&p)?;
-        let features = features(p.rows)?;
+        let features = features(p.rows, p.cue_rows)?;
         let exploration = Exploration::new(p.exploration, dt)?;
         if let Some((actor, critic)) = p.rates_with_criterion {
             let field = "learner.rates_with_criterion";
@@ -358,26 +365,33 @@ fn check_init_weight(field: &str, w: f64) -> Result<(), String> {
 }
 
 /// The features of the rows [`FIELD_ROWS`] (the velocity row twice, the
-/// activation row six times): each row's count in
-/// `1..=MAX_FIELDS_PER_ROW`, range `lo < hi`, width positive, at most
-/// [`MAX_FIELDS`] in all.
-fn features(rows: [FieldRow; 4]) -> Result<GaussianFeatures, String> {
+/// activation row six times), then the cue's rows [`CUE_ROWS`] if any:
+/// each row's count in `1..=MAX_FIELDS_PER_ROW`, range `lo < hi`, width
+/// positive, at most [`MAX_FIELDS`] in all.
+fn features(rows: [FieldRow; 4], cue: Option<[FieldRow; 2]>) -> Result<GaussianFeatures, String> {
     let f = "learner.receptive_fields";
     for (name, r) in FIELD_ROWS.iter().zip(&rows) {
         check_row(&format!("{f}.{name}"), r)?;
     }
+    for (name, r) in CUE_ROWS.iter().zip(cue.iter().flatten()) {
+        check_row(&format!("{f}.{name}"), r)?;
+    }
     let [shoulder, elbow, velocity, activation] = rows;
-    let total = shoulder.count + elbow.count + 2 * velocity.count + 6 * activation.count;
+    let cue_total: usize = cue.iter().flatten().map(|r| r.count).sum();
+    let total =
+        shoulder.count + elbow.count + 2 * velocity.count + 6 * activation.count + cue_total;
     check(
         total <= MAX_FIELDS,
         f,
         &format!(
-            "must have at most {MAX_FIELDS} fields in all (shoulder + elbow + 2 x velocity + 6 x activation)"
+            "must have at most {MAX_FIELDS} fields in all (shoulder + elbow + 2 x velocity + 6 x activation{})",
+            if cue.is_some() { " + target_x + target_y" } else { "" }
         ),
         total,
     )?;
     let mut all = vec![shoulder, elbow, velocity.clone(), velocity];
     all.extend(std::iter::repeat_n(activation, 6));
+    all.extend(cue.into_iter().flatten());
     Ok(GaussianFeatures::new(all))
 }
 

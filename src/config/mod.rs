@@ -11,7 +11,7 @@ mod sensing;
 
 pub use check::{check, in_range, is_multiple, non_negative, positive, Shown};
 pub use learner::{
-    Exploration, ExplorationParts, ForwardModelConfig, Learner, LearnerParts, FIELD_ROWS,
+    Exploration, ExplorationParts, ForwardModelConfig, Learner, LearnerParts, CUE_ROWS, FIELD_ROWS,
 };
 pub use reward::{CriterionSchedule, Reward};
 pub use sensing::{

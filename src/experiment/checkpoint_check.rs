@@ -9,7 +9,7 @@ use super::checkpoint_file::{CheckpointFile, KnobChange, NetworkFile};
 use super::knob::KnobId;
 use super::metrics::table::{Check, METRICS};
 use super::metrics::{Outcome, TrialMetrics};
-use super::rngs::Rngs;
+use super::rngs::{Rngs, TargetSchedule};
 use crate::config::check as require;
 use crate::config::Config;
 use crate::learn::Output;
@@ -191,7 +191,31 @@ fn check_rngs(file: &CheckpointFile, config: &Config) -> Result<(), String> {
             "none",
         )?,
     }
-    Ok(())
+    let targets = config.task.target_count();
+    match &file.rngs.targets {
+        Some(got) => {
+            require(
+                targets > 1,
+                "rngs.targets",
+                "must be absent without `task.targets`",
+                "a schedule",
+            )?;
+            let fresh = TargetSchedule::fresh(seed);
+            check_stream("rngs.targets.rng", got.rng(), fresh.rng(), seed, most)?;
+            require(
+                got.fits(targets),
+                "rngs.targets.pending",
+                &format!("must hold at most {targets} targets, each below {targets}"),
+                "other targets",
+            )
+        }
+        None => require(
+            targets == 1,
+            "rngs.targets",
+            "must be present with `task.targets`",
+            "none",
+        ),
+    }
 }
 
 fn check_stream(

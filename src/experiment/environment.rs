@@ -9,6 +9,7 @@ use super::metrics::Outcome;
 use super::observer::{Observed, Observer};
 use crate::config::Config;
 use crate::sim::{Activation, ArmState, Plant, Tension};
+use crate::task::Goal;
 
 /// What went out in one control step: the command `u_t` the learner sent
 /// and the activation that reached the plant (after motor noise).
@@ -95,11 +96,11 @@ pub(super) struct Now<'a> {
 /// was `sent`, what `observer` sees of it (and, when `learning`, the
 /// forward model's training on the transition that has just become
 /// observable), the working area and the reward with the trial's
-/// `weights`, on zero-based trial `trial` (whose goal the task gives).
+/// `weights`, reaching for `goal` (the trial's target's).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn environment_step(
     config: &Config,
-    trial: u64,
+    goal: &Goal,
     plant: &Plant,
     observer: &mut Observer,
     now: Now<'_>,
@@ -109,7 +110,7 @@ pub(super) fn environment_step(
 ) -> EnvStep {
     let plant = *plant;
     let task = &config.task;
-    let goal = task.goal(trial);
+    let goal = *goal;
     let (next, tension) = plant.step_with_tension(now.q, &sent.activation);
     if !next.is_finite() {
         return EnvStep {

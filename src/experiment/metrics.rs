@@ -123,6 +123,10 @@ pub struct TrialMetrics {
     /// written before it.
     #[serde(default)]
     pub in_goal_error: Option<f64>,
+    /// The trial's target, zero-based (an index into the task's goals; 0
+    /// for a single reach and in histories written before it).
+    #[serde(default)]
+    pub target: u32,
 }
 
 fn opt(v: Option<f64>) -> String {

@@ -1,6 +1,7 @@
 //! The random streams of a run, all derived from the preset's master seed
 //! (one ChaCha8 stream per purpose, so that one never shifts another).
 
+use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -15,6 +16,52 @@ pub struct Rngs {
     /// write it), so the checkpoints of every other run are unchanged.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub catch: Option<ChaCha8Rng>,
+    /// The target schedule of a task of several targets. Only such runs
+    /// have it (and write it), so the checkpoints of every other run are
+    /// unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub targets: Option<TargetSchedule>,
+}
+
+/// Which target each training trial reaches for: blocks of a random
+/// permutation of the `n` targets (every target once per block), each
+/// block drawn from a stream of its own when the block before is used up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TargetSchedule {
+    rng: ChaCha8Rng,
+    /// The targets of the current block still to come, the next last.
+    pending: Vec<usize>,
+}
+
+impl TargetSchedule {
+    /// The schedule of a fresh run of master seed `seed`.
+    pub fn fresh(seed: u64) -> Self {
+        Self {
+            rng: stream(seed, STREAM_TARGETS),
+            pending: Vec::new(),
+        }
+    }
+
+    /// The target of the next training trial of a task of `n` targets (a
+    /// new block drawn when the current one is used up).
+    pub fn next(&mut self, n: usize) -> usize {
+        if self.pending.is_empty() {
+            self.pending = (0..n).collect();
+            self.pending.shuffle(&mut self.rng);
+        }
+        self.pending.pop().expect("a block has n >= 1 targets")
+    }
+
+    /// The stream the blocks are drawn from.
+    pub fn rng(&self) -> &ChaCha8Rng {
+        &self.rng
+    }
+
+    /// Whether the schedule fits a task of `n` targets (a checkpoint's
+    /// pending targets are all below `n`).
+    pub fn fits(&self, n: usize) -> bool {
+        self.pending.len() <= n && self.pending.iter().all(|&k| k < n)
+    }
 }
 
 /// Stream numbers of the master seed.
@@ -25,6 +72,7 @@ pub(super) const STREAM_GREEDY: u64 = 3;
 pub(super) const STREAM_MODEL: u64 = 4;
 pub(super) const STREAM_TEST_SET: u64 = 5;
 const STREAM_CATCH: u64 = 6;
+const STREAM_TARGETS: u64 = 7;
 
 /// Stream `stream` of the master seed `seed`.
 pub(super) fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
@@ -40,14 +88,17 @@ impl Rngs {
             exploration: stream(seed, STREAM_EXPLORATION),
             motor: stream(seed, STREAM_MOTOR),
             catch: None,
+            targets: None,
         }
     }
 
     /// [`Rngs::new`], with the catch stream when `scheduled` (a run with a
-    /// force-field schedule).
-    pub fn for_run(seed: u64, scheduled: bool) -> Self {
+    /// force-field schedule) and the target schedule when the task has
+    /// `targets > 1`.
+    pub fn for_run(seed: u64, scheduled: bool, targets: usize) -> Self {
         Self {
             catch: scheduled.then(|| Self::fresh_catch(seed)),
+            targets: (targets > 1).then(|| TargetSchedule::fresh(seed)),
             ..Self::new(seed)
         }
     }
@@ -66,6 +117,7 @@ impl Rngs {
             exploration: greedy.clone(),
             motor: greedy,
             catch: None,
+            targets: None,
         }
     }
 }

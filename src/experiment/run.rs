@@ -12,12 +12,12 @@ use super::delay_estimate::DelayEstimator;
 use super::journal::Journal;
 use super::metrics::{Recorder, TrialMetrics};
 use super::observer::{test_transitions, Observer};
-use super::rngs::{stream, Rngs, STREAM_INIT, STREAM_MODEL, STREAM_TEST_SET};
+use super::rngs::{stream, Rngs, TargetSchedule, STREAM_INIT, STREAM_MODEL, STREAM_TEST_SET};
 use super::td::{DelayedTd, UpdateRecord};
 use super::trace::TraceRow;
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, Transition};
+use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, Transition, CUE_LEN};
 use crate::sim::{Activation, ArmState, ForceField, Plant};
 use rand::Rng;
 
@@ -72,12 +72,20 @@ fn fresh_model(config: &Config) -> ForwardModel {
 }
 
 /// The learner's state vector `s = (q̂, u_{t-1}, cue)`, where `cue` is the
-/// task-dependent part ([`crate::task::Task::cue`]). The learner's state
-/// has room for none yet: every task variant so far has an empty cue.
+/// task-dependent part ([`crate::task::Task::cue`]): empty for a single
+/// reach (its entries stay 0, and the learner's receptive fields read only
+/// the first 10), the target's centre for several targets.
 fn learner_state(estimate: &ArmState, previous: &Activation, cue: &[f64]) -> LearnerState {
-    assert!(cue.is_empty(), "the learner's state has no room for a cue");
+    assert!(
+        cue.len() <= CUE_LEN,
+        "the learner's state has room for a cue of 2"
+    );
     let q = estimate.to_array();
-    LearnerState::from_fn(|i, _| if i < 4 { q[i] } else { previous[i - 4] })
+    LearnerState::from_fn(|i, _| match i {
+        0..4 => q[i],
+        4..10 => previous[i - 4],
+        _ => cue.get(i - 10).copied().unwrap_or(0.0),
+    })
 }
 
 impl Run {
@@ -95,7 +103,11 @@ impl Run {
             l.critic_output_bias(),
             &mut init,
         );
-        let rngs = Rngs::for_run(config.seed, config.task.force_field_schedule().is_some());
+        let rngs = Rngs::for_run(
+            config.seed,
+            config.task.force_field_schedule().is_some(),
+            config.task.target_count(),
+        );
         let model = config.sensing.uses_model().then(|| fresh_model(&config));
         Self::from_parts(config, learner, model, None, rngs, 0, 0, Journal::new())
     }
@@ -141,6 +153,9 @@ impl Run {
     ) -> Self {
         if config.task.force_field_schedule().is_some() && rngs.catch.is_none() {
             rngs.catch = Some(Rngs::fresh_catch(config.seed));
+        }
+        if config.task.target_count() > 1 && rngs.targets.is_none() {
+            rngs.targets = Some(TargetSchedule::fresh(config.seed));
         }
         let model = model.map(|mut m| {
             m.params = config.forward_model.params();
@@ -241,7 +256,11 @@ impl Run {
             on: scheduled && !catch,
             catch,
         };
-        let m = self.trial(Mode::Train, &mut rngs, trace, field);
+        let target = match rngs.targets.as_mut() {
+            Some(schedule) => schedule.next(task.target_count()),
+            None => 0,
+        };
+        let m = self.trial(Mode::Train, &mut rngs, trace, field, target);
         self.rngs = rngs;
         self.trials_done += 1;
         self.steps_done += u64::from(m.steps);
@@ -253,13 +272,31 @@ impl Run {
     /// Motor noise, if any, comes from a stream of its own, so greedy trials
     /// never disturb training. The force field acts if it would in the next
     /// training trial (by the schedule; greedy trials are never catch trials).
+    /// It reaches for target `index % n` of the task's `n` (so successive
+    /// indices cycle through them; the target schedule is not consumed).
     pub fn greedy_trial(&mut self, index: u64, trace: Option<&mut Vec<TraceRow>>) -> TrialMetrics {
+        let n = self.config.task.target_count() as u64;
+        self.greedy_trial_to(index, (index % n) as usize, trace)
+    }
+
+    /// [`Run::greedy_trial`] reaching for target `target` (below the task's
+    /// target count).
+    pub fn greedy_trial_to(
+        &mut self,
+        index: u64,
+        target: usize,
+        trace: Option<&mut Vec<TraceRow>>,
+    ) -> TrialMetrics {
+        assert!(
+            target < self.config.task.target_count(),
+            "no target {target}"
+        );
         let mut rngs = Rngs::greedy(self.config.seed, index);
         let field = FieldState {
             on: self.config.task.field_scheduled(self.trials_done),
             catch: false,
         };
-        self.trial(Mode::Greedy, &mut rngs, trace, field)
+        self.trial(Mode::Greedy, &mut rngs, trace, field, target)
     }
 
     /// Applies `sensing.delay_change` at its trial, as the lab's delay

@@ -12,8 +12,13 @@ use super::features::GaussianFeatures;
 use super::kernels;
 use super::network::{Network, Output, Pass, Weights};
 
-/// The learner's state `s_t = (q̂_t, u_{t-1})`: 4 joint values, 6 activations.
-pub type LearnerState = SVector<f64, 10>;
+/// The learner's state `s_t = (q̂_t, u_{t-1}, cue)`: 4 joint values, 6
+/// activations, then the task's cue (the target's centre `(x, y)` for a
+/// task of several targets; unused, 0, for a single reach). The receptive
+/// fields read its first [`GaussianFeatures::inputs`] entries.
+pub type LearnerState = SVector<f64, 12>;
+/// The entries of [`LearnerState`] after `(q̂, u)` (the cue's room).
+pub const CUE_LEN: usize = 2;
 /// The six muscle commands `u` (activations in `[0, 1]`).
 pub type MotorCommand = SVector<f64, 6>;
 
@@ -126,7 +131,9 @@ impl ActorCritic {
 
     /// Writes the receptive fields of `s` into `ev` (both networks' inputs).
     pub fn set_state(&self, s: &LearnerState, ev: &mut Evaluation) {
-        self.features.compute(s.as_slice(), ev.actor.input_mut());
+        let inputs = self.features.inputs();
+        self.features
+            .compute(&s.as_slice()[..inputs], ev.actor.input_mut());
         let n = self.features.len();
         ev.critic.input.as_mut_slice()[..n].copy_from_slice(&ev.actor.input.as_slice()[..n]);
     }

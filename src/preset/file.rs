@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 mod twins;
 
-pub use twins::{DelayChangeFile, DelayEstimateFile, MotorNoiseFile};
+pub use twins::{DelayChangeFile, DelayEstimateFile, MotorNoiseFile, TargetsFile};
 
 use crate::config::{Estimator, FieldSchedule};
 use crate::sim::ForceField;
@@ -162,6 +162,11 @@ pub struct TaskFile {
     /// after `s` s of the trial (a movement time; before it the goal is
     /// neutral); `None`: from the first step.
     pub reward_from: Option<f64>,
+    /// `Some(..)`: several targets, one learner ([`TargetsFile`]); `goal`
+    /// and `goal_radius` are then not read (written back as the first
+    /// target's). `None`: the one goal of `goal` (left out when `None`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub targets: Option<TargetsFile>,
 }
 
 impl Default for TaskFile {
@@ -178,6 +183,7 @@ impl Default for TaskFile {
             force_field: ForceField::Off,
             force_field_schedule: None,
             reward_from: None,
+            targets: None,
         }
     }
 }
@@ -347,6 +353,12 @@ pub struct ReceptiveFieldsFile {
     pub elbow_angle: FieldRowFile,
     pub angular_velocity: FieldRowFile,
     pub activation: FieldRowFile,
+    /// The target's centre x and y, m (tasks of several targets only; left
+    /// out: 5 fields over the targets' range, docs/MODEL.md section 7).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_x: Option<FieldRowFile>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_y: Option<FieldRowFile>,
 }
 
 impl Default for ReceptiveFieldsFile {
@@ -361,6 +373,8 @@ impl Default for ReceptiveFieldsFile {
             elbow_angle: row(15, 1.2, 2.8),
             angular_velocity: row(10, -6.0, 6.0),
             activation: row(6, 0.0, 1.0),
+            target_x: None,
+            target_y: None,
         }
     }
 }

@@ -3,13 +3,13 @@
 
 use super::file::{
     ArmFile, CriterionScheduleFile, ExplorationFile, FieldRowFile, ForwardModelFile, LearnerFile,
-    LinkFile, MusclesFile, PresetFile, ReceptiveFieldsFile, RewardFile, SensingFile, TaskFile,
-    WorkingAreaFile, PRESET_VERSION,
+    LinkFile, MusclesFile, PresetFile, ReceptiveFieldsFile, RewardFile, SensingFile, TargetsFile,
+    TaskFile, WorkingAreaFile, PRESET_VERSION,
 };
 use crate::config::{Config, CriterionSchedule, Exploration, ReferencePosture};
 use crate::learn::FieldRow;
 use crate::sim::LinkParams;
-use crate::task::TaskVariant;
+use crate::task::{Goal, TargetLayout, Targets, TaskVariant};
 
 impl From<&LinkParams> for LinkFile {
     fn from(l: &LinkParams) -> Self {
@@ -113,6 +113,8 @@ impl From<&Config> for PresetFile {
                     elbow_angle: (&rows[1]).into(),
                     angular_velocity: (&rows[2]).into(),
                     activation: (&rows[4]).into(),
+                    target_x: rows.get(10).map(Into::into),
+                    target_y: rows.get(11).map(Into::into),
                 },
                 exploration: (&l.exploration()).into(),
                 rates_with_criterion: l.rates_with_criterion(),
@@ -138,7 +140,11 @@ fn task_file(config: &Config) -> TaskFile {
     let plant = &config.plant;
     let task = &config.task;
     let wa = task.working_area();
-    let TaskVariant::SingleReach(goal) = task.variant();
+    let goal = task.goal(0);
+    let targets = match task.variant() {
+        TaskVariant::SingleReach(_) => None,
+        TaskVariant::Targets(t) => Some(targets_file(t, task.goals())),
+    };
     TaskFile {
         start: vec![task.start()[0], task.start()[1]],
         goal: vec![goal.centre[0], goal.centre[1]],
@@ -155,5 +161,27 @@ fn task_file(config: &Config) -> TaskFile {
         force_field: task.force_field(),
         force_field_schedule: task.force_field_schedule(),
         reward_from: task.reward_from(),
+        targets,
+    }
+}
+
+/// `task.targets` as it was given: the centre-out shorthand, or the list.
+fn targets_file(targets: &Targets, goals: &[Goal]) -> TargetsFile {
+    match targets.layout() {
+        TargetLayout::CentreOut {
+            n,
+            distance,
+            radius,
+        } => TargetsFile::CentreOut {
+            n,
+            distance,
+            radius,
+        },
+        TargetLayout::Listed => TargetsFile::Goals(
+            goals
+                .iter()
+                .map(|g| ((g.centre[0], g.centre[1]), g.radius))
+                .collect(),
+        ),
     }
 }

@@ -43,30 +43,101 @@ pub enum TaskVariant {
     /// One goal on every trial (the paper's task); the learner's state
     /// holds nothing of it.
     SingleReach(Goal),
+    /// Several goals, one learner: each training trial's target is drawn
+    /// by the run's target schedule (blocks of a random permutation,
+    /// `experiment/rngs.rs`), and the learner's state holds the target's
+    /// centre (its cue).
+    Targets(Targets),
+}
+
+/// How a task of several goals was given (kept to write the preset back
+/// as it was written).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TargetLayout {
+    /// `n` goals of radius `radius` at `distance` from the start, goal `k`
+    /// at angle `2πk/n` from +x.
+    CentreOut {
+        n: usize,
+        distance: f64,
+        radius: f64,
+    },
+    /// The goals listed one by one.
+    Listed,
+}
+
+/// The goals of a task of several targets (at least two), in their fixed
+/// order: target `k` is `goals[k]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Targets {
+    goals: Vec<Goal>,
+    layout: TargetLayout,
+}
+
+/// The most goals a task may have.
+pub const MAX_TARGETS: usize = 64;
+
+impl Targets {
+    /// The goals `goals` (at least two, at most [`MAX_TARGETS`]; their
+    /// places are the caller's to check), as given by `layout`.
+    pub fn new(goals: Vec<Goal>, layout: TargetLayout) -> Result<Self, String> {
+        if !(2..=MAX_TARGETS).contains(&goals.len()) {
+            return Err(format!(
+                "`task.targets` must have 2..={MAX_TARGETS} goals, got {}",
+                goals.len()
+            ));
+        }
+        Ok(Self { goals, layout })
+    }
+
+    /// The centre-out goals around `start`: goal `k` at
+    /// `start + distance·(cos 2πk/n, sin 2πk/n)`.
+    pub fn centre_out(start: Vector2<f64>, n: usize, distance: f64, radius: f64) -> Vec<Goal> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                Goal {
+                    centre: start + distance * Vector2::new(a.cos(), a.sin()),
+                    radius,
+                }
+            })
+            .collect()
+    }
+
+    /// How the goals were given.
+    pub fn layout(&self) -> TargetLayout {
+        self.layout
+    }
 }
 
 impl TaskVariant {
-    /// The goal of zero-based trial `trial`.
-    pub fn goal(&self, trial: u64) -> Goal {
-        let _ = trial;
-        match self {
-            TaskVariant::SingleReach(goal) => *goal,
-        }
+    /// The goal of target `target` (zero-based, below [`Self::count`]; a
+    /// single reach has the one target 0). Which target a trial reaches
+    /// for is the run's (its target schedule): `TrialMetrics::target`.
+    pub fn goal(&self, target: usize) -> Goal {
+        self.goals()[target]
     }
 
-    /// Every goal of the task, in a fixed order (what the arm view draws).
+    /// Every goal of the task, in a fixed order (what the arm view draws):
+    /// target `k` is `goals()[k]`.
     pub fn goals(&self) -> &[Goal] {
         match self {
             TaskVariant::SingleReach(goal) => std::slice::from_ref(goal),
+            TaskVariant::Targets(t) => &t.goals,
         }
     }
 
-    /// The task-dependent part of the learner's state on trial `trial`:
-    /// empty for a single reach (the state is `(q̂, u)` alone).
-    pub fn cue(&self, trial: u64) -> &[f64] {
-        let _ = trial;
+    /// How many targets the task has (1 for a single reach).
+    pub fn count(&self) -> usize {
+        self.goals().len()
+    }
+
+    /// The task-dependent part of the learner's state when reaching for
+    /// target `target`: empty for a single reach (the state is `(q̂, u)`
+    /// alone), the target's centre `(x, y)`, m, for several targets.
+    pub fn cue(&self, target: usize) -> &[f64] {
         match self {
             TaskVariant::SingleReach(_) => &[],
+            TaskVariant::Targets(t) => t.goals[target].centre.as_slice(),
         }
     }
 }
@@ -159,20 +230,27 @@ impl Task {
         &self.0.variant
     }
 
-    /// The goal of zero-based trial `trial`.
-    pub fn goal(&self, trial: u64) -> Goal {
-        self.0.variant.goal(trial)
+    /// The goal of target `target` ([`TaskVariant::goal`]).
+    pub fn goal(&self, target: usize) -> Goal {
+        self.0.variant.goal(target)
     }
 
-    /// Every goal of the task (what the arm view draws).
+    /// Every goal of the task (what the arm view draws): target `k` is
+    /// `goals()[k]`.
     pub fn goals(&self) -> &[Goal] {
         self.0.variant.goals()
     }
 
-    /// The task-dependent part of the learner's state on trial `trial`
-    /// (empty for a single reach).
-    pub fn cue(&self, trial: u64) -> &[f64] {
-        self.0.variant.cue(trial)
+    /// How many targets the task has (1 for a single reach).
+    pub fn target_count(&self) -> usize {
+        self.0.variant.count()
+    }
+
+    /// The task-dependent part of the learner's state when reaching for
+    /// target `target` (empty for a single reach, the target's centre for
+    /// several).
+    pub fn cue(&self, target: usize) -> &[f64] {
+        self.0.variant.cue(target)
     }
 
     /// The working area `S`.

@@ -10,13 +10,13 @@ fn task_of(preset: &str) -> Task {
 #[test]
 fn a_single_reach_has_one_goal_on_every_trial_and_no_cue() {
     let task = task_of("fig5-no-delay");
-    let TaskVariant::SingleReach(goal) = *task.variant();
+    let TaskVariant::SingleReach(goal) = *task.variant() else {
+        panic!("a single reach");
+    };
     assert_eq!(task.goals(), &[goal]);
-    for trial in [0, 1, 999, u64::MAX] {
-        assert_eq!(task.goal(trial), goal);
-        assert!(task.goals().contains(&task.goal(trial)));
-        assert!(task.cue(trial).is_empty());
-    }
+    assert_eq!(task.target_count(), 1);
+    assert_eq!(task.goal(0), goal);
+    assert!(task.cue(0).is_empty());
     assert!(goal.contains(&goal.centre));
     // Just inside and just outside the circle (the edge itself is not
     // representable exactly: (0.25 + 0.02) - 0.25 > 0.02 in f64).

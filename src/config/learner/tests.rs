@@ -26,6 +26,7 @@ fn parts(rates: Option<(f64, f64)>) -> LearnerParts {
             row(10, -6.0, 6.0),
             row(6, 0.0, 1.0),
         ],
+        cue_rows: None,
         exploration: ExplorationParts {
             initial_sd: 0.2,
             final_sd: 0.01,

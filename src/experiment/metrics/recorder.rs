@@ -222,6 +222,8 @@ impl Recorder {
             oscillation_hz: Some(oscillation.hz),
             in_goal_error: (self.in_goal_error_n > 0)
                 .then(|| self.in_goal_error_sum / f64::from(self.in_goal_error_n)),
+            // The run sets the trial's target.
+            target: 0,
         }
     }
 }

@@ -250,6 +250,7 @@ metrics! {
     OSCILLATION: oscillation, "oscillation_cm", "cm", Finite;
     OSCILLATION_HZ: oscillation_hz, "oscillation_hz", "Hz", Finite;
     IN_GOAL_ERROR: in_goal_error, "in_goal_error_cm2", "cm²", FiniteUnlessDiverged;
+    TARGET: target, "target", "", Unchecked;
 }
 
 /// The table's columns, in order.

@@ -17,6 +17,7 @@ use crate::experiment::td::Slot;
 use crate::experiment::trace::TraceRow;
 use crate::learn::{LearnerState, MotorCommand};
 use crate::sim::{Activation, ArmState, Plant};
+use crate::task::Goal;
 
 /// What stays fixed over one trial.
 struct TrialSetup {
@@ -30,6 +31,10 @@ struct TrialSetup {
     criterion: f64,
     /// The effort term's weight `e·p_t` of the trial.
     effort: f64,
+    /// The trial's target (an index into the task's goals).
+    target: usize,
+    /// Its goal.
+    goal: Goal,
 }
 
 /// The arm and the learner's view of it at the start of a control step.
@@ -71,8 +76,9 @@ impl Run {
         rngs: &mut Rngs,
         mut trace: Option<&mut Vec<TraceRow>>,
         field: FieldState,
+        target: usize,
     ) -> TrialMetrics {
-        let setup = self.trial_setup(mode, field);
+        let setup = self.trial_setup(mode, field, target);
         let rollback = setup
             .learning
             .then(|| Rollback::take(&self.learner, self.observer.model()));
@@ -89,7 +95,7 @@ impl Run {
             };
             let step = environment_step(
                 &self.config,
-                self.trials_done,
+                &setup.goal,
                 &setup.plant,
                 &mut self.observer,
                 now,
@@ -120,12 +126,17 @@ impl Run {
         if setup.learning {
             self.observer.decide_delay();
         }
-        self.trial_metrics(outcome, field, setup.learning)
+        let mut metrics = self.trial_metrics(outcome, field, setup.learning);
+        metrics.target = target as u32;
+        metrics
     }
 
-    /// The fixed settings of a trial in `mode` with `field`.
-    fn trial_setup(&self, mode: Mode, field: FieldState) -> TrialSetup {
+    /// The fixed settings of a trial in `mode` with `field`, reaching for
+    /// target `target`.
+    fn trial_setup(&self, mode: Mode, field: FieldState, target: usize) -> TrialSetup {
         TrialSetup {
+            target,
+            goal: self.config.task.goal(target),
             learning: mode == Mode::Train,
             plant: self.trial_plant(field),
             exploration: self.config.learner.exploration(),
@@ -150,11 +161,11 @@ impl Run {
             self.learner.reset_traces();
             self.learner.params = self.config.learner.params_under(setup.criterion);
         }
-        self.recorder.reset(hand, task.goal(self.trials_done));
+        self.recorder.reset(hand, setup.goal);
         self.observer.reset(q);
         self.td.reset(self.observer.assumed_delay());
         let estimate = self.observer.estimate(&setup.plant);
-        let s = learner_state(&estimate, &previous, task.cue(self.trials_done));
+        let s = learner_state(&estimate, &previous, task.cue(setup.target));
         let eval = self.td.evaluation(&self.learner);
         Cursor {
             q,
@@ -274,7 +285,7 @@ impl Run {
         cur.hand = step.hand;
         cur.previous = act.sent.command;
         cur.estimate = step.estimate;
-        let cue = self.config.task.cue(self.trials_done);
+        let cue = self.config.task.cue(setup.target);
         cur.s = learner_state(&cur.estimate, &cur.previous, cue);
         if !setup.learning {
             if let Some(row) = trace.and_then(|rows| rows.last_mut()) {

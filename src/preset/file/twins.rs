@@ -101,3 +101,20 @@ impl From<MotorNoise> for MotorNoiseFile {
         }
     }
 }
+
+/// `task.targets`: the goals of a task of several targets, as the file
+/// gives them (checked by `preset::validate::task`, written back as given).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "Targets")]
+pub enum TargetsFile {
+    /// `CentreOut(n: 8, distance: 0.10, radius: 0.02)`: `n` goals of radius
+    /// `radius` m at `distance` m around `task.start`, goal `k` at angle
+    /// `2πk/n` from +x.
+    CentreOut {
+        n: usize,
+        distance: f64,
+        radius: f64,
+    },
+    /// `Goals([((x, y), r), ...])`: each goal's centre, m, and radius, m.
+    Goals(Vec<((f64, f64), f64)>),
+}

@@ -2,12 +2,17 @@
 //! exploration (docs/MODEL.md section 3), checked by [`Learner::new`].
 
 use super::fixed;
-use crate::config::{ExplorationParts, Learner, LearnerParts, FIELD_ROWS};
+use crate::config::{ExplorationParts, Learner, LearnerParts, CUE_ROWS, FIELD_ROWS};
 use crate::learn::{FieldRow, LearnerParams};
-use crate::preset::file::{FieldRowFile, LearnerFile};
+use crate::preset::file::{FieldRowFile, LearnerFile, ReceptiveFieldsFile};
+use crate::task::Task;
 
-/// The `learner` section, for the control step `dt`.
-pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
+/// Receptive fields per cue row when the preset leaves it out.
+pub const DEFAULT_CUE_FIELDS: usize = 5;
+
+/// The `learner` section, for the control step `dt` and the task `task`
+/// (whose goals give the cue's rows their defaults).
+pub fn learner(l: &LearnerFile, dt: f64, task: &Task) -> Result<Learner, String> {
     let rf = &l.receptive_fields;
     let files = [
         &rf.shoulder_angle,
@@ -20,6 +25,7 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
         rows.push(row(&format!("learner.receptive_fields.{name}"), r)?);
     }
     let rows: [FieldRow; 4] = rows.try_into().expect("four rows");
+    let cue_rows = cue_rows(rf, task)?;
     let e = &l.exploration;
     Learner::new(
         LearnerParts {
@@ -35,6 +41,7 @@ pub fn learner(l: &LearnerFile, dt: f64) -> Result<Learner, String> {
             actor_output_bias: l.actor_output_bias,
             critic_output_bias: l.critic_output_bias,
             rows,
+            cue_rows,
             rates_with_criterion: l.rates_with_criterion,
             exploration: ExplorationParts {
                 initial_sd: e.initial_sd,
@@ -58,4 +65,47 @@ fn row(field: &str, r: &FieldRowFile) -> Result<FieldRow, String> {
         hi,
         width: r.width,
     })
+}
+
+/// The cue's rows (the target's centre x and y) for a task of several
+/// targets: as given, or [`DEFAULT_CUE_FIELDS`] fields of width 1 over the
+/// goals' centres (widened by the largest radius each side when they all
+/// share the coordinate). A single reach has none, and may not set them.
+fn cue_rows(rf: &ReceptiveFieldsFile, task: &Task) -> Result<Option<[FieldRow; 2]>, String> {
+    let given = [&rf.target_x, &rf.target_y];
+    if task.target_count() == 1 {
+        for (name, r) in CUE_ROWS.iter().zip(given) {
+            if r.is_some() {
+                return Err(format!(
+                    "`learner.receptive_fields.{name}` is only for a task of several targets (`task.targets`)"
+                ));
+            }
+        }
+        return Ok(None);
+    }
+    let goals = task.goals();
+    let radius = goals.iter().map(|g| g.radius).fold(0.0, f64::max);
+    let mut rows = Vec::with_capacity(2);
+    for (axis, (name, r)) in CUE_ROWS.iter().zip(given).enumerate() {
+        rows.push(match r {
+            Some(r) => row(&format!("learner.receptive_fields.{name}"), r)?,
+            None => {
+                let c = goals.iter().map(|g| g.centre[axis]);
+                let lo = c.clone().fold(f64::INFINITY, f64::min);
+                let hi = c.fold(f64::NEG_INFINITY, f64::max);
+                let (lo, hi) = if hi - lo > 1e-9 {
+                    (lo, hi)
+                } else {
+                    (lo - radius, hi + radius)
+                };
+                FieldRow {
+                    count: DEFAULT_CUE_FIELDS,
+                    lo,
+                    hi,
+                    width: 1.0,
+                }
+            }
+        });
+    }
+    Ok(Some(rows.try_into().expect("two rows")))
 }

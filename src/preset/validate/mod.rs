@@ -59,7 +59,7 @@ pub fn validate(file: PresetFile) -> Result<Config, String> {
     let sensing = sensing(&file.sensing, dt)?;
     let motor_noise = file.motor_noise.validated()?;
     let reward = reward(&file.reward)?;
-    let learner = learner::learner(&file.learner, dt)?;
+    let learner = learner::learner(&file.learner, dt, &task)?;
     let forward_model = forward_model::forward_model(&file.forward_model)?;
     check(
         (1..=10_000_000).contains(&file.trials),

@@ -8,9 +8,9 @@ use nalgebra::Vector2;
 use super::{fixed, interval};
 use crate::config::limits;
 use crate::config::{check, is_multiple, positive};
-use crate::preset::file::TaskFile;
+use crate::preset::file::{TargetsFile, TaskFile};
 use crate::sim::ArmParams;
-use crate::task::{Goal, Task, TaskParts, TaskVariant, WorkingArea};
+use crate::task::{Goal, TargetLayout, Targets, Task, TaskParts, TaskVariant, WorkingArea};
 
 /// `task.control_step`, s.
 pub fn control_step(t: &TaskFile) -> Result<f64, String> {
@@ -33,7 +33,7 @@ pub fn task(t: &TaskFile, arm: &ArmParams, dt: f64) -> Result<Task, String> {
     Ok(Task::new(TaskParts {
         start: places.start,
         start_posture: places.start_posture,
-        variant: TaskVariant::SingleReach(places.goal),
+        variant: places.variant,
         working_area: places.working_area,
         trial_duration: t.trial_duration,
         steps_per_trial,
@@ -105,25 +105,30 @@ fn steps_per_trial(t: &TaskFile, dt: f64) -> Result<usize, String> {
     Ok(steps_per_trial)
 }
 
-/// Where a task takes place: the start, its posture, the goal and the
-/// working area.
+/// Where a task takes place: the start, its posture, the goal (or goals)
+/// and the working area.
 struct Places {
     start: Vector2<f64>,
     start_posture: Vector2<f64>,
-    goal: Goal,
+    variant: TaskVariant,
     working_area: WorkingArea,
 }
 
-/// The start, the goal and the working area of `t` for the arm `arm`: both
-/// points reachable and inside the working area (the goal circle with its
-/// radius), the start outside the goal circle.
+/// The start, the goal (or `task.targets`) and the working area of `t`
+/// for the arm `arm`: every point reachable and inside the working area
+/// (a goal circle with its radius), the start outside every goal circle.
 fn places(t: &TaskFile, arm: &ArmParams) -> Result<Places, String> {
     let start = reachable("task.start", &t.start, arm)?;
-    let goal = reachable("task.goal", &t.goal, arm)?;
-    positive("task.goal_radius", t.goal_radius)?;
-    let goal = Goal {
-        centre: goal,
-        radius: t.goal_radius,
+    let single = match &t.targets {
+        None => {
+            let goal = reachable("task.goal", &t.goal, arm)?;
+            positive("task.goal_radius", t.goal_radius)?;
+            Some(Goal {
+                centre: goal,
+                radius: t.goal_radius,
+            })
+        }
+        Some(_) => None,
     };
     let working_area = working_area(t)?;
     let start_posture = arm
@@ -135,22 +140,121 @@ fn places(t: &TaskFile, arm: &ArmParams) -> Result<Places, String> {
         "must lie inside the working area",
         &t.start,
     )?;
-    goal_inside(t, &goal, &working_area, arm)?;
+    let variant = match (single, &t.targets) {
+        (Some(goal), _) => {
+            let place = GoalPlace {
+                field: "task.goal",
+                radius_field: "`task.goal_radius`",
+                shown: format!("{:?}", &t.goal),
+            };
+            goal_checked(&place, &goal, start, &working_area, t, arm)?;
+            TaskVariant::SingleReach(goal)
+        }
+        (None, Some(targets)) => {
+            TaskVariant::Targets(targets_of(targets, start, &working_area, t, arm)?)
+        }
+        (None, None) => unreachable!("a single goal without targets"),
+    };
+    Ok(Places {
+        start,
+        start_posture,
+        variant,
+        working_area,
+    })
+}
+
+/// `task.targets`: the goals, each checked as `task.goal` is (reachable,
+/// a positive radius, inside the working area, the start outside it).
+fn targets_of(
+    targets: &TargetsFile,
+    start: Vector2<f64>,
+    working_area: &WorkingArea,
+    t: &TaskFile,
+    arm: &ArmParams,
+) -> Result<Targets, String> {
+    let (goals, layout) = match *targets {
+        TargetsFile::CentreOut {
+            n,
+            distance,
+            radius,
+        } => {
+            let max = crate::task::MAX_TARGETS;
+            check(
+                (2..=max).contains(&n),
+                "task.targets.n",
+                &format!("must be in 2..={max}"),
+                n,
+            )?;
+            positive("task.targets.distance", distance)?;
+            positive("task.targets.radius", radius)?;
+            let goals = Targets::centre_out(start, n, distance, radius);
+            let layout = TargetLayout::CentreOut {
+                n,
+                distance,
+                radius,
+            };
+            (goals, layout)
+        }
+        TargetsFile::Goals(ref list) => {
+            let goals = list
+                .iter()
+                .map(|&((x, y), radius)| Goal {
+                    centre: Vector2::new(x, y),
+                    radius,
+                })
+                .collect();
+            (goals, TargetLayout::Listed)
+        }
+    };
+    let targets = Targets::new(goals, layout)?;
+    for (k, goal) in targets_goals(&targets).iter().enumerate() {
+        let c = goal.centre;
+        let place = GoalPlace {
+            field: "task.targets",
+            radius_field: "radius",
+            shown: format!("target {k} at [{}, {}] radius {}", c[0], c[1], goal.radius),
+        };
+        let p = [c[0], c[1]];
+        reachable(&format!("task.targets (target {k})"), &p, arm)?;
+        positive(&format!("task.targets (target {k}) radius"), goal.radius)?;
+        goal_checked(&place, goal, start, working_area, t, arm)?;
+    }
+    Ok(targets)
+}
+
+/// The goals of `targets` (through the variant, their one reader).
+fn targets_goals(targets: &Targets) -> Vec<Goal> {
+    TaskVariant::Targets(targets.clone()).goals().to_vec()
+}
+
+/// How a goal is named in messages: its field, its radius's name and the
+/// value quoted.
+struct GoalPlace {
+    field: &'static str,
+    radius_field: &'static str,
+    shown: String,
+}
+
+/// A goal inside the working area (its circle and its posture) with the
+/// start outside its circle.
+fn goal_checked(
+    place: &GoalPlace,
+    goal: &Goal,
+    start: Vector2<f64>,
+    working_area: &WorkingArea,
+    t: &TaskFile,
+    arm: &ArmParams,
+) -> Result<(), String> {
+    goal_inside(place, goal, working_area, t, arm)?;
     check(
         (start - goal.centre).norm() > goal.radius,
         "task.start",
         &format!(
-            "must not lie in the goal circle (`task.goal` {:?}, radius {})",
-            &t.goal, goal.radius
+            "must not lie in the goal circle (`{}` {}, radius {})",
+            place.field, place.shown, goal.radius
         ),
         &t.start,
-    )?;
-    Ok(Places {
-        start,
-        start_posture,
-        goal,
-        working_area,
-    })
+    )
 }
 
 /// The point `p` named `field`: `[x, y]`, finite, inside the arm's
@@ -189,35 +293,34 @@ fn working_area(t: &TaskFile) -> Result<WorkingArea, String> {
 /// The goal circle inside the working area's box, and the goal's posture
 /// (its elbow angle) inside the working area.
 fn goal_inside(
-    t: &TaskFile,
+    place: &GoalPlace,
     goal: &Goal,
     working_area: &WorkingArea,
+    t: &TaskFile,
     arm: &ArmParams,
 ) -> Result<(), String> {
     let (c, r) = (goal.centre, goal.radius);
     let w = &t.working_area;
-    check(
-        c[0] - r >= working_area.x.0
-            && c[0] + r <= working_area.x.1
-            && c[1] - r >= working_area.y.0
-            && c[1] + r <= working_area.y.1,
-        "task.goal",
-        &format!(
-            "with `task.goal_radius` {r} must lie inside the working area x {:?}, y {:?}",
-            &w.x, &w.y
-        ),
-        &t.goal,
-    )?;
+    let field = place.field;
+    let shown = |rest: &str| format!("`{field}` {rest}, got {}", place.shown);
+    if !(c[0] - r >= working_area.x.0
+        && c[0] + r <= working_area.x.1
+        && c[1] - r >= working_area.y.0
+        && c[1] + r <= working_area.y.1)
+    {
+        return Err(shown(&format!(
+            "with {} {r} must lie inside the working area x {:?}, y {:?}",
+            place.radius_field, &w.x, &w.y
+        )));
+    }
     let goal_posture = arm
         .inverse_kinematics(&c)
-        .ok_or_else(|| format!("`task.goal` is not reachable, got {:?}", &t.goal))?;
-    check(
-        working_area.contains(&c, goal_posture[1]),
-        "task.goal",
-        &format!(
+        .ok_or_else(|| format!("`{field}` is not reachable, got {}", place.shown))?;
+    if !working_area.contains(&c, goal_posture[1]) {
+        return Err(shown(&format!(
             "must lie inside the working area (elbow angle {:.3} rad, `task.working_area.elbow` {:?})",
             goal_posture[1], &w.elbow
-        ),
-        &t.goal,
-    )
+        )));
+    }
+    Ok(())
 }

@@ -31,7 +31,7 @@ impl Scene {
     pub fn of(run: &Run) -> Self {
         let t = &run.config.task;
         let arm = &run.config.plant.arm;
-        let (start, goal, area) = (t.start(), t.goal(run.trials_done), t.working_area());
+        let (start, goal, area) = (t.start(), t.goal(0), t.working_area());
         Self {
             start: [start[0], start[1]],
             goal: [goal.centre[0], goal.centre[1]],
