@@ -124,9 +124,9 @@ pub struct TrialMetrics {
     #[serde(default)]
     pub in_goal_error: Option<f64>,
     /// The trial's target, zero-based (an index into the task's goals; 0
-    /// for a single reach and in histories written before it).
+    /// for a single reach); `None` only in histories written before it.
     #[serde(default)]
-    pub target: u32,
+    pub target: Option<u32>,
 }
 
 fn opt(v: Option<f64>) -> String {

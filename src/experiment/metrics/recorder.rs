@@ -223,7 +223,7 @@ impl Recorder {
             in_goal_error: (self.in_goal_error_n > 0)
                 .then(|| self.in_goal_error_sum / f64::from(self.in_goal_error_n)),
             // The run sets the trial's target.
-            target: 0,
+            target: None,
         }
     }
 }
@@ -305,8 +305,12 @@ mod tests {
         assert_eq!(still.peak_to_mean_speed, None);
         assert_eq!(still.endpoint_vibration, 0.0);
         assert_eq!(still.in_goal_error, None);
+        // The cells before the `target` column (the run sets the target).
+        let row = still.csv_row();
+        let (before_target, target) = row.rsplit_once(',').unwrap();
+        assert_eq!(target, "");
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0,"),
+            before_target.ends_with(",0,,0,0,0,0,0,0,,,0,0,"),
             "{}",
             still.csv_row()
         );

@@ -161,6 +161,24 @@ impl Cell for Option<f64> {
     }
 }
 
+impl Cell for Option<u32> {
+    fn value(&self) -> Value {
+        Value::Maybe(self.map(f64::from))
+    }
+    fn write(&self, out: &mut String) {
+        if let Some(v) = self {
+            let _ = write!(out, "{v}");
+        }
+    }
+    fn parse(cell: &str) -> Option<Self> {
+        if cell.is_empty() {
+            Some(None)
+        } else {
+            cell.parse().ok().map(Some)
+        }
+    }
+}
+
 impl Cell for bool {
     fn value(&self) -> Value {
         Value::Flag(*self)

@@ -127,7 +127,7 @@ impl Run {
             self.observer.decide_delay();
         }
         let mut metrics = self.trial_metrics(outcome, field, setup.learning);
-        metrics.target = target as u32;
+        metrics.target = Some(target as u32);
         metrics
     }
 
