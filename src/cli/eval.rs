@@ -17,7 +17,8 @@ pub struct EvalArgs {
     /// The checkpoint to evaluate.
     #[arg(long, value_name = "CKPT")]
     checkpoint: PathBuf,
-    /// Greedy trials to run (they differ only under motor noise).
+    /// Greedy trials to run, per target of a task of several targets (they
+    /// differ only under motor noise).
     #[arg(long, default_value_t = 1, value_parser = super::count(1, 100_000), allow_negative_numbers = true)]
     trials: u64,
     /// Write the per-step trace of every trial to this CSV.
@@ -53,13 +54,23 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     if let Some(text) = &args.delay {
         impose_delay(&mut run, text)?;
     }
-    let mut trace = TraceCsv::numbered();
+    let targets = run.config.task.target_count();
+    let mut trace = if targets > 1 {
+        TraceCsv::numbered_by_target()
+    } else {
+        TraceCsv::numbered()
+    };
     let mut all: Vec<TrialMetrics> = Vec::new();
+    // Trial `k` of target `j` is greedy trial `k·n + j` (for one target,
+    // `k`: today's trials).
     for k in 0..args.trials {
-        let mut rows = Vec::new();
-        let m = run.greedy_trial(k, args.trace.as_ref().map(|_| &mut rows));
-        trace.push(k, &rows);
-        all.push(m);
+        for j in 0..targets {
+            let index = k * targets as u64 + j as u64;
+            let mut rows = Vec::new();
+            let m = run.greedy_trial_to(index, j, args.trace.as_ref().map(|_| &mut rows));
+            trace.push_to(index, j, &rows);
+            all.push(m);
+        }
     }
     if let Some(path) = &args.trace {
         files::write_atomically(path, trace.as_str())?;
@@ -82,6 +93,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     // is left out otherwise).
     if let Some(ms) = all.last().and_then(|m| m.estimated_delay_ms) {
         summary[table::ESTIMATED_DELAY_MS.column] = serde_json::json!(ms);
+    }
+    if targets > 1 {
+        summary["trials_per_target"] = serde_json::json!(args.trials);
+        summary["targets"] = per_target(&run, &all, &keys);
     }
     if args.json {
         out!("{summary}");
@@ -125,9 +140,59 @@ fn print_lines(
             .unwrap_or_else(|| "n/a".to_string());
         out!("  {key:24} {text}");
     }
+    if let Some(targets) = obj.get("targets").and_then(|t| t.as_array()) {
+        out!("  per target (reached, held, final distance cm):");
+        for t in targets {
+            let f = |key: &str| {
+                t[key]
+                    .as_f64()
+                    .map(|v| format!("{v:.4}"))
+                    .unwrap_or_else(|| "n/a".into())
+            };
+            let at = |key: &str| t[key].as_f64().unwrap_or(f64::NAN);
+            out!(
+                "    target {} at ({:.3}, {:.3}) m: {} {} {}",
+                t["target"],
+                at("x"),
+                at("y"),
+                f("reached_fraction"),
+                f("held_goal_fraction"),
+                f(table::FINAL_DISTANCE.column)
+            );
+        }
+    }
     if let Some(path) = &args.trace {
         out!("trace written to {}", path.display());
     }
+}
+
+/// `eval --json`'s `targets`: per target of the task, its index, centre
+/// and the summaries of `keys` over its greedy trials in `all`.
+fn per_target(run: &Run, all: &[TrialMetrics], keys: &[&'static str]) -> serde_json::Value {
+    let goals = run.config.task.goals();
+    let objects = goals
+        .iter()
+        .enumerate()
+        .map(|(j, goal)| {
+            let mine: Vec<TrialMetrics> = all
+                .iter()
+                .filter(|m| m.target == Some(j as u32))
+                .cloned()
+                .collect();
+            let mut o = serde_json::json!({
+                "target": j,
+                "x": goal.centre[0],
+                "y": goal.centre[1],
+                "radius": goal.radius,
+                "trials": mine.len(),
+            });
+            for (key, value) in keys.iter().zip(eval_values(&mine)) {
+                o[*key] = serde_json::json!(value);
+            }
+            o
+        })
+        .collect();
+    serde_json::Value::Array(objects)
 }
 
 /// The keys of `eval --json`'s summaries, in [`summary::eval_order`].

@@ -61,6 +61,9 @@ impl TraceRow {
 pub struct TraceCsv {
     text: String,
     numbered: bool,
+    /// A `target` column after `trial` (the traces of a task of several
+    /// targets).
+    targeted: bool,
 }
 
 impl TraceCsv {
@@ -75,6 +78,16 @@ impl TraceCsv {
         Self::with_header(true)
     }
 
+    /// The traces of several trials of a task of several targets: a
+    /// `trial` and a `target` column (each trial's target, zero-based),
+    /// then the columns of [`TRACE_HEADER`].
+    pub fn numbered_by_target() -> Self {
+        let mut csv = Self::with_header(true);
+        csv.text.insert_str("trial,".len(), "target,");
+        csv.targeted = true;
+        csv
+    }
+
     fn with_header(numbered: bool) -> Self {
         let mut text = String::new();
         if numbered {
@@ -82,16 +95,30 @@ impl TraceCsv {
         }
         text.push_str(TRACE_HEADER);
         text.push('\n');
-        Self { text, numbered }
+        Self {
+            text,
+            numbered,
+            targeted: false,
+        }
     }
 
     /// Adds the rows of trial `trial` (its index shows only in a numbered
     /// trace).
     pub fn push(&mut self, trial: u64, rows: &[TraceRow]) {
+        self.push_to(trial, 0, rows);
+    }
+
+    /// Adds the rows of trial `trial`, which reached for target `target`
+    /// (shown only in a trace [`numbered_by_target`](Self::numbered_by_target)).
+    pub fn push_to(&mut self, trial: u64, target: usize, rows: &[TraceRow]) {
         self.text.reserve(rows.len() * 600);
         for row in rows {
             if self.numbered {
                 self.text.push_str(&trial.to_string());
+                self.text.push(',');
+            }
+            if self.targeted {
+                self.text.push_str(&target.to_string());
                 self.text.push(',');
             }
             self.text.push_str(&row.csv_row());
