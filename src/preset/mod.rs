@@ -72,6 +72,18 @@ pub const EMBEDDED: &[(&str, &str)] = &[
         "unknown-delay-change",
         include_str!("../../presets/unknown-delay-change.ron"),
     ),
+    (
+        "centre-out-8",
+        include_str!("../../presets/centre-out-8.ron"),
+    ),
+    (
+        "centre-out-8-delay100-model",
+        include_str!("../../presets/centre-out-8-delay100-model.ron"),
+    ),
+    (
+        "curl-centre-out",
+        include_str!("../../presets/curl-centre-out.ron"),
+    ),
 ];
 
 /// Where a preset's text came from, for messages.
