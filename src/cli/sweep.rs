@@ -359,7 +359,7 @@ pub fn gather_cmd(
             &g,
             "Sweep report",
             &format!("Produced with\n\n{}", report::shell_block(command)),
-            "",
+            &report::targets::section(&g, dir),
             links,
         ),
     };

@@ -12,6 +12,7 @@ use crate::error::Result;
 use crate::files::Confined;
 
 mod figures;
+pub mod targets;
 pub use figures::{banded, figure_files, figure_stem, figures, goal_and_start, write_figures};
 
 /// `YYYY-MM-DD HH:MM UTC` for a Unix time (days-to-civil, proleptic

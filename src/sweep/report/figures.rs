@@ -71,19 +71,29 @@ fn curves_of(g: &Gathered, layout: &Layout, i: usize) -> Vec<Vec<Vec<f64>>> {
         .collect()
 }
 
-/// The goal circle and the start mark of a run's task, in cm, for a hand
-/// path chart (none without a configuration).
+/// The goal circles (every target of a task of several) and the start
+/// mark of a run's task, in cm, for a hand path chart (none without a
+/// configuration).
 pub fn goal_and_start(config: Option<&crate::config::Config>) -> (Vec<Circle>, Vec<Mark>) {
     let Some(c) = config else {
         return (Vec::new(), Vec::new());
     };
-    let goal = c.task.goal(0);
-    (
-        vec![Circle {
+    let goals = c.task.goals();
+    let circles = goals
+        .iter()
+        .enumerate()
+        .map(|(k, goal)| Circle {
             centre: (100.0 * goal.centre[0], 100.0 * goal.centre[1]),
             radius: 100.0 * goal.radius,
-            label: "goal".into(),
-        }],
+            label: if goals.len() == 1 {
+                "goal".into()
+            } else {
+                format!("target {k}")
+            },
+        })
+        .collect();
+    (
+        circles,
         vec![Mark {
             at: (100.0 * c.task.start()[0], 100.0 * c.task.start()[1]),
             label: "start".into(),
