@@ -121,3 +121,65 @@ impl Rngs {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The targets of `trials` training trials of a task of `n` targets.
+    fn draw(schedule: &mut TargetSchedule, n: usize, trials: usize) -> Vec<usize> {
+        (0..trials).map(|_| schedule.next(n)).collect()
+    }
+
+    /// Every block of n trials is a permutation of the n targets; blocks
+    /// differ; the same seed draws the same targets, another seed others.
+    #[test]
+    fn the_schedule_draws_blocks_of_a_permutation_per_seed() {
+        let n = 8;
+        let targets = draw(&mut TargetSchedule::fresh(1), n, 80 * n);
+        let blocks: Vec<&[usize]> = targets.chunks(n).collect();
+        for b in &blocks {
+            let mut sorted = b.to_vec();
+            sorted.sort();
+            assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "{b:?}");
+        }
+        let distinct: std::collections::BTreeSet<&[usize]> = blocks.iter().copied().collect();
+        assert!(distinct.len() > 70, "{} distinct blocks", distinct.len());
+        assert_eq!(targets, draw(&mut TargetSchedule::fresh(1), n, 80 * n));
+        assert_ne!(targets, draw(&mut TargetSchedule::fresh(2), n, 80 * n));
+        // Each target first in some block (not always the same order).
+        let firsts: std::collections::BTreeSet<usize> = blocks.iter().map(|b| b[0]).collect();
+        assert_eq!(firsts.len(), n);
+    }
+
+    /// A schedule saved mid-block (serialised as a checkpoint stores it)
+    /// and restored goes on with the same targets.
+    #[test]
+    fn a_saved_schedule_resumes_mid_block() {
+        let n = 5;
+        let whole = draw(&mut TargetSchedule::fresh(9), n, 37);
+        let mut first = TargetSchedule::fresh(9);
+        let mut part = draw(&mut first, n, 13);
+        assert!(first.fits(n) && !first.fits(2));
+        let text = ron::to_string(&first).unwrap();
+        let mut resumed: TargetSchedule = ron::from_str(&text).unwrap();
+        assert_eq!(resumed, first);
+        part.extend(draw(&mut resumed, n, 24));
+        assert_eq!(part, whole);
+    }
+
+    /// The schedule is a stream of its own: a run's other streams are the
+    /// same with or without it.
+    #[test]
+    fn the_schedule_is_its_own_stream() {
+        let with = Rngs::for_run(4, false, 8);
+        let without = Rngs::for_run(4, false, 1);
+        assert!(with.targets.is_some() && without.targets.is_none());
+        assert_eq!(with.exploration, without.exploration);
+        assert_eq!(with.motor, without.motor);
+        assert_ne!(
+            with.targets.unwrap().rng().get_stream(),
+            without.exploration.get_stream()
+        );
+    }
+}

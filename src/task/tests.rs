@@ -102,3 +102,33 @@ fn a_movement_time_falls_inside_the_trial() {
         assert_eq!(Task::new(parts.clone()).unwrap().reward_from(), Some(from));
     }
 }
+
+/// Centre-out: n goals at the distance around the start, goal k at angle
+/// 2πk/n from +x; the cue of target k is its centre; the goals are checked
+/// like `task.goal` and written back as the shorthand.
+#[test]
+fn centre_out_targets_surround_the_start_and_cue_their_centre() {
+    let task = task_of("centre-out-8");
+    assert_eq!(task.target_count(), 8);
+    let TaskVariant::Targets(targets) = task.variant() else {
+        panic!("several targets");
+    };
+    assert!(matches!(
+        targets.layout(),
+        TargetLayout::CentreOut { n: 8, .. }
+    ));
+    for (k, goal) in task.goals().iter().enumerate() {
+        let d = goal.centre - task.start();
+        assert!((d.norm() - 0.10).abs() < 1e-12, "{k}");
+        let angle = d[1].atan2(d[0]).rem_euclid(std::f64::consts::TAU);
+        let want = std::f64::consts::TAU * k as f64 / 8.0;
+        assert!((angle - want).abs() < 1e-9, "{k}: {angle} vs {want}");
+        assert_eq!(goal.radius, 0.02);
+        assert_eq!(task.goal(k), *goal);
+        assert_eq!(task.cue(k), &[goal.centre[0], goal.centre[1]]);
+        assert!(!goal.contains(&task.start()));
+    }
+    assert!(Targets::new(vec![task.goal(0)], TargetLayout::Listed).is_err());
+    let text = crate::preset::to_ron(&crate::preset::load("centre-out-8").unwrap());
+    assert!(text.contains("CentreOut("), "{text}");
+}

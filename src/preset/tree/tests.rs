@@ -59,7 +59,8 @@ fn the_tree_knows_every_field_a_file_leaves_out() {
         let mut theirs = Vec::new();
         paths(&tree_of(name), "", &mut theirs);
         for (path, _) in theirs {
-            let in_variant = path.starts_with("sensing.delay_estimate.");
+            let in_variant =
+                path.starts_with("sensing.delay_estimate.") || path.starts_with("task.targets.");
             assert!(
                 in_variant || known.iter().any(|(p, _)| *p == path),
                 "{name}: {path}"
@@ -82,6 +83,18 @@ fn each_field_left_out_can_be_set_to_what_a_preset_gives_it() {
         ),
         ("sensing.delay_estimate", "Online(max: 0.3, prior: 0.1)"),
         ("sensing.delay_change", "Some((at: 5, delay: 0.2))"),
+        (
+            "task.targets",
+            "Some(CentreOut(n: 4, distance: 0.1, radius: 0.02))",
+        ),
+        (
+            "learner.receptive_fields.target_x",
+            "Some((count: 3, range: [0.0, 0.2], width: 1.0))",
+        ),
+        (
+            "learner.receptive_fields.target_y",
+            "Some((count: 3, range: [0.2, 0.4], width: 1.0))",
+        ),
     ];
     for (path, left_out) in &known {
         if !left_out {
