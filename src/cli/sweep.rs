@@ -427,9 +427,13 @@ pub fn gather_cmd(
             &g,
             "Sweep report",
             &format!("Produced with\n\n{}", report::shell_block(command)),
-            &fitts
-                .as_ref()
-                .map_or(String::new(), |f| f.markdown(&g, links)),
+            &format!(
+                "{}{}",
+                fitts
+                    .as_ref()
+                    .map_or(String::new(), |f| f.markdown(&g, links)),
+                report::targets::section(&g, dir)
+            ),
             links,
         ),
     };

@@ -129,6 +129,10 @@ pub struct TrialMetrics {
     /// entered the goal, or in histories written before it.
     #[serde(default)]
     pub movement_time: Option<f64>,
+    /// The trial's target, zero-based (an index into the task's goals; 0
+    /// for a single reach); `None` only in histories written before it.
+    #[serde(default)]
+    pub target: Option<u32>,
 }
 
 fn opt(v: Option<f64>) -> String {

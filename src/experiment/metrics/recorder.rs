@@ -223,6 +223,8 @@ impl Recorder {
             in_goal_error: (self.in_goal_error_n > 0)
                 .then(|| self.in_goal_error_sum / f64::from(self.in_goal_error_n)),
             movement_time: movement_time(&self.speed, self.entry_sample, self.dt),
+            // The run sets the trial's target.
+            target: None,
         }
     }
 }
@@ -317,8 +319,12 @@ mod tests {
         assert_eq!(still.endpoint_vibration, 0.0);
         assert_eq!(still.in_goal_error, None);
         assert_eq!(still.movement_time, None);
+        // The cells before the `target` column (the run sets the target).
+        let row = still.csv_row();
+        let (before_target, target) = row.rsplit_once(',').unwrap();
+        assert_eq!(target, "");
         assert!(
-            still.csv_row().ends_with(",0,,0,0,0,0,0,0,,,0,0,,"),
+            before_target.ends_with(",0,,0,0,0,0,0,0,,,0,0,,"),
             "{}",
             still.csv_row()
         );

@@ -161,6 +161,24 @@ impl Cell for Option<f64> {
     }
 }
 
+impl Cell for Option<u32> {
+    fn value(&self) -> Value {
+        Value::Maybe(self.map(f64::from))
+    }
+    fn write(&self, out: &mut String) {
+        if let Some(v) = self {
+            let _ = write!(out, "{v}");
+        }
+    }
+    fn parse(cell: &str) -> Option<Self> {
+        if cell.is_empty() {
+            Some(None)
+        } else {
+            cell.parse().ok().map(Some)
+        }
+    }
+}
+
 impl Cell for bool {
     fn value(&self) -> Value {
         Value::Flag(*self)
@@ -251,6 +269,7 @@ metrics! {
     OSCILLATION_HZ: oscillation_hz, "oscillation_hz", "Hz", Finite;
     IN_GOAL_ERROR: in_goal_error, "in_goal_error_cm2", "cm²", FiniteUnlessDiverged;
     MOVEMENT_TIME: movement_time, "movement_time_s", "s", Finite;
+    TARGET: target, "target", "", Unchecked;
 }
 
 /// The table's columns, in order.
