@@ -33,10 +33,7 @@ pub fn run(args: &PresetsArgs) -> Result<()> {
         }
         Some(PresetsAction::Show { name }) => {
             let config = preset::load(name)?;
-            out!(
-                "{}",
-                preset::without_raw_identifiers(&preset::to_ron(&config))
-            );
+            out!("{}", preset::to_ron(&config));
         }
     }
     Ok(())

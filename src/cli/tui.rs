@@ -6,11 +6,10 @@ use std::path::PathBuf;
 use clap::Args;
 
 use musclelab::preset::DEFAULT_PRESET;
-use musclelab::tui::theme::Glyphs;
 use musclelab::tui::{self, terminal, Options, Start};
 use musclelab::Result;
 
-#[derive(Args, Debug)]
+#[derive(Args, Debug, Default)]
 pub struct TuiArgs {
     /// Preset name or path to a .ron file (default: the lab's default preset).
     #[arg(long, conflicts_with = "resume")]
@@ -18,16 +17,9 @@ pub struct TuiArgs {
     /// Continue the run saved in this checkpoint.
     #[arg(long, value_name = "CKPT")]
     resume: Option<PathBuf>,
-    /// Draw with plain ASCII (no braille, no box drawing); the default
-    /// when the locale (LC_ALL, LC_CTYPE, LANG) is not UTF-8.
-    #[arg(long, conflicts_with = "unicode")]
-    ascii: bool,
-    /// Draw with braille and box drawing even when the locale is not UTF-8.
+    /// Draw with plain ASCII (no braille, no box drawing).
     #[arg(long)]
-    unicode: bool,
-    /// Autosave the run every K trials to the file `s` saves to (0: never).
-    #[arg(long, value_name = "K", default_value_t = tui::DEFAULT_AUTOSAVE, conflicts_with = "sweep")]
-    autosave: u64,
+    ascii: bool,
     /// Compare against the run saved in this checkpoint (read only): its
     /// curves dim behind the run's, its greedy hand path in the arm view.
     #[arg(long, value_name = "CKPT")]
@@ -37,36 +29,11 @@ pub struct TuiArgs {
     sweep: Option<PathBuf>,
 }
 
-/// `musclelab` alone: the lab on the default preset, flags at their defaults.
-impl Default for TuiArgs {
-    fn default() -> Self {
-        Self {
-            preset: None,
-            resume: None,
-            ascii: false,
-            unicode: false,
-            autosave: tui::DEFAULT_AUTOSAVE,
-            baseline: None,
-            sweep: None,
-        }
-    }
-}
-
-/// The look the flags ask for.
-fn glyphs(args: &TuiArgs) -> Glyphs {
-    match (args.ascii, args.unicode) {
-        (true, _) => Glyphs::Ascii,
-        (_, true) => Glyphs::Unicode,
-        _ => Glyphs::Locale,
-    }
-}
-
 /// Runs the lab (or the monitor); after an ending signal the process exits
-/// with 128 + its number, once the terminal is restored (and, after SIGHUP
-/// or SIGTERM, the lab's run saved).
+/// with 128 + its number, once the terminal is restored.
 pub fn run(args: &TuiArgs) -> Result<()> {
     if let Some(dir) = &args.sweep {
-        let signal = tui::monitor::run(dir, glyphs(args))?;
+        let signal = tui::monitor::run(dir, args.ascii)?;
         exit_on_signal(signal);
         return Ok(());
     }
@@ -77,9 +44,8 @@ pub fn run(args: &TuiArgs) -> Result<()> {
     };
     let ended = tui::run(&Options {
         start,
-        glyphs: glyphs(args),
+        ascii: args.ascii,
         baseline: args.baseline.clone(),
-        autosave_every: args.autosave,
     })?;
     let summary = ended.totals;
     // Rates over the time spent training: a paused lab does not lower them.
@@ -96,9 +62,6 @@ pub fn run(args: &TuiArgs) -> Result<()> {
         summary.steps as f64 / train_s,
         summary.wall_s,
     );
-    if let Some(saved) = &ended.saved {
-        let _ = writeln!(std::io::stderr(), "musclelab: {}", saved.text);
-    }
     exit_on_signal(ended.signal);
     Ok(())
 }

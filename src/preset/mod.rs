@@ -3,7 +3,6 @@
 //! [`Config`](crate::config::Config) that cannot hold bad values.
 
 pub mod file;
-mod names;
 pub mod tree;
 mod validate;
 mod write;
@@ -12,7 +11,6 @@ use std::path::Path;
 
 pub use file::{PresetFile, PRESET_VERSION};
 pub use validate::validate;
-pub use write::without_raw_identifiers;
 
 use crate::config::Config;
 use crate::error::{Error, Result};
@@ -184,9 +182,7 @@ pub fn ron_error(label: &str, text: &str, e: &ron::error::SpannedError) -> Strin
 }
 
 /// ron's message for `code`, except where it speaks of ron's own API (the
-/// recursion limit, `RawValue`): there, what was wrong in the file; a
-/// preset type it names (`SensingFile`) is named by its section
-/// (`sensing`).
+/// recursion limit, `RawValue`): there, what was wrong in the file.
 fn ron_message(code: &ron::Error) -> String {
     match code {
         ron::Error::ExceededRecursionLimit => {
@@ -198,7 +194,7 @@ fn ron_message(code: &ron::Error) -> String {
                 .into()
         }
         ron::Error::ExpectedRawValue => "expected a value".into(),
-        other => names::with_section_names(&other.to_string()),
+        other => other.to_string(),
     }
 }
 

@@ -32,11 +32,10 @@ use save_path::{default_save_path, FileStamp};
 pub use baseline::config_diff;
 pub use curves::{Curves, CURVE_POINTS, SUCCESS_WINDOW};
 pub use protocol::{
-    Baseline, Event, Finished, Level, Notice, Request, RunView, SessionTotals, Snapshot,
-    TrainingClock,
+    Baseline, Event, Level, Notice, Request, RunView, SessionTotals, Snapshot, TrainingClock,
 };
 pub use scene::{Frame, Replay, Scene};
-pub use thread::{run_loop, run_session};
+pub use thread::run_loop;
 
 /// Notices a snapshot carries (the newest ones).
 const NOTICES_KEPT: usize = 8;
@@ -83,10 +82,6 @@ pub struct Trainer {
     /// The session's stop flag, set by [`Request::Quit`].
     stop: AtomicBool,
     changed: bool,
-    /// An autosave is due after the trial just trained.
-    autosave_due: bool,
-    /// What the save of [`Request::SaveAndQuit`] said.
-    quit_saved: Option<Notice>,
 }
 
 impl Trainer {
@@ -130,8 +125,6 @@ impl Trainer {
             session: Session::endless().start(),
             stop: AtomicBool::new(false),
             changed: true,
-            autosave_due: false,
-            quit_saved: None,
         }
     }
 
@@ -262,12 +255,6 @@ impl Trainer {
             Request::Baseline(path) => self.baseline_requested = Some(path),
             Request::Quit => {
                 self.stop.store(true, Ordering::SeqCst);
-                return false;
-            }
-            Request::SaveAndQuit => {
-                self.stop.store(true, Ordering::SeqCst);
-                self.save();
-                self.quit_saved = self.notices.back().cloned();
                 return false;
             }
         }
