@@ -106,7 +106,7 @@ fn a_history_without_the_shape_metrics_is_refused_with_a_clear_message() {
     let history = common::read_text(dir.path().join("run.ckpt.history"));
     let header = history.lines().next().unwrap();
     assert!(header.ends_with(
-        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms,model_step_error,oscillation_cm,oscillation_hz,in_goal_error_cm2,movement_time_s"
+        ",exploration_sd,peak_speed_cm_s,peak_to_mean_speed,straightness_ratio,endpoint_vibration_cm,cocontraction_n,lateral_error_cm,field_on,catch_trial,estimated_delay_ms,model_step_error,oscillation_cm,oscillation_hz,in_goal_error_cm2,movement_time_s,target"
     ));
     let old: String = history
         .lines()
