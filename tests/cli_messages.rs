@@ -92,3 +92,40 @@ fn negative_and_fractional_counts_say_the_bound() {
         "must be at least 0, got -1",
     );
 }
+
+#[test]
+fn ron_errors_name_the_presets_sections_not_its_types() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = musclelab::preset::embedded("curl-adaptation").unwrap();
+    let sensing = "sensing: (delay: 0.0, estimator: ForwardModel(Anchored)),";
+    assert!(base.contains(sensing));
+    for (from, to, section) in [
+        (
+            sensing,
+            "sensing: (dealy: 0.0, estimator: ForwardModel(Anchored)),",
+            "`sensing`",
+        ),
+        (
+            sensing,
+            "sensing: (estimator: ForwardModel(Anchored), delay: 0.0, delay: 0.1),",
+            "`sensing`",
+        ),
+        // An enum says its own name (serde's, not a Rust type's).
+        (
+            "motor_noise: Off,",
+            "motor_noise: Offf,",
+            "in enum `MotorNoise`",
+        ),
+        ("error_unit: 0.01", "error_units: 0.01", "`reward`"),
+    ] {
+        let path = dir.path().join("p.ron");
+        std::fs::write(&path, base.replace(from, to)).unwrap();
+        let out = musclelab()
+            .args(["train", "--trials", "1", "--preset"])
+            .arg(&path)
+            .assert();
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        refused(out, section);
+        assert!(!stderr.contains("File`"), "{to}: {stderr}");
+    }
+}

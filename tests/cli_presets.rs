@@ -266,3 +266,24 @@ fn a_reader_that_goes_away_ends_the_output_quietly() {
         assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn presets_show_writes_none_not_rons_raw_identifier_and_it_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = musclelab()
+        .args(["presets", "show", "fig5-no-delay"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(text.contains("estimator: None"), "{text}");
+    assert!(!text.contains("r#"), "{text}");
+    let path = dir.path().join("shown.ron");
+    std::fs::write(&path, &text).unwrap();
+    assert_eq!(
+        preset::load(path.to_str().unwrap()).unwrap(),
+        preset::load("fig5-no-delay").unwrap()
+    );
+}

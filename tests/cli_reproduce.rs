@@ -391,3 +391,31 @@ fn the_legend_check_sees_a_legend_over_a_line() {
     )
     .is_empty());
 }
+
+#[test]
+fn only_takes_a_claims_name_for_the_conditions_it_needs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("fig5");
+    musclelab()
+        .args([
+            "reproduce",
+            "--trials",
+            "3",
+            "--seeds",
+            "1",
+            "--jobs",
+            "1",
+            "--only",
+            "fig5",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let runs = read_text(out.join("runs.csv"));
+    assert_eq!(runs.lines().count(), 2, "{runs}");
+    assert!(runs.contains("fig5-no-delay"), "{runs}");
+    let md = read_text(out.join("REPORT.md"));
+    let fig5 = md.lines().find(|l| l.starts_with("| fig5 |")).unwrap();
+    assert!(!fig5.contains("not run"), "{fig5}");
+}

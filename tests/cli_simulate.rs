@@ -170,3 +170,31 @@ fn a_missing_preset_is_rejected_with_exit_code_2() {
         "no preset named `no/such/file.ron` and no file at that path",
     );
 }
+
+#[test]
+fn values_are_written_in_the_shortest_decimals_that_round_trip() {
+    let out = musclelab()
+        .args([
+            "simulate",
+            "--activation",
+            "0,0,0,0,0,0",
+            "--duration",
+            "0.01",
+        ])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let text = String::from_utf8(out).unwrap();
+    let first: Vec<&str> = text.lines().nth(1).unwrap().split(',').collect();
+    // At rest: no speed, the hand at x = 0, y = 0.30000000000000004 (the
+    // reference posture's sum of cosines).
+    assert_eq!(&first[3..6], ["0", "0", "0"], "{text}");
+    assert_eq!(first[6], "0.30000000000000004", "{text}");
+    assert!(!text.contains("e0") && !text.contains("e-"), "{text}");
+    for v in text.lines().skip(1).flat_map(|l| l.split(',')) {
+        let x: f64 = v.parse().unwrap();
+        assert_eq!(x.to_string(), v, "not the shortest form");
+    }
+}

@@ -97,3 +97,29 @@ fn sweep_goes_with_ascii_but_not_with_preset_or_resume() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn autosave_takes_a_count_and_does_not_go_with_sweep() {
+    for (args, message) in [
+        (vec!["tui", "--autosave", "x"], "--autosave"),
+        (vec!["tui", "--autosave", "-5"], "-5"),
+        (
+            vec!["tui", "--sweep", "dn", "--autosave", "5"],
+            "--autosave",
+        ),
+        (vec!["tui", "--ascii", "--unicode"], "--unicode"),
+    ] {
+        musclelab()
+            .args(&args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(message));
+    }
+    musclelab()
+        .args(["tui", "--help"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("--autosave <K>"))
+        .stdout(predicate::str::contains("[default: 5000]"))
+        .stdout(predicate::str::contains("--unicode"));
+}

@@ -201,7 +201,8 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         for label in labels {
             assert!(curves.contains(label), "{label} in {curves}");
         }
-        assert!(curves.contains("Curves: 12000 trials, 64"), "{curves}");
+        // The trials a drawn column stands for (12000 over its columns).
+        assert!(curves.contains("Curves: 12000 trials, "), "{curves}");
         let knobs = text_in(&buf, a.knobs);
         for label in [
             "delay",
@@ -503,10 +504,13 @@ fn a_baseline_is_drawn_dim_behind_the_curves_with_its_path_and_diff() {
     for (w, h) in SIZES {
         let buf = render(&app, w, h);
         let screen = text(&buf);
-        assert!(
-            screen.contains("vs nomodel.ckpt (fig6-delay200-nomodel, 6000 trials"),
-            "{screen}"
-        );
+        // Where the whole line does not fit, what differs comes first.
+        let whole = if w >= 120 {
+            "vs nomodel.ckpt (fig6-delay200-nomodel, 6000 trials)"
+        } else {
+            "vs nomodel.ckpt: sensing.delay 0.0|0.2, sensing.estimator None|Delayed (fig6"
+        };
+        assert!(screen.contains(whole), "{screen}");
         assert!(screen.contains("sensing.delay 0.0|0.2"), "{screen}");
         let a = musclelab::tui::ui::areas_with(buf.area, 1, true);
         let curves = text_in(&buf, a.curves);
@@ -599,4 +603,104 @@ fn the_delay_estimate_is_shown_beside_the_delay_knob_when_not_told() {
         let buf = render(&with_estimate(None), w, h);
         assert!(!text(&buf).contains("(est "), "{w}x{h}");
     }
+}
+
+#[test]
+fn at_80x24_with_a_baseline_every_curve_keeps_its_sparkline_and_the_footer_its_b() {
+    for ascii in [false, true] {
+        let app = baseline_lab(true, ascii);
+        let buf = render(&app, 80, 24);
+        let a = musclelab::tui::ui::areas_with(buf.area, 1, true);
+        let curves = text_in(&buf, a.curves);
+        let bar = |c: char| {
+            if ascii {
+                "#=-_".contains(c)
+            } else {
+                ('\u{2581}'..='\u{2588}').contains(&c)
+            }
+        };
+        // Each curve: its bars on its head's row or the row below it.
+        let lines: Vec<&str> = curves.lines().collect();
+        for label in ["reward", "force N", "success %", "model err cm"] {
+            let i = lines
+                .iter()
+                .position(|l| l.contains(label))
+                .unwrap_or_else(|| panic!("{label}: {curves}"));
+            let own = lines[i].split(label).nth(1).unwrap();
+            let next = lines.get(i + 1).copied().unwrap_or("");
+            let below = !["reward", "force", "success", "model"]
+                .iter()
+                .any(|l| next.contains(l));
+            assert!(
+                own.chars().any(bar) || (below && next.chars().any(bar)),
+                "{label} has no bars (ascii {ascii}): {curves}"
+            );
+        }
+        let screen = text(&buf);
+        let footer = screen.lines().last().unwrap();
+        assert!(footer.contains("b baseline"), "{footer}");
+        assert!(
+            footer.contains("? help") && footer.contains("q quit"),
+            "{footer}"
+        );
+    }
+    // With room, every hint.
+    let buf = render(&baseline_lab(true, false), 120, 40);
+    let footer = text(&buf).lines().last().unwrap().to_string();
+    for hint in ["a ascii", "b baseline", "o open"] {
+        assert!(footer.contains(hint), "{footer}");
+    }
+}
+
+#[test]
+fn the_curves_title_says_how_many_trials_a_drawn_column_stands_for() {
+    let app = lab(true, false);
+    for (w, h) in SIZES {
+        let buf = render(&app, w, h);
+        let a = areas(buf.area, 1);
+        let title = text_in(&buf, a.curves).lines().next().unwrap().to_string();
+        let columns = u64::from(a.curves.width - 2);
+        let bucket = app.snapshot.as_ref().unwrap().run.curves.bucket;
+        let per = 12000u64.div_ceil(columns).max(bucket);
+        assert!(
+            title.contains(&format!("12000 trials, {per} per column"))
+                || title.contains(&format!("12000 trials, {per}/col")),
+            "{w}x{h}: {title}"
+        );
+    }
+}
+
+#[test]
+fn the_status_line_after_a_save_fits_with_its_trial_and_the_autosave() {
+    let mut s = synthetic_snapshot();
+    let long = "a/very/long/directory/name/that/goes/on/fig5-no-delay-seed1.ckpt".to_string();
+    s.save_path = long.clone();
+    s.last_checkpoint = Some((long, 8478));
+    for (autosave, ascii, end) in [
+        (0, false, "(saved at 8478)"),
+        (5000, false, "(autosave 5000 \u{b7} saved at 8478)"),
+        (5000, true, "(autosave 5000, saved at 8478)"),
+    ] {
+        let mut app = app_with(Theme { color: true, ascii });
+        app.autosave_every = autosave;
+        app.update(Msg::Snapshot(Box::new(s.clone())));
+        let screen = text(&render(&app, 80, 24));
+        let status = screen
+            .lines()
+            .find(|l| l.contains(" trial 12000"))
+            .unwrap_or_else(|| panic!("{screen}"));
+        assert!(status.trim_end().ends_with(end), "{status}");
+        assert!(status.contains("seed1.ckpt"), "the file's name: {status}");
+    }
+}
+
+#[test]
+fn the_help_says_a_switches_the_whole_screen() {
+    let help = musclelab::tui::keys::KEYS
+        .iter()
+        .find(|b| b.label.unicode == "a")
+        .unwrap()
+        .help;
+    assert!(help.contains("whole screen"), "{help}");
+    assert!(!help.contains("arm view"), "{help}");
 }

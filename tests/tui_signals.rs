@@ -580,3 +580,204 @@ fn a_delay_estimate_below_one_control_step_is_refused_naming_the_field() {
         "`sensing.delay` must be 0 or at least one control step",
     );
 }
+
+/// The number after "trial " on the status line.
+fn trial_counter(screen: &str) -> Option<u64> {
+    screen.lines().find_map(|l| {
+        let i = l.find(" trial ")?;
+        let rest = &l[i + 7..];
+        let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+        (rest[digits.len()..].starts_with("  ") && rest.contains("trials/s"))
+            .then(|| digits.parse().ok())
+            .flatten()
+    })
+}
+
+/// `eval --json` of the checkpoint at `path`: its preset and trials.
+fn evaluated(dir: &Path, path: &Path) -> (String, u64) {
+    let out = Command::new(musclelab_path())
+        .current_dir(dir)
+        .args(["eval", "--json", "--checkpoint"])
+        .arg(path)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "eval {}: {stderr}", path.display());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    (
+        v["preset"].as_str().unwrap().to_string(),
+        v["trained_trials"].as_u64().unwrap(),
+    )
+}
+
+/// `train --resume` of the checkpoint at `path` for one more trial
+/// succeeds.
+fn resumes(dir: &Path, path: &Path) {
+    let out = Command::new(musclelab_path())
+        .current_dir(dir)
+        .args(["train", "--trials", "1", "--resume"])
+        .arg(path)
+        .arg("--save")
+        .arg(dir.join("resumed.ckpt"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "train --resume: {stderr}");
+}
+
+#[test]
+fn sighup_and_sigterm_save_the_run_beside_another_runs_file_and_it_resumes() {
+    for (signal, code) in [("TERM", 143), ("HUP", 129)] {
+        let dir = tempfile::tempdir().unwrap();
+        // The default name holds another run (seed 2): it is left alone.
+        let other = dir.path().join("fig5-no-delay-seed1.ckpt");
+        common::train(&[
+            "--preset",
+            "fig5-no-delay",
+            "--seed",
+            "2",
+            "--trials",
+            "3",
+            "--save",
+            other.to_str().unwrap(),
+        ]);
+        let before = std::fs::read(&other).unwrap();
+        let mut pty = Pty::lab(
+            dir.path(),
+            &["tui", "--preset", "fig5-no-delay", "--autosave", "0"],
+        );
+        pty.wait_for("some trials", |s| trial_counter(s).is_some_and(|n| n >= 20));
+        pty.signal(signal);
+        let (got, bytes) = pty.exit();
+        let text = String::from_utf8_lossy(&bytes);
+        assert_eq!(got, code, "SIG{signal}: {text}");
+        assert!(restored(&bytes), "SIG{signal}: not restored: {text:?}");
+        assert!(pty.cooked(), "SIG{signal}: the terminal is still raw");
+        let saved = dir.path().join("fig5-no-delay-seed1-2.ckpt");
+        assert!(
+            text.contains("holds another run: saved as")
+                && text.contains("fig5-no-delay-seed1-2.ckpt at trial"),
+            "SIG{signal}: {text}"
+        );
+        assert!(text.contains(&format!("stopped by SIG{signal}")), "{text}");
+        assert_eq!(std::fs::read(&other).unwrap(), before, "another run's file");
+        let (preset, trials) = evaluated(dir.path(), &saved);
+        assert_eq!(preset, "fig5-no-delay");
+        assert!(trials >= 20, "SIG{signal}: {trials} trials saved");
+        resumes(dir.path(), &saved);
+        // No temporary file is left beside it.
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.ends_with(".ckpt") && !n.ends_with(".history"))
+            .collect();
+        assert!(names.is_empty(), "SIG{signal}: left {names:?}");
+    }
+}
+
+#[test]
+fn a_dropped_connection_hangs_up_the_lab_and_its_run_is_saved() {
+    use portable_pty::{native_pty_system, PtySize};
+    use std::io::Read;
+    let dir = tempfile::tempdir().unwrap();
+    let pty = native_pty_system()
+        .openpty(PtySize {
+            rows: 24,
+            cols: 80,
+            pixel_width: 0,
+            pixel_height: 0,
+        })
+        .unwrap();
+    let cmd = pty_command(
+        dir.path(),
+        musclelab_path(),
+        &["tui", "--preset", "fig5-no-delay"],
+    );
+    let mut child = pty.slave.spawn_command(cmd).unwrap();
+    drop(pty.slave);
+    // Read until the lab has drawn its footer and a trial counter, then
+    // close every handle of the master: the connection is gone (the kernel
+    // hangs up the terminal and sends SIGHUP).
+    let mut reader = pty.master.try_clone_reader().unwrap();
+    let writer = pty.master.take_writer().unwrap();
+    let n = |v| std::num::NonZeroU16::new(v).unwrap();
+    let mut parser = vt100::Parser::new(n(24), n(80), 0);
+    let mut buf = [0u8; 8192];
+    let start = std::time::Instant::now();
+    loop {
+        let n = reader.read(&mut buf).unwrap();
+        parser.process(&buf[..n]);
+        let screen = parser.screen().contents();
+        if trial_counter(&screen).is_some_and(|n| n >= 20) {
+            break;
+        }
+        assert!(
+            n > 0 && start.elapsed().as_secs() < 60,
+            "the lab did not start: {screen}"
+        );
+    }
+    drop(reader);
+    drop(writer);
+    drop(pty.master);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(start.elapsed().as_secs() < 120, "the lab did not exit");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert_eq!(status.exit_code(), 129, "{status:?}");
+    let saved = dir.path().join("fig5-no-delay-seed1.ckpt");
+    let (_, trials) = evaluated(dir.path(), &saved);
+    assert!(trials >= 20, "{trials} trials saved");
+    resumes(dir.path(), &saved);
+}
+
+#[test]
+fn the_lab_autosaves_every_k_trials_and_says_so_on_the_status_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("fig5-no-delay-seed1.ckpt");
+    let mut pty = Pty::lab(
+        dir.path(),
+        &["tui", "--preset", "fig5-no-delay", "--autosave", "40"],
+    );
+    let screen = pty.wait_for("an autosave on the status line", |s| {
+        s.contains("(autosave 40") && s.contains("saved at ")
+    });
+    assert!(
+        screen.contains("saved at 40") || screen.contains("saved at 80") || {
+            // Any multiple of 40.
+            let i = screen.find("saved at ").unwrap();
+            let n: String = screen[i + 9..]
+                .chars()
+                .take_while(char::is_ascii_digit)
+                .collect();
+            n.parse::<u64>().unwrap() % 40 == 0
+        },
+        "{screen}"
+    );
+    // `q` does not save: the file is the last autosave's.
+    pty.send(b"q");
+    let (code, bytes) = pty.exit();
+    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&bytes));
+    let (_, trials) = evaluated(dir.path(), &saved);
+    assert!(trials >= 40 && trials % 40 == 0, "{trials} trials saved");
+    resumes(dir.path(), &saved);
+
+    // --autosave 0: never.
+    let dir = tempfile::tempdir().unwrap();
+    let mut pty = Pty::lab(
+        dir.path(),
+        &["tui", "--preset", "fig5-no-delay", "--autosave", "0"],
+    );
+    let screen = pty.wait_for("100 trials", |s| trial_counter(s).is_some_and(|n| n >= 100));
+    assert!(!screen.contains("autosave"), "{screen}");
+    pty.send(b"q");
+    let (code, _) = pty.exit();
+    assert_eq!(code, 0);
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "a file was saved"
+    );
+}

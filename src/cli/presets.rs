@@ -33,7 +33,10 @@ pub fn run(args: &PresetsArgs) -> Result<()> {
         }
         Some(PresetsAction::Show { name }) => {
             let config = preset::load(name)?;
-            out!("{}", preset::to_ron(&config));
+            out!(
+                "{}",
+                preset::without_raw_identifiers(&preset::to_ron(&config))
+            );
         }
     }
     Ok(())

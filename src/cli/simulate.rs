@@ -96,7 +96,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
             .chain(hand.iter())
             .chain(tension.iter())
         {
-            write!(out, ",{v:e}").map_err(io)?;
+            write!(out, ",{v}").map_err(io)?;
         }
         writeln!(out).map_err(io)?;
     }

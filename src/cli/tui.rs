@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use clap::Args;
 
 use musclelab::preset::DEFAULT_PRESET;
+use musclelab::tui::theme::Glyphs;
 use musclelab::tui::{self, terminal, Options, Start};
 use musclelab::Result;
 
-#[derive(Args, Debug, Default)]
+#[derive(Args, Debug)]
 pub struct TuiArgs {
     /// Preset name or path to a .ron file (default: the lab's default preset).
     #[arg(long, conflicts_with = "resume")]
@@ -17,9 +18,16 @@ pub struct TuiArgs {
     /// Continue the run saved in this checkpoint.
     #[arg(long, value_name = "CKPT")]
     resume: Option<PathBuf>,
-    /// Draw with plain ASCII (no braille, no box drawing).
-    #[arg(long)]
+    /// Draw with plain ASCII (no braille, no box drawing); the default
+    /// when the locale (LC_ALL, LC_CTYPE, LANG) is not UTF-8.
+    #[arg(long, conflicts_with = "unicode")]
     ascii: bool,
+    /// Draw with braille and box drawing even when the locale is not UTF-8.
+    #[arg(long)]
+    unicode: bool,
+    /// Autosave the run every K trials to the file `s` saves to (0: never).
+    #[arg(long, value_name = "K", default_value_t = tui::DEFAULT_AUTOSAVE, conflicts_with = "sweep")]
+    autosave: u64,
     /// Compare against the run saved in this checkpoint (read only): its
     /// curves dim behind the run's, its greedy hand path in the arm view.
     #[arg(long, value_name = "CKPT")]
@@ -29,11 +37,36 @@ pub struct TuiArgs {
     sweep: Option<PathBuf>,
 }
 
+/// `musclelab` alone: the lab on the default preset, flags at their defaults.
+impl Default for TuiArgs {
+    fn default() -> Self {
+        Self {
+            preset: None,
+            resume: None,
+            ascii: false,
+            unicode: false,
+            autosave: tui::DEFAULT_AUTOSAVE,
+            baseline: None,
+            sweep: None,
+        }
+    }
+}
+
+/// The look the flags ask for.
+fn glyphs(args: &TuiArgs) -> Glyphs {
+    match (args.ascii, args.unicode) {
+        (true, _) => Glyphs::Ascii,
+        (_, true) => Glyphs::Unicode,
+        _ => Glyphs::Locale,
+    }
+}
+
 /// Runs the lab (or the monitor); after an ending signal the process exits
-/// with 128 + its number, once the terminal is restored.
+/// with 128 + its number, once the terminal is restored (and, after SIGHUP
+/// or SIGTERM, the lab's run saved).
 pub fn run(args: &TuiArgs) -> Result<()> {
     if let Some(dir) = &args.sweep {
-        let signal = tui::monitor::run(dir, args.ascii)?;
+        let signal = tui::monitor::run(dir, glyphs(args))?;
         exit_on_signal(signal);
         return Ok(());
     }
@@ -44,8 +77,9 @@ pub fn run(args: &TuiArgs) -> Result<()> {
     };
     let ended = tui::run(&Options {
         start,
-        ascii: args.ascii,
+        glyphs: glyphs(args),
         baseline: args.baseline.clone(),
+        autosave_every: args.autosave,
     })?;
     let summary = ended.totals;
     // Rates over the time spent training: a paused lab does not lower them.
@@ -62,6 +96,9 @@ pub fn run(args: &TuiArgs) -> Result<()> {
         summary.steps as f64 / train_s,
         summary.wall_s,
     );
+    if let Some(saved) = &ended.saved {
+        let _ = writeln!(std::io::stderr(), "musclelab: {}", saved.text);
+    }
     exit_on_signal(ended.signal);
     Ok(())
 }

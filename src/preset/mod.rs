@@ -3,6 +3,7 @@
 //! [`Config`](crate::config::Config) that cannot hold bad values.
 
 pub mod file;
+mod names;
 pub mod tree;
 mod validate;
 mod write;
@@ -11,6 +12,7 @@ use std::path::Path;
 
 pub use file::{PresetFile, PRESET_VERSION};
 pub use validate::validate;
+pub use write::without_raw_identifiers;
 
 use crate::config::Config;
 use crate::error::{Error, Result};
@@ -182,7 +184,9 @@ pub fn ron_error(label: &str, text: &str, e: &ron::error::SpannedError) -> Strin
 }
 
 /// ron's message for `code`, except where it speaks of ron's own API (the
-/// recursion limit, `RawValue`): there, what was wrong in the file.
+/// recursion limit, `RawValue`): there, what was wrong in the file; a
+/// preset type it names (`SensingFile`) is named by its section
+/// (`sensing`).
 fn ron_message(code: &ron::Error) -> String {
     match code {
         ron::Error::ExceededRecursionLimit => {
@@ -194,7 +198,7 @@ fn ron_message(code: &ron::Error) -> String {
                 .into()
         }
         ron::Error::ExpectedRawValue => "expected a value".into(),
-        other => other.to_string(),
+        other => names::with_section_names(&other.to_string()),
     }
 }
 

@@ -1,5 +1,6 @@
 //! A [`Config`] written back as the [`PresetFile`] that validates to it:
-//! what checkpoints store and `musclelab presets show` prints.
+//! what checkpoints store and `musclelab presets show` prints (that one
+//! without ron's raw identifiers: [`without_raw_identifiers`]).
 
 use super::file::{
     ArmFile, CriterionScheduleFile, ExplorationFile, FieldRowFile, ForwardModelFile, LearnerFile,
@@ -183,5 +184,63 @@ fn targets_file(targets: &Targets, goals: &[Goal]) -> TargetsFile {
                 .map(|g| ((g.centre[0], g.centre[1]), g.radius))
                 .collect(),
         ),
+    }
+}
+
+/// `text` (RON) with ron's raw identifiers `r#None` written `None`: ron
+/// writes an enum variant named `None` raw (it could be read as
+/// `Option::None`), though a preset field reads `None` as the variant all
+/// the same. Strings are left as they are. What `presets show` prints;
+/// checkpoints and hashes keep ron's own text.
+pub fn without_raw_identifiers(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut in_string = false;
+    let mut escaped = false;
+    let mut rest = text;
+    while let Some(c) = rest.chars().next() {
+        if in_string {
+            in_string = escaped || c != '"';
+            escaped = !escaped && c == '\\';
+        } else if c == '"' {
+            in_string = true;
+        } else if let Some(after) = rest.strip_prefix("r#None") {
+            let before_ok = !out.ends_with(|p: char| p.is_alphanumeric() || p == '_');
+            let after_ok = !after.starts_with(|n: char| n.is_alphanumeric() || n == '_');
+            if before_ok && after_ok {
+                out.push_str("None");
+                rest = after;
+                continue;
+            }
+        }
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::without_raw_identifiers;
+
+    #[test]
+    fn raw_none_is_written_none_outside_strings_only() {
+        assert_eq!(
+            without_raw_identifiers("(estimator: r#None, name: \"r#None \\\" r#None\")"),
+            "(estimator: None, name: \"r#None \\\" r#None\")"
+        );
+        assert_eq!(
+            without_raw_identifiers("[r#None,r#Nonex,xr#None]"),
+            "[None,r#Nonex,xr#None]"
+        );
+    }
+
+    #[test]
+    fn every_embedded_preset_shown_reads_back_to_the_same_config() {
+        for (name, _) in super::super::EMBEDDED {
+            let config = super::super::load(name).unwrap();
+            let shown = without_raw_identifiers(&super::super::to_ron(&config));
+            assert!(!shown.contains("r#"), "{name}");
+            assert_eq!(super::super::parse(&shown, name).unwrap(), config, "{name}");
+        }
     }
 }

@@ -28,8 +28,29 @@ fn builtin() -> SweepFile {
         .expect("the built-in sweep parses")
 }
 
+/// The conditions the claim `figure` (`fig5`, `curl 1`, ...: the names of
+/// REPORT.md's claims) needs, in the order it names them; `None` when no
+/// claim has that name. Read from the claims themselves: judged on no
+/// results, each says which conditions were not selected.
+pub fn claim_conditions(figure: &str) -> Option<Vec<String>> {
+    let none = claims::Results::new();
+    let all = claims::judge(&none)
+        .into_iter()
+        .chain(claims::beyond::judge(&none));
+    let verdict = all.into_iter().find(|v| v.figure == figure)?;
+    let listed = verdict.measured.strip_prefix("not run: ")?;
+    Some(
+        listed
+            .split("; ")
+            .filter_map(|p| p.strip_suffix(": not selected"))
+            .map(String::from)
+            .collect(),
+    )
+}
+
 /// Parses a comma-separated list of condition names (`--only`), keeping
-/// the built-in order.
+/// the built-in order; a claim's name (`fig5`) selects the conditions it
+/// needs.
 pub fn parse_only(list: &str) -> Result<Vec<String>> {
     let all = conditions();
     let names: Vec<&str> = list
@@ -40,16 +61,25 @@ pub fn parse_only(list: &str) -> Result<Vec<String>> {
     if names.is_empty() {
         return Err(Error::input("--only: give at least one condition name"));
     }
-    if let Some(bad) = names.iter().find(|n| !all.iter().any(|c| c == *n)) {
-        return Err(Error::input(format!(
-            "--only: no condition named `{bad}` (conditions: {})",
-            all.join(", ")
-        )));
+    let mut chosen: Vec<String> = Vec::new();
+    for name in names {
+        if all.iter().any(|c| c == name) {
+            chosen.push(name.to_string());
+        } else if let Some(needed) = claim_conditions(name) {
+            chosen.extend(needed);
+        } else {
+            let figures: Vec<&str> = claims::judge(&claims::Results::new())
+                .iter()
+                .map(|v| v.figure)
+                .collect();
+            return Err(Error::input(format!(
+                "--only: no condition or claim named `{name}` (conditions: {}; claims: {} and those of REPORT.md's beyond section)",
+                all.join(", "),
+                figures.join(", ")
+            )));
+        }
     }
-    Ok(all
-        .into_iter()
-        .filter(|c| names.contains(&c.as_str()))
-        .collect())
+    Ok(all.into_iter().filter(|c| chosen.contains(c)).collect())
 }
 
 /// The built-in sweep with seeds `1..=seeds`, every run's trials set to
@@ -73,4 +103,40 @@ pub fn sweep_file(seeds: u64, trials: Option<u64>, only: Option<&[String]>) -> S
 pub fn plan(seeds: u64, trials: Option<u64>, only: Option<&[String]>) -> Result<Plan> {
     let file = sweep_file(seeds, trials, only);
     sweep::plan::expand(&file, "presets/sweeps/reproduce.ron", sweep::REPRODUCE)
+}
+
+#[cfg(test)]
+mod only_tests {
+    use super::*;
+
+    #[test]
+    fn a_claims_name_selects_the_conditions_it_needs() {
+        assert_eq!(parse_only("fig5").unwrap(), [claims::FIG5]);
+        assert_eq!(
+            parse_only("fig7").unwrap(),
+            [claims::FIG6_50, claims::FIG6_200, claims::FIG7]
+        );
+        // Mixed with a condition, each once, in the sweep's order.
+        assert_eq!(
+            parse_only("fig6-delay50-nomodel, fig7").unwrap(),
+            parse_only("fig7").unwrap()
+        );
+        // Every claim of the report names conditions of the sweep.
+        let none = claims::Results::new();
+        let every = claims::judge(&none)
+            .into_iter()
+            .chain(claims::beyond::judge(&none));
+        for v in every {
+            let needed = claim_conditions(v.figure).unwrap();
+            assert!(!needed.is_empty(), "{}", v.figure);
+            for c in &needed {
+                assert!(conditions().contains(c), "{}: {c}", v.figure);
+            }
+        }
+        let e = parse_only("fig99").unwrap_err().to_string();
+        assert!(
+            e.contains("no condition or claim named `fig99`") && e.contains("fig5"),
+            "{e}"
+        );
+    }
 }

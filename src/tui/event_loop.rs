@@ -142,6 +142,22 @@ where
     }
 }
 
+/// Joins `thread` if it ends within `wait`; else leaves it behind (it
+/// ends with the process). The input thread of a terminal that hung up
+/// never returns from crossterm's poll, which then reads end-of-file
+/// over and over; waiting for it would keep the lab from exiting.
+pub(crate) fn join_within<T>(thread: std::thread::JoinHandle<T>, wait: Duration) -> Option<T> {
+    let deadline = Instant::now() + wait;
+    while !thread.is_finished() && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    if thread.is_finished() {
+        thread.join().ok()
+    } else {
+        None
+    }
+}
+
 /// How a session that ran the loop ended: a signal that ended the loop,
 /// or came while the threads stopped (`ending`), wins over a failed draw
 /// (a hung-up terminal fails both ways); else the loop's own result.

@@ -92,12 +92,28 @@ pub struct Hint {
     pub keys: Label,
     /// What they do, in a word.
     pub text: &'static str,
+    /// Gives way first when the footer is short ([`Hint::spare`]).
+    pub spare: bool,
 }
 
 impl Hint {
     /// The hint `keys text`.
     pub const fn new(keys: Label, text: &'static str) -> Self {
-        Self { keys, text }
+        Self {
+            keys,
+            text,
+            spare: false,
+        }
+    }
+
+    /// The hint `keys text`, the first to give way on a short footer (a
+    /// key the help lists all the same).
+    pub const fn spare(keys: Label, text: &'static str) -> Self {
+        Self {
+            keys,
+            text,
+            spare: true,
+        }
     }
 }
 
@@ -169,7 +185,7 @@ pub const KEYS: &[Binding] = &[
         keys: &[Code(Char('o'))],
         label: Label::plain("o"),
         help: "open a checkpoint (*.ckpt in the current directory)",
-        hint: Some(Hint::new(Label::plain("o"), "open")),
+        hint: Some(Hint::spare(Label::plain("o"), "open")),
     },
     Binding {
         action: Action::Preset,
@@ -189,8 +205,8 @@ pub const KEYS: &[Binding] = &[
         action: Action::Ascii,
         keys: &[Code(Char('a'))],
         label: Label::plain("a"),
-        help: "switch the arm view between braille and plain ASCII",
-        hint: Some(Hint::new(Label::plain("a"), "ascii")),
+        help: "switch the whole screen between Unicode (braille, box drawing) and plain ASCII",
+        hint: Some(Hint::spare(Label::plain("a"), "ascii")),
     },
     Binding {
         action: Action::Baseline,
@@ -285,10 +301,18 @@ pub fn hints_in<A>(
     table: &'static [Binding<A>],
     ascii: bool,
 ) -> impl Iterator<Item = (&'static str, &'static str)> {
+    hints_with_spare(table, ascii).map(|(k, t, _)| (k, t))
+}
+
+/// [`hints_in`], each with whether it is spare ([`Hint::spare`]).
+pub fn hints_with_spare<A>(
+    table: &'static [Binding<A>],
+    ascii: bool,
+) -> impl Iterator<Item = (&'static str, &'static str, bool)> {
     table
         .iter()
         .filter_map(|b| b.hint)
-        .map(move |h| (h.keys.get(ascii), h.text))
+        .map(move |h| (h.keys.get(ascii), h.text, h.spare))
 }
 
 /// The key table `table` as a Markdown table (`| key | does |`, each key

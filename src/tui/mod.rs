@@ -13,6 +13,7 @@ pub mod app;
 mod event_loop;
 pub mod keys;
 pub mod knobs;
+pub mod locale;
 pub mod monitor;
 pub mod terminal;
 pub mod theme;
@@ -35,8 +36,8 @@ use crate::preset;
 use app::{App, Msg};
 use event_loop::Screen;
 use terminal::Tty;
-use theme::Theme;
-use trainer::{Event, Request, SessionTotals, Trainer};
+use theme::{Glyphs, Theme};
+use trainer::{Event, Notice, Request, SessionTotals, Trainer};
 
 /// What the lab starts with.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -52,11 +53,16 @@ pub enum Start {
 pub struct Options {
     /// What to train.
     pub start: Start,
-    /// Start in plain ASCII.
-    pub ascii: bool,
+    /// The look: plain ASCII, Unicode, or by the locale.
+    pub glyphs: Glyphs,
     /// A checkpoint to compare against (read only).
     pub baseline: Option<PathBuf>,
+    /// Autosave every this many trials (0: never).
+    pub autosave_every: u64,
 }
+
+/// Trials between the lab's autosaves by default (`--autosave`).
+pub const DEFAULT_AUTOSAVE: u64 = 5_000;
 
 /// Events the channel holds before the trainer's snapshots are dropped.
 const EVENT_CAPACITY: usize = 16;
@@ -125,26 +131,41 @@ impl Screen for App {
 }
 
 /// How a session of the lab ended.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Ended {
     /// The session's training totals.
     pub totals: SessionTotals,
     /// The signal that ended it (`None`: `q`); the process should exit
     /// with [`terminal::exit_code`] of it.
     pub signal: Option<i32>,
+    /// What the save on the way out said (after SIGHUP or SIGTERM, or a
+    /// terminal that failed), if the lab saved.
+    pub saved: Option<Notice>,
+}
+
+/// `true` when the lab saves its run on the way out: after SIGHUP (a
+/// dropped connection) or SIGTERM, or when the loop failed (a terminal
+/// that is gone fails the draw, perhaps before its SIGHUP is seen).
+fn saves_on_exit(looped: &Result<Option<i32>>, signal: Option<i32>) -> bool {
+    looped.is_err() || matches!(signal, Some(terminal::SIGHUP | terminal::SIGTERM))
 }
 
 /// Runs the lab until `q` or an ending signal (the terminal is restored
 /// either way, and on a panic); returns the session's training totals and
-/// the signal, if any. Without a terminal it is an error (exit code 2)
+/// the signal, if any. On SIGHUP or SIGTERM (or a failed terminal) the run
+/// is saved first, as `s` saves, before the terminal is restored (writing
+/// to a terminal that is gone fails; the save does not depend on it), and
+/// a second signal cannot cut the save short. Without a terminal it is an error (exit code 2)
 /// before anything is written.
 pub fn run(options: &Options) -> Result<Ended> {
     let mut trainer = start_trainer(&options.start)?;
     if let Some(path) = &options.baseline {
         trainer.set_baseline(path)?;
     }
-    let theme = Theme::from_env(options.ascii);
+    trainer.set_autosave(options.autosave_every);
+    let theme = Theme::from_env(options.glyphs);
     let mut app = App::new(theme, PathBuf::from("."));
+    app.autosave_every = options.autosave_every;
 
     let (events_tx, events_rx) = mpsc::sync_channel::<Event>(EVENT_CAPACITY);
     let (requests_tx, requests_rx) = mpsc::channel::<Request>();
@@ -152,7 +173,7 @@ pub fn run(options: &Options) -> Result<Ended> {
     let trainer_events = events_tx.clone();
     let trainer_thread = thread::Builder::new()
         .name("musclelab-trainer".into())
-        .spawn(move || trainer::run_loop(trainer, requests_rx, trainer_events));
+        .spawn(move || trainer::run_session(trainer, requests_rx, trainer_events));
     let stop = Arc::new(AtomicBool::new(false));
     let input_stop = Arc::clone(&stop);
     let input_thread = thread::Builder::new()
@@ -182,12 +203,25 @@ pub fn run(options: &Options) -> Result<Ended> {
         },
     );
     let ending = terminal.ending();
+    let signal = looped.as_ref().ok().copied().flatten().or(ending.signal());
+    let save = saves_on_exit(&looped, signal);
+    // The trainer saves (if asked) and stops before the terminal is
+    // restored: until then a second signal only sets its flag.
+    let _ = requests_tx.send(if save {
+        Request::SaveAndQuit
+    } else {
+        Request::Quit
+    });
+    drop(events_rx);
+    let finished = trainer_thread.join().unwrap_or_default();
     drop(terminal);
     stop.store(true, Ordering::SeqCst);
-    let _ = requests_tx.send(Request::Quit);
-    drop(events_rx);
-    let totals = trainer_thread.join().unwrap_or_default();
-    let _ = input_thread.join();
+    // The input thread of a terminal that hung up never ends: left behind.
+    event_loop::join_within(input_thread, Duration::from_millis(300));
     // A signal that came while the threads stopped counts too.
-    event_loop::ended(looped, &ending).map(|signal| Ended { totals, signal })
+    event_loop::ended(looped, &ending).map(|signal| Ended {
+        totals: finished.totals,
+        signal,
+        saved: finished.saved,
+    })
 }

@@ -10,7 +10,8 @@
 //! Signals only set flags (nothing else runs in a signal handler); the
 //! event loop reads them with [`Tty::signal`] once per poll:
 //! - SIGINT, SIGTERM, SIGHUP, SIGQUIT end the loop ([`Signal::End`]); the
-//!   process then exits with 128 + the signal's number. Once the terminal is
+//!   process then exits with 128 + the signal's number (after SIGHUP and
+//!   SIGTERM the lab first saves its run: [`crate::tui::run`]). Once the terminal is
 //!   restored, another one (while the lab shuts down) ends the process at
 //!   once, with its code; one that comes before is the same ending.
 //! - SIGTSTP (`kill -TSTP`, a job-control stop; Ctrl-Z in raw mode is a
@@ -31,7 +32,8 @@ use ratatui::crossterm::terminal::{
     disable_raw_mode, enable_raw_mode, EnterAlternateScreen, LeaveAlternateScreen,
 };
 use ratatui::DefaultTerminal;
-use signal_hook::consts::signal::{SIGCONT, SIGHUP, SIGINT, SIGQUIT, SIGSTOP, SIGTERM, SIGTSTP};
+use signal_hook::consts::signal::{SIGCONT, SIGINT, SIGQUIT, SIGSTOP, SIGTSTP};
+pub use signal_hook::consts::signal::{SIGHUP, SIGTERM};
 
 use crate::error::{Error, Result};
 
@@ -162,7 +164,8 @@ fn restore_on_panic() {
 /// The lab's terminal: the ratatui terminal (through `Deref`) and the
 /// signal flags. Dropping it restores the terminal.
 pub struct Tty {
-    terminal: DefaultTerminal,
+    /// Always `Some` until the [`Tty`] is dropped.
+    terminal: Option<DefaultTerminal>,
     flags: Flags,
 }
 
@@ -180,7 +183,10 @@ impl Tty {
             ratatui::Terminal::new(ratatui::backend::CrosstermBackend::new(io::stdout()))
         });
         match opened {
-            Ok(terminal) => Ok(Self { terminal, flags }),
+            Ok(terminal) => Ok(Self {
+                terminal: Some(terminal),
+                flags,
+            }),
             Err(e) => {
                 restore();
                 Err(Error::failure(format!("cannot open the terminal: {e}")))
@@ -227,8 +233,8 @@ impl Tty {
         // Not `Terminal::clear`: it asks the terminal where the cursor is
         // and waits for the answer. A resize to the current size clears the
         // screen and forgets what was drawn, without asking.
-        if let Ok(size) = self.terminal.size() {
-            let _ = self.terminal.resize(size.into());
+        if let Ok(size) = self.size() {
+            let _ = self.resize(size.into());
         }
     }
 }
@@ -237,18 +243,22 @@ impl Deref for Tty {
     type Target = DefaultTerminal;
 
     fn deref(&self) -> &DefaultTerminal {
-        &self.terminal
+        self.terminal.as_ref().expect("set until dropped")
     }
 }
 
 impl DerefMut for Tty {
     fn deref_mut(&mut self) -> &mut DefaultTerminal {
-        &mut self.terminal
+        self.terminal.as_mut().expect("set until dropped")
     }
 }
 
 impl Drop for Tty {
     fn drop(&mut self) {
+        // Not ratatui's own drop: when the terminal has hung up, showing
+        // the cursor fails and it prints that with `eprintln!`, which
+        // panics on a stderr that is gone. `restore` shows the cursor.
+        std::mem::forget(self.terminal.take());
         restore();
         self.flags.ending.store(true, Ordering::SeqCst);
     }

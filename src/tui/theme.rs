@@ -1,4 +1,5 @@
-//! Colours and glyphs, chosen once from `NO_COLOR` and `--ascii`.
+//! Colours and glyphs, chosen once from `NO_COLOR`, `--ascii` /
+//! `--unicode` and the locale's character set.
 
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols;
@@ -10,6 +11,32 @@ pub struct Theme {
     pub color: bool,
     /// Plain ASCII glyphs in the arm view, the sparklines and the bars.
     pub ascii: bool,
+}
+
+/// Which glyphs the lab and the monitor draw with (`--ascii`,
+/// `--unicode`, or neither).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Glyphs {
+    /// By the locale: plain ASCII unless its character set is UTF-8
+    /// ([`super::locale`]).
+    #[default]
+    Locale,
+    /// Plain ASCII whatever the locale (`--ascii`).
+    Ascii,
+    /// Braille and box drawing whatever the locale (`--unicode`).
+    Unicode,
+}
+
+impl Glyphs {
+    /// `true` when these glyphs are plain ASCII, the locale being UTF-8
+    /// or not (`utf8_locale`).
+    pub fn ascii(self, utf8_locale: bool) -> bool {
+        match self {
+            Self::Locale => !utf8_locale,
+            Self::Ascii => true,
+            Self::Unicode => false,
+        }
+    }
 }
 
 /// ASCII levels for sparklines.
@@ -52,12 +79,13 @@ pub const BASELINE_BARS: symbols::bar::Set<'static> = symbols::bar::Set {
 };
 
 impl Theme {
-    /// The theme for this process: `NO_COLOR` from the environment.
-    pub fn from_env(ascii: bool) -> Self {
+    /// The theme for this process: `NO_COLOR` and the locale (for
+    /// [`Glyphs::Locale`]) from the environment.
+    pub fn from_env(glyphs: Glyphs) -> Self {
         let no_color = std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty());
         Self {
             color: !no_color,
-            ascii,
+            ascii: glyphs.ascii(super::locale::from_env()),
         }
     }
 

@@ -71,6 +71,9 @@ pub struct App {
     pub replay_t: f64,
     /// Where `o` looks for checkpoints.
     pub dir: PathBuf,
+    /// Trials between the trainer's autosaves, for the status line (0:
+    /// off, not shown).
+    pub autosave_every: u64,
     sent: u64,
     seen_notice: u64,
     replay_requested: bool,
@@ -94,6 +97,7 @@ impl App {
             replay: None,
             replay_t: 0.0,
             dir,
+            autosave_every: 0,
             sent: 0,
             seen_notice: 0,
             replay_requested: false,

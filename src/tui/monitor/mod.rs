@@ -31,7 +31,7 @@ use crate::error::{Error, Result};
 use crate::sweep::manifest::Manifest;
 use crate::tui::event_loop::{self, Screen};
 use crate::tui::terminal::Tty;
-use crate::tui::theme::Theme;
+use crate::tui::theme::{Glyphs, Theme};
 use app::{Monitor, Msg};
 use watch::{RunRow, Watcher};
 
@@ -114,9 +114,9 @@ fn spawn<F: FnOnce() + Send + 'static>(name: &str, f: F) -> Result<thread::JoinH
 /// is restored either way, and on a panic); returns the signal, if any. A
 /// directory that is not a sweep, or no terminal, is an error (exit 2)
 /// before the terminal is touched.
-pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
+pub fn run(dir: &Path, glyphs: Glyphs) -> Result<Option<i32>> {
     let manifest = Manifest::load(dir)?;
-    let theme = Theme::from_env(ascii);
+    let theme = Theme::from_env(glyphs);
     let rows = RunRow::planned(&manifest);
     let watcher = Watcher::new(dir, manifest)?;
 
@@ -169,16 +169,11 @@ pub fn run(dir: &Path, ascii: bool) -> Result<Option<i32>> {
     drop(terminal);
     stop.store(true, Ordering::SeqCst);
     drop(events_rx);
-    let _ = input_thread.join();
+    // The input thread of a terminal that hung up never ends: left behind.
+    event_loop::join_within(input_thread, Duration::from_millis(300));
     // The watcher stops at its next look; one held up by a slow file
     // system is left behind (it writes nothing), so `q` quits at once.
-    let deadline = Instant::now() + Duration::from_millis(300);
-    while !watch_thread.is_finished() && Instant::now() < deadline {
-        thread::sleep(Duration::from_millis(10));
-    }
-    if watch_thread.is_finished() {
-        let _ = watch_thread.join();
-    }
+    event_loop::join_within(watch_thread, Duration::from_millis(300));
     // A signal that came while the threads stopped counts too.
     event_loop::ended(looped, &ending)
 }

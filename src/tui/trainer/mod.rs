@@ -32,10 +32,11 @@ use save_path::{default_save_path, FileStamp};
 pub use baseline::config_diff;
 pub use curves::{Curves, CURVE_POINTS, SUCCESS_WINDOW};
 pub use protocol::{
-    Baseline, Event, Level, Notice, Request, RunView, SessionTotals, Snapshot, TrainingClock,
+    Baseline, Event, Finished, Level, Notice, Request, RunView, SessionTotals, Snapshot,
+    TrainingClock,
 };
 pub use scene::{Frame, Replay, Scene};
-pub use thread::run_loop;
+pub use thread::{run_loop, run_session};
 
 /// Notices a snapshot carries (the newest ones).
 const NOTICES_KEPT: usize = 8;
@@ -82,6 +83,10 @@ pub struct Trainer {
     /// The session's stop flag, set by [`Request::Quit`].
     stop: AtomicBool,
     changed: bool,
+    /// An autosave is due after the trial just trained.
+    autosave_due: bool,
+    /// What the save of [`Request::SaveAndQuit`] said.
+    quit_saved: Option<Notice>,
 }
 
 impl Trainer {
@@ -125,6 +130,8 @@ impl Trainer {
             session: Session::endless().start(),
             stop: AtomicBool::new(false),
             changed: true,
+            autosave_due: false,
+            quit_saved: None,
         }
     }
 
@@ -255,6 +262,12 @@ impl Trainer {
             Request::Baseline(path) => self.baseline_requested = Some(path),
             Request::Quit => {
                 self.stop.store(true, Ordering::SeqCst);
+                return false;
+            }
+            Request::SaveAndQuit => {
+                self.stop.store(true, Ordering::SeqCst);
+                self.save();
+                self.quit_saved = self.notices.back().cloned();
                 return false;
             }
         }

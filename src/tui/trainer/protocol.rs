@@ -46,6 +46,9 @@ pub enum Request {
     Baseline(PathBuf),
     /// Stop the thread.
     Quit,
+    /// Save a checkpoint now (as [`Request::Save`]), then stop the thread:
+    /// what an ending signal (SIGHUP, SIGTERM) asks for.
+    SaveAndQuit,
 }
 
 /// How serious a notice is.
@@ -155,6 +158,17 @@ pub struct SessionTotals {
     pub wall_s: f64,
     /// Time spent training (not paused), s.
     pub train_s: f64,
+}
+
+/// How the trainer thread ended: the session's totals and, when it was
+/// asked to save before it stopped ([`Request::SaveAndQuit`]), what the
+/// save said (`saved ... at trial N`, or why it was not saved).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Finished {
+    /// The session's totals.
+    pub totals: SessionTotals,
+    /// The save's notice, after [`Request::SaveAndQuit`].
+    pub saved: Option<Notice>,
 }
 
 /// Time spent training: started and stopped as training runs and pauses,

@@ -1,12 +1,13 @@
 //! Where `s` saves, and the save: a run's default checkpoint name, the
 //! policy that never overwrites another run's file (an earlier state of the
 //! same run, or the file this lab last wrote, may be overwritten), and
-//! `Trainer::save`, which follows it.
+//! `Trainer::save` and the lab's autosave, which follow it.
 
 use std::path::{Path, PathBuf};
 
 use super::{Level, Trainer};
 use crate::experiment::checkpoint_writer::{earlier_state, CheckpointWriter};
+use crate::experiment::training::Session;
 use crate::experiment::Run;
 
 /// The default checkpoint name of a run: `<preset>-seed<S>.ckpt` in `dir`.
@@ -72,8 +73,38 @@ pub(super) fn resolve_save_path(wanted: &Path, run: &Run, own: Option<&FileStamp
 
 impl Trainer {
     /// Saves a checkpoint to the save path, or beside it when it holds
-    /// another run's file (the lab's policy: so its writer may overwrite).
+    /// another run's file (the lab's policy: so its writer may overwrite),
+    /// and says so on the message line.
     pub(super) fn save(&mut self) {
+        match self.write_checkpoint() {
+            Ok(text) => self.say(Level::Info, text),
+            Err(e) => self.say(Level::Error, e),
+        }
+    }
+
+    /// An autosave: [`Trainer::save`] without a notice when it succeeds
+    /// (the status line shows `saved at N`); a failure is a warning, and
+    /// the next autosave tries again.
+    pub(super) fn autosave(&mut self) {
+        if let Err(e) = self.write_checkpoint() {
+            self.say(Level::Warn, format!("autosave failed: {e}"));
+        }
+    }
+
+    /// Autosaves every `every` trials of the run (at its multiples of
+    /// `every`; 0: never), as [`Trainer::autosave`]. Set before the first
+    /// trial of the session.
+    pub fn set_autosave(&mut self, every: u64) {
+        self.session = Session {
+            autosave: (every > 0).then_some(every),
+            ..Session::endless()
+        }
+        .start();
+    }
+
+    /// Writes the checkpoint where [`resolve_save_path`] says; the message
+    /// for the message line, or why it was not saved.
+    fn write_checkpoint(&mut self) -> Result<String, String> {
         let run = &self.run;
         let wanted = self.save_path.clone();
         let path = resolve_save_path(&wanted, run, self.own_file.as_ref());
@@ -82,27 +113,26 @@ impl Trainer {
             self.writer = None;
             match CheckpointWriter::open(&path, run, self.origin.as_ref(), true) {
                 Ok(w) => self.writer = Some(w),
-                Err(e) => return self.say(Level::Error, format!("not saved: {e}")),
+                Err(e) => return Err(format!("not saved: {e}")),
             }
         }
         let writer = self.writer.as_mut().expect("opened above");
-        match writer.save(run, &self.knob_changes) {
-            Ok(()) => {
-                let label = path.display().to_string();
-                let text = if path == wanted {
-                    format!("saved {label} at trial {trial}")
-                } else {
-                    format!(
-                        "{} holds another run: saved as {label} at trial {trial}",
-                        wanted.display()
-                    )
-                };
-                self.last_checkpoint = Some((label, trial));
-                self.own_file = stamp(&path);
-                self.save_path = path;
-                self.say(Level::Info, text);
-            }
-            Err(e) => self.say(Level::Error, format!("not saved: {e}")),
-        }
+        writer
+            .save(run, &self.knob_changes)
+            .map_err(|e| format!("not saved: {e}"))?;
+        let label = path.display().to_string();
+        let text = if path == wanted {
+            format!("saved {label} at trial {trial}")
+        } else {
+            format!(
+                "{} holds another run: saved as {label} at trial {trial}",
+                wanted.display()
+            )
+        };
+        self.last_checkpoint = Some((label, trial));
+        self.own_file = stamp(&path);
+        self.save_path = path;
+        self.changed = true;
+        Ok(text)
     }
 }

@@ -6,7 +6,7 @@
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError};
 use std::time::{Duration, Instant};
 
-use super::{Event, Request, SessionTotals, Trainer, TrainingClock};
+use super::{Event, Finished, Request, SessionTotals, Trainer, TrainingClock};
 use crate::tui::knobs::{Speed, THROTTLED_TRIALS_PER_SEC};
 
 /// Snapshots published at most this often (the lab draws at most every
@@ -14,12 +14,24 @@ use crate::tui::knobs::{Speed, THROTTLED_TRIALS_PER_SEC};
 const PUBLISH_INTERVAL: Duration = Duration::from_millis(100);
 
 /// The trainer thread's loop: requests in, snapshots out, until
-/// [`Request::Quit`] or the lab hangs up. Returns the session's totals.
+/// [`Request::Quit`] (or [`Request::SaveAndQuit`]) or the lab hangs up.
+/// Returns the session's totals ([`run_session`] with what the quitting
+/// save said).
 pub fn run_loop(
-    mut trainer: Trainer,
+    trainer: Trainer,
     requests: Receiver<Request>,
     events: SyncSender<Event>,
 ) -> SessionTotals {
+    run_session(trainer, requests, events).totals
+}
+
+/// [`run_loop`], returning the session's totals and what the save of a
+/// [`Request::SaveAndQuit`] said.
+pub fn run_session(
+    mut trainer: Trainer,
+    requests: Receiver<Request>,
+    events: SyncSender<Event>,
+) -> Finished {
     let started = Instant::now();
     let mut clock = TrainingClock::default();
     let mut last_publish: Option<Instant> = None;
@@ -85,5 +97,8 @@ pub fn run_loop(
     let mut totals = trainer.totals;
     totals.wall_s = now.duration_since(started).as_secs_f64();
     totals.train_s = clock.seconds(now);
-    totals
+    Finished {
+        totals,
+        saved: trainer.quit_saved.take(),
+    }
 }

@@ -1,6 +1,7 @@
 //! The lab's side of the one training loop
-//! ([`crate::experiment::training`]): its session has no end and no
-//! autosave (`s` saves), and [`Trainer::train_one`] is one
+//! ([`crate::experiment::training`]): its session has no end and
+//! autosaves every `--autosave K` trials (`s` saves too), and
+//! [`Trainer::train_one`] is one
 //! [`Training::step`] of it; the lab's hooks trace the trial when a replay
 //! was asked for and count it into the session's totals and curves.
 
@@ -22,6 +23,8 @@ struct LabTrial<'a> {
     curves: &'a mut CurveBuilder,
     replay: &'a mut Option<Arc<Replay>>,
     replay_id: &'a mut u64,
+    /// Set when the session says an autosave is due.
+    autosave_due: &'a mut bool,
 }
 
 impl TrainingHooks for LabTrial<'_> {
@@ -44,13 +47,16 @@ impl TrainingHooks for LabTrial<'_> {
         }
     }
 
-    /// Never called: the lab's session has no autosave (`s` saves).
-    fn autosave(&mut self, _run: &Run) {}
+    /// Marks the autosave as due: the trainer saves once the hooks are
+    /// done ([`Trainer::set_autosave`]).
+    fn autosave(&mut self, _run: &Run) {
+        *self.autosave_due = true;
+    }
 }
 
 impl Trainer {
     /// Trains one trial, one step of the lab's session (traced when a
-    /// replay was asked for); after [`Request::Quit`](super::Request::Quit)
+    /// replay was asked for), then autosaves when one is due; after [`Request::Quit`](super::Request::Quit)
     /// the session is stopped and nothing is trained.
     pub fn train_one(&mut self) {
         let traced = self.want_trace;
@@ -62,12 +68,16 @@ impl Trainer {
             curves: &mut self.curves,
             replay: &mut self.replay,
             replay_id: &mut self.replay_id,
+            autosave_due: &mut self.autosave_due,
         };
         if self.session.step(&mut self.run, &self.stop, &mut hooks) == Stepped::Trained {
             if traced {
                 self.want_trace = false;
             }
             self.changed = true;
+        }
+        if std::mem::take(&mut self.autosave_due) {
+            self.autosave();
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The baseline's line: which run the dim curves and the second greedy
-//! path are, and how its configuration differs from the current run's.
+//! path are, and how its configuration differs from the current run's
+//! (that first when the whole line does not fit).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -23,15 +24,25 @@ impl Widget for BaselineLine<'_> {
         } else {
             b.diff.clone()
         };
-        Line::from(vec![
-            Span::styled(" vs ", theme.dim()),
-            Span::styled(b.label.clone(), theme.value()),
-            Span::styled(
-                format!(" ({}, {} trials): ", b.preset, b.trials_done),
-                theme.dim(),
-            ),
-            Span::styled(diff, theme.warn()),
-        ])
-        .render(area, buf);
+        let label = Span::styled(b.label.clone(), theme.value());
+        let about = format!(" ({}, {} trials)", b.preset, b.trials_done);
+        let whole = 4 + b.label.chars().count() + about.chars().count() + 2 + diff.chars().count();
+        let line = if whole <= usize::from(area.width) {
+            vec![
+                Span::styled(" vs ", theme.dim()),
+                label,
+                Span::styled(format!("{about}: "), theme.dim()),
+                Span::styled(diff, theme.warn()),
+            ]
+        } else {
+            vec![
+                Span::styled(" vs ", theme.dim()),
+                label,
+                Span::styled(": ", theme.dim()),
+                Span::styled(diff, theme.warn()),
+                Span::styled(about, theme.dim()),
+            ]
+        };
+        Line::from(line).render(area, buf);
     }
 }

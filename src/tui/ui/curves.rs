@@ -90,7 +90,8 @@ impl Widget for CurvesPanel<'_> {
         let snapshot = app.snapshot.as_ref();
         let run = snapshot.map(|s| &s.run);
         let baseline = snapshot.and_then(|s| s.baseline.as_deref());
-        let b = frame(theme, title(run, area.width), baseline);
+        let longest = baseline.map_or(0, |b| b.trials_done);
+        let b = frame(theme, title(run, longest, area.width), baseline);
         let inner = b.inner(area);
         b.render(area, buf);
         let Some(run) = run else {
@@ -114,26 +115,30 @@ impl Widget for CurvesPanel<'_> {
     }
 }
 
-/// The panel's title: the trials done and, when a column holds several
-/// trials, how many (said shorter when the long form does not fit `width`).
-fn title(run: Option<&RunView>, width: u16) -> String {
-    match run {
-        Some(r) if r.curves.bucket > 1 => {
-            let long = format!(
-                " Curves: {} trials, {} per column ",
-                r.trials_done, r.curves.bucket
-            );
-            if long.len() + 2 <= usize::from(width) {
-                long
-            } else {
-                format!(
-                    " Curves: {} trials, {}/col ",
-                    r.trials_done, r.curves.bucket
-                )
-            }
-        }
-        Some(r) => format!(" Curves: {} trials ", r.trials_done),
-        None => " Curves ".to_string(),
+/// The panel's title: the trials done and, when a drawn column stands for
+/// several trials, how many (said shorter when the long form does not fit
+/// `width`). A column averages the trials it spans, `total / columns` of
+/// the run or its baseline (`longest`: its trials), whichever is longer;
+/// never fewer than the curves' bucket, the trials one stored point
+/// averages.
+fn title(run: Option<&RunView>, longest: u64, width: u16) -> String {
+    let Some(r) = run else {
+        return " Curves ".to_string();
+    };
+    let columns = u64::from(width.saturating_sub(2)).max(1);
+    let total = r.trials_done.max(longest);
+    let per_column = total.div_ceil(columns).max(r.curves.bucket);
+    if per_column <= 1 {
+        return format!(" Curves: {} trials ", r.trials_done);
+    }
+    let long = format!(
+        " Curves: {} trials, {per_column} per column ",
+        r.trials_done
+    );
+    if long.len() + 2 <= usize::from(width) {
+        long
+    } else {
+        format!(" Curves: {} trials, {per_column}/col ", r.trials_done)
     }
 }
 
@@ -236,8 +241,20 @@ impl Curve {
                 .render(h, buf);
             return;
         };
-        self.head(theme, &self.span_text(span), usize::from(area.width))
-            .render(h, buf);
+        // One row only (80x24 with a baseline): the short label and the
+        // value, the bars beside them.
+        let s = if area.height < 2 {
+            let head = self.one_row_head(theme);
+            let w = (head.width() as u16 + 1).min(area.width);
+            let [h, s] =
+                Layout::horizontal([Constraint::Length(w), Constraint::Fill(1)]).areas(area);
+            head.render(h, buf);
+            s
+        } else {
+            self.head(theme, &self.span_text(span), usize::from(area.width))
+                .render(h, buf);
+            s
+        };
         let scale = self.scale();
         let cols = usize::from(s.width);
         let level = |v: f64| -> Option<f64> {
@@ -332,6 +349,14 @@ impl Curve {
         Line::from(vec![
             Span::styled(format!("{label:<label_w$}"), theme.dim()),
             Span::styled(format!(" {}", self.no_points), theme.dim()),
+        ])
+    }
+
+    /// The head of a curve given one row: the short label and the value.
+    fn one_row_head(&self, theme: &Theme) -> Line<'static> {
+        Line::from(vec![
+            Span::styled(self.label.1, theme.dim()),
+            Span::styled(format!(" {}", self.now_text()), theme.value()),
         ])
     }
 

@@ -1,12 +1,12 @@
 //! The footer: key hints from a key table, the help and quit hints
-//! always, the others while they fit.
+//! always, the others while they fit (the spare ones giving way first).
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::tui::keys::{hints_in, Binding};
+use crate::tui::keys::{hints_with_spare, Binding};
 use crate::tui::theme::Theme;
 
 /// The footer hints of the key table `keys`, the last two (help, quit)
@@ -19,8 +19,25 @@ pub(crate) struct Footer<'a, A: 'static> {
 impl<A> Widget for Footer<'_, A> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = self.theme;
-        let items: Vec<(&str, &str)> = hints_in(self.keys, theme.ascii).collect();
         let width = usize::from(area.width);
+        let mut items: Vec<(&str, &str, bool)> = hints_with_spare(self.keys, theme.ascii).collect();
+        let text = |items: &[(&str, &str, bool)]| -> usize {
+            items
+                .iter()
+                .map(|(k, h, _)| k.chars().count() + h.chars().count() + 1)
+                .sum()
+        };
+        // Spare hints give way first (the last of them first) when not
+        // all fit even one space apart.
+        while text(&items) + items.len() > width + 1 {
+            match items.iter().rposition(|(_, _, spare)| *spare) {
+                Some(i) => {
+                    items.remove(i);
+                }
+                None => break,
+            }
+        }
+        let items: Vec<(&str, &str)> = items.into_iter().map(|(k, h, _)| (k, h)).collect();
         let text_len: usize = items
             .iter()
             .map(|(k, h)| k.chars().count() + h.chars().count() + 1)

@@ -51,35 +51,66 @@ impl Widget for StatusLine<'_> {
             success.push(Span::styled("  delay est ", theme.dim()));
             success.push(Span::styled(format!("{ms:.0} ms"), theme.value()));
         }
-        let mut save = vec![
-            Span::styled("  save: ", theme.dim()),
-            Span::styled(s.save_path.clone(), theme.value()),
-        ];
-        if let Some((path, trial)) = &s.last_checkpoint {
-            if *path == s.save_path {
-                save.push(Span::styled(format!(" (saved at {trial})"), theme.dim()));
-            } else {
-                save.push(Span::styled(
-                    format!("  last: {path} ({trial})"),
-                    theme.dim(),
-                ));
-            }
-        }
+        let (path, saved) = save_parts(app, s);
         let width = |spans: &[Span]| spans.iter().map(|s| s.width()).sum::<usize>();
         let fit = usize::from(area.width);
+        let saved_w = saved.iter().map(|t| t.chars().count()).sum::<usize>();
+        let save_w = "  save: ".len() + path.chars().count() + saved_w;
         let mut spans: Vec<Span> = Vec::new();
-        let all = width(&who) + width(&main) + width(&success) + width(&save);
-        if all <= fit {
+        if width(&who) + width(&main) + width(&success) + save_w <= fit {
             spans.extend(who);
             spans.extend(main);
             spans.extend(success);
-        } else if width(&main) + width(&success) + width(&save) <= fit {
+        } else if width(&main) + width(&success) + save_w <= fit {
             spans.extend(main);
             spans.extend(success);
         } else {
             spans.extend(main);
         }
-        spans.extend(save);
+        // The path gives way (its start elided) before what was saved.
+        let room = fit.saturating_sub(width(&spans) + "  save: ".len() + saved_w);
+        spans.push(Span::styled("  save: ", theme.dim()));
+        spans.push(Span::styled(
+            elide_start(&path, room, theme.ascii),
+            theme.value(),
+        ));
+        spans.extend(saved.into_iter().map(|t| Span::styled(t, theme.dim())));
         Line::from(spans).render(area, buf);
     }
+}
+
+/// The file `s` saves to, and what follows it: when it was last saved (and
+/// the autosave interval), or the last checkpoint when it was another file.
+fn save_parts(app: &App, s: &crate::tui::trainer::Snapshot) -> (String, Vec<String>) {
+    let dot = if app.theme.ascii { "," } else { " \u{b7}" };
+    let autosave = (app.autosave_every > 0).then(|| format!("autosave {}", app.autosave_every));
+    let mut saved = Vec::new();
+    match (&s.last_checkpoint, autosave) {
+        (Some((path, trial)), auto) if *path == s.save_path => match auto {
+            Some(a) => saved.push(format!(" ({a}{dot} saved at {trial})")),
+            None => saved.push(format!(" (saved at {trial})")),
+        },
+        (last, auto) => {
+            if let Some(a) = auto {
+                saved.push(format!(" ({a})"));
+            }
+            if let Some((path, trial)) = last {
+                saved.push(format!("  last: {path} ({trial})"));
+            }
+        }
+    }
+    (s.save_path.clone(), saved)
+}
+
+/// `text` in at most `room` columns: whole, or its end after `...` (`…`
+/// with Unicode).
+fn elide_start(text: &str, room: usize, ascii: bool) -> String {
+    let n = text.chars().count();
+    if n <= room {
+        return text.to_string();
+    }
+    let mark = if ascii { "..." } else { "\u{2026}" };
+    let keep = room.saturating_sub(mark.chars().count());
+    let tail: String = text.chars().skip(n - keep).collect();
+    format!("{mark}{tail}")
 }
