@@ -241,8 +241,14 @@ fn every_panel_shows_its_content_at_small_and_large_sizes() {
         assert!(status.contains("1234 trials/s"), "{status}");
         assert!(status.contains("fig5-no-delay-seed1.ckpt"), "{status}");
         let footer = text_in(&buf, a.footer);
-        for hint in ["pause", "save", "open", "preset", "greedy", "help", "quit"] {
+        for hint in [
+            "pause", "knob", "set", "save", "preset", "greedy", "baseline", "help", "quit",
+        ] {
             assert!(footer.contains(hint), "{hint} in {footer}");
+        }
+        // The spare hints give way on an 80-column footer only.
+        for hint in ["open", "ascii"] {
+            assert_eq!(footer.contains(hint), w > 80, "{hint} in {footer}");
         }
     }
     // The preset and seed are on the status line where there is room.
@@ -687,7 +693,7 @@ fn the_status_line_after_a_save_fits_with_its_trial_and_the_autosave() {
         let screen = text(&render(&app, 80, 24));
         let status = screen
             .lines()
-            .find(|l| l.contains(" trial 12000"))
+            .find(|l| l.starts_with(" trial 12000"))
             .unwrap_or_else(|| panic!("{screen}"));
         assert!(status.trim_end().ends_with(end), "{status}");
         assert!(status.contains("seed1.ckpt"), "the file's name: {status}");

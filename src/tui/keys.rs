@@ -157,7 +157,7 @@ pub const KEYS: &[Binding] = &[
         keys: &[Code(Down), Code(Tab), Code(Char('j'))],
         label: Label::arrows("↓ / Tab / j", "down / Tab / j"),
         help: "select the knob below (or the item below in a list)",
-        hint: Some(Hint::new(Label::arrows("↑↓", "up/dn"), "knob")),
+        hint: Some(Hint::new(Label::arrows("↑↓", "j/k"), "knob")),
     },
     Binding {
         action: Action::Decrease,
@@ -171,7 +171,7 @@ pub const KEYS: &[Binding] = &[
         keys: &[Code(Right), Code(Char('l'))],
         label: Label::arrows("→ / l", "right / l"),
         help: "turn the selected knob up (applies at the next trial)",
-        hint: Some(Hint::new(Label::arrows("←→", "<-/->"), "set")),
+        hint: Some(Hint::new(Label::arrows("←→", "h/l"), "set")),
     },
     Binding {
         action: Action::Save,
@@ -205,7 +205,7 @@ pub const KEYS: &[Binding] = &[
         action: Action::Ascii,
         keys: &[Code(Char('a'))],
         label: Label::plain("a"),
-        help: "switch the whole screen between Unicode (braille, box drawing) and plain ASCII",
+        help: "switch the whole screen: Unicode or plain ASCII",
         hint: Some(Hint::spare(Label::plain("a"), "ascii")),
     },
     Binding {

@@ -56,7 +56,7 @@ pub const KEYS: &[Binding<Action>] = &[
         keys: &[Code(Down), Code(Char('j'))],
         label: Label::arrows("↓ / j", "down / j"),
         help: "select the run below",
-        hint: Some(Hint::new(Label::arrows("↑↓", "up/dn"), "run")),
+        hint: Some(Hint::new(Label::arrows("↑↓", "j/k"), "run")),
     },
     Binding {
         action: Action::PageUp,
