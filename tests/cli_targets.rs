@@ -210,12 +210,12 @@ fn bad_targets_are_refused_naming_the_field() {
             "`task.targets (target 0) radius` must be a positive number, got 0.0",
         ),
         (
-            "(version: 1, name: \"x\", learner: (receptive_fields: (target_x: Some((count: 3, range: [0.0, 0.1])))))".to_string(),
-            "`learner.receptive_fields.target_x` is only for a task of several targets",
+            "(version: 1, name: \"x\", learner: (receptive_fields: (shoulder_to_target: Some((count: 3, range: [0.0, 0.1])))))".to_string(),
+            "`learner.receptive_fields.shoulder_to_target` is only for a task of several targets",
         ),
         (
-            centre_out(8, "").replace("motor_noise: Off)", "motor_noise: Off, learner: (receptive_fields: (target_y: Some((count: 0, range: [0.0, 0.1])))))"),
-            "`learner.receptive_fields.target_y.count` must be in 1..=100",
+            centre_out(8, "").replace("motor_noise: Off)", "motor_noise: Off, learner: (receptive_fields: (elbow_to_target: Some((count: 0, range: [0.0, 0.1])))))"),
+            "`learner.receptive_fields.elbow_to_target.count` must be in 1..=100",
         ),
     ];
     for (k, (text, message)) in cases.iter().enumerate() {
@@ -247,7 +247,7 @@ fn the_centre_out_presets_show_and_round_trip() {
             .success();
         let shown = String::from_utf8(out.get_output().stdout.clone()).unwrap();
         assert!(shown.contains("CentreOut("), "{name}: {shown}");
-        assert!(shown.contains("target_x: Some("), "{name}");
+        assert!(shown.contains("shoulder_to_target: Some("), "{name}");
         let path = write(dir.path(), &format!("{name}.ron"), &shown);
         let again = musclelab()
             .args(["presets", "show", &path])
@@ -255,4 +255,46 @@ fn the_centre_out_presets_show_and_round_trip() {
             .success();
         assert_eq!(again.get_output().stdout, shown.as_bytes(), "{name}");
     }
+}
+
+/// FNV-1a 64 of `bytes` (the history's hash in the checkpoint).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// A history row whose target is not one of the preset's (its hash
+/// mended, so only the row is wrong) is refused naming the row and the
+/// column, by every command that opens the checkpoint.
+#[test]
+fn a_history_target_beyond_the_presets_targets_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = write(dir.path(), "co.ron", &centre_out(4, ""));
+    let (ckpt, _) = train_saving(dir.path(), "co", &["--preset", &preset, "--trials", "3"]);
+    let history = read_text(dir.path().join("co.ckpt.history"));
+    let mut lines: Vec<String> = history.lines().map(str::to_string).collect();
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let col = header.iter().position(|c| *c == "target").unwrap();
+    let mut cells: Vec<String> = lines[2].split(',').map(str::to_string).collect();
+    cells[col] = "4".to_string();
+    lines[2] = cells.join(",");
+    let rows: String = lines[1..].iter().map(|l| format!("{l}\n")).collect();
+    let text = read_text(&ckpt);
+    let old = text
+        .lines()
+        .find(|l| l.contains("history_fnv1a"))
+        .expect("the checkpoint holds the history's hash")
+        .to_string();
+    let new = format!("    history_fnv1a: {},", fnv1a(rows.as_bytes()));
+    std::fs::write(dir.path().join("bad.ckpt"), text.replace(&old, &new)).unwrap();
+    std::fs::write(
+        dir.path().join("bad.ckpt.history"),
+        format!("{}\n{rows}", lines[0]),
+    )
+    .unwrap();
+    let bad = dir.path().join("bad.ckpt").display().to_string();
+    let message = "history[1].target` must be below 4 (the preset's targets), got 4";
+    fails_with(&["eval", "--checkpoint", &bad], message);
+    fails_with(&["train", "--resume", &bad, "--trials", "1"], message);
 }

@@ -142,8 +142,9 @@ pub struct LearnerParts {
     pub critic_output_bias: f64,
     /// Receptive-field rows of [`FIELD_ROWS`], in that order.
     pub rows: [FieldRow; 4],
-    /// The rows of the target's centre `(x, y)` ([`CUE_ROWS`]), for a task
-    /// of several targets; `None`: no cue (a single reach).
+    /// The rows of the cue ([`CUE_ROWS`]: how far the shoulder and the
+    /// elbow still have to turn to the target's posture), for a task of
+    /// several targets; `None`: no cue (a single reach).
     pub cue_rows: Option<[FieldRow; 2]>,
     pub exploration: ExplorationParts,
     /// `(actor, critic)` rates once the criterion is on (`None`: `params`').
@@ -160,9 +161,10 @@ pub const FIELD_ROWS: [&str; 4] = [
     "activation",
 ];
 
-/// The receptive-field rows of the cue (the target's centre), as the
-/// preset names them under `learner.receptive_fields`.
-pub const CUE_ROWS: [&str; 2] = ["target_x", "target_y"];
+/// The receptive-field rows of the cue (how far each joint still has to
+/// turn to the target's posture, rad), as the preset names them under
+/// `learner.receptive_fields`.
+pub const CUE_ROWS: [&str; 2] = ["shoulder_to_target", "elbow_to_target"];
 
 /// The learner's settings. Built only by [`Learner::new`] (and
 /// [`with_exploration`](Self::with_exploration)), so every number is in
@@ -385,7 +387,7 @@ fn features(rows: [FieldRow; 4], cue: Option<[FieldRow; 2]>) -> Result<GaussianF
         f,
         &format!(
             "must have at most {MAX_FIELDS} fields in all (shoulder + elbow + 2 x velocity + 6 x activation{})",
-            if cue.is_some() { " + target_x + target_y" } else { "" }
+            if cue.is_some() { " + shoulder_to_target + elbow_to_target" } else { "" }
         ),
         total,
     )?;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::checkpoint_check::RowChecks;
+use super::checkpoint_check::{RowChecks, TaskShape};
 pub use super::checkpoint_file::{
     CheckpointFile, KnobChange, NetworkFile, CHECKPOINT_VERSION, FORMAT,
 };
@@ -238,15 +238,18 @@ pub fn load(path: &Path) -> Result<Loaded> {
     let snapshot = files::real_path(path);
     let mut journal = Journal::new();
     let mut rows = RowChecks::default();
-    let steps = preset::validate(file.preset.clone())
+    let shape = preset::validate(file.preset.clone())
         .ok()
-        .map(|c| c.task.steps_per_trial());
+        .map(|c| TaskShape {
+            steps_per_trial: c.task.steps_per_trial(),
+            targets: c.task.target_count(),
+        });
     let mark = history::read(
         &history::history_path(&snapshot),
         file.trials_done,
         file.history_fnv1a,
         |m| {
-            rows.add(&m, steps);
+            rows.add(&m, shape);
             journal.push(m);
         },
     )

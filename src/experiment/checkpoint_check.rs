@@ -45,12 +45,21 @@ pub(crate) struct RowChecks {
     rows: u64,
 }
 
+/// What a history row is checked against: the preset's task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct TaskShape {
+    /// Control steps per trial.
+    pub steps_per_trial: usize,
+    /// Targets of the task (1 for a single reach).
+    pub targets: usize,
+}
+
 impl RowChecks {
-    /// Checks the next row against `steps_per_trial` (`None`: the preset is
-    /// invalid, which [`check`] reports first).
-    pub fn add(&mut self, m: &TrialMetrics, steps_per_trial: Option<usize>) {
-        if let (None, Some(n)) = (&self.first_error, steps_per_trial) {
-            self.first_error = check_trial(self.rows, m, n).err();
+    /// Checks the next row against the preset's task `shape` (`None`: the
+    /// preset is invalid, which [`check`] reports first).
+    pub fn add(&mut self, m: &TrialMetrics, shape: Option<TaskShape>) {
+        if let (None, Some(shape)) = (&self.first_error, shape) {
+            self.first_error = check_trial(self.rows, m, shape).err();
         }
         self.steps += u64::from(m.steps);
         self.rows += 1;
@@ -248,8 +257,9 @@ fn check_stream(
 /// Trial `i` of the per-trial history: trials numbered 0, 1, 2, ... in order, each of
 /// at most `steps_per_trial` steps, with metrics a trial can have (finite;
 /// a diverged trial's modelling errors may be NaN).
-fn check_trial(i: u64, m: &TrialMetrics, steps_per_trial: usize) -> Result<(), String> {
+fn check_trial(i: u64, m: &TrialMetrics, shape: TaskShape) -> Result<(), String> {
     {
+        let (steps_per_trial, targets) = (shape.steps_per_trial, shape.targets);
         let field = |name: &str| format!("history[{i}].{name}");
         require(
             m.trial == i,
@@ -280,6 +290,13 @@ fn check_trial(i: u64, m: &TrialMetrics, steps_per_trial: usize) -> Result<(), S
             &field("held_goal"),
             "must be false in a trial that did not reach the goal",
             m.held_goal,
+        )?;
+        // Histories written before the `target` column have none.
+        require(
+            m.target.is_none_or(|t| (t as usize) < targets),
+            &field("target"),
+            &format!("must be below {targets} (the preset's targets)"),
+            m.target.unwrap_or_default(),
         )?;
         require(
             m.speed_peaks <= m.steps,

@@ -17,7 +17,7 @@ use super::td::{DelayedTd, UpdateRecord};
 use super::trace::TraceRow;
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, Transition, CUE_LEN};
+use crate::learn::{ActorCritic, Evaluation, ForwardModel, LearnerState, Transition};
 use crate::sim::{Activation, ArmState, ForceField, Plant};
 use rand::Rng;
 
@@ -72,19 +72,21 @@ fn fresh_model(config: &Config) -> ForwardModel {
 }
 
 /// The learner's state vector `s = (q̂, u_{t-1}, cue)`, where `cue` is the
-/// task-dependent part ([`crate::task::Task::cue`]): empty for a single
+/// task-dependent part ([`crate::task::Task::cue`]): none for a single
 /// reach (its entries stay 0, and the learner's receptive fields read only
-/// the first 10), the target's centre for several targets.
-fn learner_state(estimate: &ArmState, previous: &Activation, cue: &[f64]) -> LearnerState {
-    assert!(
-        cue.len() <= CUE_LEN,
-        "the learner's state has room for a cue of 2"
-    );
+/// the first 10), for several targets how far each joint still has to
+/// turn to the target's posture.
+fn learner_state(
+    estimate: &ArmState,
+    previous: &Activation,
+    cue: Option<[f64; 2]>,
+) -> LearnerState {
     let q = estimate.to_array();
+    let cue = cue.unwrap_or_default();
     LearnerState::from_fn(|i, _| match i {
         0..4 => q[i],
         4..10 => previous[i - 4],
-        _ => cue.get(i - 10).copied().unwrap_or(0.0),
+        _ => cue[i - 10],
     })
 }
 

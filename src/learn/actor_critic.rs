@@ -13,12 +13,11 @@ use super::kernels;
 use super::network::{Network, Output, Pass, Weights};
 
 /// The learner's state `s_t = (q̂_t, u_{t-1}, cue)`: 4 joint values, 6
-/// activations, then the task's cue (the target's centre `(x, y)` for a
-/// task of several targets; unused, 0, for a single reach). The receptive
-/// fields read its first [`GaussianFeatures::inputs`] entries.
+/// activations, then the task's cue (for a task of several targets, how
+/// far each joint still has to turn to the target's posture, rad; unused,
+/// 0, for a single reach). The receptive fields read its first
+/// [`GaussianFeatures::inputs`] entries.
 pub type LearnerState = SVector<f64, 12>;
-/// The entries of [`LearnerState`] after `(q̂, u)` (the cue's room).
-pub const CUE_LEN: usize = 2;
 /// The six muscle commands `u` (activations in `[0, 1]`).
 pub type MotorCommand = SVector<f64, 6>;
 

@@ -9,9 +9,7 @@ mod matrix;
 mod network;
 mod weights;
 
-pub use actor_critic::{
-    ActorCritic, Evaluation, LearnerParams, LearnerState, MotorCommand, CUE_LEN,
-};
+pub use actor_critic::{ActorCritic, Evaluation, LearnerParams, LearnerState, MotorCommand};
 pub use features::{FieldRow, GaussianFeatures};
 pub use forward_model::{ForwardModel, ForwardModelParams, Transition};
 pub use network::{sigmoid, Matrix, Network, Output, Pass, Weights};

@@ -353,12 +353,14 @@ pub struct ReceptiveFieldsFile {
     pub elbow_angle: FieldRowFile,
     pub angular_velocity: FieldRowFile,
     pub activation: FieldRowFile,
-    /// The target's centre x and y, m (tasks of several targets only; left
-    /// out: 5 fields over the targets' range, docs/MODEL.md section 7).
+    /// How far the shoulder and the elbow still have to turn to the
+    /// target's posture, rad (tasks of several targets only; left out: 9
+    /// fields over the start's distances to the targets' postures, widened,
+    /// docs/MODEL.md section 7).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub target_x: Option<FieldRowFile>,
+    pub shoulder_to_target: Option<FieldRowFile>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub target_y: Option<FieldRowFile>,
+    pub elbow_to_target: Option<FieldRowFile>,
 }
 
 impl Default for ReceptiveFieldsFile {
@@ -373,8 +375,8 @@ impl Default for ReceptiveFieldsFile {
             elbow_angle: row(15, 1.2, 2.8),
             angular_velocity: row(10, -6.0, 6.0),
             activation: row(6, 0.0, 1.0),
-            target_x: None,
-            target_y: None,
+            shoulder_to_target: None,
+            elbow_to_target: None,
         }
     }
 }

@@ -21,7 +21,7 @@ pub use field::{field_in_range, FieldSchedule, TaskError, MAX_FIELD, MAX_SCHEDUL
 
 use nalgebra::Vector2;
 
-use crate::sim::ForceField;
+use crate::sim::{ArmParams, ForceField};
 
 /// A goal circle: the hand is in it within `radius` of `centre`, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,8 +45,8 @@ pub enum TaskVariant {
     SingleReach(Goal),
     /// Several goals, one learner: each training trial's target is drawn
     /// by the run's target schedule (blocks of a random permutation,
-    /// `experiment/rngs.rs`), and the learner's state holds the target's
-    /// centre (its cue).
+    /// `experiment/rngs.rs`), and the learner's state holds how far each
+    /// joint still has to turn to the target's posture (its cue).
     Targets(Targets),
 }
 
@@ -66,10 +66,13 @@ pub enum TargetLayout {
 }
 
 /// The goals of a task of several targets (at least two), in their fixed
-/// order: target `k` is `goals[k]`.
+/// order: target `k` is `goals[k]`, its posture `postures[k]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Targets {
     goals: Vec<Goal>,
+    /// The joint angles with the hand at each goal's centre (the
+    /// elbow-positive branch, as the start's), rad.
+    postures: Vec<Vector2<f64>>,
     layout: TargetLayout,
 }
 
@@ -78,15 +81,39 @@ pub const MAX_TARGETS: usize = 64;
 
 impl Targets {
     /// The goals `goals` (at least two, at most [`MAX_TARGETS`]; their
-    /// places are the caller's to check), as given by `layout`.
-    pub fn new(goals: Vec<Goal>, layout: TargetLayout) -> Result<Self, String> {
-        if !(2..=MAX_TARGETS).contains(&goals.len()) {
-            return Err(format!(
-                "`task.targets` must have 2..={MAX_TARGETS} goals, got {}",
-                goals.len()
-            ));
+    /// places are the caller's to check), as given by `layout`, for the
+    /// arm `arm` (which gives each goal's posture; a goal it cannot
+    /// reach is an error).
+    pub fn new(goals: Vec<Goal>, layout: TargetLayout, arm: &ArmParams) -> Result<Self, String> {
+        Self::check_count(goals.len())?;
+        let postures = goals
+            .iter()
+            .enumerate()
+            .map(|(k, g)| {
+                arm.inverse_kinematics(&g.centre).ok_or_else(|| {
+                    format!(
+                        "`task.targets` (target {k}) at [{}, {}] is out of the arm's reach",
+                        g.centre[0], g.centre[1]
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Self {
+            goals,
+            postures,
+            layout,
+        })
+    }
+
+    /// A task of `n` targets has 2 to [`MAX_TARGETS`].
+    pub fn check_count(n: usize) -> Result<(), String> {
+        if (2..=MAX_TARGETS).contains(&n) {
+            Ok(())
+        } else {
+            Err(format!(
+                "`task.targets` must have 2..={MAX_TARGETS} goals, got {n}"
+            ))
         }
-        Ok(Self { goals, layout })
     }
 
     /// The centre-out goals around `start`: goal `k` at
@@ -132,12 +159,26 @@ impl TaskVariant {
     }
 
     /// The task-dependent part of the learner's state when reaching for
-    /// target `target`: empty for a single reach (the state is `(q̂, u)`
-    /// alone), the target's centre `(x, y)`, m, for several targets.
-    pub fn cue(&self, target: usize) -> &[f64] {
+    /// target `target` with the joints at `angle` (the learner's estimate):
+    /// none for a single reach (the state is `(q̂, u)` alone); for several
+    /// targets, how far each joint still has to turn to the target's
+    /// posture, `θ*_k - θ̂` (shoulder, elbow), rad.
+    pub fn cue(&self, target: usize, angle: &Vector2<f64>) -> Option<[f64; 2]> {
         match self {
-            TaskVariant::SingleReach(_) => &[],
-            TaskVariant::Targets(t) => t.goals[target].centre.as_slice(),
+            TaskVariant::SingleReach(_) => None,
+            TaskVariant::Targets(t) => {
+                let p = t.postures[target];
+                Some([p[0] - angle[0], p[1] - angle[1]])
+            }
+        }
+    }
+
+    /// The joint angles with the hand at target `target`'s centre (for a
+    /// single reach, `None`: the learner does not see it).
+    pub fn posture(&self, target: usize) -> Option<Vector2<f64>> {
+        match self {
+            TaskVariant::SingleReach(_) => None,
+            TaskVariant::Targets(t) => Some(t.postures[target]),
         }
     }
 }
@@ -247,10 +288,15 @@ impl Task {
     }
 
     /// The task-dependent part of the learner's state when reaching for
-    /// target `target` (empty for a single reach, the target's centre for
-    /// several).
-    pub fn cue(&self, target: usize) -> &[f64] {
-        self.0.variant.cue(target)
+    /// target `target` with the joints at `angle` ([`TaskVariant::cue`]).
+    pub fn cue(&self, target: usize, angle: &Vector2<f64>) -> Option<[f64; 2]> {
+        self.0.variant.cue(target, angle)
+    }
+
+    /// The joint angles with the hand at target `target`'s centre
+    /// ([`TaskVariant::posture`]).
+    pub fn posture(&self, target: usize) -> Option<Vector2<f64>> {
+        self.0.variant.posture(target)
     }
 
     /// The working area `S`.

@@ -16,7 +16,8 @@ fn a_single_reach_has_one_goal_on_every_trial_and_no_cue() {
     assert_eq!(task.goals(), &[goal]);
     assert_eq!(task.target_count(), 1);
     assert_eq!(task.goal(0), goal);
-    assert!(task.cue(0).is_empty());
+    assert_eq!(task.cue(0, &task.start_posture()), None);
+    assert_eq!(task.posture(0), None);
     assert!(goal.contains(&goal.centre));
     // Just inside and just outside the circle (the edge itself is not
     // representable exactly: (0.25 + 0.02) - 0.25 > 0.02 in f64).
@@ -104,11 +105,14 @@ fn a_movement_time_falls_inside_the_trial() {
 }
 
 /// Centre-out: n goals at the distance around the start, goal k at angle
-/// 2πk/n from +x; the cue of target k is its centre; the goals are checked
-/// like `task.goal` and written back as the shorthand.
+/// 2πk/n from +x; target k's posture puts the hand on its centre, and its
+/// cue is what each joint still has to turn to that posture (0 there);
+/// the goals are checked like `task.goal` and written back as the
+/// shorthand.
 #[test]
-fn centre_out_targets_surround_the_start_and_cue_their_centre() {
-    let task = task_of("centre-out-8");
+fn centre_out_targets_surround_the_start_and_cue_the_joints_distance_to_them() {
+    let config = crate::preset::load("centre-out-8").unwrap();
+    let (task, arm) = (&config.task, &config.plant.arm);
     assert_eq!(task.target_count(), 8);
     let TaskVariant::Targets(targets) = task.variant() else {
         panic!("several targets");
@@ -125,10 +129,22 @@ fn centre_out_targets_surround_the_start_and_cue_their_centre() {
         assert!((angle - want).abs() < 1e-9, "{k}: {angle} vs {want}");
         assert_eq!(goal.radius, 0.02);
         assert_eq!(task.goal(k), *goal);
-        assert_eq!(task.cue(k), &[goal.centre[0], goal.centre[1]]);
+        let posture = task.posture(k).unwrap();
+        assert!((arm.hand(&posture) - goal.centre).norm() < 1e-12, "{k}");
+        assert!(posture[1] > 0.0, "{k}: the elbow-positive branch");
+        let start = task.start_posture();
+        let cue = task.cue(k, &start).unwrap();
+        assert_eq!(cue, [posture[0] - start[0], posture[1] - start[1]]);
+        assert_eq!(task.cue(k, &posture), Some([0.0, 0.0]));
         assert!(!goal.contains(&task.start()));
     }
-    assert!(Targets::new(vec![task.goal(0)], TargetLayout::Listed).is_err());
+    assert!(Targets::new(vec![task.goal(0)], TargetLayout::Listed, arm).is_err());
+    let far = Goal {
+        centre: Vector2::new(0.9, 0.0),
+        radius: 0.02,
+    };
+    let err = Targets::new(vec![task.goal(0), far], TargetLayout::Listed, arm).unwrap_err();
+    assert!(err.contains("(target 1)"), "{err}");
     let text = crate::preset::to_ron(&crate::preset::load("centre-out-8").unwrap());
     assert!(text.contains("CentreOut("), "{text}");
 }

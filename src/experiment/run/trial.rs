@@ -165,7 +165,11 @@ impl Run {
         self.observer.reset(q);
         self.td.reset(self.observer.assumed_delay());
         let estimate = self.observer.estimate(&setup.plant);
-        let s = learner_state(&estimate, &previous, task.cue(setup.target));
+        let s = learner_state(
+            &estimate,
+            &previous,
+            task.cue(setup.target, &estimate.angle),
+        );
         let eval = self.td.evaluation(&self.learner);
         Cursor {
             q,
@@ -285,7 +289,7 @@ impl Run {
         cur.hand = step.hand;
         cur.previous = act.sent.command;
         cur.estimate = step.estimate;
-        let cue = self.config.task.cue(setup.target);
+        let cue = self.config.task.cue(setup.target, &cur.estimate.angle);
         cur.s = learner_state(&cur.estimate, &cur.previous, cue);
         if !setup.learning {
             if let Some(row) = trace.and_then(|rows| rows.last_mut()) {

@@ -88,11 +88,11 @@ fn each_field_left_out_can_be_set_to_what_a_preset_gives_it() {
             "Some(CentreOut(n: 4, distance: 0.1, radius: 0.02))",
         ),
         (
-            "learner.receptive_fields.target_x",
+            "learner.receptive_fields.shoulder_to_target",
             "Some((count: 3, range: [0.0, 0.2], width: 1.0))",
         ),
         (
-            "learner.receptive_fields.target_y",
+            "learner.receptive_fields.elbow_to_target",
             "Some((count: 3, range: [0.2, 0.4], width: 1.0))",
         ),
     ];

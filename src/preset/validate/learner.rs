@@ -7,8 +7,12 @@ use crate::learn::{FieldRow, LearnerParams};
 use crate::preset::file::{FieldRowFile, LearnerFile, ReceptiveFieldsFile};
 use crate::task::Task;
 
-/// Receptive fields per cue row when the preset leaves it out.
-pub const DEFAULT_CUE_FIELDS: usize = 5;
+/// Receptive fields per cue row when the preset leaves it out (odd, so a
+/// centre sits on the target's posture).
+pub const DEFAULT_CUE_FIELDS: usize = 9;
+/// A default cue row spans this many times the largest distance, in that
+/// joint, from the start's posture to a target's (room for an overshoot).
+pub const DEFAULT_CUE_SPAN: f64 = 1.2;
 
 /// The `learner` section, for the control step `dt` and the task `task`
 /// (whose goals give the cue's rows their defaults).
@@ -67,12 +71,13 @@ fn row(field: &str, r: &FieldRowFile) -> Result<FieldRow, String> {
     })
 }
 
-/// The cue's rows (the target's centre x and y) for a task of several
-/// targets: as given, or [`DEFAULT_CUE_FIELDS`] fields of width 1 over the
-/// goals' centres (widened by the largest radius each side when they all
-/// share the coordinate). A single reach has none, and may not set them.
+/// The cue's rows (how far the shoulder and the elbow still have to turn
+/// to the target's posture) for a task of several targets: as given, or
+/// [`DEFAULT_CUE_FIELDS`] fields of width 1 over `±DEFAULT_CUE_SPAN·m`,
+/// with `m` the joint's largest distance from the start's posture to a
+/// target's. A single reach has none, and may not set them.
 fn cue_rows(rf: &ReceptiveFieldsFile, task: &Task) -> Result<Option<[FieldRow; 2]>, String> {
-    let given = [&rf.target_x, &rf.target_y];
+    let given = [&rf.shoulder_to_target, &rf.elbow_to_target];
     if task.target_count() == 1 {
         for (name, r) in CUE_ROWS.iter().zip(given) {
             if r.is_some() {
@@ -83,25 +88,23 @@ fn cue_rows(rf: &ReceptiveFieldsFile, task: &Task) -> Result<Option<[FieldRow; 2
         }
         return Ok(None);
     }
-    let goals = task.goals();
-    let radius = goals.iter().map(|g| g.radius).fold(0.0, f64::max);
+    let start = task.start_posture();
     let mut rows = Vec::with_capacity(2);
-    for (axis, (name, r)) in CUE_ROWS.iter().zip(given).enumerate() {
+    for (joint, (name, r)) in CUE_ROWS.iter().zip(given).enumerate() {
         rows.push(match r {
             Some(r) => row(&format!("learner.receptive_fields.{name}"), r)?,
             None => {
-                let c = goals.iter().map(|g| g.centre[axis]);
-                let lo = c.clone().fold(f64::INFINITY, f64::min);
-                let hi = c.fold(f64::NEG_INFINITY, f64::max);
-                let (lo, hi) = if hi - lo > 1e-9 {
-                    (lo, hi)
-                } else {
-                    (lo - radius, hi + radius)
-                };
+                let m = (0..task.target_count())
+                    .filter_map(|k| task.posture(k))
+                    .map(|p| (p[joint] - start[joint]).abs())
+                    .fold(0.0, f64::max);
+                // Targets that share a joint's angle with the start still
+                // get a row of some width (0.1 rad, about 3 cm at the hand).
+                let half = DEFAULT_CUE_SPAN * m.max(0.1);
                 FieldRow {
                     count: DEFAULT_CUE_FIELDS,
-                    lo,
-                    hi,
+                    lo: -half,
+                    hi: half,
                     width: 1.0,
                 }
             }

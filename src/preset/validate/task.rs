@@ -206,8 +206,8 @@ fn targets_of(
             (goals, TargetLayout::Listed)
         }
     };
-    let targets = Targets::new(goals, layout)?;
-    for (k, goal) in targets_goals(&targets).iter().enumerate() {
+    Targets::check_count(goals.len())?;
+    for (k, goal) in goals.iter().enumerate() {
         let c = goal.centre;
         let place = GoalPlace {
             field: "task.targets",
@@ -219,12 +219,7 @@ fn targets_of(
         positive(&format!("task.targets (target {k}) radius"), goal.radius)?;
         goal_checked(&place, goal, start, working_area, t, arm)?;
     }
-    Ok(targets)
-}
-
-/// The goals of `targets` (through the variant, their one reader).
-fn targets_goals(targets: &Targets) -> Vec<Goal> {
-    TaskVariant::Targets(targets.clone()).goals().to_vec()
+    Targets::new(goals, layout, arm)
 }
 
 /// How a goal is named in messages: its field, its radius's name and the
