@@ -40,7 +40,7 @@ fn every_condition_runs_and_every_file_is_written() {
         reproduce::conditions(),
         "one row per condition, in order"
     );
-    assert_eq!(names.len(), 15, "8 of the paper's, 7 beyond it");
+    assert_eq!(names.len(), 18, "8 of the paper's, 10 beyond it");
     assert!(names.contains(&"fig9-mme-delay100-c0".to_string()));
     let report_md = read_text(out.join("REPORT.md"));
     for name in &names {

@@ -187,9 +187,141 @@ pub fn delay_tracking(h: &[TrialMetrics], config: &Config) -> Vec<(&'static str,
     out
 }
 
-/// The per-seed values of [`field_phases`] and [`delay_tracking`] of every
-/// finished run of the sweep in `dir` that has a field schedule or an
-/// online delay estimate: `condition -> metric -> [(seed, value)]`. A run
+/// A task of several targets needs this success on every target over the
+/// last [`LONG_WINDOW`] trials to count as learned (the 90%).
+pub const TARGET_SUCCESS: f64 = 0.9;
+/// The first field trials, catch trials and washout trials of each target
+/// whose signed lateral error the curl centre-out claim compares with the
+/// target's null-field path (its last `LONG_WINDOW / n` null-field
+/// trials).
+pub const PER_TARGET_WINDOW: usize = 10;
+
+/// The success of each of `n` targets over the last [`LONG_WINDOW`]
+/// trials of `h` (NaN for a target without a trial there).
+pub fn target_success(h: &[TrialMetrics], n: usize) -> Vec<f64> {
+    let from = h.len().saturating_sub(LONG_WINDOW as usize);
+    let mut hits = vec![(0usize, 0usize); n];
+    for m in &h[from..] {
+        if let Some(k) = m.target.map(|t| t as usize).filter(|&k| k < n) {
+            hits[k].0 += usize::from(m.reached);
+            hits[k].1 += 1;
+        }
+    }
+    hits.iter()
+        .map(|&(r, t)| {
+            if t == 0 {
+                f64::NAN
+            } else {
+                r as f64 / t as f64
+            }
+        })
+        .collect()
+}
+
+/// What the greedy trials of a run of several targets do, one per target
+/// (greedy trial `k` to target `k`): whether each reaches and holds its
+/// goal, and its straightness ratio.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GreedyTargets {
+    pub reached_and_held: Vec<bool>,
+    pub straightness_ratio: Vec<f64>,
+}
+
+impl GreedyTargets {
+    /// The greedy trials of `run` (left unchanged), one per target.
+    pub fn of(run: &mut crate::experiment::Run) -> Self {
+        let n = run.config.task.target_count();
+        let (mut reached_and_held, mut straightness_ratio) = (Vec::new(), Vec::new());
+        for k in 0..n {
+            let m = run.greedy_trial_to(k as u64, k, None);
+            reached_and_held.push(m.reached && m.held_goal);
+            straightness_ratio.push(m.straightness_ratio);
+        }
+        Self {
+            reached_and_held,
+            straightness_ratio,
+        }
+    }
+}
+
+/// The per-run numbers of a task of `n > 1` targets, by name:
+/// `target_success_min`, the lowest success of a target over the last
+/// 1,000 trials; with `greedy`, `greedy_targets_held` (the targets whose
+/// greedy trial reaches and holds the goal), `targets_learned` (1 when
+/// every target has [`TARGET_SUCCESS`] and every greedy trial reaches and
+/// holds its goal, else 0) and `greedy_straightness_ratio_t{k}` per
+/// target.
+pub fn targets(h: &[TrialMetrics], n: usize, greedy: Option<&GreedyTargets>) -> Vec<(String, f64)> {
+    let success = target_success(h, n);
+    let min = success.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut out = vec![("target_success_min".to_string(), min)];
+    if let Some(g) = greedy {
+        let held = g.reached_and_held.iter().filter(|&&h| h).count();
+        let learned = success.iter().all(|&s| s >= TARGET_SUCCESS) && held == n;
+        out.push(("greedy_targets_held".to_string(), held as f64));
+        out.push(("targets_learned".to_string(), f64::from(u8::from(learned))));
+        for (k, r) in g.straightness_ratio.iter().enumerate() {
+            out.push((format!("greedy_straightness_ratio_t{k}"), *r));
+        }
+    }
+    out.retain(|(_, v)| v.is_finite());
+    out
+}
+
+/// The force-field adaptation of each of `n` targets of a run with field
+/// schedule `s`, by name: with `null` the target's mean signed lateral
+/// error over its last `LONG_WINDOW / n` null-field trials,
+/// `curl_early_shift_t{k}`, `curl_catch_shift_t{k}` and
+/// `curl_washout_shift_t{k}`, the mean signed lateral error less `null` of
+/// its first [`PER_TARGET_WINDOW`] field trials, catch trials and trials
+/// after the field (a name is left out when its window has no trial).
+pub fn target_field_phases(h: &[TrialMetrics], s: FieldSchedule, n: usize) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    let w = PER_TARGET_WINDOW;
+    for k in 0..n {
+        let mine: Vec<&TrialMetrics> = h
+            .iter()
+            .filter(|m| m.target.map(|t| t as usize) == Some(k))
+            .collect();
+        let lat = |v: Vec<&&TrialMetrics>| mean(v.iter().map(|m| m.lateral_error));
+        let null_n = (LONG_WINDOW as usize).div_ceil(n);
+        let mut null: Vec<&&TrialMetrics> = mine
+            .iter()
+            .rev()
+            .filter(|m| m.trial < s.on && !m.field_on && !m.catch_trial)
+            .take(null_n)
+            .collect();
+        null.reverse();
+        let Some(reference) = lat(null) else {
+            continue;
+        };
+        let field = |keep: &dyn Fn(&TrialMetrics) -> bool| {
+            lat(mine.iter().filter(|m| keep(m)).take(w).collect())
+        };
+        let windows = [
+            (
+                "early",
+                field(&|m| (s.on..s.off).contains(&m.trial) && m.field_on),
+            ),
+            (
+                "catch",
+                field(&|m| (s.on..s.off).contains(&m.trial) && m.catch_trial),
+            ),
+            ("washout", field(&|m| m.trial >= s.off)),
+        ];
+        for (name, v) in windows {
+            if let Some(v) = v {
+                out.push((format!("curl_{name}_shift_t{k}"), v - reference));
+            }
+        }
+    }
+    out
+}
+
+/// The per-seed values of [`field_phases`], [`delay_tracking`],
+/// [`targets`] and [`target_field_phases`] of every finished run of the
+/// sweep in `dir` that has a field schedule, an online delay estimate or
+/// several targets: `condition -> metric -> [(seed, value)]`. A run
 /// whose files cannot be read is left out (its claims show fewer seeds).
 pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, Vec<(u64, f64)>>> {
     let layout = Layout::new(dir);
@@ -207,22 +339,38 @@ pub fn per_seed(g: &Gathered, dir: &Path) -> BTreeMap<String, BTreeMap<String, V
             continue;
         };
         let schedule = config.task.force_field_schedule();
-        if schedule.is_none() && config.sensing.online().is_none() {
+        let n = config.task.target_count();
+        if schedule.is_none() && config.sensing.online().is_none() && n == 1 {
             continue;
         }
         let Some(history) = read_history(&run_dir.join(run_files::METRICS)) else {
             continue;
         };
-        let mut values = delay_tracking(&history, &config);
+        let mut values: Vec<(String, f64)> = delay_tracking(&history, &config)
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect();
         if let Some(s) = schedule {
-            values.extend(field_phases(&history, s));
+            values.extend(
+                field_phases(&history, s)
+                    .into_iter()
+                    .map(|(k, v)| (k.to_string(), v)),
+            );
+        }
+        if n > 1 {
+            // The greedy trials need the run's weights: its checkpoint (a
+            // run whose checkpoint cannot be opened has no greedy numbers).
+            let greedy = crate::experiment::checkpoint::load(&run_dir.join(run_files::CHECKPOINT))
+                .ok()
+                .map(|mut l| GreedyTargets::of(&mut l.run));
+            values.extend(targets(&history, n, greedy.as_ref()));
+            if let Some(s) = schedule {
+                values.extend(target_field_phases(&history, s, n));
+            }
         }
         let metrics = out.entry(name.clone()).or_default();
         for (k, v) in values {
-            metrics
-                .entry(k.to_string())
-                .or_default()
-                .push((row.run.seed, v));
+            metrics.entry(k).or_default().push((row.run.seed, v));
         }
     }
     out

@@ -136,3 +136,73 @@ fn a_known_delay_has_no_tracking_numbers() {
     let config = crate::preset::load("fig7-delay200-model").unwrap();
     assert!(delay_tracking(&[trial(0)], &config).is_empty());
 }
+
+fn named(v: &[(String, f64)], name: &str) -> Option<f64> {
+    v.iter().find(|(k, _)| k == name).map(|(_, v)| *v)
+}
+
+/// 4 targets in turn over 2,000 trials: target 2 succeeds in half of its
+/// last trials, the others in all; the greedy trials decide the rest.
+#[test]
+fn several_targets_give_their_lowest_success_and_whether_learned() {
+    let h: Vec<TrialMetrics> = (0..2000)
+        .map(|i| {
+            let mut m = trial(i);
+            m.target = Some((i % 4) as u32);
+            m.reached = i % 4 != 2 || i % 8 == 2;
+            m
+        })
+        .collect();
+    let success = target_success(&h, 4);
+    assert_eq!(success, vec![1.0, 1.0, 0.5, 1.0]);
+    let greedy = GreedyTargets {
+        reached_and_held: vec![true, true, true, false],
+        straightness_ratio: vec![0.1, 0.2, 0.3, 0.4],
+    };
+    let v = targets(&h, 4, Some(&greedy));
+    close(named(&v, "target_success_min"), 0.5);
+    close(named(&v, "greedy_targets_held"), 3.0);
+    close(named(&v, "targets_learned"), 0.0);
+    close(named(&v, "greedy_straightness_ratio_t3"), 0.4);
+    // Every target at 90% and every greedy trial holding: learned.
+    let all_reached: Vec<TrialMetrics> = h
+        .iter()
+        .map(|m| TrialMetrics {
+            reached: true,
+            ..m.clone()
+        })
+        .collect();
+    let held = GreedyTargets {
+        reached_and_held: vec![true; 4],
+        ..greedy
+    };
+    close(
+        named(&targets(&all_reached, 4, Some(&held)), "targets_learned"),
+        1.0,
+    );
+    // Without the greedy trials, only the success.
+    assert_eq!(targets(&h, 4, None).len(), 1);
+}
+
+/// Per target: the first 10 field, catch and washout trials against the
+/// target's last null-field trials.
+#[test]
+fn target_field_phases_compare_each_target_with_its_null_path() {
+    let (mut h, s) = adaptation_run();
+    for m in &mut h {
+        m.target = Some((m.trial % 2) as u32);
+        if m.target == Some(1) {
+            m.lateral_error = -m.lateral_error;
+        }
+    }
+    let v = target_field_phases(&h, s, 2);
+    // Target 0 (the even trials): null 5.2, first field trials 1, washout
+    // 8; the catch trials are odd, so it has none.
+    close(named(&v, "curl_early_shift_t0"), 1.0 - 5.2);
+    assert_eq!(named(&v, "curl_catch_shift_t0"), None);
+    close(named(&v, "curl_washout_shift_t0"), 8.0 - 5.2);
+    // Target 1 mirrored (odd trials: null 4.8, negated), catch trials 7.
+    close(named(&v, "curl_early_shift_t1"), -1.0 + 4.8);
+    close(named(&v, "curl_catch_shift_t1"), -7.0 + 4.8);
+    close(named(&v, "curl_washout_shift_t1"), -8.0 + 4.8);
+}

@@ -3,7 +3,7 @@
 //! the learner does not know. Decided, like the paper's, on the means over
 //! the seeds of per-run numbers ([`crate::reproduce::beyond`]).
 
-use super::{decide, opt, pct, ClaimVerdict, ConditionMeans, Results};
+use super::{decide, opt, opt_pct, pct, ClaimVerdict, ConditionMeans, Results};
 use crate::sweep::stats::Stat;
 
 /// The curl-field adaptation preset.
@@ -17,6 +17,25 @@ pub const UNKNOWN: [(&str, &str, u32); 3] = [
 ];
 /// The unknown delay that changes during training.
 pub const DELAY_CHANGE: &str = "unknown-delay-change";
+
+/// Centre-out reaching to eight targets with one learner, without delay and
+/// under 100 ms with the forward model, and with a curl field.
+pub const CENTRE_OUT: [(&str, &str); 2] = [
+    ("centre-out-8", "no delay"),
+    (
+        "centre-out-8-delay100-model",
+        "100 ms delay with the forward model",
+    ),
+];
+/// Centre-out with a curl field, catch trials and washout.
+pub const CURL_CENTRE_OUT: &str = "curl-centre-out";
+/// The fraction of the seeds on which one checkpoint must reach every
+/// target (8 of 10).
+pub const TARGET_SEEDS: f64 = 0.8;
+/// The straightness ratio of a 10 cm reach straight in joint space.
+pub const STRAIGHT_RATIO: f64 = 0.04;
+/// The centre-out tasks' targets.
+pub const CENTRE_OUT_TARGETS: usize = 8;
 
 /// How much larger the early field trials' deviation must be (claim 1).
 pub const ONSET_FACTOR: f64 = 3.0;
@@ -339,6 +358,113 @@ pub fn delay_follows(results: &Results) -> ClaimVerdict {
     )
 }
 
+/// The seeds of `m` on which `metric` is 1 (of the seeds that ran).
+fn seeds_with(m: &ConditionMeans, metric: &str) -> usize {
+    m.values(metric).iter().filter(|(_, v)| *v == 1.0).count()
+}
+
+/// Centre-out 1: one checkpoint reaches every target, on 8 of 10 seeds,
+/// under `condition` (`what`: its sensing).
+fn centre_out_learned(
+    results: &Results,
+    figure: &'static str,
+    condition: &str,
+    what: &str,
+) -> ClaimVerdict {
+    decide(
+        figure,
+        "one checkpoint reaches every one of the 8 targets",
+        "success >= 90% on every target over the last 1,000 trials and the greedy trial to each target reaches and holds it, on >= 80% of the seeds",
+        results,
+        &[condition],
+        |m| {
+            let m = m[0];
+            let learned = seeds_with(m, "targets_learned");
+            let ok = m.seeds > 0 && learned as f64 >= TARGET_SEEDS * m.seeds as f64;
+            (
+                ok,
+                format!(
+                    "{what}: learned on {learned} of {} seeds; lowest success of a target over the last 1,000 trials {}; targets whose greedy trial reaches and holds the goal {} of 8",
+                    m.seeds,
+                    opt_pct(all(m, "target_success_min")),
+                    opt(all(m, "greedy_targets_held"), 1),
+                ),
+            )
+        },
+    )
+}
+
+/// Centre-out 1 without delay.
+pub fn centre_out(results: &Results) -> ClaimVerdict {
+    let (c, what) = CENTRE_OUT[0];
+    centre_out_learned(results, "centre-out 1", c, what)
+}
+
+/// Centre-out 1 under a 100 ms delay with the forward model.
+pub fn centre_out_delay(results: &Results) -> ClaimVerdict {
+    let (c, what) = CENTRE_OUT[1];
+    centre_out_learned(results, "centre-out 1, 100 ms", c, what)
+}
+
+/// Centre-out 2: the greedy paths are straight in every direction.
+pub fn centre_out_paths(results: &Results) -> ClaimVerdict {
+    decide(
+        "centre-out 2",
+        "10 cm reaches from the middle of the working area are nearly straight in the hand in every direction (straightness ratio 0-0.04; humans 0.02-0.06)",
+        "the mean greedy straightness ratio over the seeds on which every target was learned (centre-out 1) is at most 0.04 for every one of the 8 directions",
+        results,
+        &[CENTRE_OUT[0].0],
+        |m| {
+            let m = m[0];
+            let learned: Vec<u64> = m
+                .values("targets_learned")
+                .iter()
+                .filter(|(_, v)| *v == 1.0)
+                .map(|(s, _)| *s)
+                .collect();
+            let mut ok = !learned.is_empty();
+            let mut parts = vec![format!("over {} learned seeds", learned.len())];
+            for k in 0..CENTRE_OUT_TARGETS {
+                let s = m.over(&format!("greedy_straightness_ratio_t{k}"), &learned);
+                ok &= mean(s) <= STRAIGHT_RATIO;
+                parts.push(format!("target {k}: {}", opt(s, 3)));
+            }
+            (ok, parts.join("; "))
+        },
+    )
+}
+
+/// Centre-out 3: in every direction the field pushes the first field trials
+/// to one side, and the catch and first washout trials go to the other.
+pub fn curl_centre_out(results: &Results) -> ClaimVerdict {
+    decide(
+        "curl centre-out",
+        "in every direction the first field trials deviate from the null-field path to the side the field pushes; catch trials and the first washout trials deviate to the other side",
+        "for each of the 8 targets, the mean over the seeds of its first 10 field trials' signed lateral error less its null-field path's, of one sign in every direction (the field's side), and of its first 10 catch trials' and first 10 washout trials' of the other sign",
+        results,
+        &[CURL_CENTRE_OUT],
+        |m| {
+            let m = m[0];
+            let shift = |name: &str, k: usize| all(m, &format!("curl_{name}_shift_t{k}"));
+            let early: Vec<f64> = (0..CENTRE_OUT_TARGETS).map(|k| mean(shift("early", k))).collect();
+            let side = early.iter().sum::<f64>().signum();
+            let mut ok = side != 0.0;
+            let mut parts = Vec::new();
+            for (k, &e) in early.iter().enumerate() {
+                let (c, w) = (shift("catch", k), shift("washout", k));
+                ok &= e * side > 0.0 && opposite(e, mean(c)) && opposite(e, mean(w));
+                parts.push(format!(
+                    "target {k}: field {} cm, catch {} cm, washout {} cm",
+                    cm(shift("early", k)),
+                    cm(c),
+                    cm(w)
+                ));
+            }
+            (ok, parts.join("; "))
+        },
+    )
+}
+
 /// Every claim beyond the paper, in the order of the issue.
 pub fn judge(results: &Results) -> Vec<ClaimVerdict> {
     vec![
@@ -352,5 +478,9 @@ pub fn judge(results: &Results) -> Vec<ClaimVerdict> {
         delay_estimate(results),
         delay_reach(results),
         delay_follows(results),
+        centre_out(results),
+        centre_out_delay(results),
+        centre_out_paths(results),
+        curl_centre_out(results),
     ]
 }

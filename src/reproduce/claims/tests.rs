@@ -383,3 +383,67 @@ fn the_delay_claims_need_every_seed() {
     }
     assert_eq!(beyond::delay_reach(&r).verdict, Verdict::DoesNotHold);
 }
+
+/// Sets a metric's per-seed values on seeds 1..=n.
+fn seeds_n(m: &mut ConditionMeans, metric: &str, values: &[f64]) {
+    m.seeds = values.len();
+    seeds(m, metric, values);
+}
+
+/// Centre-out 1 holds on 8 of 10 seeds learned, not on 7; centre-out 2
+/// takes the straightness of the learned seeds only; curl centre-out needs
+/// one field side in every direction and the other for catch and washout.
+#[test]
+fn the_centre_out_claims_count_seeds_and_directions() {
+    let mut r = Results::new();
+    let (name, _) = beyond::CENTRE_OUT[0];
+    let mut m = means(1.0, 100.0, 1.0);
+    let eight = [1.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1.0];
+    seeds_n(&mut m, "targets_learned", &eight);
+    seeds_n(&mut m, "target_success_min", &[0.95; 10]);
+    for k in 0..8 {
+        // Straight on the learned seeds, curved on the two that did not learn.
+        let ratio: Vec<f64> = eight
+            .iter()
+            .map(|&l| if l == 1.0 { 0.03 } else { 0.5 })
+            .collect();
+        seeds_n(&mut m, &format!("greedy_straightness_ratio_t{k}"), &ratio);
+    }
+    r.insert(name.to_string(), m.clone());
+    assert_eq!(beyond::centre_out(&r).verdict, Verdict::Holds);
+    assert!(beyond::centre_out(&r)
+        .measured
+        .contains("learned on 8 of 10 seeds"));
+    assert_eq!(beyond::centre_out_paths(&r).verdict, Verdict::Holds);
+    assert_eq!(beyond::centre_out_delay(&r).verdict, Verdict::NotRun);
+    let mut seven = eight;
+    seven[0] = 0.0;
+    seeds_n(&mut m, "targets_learned", &seven);
+    r.insert(name.to_string(), m.clone());
+    assert_eq!(beyond::centre_out(&r).verdict, Verdict::DoesNotHold);
+    // One direction curved on the learned seeds.
+    seeds_n(&mut m, "targets_learned", &eight);
+    seeds_n(&mut m, "greedy_straightness_ratio_t3", &[0.3; 10]);
+    r.insert(name.to_string(), m);
+    assert_eq!(beyond::centre_out_paths(&r).verdict, Verdict::DoesNotHold);
+
+    let mut curl = means(1.0, 100.0, 1.0);
+    for k in 0..8 {
+        seeds_n(&mut curl, &format!("curl_early_shift_t{k}"), &[-1.0, -2.0]);
+        seeds_n(&mut curl, &format!("curl_catch_shift_t{k}"), &[0.5, 1.0]);
+        seeds_n(&mut curl, &format!("curl_washout_shift_t{k}"), &[1.0, 0.4]);
+    }
+    r.insert(beyond::CURL_CENTRE_OUT.to_string(), curl.clone());
+    assert_eq!(beyond::curl_centre_out(&r).verdict, Verdict::Holds);
+    // A direction the field pushes the other way, or whose catch trials go
+    // the field's way, fails it.
+    let mut flipped = curl.clone();
+    seeds_n(&mut flipped, "curl_early_shift_t5", &[1.0, 2.0]);
+    seeds_n(&mut flipped, "curl_catch_shift_t5", &[-0.5, -1.0]);
+    seeds_n(&mut flipped, "curl_washout_shift_t5", &[-1.0, -0.4]);
+    r.insert(beyond::CURL_CENTRE_OUT.to_string(), flipped);
+    assert_eq!(beyond::curl_centre_out(&r).verdict, Verdict::DoesNotHold);
+    seeds_n(&mut curl, "curl_catch_shift_t2", &[-0.5, -1.0]);
+    r.insert(beyond::CURL_CENTRE_OUT.to_string(), curl);
+    assert_eq!(beyond::curl_centre_out(&r).verdict, Verdict::DoesNotHold);
+}
