@@ -165,6 +165,12 @@ impl Theme {
         self.color_or(Color::Green)
     }
 
+    /// The other targets' circles, with several targets (the goal colour
+    /// marks the target of the trial shown).
+    pub fn other_goal(&self) -> Color {
+        self.color_or(Color::DarkGray)
+    }
+
     /// The hand trail.
     pub fn trail(&self) -> Color {
         self.color_or(Color::Yellow)

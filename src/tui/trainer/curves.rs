@@ -26,7 +26,31 @@ pub struct Curves {
     pub model_error: Vec<f64>,
 }
 
-/// Builds [`Curves`] one trial at a time.
+/// Whether the goal was reached, over the last [`SUCCESS_WINDOW`] trials
+/// pushed.
+#[derive(Clone, Debug, Default)]
+struct Window {
+    recent: VecDeque<bool>,
+    reached: usize,
+}
+
+impl Window {
+    fn push(&mut self, reached: bool) {
+        self.recent.push_back(reached);
+        self.reached += usize::from(reached);
+        if self.recent.len() > SUCCESS_WINDOW && self.recent.pop_front() == Some(true) {
+            self.reached -= 1;
+        }
+    }
+
+    /// The fraction reached, 0..1; `None` before the first trial.
+    fn rate(&self) -> Option<f64> {
+        (!self.recent.is_empty()).then(|| self.reached as f64 / self.recent.len() as f64)
+    }
+}
+
+/// Builds [`Curves`] one trial at a time, and the success rate of each
+/// target over its own last [`SUCCESS_WINDOW`] trials.
 #[derive(Clone, Debug)]
 pub(super) struct CurveBuilder {
     curves: Curves,
@@ -34,8 +58,10 @@ pub(super) struct CurveBuilder {
     sums: [f64; 4],
     error_n: u64,
     n: u64,
-    recent: VecDeque<bool>,
-    recent_reached: usize,
+    recent: Window,
+    /// One window per target (`TrialMetrics::target`), grown as targets
+    /// come.
+    by_target: Vec<Window>,
 }
 
 impl CurveBuilder {
@@ -48,8 +74,8 @@ impl CurveBuilder {
             sums: [0.0; 4],
             error_n: 0,
             n: 0,
-            recent: VecDeque::with_capacity(SUCCESS_WINDOW + 1),
-            recent_reached: 0,
+            recent: Window::default(),
+            by_target: Vec::new(),
         }
     }
 
@@ -63,19 +89,30 @@ impl CurveBuilder {
 
     /// The success rate over the last [`SUCCESS_WINDOW`] trials.
     pub(super) fn success_rate(&self) -> f64 {
-        if self.recent.is_empty() {
-            0.0
-        } else {
-            self.recent_reached as f64 / self.recent.len() as f64
+        self.recent.rate().unwrap_or(0.0)
+    }
+
+    /// The success rate of each of `targets` targets over its own last
+    /// [`SUCCESS_WINDOW`] trials (`None` for a target not tried yet);
+    /// empty for a single reach (`targets` 1).
+    pub(super) fn target_success(&self, targets: usize) -> Vec<Option<f64>> {
+        if targets <= 1 {
+            return Vec::new();
         }
+        (0..targets)
+            .map(|k| self.by_target.get(k).and_then(Window::rate))
+            .collect()
     }
 
     /// Adds the metrics of the newest trial.
     pub(super) fn push(&mut self, m: &TrialMetrics) {
-        self.recent.push_back(m.reached);
-        self.recent_reached += usize::from(m.reached);
-        if self.recent.len() > SUCCESS_WINDOW && self.recent.pop_front() == Some(true) {
-            self.recent_reached -= 1;
+        self.recent.push(m.reached);
+        let target = m.target.map_or(0, |t| t as usize);
+        if target < crate::task::MAX_TARGETS {
+            if self.by_target.len() <= target {
+                self.by_target.resize_with(target + 1, Window::default);
+            }
+            self.by_target[target].push(m.reached);
         }
         self.sums[0] += m.cumulative_reward;
         self.sums[1] += m.total_muscle_force;

@@ -35,7 +35,7 @@ pub use protocol::{
     Baseline, Event, Finished, Level, Notice, Request, RunView, SessionTotals, Snapshot,
     TrainingClock,
 };
-pub use scene::{Frame, Replay, Scene};
+pub use scene::{Frame, Replay, Scene, TargetCircle};
 pub use thread::{run_loop, run_session};
 
 /// Notices a snapshot carries (the newest ones).
@@ -446,6 +446,7 @@ impl Trainer {
             latest: run.history.last().cloned(),
             curves: self.curves.curves(),
             success_rate: self.curves.success_rate(),
+            target_success: self.curves.target_success(run.config.task.target_count()),
             dead_policy: run.history.last().is_some_and(TrialMetrics::is_dead_policy),
             scene: Scene::of(run),
         };

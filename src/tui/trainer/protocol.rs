@@ -90,6 +90,10 @@ pub struct RunView {
     pub curves: Curves,
     /// Over the last [`SUCCESS_WINDOW`](super::SUCCESS_WINDOW) trials.
     pub success_rate: f64,
+    /// With several targets, the success rate of each (in target order)
+    /// over its own last [`SUCCESS_WINDOW`](super::SUCCESS_WINDOW) trials,
+    /// 0..1, `None` for a target not tried yet; empty for a single reach.
+    pub target_success: Vec<Option<f64>>,
     /// The newest trial is a dead policy
     /// ([`TrialMetrics::is_dead_policy`](crate::experiment::TrialMetrics::is_dead_policy)).
     pub dead_policy: bool,

@@ -6,15 +6,23 @@ use nalgebra::Vector2;
 use crate::experiment::{Run, TraceRow, TrialMetrics};
 use crate::sim::{ArmState, ForceField};
 
-/// What the arm view draws around the arm, m.
+/// A target circle of the task, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetCircle {
+    /// Centre, m.
+    pub centre: [f64; 2],
+    /// Radius, m.
+    pub radius: f64,
+}
+
+/// What the arm view draws around the arm, m.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// Hand start, m.
     pub start: [f64; 2],
-    /// Goal centre, m.
-    pub goal: [f64; 2],
-    /// Goal radius, m.
-    pub goal_radius: f64,
+    /// Every target of the task in target order (`TrialMetrics::target`
+    /// indexes it); one for a single reach.
+    pub targets: Vec<TargetCircle>,
     /// Working area `S`: `[x_min, x_max]`, `[y_min, y_max]`.
     pub area_x: (f64, f64),
     /// Working-area `y` range, m.
@@ -27,20 +35,33 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The scene of `run`'s task and arm (the goal of its next trial).
+    /// The scene of `run`'s task and arm (every target of its task).
     pub fn of(run: &Run) -> Self {
         let t = &run.config.task;
         let arm = &run.config.plant.arm;
-        let (start, goal, area) = (t.start(), t.goal(0), t.working_area());
+        let (start, area) = (t.start(), t.working_area());
+        let targets = t
+            .goals()
+            .iter()
+            .map(|g| TargetCircle {
+                centre: [g.centre[0], g.centre[1]],
+                radius: g.radius,
+            })
+            .collect();
         Self {
             start: [start[0], start[1]],
-            goal: [goal.centre[0], goal.centre[1]],
-            goal_radius: goal.radius,
+            targets,
             area_x: area.x,
             area_y: area.y,
             reach: arm.upper_arm.length + arm.forearm.length,
             field: t.force_field(),
         }
+    }
+
+    /// The radius of the first target (what the start's cross is sized
+    /// by), m.
+    pub fn mark_radius(&self) -> f64 {
+        self.targets.first().map_or(0.02, |t| t.radius)
     }
 }
 

@@ -18,7 +18,7 @@ use crate::sim::ForceField;
 use crate::tui::app::App;
 use crate::tui::knobs::field_label;
 use crate::tui::theme::Theme;
-use crate::tui::trainer::{Frame, Replay, Scene};
+use crate::tui::trainer::{Frame, Replay, Scene, TargetCircle};
 
 /// The arm view: stick figure, ghost, goal, start, trail, paths, field.
 pub(super) struct ArmView<'a>(pub(super) &'a App);
@@ -31,8 +31,11 @@ pub mod marks {
     pub const ELBOW: &str = "E";
     /// The hand.
     pub const HAND: &str = "@";
-    /// The goal circle, in ASCII.
+    /// The goal circle, in ASCII (with several targets: the target of the
+    /// trial shown).
     pub const GOAL: char = 'O';
+    /// The other targets' circles, in ASCII.
+    pub const OTHER_GOAL: char = 'o';
     /// The start cross, in ASCII.
     pub const START: char = '+';
     /// The force-field arrow, in ASCII.
@@ -44,18 +47,16 @@ const MARGIN: f64 = 0.03;
 
 /// World bounds `(x, y)` at equal scale in a `cols` x `rows` cell area (a
 /// cell is about twice as tall as wide), zoomed on the reach: the
-/// shoulder, the start, the goal and the `points` drawn (arm, paths),
+/// shoulder, the start, every target and the `points` drawn (arm, paths),
 /// within the working area and a little below the shoulder.
 fn world_bounds(scene: &Scene, points: &[[f64; 2]], cols: u16, rows: u16) -> ([f64; 2], [f64; 2]) {
-    let r = scene.goal_radius;
-    let mut x = (
-        scene.start[0].min(scene.goal[0] - r).min(0.0),
-        scene.start[0].max(scene.goal[0] + r).max(0.0),
-    );
-    let mut y = (
-        scene.start[1].min(scene.goal[1] - r).min(0.0),
-        scene.start[1].max(scene.goal[1] + r).max(0.0),
-    );
+    let mut x = (scene.start[0].min(0.0), scene.start[0].max(0.0));
+    let mut y = (scene.start[1].min(0.0), scene.start[1].max(0.0));
+    for t in &scene.targets {
+        let (c, r) = (t.centre, t.radius);
+        x = (x.0.min(c[0] - r), x.1.max(c[0] + r));
+        y = (y.0.min(c[1] - r), y.1.max(c[1] + r));
+    }
     let elbow_room = 0.1 * scene.reach;
     let (lx, ly) = (
         (
@@ -177,8 +178,15 @@ fn title(app: &App, shown: Shown<'_>) -> String {
 }
 
 /// The legend under the view, as many of its items as fit in `width`
-/// cells: the marks first, then the paths drawn, then the rest.
-fn legend(theme: &Theme, paths: (bool, bool), field_shown: bool, width: u16) -> String {
+/// cells: the marks first, then the paths drawn, then the rest (in ASCII,
+/// `O/o targets` for several).
+fn legend(
+    theme: &Theme,
+    paths: (bool, bool),
+    field_shown: bool,
+    targets: usize,
+    width: u16,
+) -> String {
     let ascii = theme.ascii;
     let (greedy, baseline) = paths;
     let mut legend: Vec<&str> = vec!["S E @ shoulder elbow hand"];
@@ -197,7 +205,9 @@ fn legend(theme: &Theme, paths: (bool, bool), field_shown: bool, width: u16) -> 
     if field_shown && ascii {
         legend.push("~ field");
     }
-    legend.extend(if ascii {
+    legend.extend(if ascii && targets > 1 {
+        ["O/o targets", "+ start", ": model", "* trail"].as_slice()
+    } else if ascii {
         ["O goal", "+ start", ": model", "* trail"].as_slice()
     } else if theme.color {
         ["grey: model", "yellow: trail"].as_slice()
@@ -287,20 +297,96 @@ fn paint_scene(
         polyline(ctx, &trail, theme.trail());
         ctx.layer();
     }
-    ctx.marker(pen.marker(marks::GOAL));
-    ctx.draw(&Circle {
-        x: scene.goal[0],
-        y: scene.goal[1],
-        radius: scene.goal_radius,
-        color: theme.goal(),
-    });
-    ctx.layer();
+    paint_targets(ctx, pen, scene, shown.map(|(r, _, _)| shown_target(r)));
     ctx.marker(pen.marker(marks::START));
     let s = scene.start;
-    let d = scene.goal_radius * 0.6;
+    let d = scene.mark_radius() * 0.6;
     line(ctx, [s[0] - d, s[1]], [s[0] + d, s[1]], theme.goal());
     line(ctx, [s[0], s[1] - d], [s[0], s[1] + d], theme.goal());
     ctx.layer();
+}
+
+/// The target a replayed trial reached for, zero-based.
+pub(super) fn shown_target(r: &Replay) -> usize {
+    r.metrics.target.map_or(0, |t| t as usize)
+}
+
+/// The target circles: one goal in the goal colour (a single reach, as the
+/// paper's); with several, the target of the trial shown (`current`) in
+/// the goal colour with a ring inside, the others dimmer (`O` and `o` in
+/// ASCII), each numbered 1..n just outside its circle, away from the start.
+fn paint_targets(ctx: &mut Context, pen: &Pen, scene: &Scene, current: Option<usize>) {
+    let theme = pen.theme;
+    if let [t] = scene.targets.as_slice() {
+        ctx.marker(pen.marker(marks::GOAL));
+        ctx.draw(&Circle {
+            x: t.centre[0],
+            y: t.centre[1],
+            radius: t.radius,
+            color: theme.goal(),
+        });
+        ctx.layer();
+        return;
+    }
+    let others: Vec<_> = scene
+        .targets
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| Some(*k) != current)
+        .collect();
+    if !others.is_empty() {
+        ctx.marker(pen.marker(marks::OTHER_GOAL));
+        for (_, t) in &others {
+            ctx.draw(&Circle {
+                x: t.centre[0],
+                y: t.centre[1],
+                radius: t.radius,
+                color: theme.other_goal(),
+            });
+        }
+        ctx.layer();
+    }
+    if let Some(t) = current.and_then(|k| scene.targets.get(k)) {
+        ctx.marker(pen.marker(marks::GOAL));
+        for radius in [t.radius, 0.5 * t.radius] {
+            if pen.ascii && radius < t.radius {
+                break;
+            }
+            ctx.draw(&Circle {
+                x: t.centre[0],
+                y: t.centre[1],
+                radius,
+                color: theme.goal(),
+            });
+        }
+        ctx.layer();
+    }
+    for (k, t) in scene.targets.iter().enumerate() {
+        let [x, y] = label_place(scene.start, t, pen.cell);
+        let style = if Some(k) == current {
+            Style::new().fg(theme.goal()).add_modifier(Modifier::BOLD)
+        } else {
+            theme.dim()
+        };
+        ctx.print(x, y, Span::styled(format!("{}", k + 1), style));
+    }
+}
+
+/// Where target `t`'s number goes: just outside its circle on the side
+/// away from `start` (to the right of a target at the start), a cell of
+/// `cell` (world units) clear of it.
+fn label_place(start: [f64; 2], t: &TargetCircle, cell: [f64; 2]) -> [f64; 2] {
+    let (dx, dy) = (t.centre[0] - start[0], t.centre[1] - start[1]);
+    let len = (dx * dx + dy * dy).sqrt();
+    let (ux, uy) = if len > 1e-9 {
+        (dx / len, dy / len)
+    } else {
+        (1.0, 0.0)
+    };
+    [
+        t.centre[0] + ux * (t.radius + cell[0]),
+        t.centre[1] + uy * (t.radius + 0.5 * cell[1]),
+    ]
 }
 
 /// The arm of frame `f`: the learner's estimate (the ghost) where it
@@ -396,7 +482,8 @@ impl Widget for ArmView<'_> {
                 .flatten()
         });
         let paths = (greedy_path.is_some(), baseline_path.is_some());
-        let text = legend(theme, paths, field_now.is_some(), area.width);
+        let targets = run.map_or(1, |r| r.scene.targets.len());
+        let text = legend(theme, paths, field_now.is_some(), targets, area.width);
         let b = block(theme, title(app, shown))
             .title_bottom(Line::styled(format!(" {text} "), theme.dim()));
         let inner = b.inner(area);
@@ -405,14 +492,14 @@ impl Widget for ArmView<'_> {
             Line::raw("starting...").render(inner, buf);
             return;
         };
-        let scene = run.scene;
+        let scene = &run.scene;
         let mut extent: Vec<[f64; 2]> = Vec::new();
         if let Some((r, _, _)) = shown {
             extent.extend(r.frames.iter().flat_map(|f| [f.elbow, f.hand]));
         }
         extent.extend(baseline_path.unwrap_or_default());
         extent.extend(greedy_path.unwrap_or_default());
-        let (xb, yb) = world_bounds(&scene, &extent, inner.width, inner.height);
+        let (xb, yb) = world_bounds(scene, &extent, inner.width, inner.height);
         let cell = [
             (xb[1] - xb[0]) / f64::from(inner.width.max(1)),
             (yb[1] - yb[0]) / f64::from(inner.height.max(1)),
@@ -428,7 +515,7 @@ impl Widget for ArmView<'_> {
             .y_bounds(yb)
             .marker(pen.marker('.'))
             .paint(|ctx| {
-                paint_scene(ctx, &pen, &scene, (greedy_path, baseline_path), shown);
+                paint_scene(ctx, &pen, scene, (greedy_path, baseline_path), shown);
                 if let Some((_, _, f)) = shown {
                     paint_arm(ctx, &pen, f, field_now);
                 }
@@ -439,6 +526,6 @@ impl Widget for ArmView<'_> {
                 .style(theme.dim())
                 .render(Rect::new(inner.x, inner.y, inner.width, 1), buf);
         }
-        render_field_mark(app, &scene, shown, inner, buf);
+        render_field_mark(app, scene, shown, inner, buf);
     }
 }

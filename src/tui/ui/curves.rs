@@ -169,6 +169,7 @@ fn curves(run: &RunView) -> [Curve; 4] {
             percent: false,
             note: None,
             no_points: "",
+            by_target: Vec::new(),
         },
         Curve {
             label: ("muscle force N", "force N"),
@@ -177,6 +178,7 @@ fn curves(run: &RunView) -> [Curve; 4] {
             percent: false,
             note: None,
             no_points: "",
+            by_target: Vec::new(),
         },
         Curve {
             label: ("success %", "success %"),
@@ -185,6 +187,7 @@ fn curves(run: &RunView) -> [Curve; 4] {
             percent: true,
             note: Some(format!(" (last {SUCCESS_WINDOW})")),
             no_points: "",
+            by_target: run.target_success.clone(),
         },
         Curve {
             label: ("model error cm", "model err cm"),
@@ -193,6 +196,7 @@ fn curves(run: &RunView) -> [Curve; 4] {
             percent: false,
             note: None,
             no_points: "no internal model",
+            by_target: Vec::new(),
         },
     ]
 }
@@ -210,6 +214,29 @@ struct Curve {
     note: Option<String>,
     /// Said instead of the range while the curve has no finite point.
     no_points: &'static str,
+    /// Success by target (several targets only), drawn after the head as
+    /// one glyph a target ([`target_glyph`]); empty: none.
+    by_target: Vec<Option<f64>>,
+}
+
+/// The glyph of one target's success rate: a block `▁`..`█` (0 to 100%,
+/// in eight steps, rounded),
+/// `·` for a target not tried yet; in ASCII the tens digit `0`..`9`, `*`
+/// for 100%, `-` for not tried.
+pub fn target_glyph(ascii: bool, rate: Option<f64>) -> char {
+    const BLOCKS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
+    match rate {
+        None if ascii => '-',
+        None => '·',
+        Some(r) if ascii => {
+            if r >= 1.0 {
+                '*'
+            } else {
+                char::from(b'0' + (r.max(0.0) * 10.0).floor().min(9.0) as u8)
+            }
+        }
+        Some(r) => BLOCKS[(r.clamp(0.0, 1.0) * 7.0).round() as usize],
+    }
 }
 
 /// The range a curve's bars span: its points' (and the baseline's), and
@@ -244,7 +271,7 @@ impl Curve {
         // One row only (80x24 with a baseline): the short label and the
         // value, the bars beside them.
         let s = if area.height < 2 {
-            let head = self.one_row_head(theme);
+            let head = self.one_row_head(theme, usize::from(area.width));
             let w = (head.width() as u16 + 1).min(area.width);
             let [h, s] =
                 Layout::horizontal([Constraint::Length(w), Constraint::Fill(1)]).areas(area);
@@ -352,17 +379,39 @@ impl Curve {
         ])
     }
 
-    /// The head of a curve given one row: the short label and the value.
-    fn one_row_head(&self, theme: &Theme) -> Line<'static> {
-        Line::from(vec![
+    /// The success-by-target glyphs, if the curve has them.
+    fn target_glyphs(&self, theme: &Theme) -> Option<String> {
+        (!self.by_target.is_empty()).then(|| {
+            self.by_target
+                .iter()
+                .map(|r| target_glyph(theme.ascii, *r))
+                .collect()
+        })
+    }
+
+    /// The head of a curve given one row: the short label and the value,
+    /// and the success by target (`tgt` and its glyphs) when that leaves
+    /// a few columns of `width` for the curve's bars.
+    fn one_row_head(&self, theme: &Theme, width: usize) -> Line<'static> {
+        let mut spans = vec![
             Span::styled(self.label.1, theme.dim()),
             Span::styled(format!(" {}", self.now_text()), theme.value()),
-        ])
+        ];
+        if let Some(glyphs) = self.target_glyphs(theme) {
+            let used = self.label.1.len() + 1 + self.now_text().len();
+            if used + 5 + glyphs.chars().count() + 7 <= width {
+                spans.push(Span::styled(" tgt ", theme.dim()));
+                spans.push(Span::styled(glyphs, theme.chart()));
+            }
+        }
+        Line::from(spans)
     }
 
     /// The longest head that fits `width`: the full label and note, then
     /// shorter, the value's column narrowed last; the value and its whole
-    /// range `span_text` always show.
+    /// range `span_text` always show, but for the success by target
+    /// (several targets), which the range gives way to when both do not
+    /// fit (it is always 0 .. 100 for a percent).
     fn head(&self, theme: &Theme, span_text: &str, width: usize) -> Line<'static> {
         let now = self.now_text();
         let note = self.note.as_deref().unwrap_or("");
@@ -371,27 +420,51 @@ impl Curve {
         // (The value's column holds a space before it.)
         let tight = now.len() + 1;
         let wide = tight.max(7);
-        let (label, now_w, rest) = [
-            (self.label.0, wide, &long),
-            (self.label.0, wide, &short),
-            (self.label.1, wide, &short),
-            (self.label.1, tight, &short),
-        ]
-        .into_iter()
-        .find(|(l, n, r)| l.len() + n + r.len() <= width)
-        .unwrap_or(("", tight, &short));
+        let glyphs = self.target_glyphs(theme);
+        let n = glyphs.as_ref().map_or(0, |g| g.chars().count());
+        let (l0, l1) = self.label;
+        let mut candidates: Vec<(&str, usize, &str, Option<&str>)> = Vec::new();
+        if glyphs.is_some() {
+            candidates.extend([
+                (l0, wide, long.as_str(), Some("  by target ")),
+                (l0, wide, short.as_str(), Some("  by target ")),
+                (l1, wide, short.as_str(), Some(" by target ")),
+                (l1, tight, short.as_str(), Some(" by target ")),
+                (l0, wide, "", Some(" by target ")),
+                (l1, tight, "", Some(" by target ")),
+                (l1, tight, "", Some(" ")),
+            ]);
+        }
+        candidates.extend([
+            (l0, wide, long.as_str(), None),
+            (l0, wide, short.as_str(), None),
+            (l1, wide, short.as_str(), None),
+            (l1, tight, short.as_str(), None),
+        ]);
+        let len =
+            |rest: &str, tail: Option<&str>| rest.chars().count() + tail.map_or(0, |t| t.len() + n);
+        let (label, now_w, rest, tail) = candidates
+            .into_iter()
+            .find(|(l, w, r, t)| l.len() + w + len(r, *t) <= width)
+            .unwrap_or(("", tight, short.as_str(), None));
+        let rest_len = len(rest, tail);
         let label_w = if label.is_empty() {
             0
-        } else if 15 + now_w + rest.len() <= width {
+        } else if 15 + now_w + rest_len <= width {
             15
         } else {
             label.len()
         };
-        Line::from(vec![
+        let mut spans = vec![
             Span::styled(format!("{label:<label_w$}"), theme.dim()),
             Span::styled(format!("{now:>now_w$}"), theme.value()),
-            Span::styled(rest.clone(), theme.dim()),
-        ])
+            Span::styled(rest.to_string(), theme.dim()),
+        ];
+        if let (Some(t), Some(g)) = (tail, glyphs) {
+            spans.push(Span::styled(t.to_string(), theme.dim()));
+            spans.push(Span::styled(g, theme.chart()));
+        }
+        Line::from(spans)
     }
 }
 

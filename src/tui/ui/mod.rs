@@ -38,7 +38,7 @@ use status::StatusLine;
 use trial::TrialPanel;
 
 pub use arm::marks;
-pub use curves::span;
+pub use curves::{span, target_glyph};
 pub use layout::{areas, areas_with, Areas};
 
 /// The smallest screen the lab draws on.

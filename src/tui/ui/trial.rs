@@ -25,7 +25,14 @@ impl Widget for TrialPanel<'_> {
         let app = self.0;
         let theme = &app.theme;
         let shown = replay_state(app);
-        let b = block(theme, title(shown.map(|(r, _, _)| r)));
+        let targets = app
+            .snapshot
+            .as_ref()
+            .map_or(1, |s| s.run.scene.targets.len());
+        let b = block(
+            theme,
+            title(shown.map(|(r, _, _)| r), targets, usize::from(area.width)),
+        );
         let inner = b.inner(area);
         b.render(area, buf);
         let Some((r, i, f)) = shown else {
@@ -62,8 +69,10 @@ impl Widget for TrialPanel<'_> {
 }
 
 /// The panel's title: the trial's number, greedy or not, its field tag,
-/// reward and outcome; a plain title when no trial is shown.
-fn title(shown: Option<&Replay>) -> String {
+/// with several targets (`targets`) the one it reached for (`target 3/8`),
+/// its reward and outcome; the reward gives way when the title does not
+/// fit `width` with its frame. A plain title when no trial is shown.
+fn title(shown: Option<&Replay>, targets: usize, width: usize) -> String {
     let Some(r) = shown else {
         return " Shown trial ".to_string();
     };
@@ -77,13 +86,23 @@ fn title(shown: Option<&Replay>) -> String {
     } else {
         ""
     };
-    format!(
-        " Trial {}{}{field}: reward {}, {} ",
+    let head = format!(
+        " Trial {}{}{field}",
         r.trial + 1,
         if r.greedy { " (greedy)" } else { "" },
-        num(m.cumulative_reward),
-        if m.reached { "reached" } else { "missed" }
-    )
+    );
+    let outcome = if m.reached { "reached" } else { "missed" };
+    let reward = num(m.cumulative_reward);
+    if targets <= 1 {
+        return format!("{head}: reward {reward}, {outcome} ");
+    }
+    let target = format!("target {}/{targets}", super::arm::shown_target(r) + 1);
+    let long = format!("{head}, {target}: reward {reward}, {outcome} ");
+    if long.chars().count() + 2 <= width {
+        long
+    } else {
+        format!("{head}, {target}: {outcome} ")
+    }
 }
 
 /// Draws the speed profile `speeds` (scaled to `peak`) into `area`: up to
