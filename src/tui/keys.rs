@@ -25,6 +25,8 @@ pub enum Action {
     Preset,
     /// Run a greedy trial.
     Greedy,
+    /// Pick the target the replays show (all, 1, ..., n, all).
+    Target,
     /// Switch braille / ASCII.
     Ascii,
     /// Pick a checkpoint to compare against.
@@ -200,6 +202,13 @@ pub const KEYS: &[Binding] = &[
         label: Label::plain("g"),
         help: "replay a greedy trial (no exploration, no learning)",
         hint: Some(Hint::new(Label::plain("g"), "greedy")),
+    },
+    Binding {
+        action: Action::Target,
+        keys: &[Code(Char('t'))],
+        label: Label::plain("t"),
+        help: "replay one target: all, 1, 2, ..., n, all (g too)",
+        hint: Some(Hint::spare(Label::plain("t"), "target")),
     },
     Binding {
         action: Action::Ascii,

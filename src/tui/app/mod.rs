@@ -74,6 +74,13 @@ pub struct App {
     /// Trials between the trainer's autosaves, for the status line (0:
     /// off, not shown).
     pub autosave_every: u64,
+    /// The target the replays show (zero-based; `None`: every target),
+    /// picked with `t` and sent to the trainer.
+    pub replay_target: Option<usize>,
+    /// A replay of the newly picked target is shown as soon as it comes.
+    switch_replay: bool,
+    /// The newest replay passed over (of a target no longer picked).
+    passed_over: u64,
     sent: u64,
     seen_notice: u64,
     replay_requested: bool,
@@ -98,6 +105,9 @@ impl App {
             replay_t: 0.0,
             dir,
             autosave_every: 0,
+            replay_target: None,
+            switch_replay: false,
+            passed_over: 0,
             sent: 0,
             seen_notice: 0,
             replay_requested: false,
@@ -157,9 +167,30 @@ impl App {
         if s.acked >= self.sent {
             self.knobs = Some(s.knobs);
         }
+        // A run of fewer targets (a preset, a checkpoint) drops the pick,
+        // as the trainer does.
+        if self
+            .replay_target
+            .is_some_and(|k| k >= s.run.scene.targets.len())
+        {
+            self.replay_target = None;
+            self.switch_replay = false;
+        }
         if self.replay.is_none() {
             if let Some(r) = &s.replay {
                 self.start_replay(Arc::clone(r));
+            }
+        }
+        // The first replay of a newly picked target is shown at once; a
+        // training trial of a target picked before is not shown, and the
+        // next replay is asked for again when this one ends.
+        if let (Some(r), Some(cur)) = (&s.replay, &self.replay) {
+            if r.id > cur.id.max(self.passed_over) && !r.greedy && !self.shows_target(r) {
+                self.passed_over = r.id;
+                self.replay_requested = false;
+            } else if self.switch_replay && r.id > cur.id && self.shows_target(r) {
+                let r = Arc::clone(r);
+                self.start_replay(r);
             }
         }
         // A greedy trial is shown at once.
@@ -214,8 +245,13 @@ impl App {
             Action::Baseline => self.open_picker(PickerKind::Baseline),
             Action::Greedy => {
                 self.outbox.push(Request::Greedy);
-                self.say(Level::Info, "running a greedy trial...");
+                let text = match self.replay_target {
+                    Some(k) => format!("running a greedy trial to target {}...", k + 1),
+                    None => "running a greedy trial...".to_string(),
+                };
+                self.say(Level::Info, text);
             }
+            Action::Target => self.cycle_target(),
             Action::Ascii => {
                 self.theme.ascii = !self.theme.ascii;
                 let mode = if self.theme.ascii { "ASCII" } else { "braille" };

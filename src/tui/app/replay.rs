@@ -28,10 +28,63 @@ impl App {
 
     /// Shows `r` from its start.
     pub(super) fn start_replay(&mut self, r: Arc<Replay>) {
+        if self.shows_target(&r) {
+            self.switch_replay = false;
+        }
         self.replay = Some(r);
         self.replay_t = 0.0;
         self.replay_requested = false;
         self.dirty = true;
+    }
+
+    /// `true` when `r` reaches for the target picked with `t` (any target
+    /// when none is picked).
+    pub(super) fn shows_target(&self, r: &Replay) -> bool {
+        let target = r.metrics.target.map_or(0, |t| t as usize);
+        self.replay_target.is_none_or(|k| k == target)
+    }
+
+    /// `t`: every target, then target 1, ..., target n, then every target
+    /// again; the trainer is told ([`Request::ReplayTarget`]), and traces
+    /// the next trial of a newly picked target, shown as soon as it comes.
+    pub(super) fn cycle_target(&mut self) {
+        let Some(n) = self.snapshot.as_ref().map(|s| s.run.scene.targets.len()) else {
+            self.say(Level::Warn, "no run yet");
+            return;
+        };
+        if n <= 1 {
+            self.say(
+                Level::Info,
+                "this task has only one target (t picks among several)",
+            );
+            return;
+        }
+        self.replay_target = match self.replay_target {
+            None => Some(0),
+            Some(k) if k + 1 < n => Some(k + 1),
+            Some(_) => None,
+        };
+        self.outbox.push(Request::ReplayTarget(self.replay_target));
+        let paused = self.knobs.is_some_and(|k| k.speed == Speed::Paused);
+        let text = match self.replay_target {
+            Some(k) => {
+                let shown = self.replay.as_deref().is_some_and(|r| self.shows_target(r));
+                if !shown {
+                    self.switch_replay = true;
+                    self.replay_requested = true;
+                }
+                format!(
+                    "replay: target {}/{n} only, its next trial{}; g reaches for it",
+                    k + 1,
+                    if paused { " (paused)" } else { "" }
+                )
+            }
+            None => {
+                self.switch_replay = false;
+                format!("replay: all {n} targets, trials as they come; g cycles through them")
+            }
+        };
+        self.say(Level::Info, text);
     }
 
     /// Moves the replay on by `dt` of wall time.
@@ -45,7 +98,7 @@ impl App {
                 .snapshot
                 .as_ref()
                 .and_then(|s| s.replay.clone())
-                .filter(|r| r.id > cur.id);
+                .filter(|r| r.id > cur.id && (r.greedy || self.shows_target(r)));
             if let Some(r) = newer {
                 self.start_replay(r);
             } else {

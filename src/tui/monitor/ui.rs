@@ -297,7 +297,12 @@ impl Widget for &Monitor {
                 .render(rect, buf);
         }
         Clear.render(foot, buf);
-        Footer { theme, keys: KEYS }.render(foot, buf);
+        Footer {
+            theme,
+            keys: KEYS,
+            hide: &[],
+        }
+        .render(foot, buf);
         if self.help {
             HelpView {
                 theme,

@@ -64,6 +64,9 @@ pub struct Trainer {
     replay: Option<Arc<Replay>>,
     replay_id: u64,
     greedy_count: u64,
+    /// The target the replays show ([`Request::ReplayTarget`]); `None`:
+    /// every target.
+    replay_target: Option<usize>,
     curves: CurveBuilder,
     notices: VecDeque<Notice>,
     notice_seq: u64,
@@ -118,6 +121,7 @@ impl Trainer {
             replay: None,
             replay_id: 0,
             greedy_count: 0,
+            replay_target: None,
             notices: VecDeque::new(),
             notice_seq: 0,
             own_file: None,
@@ -168,6 +172,12 @@ impl Trainer {
         self.want_trace = true;
         self.greedy_count = 0;
         self.rate.clear();
+        if self
+            .replay_target
+            .is_some_and(|k| k >= run.config.task.target_count())
+        {
+            self.replay_target = None;
+        }
         self.run = run;
         self.greedy_path = None;
         self.refresh_diff();
@@ -256,6 +266,14 @@ impl Trainer {
             }
             Request::WantReplay => self.want_trace = true,
             Request::Greedy => self.greedy_requested = true,
+            Request::ReplayTarget(pick) => {
+                let pick = pick.filter(|&k| k < self.run.config.task.target_count());
+                // A new target: trace trials until one reaches for it.
+                if pick.is_some() && pick != self.replay_target {
+                    self.want_trace = true;
+                }
+                self.replay_target = pick;
+            }
             Request::Save => self.save_requested = true,
             Request::Open(path) => self.open_requested = Some(path),
             Request::Preset(name) => self.preset_requested = Some(name),
@@ -394,15 +412,30 @@ impl Trainer {
         }
     }
 
-    /// Runs a greedy trial (the run's weights untouched) and replays it.
+    /// The target the replays show (`None`: every target).
+    pub fn replay_target(&self) -> Option<usize> {
+        self.replay_target
+    }
+
+    /// Runs a greedy trial (the run's weights untouched) and replays it:
+    /// to the picked target ([`Request::ReplayTarget`]), else to the next
+    /// target in turn.
     fn greedy(&mut self) {
         let run = &mut self.run;
         let mut rows = Vec::new();
-        let m = run.greedy_trial(self.greedy_count, Some(&mut rows));
+        let m = match self.replay_target {
+            Some(k) => run.greedy_trial_to(self.greedy_count, k, Some(&mut rows)),
+            None => run.greedy_trial(self.greedy_count, Some(&mut rows)),
+        };
         self.greedy_count += 1;
         self.replay_id += 1;
+        let n = run.config.task.target_count();
+        let to = match m.target {
+            Some(k) if n > 1 => format!(" to target {}/{n}", k + 1),
+            _ => String::new(),
+        };
         let text = format!(
-            "greedy trial: reward {:.1}, {}",
+            "greedy trial{to}: reward {:.1}, {}",
             m.cumulative_reward,
             if m.reached {
                 "reached the goal"

@@ -36,6 +36,12 @@ pub enum Request {
     WantReplay,
     /// Run a greedy trial (no exploration, no learning) and replay it.
     Greedy,
+    /// Which target the replays show: `Some(k)` (zero-based), only trials
+    /// reaching for target `k` (a new pick traces the next such training
+    /// trial, and greedy trials reach for it), or `None`, every target (training
+    /// replays as they come, greedy trials cycling through the targets).
+    /// The run and its target schedule are untouched.
+    ReplayTarget(Option<usize>),
     /// Save a checkpoint (to the default name, or the run's own file).
     Save,
     /// Open a checkpoint.

@@ -17,6 +17,10 @@ use crate::experiment::{Run, TraceRow};
 struct LabTrial<'a> {
     /// `Some` when the trial is traced for a replay.
     rows: Option<Vec<TraceRow>>,
+    /// Only a trial reaching for this target is replayed (`None`: any).
+    target: Option<usize>,
+    /// Set when the trial was made a replay.
+    replayed: bool,
     /// The run's control steps before the trial.
     steps_before: u64,
     totals: &'a mut SessionTotals,
@@ -32,13 +36,18 @@ impl TrainingHooks for LabTrial<'_> {
         self.rows.as_mut()
     }
 
-    /// Makes the replay of a traced trial, then counts the trial into the
-    /// totals (`done`: the session's trials) and the curves.
+    /// Makes the replay of a traced trial (of the target asked for, if
+    /// one was; another's trace is dropped), then counts the trial into
+    /// the totals (`done`: the session's trials) and the curves.
     fn trained(&mut self, run: &Run, done: u64) {
         if let (Some(rows), Some(m)) = (self.rows.take(), run.history.last()) {
-            *self.replay_id += 1;
-            let replay = Replay::from_trace(*self.replay_id, run, false, &rows, m.clone());
-            *self.replay = Some(Arc::new(replay));
+            let target = m.target.map_or(0, |t| t as usize);
+            if self.target.is_none_or(|k| k == target) {
+                *self.replay_id += 1;
+                let replay = Replay::from_trace(*self.replay_id, run, false, &rows, m.clone());
+                *self.replay = Some(Arc::new(replay));
+                self.replayed = true;
+            }
         }
         self.totals.trials = done;
         self.totals.steps += run.steps_done - self.steps_before;
@@ -56,13 +65,17 @@ impl TrainingHooks for LabTrial<'_> {
 
 impl Trainer {
     /// Trains one trial, one step of the lab's session (traced when a
-    /// replay was asked for), then autosaves when one is due; after [`Request::Quit`](super::Request::Quit)
+    /// replay was asked for; with a target picked, trials are traced until
+    /// one reaches for it, the run's target schedule untouched), then
+    /// autosaves when one is due; after [`Request::Quit`](super::Request::Quit)
     /// the session is stopped and nothing is trained.
     pub fn train_one(&mut self) {
         let traced = self.want_trace;
         let steps = self.run.config.task.steps_per_trial();
         let mut hooks = LabTrial {
             rows: traced.then(|| Vec::with_capacity(steps)),
+            target: self.replay_target,
+            replayed: false,
             steps_before: self.run.steps_done,
             totals: &mut self.totals,
             curves: &mut self.curves,
@@ -70,8 +83,10 @@ impl Trainer {
             replay_id: &mut self.replay_id,
             autosave_due: &mut self.autosave_due,
         };
-        if self.session.step(&mut self.run, &self.stop, &mut hooks) == Stepped::Trained {
-            if traced {
+        let stepped = self.session.step(&mut self.run, &self.stop, &mut hooks);
+        let replayed = hooks.replayed;
+        if stepped == Stepped::Trained {
+            if replayed {
                 self.want_trace = false;
             }
             self.changed = true;

@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 
-use crate::tui::keys::{hints_with_spare, Binding};
+use crate::tui::keys::Binding;
 use crate::tui::theme::Theme;
 
 /// The footer hints of the key table `keys`, the last two (help, quit)
@@ -14,13 +14,22 @@ use crate::tui::theme::Theme;
 pub(crate) struct Footer<'a, A: 'static> {
     pub(crate) theme: &'a Theme,
     pub(crate) keys: &'static [Binding<A>],
+    /// Actions whose hints are left out here (a key with nothing to do
+    /// for this run; the help still lists it).
+    pub(crate) hide: &'a [A],
 }
 
-impl<A> Widget for Footer<'_, A> {
+impl<A: PartialEq> Widget for Footer<'_, A> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let theme = self.theme;
         let width = usize::from(area.width);
-        let mut items: Vec<(&str, &str, bool)> = hints_with_spare(self.keys, theme.ascii).collect();
+        let mut items: Vec<(&str, &str, bool)> = self
+            .keys
+            .iter()
+            .filter(|b| !self.hide.contains(&b.action))
+            .filter_map(|b| b.hint)
+            .map(|h| (h.keys.get(theme.ascii), h.text, h.spare))
+            .collect();
         let text = |items: &[(&str, &str, bool)]| -> usize {
             items
                 .iter()

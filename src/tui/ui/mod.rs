@@ -23,7 +23,7 @@ use ratatui::text::Line;
 use ratatui::widgets::{Paragraph, Widget, Wrap};
 
 use super::app::{App, Overlay};
-use super::keys::KEYS;
+use super::keys::{Action, KEYS};
 use super::theme::Theme;
 use super::trainer::{Frame, Replay};
 use arm::ArmView;
@@ -69,9 +69,15 @@ impl Widget for &App {
         BaselineLine(self).render(a.baseline, buf);
         StatusLine(self).render(a.status, buf);
         MessageLine(self).render(a.message, buf);
+        // `t` picks among several targets: no hint for a single reach.
+        let targets = self
+            .snapshot
+            .as_ref()
+            .map_or(1, |s| s.run.scene.targets.len());
         Footer {
             theme: &self.theme,
             keys: KEYS,
+            hide: if targets > 1 { &[] } else { &[Action::Target] },
         }
         .render(a.footer, buf);
         match &self.overlay {
