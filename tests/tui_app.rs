@@ -667,3 +667,230 @@ fn the_config_diff_names_the_fields_that_differ() {
     );
     assert_eq!(config_diff(&a, &a), "");
 }
+
+/// A trainer for a fresh run of `centre-out-8` (eight targets) saving in
+/// `dir`.
+fn centre_out_trainer(dir: &std::path::Path) -> Trainer {
+    let run = musclelab::experiment::Run::new(preset::load("centre-out-8").unwrap());
+    trainer_in(dir, run)
+}
+
+/// The zero-based target of the replay the lab shows.
+fn shown_target(a: &App) -> usize {
+    let r = a.replay.as_ref().expect("a replay");
+    r.metrics.target.expect("a target") as usize
+}
+
+#[test]
+fn t_cycles_all_targets_then_each_and_the_replay_shows_the_one_picked() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut trainer = centre_out_trainer(dir.path());
+    let mut a = app();
+    // Before any snapshot there is no run to pick from.
+    a.update(key(KeyCode::Char('t')));
+    assert!(a.outbox.is_empty());
+    trainer.train_one();
+    a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    assert_eq!(a.replay_target, None);
+    let mut picks = Vec::new();
+    for _ in 0..9 {
+        a.update(key(KeyCode::Char('t')));
+        picks.push(a.replay_target);
+        let request = a.outbox.first().cloned();
+        assert_eq!(request, Some(Request::ReplayTarget(a.replay_target)));
+        let text = a.notice.as_ref().unwrap().text.clone();
+        match a.replay_target {
+            Some(k) => assert!(
+                text.starts_with(&format!("replay: target {}/8 only", k + 1)),
+                "{text}"
+            ),
+            None => assert!(text.starts_with("replay: all 8 targets"), "{text}"),
+        }
+        for r in a.outbox.drain(..) {
+            trainer.handle(r);
+        }
+    }
+    let want: Vec<Option<usize>> = (0..8).map(Some).chain([None]).collect();
+    assert_eq!(picks, want, "all -> 1 ... 8 -> all");
+
+    // Pick target 5 (zero-based 4): the next replays, of training trials
+    // and greedy ones, reach for it.
+    for _ in 0..5 {
+        a.update(key(KeyCode::Char('t')));
+    }
+    assert_eq!(a.replay_target, Some(4));
+    for round in 0..3 {
+        let before = a.replay.as_ref().unwrap().id;
+        for _ in 0..40 {
+            exchange(&mut a, &mut trainer);
+            trainer.train_one();
+            a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+            a.update(Msg::Tick(Duration::from_secs(5)));
+            if a.replay.as_ref().unwrap().id > before {
+                break;
+            }
+        }
+        assert!(a.replay.as_ref().unwrap().id > before, "round {round}");
+        assert!(!a.replay.as_ref().unwrap().greedy);
+        assert_eq!(shown_target(&a), 4, "round {round}");
+        assert_eq!(trainer.replay_target(), Some(4));
+    }
+    a.update(key(KeyCode::Char('g')));
+    assert!(a.notice.as_ref().unwrap().text.contains("to target 5"));
+    exchange(&mut a, &mut trainer);
+    let r = a.replay.clone().unwrap();
+    assert!(r.greedy);
+    assert_eq!(shown_target(&a), 4);
+
+    // Back to all: greedy trials cycle through the targets again.
+    for _ in 0..4 {
+        a.update(key(KeyCode::Char('t')));
+    }
+    assert_eq!(a.replay_target, None);
+    let mut greedy = Vec::new();
+    for _ in 0..3 {
+        a.update(key(KeyCode::Char('g')));
+        exchange(&mut a, &mut trainer);
+        assert!(a.replay.as_ref().unwrap().greedy);
+        greedy.push(shown_target(&a));
+    }
+    // The trainer's greedy count went on from 1 (the trial to target 5).
+    assert_eq!(greedy, vec![1, 2, 3]);
+}
+
+#[test]
+fn t_with_one_target_says_there_is_only_one() {
+    let (_dir, mut trainer) = fig5_trainer();
+    trainer.train_one();
+    let mut a = app();
+    a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    a.update(key(KeyCode::Char('t')));
+    assert!(a.outbox.is_empty());
+    assert_eq!(a.replay_target, None);
+    let text = &a.notice.as_ref().unwrap().text;
+    assert!(text.contains("only one target"), "{text}");
+}
+
+/// Every file in `dir`, by name, and its bytes.
+fn files(dir: &std::path::Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn picking_the_replayed_target_leaves_the_run_bit_identical() {
+    let (plain_dir, picked_dir) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let mut plain = centre_out_trainer(plain_dir.path());
+    let mut picked = centre_out_trainer(picked_dir.path());
+    let mut replays = Vec::new();
+    for i in 0..60u64 {
+        // The lab asks for a replay after every trial.
+        plain.handle(Request::WantReplay);
+        picked.handle(Request::WantReplay);
+        match i {
+            5 => {
+                picked.handle(Request::ReplayTarget(Some(3)));
+            }
+            20 | 21 | 40 => {
+                picked.handle(Request::Greedy);
+            }
+            30 => {
+                picked.handle(Request::ReplayTarget(Some(6)));
+            }
+            50 => {
+                picked.handle(Request::ReplayTarget(None));
+                picked.handle(Request::Greedy);
+            }
+            _ => {}
+        }
+        plain.boundary();
+        picked.boundary();
+        plain.train_one();
+        picked.train_one();
+        let r = picked.snapshot().replay.unwrap();
+        replays.push((i, r.greedy, r.metrics.target.unwrap()));
+    }
+    assert_eq!(plain.run().history.to_vec(), picked.run().history.to_vec());
+    plain.handle(Request::Save);
+    picked.handle(Request::Save);
+    plain.boundary();
+    picked.boundary();
+    let (p, q) = (files(plain_dir.path()), files(picked_dir.path()));
+    assert!(p.iter().any(|(n, _)| n.ends_with(".ckpt")), "{p:?}");
+    assert_eq!(
+        p.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        q.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+    for ((name, a), (_, b)) in p.iter().zip(&q) {
+        assert!(a == b, "{name} differs");
+    }
+    // And the picks were honoured: once a trial of the picked target came
+    // (trained ones traced until one does), every replay is of it, greedy
+    // ones too, until the next pick.
+    let honoured = |from: u64, to: u64, target: u32| {
+        let first = replays
+            .iter()
+            .find(|&&(i, _, t)| i >= from && t == target)
+            .unwrap_or_else(|| panic!("no replay of {target}: {replays:?}"))
+            .0;
+        assert!(first < from + 16, "{replays:?}");
+        for &(i, greedy, t) in &replays {
+            if (first..to).contains(&i) {
+                assert_eq!(t, target, "trial {i} greedy {greedy}: {replays:?}");
+            }
+        }
+    };
+    honoured(5, 30, 3);
+    honoured(30, 50, 6);
+    // The pick undone: trials of every target are replayed again.
+    let mut after: Vec<u32> = replays[51..].iter().map(|r| r.2).collect();
+    after.sort_unstable();
+    after.dedup();
+    assert!(after.len() >= 4, "{replays:?}");
+}
+
+#[test]
+fn quick_presses_of_t_end_on_a_replay_of_the_last_target_picked() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut trainer = centre_out_trainer(dir.path());
+    let mut a = app();
+    trainer.train_one();
+    a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    let first = a.replay.as_ref().unwrap().id;
+    // Target 1 picked, and the trainer replays a trial of it before the
+    // lab sees it; meanwhile targets 2 and 3 are picked.
+    a.update(key(KeyCode::Char('t')));
+    for r in a.outbox.drain(..) {
+        trainer.handle(r);
+    }
+    for _ in 0..20 {
+        trainer.train_one();
+    }
+    a.update(key(KeyCode::Char('t')));
+    a.update(key(KeyCode::Char('t')));
+    assert_eq!(a.replay_target, Some(2));
+    a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+    for _ in 0..40 {
+        exchange(&mut a, &mut trainer);
+        trainer.train_one();
+        a.update(Msg::Snapshot(Box::new(trainer.snapshot())));
+        a.update(Msg::Tick(Duration::from_secs(5)));
+        if a.replay.as_ref().unwrap().id > first && shown_target(&a) == 2 {
+            return;
+        }
+    }
+    panic!(
+        "no replay of target 3: {:?}",
+        a.replay.as_ref().unwrap().metrics.target
+    );
+}

@@ -137,6 +137,30 @@ fn musclelab_alone_opens_the_lab_on_the_default_preset_and_honours_no_color() {
 }
 
 #[test]
+fn t_picks_the_target_the_lab_replays_in_a_real_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut lab = spawn_lab(dir.path(), &["tui", "--preset", "centre-out-8"], &[]);
+    // Eight numbered targets, success by target beside the curves.
+    let s = lab.wait_for("the trial counter and a trial of some target", |s| {
+        trial_counter(s).is_some() && s.contains("target ") && s.contains("/8")
+    });
+    assert!(s.contains("by target"), "{s}");
+    lab.send(b"t");
+    lab.wait_for("the pick on the message line", |s| {
+        s.contains("replay: target 1/8 only")
+    });
+    lab.send(b"t");
+    lab.wait_for("the next pick, then a trial of it", |s| {
+        s.contains("replay: target 2/8 only") && s.contains("target 2/8:")
+    });
+    lab.send(b"g");
+    lab.wait_for("a greedy trial to it", |s| {
+        s.contains("(greedy), target 2/8")
+    });
+    lab.quit();
+}
+
+#[test]
 fn a_baseline_checkpoint_made_by_train_is_compared_in_a_real_terminal() {
     let dir = tempfile::tempdir().unwrap();
     let out = std::process::Command::new(musclelab())

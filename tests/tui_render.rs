@@ -16,7 +16,7 @@ use musclelab::tui::app::{App, Msg};
 use musclelab::tui::knobs::{Knobs, Speed};
 use musclelab::tui::theme::Theme;
 use musclelab::tui::trainer::{
-    Curves, Frame, Level, Notice, Replay, Request, RunView, Scene, Snapshot,
+    Curves, Frame, Level, Notice, Replay, Request, RunView, Scene, Snapshot, TargetCircle,
 };
 use musclelab::tui::ui::{areas, MIN_HEIGHT, MIN_WIDTH};
 use ratatui::crossterm::event::KeyCode;
@@ -27,7 +27,13 @@ use ratatui::style::Color;
 /// shown trial a minimum-jerk reach from the start to the goal, the ghost
 /// arm 50 ms behind.
 fn synthetic_snapshot() -> Snapshot {
-    let config = preset::load("fig5-no-delay").unwrap();
+    synthetic_snapshot_of("fig5-no-delay", 0)
+}
+
+/// [`synthetic_snapshot`] of the embedded preset `name`, the shown trial
+/// reaching for its target `target` (zero-based).
+fn synthetic_snapshot_of(name: &str, target: usize) -> Snapshot {
+    let config = preset::load(name).unwrap();
     let arm = config.plant.arm;
     let task = &config.task;
     let dt = config.plant.dt;
@@ -35,7 +41,7 @@ fn synthetic_snapshot() -> Snapshot {
     let hand_at = |k: usize| {
         let tau = (k as f64 * dt / 0.6).min(1.0);
         let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-        task.start() + (task.goal(0).centre - task.start()) * s
+        task.start() + (task.goal(target).centre - task.start()) * s
     };
     let pt = |v: nalgebra::Vector2<f64>| [v[0], v[1]];
     let frames: Vec<Frame> = (0..steps)
@@ -81,6 +87,7 @@ fn synthetic_snapshot() -> Snapshot {
         straightness_ratio: 0.012,
         endpoint_vibration: 0.05,
         cocontraction: 420.0,
+        target: (task.target_count() > 1).then_some(target as u32),
         ..TrialMetrics::default()
     };
     let n = 188;
@@ -97,12 +104,25 @@ fn synthetic_snapshot() -> Snapshot {
     let knobs = Knobs::from_config(&config, 0.0, 0.02, Speed::Full);
     let scene = Scene {
         start: pt(task.start()),
-        goal: pt(task.goal(0).centre),
-        goal_radius: task.goal(0).radius,
+        targets: task
+            .goals()
+            .iter()
+            .map(|g| TargetCircle {
+                centre: pt(g.centre),
+                radius: g.radius,
+            })
+            .collect(),
         area_x: task.working_area().x,
         area_y: task.working_area().y,
         reach: arm.upper_arm.length + arm.forearm.length,
         field: config.task.force_field(),
+    };
+    // Success by target, made up: every level, and one target not tried.
+    let target_success = match task.target_count() {
+        1 => Vec::new(),
+        n => (0..n)
+            .map(|k| (k + 1 < n).then(|| [0.9, 0.45, 1.0, 0.0, 0.72, 0.15, 0.6][k % 7]))
+            .collect(),
     };
     Snapshot {
         run: RunView {
@@ -113,6 +133,7 @@ fn synthetic_snapshot() -> Snapshot {
             latest: Some(metrics.clone()),
             curves,
             success_rate: 0.97,
+            target_success,
             dead_policy: false,
             scene,
         },
@@ -123,8 +144,8 @@ fn synthetic_snapshot() -> Snapshot {
             level: Level::Info,
             text: "from trial 9000: exploration_sd = 0.25".into(),
         }],
-        save_path: "fig5-no-delay-seed1.ckpt".into(),
-        last_checkpoint: Some(("fig5-no-delay-seed1.ckpt".into(), 11_000)),
+        save_path: format!("{name}-seed1.ckpt"),
+        last_checkpoint: Some((format!("{name}-seed1.ckpt"), 11_000)),
         trials_per_sec: 1234.0,
         replay: Some(Arc::new(Replay {
             id: 7,
@@ -709,4 +730,140 @@ fn the_help_says_a_switches_the_whole_screen() {
         .help;
     assert!(help.contains("whole screen"), "{help}");
     assert!(!help.contains("arm view"), "{help}");
+}
+
+/// A lab showing a made-up 12,000 trials of `centre-out-8`
+/// ([`synthetic_snapshot_of`]), the trial shown reaching for target 3
+/// (zero-based 2), replayed up to 0.25 s (the hand on its way, the target
+/// still in sight).
+fn targets_lab(color: bool, ascii: bool) -> App {
+    let mut app = app_with(Theme { color, ascii });
+    let s = synthetic_snapshot_of("centre-out-8", 2);
+    assert_eq!(s.run.scene.targets.len(), 8);
+    app.update(Msg::Snapshot(Box::new(s)));
+    app.update(Msg::Tick(Duration::from_millis(250)));
+    app
+}
+
+/// The inside of `rect` (its frame left out).
+fn inside(rect: ratatui::layout::Rect) -> ratatui::layout::Rect {
+    ratatui::layout::Rect::new(
+        rect.x + 1,
+        rect.y + 1,
+        rect.width.saturating_sub(2),
+        rect.height.saturating_sub(2),
+    )
+}
+
+#[test]
+fn several_targets_are_drawn_numbered_the_shown_one_highlighted_with_success_by_target() {
+    use musclelab::tui::ui::target_glyph;
+    for ascii in [false, true] {
+        let app = targets_lab(true, ascii);
+        for (w, h) in [(80, 24), (120, 40)] {
+            let buf = render(&app, w, h);
+            let screen = text(&buf);
+            let a = areas(buf.area, 1);
+            // Every target numbered in the view, 1..8.
+            let canvas = inside(a.arm);
+            let view = text_in(&buf, canvas);
+            for k in 1..=8 {
+                assert!(
+                    view.contains(&k.to_string()),
+                    "{w}x{h} ascii {ascii}: target {k} in\n{view}"
+                );
+            }
+            // The number of the target shown in the goal colour, bold; the
+            // others dim.
+            let label = |k: &str| {
+                canvas
+                    .positions()
+                    .map(|p| &buf[p])
+                    .find(|c| c.symbol() == k)
+                    .unwrap_or_else(|| panic!("{k} in\n{view}"))
+                    .clone()
+            };
+            assert_eq!(label("3").fg, Color::Green, "{w}x{h}");
+            assert!(label("3").modifier.contains(ratatui::style::Modifier::BOLD));
+            for k in ["1", "2", "4", "8"] {
+                assert_eq!(label(k).fg, Color::Gray, "{k} at {w}x{h}");
+            }
+            if ascii {
+                assert!(view.contains('O') && view.contains('o'), "{view}");
+            }
+            // The trial panel names the target of the trial shown.
+            let trial = text_in(&buf, a.trial);
+            assert!(trial.contains("Trial 12000, target 3/8"), "{trial}");
+            // Success by target beside the curves: one glyph a target, the
+            // last one not tried yet.
+            let curves = text_in(&buf, a.curves);
+            let glyphs: String = [0.9, 0.45, 1.0, 0.0, 0.72, 0.15, 0.6]
+                .into_iter()
+                .map(Some)
+                .chain([None])
+                .map(|r| target_glyph(ascii, r))
+                .collect();
+            assert!(
+                curves.contains(&format!("by target {glyphs}")),
+                "{w}x{h} ascii {ascii}: {glyphs} in\n{curves}"
+            );
+            // `t` has a hint where the footer has room for its spare hints.
+            let footer = screen.lines().last().unwrap();
+            assert_eq!(footer.contains("t target"), w >= 120, "{footer}");
+            let name = if ascii { "targets_ascii" } else { "targets" };
+            insta::assert_snapshot!(format!("{name}_{w}x{h}"), screen);
+        }
+    }
+    // The 80-column footer is the single reach's.
+    let last = |app: &App| {
+        text(&render(app, 80, 24))
+            .lines()
+            .last()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(last(&targets_lab(true, false)), last(&lab(true, false)));
+    // A single reach: no numbers, no `t` hint even with room for it.
+    let buf = render(&lab(true, false), 120, 40);
+    assert!(!text(&buf).contains("t target"));
+    assert!(!text(&buf).contains("by target"));
+}
+
+#[test]
+fn the_ascii_glyphs_of_success_by_target_are_digits_and_a_star() {
+    use musclelab::tui::ui::target_glyph;
+    let g = |r| target_glyph(true, Some(r));
+    assert_eq!(
+        [g(0.0), g(0.09), g(0.1), g(0.55), g(0.99), g(1.0)],
+        ['0', '0', '1', '5', '9', '*']
+    );
+    assert_eq!(target_glyph(true, None), '-');
+    let u = |r| target_glyph(false, Some(r));
+    assert_eq!([u(0.0), u(0.5), u(1.0)], ['▁', '▅', '█']);
+    assert_eq!(target_glyph(false, None), '·');
+}
+
+#[test]
+fn at_80x24_with_a_baseline_several_targets_keep_success_by_target_and_every_sparkline() {
+    for ascii in [false, true] {
+        let mut app = app_with(Theme { color: true, ascii });
+        let mut s = synthetic_snapshot_of("centre-out-8", 2);
+        s.baseline = baseline_snapshot().baseline;
+        app.update(Msg::Snapshot(Box::new(s)));
+        app.update(Msg::Tick(Duration::from_millis(500)));
+        let buf = render(&app, 80, 24);
+        let a = musclelab::tui::ui::areas_with(buf.area, 1, true);
+        let curves = text_in(&buf, a.curves);
+        let success = curves
+            .lines()
+            .find(|l| l.contains("success %"))
+            .unwrap_or_else(|| panic!("{curves}"));
+        assert!(
+            success.contains("tgt ") || success.contains("by target "),
+            "{curves}"
+        );
+        if ascii {
+            insta::assert_snapshot!("targets_baseline_ascii_80x24", text(&buf));
+        }
+    }
 }
