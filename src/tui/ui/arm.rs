@@ -348,14 +348,13 @@ fn paint_targets(ctx: &mut Context, pen: &Pen, scene: &Scene, current: Option<us
     }
     if let Some(t) = current.and_then(|k| scene.targets.get(k)) {
         ctx.marker(pen.marker(marks::GOAL));
-        for radius in [t.radius, 0.5 * t.radius] {
-            if pen.ascii && radius < t.radius {
-                break;
-            }
+        // A ring inside in braille (in ASCII its `O`s say it).
+        let rings: &[f64] = if pen.ascii { &[1.0] } else { &[1.0, 0.5] };
+        for f in rings {
             ctx.draw(&Circle {
                 x: t.centre[0],
                 y: t.centre[1],
-                radius,
+                radius: f * t.radius,
                 color: theme.goal(),
             });
         }
