@@ -36,6 +36,12 @@ pub enum Request {
     WantReplay,
     /// Run a greedy trial (no exploration, no learning) and replay it.
     Greedy,
+    /// Which target the replays show: `Some(k)` (zero-based), only trials
+    /// reaching for target `k` (a new pick traces the next such training
+    /// trial, and greedy trials reach for it), or `None`, every target (training
+    /// replays as they come, greedy trials cycling through the targets).
+    /// The run and its target schedule are untouched.
+    ReplayTarget(Option<usize>),
     /// Save a checkpoint (to the default name, or the run's own file).
     Save,
     /// Open a checkpoint.
@@ -90,6 +96,10 @@ pub struct RunView {
     pub curves: Curves,
     /// Over the last [`SUCCESS_WINDOW`](super::SUCCESS_WINDOW) trials.
     pub success_rate: f64,
+    /// With several targets, the success rate of each (in target order)
+    /// over its own last [`SUCCESS_WINDOW`](super::SUCCESS_WINDOW) trials,
+    /// 0..1, `None` for a target not tried yet; empty for a single reach.
+    pub target_success: Vec<Option<f64>>,
     /// The newest trial is a dead policy
     /// ([`TrialMetrics::is_dead_policy`](crate::experiment::TrialMetrics::is_dead_policy)).
     pub dead_policy: bool,
