@@ -9,7 +9,7 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::canvas::{Canvas, Circle, Context, Line as CanvasLine, Points};
+use ratatui::widgets::canvas::{Canvas, Context, Line as CanvasLine, Points};
 use ratatui::widgets::{Paragraph, Widget};
 
 use super::panel::block;
@@ -18,7 +18,10 @@ use crate::sim::ForceField;
 use crate::tui::app::App;
 use crate::tui::knobs::field_label;
 use crate::tui::theme::Theme;
-use crate::tui::trainer::{Frame, Replay, Scene, TargetCircle};
+use crate::tui::trainer::{Frame, Replay, Scene};
+
+mod targets;
+use targets::paint_targets;
 
 /// The arm view: stick figure, ghost, goal, start, trail, paths, field.
 pub(super) struct ArmView<'a>(pub(super) &'a App);
@@ -309,83 +312,6 @@ fn paint_scene(
 /// The target a replayed trial reached for, zero-based.
 pub(super) fn shown_target(r: &Replay) -> usize {
     r.metrics.target.map_or(0, |t| t as usize)
-}
-
-/// The target circles: one goal in the goal colour (a single reach, as the
-/// paper's); with several, the target of the trial shown (`current`) in
-/// the goal colour with a ring inside, the others dimmer (`O` and `o` in
-/// ASCII), each numbered 1..n just outside its circle, away from the start.
-fn paint_targets(ctx: &mut Context, pen: &Pen, scene: &Scene, current: Option<usize>) {
-    let theme = pen.theme;
-    if let [t] = scene.targets.as_slice() {
-        ctx.marker(pen.marker(marks::GOAL));
-        ctx.draw(&Circle {
-            x: t.centre[0],
-            y: t.centre[1],
-            radius: t.radius,
-            color: theme.goal(),
-        });
-        ctx.layer();
-        return;
-    }
-    let others: Vec<_> = scene
-        .targets
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| Some(*k) != current)
-        .collect();
-    if !others.is_empty() {
-        ctx.marker(pen.marker(marks::OTHER_GOAL));
-        for (_, t) in &others {
-            ctx.draw(&Circle {
-                x: t.centre[0],
-                y: t.centre[1],
-                radius: t.radius,
-                color: theme.other_goal(),
-            });
-        }
-        ctx.layer();
-    }
-    if let Some(t) = current.and_then(|k| scene.targets.get(k)) {
-        ctx.marker(pen.marker(marks::GOAL));
-        // A ring inside in braille (in ASCII its `O`s say it).
-        let rings: &[f64] = if pen.ascii { &[1.0] } else { &[1.0, 0.5] };
-        for f in rings {
-            ctx.draw(&Circle {
-                x: t.centre[0],
-                y: t.centre[1],
-                radius: f * t.radius,
-                color: theme.goal(),
-            });
-        }
-        ctx.layer();
-    }
-    for (k, t) in scene.targets.iter().enumerate() {
-        let [x, y] = label_place(scene.start, t, pen.cell);
-        let style = if Some(k) == current {
-            Style::new().fg(theme.goal()).add_modifier(Modifier::BOLD)
-        } else {
-            theme.dim()
-        };
-        ctx.print(x, y, Span::styled(format!("{}", k + 1), style));
-    }
-}
-
-/// Where target `t`'s number goes: just outside its circle on the side
-/// away from `start` (to the right of a target at the start), a cell of
-/// `cell` (world units) clear of it.
-fn label_place(start: [f64; 2], t: &TargetCircle, cell: [f64; 2]) -> [f64; 2] {
-    let (dx, dy) = (t.centre[0] - start[0], t.centre[1] - start[1]);
-    let len = (dx * dx + dy * dy).sqrt();
-    let (ux, uy) = if len > 1e-9 {
-        (dx / len, dy / len)
-    } else {
-        (1.0, 0.0)
-    };
-    [
-        t.centre[0] + ux * (t.radius + cell[0]),
-        t.centre[1] + uy * (t.radius + 0.5 * cell[1]),
-    ]
 }
 
 /// The arm of frame `f`: the learner's estimate (the ghost) where it
