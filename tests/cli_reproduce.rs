@@ -34,16 +34,25 @@ fn every_condition_runs_and_every_file_is_written() {
     let runs = read_text(out.join("runs.csv"));
     let mut lines = runs.lines();
     assert_eq!(lines.next(), Some(result::header().as_str()));
-    let names: Vec<String> = lines.map(|l| result::split_line(l)[1].clone()).collect();
-    assert_eq!(
-        names,
-        reproduce::conditions(),
-        "one row per condition, in order"
-    );
+    let rows: Vec<String> = lines.map(|l| result::split_line(l)[1].clone()).collect();
+    // The named conditions, then the Fitts grid (`fitts` in the list).
+    let mut named = reproduce::conditions();
+    assert_eq!(named.pop().as_deref(), Some("fitts"));
+    let (names, grid) = rows.split_at(named.len().min(rows.len()));
+    assert_eq!(names, named, "one row per condition, in order");
     assert_eq!(names.len(), 18, "8 of the paper's, 10 beyond it");
     assert!(names.contains(&"fig9-mme-delay100-c0".to_string()));
+    assert_eq!(grid.len(), 36, "3 noises x 3 distances x 4 radii");
+    assert!(
+        grid.iter().all(|g| g.starts_with("motor_noise=")),
+        "{grid:?}"
+    );
     let report_md = read_text(out.join("REPORT.md"));
-    for name in &names {
+    // The Fitts grid's analysis: its table, its figure, its claim.
+    assert!(read_text(out.join("fitts.csv")).starts_with("group,measure,runs,"));
+    assert!(report_md.contains("## Fitts' law") && report_md.contains("](figures/fitts.svg)"));
+    assert!(out.join("figures/fitts.svg").exists());
+    for name in names {
         let run = out.join("runs").join(format!("{name}-seed1"));
         let metrics = read_text(run.join("metrics.csv"));
         let mut lines = metrics.lines();
@@ -106,7 +115,7 @@ fn every_condition_runs_and_every_file_is_written() {
     // The claims beyond the paper, in their own table, each decided (too
     // few trials for a field or a change: every such claim fails).
     assert!(report_md.contains("## Beyond the paper"));
-    for claim in musclelab::reproduce::claims::beyond::judge(&Default::default()) {
+    for claim in musclelab::reproduce::claims::beyond::judge(&Default::default(), None) {
         let line = report_md
             .lines()
             .find(|l| l.starts_with(&format!("| {} |", claim.figure)))

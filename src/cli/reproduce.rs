@@ -7,6 +7,7 @@ use std::time::Instant;
 use clap::Args;
 
 use musclelab::reproduce::{self, report};
+use musclelab::sweep::fitts::Fitts;
 use musclelab::sweep::manifest::Manifest;
 use musclelab::sweep::plan_write::{self, Written};
 use musclelab::sweep::slurm::{self, SlurmOptions};
@@ -112,7 +113,8 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
     let start = Instant::now();
     super::sweep::run_local(out, &manifest, None, 1, jobs)?;
     let g = super::sweep::gather_cmd(out, false, &command_line(), &args.report_links)?;
-    let (paper, beyond) = report::judge(&g, out);
+    let fitts = Fitts::of_sweep(&g, out);
+    let (paper, beyond) = report::judge(&g, out, fitts.as_ref());
     super::print_text(&report::console_table(&paper));
     super::print_text(&report::console_table(&beyond));
     out!(

@@ -10,7 +10,7 @@ use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use musclelab::sweep::execute::{self, Tally};
-use musclelab::sweep::file::{Analysis, Report, SweepFile};
+use musclelab::sweep::file::{Report, SweepFile};
 use musclelab::sweep::fitts::Fitts;
 use musclelab::sweep::manifest::{Manifest, RunSpec};
 use musclelab::sweep::plan;
@@ -417,11 +417,11 @@ pub fn gather_cmd(
     links: &str,
 ) -> Result<gather::Gathered> {
     let g = gather::gather(dir, partial)?;
-    let fitts = (g.manifest.analysis == Some(Analysis::Fitts)).then(|| Fitts::of(&g, dir));
+    let fitts = Fitts::of_sweep(&g, dir);
     let text = match g.manifest.report {
         Report::PaperClaims => {
             let drawn = reproduce::figures::write(&g, dir)?;
-            reproduce::report::markdown(&g, dir, command, links, &drawn)
+            reproduce::report::markdown(&g, dir, command, links, &drawn, fitts.as_ref())
         }
         Report::Conditions => report::markdown(
             &g,

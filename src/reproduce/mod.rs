@@ -14,13 +14,14 @@ use crate::error::{Error, Result};
 use crate::sweep::file::{NamedCondition, Seeds, SweepFile};
 use crate::sweep::{self, plan::Plan};
 
-/// The condition names of the built-in sweep, in its order.
+/// The condition names of the built-in sweep, in its order, and last
+/// [`claims::beyond::FITTS`], the name of its Fitts grid (`axes`: every
+/// combination of goal distance, goal radius and motor noise).
 pub fn conditions() -> Vec<String> {
-    builtin()
-        .conditions
-        .iter()
-        .map(|c| c.name.clone())
-        .collect()
+    let file = builtin();
+    let named = file.conditions.iter().map(|c| c.name.clone());
+    let grid = (!file.axes.0.is_empty()).then(|| claims::beyond::FITTS.to_string());
+    named.chain(grid).collect()
 }
 
 fn builtin() -> SweepFile {
@@ -36,7 +37,7 @@ pub fn claim_conditions(figure: &str) -> Option<Vec<String>> {
     let none = claims::Results::new();
     let all = claims::judge(&none)
         .into_iter()
-        .chain(claims::beyond::judge(&none));
+        .chain(claims::beyond::judge(&none, None));
     let verdict = all.into_iter().find(|v| v.figure == figure)?;
     let listed = verdict.measured.strip_prefix("not run: ")?;
     Some(
@@ -83,15 +84,23 @@ pub fn parse_only(list: &str) -> Result<Vec<String>> {
 }
 
 /// The built-in sweep with seeds `1..=seeds`, every run's trials set to
-/// `trials` if given, and only the conditions in `only` if given.
+/// `trials` if given, and only the conditions in `only` if given (the
+/// Fitts grid, and its analysis, only when `only` names
+/// [`claims::beyond::FITTS`]).
 pub fn sweep_file(seeds: u64, trials: Option<u64>, only: Option<&[String]>) -> SweepFile {
     let mut file = builtin();
     file.seeds = Seeds((1..=seeds).collect());
     if let Some(names) = only {
         file.conditions
             .retain(|c: &NamedCondition| names.contains(&c.name));
+        if !names.iter().any(|n| n == claims::beyond::FITTS) {
+            file.axes.0.clear();
+            file.analysis = None;
+        }
     }
     if trials.is_some() {
+        // The grid's conditions take the sweep's trials.
+        file.trials = trials;
         for c in &mut file.conditions {
             c.trials = trials;
         }
@@ -125,7 +134,7 @@ mod only_tests {
         let none = claims::Results::new();
         let every = claims::judge(&none)
             .into_iter()
-            .chain(claims::beyond::judge(&none));
+            .chain(claims::beyond::judge(&none, None));
         for v in every {
             let needed = claim_conditions(v.figure).unwrap();
             assert!(!needed.is_empty(), "{}", v.figure);
@@ -138,5 +147,73 @@ mod only_tests {
             e.contains("no condition or claim named `fig99`") && e.contains("fig5"),
             "{e}"
         );
+    }
+
+    /// The Fitts grid of `reproduce` is `presets/sweeps/fitts.ron`'s: the
+    /// same base, axes and values, and the same trials.
+    #[test]
+    fn the_fitts_grid_is_fitts_ron_s() {
+        let fitts = SweepFile::parse(
+            include_str!("../../presets/sweeps/fitts.ron"),
+            "presets/sweeps/fitts.ron",
+        )
+        .unwrap();
+        let ours = builtin();
+        let axes = |f: &SweepFile| -> Vec<(String, Vec<String>)> {
+            f.axes
+                .0
+                .iter()
+                .map(|(k, v)| {
+                    (
+                        k.clone(),
+                        v.iter().map(|v| v.get_ron().to_string()).collect(),
+                    )
+                })
+                .collect()
+        };
+        assert_eq!(axes(&ours), axes(&fitts));
+        assert_eq!(ours.base, fitts.base);
+        assert_eq!(ours.analysis, fitts.analysis);
+        let all = plan(1, None, None).unwrap();
+        let grid: Vec<_> = all
+            .manifest
+            .conditions
+            .iter()
+            .filter(|c| c.name.starts_with("motor_noise="))
+            .collect();
+        assert_eq!(grid.len(), 36);
+        assert!(
+            grid.iter().all(|c| Some(c.trials) == fitts.trials),
+            "{grid:?}"
+        );
+        // The named conditions keep their presets' trials.
+        let centre = all
+            .manifest
+            .conditions
+            .iter()
+            .find(|c| c.name == "centre-out-8");
+        assert_eq!(centre.unwrap().trials, 40_000);
+        assert_eq!(
+            conditions().last().map(String::as_str),
+            Some(claims::beyond::FITTS)
+        );
+    }
+
+    /// `--only` keeps the grid (and its analysis) when it names it, and
+    /// `--trials` reaches the grid.
+    #[test]
+    fn only_fitts_selects_the_grid_and_only_it() {
+        let only = parse_only("fitts").unwrap();
+        assert_eq!(only, [claims::beyond::FITTS]);
+        let p = plan(2, Some(50), Some(&only)).unwrap();
+        assert_eq!(p.manifest.conditions.len(), 36);
+        assert_eq!(p.manifest.runs.len(), 72);
+        assert!(p.manifest.conditions.iter().all(|c| c.trials == 50));
+        assert_eq!(p.manifest.analysis, Some(sweep::file::Analysis::Fitts));
+        // The claim's name selects it too.
+        assert_eq!(parse_only("Fitts").unwrap(), only);
+        let p = plan(1, None, Some(&parse_only("fig5").unwrap())).unwrap();
+        assert_eq!(p.manifest.conditions.len(), 1);
+        assert_eq!(p.manifest.analysis, None);
     }
 }

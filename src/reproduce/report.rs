@@ -6,6 +6,7 @@ use std::fmt::Write;
 use std::path::Path;
 
 use super::claims::{self, ClaimVerdict, ConditionMeans, Results};
+use crate::sweep::fitts::Fitts;
 use crate::sweep::gather::Gathered;
 use crate::sweep::report::{self as sweep_report, cell};
 use crate::sweep::result::col;
@@ -96,17 +97,32 @@ fn per_seed_table(g: &Gathered) -> String {
     out
 }
 
-/// The claims of a gathered reproduction in `dir`: the paper's, then those
-/// beyond it.
-pub fn judge(g: &Gathered, dir: &Path) -> (Vec<ClaimVerdict>, Vec<ClaimVerdict>) {
+/// The claims of a gathered reproduction in `dir` (with its Fitts
+/// analysis, when its Fitts grid ran): the paper's, then those beyond it.
+pub fn judge(
+    g: &Gathered,
+    dir: &Path,
+    fitts: Option<&Fitts>,
+) -> (Vec<ClaimVerdict>, Vec<ClaimVerdict>) {
     let results = results(g, dir);
-    (claims::judge(&results), claims::beyond::judge(&results))
+    (
+        claims::judge(&results),
+        claims::beyond::judge(&results, fitts),
+    )
 }
 
 /// `REPORT.md` of the reproduction gathered from `dir`; `command` is how it
-/// was made, `drawn` the reproduction's own figures that were drawn.
-pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[String]) -> String {
-    let (claims, beyond) = judge(g, dir);
+/// was made, `drawn` the reproduction's own figures that were drawn,
+/// `fitts` its Fitts analysis.
+pub fn markdown(
+    g: &Gathered,
+    dir: &Path,
+    command: &str,
+    links: &str,
+    drawn: &[String],
+    fitts: Option<&Fitts>,
+) -> String {
+    let (claims, beyond) = judge(g, dir, fitts);
     let mut sections = String::new();
     let _ = writeln!(sections, "## The paper's claims\n");
     sections.push_str(&claims_table(&claims));
@@ -129,7 +145,7 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
     let _ = writeln!(sections, "## Beyond the paper\n");
     let _ = writeln!(
         sections,
-        "Two experiments the paper does not run (docs/MODEL.md section 7): adaptation to a curl force field with catch trials and washout (`{}`), and a sensory delay the learner is not told (`unknown-delay*`, against the same learner told the delay; `{}` changes the delay during training). Decided as above, on the means over the seeds of numbers computed from each run's metrics CSV.\n",
+        "Experiments the paper does not run (docs/MODEL.md section 7): adaptation to a curl force field with catch trials and washout (`{}`); a sensory delay the learner is not told (`unknown-delay*`, against the same learner told the delay; `{}` changes the delay during training); one learner for eight targets (`centre-out-8*`, and `curl-centre-out` for the field in eight directions); and Fitts' law over the grid of goal distances, goal radii and motor noises of `presets/sweeps/fitts.ron` (the conditions named `motor_noise=...`). Decided as above, on the means over the seeds of numbers computed from each run's metrics CSV and checkpoint; the Fitts claim on the least-squares fits of the section after the table.\n",
         claims::beyond::CURL,
         claims::beyond::DELAY_CHANGE
     );
@@ -148,6 +164,9 @@ pub fn markdown(g: &Gathered, dir: &Path, command: &str, links: &str, drawn: &[S
         sections,
         "\nThe lateral error is measured at peak speed from the start-goal line (docs/MODEL.md section 7). The learned null-field reach does not run along that line, so each curl claim is also decided from the arm's own null-field path (its mean lateral error over the last 1,000 trials before the field).\n"
     );
+    if let Some(fitts) = fitts {
+        sections.push_str(&fitts.markdown(g, links));
+    }
     let _ = writeln!(sections, "## Per seed\n");
     sections.push_str(&per_seed_table(g));
     sections.push('\n');

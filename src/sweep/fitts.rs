@@ -1,6 +1,7 @@
 //! Fitts' law across a sweep's conditions (`analysis: Fitts` in the sweep
-//! file; docs/MODEL.md section 7): the conditions are grouped by what they
-//! set besides the goal ([`GOAL_PATHS`]), and per group the runs' movement
+//! file; docs/MODEL.md section 7): the conditions that set the goal (an
+//! override of one of [`GOAL_PATHS`]; `reproduce` has others beside them)
+//! are grouped by what they set besides it, and per group the runs' movement
 //! time is fitted by least squares as `a + b·ID`, `ID = log2(2D/W)`, `D`
 //! the start-to-goal distance and `W = 2r` the goal's width. Each run is
 //! one point (once its reach held: success over the last 1,000 trials at
@@ -11,12 +12,13 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use super::file::compact;
+use super::file::{compact, Analysis};
 use super::gather::Gathered;
 use super::manifest::{run_files, Layout};
 use super::report::{cell, show, HELD};
 use super::result::{self, col};
 use super::stats::t_quantile_975;
+use crate::config::MotorNoise;
 use crate::preset;
 
 /// The override paths that move the goal: conditions that differ only in
@@ -115,6 +117,9 @@ pub struct Group {
     /// What the group's conditions set besides the goal (`path=value`, or
     /// the base preset when nothing).
     pub label: String,
+    /// The motor noise of the group's first condition (the same in every
+    /// condition of a group unless its base presets differ in it).
+    pub noise: MotorNoise,
     /// Indices of the manifest's conditions, with their goal.
     pub conditions: Vec<(usize, Geometry)>,
     pub points: [Vec<(f64, f64)>; 2],
@@ -130,20 +135,29 @@ pub struct Fitts {
     pub groups: Vec<Group>,
 }
 
-/// The goal of condition `i`, from its first run's preset (`None` when it
-/// cannot be read).
-fn geometry(g: &Gathered, layout: &Layout, i: usize) -> Option<Geometry> {
+/// The goal and the motor noise of condition `i`, from its first run's
+/// preset (`None` when it cannot be read).
+fn geometry(g: &Gathered, layout: &Layout, i: usize) -> Option<(Geometry, MotorNoise)> {
     let run = g.manifest.runs.iter().find(|r| r.condition == i)?;
     let path = layout.run_dir(&run.id).join(run_files::PRESET);
     let config = preset::load(&path.display().to_string()).ok()?;
     let goal = config.task.goal(0);
     let distance_cm = 100.0 * (goal.centre - config.task.start()).norm();
     let width_cm = 200.0 * goal.radius;
-    Some(Geometry {
+    let geometry = Geometry {
         distance_cm,
         width_cm,
         id_bits: index_of_difficulty(distance_cm, width_cm),
-    })
+    };
+    Some((geometry, config.motor_noise))
+}
+
+/// Whether condition `i` sets the goal (overrides one of [`GOAL_PATHS`]).
+fn sets_goal(g: &Gathered, i: usize) -> bool {
+    g.manifest.conditions[i]
+        .overrides
+        .iter()
+        .any(|(p, _)| GOAL_PATHS.contains(&p.as_str()))
 }
 
 /// Condition `i`'s group key: its base and its overrides other than the
@@ -160,14 +174,24 @@ fn group_key(g: &Gathered, i: usize) -> (String, Vec<String>) {
 }
 
 impl Fitts {
-    /// The groups of the conditions of `g` (whose sweep directory is
-    /// `dir`), in the order of their first condition, and their fits.
+    /// The analysis of the sweep gathered as `g` from `dir`, when its file
+    /// asked for it (`analysis: Fitts`).
+    pub fn of_sweep(g: &Gathered, dir: &Path) -> Option<Fitts> {
+        (g.manifest.analysis == Some(Analysis::Fitts)).then(|| Fitts::of(g, dir))
+    }
+
+    /// The groups of the conditions of `g` that set the goal (whose sweep
+    /// directory is `dir`), in the order of their first condition, and
+    /// their fits.
     pub fn of(g: &Gathered, dir: &Path) -> Fitts {
         let layout = Layout::new(dir);
         let mut keys: Vec<(String, Vec<String>)> = Vec::new();
         let mut groups: Vec<Group> = Vec::new();
         for (i, c) in g.manifest.conditions.iter().enumerate() {
-            let Some(geo) = geometry(g, &layout, i) else {
+            if !sets_goal(g, i) {
+                continue;
+            }
+            let Some((geo, noise)) = geometry(g, &layout, i) else {
                 continue;
             };
             let key = group_key(g, i);
@@ -175,6 +199,7 @@ impl Fitts {
                 keys.push(key.clone());
                 groups.push(Group {
                     label: label(&key),
+                    noise,
                     conditions: Vec::new(),
                     points: [Vec::new(), Vec::new()],
                     fits: [None, None],

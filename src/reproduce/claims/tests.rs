@@ -1,6 +1,8 @@
 //! The claims on hand-made means: each verdict and its measured text.
 
 use super::*;
+use crate::config::MotorNoise;
+use crate::sweep::fitts::{fit_line, Fitts, Group};
 
 /// Three seeds around `v` (spread 0.1 of |v|, or 0.01).
 fn p(v: f64) -> Stat {
@@ -314,7 +316,7 @@ fn the_curl_claims_follow_their_thresholds() {
         ("curl_model_early", 1e-2),
         ("curl_model_late", 1e-3),
     ]);
-    let v = beyond::judge(&r);
+    let v = beyond::judge(&r, None);
     let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
     assert_eq!(verdict("curl 1"), Verdict::DoesNotHold);
     assert_eq!(verdict("curl 1, from the null-field path"), Verdict::Holds);
@@ -336,7 +338,7 @@ fn the_curl_claims_follow_their_thresholds() {
         ("curl_washout_shift", 3.0),
         ("curl_washout_late_shift", 3.5),
     ]);
-    let v = beyond::judge(&r);
+    let v = beyond::judge(&r, None);
     let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
     assert_eq!(verdict("curl 4"), Verdict::DoesNotHold);
     assert_eq!(
@@ -359,7 +361,7 @@ fn the_delay_claims_need_every_seed() {
     let mut change = means(1.0, 100.0, 1.0);
     seeds(&mut change, "delay_follow_trials", &[23.0, 1000.0, 40.0]);
     r.insert(beyond::DELAY_CHANGE.to_string(), change.clone());
-    let v = beyond::judge(&r);
+    let v = beyond::judge(&r, None);
     let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
     assert_eq!(verdict("delay 1"), Verdict::Holds);
     assert_eq!(verdict("delay 2"), Verdict::Holds);
@@ -371,7 +373,7 @@ fn the_delay_claims_need_every_seed() {
     r.insert(beyond::UNKNOWN[1].0.to_string(), u);
     seeds(&mut change, "delay_follow_trials", &[23.0, 40.0]);
     r.insert(beyond::DELAY_CHANGE.to_string(), change);
-    let v = beyond::judge(&r);
+    let v = beyond::judge(&r, None);
     let verdict = |name: &str| v.iter().find(|c| c.figure == name).unwrap().verdict;
     assert_eq!(verdict("delay 1"), Verdict::DoesNotHold);
     assert_eq!(verdict("delay 2"), Verdict::DoesNotHold);
@@ -446,4 +448,79 @@ fn the_centre_out_claims_count_seeds_and_directions() {
     seeds_n(&mut curl, "curl_catch_shift_t2", &[-0.5, -1.0]);
     r.insert(beyond::CURL_CENTRE_OUT.to_string(), curl);
     assert_eq!(beyond::curl_centre_out(&r).verdict, Verdict::DoesNotHold);
+}
+
+/// A Fitts group under `noise` whose held runs lie on `0.2 + b·ID`, give or
+/// take `wobble` (alternating in sign), at ID = 1..=6 bits.
+fn fitts_group(noise: MotorNoise, b: f64, wobble: f64) -> Group {
+    let points: Vec<(f64, f64)> = (1..=6)
+        .map(|k| {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            (f64::from(k), 0.2 + b * f64::from(k) + sign * wobble)
+        })
+        .collect();
+    let fit = fit_line(&points);
+    Group {
+        label: format!("{noise:?}"),
+        noise,
+        conditions: Vec::new(),
+        points: [points.clone(), points],
+        fits: [fit, fit],
+        not_held: 2,
+    }
+}
+
+fn fitts_of(sd: (f64, f64), constant: f64, off: f64) -> Fitts {
+    Fitts {
+        groups: vec![
+            fitts_group(MotorNoise::SignalDependent(0.02), sd.0, sd.1),
+            fitts_group(MotorNoise::Constant(0.014), constant, 0.001),
+            fitts_group(MotorNoise::Off, off, 0.001),
+        ],
+    }
+}
+
+#[test]
+fn the_fitts_claim_needs_the_steepest_slope_and_above_zero_under_signal_dependent_noise() {
+    let v = beyond::fitts_law(Some(&fitts_of((0.03, 0.001), 0.01, 0.0)));
+    assert_eq!(v.verdict, Verdict::Holds, "{}", v.measured);
+    assert!(
+        v.measured
+            .starts_with("last 1,000, signal-dependent: b = 0.030"),
+        "{}",
+        v.measured
+    );
+    assert!(v.measured.contains("6 runs, 2 not held"), "{}", v.measured);
+    assert!(
+        v.measured.contains("greedy, none: b = 0.000"),
+        "{}",
+        v.measured
+    );
+    // Constant noise steeper: fails.
+    let v = beyond::fitts_law(Some(&fitts_of((0.03, 0.001), 0.04, 0.0)));
+    assert_eq!(v.verdict, Verdict::DoesNotHold, "{}", v.measured);
+    // The steepest, but its interval holds 0: fails.
+    let v = beyond::fitts_law(Some(&fitts_of((0.005, 0.05), -0.01, -0.02)));
+    assert_eq!(v.verdict, Verdict::DoesNotHold, "{}", v.measured);
+    // No signal-dependent group, or no fit in it: fails, and says so.
+    let mut f = fitts_of((0.03, 0.001), 0.01, 0.0);
+    f.groups[0].fits = [None, None];
+    let v = beyond::fitts_law(Some(&f));
+    assert_eq!(v.verdict, Verdict::DoesNotHold);
+    assert!(
+        v.measured
+            .contains("signal-dependent: no fit (2 runs not held)"),
+        "{}",
+        v.measured
+    );
+    f.groups.remove(0);
+    let v = beyond::fitts_law(Some(&f));
+    assert_eq!(v.verdict, Verdict::DoesNotHold);
+    assert!(v.measured.contains("signal-dependent: not in the grid"));
+    // The grid not selected.
+    for f in [None, Some(&Fitts { groups: Vec::new() })] {
+        let v = beyond::fitts_law(f);
+        assert_eq!(v.verdict, Verdict::NotRun);
+        assert_eq!(v.measured, "not run: fitts: not selected");
+    }
 }
