@@ -153,3 +153,66 @@ fn the_oscillation_is_measured_in_a_3_s_trial() {
     }
     assert!(full > 0, "no trial ran its full 3 s");
 }
+
+/// fig7's open-loop forward model never reads the sensors: a delay imposed
+/// on its greedy trials changes nothing but the keys that say so, and eval
+/// says why on stderr. (The Anchored model reads them: another trial.)
+#[test]
+fn an_open_loop_model_is_the_same_under_any_delay_and_eval_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ckpt, _) = train_saving(
+        dir.path(),
+        "open",
+        &[
+            "--preset",
+            "fig7-delay200-model",
+            "--trials",
+            "20",
+            "--seed",
+            "3",
+        ],
+    );
+    let own = eval_json(&ckpt, &[]);
+    let mut other = eval_json(&ckpt, &["--delay", "50"]);
+    let map = other.as_object_mut().unwrap();
+    assert_eq!(map.remove("delay_ms"), Some(50.into()));
+    assert_eq!(map.remove("trained_delay_ms"), Some(200.into()));
+    assert_eq!(other, own);
+    let stderr = musclelab()
+        .args(["eval", "--trials", "1", "--delay", "50", "--checkpoint"])
+        .arg(&ckpt)
+        .assert()
+        .success()
+        .get_output()
+        .stderr
+        .clone();
+    let stderr = String::from_utf8(stderr).unwrap();
+    assert!(
+        stderr.contains("open-loop forward model, which never reads the delayed sensors"),
+        "{stderr}"
+    );
+    let (anchored, _) = train_saving(
+        dir.path(),
+        "anchored",
+        &[
+            "--preset",
+            "fig9-mme-delay100",
+            "--trials",
+            "20",
+            "--seed",
+            "3",
+        ],
+    );
+    let own = eval_json(&anchored, &[]);
+    let other = eval_json(&anchored, &["--delay", "200"]);
+    assert_ne!(other["final_distance_cm"], own["final_distance_cm"]);
+    let quiet = musclelab()
+        .args(["eval", "--trials", "1", "--delay", "200", "--checkpoint"])
+        .arg(&anchored)
+        .assert()
+        .success()
+        .get_output()
+        .stderr
+        .clone();
+    assert!(!String::from_utf8(quiet).unwrap().contains("open-loop"));
+}

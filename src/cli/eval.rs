@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use musclelab::config::{Estimator, ForwardModelVariant};
 use musclelab::experiment::checkpoint;
 use musclelab::experiment::history::history_path;
 use musclelab::experiment::knob::{self, KnobId};
@@ -53,6 +54,13 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     let trained_delay_ms = delay_ms(&run);
     if let Some(text) = &args.delay {
         impose_delay(&mut run, text)?;
+        if run.config.sensing.estimator() == Estimator::ForwardModel(ForwardModelVariant::OpenLoop)
+        {
+            eprintln!(
+                "musclelab: note: {} estimates the arm with the open-loop forward model, which never reads the delayed sensors: its greedy trials are the same under any --delay",
+                run.config.name
+            );
+        }
     }
     let targets = run.config.task.target_count();
     let mut trace = if targets > 1 {

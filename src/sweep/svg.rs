@@ -6,9 +6,11 @@ mod legend;
 
 use legend::{Drawn, Rect};
 
-/// Line colours, one per series (seed), cycled.
-pub(crate) const PALETTE: [&str; 8] = [
+/// Line colours, one per series (seed), cycled: Tableau's ten, so that a
+/// paper-scale reproduction's 10 seeds each have their own.
+pub(crate) const PALETTE: [&str; 10] = [
     "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf",
+    "#7f7f7f", "#bcbd22",
 ];
 
 /// One line of a chart, with an optional band around it.
