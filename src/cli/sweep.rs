@@ -437,6 +437,7 @@ pub fn gather_cmd(
             links,
         ),
     };
-    report::write_all(&g, dir, &text, fitts.as_ref())?;
+    let extra = fitts.as_ref().map(Fitts::outputs).unwrap_or_default();
+    report::write_all(&g, dir, &text, &extra)?;
     Ok(g)
 }

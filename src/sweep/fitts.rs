@@ -15,7 +15,7 @@ use std::path::Path;
 use super::file::{compact, Analysis};
 use super::gather::Gathered;
 use super::manifest::{run_files, Layout};
-use super::report::{cell, show, HELD};
+use super::report::{cell, show, Extra, HELD};
 use super::result::{self, col};
 use super::stats::t_quantile_975;
 use crate::config::MotorNoise;
@@ -252,6 +252,15 @@ impl Fitts {
             }
         }
         out
+    }
+
+    /// What the analysis writes into the sweep directory: [`CSV`] and the
+    /// figure [`FIGURE`].
+    pub fn outputs(&self) -> Extra {
+        Extra {
+            files: vec![(CSV.to_string(), self.csv())],
+            figures: vec![(FIGURE.to_string(), figure(self))],
+        }
     }
 
     /// The report's section: the fits' table, the figure, and each

@@ -5,7 +5,6 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use super::fitts::{self, Fitts, CSV as FITTS_CSV};
 use super::gather::Gathered;
 use super::result::col;
 use super::stats::Stat;
@@ -287,20 +286,27 @@ pub fn markdown(g: &Gathered, title: &str, intro: &str, sections: &str, links: &
     out
 }
 
+/// What an analysis across the conditions (`analysis: Fitts`) adds to a
+/// gathered sweep directory: files `(name, text)` at its top and figures
+/// `(file name, SVG)` under `figures/`.
+#[derive(Clone, Debug, Default)]
+pub struct Extra {
+    pub files: Vec<(String, String)>,
+    pub figures: Vec<(String, String)>,
+}
+
 /// Writes `runs.csv`, `conditions.csv`, `paired.csv` (with controls),
-/// `fitts.csv` and `figures/fitts.svg` (with a Fitts analysis), the
-/// figures and `REPORT.md` into the sweep directory, each atomically; a symlink or anything but a
+/// the `extra` files, the figures (the `extra` ones too) and `REPORT.md`
+/// into the sweep directory, each atomically; a symlink or anything but a
 /// regular file at one of them is refused (exit code 2) and left alone.
-pub fn write_all(g: &Gathered, dir: &Path, report: &str, fitts: Option<&Fitts>) -> Result<()> {
+pub fn write_all(g: &Gathered, dir: &Path, report: &str, extra: &Extra) -> Result<()> {
     let root = Confined::new(dir)?;
     // Refused before anything is written: no half-gathered directory.
-    for name in [
-        "runs.csv",
-        "conditions.csv",
-        "paired.csv",
-        FITTS_CSV,
-        "REPORT.md",
-    ] {
+    let extra_names = extra.files.iter().map(|(name, _)| name.as_str());
+    for name in ["runs.csv", "conditions.csv", "paired.csv", "REPORT.md"]
+        .into_iter()
+        .chain(extra_names)
+    {
         root.exists(Path::new(name))?;
     }
     root.is_dir(Path::new("figures"))?;
@@ -309,11 +315,11 @@ pub fn write_all(g: &Gathered, dir: &Path, report: &str, fitts: Option<&Fitts>) 
     if let Some(paired) = g.paired_csv() {
         root.write(Path::new("paired.csv"), paired)?;
     }
-    let mut drawn = figures(g, dir);
-    if let Some(fitts) = fitts {
-        root.write(Path::new(FITTS_CSV), fitts.csv())?;
-        drawn.push((fitts::FIGURE.to_string(), fitts::figure(fitts)));
+    for (name, text) in &extra.files {
+        root.write(Path::new(name), text)?;
     }
+    let mut drawn = figures(g, dir);
+    drawn.extend(extra.figures.iter().cloned());
     write_figures(dir, drawn)?;
     root.write(Path::new("REPORT.md"), report)
 }
