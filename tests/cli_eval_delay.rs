@@ -178,15 +178,7 @@ fn an_open_loop_model_is_the_same_under_any_delay_and_eval_says_so() {
     assert_eq!(map.remove("delay_ms"), Some(50.into()));
     assert_eq!(map.remove("trained_delay_ms"), Some(200.into()));
     assert_eq!(other, own);
-    let stderr = musclelab()
-        .args(["eval", "--trials", "1", "--delay", "50", "--checkpoint"])
-        .arg(&ckpt)
-        .assert()
-        .success()
-        .get_output()
-        .stderr
-        .clone();
-    let stderr = String::from_utf8(stderr).unwrap();
+    let stderr = eval_stderr(&ckpt, "50");
     assert!(
         stderr.contains("open-loop forward model, which never reads the delayed sensors"),
         "{stderr}"
@@ -206,13 +198,18 @@ fn an_open_loop_model_is_the_same_under_any_delay_and_eval_says_so() {
     let own = eval_json(&anchored, &[]);
     let other = eval_json(&anchored, &["--delay", "200"]);
     assert_ne!(other["final_distance_cm"], own["final_distance_cm"]);
-    let quiet = musclelab()
-        .args(["eval", "--trials", "1", "--delay", "200", "--checkpoint"])
-        .arg(&anchored)
+    assert!(!eval_stderr(&anchored, "200").contains("open-loop"));
+}
+
+/// What `eval --delay MS` of one trial writes on stderr.
+fn eval_stderr(ckpt: &std::path::Path, ms: &str) -> String {
+    let out = musclelab()
+        .args(["eval", "--trials", "1", "--delay", ms, "--checkpoint"])
+        .arg(ckpt)
         .assert()
         .success()
         .get_output()
         .stderr
         .clone();
-    assert!(!String::from_utf8(quiet).unwrap().contains("open-loop"));
+    String::from_utf8(out).unwrap()
 }
