@@ -843,6 +843,31 @@ fn the_ascii_glyphs_of_success_by_target_are_digits_and_a_star() {
     assert_eq!(target_glyph(false, None), '·');
 }
 
+/// The target picked with `t` stays on the trial panel's lower edge while
+/// the pick lasts, at 80 and 120 columns; without a pick, nothing there.
+#[test]
+fn the_picked_target_stays_on_the_trial_panel() {
+    for (w, h) in [(80, 24), (120, 40)] {
+        let mut app = targets_lab(true, false);
+        let edge = |app: &App| {
+            let buf = render(app, w, h);
+            let trial = areas(buf.area, 1).trial;
+            text_in(&buf, trial).lines().last().unwrap().to_string()
+        };
+        assert!(!edge(&app).contains("replays"), "{}", edge(&app));
+        for k in [2, 4] {
+            app.replay_target = Some(k);
+            let line = edge(&app);
+            assert!(
+                line.contains(&format!(" replays: target {} only (t) ", k + 1)),
+                "{w}x{h}: {line}"
+            );
+        }
+        app.replay_target = None;
+        assert!(!edge(&app).contains("replays"));
+    }
+}
+
 #[test]
 fn at_80x24_with_a_baseline_several_targets_keep_success_by_target_and_every_sparkline() {
     for ascii in [false, true] {

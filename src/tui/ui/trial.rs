@@ -29,10 +29,17 @@ impl Widget for TrialPanel<'_> {
             .snapshot
             .as_ref()
             .map_or(1, |s| s.run.scene.targets.len());
-        let b = block(
+        let mut b = block(
             theme,
             title(shown.map(|(r, _, _)| r), targets, usize::from(area.width)),
         );
+        // The target picked with `t`, for as long as the pick lasts.
+        if let Some(k) = app.replay_target {
+            b = b.title_bottom(Line::styled(
+                format!(" replays: target {} only (t) ", k + 1),
+                theme.dim(),
+            ));
+        }
         let inner = b.inner(area);
         b.render(area, buf);
         let Some((r, i, f)) = shown else {
