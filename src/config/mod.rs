@@ -4,15 +4,15 @@
 //! constructors here, which check the same rules.
 
 mod check;
+mod forward_model;
 mod learner;
 pub mod limits;
 mod reward;
 mod sensing;
 
 pub use check::{check, in_range, is_multiple, non_negative, positive, Shown};
-pub use learner::{
-    Exploration, ExplorationParts, ForwardModelConfig, Learner, LearnerParts, CUE_ROWS, FIELD_ROWS,
-};
+pub use forward_model::ForwardModelConfig;
+pub use learner::{Exploration, ExplorationParts, Learner, LearnerParts, CUE_ROWS, FIELD_ROWS};
 pub use reward::{CriterionSchedule, Reward};
 pub use sensing::{
     DelayChange, DelayEstimate, Estimator, ForwardModelVariant, OnlineDelay, Sensing,
