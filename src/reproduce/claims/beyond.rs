@@ -7,7 +7,7 @@
 
 use super::{decide, opt, opt_pct, pct, ClaimVerdict, ConditionMeans, Results, Verdict};
 use crate::config::MotorNoise;
-use crate::sweep::fitts::{Fitts, Line};
+use crate::sweep::fitts::{Fitts, Line, MEASURES};
 use crate::sweep::stats::Stat;
 
 /// The curl-field adaptation preset.
@@ -469,9 +469,8 @@ pub fn curl_centre_out(results: &Results) -> ClaimVerdict {
     )
 }
 
-/// Every claim beyond the paper, in the order of the issue.
-/// The claims beyond the paper, Fitts' law's from `fitts` (`None` when the
-/// Fitts grid was not selected).
+/// Every claim beyond the paper, in the order of the issue; Fitts' law's
+/// from `fitts` (`None` when the Fitts grid was not selected).
 pub fn judge(results: &Results, fitts: Option<&Fitts>) -> Vec<ClaimVerdict> {
     vec![
         curl_onset(results),
@@ -550,7 +549,7 @@ pub fn fitts_law(fitts: Option<&Fitts>) -> ClaimVerdict {
         .is_some_and(|(lo, _)| lo > 0.0);
     let steeper = others.iter().all(|(is, _)| slope(sd, 0) > slope(*is, 0));
     let mut parts = Vec::new();
-    for (m, measure) in ["last 1,000", "greedy"].iter().enumerate() {
+    for (m, (_, measure)) in MEASURES.iter().enumerate() {
         for (is, name) in FITTS_NOISES {
             let text = match group(is) {
                 Some(g) => show_slope(g.fits[m], g.not_held),
