@@ -127,6 +127,8 @@ pub struct Group {
     /// Finished runs left out because their reach did not hold (success
     /// over the last 1,000 trials below [`HELD`]).
     pub not_held: usize,
+    /// Finished runs of the group's conditions, held or not.
+    pub finished: usize,
 }
 
 /// The Fitts analysis of a gathered sweep.
@@ -204,13 +206,16 @@ impl Fitts {
                     points: [Vec::new(), Vec::new()],
                     fits: [None, None],
                     not_held: 0,
+                    finished: 0,
                 });
                 keys.len() - 1
             });
             let held = g.held_seeds(&c.name, HELD);
             let group = &mut groups[k];
             group.conditions.push((i, geo));
-            group.not_held += g.rows_of(i).count() - held.len();
+            let finished = g.rows_of(i).count();
+            group.finished += finished;
+            group.not_held += finished - held.len();
             for (m, (column, _)) in MEASURES.iter().enumerate() {
                 let values = g.values(&c.name, column);
                 let kept = values.iter().filter(|(seed, _)| held.contains(seed));

@@ -531,15 +531,19 @@ fn show_slope(fit: Option<Line>, runs_not_held: usize) -> String {
 pub fn fitts_law(fitts: Option<&Fitts>) -> ClaimVerdict {
     let claim = "under signal-dependent motor noise the movement time grows with the index of difficulty, movement_time_s = a + b·log2(2D/W) with b > 0, and more steeply than under constant noise or none";
     let criterion = "on the fits of the mean movement time over each held run's last 1,000 trials (runs with success >= 90% there): the slope b under signal-dependent noise has its 95% interval above 0 and is larger than b under constant noise and under none (the greedy trials' fits are shown beside)";
-    let Some(f) = fitts.filter(|f| !f.groups.is_empty()) else {
-        return ClaimVerdict {
-            figure: "Fitts",
-            claim,
-            criterion,
-            measured: format!("not run: {FITTS}: not selected"),
-            verdict: Verdict::NotRun,
-        };
+    let not_run = |why: &str| ClaimVerdict {
+        figure: "Fitts",
+        claim,
+        criterion,
+        measured: format!("not run: {FITTS}: {why}"),
+        verdict: Verdict::NotRun,
     };
+    let Some(f) = fitts.filter(|f| !f.groups.is_empty()) else {
+        return not_run("not selected");
+    };
+    if f.groups.iter().all(|g| g.finished == 0) {
+        return not_run("no run of the grid has finished");
+    }
     let group = |is: IsNoise| f.groups.iter().find(|g| is(&g.noise));
     let fit = |is: IsNoise, m: usize| group(is).and_then(|g| g.fits[m]);
     let (sd, others) = (FITTS_NOISES[0].0, &FITTS_NOISES[1..]);

@@ -467,6 +467,7 @@ fn fitts_group(noise: MotorNoise, b: f64, wobble: f64) -> Group {
         points: [points.clone(), points],
         fits: [fit, fit],
         not_held: 2,
+        finished: 8,
     }
 }
 
@@ -523,4 +524,15 @@ fn the_fitts_claim_needs_the_steepest_slope_and_above_zero_under_signal_dependen
         assert_eq!(v.verdict, Verdict::NotRun);
         assert_eq!(v.measured, "not run: fitts: not selected");
     }
+    // Selected, but no run of it finished yet (a partial gather).
+    let mut f = fitts_of((0.03, 0.001), 0.01, 0.0);
+    for g in &mut f.groups {
+        (g.points, g.fits, g.not_held, g.finished) = Default::default();
+    }
+    let v = beyond::fitts_law(Some(&f));
+    assert_eq!(v.verdict, Verdict::NotRun);
+    assert_eq!(
+        v.measured,
+        "not run: fitts: no run of the grid has finished"
+    );
 }
