@@ -246,6 +246,8 @@ fn bad_input_is_exit_code_2_before_any_run() {
         (vec!["--seeds", "x"], "--seeds"),
         (vec!["--only", "fig5-no-delay,fig99"], "fig99"),
         (vec!["--only", ","], "--only"),
+        (vec!["--skip", "fig99"], "fig99"),
+        (vec!["--skip", "fitts", "--only", "fig5"], "--only"),
         (vec!["--partition", "x"], "--slurm"),
     ] {
         let assert = musclelab()
@@ -427,4 +429,44 @@ fn only_takes_a_claims_name_for_the_conditions_it_needs() {
     let md = read_text(out.join("REPORT.md"));
     let fig5 = md.lines().find(|l| l.starts_with("| fig5 |")).unwrap();
     assert!(!fig5.contains("not run"), "{fig5}");
+}
+
+#[test]
+fn skip_leaves_out_the_fitts_grid_and_runs_the_rest() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("nofitts");
+    musclelab()
+        .args([
+            "reproduce",
+            "--trials",
+            "3",
+            "--seeds",
+            "1",
+            "--jobs",
+            "2",
+            "--skip",
+            "fitts,fig9",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let runs = read_text(out.join("runs.csv"));
+    let rows: Vec<String> = runs
+        .lines()
+        .skip(1)
+        .map(|l| result::split_line(l)[1].clone())
+        .collect();
+    let kept = reproduce::parse_skip("fitts,fig9").unwrap();
+    assert_eq!(rows, kept, "one row per condition left, in order");
+    assert!(!rows
+        .iter()
+        .any(|r| r.starts_with("fig9") || r.starts_with("motor_noise=")));
+    let md = read_text(out.join("REPORT.md"));
+    assert!(!md.contains("## Fitts' law"), "no grid, no Fitts section");
+    let fitts = md.lines().find(|l| l.starts_with("| Fitts |")).unwrap();
+    assert!(fitts.contains("not run: fitts: not selected"), "{fitts}");
+    let fig9 = md.lines().find(|l| l.starts_with("| fig9 |")).unwrap();
+    assert!(fig9.contains("not run"), "{fig9}");
+    assert!(!out.join("fitts.csv").exists());
 }

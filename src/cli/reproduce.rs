@@ -32,6 +32,10 @@ pub struct ReproduceArgs {
     /// Only these conditions, comma-separated (e.g. fig5-no-delay,fig6-delay50-nomodel).
     #[arg(long, value_name = "NAMES")]
     only: Option<String>,
+    /// Every condition but these, named as for --only (e.g. `fitts` to
+    /// leave out the Fitts grid, the largest part of a reproduction).
+    #[arg(long, value_name = "NAMES", conflicts_with = "only")]
+    skip: Option<String>,
     /// Prefix for the relative links in REPORT.md, for a report moved out of
     /// DIR (e.g. `reproduction/` when DIR becomes docs/reproduction/ and
     /// REPORT.md docs/REPRODUCTION.md).
@@ -70,11 +74,11 @@ pub fn run(args: &ReproduceArgs) -> Result<()> {
         Some(j) => j as usize,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    let only = args
-        .only
-        .as_deref()
-        .map(reproduce::parse_only)
-        .transpose()?;
+    let only = match (&args.only, &args.skip) {
+        (Some(list), _) => Some(reproduce::parse_only(list)?),
+        (None, Some(list)) => Some(reproduce::parse_skip(list)?),
+        (None, None) => None,
+    };
     let plan = reproduce::plan(args.seeds, args.trials, only.as_deref())?;
     let out = &args.out;
     match plan_write::write(&plan, out, musclelab::sweep::REPRODUCE)? {

@@ -53,6 +53,30 @@ pub fn claim_conditions(figure: &str) -> Option<Vec<String>> {
 /// the built-in order; a claim's name (`fig5`) selects the conditions it
 /// needs.
 pub fn parse_only(list: &str) -> Result<Vec<String>> {
+    let chosen = named(list, "--only")?;
+    Ok(conditions()
+        .into_iter()
+        .filter(|c| chosen.contains(c))
+        .collect())
+}
+
+/// Parses `--skip`'s list, named as [`parse_only`]'s: every condition but
+/// these (a claim's name leaves out the conditions it needs), in the
+/// built-in order.
+pub fn parse_skip(list: &str) -> Result<Vec<String>> {
+    let left_out = named(list, "--skip")?;
+    let kept: Vec<String> = conditions()
+        .into_iter()
+        .filter(|c| !left_out.contains(c))
+        .collect();
+    if kept.is_empty() {
+        return Err(Error::input("--skip: that leaves no condition to run"));
+    }
+    Ok(kept)
+}
+
+/// The conditions a list of condition and claim names names.
+fn named(list: &str, flag: &str) -> Result<Vec<String>> {
     let all = conditions();
     let names: Vec<&str> = list
         .split(',')
@@ -60,7 +84,9 @@ pub fn parse_only(list: &str) -> Result<Vec<String>> {
         .filter(|s| !s.is_empty())
         .collect();
     if names.is_empty() {
-        return Err(Error::input("--only: give at least one condition name"));
+        return Err(Error::input(format!(
+            "{flag}: give at least one condition name"
+        )));
     }
     let mut chosen: Vec<String> = Vec::new();
     for name in names {
@@ -74,13 +100,13 @@ pub fn parse_only(list: &str) -> Result<Vec<String>> {
                 .map(|v| v.figure)
                 .collect();
             return Err(Error::input(format!(
-                "--only: no condition or claim named `{name}` (conditions: {}; claims: {} and those of REPORT.md's beyond section)",
+                "{flag}: no condition or claim named `{name}` (conditions: {}; claims: {} and those of REPORT.md's beyond section)",
                 all.join(", "),
                 figures.join(", ")
             )));
         }
     }
-    Ok(all.into_iter().filter(|c| chosen.contains(c)).collect())
+    Ok(chosen)
 }
 
 /// The built-in sweep with seeds `1..=seeds`, every run's trials set to
@@ -145,6 +171,29 @@ mod only_tests {
         let e = parse_only("fig99").unwrap_err().to_string();
         assert!(
             e.contains("no condition or claim named `fig99`") && e.contains("fig5"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn skip_leaves_out_what_only_would_choose() {
+        let all = conditions();
+        let kept = parse_skip(claims::beyond::FITTS).unwrap();
+        assert_eq!(kept.len(), all.len() - 1);
+        assert!(!kept.iter().any(|c| c == claims::beyond::FITTS));
+        // A claim's name leaves out every condition it needs, and only those.
+        let fig7 = parse_only("fig7").unwrap();
+        let rest = parse_skip("fig7").unwrap();
+        assert_eq!(rest.len() + fig7.len(), all.len());
+        assert!(rest.iter().all(|c| !fig7.contains(c)));
+        // Without the grid's name the plan has no grid.
+        let file = sweep_file(1, None, Some(&kept));
+        assert!(file.axes.0.is_empty() && file.analysis.is_none());
+        let e = parse_skip(&all.join(",")).unwrap_err().to_string();
+        assert!(e.contains("--skip: that leaves no condition"), "{e}");
+        let e = parse_skip("fig99").unwrap_err().to_string();
+        assert!(
+            e.contains("--skip: no condition or claim named `fig99`"),
             "{e}"
         );
     }
