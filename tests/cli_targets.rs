@@ -298,3 +298,43 @@ fn a_history_target_beyond_the_presets_targets_is_refused() {
     fails_with(&["eval", "--checkpoint", &bad], message);
     fails_with(&["train", "--resume", &bad, "--trials", "1"], message);
 }
+
+/// A sweep of a centre-out preset draws each seed's greedy trial to every
+/// target (one colour a seed, the path lifted between targets) and numbers
+/// the targets; its speed figure holds the same trials.
+#[test]
+fn a_sweeps_path_figure_shows_every_target() {
+    let dir = tempfile::tempdir().unwrap();
+    let preset = write(dir.path(), "co.ron", &centre_out(4, ""));
+    let sweep = format!(
+        "(base: {preset:?}, trials: 8, seeds: [1, 2], axes: {{ \"motor_noise\": [Off] }})\n"
+    );
+    let out = common::sweep::plan(dir.path(), "s", &sweep);
+    common::sweep::run_and_gather(&out, &["--jobs", "1"]);
+    let figures = out.join("figures");
+    let name = std::fs::read_dir(&figures)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .find(|f| f.ends_with("-path.svg"))
+        .expect("a path figure");
+    let svg = read_text(figures.join(&name));
+    assert!(svg.contains("greedy hand paths to each target"), "{svg}");
+    for k in 0..4 {
+        assert!(
+            svg.contains(&format!("\">{k}</text>")),
+            "target {k} numbered"
+        );
+    }
+    assert_eq!(svg.matches(">targets (numbered)</text>").count(), 1);
+    // One line a seed, each of 4 pieces (a greedy trial a target).
+    let lines: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.starts_with("<path d=\"M") && l.contains("stroke-width=\"1.6\""))
+        .collect();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    for l in lines {
+        assert_eq!(l.matches('M').count(), 4, "{l}");
+    }
+    let speed = read_text(figures.join(name.replace("-path.svg", "-speed.svg")));
+    assert!(speed.contains("greedy tangential speed to each target"));
+}

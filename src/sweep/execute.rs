@@ -20,7 +20,6 @@ use crate::experiment::training::{self, Ended, Session, TrainingHooks};
 use crate::experiment::{Run, TraceCsv};
 use crate::files::{self, Confined, KernelLock};
 use crate::preset;
-use crate::sim::ArmState;
 
 /// What became of one run.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -305,17 +304,9 @@ fn write_results(
     let mut csv = TraceCsv::single();
     csv.push(0, &trace);
     root.write(&file(run_files::GREEDY), csv.as_str())?;
-    let arm = &run.config.plant.arm;
     let mut path = format!("{}\n", result::PATH_HEADER);
-    for r in &trace {
-        let v = arm.hand_velocity(&ArmState::from_array(r.state)).norm();
-        path.push_str(&format!(
-            "{},{},{},{}\n",
-            r.t,
-            100.0 * r.hand[0],
-            100.0 * r.hand[1],
-            100.0 * v
-        ));
+    for [t, x, y, v] in result::path_rows(&run.config.plant.arm, &trace) {
+        path.push_str(&format!("{t},{x},{y},{v}\n"));
     }
     root.write(&file(run_files::PATH), path)?;
     let curves = file(run_files::CURVES);

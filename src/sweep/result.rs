@@ -8,8 +8,9 @@ use crate::experiment::metrics::{
 };
 use std::collections::VecDeque;
 
-use crate::experiment::{Journal, Run, TrialMetrics};
+use crate::experiment::{Journal, Run, TraceRow, TrialMetrics};
 use crate::files::Confined;
+use crate::sim::ArmState;
 
 use super::manifest::{run_files, Layout};
 
@@ -326,6 +327,18 @@ pub fn curves_csv(history: &Journal) -> std::io::Result<String> {
 
 /// The header of `path.csv`.
 pub const PATH_HEADER: &str = "t,hand_x_cm,hand_y_cm,speed_cm_s";
+
+/// A greedy trial's `trace` as `path.csv`'s rows: time (s), the hand's x
+/// and y (cm) and its tangential speed (cm/s) under `arm`.
+pub fn path_rows(arm: &crate::sim::ArmParams, trace: &[TraceRow]) -> Vec<[f64; 4]> {
+    trace
+        .iter()
+        .map(|r| {
+            let v = arm.hand_velocity(&ArmState::from_array(r.state)).norm();
+            [r.t, 100.0 * r.hand[0], 100.0 * r.hand[1], 100.0 * v]
+        })
+        .collect()
+}
 
 #[cfg(test)]
 mod tests {

@@ -22,12 +22,14 @@ pub struct Series {
     pub band: Vec<(f64, f64, f64)>,
 }
 
-/// A circle in data coordinates (the goal).
+/// A circle in data coordinates (the goal), with an optional tag written
+/// in it (a target's number). Circles of one label share a legend entry.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Circle {
     pub centre: (f64, f64),
     pub radius: f64,
     pub label: String,
+    pub tag: Option<String>,
 }
 
 /// A cross in data coordinates (the start).
@@ -310,12 +312,19 @@ impl Chart {
         let (xlo, xhi, pw) = (f.xlo, f.xhi, f.pw);
         for c in &self.circles {
             let r = c.radius / (xhi - xlo) * pw;
+            let (x, y) = (f.sx(c.centre.0), f.sy(c.centre.1));
             let _ = writeln!(
                 out,
-                r##"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="#ffe9a8" stroke="#b8860b" stroke-width="1.5"/>"##,
-                f.sx(c.centre.0),
-                f.sy(c.centre.1)
+                r##"<circle cx="{x:.1}" cy="{y:.1}" r="{r:.1}" fill="#ffe9a8" stroke="#b8860b" stroke-width="1.5"/>"##
             );
+            if let Some(tag) = &c.tag {
+                let _ = writeln!(
+                    out,
+                    r##"<text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#8b6508">{}</text>"##,
+                    y + 4.0,
+                    escape(tag)
+                );
+            }
         }
     }
 
@@ -409,7 +418,13 @@ impl Chart {
             .enumerate()
             .map(|(i, s)| (s.label.clone(), PALETTE[i % PALETTE.len()]))
             .collect();
-        entries.extend(self.circles.iter().map(|c| (c.label.clone(), "#b8860b")));
+        let mut circle_labels: Vec<&str> = Vec::new();
+        for c in &self.circles {
+            if !circle_labels.contains(&c.label.as_str()) {
+                circle_labels.push(&c.label);
+                entries.push((c.label.clone(), "#b8860b"));
+            }
+        }
         entries.extend(
             self.marks
                 .iter()

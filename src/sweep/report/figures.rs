@@ -88,8 +88,9 @@ pub fn goal_and_start(config: Option<&crate::config::Config>) -> (Vec<Circle>, V
             label: if goals.len() == 1 {
                 "goal".into()
             } else {
-                format!("target {k}")
+                "targets (numbered)".into()
             },
+            tag: (goals.len() > 1).then(|| k.to_string()),
         })
         .collect();
     (
@@ -126,10 +127,21 @@ pub fn figures(g: &Gathered, dir: &Path) -> Vec<(String, String)> {
                 .to_string(),
         )
         .ok();
-        let (paths, speeds) = paths_and_speeds(g, &layout, i);
-        let path = path_chart(&c.name, paths, config.as_ref());
+        let (paths, speeds, each_target) = paths_and_speeds(g, &layout, i, config.as_ref());
+        let what = if each_target {
+            "greedy hand paths to each target"
+        } else {
+            "greedy hand path"
+        };
+        let path = path_chart(&format!("{}: {what}", c.name), paths, config.as_ref());
         out.push((path_file, svg::document(&[path])));
-        out.push((speed_file, svg::document(&[speed_chart(&c.name, speeds)])));
+        let what = if each_target {
+            "greedy tangential speed to each target"
+        } else {
+            "greedy tangential speed"
+        };
+        let speed = speed_chart(&format!("{}: {what}", c.name), speeds);
+        out.push((speed_file, svg::document(&[speed])));
     }
     if !overview_success.is_empty() {
         let charts = overview_charts(overview_success, overview_force);
@@ -163,33 +175,75 @@ fn curve_charts(name: &str, curves: &[Vec<Vec<f64>>]) -> [Chart; 3] {
 }
 
 /// Each finished run of condition `i`, one series a seed: its greedy hand
-/// path (x, y in cm) and its tangential speed over time.
-fn paths_and_speeds(g: &Gathered, layout: &Layout, i: usize) -> (Vec<Series>, Vec<Series>) {
+/// path (x, y in cm) and its tangential speed over time. In a task of
+/// several targets (`config`), a run's series holds a greedy trial to each
+/// target (trial `k` to target `k`, those `reproduce`'s claims judge),
+/// replayed from its checkpoint and lifted between targets; true when
+/// every run's were (a run whose checkpoint cannot be read shows its one
+/// greedy trial of `path.csv`).
+fn paths_and_speeds(
+    g: &Gathered,
+    layout: &Layout,
+    i: usize,
+    config: Option<&crate::config::Config>,
+) -> (Vec<Series>, Vec<Series>, bool) {
+    let several = config.is_some_and(|c| c.task.target_count() > 1);
+    let mut each_target = several;
     let mut paths = Vec::new();
     let mut speeds = Vec::new();
     for r in g.rows_of(i) {
-        let rows = read_numbers(&layout.run_dir(&r.run.id).join(run_files::PATH));
+        let dir = layout.run_dir(&r.run.id);
+        let per_target = several.then(|| greedy_paths(&dir)).flatten();
+        each_target &= per_target.is_some();
+        let trials = per_target.unwrap_or_else(|| vec![read_numbers(&dir.join(run_files::PATH))]);
+        let lifted = |f: &dyn Fn(&Vec<f64>) -> (f64, f64)| {
+            let mut points = Vec::new();
+            for (k, rows) in trials.iter().enumerate() {
+                if k > 0 {
+                    points.push((f64::NAN, f64::NAN));
+                }
+                points.extend(rows.iter().map(f));
+            }
+            points
+        };
         let label = format!("seed {}", r.run.seed);
         paths.push(Series {
             label: label.clone(),
-            points: rows.iter().map(|p| (p[1], p[2])).collect(),
+            points: lifted(&|p| (p[1], p[2])),
             ..Series::default()
         });
         speeds.push(Series {
             label,
-            points: rows.iter().map(|p| (p[0], p[3])).collect(),
+            points: lifted(&|p| (p[0], p[3])),
             ..Series::default()
         });
     }
-    (paths, speeds)
+    let each_target = each_target && !paths.is_empty();
+    (paths, speeds, each_target)
 }
 
-/// Condition `name`'s greedy hand paths, on equal axes with the task's
+/// The greedy trials of the run in `dir` to each of its targets, as
+/// `path.csv`'s rows, from its checkpoint (`None` if it cannot be read).
+fn greedy_paths(dir: &Path) -> Option<Vec<Vec<Vec<f64>>>> {
+    let mut loaded = crate::experiment::checkpoint::load(&dir.join(run_files::CHECKPOINT)).ok()?;
+    let run = &mut loaded.run;
+    let n = run.config.task.target_count();
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let mut trace = Vec::new();
+        run.greedy_trial_to(k as u64, k, Some(&mut trace));
+        let rows = crate::sweep::result::path_rows(&run.config.plant.arm, &trace);
+        out.push(rows.into_iter().map(Vec::from).collect());
+    }
+    Some(out)
+}
+
+/// A chart of greedy hand paths titled `title`, on equal axes with the task's
 /// goal and start from `config` (none without one).
-fn path_chart(name: &str, paths: Vec<Series>, config: Option<&crate::config::Config>) -> Chart {
+fn path_chart(title: &str, paths: Vec<Series>, config: Option<&crate::config::Config>) -> Chart {
     let (circles, marks) = goal_and_start(config);
     Chart {
-        title: format!("{name}: greedy hand path"),
+        title: title.to_string(),
         x_label: "x (cm)".into(),
         y_label: "y (cm)".into(),
         series: paths,
@@ -200,10 +254,10 @@ fn path_chart(name: &str, paths: Vec<Series>, config: Option<&crate::config::Con
     }
 }
 
-/// Condition `name`'s greedy tangential speed profiles.
-fn speed_chart(name: &str, speeds: Vec<Series>) -> Chart {
+/// A chart of greedy tangential speed profiles titled `title`.
+fn speed_chart(title: &str, speeds: Vec<Series>) -> Chart {
     Chart {
-        title: format!("{name}: greedy tangential speed"),
+        title: title.to_string(),
         x_label: "time (s)".into(),
         y_label: "hand speed (cm/s)".into(),
         series: speeds,

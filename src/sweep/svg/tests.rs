@@ -27,6 +27,7 @@ fn a_document_is_well_formed_and_skips_non_finite_points() {
             centre: (2.0, 1.0),
             radius: 0.5,
             label: "goal".into(),
+            tag: None,
         }],
         marks: vec![Mark {
             at: (0.0, 0.0),
@@ -50,4 +51,34 @@ fn a_document_is_well_formed_and_skips_non_finite_points() {
         2,
         "a band, twice"
     );
+}
+
+#[test]
+fn circles_of_one_label_share_a_legend_entry_and_show_their_tags() {
+    let target = |k: usize| Circle {
+        centre: (k as f64, 0.0),
+        radius: 0.2,
+        label: "targets".into(),
+        tag: Some(format!("{k}")),
+    };
+    let chart = Chart {
+        series: vec![Series {
+            label: "seed 1".into(),
+            points: vec![(0.0, 0.0), (1.0, 1.0)],
+            ..Series::default()
+        }],
+        circles: (0..3).map(target).collect(),
+        ..Chart::default()
+    };
+    let svg = document(&[chart]);
+    assert_eq!(svg.matches(">targets</text>").count(), 1, "{svg}");
+    assert_eq!(svg.matches("<circle ").count(), 3);
+    for k in 0..3 {
+        assert!(
+            svg.contains(&format!(
+                "text-anchor=\"middle\" fill=\"#8b6508\">{k}</text>"
+            )),
+            "{k}"
+        );
+    }
 }
