@@ -177,6 +177,7 @@ impl Chart {
         self.bands(out, &f);
         self.lines(out, &f);
         self.marks(out, &f);
+        self.tags(out, &f);
         let _ = writeln!(out, "</g>");
         if !entries.is_empty() {
             legend(out, &entries, &place);
@@ -312,16 +313,24 @@ impl Chart {
         let (xlo, xhi, pw) = (f.xlo, f.xhi, f.pw);
         for c in &self.circles {
             let r = c.radius / (xhi - xlo) * pw;
-            let (x, y) = (f.sx(c.centre.0), f.sy(c.centre.1));
             let _ = writeln!(
                 out,
-                r##"<circle cx="{x:.1}" cy="{y:.1}" r="{r:.1}" fill="#ffe9a8" stroke="#b8860b" stroke-width="1.5"/>"##
+                r##"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="#ffe9a8" stroke="#b8860b" stroke-width="1.5"/>"##,
+                f.sx(c.centre.0),
+                f.sy(c.centre.1)
             );
+        }
+    }
+
+    /// The circles' tags, over the lines (a white halo keeps them legible).
+    fn tags(&self, out: &mut String, f: &Frame) {
+        for c in &self.circles {
             if let Some(tag) = &c.tag {
                 let _ = writeln!(
                     out,
-                    r##"<text x="{x:.1}" y="{:.1}" font-size="12" text-anchor="middle" fill="#8b6508">{}</text>"##,
-                    y + 4.0,
+                    r##"<text x="{:.1}" y="{:.1}" font-size="13" font-weight="bold" text-anchor="middle" fill="#8b6508" stroke="white" stroke-width="3" paint-order="stroke">{}</text>"##,
+                    f.sx(c.centre.0),
+                    f.sy(c.centre.1) + 4.5,
                     escape(tag)
                 );
             }

@@ -75,9 +75,7 @@ fn circles_of_one_label_share_a_legend_entry_and_show_their_tags() {
     assert_eq!(svg.matches("<circle ").count(), 3);
     for k in 0..3 {
         assert!(
-            svg.contains(&format!(
-                "text-anchor=\"middle\" fill=\"#8b6508\">{k}</text>"
-            )),
+            svg.contains(&format!("paint-order=\"stroke\">{k}</text>")),
             "{k}"
         );
     }
