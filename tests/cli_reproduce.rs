@@ -403,26 +403,23 @@ fn the_legend_check_sees_a_legend_over_a_line() {
     .is_empty());
 }
 
+/// `reproduce` at 3 trials and 1 seed on `jobs` threads into `out`, with
+/// the conditions `select` chooses (`--only`/`--skip` and its list).
+fn tiny(out: &std::path::Path, jobs: &str, select: &[&str]) {
+    musclelab()
+        .args(["reproduce", "--trials", "3", "--seeds", "1", "--jobs", jobs])
+        .args(select)
+        .arg("--out")
+        .arg(out)
+        .assert()
+        .success();
+}
+
 #[test]
 fn only_takes_a_claims_name_for_the_conditions_it_needs() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("fig5");
-    musclelab()
-        .args([
-            "reproduce",
-            "--trials",
-            "3",
-            "--seeds",
-            "1",
-            "--jobs",
-            "1",
-            "--only",
-            "fig5",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .success();
+    tiny(&out, "1", &["--only", "fig5"]);
     let runs = read_text(out.join("runs.csv"));
     assert_eq!(runs.lines().count(), 2, "{runs}");
     assert!(runs.contains("fig5-no-delay"), "{runs}");
@@ -435,22 +432,7 @@ fn only_takes_a_claims_name_for_the_conditions_it_needs() {
 fn skip_leaves_out_the_fitts_grid_and_runs_the_rest() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("nofitts");
-    musclelab()
-        .args([
-            "reproduce",
-            "--trials",
-            "3",
-            "--seeds",
-            "1",
-            "--jobs",
-            "2",
-            "--skip",
-            "fitts,fig9",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .success();
+    tiny(&out, "2", &["--skip", "fitts,fig9"]);
     let runs = read_text(out.join("runs.csv"));
     let rows: Vec<String> = runs
         .lines()
